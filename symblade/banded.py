@@ -100,17 +100,53 @@ def add_band_product(upper, sign, x, out):
 
 
 @numba.njit(cache=True)
-def band_product(upper, sign, x, out):
-    """out = A x column by column, x and out (n, k); see add_band_product."""
+def upper_product_columns(factor, x, out):
+    """out = U x for a block of columns x (n, k), rows contiguous (the inner loops run along k)."""
+    n, width = factor.shape
+    k = x.shape[1]
+    for i in range(n):
+        for j in range(k):
+            out[i, j] = 0.0
+        for d in range(min(width, n - i)):
+            value = factor[i, d]
+            for j in range(k):
+                out[i, j] += value * x[i + d, j]
+
+
+@numba.njit(cache=True)
+def upper_transposed_product_columns(factor, x, out):
+    """out = U^T x for a block of columns x (n, k)."""
+    n, width = factor.shape
+    k = x.shape[1]
     out[:] = 0.0
-    for column in range(x.shape[1]):
-        add_band_product(upper, sign, x[:, column], out[:, column])
+    for i in range(n):
+        for d in range(min(width, n - i)):
+            value = factor[i, d]
+            for j in range(k):
+                out[i + d, j] += value * x[i, j]
+
+
+@numba.njit(cache=True)
+def add_band_product_columns(upper, sign, x, out):
+    """out += A x for a block of columns x (n, k); see add_band_product."""
+    n, width = upper.shape
+    k = x.shape[1]
+    for i in range(n):
+        value = upper[i, 0]
+        for j in range(k):
+            out[i, j] += value * x[i, j]
+        for d in range(1, min(width, n - i)):
+            value = upper[i, d]
+            mirrored = sign * value
+            for j in range(k):
+                out[i, j] += value * x[i + d, j]
+                out[i + d, j] += mirrored * x[i, j]
 
 
 @numba.njit(cache=True)
 def scatter_elements(element, dof_map, sign, out):
     """Add the upper part of element matrices (n_elements, n, n) into the band ``out``; global
-    indices ``dof_map`` (n_elements, n), -1 for a clamped DOF; sign as in band_product."""
+    indices ``dof_map`` (n_elements, n), -1 for a clamped DOF; sign as in add_band_product."""
     n_elements, size = dof_map.shape
     for e in range(n_elements):
         for a in range(size):
@@ -165,8 +201,9 @@ class BandMatrix:
         columns = x.reshape(x.shape[0], -1)
         if np.iscomplexobj(columns):
             return (self @ columns.real + 1j * (self @ columns.imag)).reshape(x.shape)
-        out = np.empty(columns.shape)
-        band_product(self.upper, self.sign, np.ascontiguousarray(columns, dtype=float), out)
+        out = np.zeros(columns.shape)
+        add_band_product_columns(self.upper, self.sign, np.ascontiguousarray(columns, dtype=float),
+                                 out)
         return out.reshape(x.shape)
 
     def __mul__(self, factor: float) -> "BandMatrix":

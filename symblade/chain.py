@@ -140,3 +140,72 @@ def solve(cholesky, coupling, lengths, load, out):
             nodal[c] += x[c]
         out[k * m + bubbles:(k + 1) * m] = nodal
         out[k * m:k * m + bubbles] = x[NODE:]
+
+
+@numba.njit(cache=True)
+def _cholesky_solve_columns(lower, b):
+    """b <- (L L^T)^-1 b in place for a block of columns b (m, k)."""
+    m, k_columns = b.shape
+    for i in range(m):
+        for r in range(i):
+            factor = lower[i, r]
+            for j in range(k_columns):
+                b[i, j] -= factor * b[r, j]
+        inverse = 1.0 / lower[i, i]
+        for j in range(k_columns):
+            b[i, j] *= inverse
+    for i in range(m - 1, -1, -1):
+        for r in range(i + 1, m):
+            factor = lower[r, i]
+            for j in range(k_columns):
+                b[i, j] -= factor * b[r, j]
+        inverse = 1.0 / lower[i, i]
+        for j in range(k_columns):
+            b[i, j] *= inverse
+
+
+@numba.njit(cache=True)
+def solve_columns(cholesky, coupling, lengths, load, out):
+    """out = K^-1 load for a block of columns (n_dofs, k): ``solve`` with the inner loops along
+    the columns, several times cheaper per column than one solve each."""
+    n, m = cholesky.shape[0], cholesky.shape[1]
+    bubbles = m - NODE
+    k_columns = load.shape[1]
+    deformation = np.empty((n, m, k_columns))
+    accumulated = load[(n - 1) * m + bubbles:n * m].copy()
+    for k in range(n - 1, -1, -1):
+        local = deformation[k]
+        local[:NODE] = accumulated
+        local[NODE:] = load[k * m:k * m + bubbles]
+        if k > 0:
+            length = lengths[k]
+            w = coupling[k]
+            for j in range(k_columns):
+                accumulated[2, j] += length * accumulated[1, j]
+                accumulated[4, j] += length * accumulated[3, j]
+            for c in range(NODE):
+                for j in range(k_columns):
+                    accumulated[c, j] += load[(k - 1) * m + bubbles + c, j]
+                for r in range(m):
+                    factor = w[r, c]
+                    for j in range(k_columns):
+                        accumulated[c, j] -= factor * local[r, j]
+        _cholesky_solve_columns(cholesky[k], local)
+    nodal = np.zeros((NODE, k_columns))
+    for k in range(n):
+        w = coupling[k]
+        x = deformation[k]  # becomes the deformation proper, in place
+        for r in range(m):
+            for c in range(NODE):
+                factor = w[r, c]
+                for j in range(k_columns):
+                    x[r, j] -= factor * nodal[c, j]
+        length = lengths[k]
+        for j in range(k_columns):
+            nodal[1, j] += length * nodal[2, j]
+            nodal[3, j] += length * nodal[4, j]
+        for c in range(NODE):
+            for j in range(k_columns):
+                nodal[c, j] += x[c, j]
+        out[k * m + bubbles:(k + 1) * m] = nodal
+        out[k * m:k * m + bubbles] = x[NODE:]

@@ -19,7 +19,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 
-from . import banded, lanczos
+from . import banded, block_krylov, chain, lanczos
 from .banded import BandMatrix, NotPositiveDefinite
 
 
@@ -82,12 +82,17 @@ def solve_dense(M, G, K, n_modes: int) -> Eigenpairs:
     return _finish(omega[positive], q, M, "dense-hermitian")
 
 
-def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None) -> Eigenpairs:
+def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None,
+                 start=None) -> Eigenpairs:
     """Shift-invert Lanczos (symblade.lanczos) with solves by K and a band Cholesky factor of M.
 
     ``chain_factors``: symblade.chain factors of K (a blade's K in deformation coordinates,
-    accurate on any mesh); otherwise K is factorised in band storage.  The frequencies agree
-    with the dense path to about tol^2 (relative), the modes to about tol.
+    accurate on any mesh); otherwise K is factorised in band storage.  ``start``: approximate
+    modes (omega (k,), q (n, k) complex) known to include every wanted one, k >= n_modes --
+    a coarse mesh's modes on this mesh (symblade.nested): then block Krylov steps from them
+    (symblade.block_krylov) replace the Lanczos run, and Lanczos is the fallback should they not
+    converge.  Either way the frequencies agree with the dense path to about tol^2 (relative),
+    the modes to about tol.
     """
     M, G = as_band(M, False), as_band(G, True)
     mass_factor = _band_cholesky(M.upper, "mass")
@@ -97,8 +102,41 @@ def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None) -
         stiffness = (lanczos.BAND, band_factor, unused, unused, np.zeros(0))
     else:
         stiffness = (lanczos.CHAIN, np.zeros((0, 0)), *chain_factors)
+    if start is not None:
+        try:
+            inverse_omega, q = _refine(stiffness, G.upper, mass_factor, start, n_modes, tol)
+            return _finish(1.0 / inverse_omega, q, M, "sparse-block-krylov")
+        except block_krylov.NotConverged:
+            pass  # the start was not good enough: the method that needs none
     inverse_omega, q = lanczos.lowest_modes(stiffness, G.upper, mass_factor, n_modes, tol)
     return _finish(1.0 / inverse_omega, q, M, "sparse-lanczos")
+
+
+def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol):
+    """symblade.block_krylov.refine_modes from start modes (omega, q)."""
+    omega, q = (np.asarray(part) for part in start)
+    if q.ndim != 2 or q.shape[0] != mass_factor.shape[0] or q.shape[1] < n_modes or \
+            omega.shape != (q.shape[1],) or not np.all(omega > 0):
+        raise ValueError(f"start must be (omega (k,) > 0, q ({mass_factor.shape[0]}, k)) with "
+                         f"k >= n_modes = {n_modes}")
+    kind, band_factor, cholesky, coupling, lengths = stiffness
+
+    def solve_stiffness(load):
+        out = np.empty_like(load)
+        if kind == lanczos.CHAIN:
+            chain.solve_columns(cholesky, coupling, lengths, load, out)
+        else:
+            work = np.empty(load.shape[0])
+            for column in range(load.shape[1]):
+                lanczos.stiffness_solve(stiffness, np.ascontiguousarray(load[:, column]),
+                                        out[:, column], work)
+        return out
+
+    a = q * (-1j / omega)  # (a, z) = (mu y, Um y), mu = -i / omega
+    z = np.empty((q.shape[0], 2 * q.shape[1]))
+    banded.upper_product_columns(mass_factor, np.ascontiguousarray(np.hstack([q.real, q.imag])), z)
+    return block_krylov.refine_modes(solve_stiffness, gyroscopic, mass_factor,
+                                     np.hstack([a.real, a.imag]), z, n_modes, tol)
 
 
 def _dense(matrix) -> np.ndarray:
@@ -129,11 +167,13 @@ def solve_general(M, G, K, n_modes: int) -> Eigenpairs:
     return _finish(omega[order], vectors[:n, keep[order]], M, "general-dense")
 
 
-def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", chain_factors=None) -> Eigenpairs:
+def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", chain_factors=None,
+                     start=None) -> Eigenpairs:
     """The n_modes lowest modes of M q'' + G q' + K q = 0 (method: auto, sparse, dense, general).
 
     ``chain_factors``: a callable returning symblade.chain factors of K, used by the sparse path
-    (it raises NotPositiveDefinite when K is not positive definite)."""
+    (it raises NotPositiveDefinite when K is not positive definite); ``start``: see
+    solve_sparse (ignored by the dense paths)."""
     n = K.shape[0]
     if not 1 <= n_modes <= n:
         raise ValueError(f"n_modes must be between 1 and {n} (degrees of freedom), got {n_modes!r}")
@@ -146,7 +186,7 @@ def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", chain_factors=
             return solve_dense(M, G, K, n_modes)
         if method in ("auto", "sparse"):
             factors = chain_factors() if chain_factors is not None else None
-            return solve_sparse(M, G, K, n_modes, chain_factors=factors)
+            return solve_sparse(M, G, K, n_modes, chain_factors=factors, start=start)
     except NotPositiveDefinite as error:
         warnings.warn(f"Hermitian reduction not possible ({error}): the blade may be past a "
                       "divergence; falling back to a general dense eigen-solver", RuntimeWarning,

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import eigen, modes
+from . import eigen, modes, nested
 from .assembly import BladeMatrices, assemble
 from .blade import Blade
 
@@ -19,6 +19,14 @@ DEFAULT_ORDER = 3
 # and is not affected; the dense reference path is.
 ACCURATE_ELEMENTS = 512
 NODAL_COMPONENTS = ("axial", "lag", "lag_slope", "flap", "flap_slope", "twist")
+# Nested iteration (symblade.nested): a mesh of at least NESTED_ABOVE elements starts its
+# eigen-solver from the modes of a NESTED_COARSE-element mesh (NESTED_GUARD more of them than
+# wanted, which speeds up the convergence of the highest wanted ones).  The coarse mesh's lowest
+# frequencies are converged to about 1e-8 for the paper's blade, so its modes are close to the
+# fine mesh's and two blocks of the solver usually finish the job.
+NESTED_ABOVE = 1024
+NESTED_COARSE = 256
+NESTED_GUARD = 2
 
 
 @dataclass(frozen=True)
@@ -75,15 +83,25 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
                       "the default sparse path solves in deformation coordinates and keeps them",
                       RuntimeWarning, stacklevel=2)
     matrices = assemble(blade, n_elements, order)
-    return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
+    start = None
+    if method in ("auto", "sparse") and n_elements >= NESTED_ABOVE:
+        coarse = solve(blade, speed, NESTED_COARSE, min(n_modes + NESTED_GUARD, 6 * NESTED_COARSE),
+                       order, method, coriolis)
+        if coarse.method.startswith("sparse"):  # K positive definite: the fine one will be too
+            start = (2.0 * math.pi * coarse.frequencies_hz,
+                     nested.prolongate(coarse.vectors, coarse.node_positions, order,
+                                       matrices.node_positions))
+    return solve_matrices(matrices, blade, speed, n_modes, method, coriolis, start)
 
 
 def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float, n_modes: int,
-                   method: str = "auto", coriolis: bool = True) -> ModalResult:
+                   method: str = "auto", coriolis: bool = True, start=None) -> ModalResult:
+    """``start``: approximate modes (omega [rad/s], q) for the sparse solver, see
+    symblade.eigen.solve_sparse."""
     M, G, K = system_matrices(matrices, rotor_speed_hz, coriolis)
     omega = 2.0 * math.pi * rotor_speed_hz
     pairs = eigen.solve_gyroscopic(M, G, K, n_modes, method,
-                                   chain_factors=lambda: matrices.chain_factors(omega))
+                                   chain_factors=lambda: matrices.chain_factors(omega), start=start)
     index = matrices.nodal_indices
     padded = np.vstack([pairs.vectors, np.zeros((1, pairs.vectors.shape[1]))])
     shapes = padded[index].transpose(2, 0, 1)  # root row index -1 -> zeros

@@ -1,0 +1,157 @@
+"""Refinement of approximate modes by block Krylov steps and Rayleigh-Ritz (nested iteration).
+
+Given approximate modes of the gyroscopic problem -- a coarse mesh's modes carried over to a fine
+mesh, or the modes of the previous rotor speed of a sweep -- the wanted invariant subspace is
+found from a few blocks of the skew-adjoint operator C of symblade.lanczos,
+
+    V = [X_0, X_1, ...],  X_0 = orth(C U),  X_{j+1} = orth(C X_j against V),
+
+with U the start block: the real and imaginary parts of each start mode's (a, z) = (mu y, Um y).
+Applying C before anything else damps the start's error in the high modes (an interpolation's
+error lives there) by the ratio of the frequencies.  The projected matrix H = V^T <C V> is skew
+(block tridiagonal up to rounding); the Ritz values 1/omega are the eigenvalues of i H and the
+residual norm of a Ritz pair is ||R_m s_m||, R_m the last block's coupling (the block Arnoldi
+relation; the basis is kept orthonormal by classical Gram-Schmidt applied twice).  The converged
+pairs satisfy the same test as symblade.lanczos, residual <= tol * 1/omega, so both solvers return
+the same eigenpairs to about tol^2 in the frequencies.
+
+Every operation on the basis is a matrix product of blocks (BLAS 3) and every solve with K takes
+a block of right-hand sides (symblade.chain.solve_columns): on fine meshes that is many times
+cheaper than single-vector Lanczos, whose full reorthogonalisation streams the whole basis from
+memory once per vector.  Nothing here checks that the start block has a component in every wanted
+mode: the caller gives a start that is known to (the complete spectrum of a coarse mesh, found
+with the missing-mode probe of symblade.lanczos) or compares the result with it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .banded import add_band_product_columns, upper_product_columns, upper_transposed_product_columns
+
+
+class NotConverged(RuntimeError):
+    """The start block did not lead to converged modes within the allowed number of blocks."""
+
+
+def _apply(gyroscopic, mass_factor, a, z):
+    """C (p, z) without the solve: (-(G a + Um^T z), Um a) for blocks of columns."""
+    p_new = np.empty_like(a)
+    upper_transposed_product_columns(mass_factor, z, p_new)
+    add_band_product_columns(gyroscopic, -1.0, a, p_new)
+    p_new *= -1.0
+    z_new = np.empty_like(a)
+    upper_product_columns(mass_factor, a, z_new)
+    return p_new, z_new
+
+
+def _inner(first, second):
+    """<first_i, second_j> = a_i^T p_j + z_i^T z_j; first a (p, z, a) block, second (p, z)."""
+    return first[2].T @ second[0] + first[1].T @ second[1]
+
+
+def _orthonormalise(block, gram, floor, solve_stiffness):
+    """(X, R): X = (p, z, a) orthonormal in the inner product with block = X R, for a (p, z, a)
+    block and its Gram matrix.  Columns whose norm is below ``floor`` are dropped (an invariant
+    subspace was reached: they would be rounding noise), and so are directions in which the
+    others are dependent to rounding."""
+    norms = np.sqrt(np.maximum(np.diag(gram), 0.0))
+    kept = np.flatnonzero(norms > floor)
+    scale = 1.0 / norms[kept]  # columns of unit norm first: the Gram matrix is then well scaled
+    values, vectors = np.linalg.eigh(scale[:, None] * gram[np.ix_(kept, kept)] * scale[None, :])
+    independent = values > 1e-14 * values[-1]
+    values, vectors = values[independent], vectors[:, independent]
+    transform = scale[:, None] * vectors / np.sqrt(values)
+    coupling = np.zeros((values.size, gram.shape[0]))
+    coupling[:, kept] = (np.sqrt(values)[:, None] * vectors.T) / scale[None, :]
+    if kept.size < gram.shape[0]:  # rows of zeros rather than a copy of the kept columns
+        transform = np.zeros((gram.shape[0], values.size))
+        transform[kept] = scale[:, None] * vectors / np.sqrt(values)
+    x = tuple(part @ transform for part in block)
+    if values[0] < 1e-4 * values[-1]:
+        # ill-conditioned: the combination cancelled; a = K^-1 p afresh (combined along with p
+        # it carries that rounding, amplified by K^-1 on a fine mesh), then a Cholesky QR pass
+        x = (x[0], x[1], solve_stiffness(np.ascontiguousarray(x[0])))
+        check = _inner(x, x[:2])
+        upper = np.linalg.cholesky(0.5 * (check + check.T)).T
+        inverse = np.linalg.inv(upper)
+        x = tuple(part @ inverse for part in x)
+        coupling = upper @ coupling
+    return x, coupling
+
+
+def _project_out(blocks, p, z, a=None):
+    """One classical Gram-Schmidt pass: (coefficients per block, p, z, a) with the components
+    along the orthonormal ``blocks`` removed (a only if given)."""
+    coefficients = [_inner(block, (p, z)) for block in blocks]
+    for block, c in zip(blocks, coefficients):
+        p -= block[0] @ c
+        z -= block[1] @ c
+        if a is not None:
+            a -= block[2] @ c
+    return coefficients
+
+
+def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_a, start_z, n_modes: int,
+                 tol: float = 1e-7, max_blocks: int = 3):
+    """The n_modes largest 1/omega (descending) and their modes y ~ a (n, n_modes) complex.
+
+    ``solve_stiffness(p)``: K^-1 p for a block of columns (n, k); ``gyroscopic``: G's upper band
+    (skew); ``mass_factor``: band Cholesky factor Um, M = Um^T Um; ``start_a``, ``start_z`` (n, k)
+    real: the start block U (see the module docstring), k >= 2 n_modes.  Raises NotConverged if
+    ``max_blocks`` blocks of C do not converge every wanted pair to residual <= tol / omega
+    (memory: 3 max_blocks k vectors of length n)."""
+    width = start_a.shape[1]
+    if width < 2 * n_modes:
+        raise ValueError(f"start block of {width} columns for {n_modes} modes: need >= 2 per mode")
+
+    def image_of(a, z):
+        """(p, z) of C applied to a block given by its a and z."""
+        return _apply(gyroscopic, mass_factor, np.ascontiguousarray(a), np.ascontiguousarray(z))
+
+    p, z = image_of(start_a, start_z)
+    image = (p, z, solve_stiffness(p))
+    gram = _inner(image, image[:2])
+    current, _ = _orthonormalise(image, gram, 1e-12 * np.sqrt(np.max(np.diag(gram))),
+                                 solve_stiffness)
+    blocks = [current]
+    couplings = {}  # (i, j): X_i^T <C X_j>, the blocks of the projected matrix H
+    while True:
+        last = len(blocks) - 1
+        p, z = image_of(blocks[-1][2], blocks[-1][1])
+        for i, c in enumerate(_project_out(blocks, p, z)):
+            couplings[i, last] = c
+        # the part of C X_last outside the basis: its Gram matrix gives the residual norms, so
+        # one pass is enough for the convergence test; a afresh (see _orthonormalise)
+        a = solve_stiffness(p)
+        gram = _inner((p, z, a), (p, z))
+        offsets = np.cumsum([0] + [block[0].shape[1] for block in blocks])
+        h = np.zeros((offsets[-1], offsets[-1]))
+        for (i, j), c in couplings.items():
+            h[offsets[i]:offsets[i + 1], offsets[j]:offsets[j + 1]] = c
+        h = 0.5 * (h - h.T)  # skew up to rounding; the subdiagonal blocks are the R_j
+        values, vectors = np.linalg.eigh(1j * h)
+        order = np.argsort(values)[::-1][:n_modes]
+        values, vectors = values[order], vectors[:, order]
+        ends = vectors[offsets[last]:]  # ||C V s - mu V s|| = ||residual block s_last||
+        residual = np.sqrt(np.maximum(np.einsum("ij,ij->j", ends.conj(),
+                                                0.5 * (gram + gram.T) @ ends).real, 0.0))
+        if values[-1] > 0 and np.all(residual <= tol * values):
+            ritz = np.zeros((p.shape[0], n_modes), dtype=complex)
+            for block, start in zip(blocks, offsets):
+                ritz += block[2] @ vectors[start:start + block[2].shape[1]]
+            return values, ritz
+        if len(blocks) == max_blocks:
+            raise NotConverged(f"block Krylov refinement: {n_modes} modes not converged in "
+                               f"{len(blocks)} blocks (largest residual / value "
+                               f"{np.max(residual / np.abs(values)):.2e}, tolerance {tol:.1e})")
+        # continuing: the second pass makes the new block orthogonal to rounding; what it
+        # removes is tiny, so a follows along without another solve
+        for i, c in enumerate(_project_out(blocks, p, z, a)):
+            couplings[i, last] += c
+        gram = _inner((p, z, a), (p, z))
+        following, coupling = _orthonormalise((p, z, a), 0.5 * (gram + gram.T),
+                                              1e-12 * values[0], solve_stiffness)
+        if following[0].shape[1] == 0:
+            raise NotConverged("block Krylov refinement: the Krylov space is exhausted")
+        couplings[last + 1, last] = coupling
+        blocks.append(following)
