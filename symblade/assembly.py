@@ -150,11 +150,8 @@ def element_parameter_table(blade: Blade, n_elements: int) -> np.ndarray:
     table[:, names.index("radius_start")] = blade.hub_radius + length * np.arange(n_elements)
     for name, value in section_parameters(blade.section, blade.precone_deg).items():
         table[:, names.index(name)] = value
-    outboard = tip_resultants(blade)
-    for e in range(n_elements - 1, -1, -1):  # statically determinate: from the tip inwards
-        table[e, -6:] = outboard
-        # a uniform blade has a straight shear-centre line: the moment moves without transfer
-        outboard = kernels.element_cutting_forces(0.0, table[e])
+    # a uniform blade has a straight shear-centre line: the moment moves without transfer
+    kernels.fill_outboard_resultants(table, tip_resultants(blade))
     return table
 
 

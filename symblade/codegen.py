@@ -16,7 +16,8 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from .theory import element as element_theory_module
-from .theory.element import ELEMENT_PARAMETERS, MATRIX_NAMES, element_theory
+from .theory.element import (ELEMENT_PARAMETERS, MATRIX_NAMES, element_theory,
+                             outboard_force)
 
 PACKAGE_ROOT = Path(__file__).resolve().parent
 
@@ -92,6 +93,11 @@ def _matrix_assignments(matrices, prefix: str, printer) -> list:
     return lines + [f"    {t} = {printer.doprint(v)}" for t, v in zip(targets, reduced)]
 
 
+def _columns(row: str, n: int) -> str:
+    """``row[0], ..., row[n - 1]``: kernel arguments from one row of a parameter table."""
+    return ", ".join(f"{row}[{i}]" for i in range(n))
+
+
 def _parameter_list():
     return ", ".join(str(p) for p in ELEMENT_PARAMETERS)
 
@@ -121,9 +127,8 @@ def element_module_source(order: int) -> str:
     lines.append("def element_matrices_batch(parameters, out):")
     lines.append('    """Row e of parameters (columns PARAMETERS) -> out[e] (5, N_DOFS, N_DOFS)."""')
     lines.append("    for e in range(parameters.shape[0]):")
-    args = ", ".join(f"p[{i}]" for i in range(len(ELEMENT_PARAMETERS)))
     lines.append("        p = parameters[e]")
-    lines.append(f"        element_matrices({args}, out[e])")
+    lines.append(f"        element_matrices({_columns('p', len(ELEMENT_PARAMETERS))}, out[e])")
     return "\n".join(lines) + "\n"
 
 
@@ -138,6 +143,18 @@ def cutting_forces_module_source() -> str:
     replacements, reduced = sp.cse(list(forces), symbols=sp.numbered_symbols("c"), order="none")
     lines += _assignments(replacements, printer)
     lines += [f"    out[{i}] = {printer.doprint(v)}" for i, v in enumerate(reduced)]
+    first = ELEMENT_PARAMETERS.index(outboard_force[0])  # the six outboard_* columns
+    lines += ["\n\n@njit(cache=True)",
+              "def fill_outboard_resultants(parameters, tip):",
+              '    """Fill the columns outboard_* of parameters (rows: elements root to tip) from the tip',
+              "    inwards: the last element's are tip, element e's are element_cutting_forces of element",
+              "    e + 1 at xi = 0.  The moments are not moved between elements, so the rows must share one",
+              '    straight shear-centre line (a uniform blade)."""',
+              "    outboard = tip.copy()",
+              "    for e in range(parameters.shape[0] - 1, -1, -1):  # statically determinate: tip first",
+              "        p = parameters[e]",
+              f"        p[{first}:{first + 6}] = outboard",
+              f"        element_cutting_forces(0.0, {_columns('p', len(ELEMENT_PARAMETERS))}, outboard)"]
     return "\n".join(lines) + "\n"
 
 
@@ -145,7 +162,8 @@ def station_module_source() -> str:
     """Kernels at one span station: density matrices, centrifugal load, shape functions.
 
     They serve blades whose sections vary along the span: the assembler integrates
-    ``L sum_q w_q B^T D B`` by Gauss quadrature with the local section at each point.
+    ``L sum_q w_q B^T D B`` by Gauss quadrature with the local section at each point (one call of
+    ``element_quadrature`` for all elements, ``centrifugal_load_batch`` for the pre-stress).
     """
     from .theory import energies
     from .theory import interpolation as interp
@@ -161,6 +179,22 @@ def station_module_source() -> str:
     lines.append('    """out[k] (k over Ks, Kf, Kg, Dg, Ms): 10x10 energy densities; Kf, Kg per Omega^2."""')
     lines += _matrix_assignments([station_density_matrices()[name] for name in MATRIX_NAMES],
                                  "d", printer)
+    n_station = len(STATION_PARAMETERS) + len(TWIST_PARAMETERS)
+    lines += ["\n\n@njit(cache=True)",
+              "def element_quadrature(parameters, weights, shape_values, length, out):",
+              '    """out[e, k] = L sum_q w_q B_q^T D_k B_q, the Gauss rule for element e\'s matrices with',
+              "    D = density_matrices at row parameters[e, q] (columns STATION_PARAMETERS then",
+              "    TWIST_PARAMETERS) and B_q = shape_values[q] (shape_functions_order{p} at the points).",
+              '    """',
+              "    densities = np.empty((5, 10, 10))",
+              "    out[:] = 0.0",
+              "    for e in range(parameters.shape[0]):",
+              "        for q in range(weights.size):",
+              "            p = parameters[e, q]",
+              f"            density_matrices({_columns('p', n_station)}, densities)",
+              "            b = shape_values[q]",
+              "            for k in range(5):",
+              "                out[e, k] += (weights[q] * length) * (b.T @ densities[k] @ b)"]
     force, moment = energies.centrifugal_load()
     section_arguments = ", ".join(str(p) for p in STATION_PARAMETERS[:-6])
     lines.append("\n\n@njit(cache=True)")
@@ -169,6 +203,12 @@ def station_module_source() -> str:
     replacements, reduced = sp.cse([*force, *moment], symbols=sp.numbered_symbols("c"), order="none")
     lines += _assignments(replacements, printer)
     lines += [f"    out[{i}] = {printer.doprint(v)}" for i, v in enumerate(reduced)]
+    lines += ["\n\n@njit(cache=True)",
+              "def centrifugal_load_batch(sections, radius, out):",
+              '    """out[i] = centrifugal_load at section row sections[i] and radius[i]."""',
+              "    for i in range(radius.size):",
+              "        p = sections[i]",
+              f"        centrifugal_load({_columns('p', len(STATION_PARAMETERS) - 7)}, radius[i], out[i])"]
     for order in ORDERS:
         shape = interp.field_interpolation(order)
         lines.append("\n\n@njit(cache=True)")

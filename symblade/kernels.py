@@ -58,3 +58,10 @@ def element_cutting_forces(xi: float, parameters: np.ndarray) -> np.ndarray:
     out = np.empty(6)
     _module(".cutting_forces").element_cutting_forces(float(xi), *map(float, parameters), out)
     return out
+
+
+def fill_outboard_resultants(parameters: np.ndarray, tip: np.ndarray) -> None:
+    """Fill the outboard_* columns of a uniform blade's element table (rows root to tip, float64,
+    C order) from the resultants ``tip`` at the tip inwards, element by element."""
+    _module(".cutting_forces").fill_outboard_resultants(
+        parameters, np.ascontiguousarray(tip, dtype=np.float64))

@@ -2,10 +2,11 @@
 
 ``L sum_q w_q B(xi_q)^T D(xi_q) B(xi_q)`` with the section linearly interpolated between the
 blade's stations at every quadrature point (symblade.theory.element.station_density_matrices,
-generated as ``density_matrices``).  The pre-stress at each point comes from the centrifugal load
-integrated from the tip: over the outboard elements and, by a nested Gauss rule, over the rest of
-the own element.  Six points integrate a uniform element exactly (polynomial degree 11 >= 8), so a
-uniform blade gives the closed-form kernels' matrices to round-off (tested).
+generated as ``density_matrices``; the generated ``element_quadrature`` loops over the elements
+and points).  The pre-stress at each point comes from the centrifugal load integrated from the
+tip: over the outboard elements and, by a nested Gauss rule, over the rest of the own element.
+Six points integrate a uniform element exactly (polynomial degree 11 >= 8), so a uniform blade
+gives the closed-form kernels' matrices to round-off (tested).
 """
 from __future__ import annotations
 
@@ -39,38 +40,49 @@ def cutting_forces_at(stations, table, hub_radius, length, x_points, tip=None) -
     ``F(a) = F(b) + int_a^b f`` and ``M(a) = M(b) + (P(b) - P(a)) x F(b) + int_a^b ((P(s) - P(a))
     x f + m) ds``, with P the shear-centre point and m the load's moment density about it.
     """
-    module = kernels.station_module()
     inner = stations[(stations > 0.0) & (stations < length)]
     knots = np.unique(np.concatenate([x_points, inner, [0.0, length]]))[::-1]  # tip first
-    tip = np.zeros(6) if tip is None else np.asarray(tip, dtype=float)
-    force, moment = tip[:3].copy(), tip[3:].copy()
-    resultants = {knots[0]: tip.copy()}
-    scratch = np.zeros(6)
-    for b, a in zip(knots[:-1], knots[1:]):
-        s = a + POINTS * (b - a)
-        sections = interpolate_sections(stations, table, np.concatenate([[a, b], s]))
-        shear = _shear_centers(sections)
-        point_a = shear[0] + np.array([a, 0.0, 0.0])
-        point_b = shear[1] + np.array([b, 0.0, 0.0])
-        moment = moment + np.cross(point_b - point_a, force)
-        for r in range(POINTS.size):
-            module.centrifugal_load(*sections[2 + r], hub_radius + s[r], scratch)
-            weight = WEIGHTS[r] * (b - a)
-            arm = shear[2 + r] + np.array([s[r], 0.0, 0.0]) - point_a
-            moment = moment + (np.cross(arm, scratch[:3]) + scratch[3:]) * weight
-            force = force + scratch[:3] * weight
-        resultants[a] = np.concatenate([force, moment])
-    return np.array([resultants[x] for x in x_points])
+    b, a = knots[:-1, None], knots[1:, None]
+    s = a + POINTS * (b - a)  # (intervals, points): the Gauss points of each interval [a, b]
+    sections = interpolate_sections(stations, table, np.concatenate([knots, s.ravel()]))
+    shear = _shear_centers(sections)
+    loads = np.empty((s.size, 6))
+    kernels.station_module().centrifugal_load_batch(sections[knots.size:], hub_radius + s.ravel(),
+                                                    loads)
+    tip = np.zeros(6) if tip is None else np.ascontiguousarray(tip, dtype=float)
+    resultants = np.empty((knots.size, 6))
+    _carry_from_tip(knots, shear[:knots.size], s, shear[knots.size:].reshape(*s.shape, 3),
+                    loads.reshape(*s.shape, 6), WEIGHTS, tip, resultants)
+    return resultants[::-1][np.searchsorted(knots[::-1], x_points)]
 
 
 @njit(cache=True)
-def _element_integral(weights, shape_values, densities, length, out):
-    """out[k] = L sum_q w_q B_q^T D_qk B_q for the five matrices."""
-    out[:] = 0.0
-    for q in range(weights.size):
-        b = shape_values[q]
-        for k in range(5):
-            out[k] += (weights[q] * length) * (b.T @ densities[q, k] @ b)
+def _carry_from_tip(knots, knot_shear, points, point_shear, loads, weights, tip, out):
+    """out[i] = resultants at knots[i] (descending) by the recursion of cutting_forces_at, with
+    the shear-centre offsets (0, y_S, z_S) and centrifugal loads at the knots and Gauss points.
+    A compiled loop that calls no generated kernel, so Numba's cache cannot keep a stale one."""
+    force, moment = tip[:3].copy(), tip[3:].copy()
+    out[0] = tip
+    for i in range(knots.size - 1):
+        b, a = knots[i], knots[i + 1]
+        lever = knot_shear[i] - knot_shear[i + 1]  # P(b) - P(a)
+        lever[0] = b - a
+        moment += _cross(lever, force)
+        for r in range(weights.size):
+            weight = weights[r] * (b - a)
+            arm = point_shear[i, r] - knot_shear[i + 1]  # P(s) - P(a)
+            arm[0] = points[i, r] - a
+            moment += (_cross(arm, loads[i, r, :3]) + loads[i, r, 3:]) * weight
+            force += loads[i, r, :3] * weight
+        out[i + 1, :3] = force
+        out[i + 1, 3:] = moment
+
+
+@njit(cache=True)
+def _cross(a, b):
+    """a x b of 3-vectors, term for term as numpy.cross (so bit-identical to it)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 def twist_parameters(stations, table, moments, x) -> np.ndarray:
@@ -108,11 +120,8 @@ def element_matrices(stations, table, hub_radius, length, n_elements, order, tip
     if moments is None:
         moments = np.zeros((len(stations), 9))
     twist = twist_parameters(stations, table, moments, x.ravel()).reshape(n_elements, POINTS.size, -1)
-    densities = np.zeros((POINTS.size, 5, 10, 10))
-    out = np.zeros((n_elements, 5, n_dofs, n_dofs))
-    for e in range(n_elements):
-        for q in range(POINTS.size):
-            module.density_matrices(*sections[e, q], hub_radius + x[e, q], *forces[e, q],
-                                    *twist[e, q], densities[q])
-        _element_integral(WEIGHTS, shape_values, densities, h, out[e])
+    # columns STATION_PARAMETERS then TWIST_PARAMETERS of the station kernels
+    parameters = np.concatenate([sections, (hub_radius + x)[..., None], forces, twist], axis=-1)
+    out = np.empty((n_elements, 5, n_dofs, n_dofs))
+    module.element_quadrature(parameters, WEIGHTS, shape_values, h, out)
     return out
