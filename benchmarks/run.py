@@ -232,6 +232,7 @@ def machine_info() -> dict:
             "cpu": cpu, "cores": f"{os.cpu_count()} (usable by this process: {usable})",
             "platform": platform.platform(), "python": platform.python_version(),
             "numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__,
+            "Numba threads (parallel block kernels)": str(numba.get_num_threads()),
             "BLAS threads": (f"{BLAS_THREADS} ({', '.join(BLAS_ENV)} set by the script)"
                              if BLAS_THREADS != "default" else "the library's default"),
             "load average (1, 5, 15 min) at start": load_average()}
@@ -484,35 +485,41 @@ def main(argv=None) -> int:
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="n_elements=", category=RuntimeWarning)
             t_size, _, res = timed(lambda: symblade.solve(blade, SPEED_HZ, size, N_MODES), reps)
-        scaling[size] = (t_size, res.frequencies_hz[0], res.frequencies_hz[N_MODES - 1])
-        say(f"    {size:6d} elements ({10 * size:7d} DOFs): {fmt_time(t_size)}; "
+        scaling[size] = (t_size, res.frequencies_hz[0], res.frequencies_hz[N_MODES - 1],
+                         res.method)
+        say(f"    {size:6d} elements ({10 * size:7d} DOFs): {fmt_time(t_size)} ({res.method}); "
             f"f1 = {res.frequencies_hz[0]:.10f} Hz, f18 = {res.frequencies_hz[-1]:.8f} Hz")
     f1_ref, f18_ref = scaling[256][1], scaling[256][2]
-    for size, (_, f1, f18) in scaling.items():
+    for size, (_, f1, f18, _) in scaling.items():
         say(f"    {size:6d}: f1 / f1(256) - 1 = {f1 / f1_ref - 1:+.2e}, "
             f"f18 / f18(256) - 1 = {f18 / f18_ref - 1:+.2e}")
     growth = scaling[16384][0] / scaling[1024][0]
     say(f"    time(16384) / time(1024) = {growth:.1f} (16x the elements)")
     for size in SCALING_SIZES:
-        t_size, f1, _ = scaling[size]
+        t_size, f1, _, solver = scaling[size]
         rows.append((f"(d) solve at {size} elements", fmt_time(t_size),
                      "symblade at 1024 elements" if size != 1024 else "-",
                      fmt_time(scaling[1024][0]) if size != 1024 else "-",
                      f"{t_size / scaling[1024][0]:.2f}x the time; f1 = {f1:.9f} Hz "
-                     f"({f1 / f1_ref - 1:+.1e} vs 256 el.)",
+                     f"({f1 / f1_ref - 1:+.1e} vs 256 el.); {solver}",
                      "time(16384)/time(1024) <= 20" if size == 16384 else "-",
                      (growth <= 20) if size == 16384 else None))
     t10k = scaling[TEN_THOUSAND][0]
     rows.append(("(d) solve at 10000 elements, 18 modes", fmt_time(t10k), "-", "-",
                  f"f1 = {scaling[TEN_THOUSAND][1]:.9f} Hz "
-                 f"({scaling[TEN_THOUSAND][1] / f1_ref - 1:+.1e} vs 256 el.)", "< 1 s", t10k < 1.0))
+                 f"({scaling[TEN_THOUSAND][1] / f1_ref - 1:+.1e} vs 256 el.); "
+                 f"{scaling[TEN_THOUSAND][3]}", "< 1 s", t10k < 1.0))
     drift = ", ".join(f"{size}: {scaling[size][1] / f1_ref - 1:+.1e}" for size in scaling
                       if size != 256)
     notes.append("(d) accuracy: the first frequency relative to its 256-element value on finer "
                  f"meshes: {drift}.  The solves with K run in deformation coordinates "
                  "(symblade.chain), so the n^4 condition number of the nodal stiffness costs no "
                  "digits; a nodal-coordinate factorisation lost 2e-5 at 1024 elements and 29 % "
-                 "at 16384 (measured before the change).")
+                 "at 16384 (measured before the change).  From 1024 elements on, symblade.solve "
+                 "starts from a coarser mesh's modes (256 elements, and 1024 for 4096 elements "
+                 "and more; symblade.nested) and refines them with block Krylov steps "
+                 "(symblade.block_krylov, method sparse-block-krylov); each time includes the "
+                 "coarse solves.")
 
     # ---------------- (e) cold start
     say("\n(e) cold start: fresh interpreter, import symblade + one 64-element solve "

@@ -99,6 +99,9 @@ def add_band_product(upper, sign, x, out):
             out[i + d] += sign * value * x[i]
 
 
+# The block kernels below are written as gathers (each output row sums its own band) so that
+# rows can be shared among threads without two of them adding into the same row.
+
 @numba.njit(cache=True)
 def upper_product_columns(factor, x, out):
     """out = U x for a block of columns x (n, k), rows contiguous (the inner loops run along k)."""
@@ -118,12 +121,13 @@ def upper_transposed_product_columns(factor, x, out):
     """out = U^T x for a block of columns x (n, k)."""
     n, width = factor.shape
     k = x.shape[1]
-    out[:] = 0.0
     for i in range(n):
-        for d in range(min(width, n - i)):
-            value = factor[i, d]
+        for j in range(k):
+            out[i, j] = 0.0
+        for d in range(min(width, i + 1)):
+            value = factor[i - d, d]
             for j in range(k):
-                out[i + d, j] += value * x[i, j]
+                out[i, j] += value * x[i - d, j]
 
 
 @numba.njit(cache=True)
@@ -137,10 +141,12 @@ def add_band_product_columns(upper, sign, x, out):
             out[i, j] += value * x[i, j]
         for d in range(1, min(width, n - i)):
             value = upper[i, d]
-            mirrored = sign * value
             for j in range(k):
                 out[i, j] += value * x[i + d, j]
-                out[i + d, j] += mirrored * x[i, j]
+        for d in range(1, min(width, i + 1)):
+            value = sign * upper[i - d, d]
+            for j in range(k):
+                out[i, j] += value * x[i - d, j]
 
 
 @numba.njit(cache=True)
@@ -199,8 +205,9 @@ class BandMatrix:
     def __matmul__(self, x):
         x = np.asarray(x)
         columns = x.reshape(x.shape[0], -1)
-        if np.iscomplexobj(columns):
-            return (self @ columns.real + 1j * (self @ columns.imag)).reshape(x.shape)
+        if np.iscomplexobj(columns):  # a real matrix: the real and imaginary parts interleaved
+            real_view = np.ascontiguousarray(columns, dtype=complex).view(float)
+            return (self @ real_view).view(complex).reshape(x.shape)
         out = np.zeros(columns.shape)
         add_band_product_columns(self.upper, self.sign, np.ascontiguousarray(columns, dtype=float),
                                  out)

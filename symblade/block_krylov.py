@@ -25,6 +25,7 @@ with the missing-mode probe of symblade.lanczos) or compares the result with it.
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import blas
 
 from .banded import add_band_product_columns, upper_product_columns, upper_transposed_product_columns
 
@@ -84,11 +85,15 @@ def _project_out(blocks, p, z, a=None):
     along the orthonormal ``blocks`` removed (a only if given)."""
     coefficients = [_inner(block, (p, z)) for block in blocks]
     for block, c in zip(blocks, coefficients):
-        p -= block[0] @ c
-        z -= block[1] @ c
-        if a is not None:
-            a -= block[2] @ c
+        for part, basis in zip((p, z) if a is None else (p, z, a), block):
+            _subtract_product(part, basis, c)
     return coefficients
+
+
+def _subtract_product(target, basis, coefficients):
+    """target -= basis @ coefficients in place (C-ordered (n, k) arrays, BLAS dgemm with beta=1:
+    no temporary of the size of the basis)."""
+    blas.dgemm(-1.0, coefficients.T, basis.T, beta=1.0, c=target.T, overwrite_c=True)
 
 
 def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_a, start_z, n_modes: int,
@@ -135,11 +140,14 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_a, start_z, n_m
         ends = vectors[offsets[last]:]  # ||C V s - mu V s|| = ||residual block s_last||
         residual = np.sqrt(np.maximum(np.einsum("ij,ij->j", ends.conj(),
                                                 0.5 * (gram + gram.T) @ ends).real, 0.0))
+        import os
+        if os.environ.get("BKDEBUG"): print(len(blocks), np.array2string(residual / values, precision=1))
         if values[-1] > 0 and np.all(residual <= tol * values):
-            ritz = np.zeros((p.shape[0], n_modes), dtype=complex)
-            for block, start in zip(blocks, offsets):
-                ritz += block[2] @ vectors[start:start + block[2].shape[1]]
-            return values, ritz
+            ritz = np.zeros((p.shape[0], 2 * n_modes))
+            for block, start in zip(blocks, offsets):  # real products: no complex copy of a
+                part = vectors[start:start + block[2].shape[1]]
+                ritz += block[2] @ np.hstack([part.real, part.imag])
+            return values, ritz[:, :n_modes] + 1j * ritz[:, n_modes:]
         if len(blocks) == max_blocks:
             raise NotConverged(f"block Krylov refinement: {n_modes} modes not converged in "
                                f"{len(blocks)} blocks (largest residual / value "

@@ -172,11 +172,16 @@ def solve_columns(cholesky, coupling, lengths, load, out):
     bubbles = m - NODE
     k_columns = load.shape[1]
     deformation = np.empty((n, m, k_columns))
-    accumulated = load[(n - 1) * m + bubbles:n * m].copy()
-    for k in range(n - 1, -1, -1):
+    accumulated = np.empty((NODE, k_columns))
+    for c in range(NODE):
+        for j in range(k_columns):
+            accumulated[c, j] = load[(n - 1) * m + bubbles + c, j]
+    for k in range(n - 1, -1, -1):  # loads from the tip inwards
         local = deformation[k]
         local[:NODE] = accumulated
-        local[NODE:] = load[k * m:k * m + bubbles]
+        for r in range(bubbles):
+            for j in range(k_columns):
+                local[NODE + r, j] = load[k * m + r, j]
         if k > 0:
             length = lengths[k]
             w = coupling[k]
@@ -192,7 +197,7 @@ def solve_columns(cholesky, coupling, lengths, load, out):
                         accumulated[c, j] -= factor * local[r, j]
         _cholesky_solve_columns(cholesky[k], local)
     nodal = np.zeros((NODE, k_columns))
-    for k in range(n):
+    for k in range(n):  # deformations from the root outwards
         w = coupling[k]
         x = deformation[k]  # becomes the deformation proper, in place
         for r in range(m):
@@ -207,5 +212,7 @@ def solve_columns(cholesky, coupling, lengths, load, out):
         for c in range(NODE):
             for j in range(k_columns):
                 nodal[c, j] += x[c, j]
-        out[k * m + bubbles:(k + 1) * m] = nodal
-        out[k * m:k * m + bubbles] = x[NODE:]
+                out[k * m + bubbles + c, j] = nodal[c, j]
+        for r in range(bubbles):
+            for j in range(k_columns):
+                out[k * m + r, j] = x[NODE + r, j]

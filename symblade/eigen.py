@@ -112,7 +112,7 @@ def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None,
     return _finish(1.0 / inverse_omega, q, M, "sparse-lanczos")
 
 
-def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol):
+def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol, max_blocks=3):
     """symblade.block_krylov.refine_modes from start modes (omega, q)."""
     omega, q = (np.asarray(part) for part in start)
     if q.ndim != 2 or q.shape[0] != mass_factor.shape[0] or q.shape[1] < n_modes or \
@@ -136,7 +136,7 @@ def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol):
     z = np.empty((q.shape[0], 2 * q.shape[1]))
     banded.upper_product_columns(mass_factor, np.ascontiguousarray(np.hstack([q.real, q.imag])), z)
     return block_krylov.refine_modes(solve_stiffness, gyroscopic, mass_factor,
-                                     np.hstack([a.real, a.imag]), z, n_modes, tol)
+                                     np.hstack([a.real, a.imag]), z, n_modes, tol, max_blocks)
 
 
 def _dense(matrix) -> np.ndarray:

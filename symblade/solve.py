@@ -20,13 +20,17 @@ DEFAULT_ORDER = 3
 ACCURATE_ELEMENTS = 512
 NODAL_COMPONENTS = ("axial", "lag", "lag_slope", "flap", "flap_slope", "twist")
 # Nested iteration (symblade.nested): a mesh of at least NESTED_ABOVE elements starts its
-# eigen-solver from the modes of a NESTED_COARSE-element mesh (NESTED_GUARD more of them than
-# wanted, which speeds up the convergence of the highest wanted ones).  The coarse mesh's lowest
-# frequencies are converged to about 1e-8 for the paper's blade, so its modes are close to the
-# fine mesh's and two blocks of the solver usually finish the job.
+# eigen-solver from the modes of a coarser mesh, NESTED_GUARD more of them than wanted (they
+# speed up the convergence of the highest wanted ones).  The coarse mesh's error in the start
+# falls as its element length cubed; for the paper's blade two blocks of the solver finish from
+# 256 elements and one from 1024 (measured), so meshes of 4096 elements and more start from
+# 1024, themselves started from 256.
 NESTED_ABOVE = 1024
-NESTED_COARSE = 256
+NESTED_COARSE = (256, 1024)  # for n_elements >= NESTED_ABOVE, >= 4 * 1024
 NESTED_GUARD = 2
+# The fine mesh's frequencies must agree with the coarse mesh's to this (relative), else the
+# coarse mesh is not converged for the blade and the fine mesh is solved without a start.
+NESTED_AGREEMENT = 1e-3
 
 
 @dataclass(frozen=True)
@@ -83,15 +87,23 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
                       "the default sparse path solves in deformation coordinates and keeps them",
                       RuntimeWarning, stacklevel=2)
     matrices = assemble(blade, n_elements, order)
-    start = None
-    if method in ("auto", "sparse") and n_elements >= NESTED_ABOVE:
-        coarse = solve(blade, speed, NESTED_COARSE, min(n_modes + NESTED_GUARD, 6 * NESTED_COARSE),
-                       order, method, coriolis)
-        if coarse.method.startswith("sparse"):  # K positive definite: the fine one will be too
-            start = (2.0 * math.pi * coarse.frequencies_hz,
-                     nested.prolongate(coarse.vectors, coarse.node_positions, order,
-                                       matrices.node_positions))
-    return solve_matrices(matrices, blade, speed, n_modes, method, coriolis, start)
+    coarse_elements = NESTED_COARSE[1] if n_elements >= 4 * NESTED_COARSE[1] else NESTED_COARSE[0]
+    # a coarse mesh resolves its lowest modes well only up to a fraction of its element count
+    if method not in ("auto", "sparse") or n_elements < NESTED_ABOVE or \
+            4 * (n_modes + NESTED_GUARD) > coarse_elements:
+        return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
+    coarse = solve(blade, speed, coarse_elements, n_modes + NESTED_GUARD, order, method, coriolis)
+    if not coarse.method.startswith("sparse"):  # K not positive definite: no start to refine
+        return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
+    start = (2.0 * math.pi * coarse.frequencies_hz,
+             nested.prolongate(coarse.vectors, coarse.node_positions, order,
+                               matrices.node_positions))
+    result = solve_matrices(matrices, blade, speed, n_modes, method, coriolis, start)
+    agreement = np.abs(result.frequencies_hz / coarse.frequencies_hz[:n_modes] - 1.0)
+    if result.method != "sparse-lanczos" and agreement.max() > NESTED_AGREEMENT:
+        # the coarse mesh is not converged for this blade (or lacks a mode): start afresh
+        return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
+    return result
 
 
 def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float, n_modes: int,

@@ -1,0 +1,134 @@
+"""Nested iteration: prolongation of coarse-mesh modes and their block Krylov refinement."""
+
+import math
+import sys
+
+import numpy as np
+import pytest
+import scipy.sparse as sps
+from scipy.interpolate import CubicHermiteSpline
+
+import symblade
+from symblade import banded, block_krylov, eigen, lanczos, nested
+from symblade.banded import BandMatrix
+from symblade.assembly import assemble
+from symblade.solve import solve_matrices, system_matrices
+
+from test_eigen import gyroscopic_system
+
+
+def test_prolongation_is_exact_on_a_subdividing_mesh():
+    """Every coarse field (bubbles included) is a field of a mesh that subdivides the coarse
+    one, so the element integrals -- kinetic, strain, gyroscopic -- are unchanged."""
+    blade = symblade.princeton_blade("IV")
+    coarse, fine = assemble(blade, 8), assemble(blade, 24)
+    vectors = np.random.default_rng(1).standard_normal((coarse.n_dofs, 3))
+    carried = nested.prolongate(vectors, coarse.node_positions, 3, fine.node_positions)
+    for name in ("Ms", "Ks", "Dg"):
+        before = vectors.T @ (getattr(coarse, name) @ vectors)
+        after = carried.T @ (getattr(fine, name) @ carried)
+        assert np.allclose(after, before, rtol=1e-11, atol=1e-11 * np.abs(before).max()), name
+
+
+def test_prolongation_onto_a_mesh_that_does_not_subdivide():
+    """The bending fields at the fine nodes are the coarse Hermite cubics (scipy's
+    CubicHermiteSpline of the coarse nodal values and slopes as the oracle)."""
+    blade = symblade.princeton_blade("IV")
+    coarse, fine = assemble(blade, 7), assemble(blade, 30)
+    vectors = np.random.default_rng(2).standard_normal((coarse.n_dofs, 2))
+    carried = nested.prolongate(vectors, coarse.node_positions, 3, fine.node_positions)
+    padded = np.vstack([vectors, np.zeros((1, 2))])
+    coarse_nodal = padded[coarse.nodal_indices]  # (nodes, 6, k), root zeros
+    fine_nodal = np.vstack([carried, np.zeros((1, 2))])[fine.nodal_indices]
+    for value, slope in ((1, 2), (3, 4)):  # v, v' and w, w'
+        for k in range(2):
+            spline = CubicHermiteSpline(coarse.node_positions, coarse_nodal[:, value, k],
+                                        coarse_nodal[:, slope, k])
+            assert np.allclose(fine_nodal[:, value, k], spline(fine.node_positions), atol=1e-12)
+            assert np.allclose(fine_nodal[:, slope, k], spline(fine.node_positions, 1), atol=1e-11)
+
+
+def _disturbed_modes(matrices, n_modes, size, seed):
+    M, G, K = system_matrices(matrices, 6.0)
+    dense = eigen.solve_dense(M, G, K, n_modes)
+    rng = np.random.default_rng(seed)
+    start = (dense.omega * (1 + size * rng.standard_normal(n_modes)),
+             dense.vectors * (1 + size * rng.standard_normal(dense.vectors.shape)))
+    return (M, G, K), dense, start
+
+
+@pytest.mark.parametrize("size, max_blocks", [(1e-8, 3), (1e-3, 8)])
+def test_refinement_from_disturbed_modes_matches_the_dense_solver(size, max_blocks):
+    """The dense modes of a 16-element blade, disturbed by ``size`` in every component, as the
+    start for 8 of them: the further off, the more blocks."""
+    (M, G, K), dense, start = _disturbed_modes(assemble(symblade.princeton_blade("IV"), 16),
+                                               11, size, seed=3)
+    stiffness = _band_stiffness(K)
+    mass_factor, _ = banded.cholesky_upper(M.upper)
+    values, a = eigen._refine(stiffness, G.upper, mass_factor, start, 8, 1e-7, max_blocks)
+    assert np.allclose(1.0 / values, dense.omega[:8], rtol=1e-11)
+    pairs = eigen._finish(1.0 / values, a, M, "")
+    mac = np.abs(np.einsum("ij,ij->j", pairs.vectors.conj(), M @ dense.vectors[:, :8]))
+    assert np.allclose(mac, 1.0, atol=1e-9)
+
+
+def test_solve_sparse_takes_a_start():
+    (M, G, K), dense, start = _disturbed_modes(assemble(symblade.princeton_blade("IV"), 16),
+                                               11, 1e-8, seed=4)
+    pairs = eigen.solve_sparse(M, G, K, 8, start=start)
+    assert pairs.method == "sparse-block-krylov"
+    assert np.allclose(pairs.omega, dense.omega[:8], rtol=1e-11)
+
+
+def _band_stiffness(K):
+    factor, _ = banded.cholesky_upper(eigen.as_band(K, False).upper)
+    unused = np.zeros((0, 0, 0))
+    return (lanczos.BAND, factor, unused, unused, np.zeros(0))
+
+
+def test_a_poor_start_falls_back_to_lanczos():
+    """Three blocks from random vectors do not converge: the method that needs no start runs."""
+    M, G, K = gyroscopic_system(n=60)
+    rng = np.random.default_rng(4)
+    start = (np.ones(8), rng.standard_normal((60, 8)) + 1j * rng.standard_normal((60, 8)))
+    mass_factor, _ = banded.cholesky_upper(BandMatrix.from_matrix(M).upper)
+    with pytest.raises(block_krylov.NotConverged):
+        eigen._refine(_band_stiffness(K), BandMatrix.from_matrix(G, True).upper, mass_factor,
+                      start, 8, 1e-7, 3)
+    pairs = eigen.solve_sparse(sps.csr_matrix(M), sps.csr_matrix(G), sps.csr_matrix(K), 8,
+                               start=start)
+    assert pairs.method == "sparse-lanczos"
+    assert np.allclose(pairs.omega, eigen.solve_dense(M, G, K, 8).omega, rtol=1e-11)
+
+
+def test_start_of_the_wrong_shape_is_refused():
+    M, G, K = gyroscopic_system()
+    with pytest.raises(ValueError, match="start must be"):
+        eigen.solve_sparse(M, G, K, 8, start=(np.ones(4), np.ones((40, 4))))
+
+
+def test_fine_mesh_from_a_coarse_start_matches_lanczos():
+    """symblade.solve on 1024 elements starts from 256 elements' modes; Lanczos on the same
+    matrices without a start is the reference (frequencies to rounding, modes to the
+    solver's tolerance)."""
+    blade = symblade.princeton_blade("IV")
+    nested_result = symblade.solve(blade, 6.0, 1024, 18)
+    assert nested_result.method == "sparse-block-krylov"
+    reference = solve_matrices(assemble(blade, 1024), blade, 6.0, 18)
+    assert reference.method == "sparse-lanczos"
+    assert np.allclose(nested_result.frequencies_hz, reference.frequencies_hz, rtol=1e-12)
+    weight = assemble(blade, 1024).Ms
+    mac = np.abs(np.einsum("ij,ij->j", nested_result.vectors.conj(), weight @ reference.vectors))
+    assert np.allclose(mac, 1.0, atol=1e-10)
+    assert math.isclose(nested_result.frequencies_hz[0], 2.2923971, rel_tol=1e-7)
+
+
+def test_a_fine_mesh_that_disagrees_with_its_coarse_mesh_is_solved_afresh(monkeypatch):
+    """The safeguard against a coarse mesh that is not converged for the blade: with no
+    disagreement tolerated the fine mesh is solved without a start, with the same result."""
+    blade = symblade.princeton_blade("II")
+    nested_result = symblade.solve(blade, 4.0, 1024, 6)
+    monkeypatch.setattr(sys.modules["symblade.solve"], "NESTED_AGREEMENT", 0.0)
+    afresh = symblade.solve(blade, 4.0, 1024, 6)
+    assert (nested_result.method, afresh.method) == ("sparse-block-krylov", "sparse-lanczos")
+    assert np.allclose(afresh.frequencies_hz, nested_result.frequencies_hz, rtol=1e-12)
