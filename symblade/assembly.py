@@ -190,7 +190,7 @@ def assemble(blade: Blade, n_elements: int = 64, order: int = 3) -> BladeMatrice
     bands = np.zeros((5, n_dofs, width))
     for k, name in enumerate(MATRIX_ORDER):
         sign = -1.0 if name == "Dg" else 1.0
-        scatter_elements(np.ascontiguousarray(element[:, k]), dof_map, sign, bands[k])
+        scatter_elements(element[:, k], dof_map, sign, bands[k])  # a strided view: no copy
     tip = tip_parameters(blade)
     nodal = np.zeros((3, 6, 6))
     if tip is not None:  # the rigid tip body on the tip node's six values

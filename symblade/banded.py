@@ -13,6 +13,8 @@ import numba
 import numpy as np
 import scipy.sparse as sps
 
+from . import threads
+
 
 class NotPositiveDefinite(np.linalg.LinAlgError):
     """A stiffness or mass matrix that is not positive definite (K: the blade is past a
@@ -99,15 +101,14 @@ def add_band_product(upper, sign, x, out):
             out[i + d] += sign * value * x[i]
 
 
-# The block kernels below are written as gathers (each output row sums its own band) so that
-# rows can be shared among threads without two of them adding into the same row.
+# The block kernels below take a range of output rows and are written as gathers (each row sums
+# its own band), so two threads can share the rows without adding into the same one.
 
-@numba.njit(cache=True)
-def upper_product_columns(factor, x, out):
-    """out = U x for a block of columns x (n, k), rows contiguous (the inner loops run along k)."""
+@numba.njit(cache=True, nogil=True)
+def _upper_product_rows(factor, x, out, first, stop):
     n, width = factor.shape
     k = x.shape[1]
-    for i in range(n):
+    for i in range(first, stop):
         for j in range(k):
             out[i, j] = 0.0
         for d in range(min(width, n - i)):
@@ -116,12 +117,11 @@ def upper_product_columns(factor, x, out):
                 out[i, j] += value * x[i + d, j]
 
 
-@numba.njit(cache=True)
-def upper_transposed_product_columns(factor, x, out):
-    """out = U^T x for a block of columns x (n, k)."""
-    n, width = factor.shape
+@numba.njit(cache=True, nogil=True)
+def _upper_transposed_product_rows(factor, x, out, first, stop):
+    width = factor.shape[1]
     k = x.shape[1]
-    for i in range(n):
+    for i in range(first, stop):
         for j in range(k):
             out[i, j] = 0.0
         for d in range(min(width, i + 1)):
@@ -130,12 +130,11 @@ def upper_transposed_product_columns(factor, x, out):
                 out[i, j] += value * x[i - d, j]
 
 
-@numba.njit(cache=True)
-def add_band_product_columns(upper, sign, x, out):
-    """out += A x for a block of columns x (n, k); see add_band_product."""
+@numba.njit(cache=True, nogil=True)
+def _add_band_product_rows(upper, sign, x, out, first, stop):
     n, width = upper.shape
     k = x.shape[1]
-    for i in range(n):
+    for i in range(first, stop):
         value = upper[i, 0]
         for j in range(k):
             out[i, j] += value * x[i, j]
@@ -147,6 +146,21 @@ def add_band_product_columns(upper, sign, x, out):
             value = sign * upper[i - d, d]
             for j in range(k):
                 out[i, j] += value * x[i - d, j]
+
+
+def upper_product_columns(factor, x, out):
+    """out = U x for a block of columns x (n, k), C order (the inner loops run along k)."""
+    threads.split(_upper_product_rows, x.shape[0], x.size, factor, x, out)
+
+
+def upper_transposed_product_columns(factor, x, out):
+    """out = U^T x for a block of columns x (n, k), C order."""
+    threads.split(_upper_transposed_product_rows, x.shape[0], x.size, factor, x, out)
+
+
+def add_band_product_columns(upper, sign, x, out):
+    """out += A x for a block of columns x (n, k), C order; see add_band_product."""
+    threads.split(_add_band_product_rows, x.shape[0], x.size, upper, sign, x, out)
 
 
 @numba.njit(cache=True)

@@ -34,15 +34,26 @@ class NotConverged(RuntimeError):
     """The start block did not lead to converged modes within the allowed number of blocks."""
 
 
-def _apply(gyroscopic, mass_factor, a, z):
-    """C (p, z) without the solve: (-(G a + Um^T z), Um a) for blocks of columns."""
+def _apply(gyroscopic, mass_factor, a, z, overwrite=False):
+    """C (p, z) without the solve: (-(G a + Um^T z), Um a) for blocks of columns; with
+    ``overwrite`` the new z goes into z's memory (a start block that is used only once)."""
     p_new = np.empty_like(a)
     upper_transposed_product_columns(mass_factor, z, p_new)
     add_band_product_columns(gyroscopic, -1.0, a, p_new)
     p_new *= -1.0
-    z_new = np.empty_like(a)
+    z_new = z if overwrite else np.empty_like(a)
     upper_product_columns(mass_factor, a, z_new)
     return p_new, z_new
+
+
+def _times(part, transform):
+    """part @ transform, in place when transform is square (row blocks: no second copy of a
+    fine mesh's block)."""
+    if transform.shape[0] != transform.shape[1]:
+        return part @ transform
+    for rows in range(0, part.shape[0], 4096):
+        part[rows:rows + 4096] = part[rows:rows + 4096] @ transform
+    return part
 
 
 def _inner(first, second):
@@ -52,9 +63,9 @@ def _inner(first, second):
 
 def _orthonormalise(block, gram, floor, solve_stiffness):
     """(X, R): X = (p, z, a) orthonormal in the inner product with block = X R, for a (p, z, a)
-    block and its Gram matrix.  Columns whose norm is below ``floor`` are dropped (an invariant
-    subspace was reached: they would be rounding noise), and so are directions in which the
-    others are dependent to rounding."""
+    block and its Gram matrix; the block's arrays are overwritten.  Columns whose norm is below
+    ``floor`` are dropped (an invariant subspace was reached: they would be rounding noise), and
+    so are directions in which the others are dependent to rounding."""
     norms = np.sqrt(np.maximum(np.diag(gram), 0.0))
     kept = np.flatnonzero(norms > floor)
     scale = 1.0 / norms[kept]  # columns of unit norm first: the Gram matrix is then well scaled
@@ -67,7 +78,7 @@ def _orthonormalise(block, gram, floor, solve_stiffness):
     if kept.size < gram.shape[0]:  # rows of zeros rather than a copy of the kept columns
         transform = np.zeros((gram.shape[0], values.size))
         transform[kept] = scale[:, None] * vectors / np.sqrt(values)
-    x = tuple(part @ transform for part in block)
+    x = tuple(_times(part, transform) for part in block)  # block is overwritten
     if values[0] < 1e-4 * values[-1]:
         # ill-conditioned: the combination cancelled; a = K^-1 p afresh (combined along with p
         # it carries that rounding, amplified by K^-1 on a fine mesh), then a Cholesky QR pass
@@ -75,7 +86,7 @@ def _orthonormalise(block, gram, floor, solve_stiffness):
         check = _inner(x, x[:2])
         upper = np.linalg.cholesky(0.5 * (check + check.T)).T
         inverse = np.linalg.inv(upper)
-        x = tuple(part @ inverse for part in x)
+        x = tuple(_times(part, inverse) for part in x)
         coupling = upper @ coupling
     return x, coupling
 
@@ -96,28 +107,32 @@ def _subtract_product(target, basis, coefficients):
     blas.dgemm(-1.0, coefficients.T, basis.T, beta=1.0, c=target.T, overwrite_c=True)
 
 
-def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_a, start_z, n_modes: int,
+def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes: int,
                  tol: float = 1e-7, max_blocks: int = 3):
     """The n_modes largest 1/omega (descending) and their modes y ~ a (n, n_modes) complex.
 
     ``solve_stiffness(p)``: K^-1 p for a block of columns (n, k); ``gyroscopic``: G's upper band
-    (skew); ``mass_factor``: band Cholesky factor Um, M = Um^T Um; ``start_a``, ``start_z`` (n, k)
-    real: the start block U (see the module docstring), k >= 2 n_modes.  Raises NotConverged if
-    ``max_blocks`` blocks of C do not converge every wanted pair to residual <= tol / omega
-    (memory: 3 max_blocks k vectors of length n)."""
-    width = start_a.shape[1]
-    if width < 2 * n_modes:
-        raise ValueError(f"start block of {width} columns for {n_modes} modes: need >= 2 per mode")
+    (skew); ``mass_factor``: band Cholesky factor Um, M = Um^T Um; ``start_block()``: returns the
+    start block U as real (a, z), each (n, k) with k >= 2 n_modes (see the module docstring) --
+    a callable, so that its memory is released once C has been applied to it.  Raises
+    NotConverged if ``max_blocks`` blocks of C do not converge every wanted pair to
+    residual <= tol / omega.  Memory: about 3 (max_blocks + 2) k vectors of length n."""
 
-    def image_of(a, z):
+    def image_of(a, z, overwrite=False):
         """(p, z) of C applied to a block given by its a and z."""
-        return _apply(gyroscopic, mass_factor, np.ascontiguousarray(a), np.ascontiguousarray(z))
+        return _apply(gyroscopic, mass_factor, np.ascontiguousarray(a), np.ascontiguousarray(z),
+                      overwrite)
 
-    p, z = image_of(start_a, start_z)
+    p, z = image_of(*start_block(), overwrite=True)
+    if p.shape[1] < 2 * n_modes:
+        raise ValueError(f"start block of {p.shape[1]} columns for {n_modes} modes: need >= 2 "
+                         "per mode")
     image = (p, z, solve_stiffness(p))
+    del p, z
     gram = _inner(image, image[:2])
     current, _ = _orthonormalise(image, gram, 1e-12 * np.sqrt(np.max(np.diag(gram))),
                                  solve_stiffness)
+    del image
     blocks = [current]
     couplings = {}  # (i, j): X_i^T <C X_j>, the blocks of the projected matrix H
     while True:
@@ -140,14 +155,13 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_a, start_z, n_m
         ends = vectors[offsets[last]:]  # ||C V s - mu V s|| = ||residual block s_last||
         residual = np.sqrt(np.maximum(np.einsum("ij,ij->j", ends.conj(),
                                                 0.5 * (gram + gram.T) @ ends).real, 0.0))
-        import os
-        if os.environ.get("BKDEBUG"): print(len(blocks), np.array2string(residual / values, precision=1))
         if values[-1] > 0 and np.all(residual <= tol * values):
-            ritz = np.zeros((p.shape[0], 2 * n_modes))
+            ritz = np.zeros((p.shape[0], n_modes), dtype=complex)
             for block, start in zip(blocks, offsets):  # real products: no complex copy of a
                 part = vectors[start:start + block[2].shape[1]]
-                ritz += block[2] @ np.hstack([part.real, part.imag])
-            return values, ritz[:, :n_modes] + 1j * ritz[:, n_modes:]
+                ritz.real += block[2] @ part.real
+                ritz.imag += block[2] @ part.imag
+            return values, ritz
         if len(blocks) == max_blocks:
             raise NotConverged(f"block Krylov refinement: {n_modes} modes not converged in "
                                f"{len(blocks)} blocks (largest residual / value "
@@ -159,6 +173,7 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_a, start_z, n_m
         gram = _inner((p, z, a), (p, z))
         following, coupling = _orthonormalise((p, z, a), 0.5 * (gram + gram.T),
                                               1e-12 * values[0], solve_stiffness)
+        del p, z, a
         if following[0].shape[1] == 0:
             raise NotConverged("block Krylov refinement: the Krylov space is exhausted")
         couplings[last + 1, last] = coupling

@@ -26,6 +26,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from . import threads
+
 NODE = 6
 
 
@@ -164,24 +166,31 @@ def _cholesky_solve_columns(lower, b):
             b[i, j] *= inverse
 
 
-@numba.njit(cache=True)
 def solve_columns(cholesky, coupling, lengths, load, out):
-    """out = K^-1 load for a block of columns (n_dofs, k): ``solve`` with the inner loops along
-    the columns, several times cheaper per column than one solve each."""
+    """out = K^-1 load for a block of columns (n_dofs, k), C order: ``solve`` with the inner
+    loops along the columns, several times cheaper per column than one solve each; the columns
+    are shared between two threads."""
+    threads.split(_solve_column_range, load.shape[1], load.size, cholesky, coupling, lengths,
+                  load, out)
+
+
+@numba.njit(cache=True, nogil=True)
+def _solve_column_range(cholesky, coupling, lengths, load, out, first, stop):
+    """solve_columns for the columns first..stop-1."""
     n, m = cholesky.shape[0], cholesky.shape[1]
     bubbles = m - NODE
-    k_columns = load.shape[1]
+    k_columns = stop - first
     deformation = np.empty((n, m, k_columns))
     accumulated = np.empty((NODE, k_columns))
     for c in range(NODE):
         for j in range(k_columns):
-            accumulated[c, j] = load[(n - 1) * m + bubbles + c, j]
+            accumulated[c, j] = load[(n - 1) * m + bubbles + c, first + j]
     for k in range(n - 1, -1, -1):  # loads from the tip inwards
         local = deformation[k]
         local[:NODE] = accumulated
         for r in range(bubbles):
             for j in range(k_columns):
-                local[NODE + r, j] = load[k * m + r, j]
+                local[NODE + r, j] = load[k * m + r, first + j]
         if k > 0:
             length = lengths[k]
             w = coupling[k]
@@ -190,7 +199,7 @@ def solve_columns(cholesky, coupling, lengths, load, out):
                 accumulated[4, j] += length * accumulated[3, j]
             for c in range(NODE):
                 for j in range(k_columns):
-                    accumulated[c, j] += load[(k - 1) * m + bubbles + c, j]
+                    accumulated[c, j] += load[(k - 1) * m + bubbles + c, first + j]
                 for r in range(m):
                     factor = w[r, c]
                     for j in range(k_columns):
@@ -212,7 +221,7 @@ def solve_columns(cholesky, coupling, lengths, load, out):
         for c in range(NODE):
             for j in range(k_columns):
                 nodal[c, j] += x[c, j]
-                out[k * m + bubbles + c, j] = nodal[c, j]
+                out[k * m + bubbles + c, first + j] = nodal[c, j]
         for r in range(bubbles):
             for j in range(k_columns):
-                out[k * m + r, j] = x[NODE + r, j]
+                out[k * m + r, first + j] = x[NODE + r, j]

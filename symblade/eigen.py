@@ -50,12 +50,11 @@ def _band_cholesky(upper: np.ndarray, what: str) -> np.ndarray:
 
 def _finish(omega, q, M, method):
     order = np.argsort(omega)
-    omega, q = omega[order], q[:, order]
+    omega, q = omega[order], q[:, order].astype(complex, copy=False)  # a copy: scaled in place
     norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q)))
-    q = q / norms
     # phase: the largest component real and positive
-    largest = q[np.argmax(np.abs(q), axis=0), np.arange(q.shape[1])]
-    q = q * (np.abs(largest) / largest)
+    largest = q[np.argmax(q.real**2 + q.imag**2, axis=0), np.arange(q.shape[1])]
+    q *= np.abs(largest) / largest / norms
     return Eigenpairs(omega, q, method)
 
 
@@ -88,9 +87,10 @@ def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None,
 
     ``chain_factors``: symblade.chain factors of K (a blade's K in deformation coordinates,
     accurate on any mesh); otherwise K is factorised in band storage.  ``start``: approximate
-    modes (omega (k,), q (n, k) complex) known to include every wanted one, k >= n_modes --
-    a coarse mesh's modes on this mesh (symblade.nested): then block Krylov steps from them
-    (symblade.block_krylov) replace the Lanczos run, and Lanczos is the fallback should they not
+    modes (omega (k,), q (n, k) complex) known to include every wanted one, k >= n_modes, or a
+    callable returning them (built when needed and released once used: the memory of fine
+    meshes) -- a coarse mesh's modes on this mesh (symblade.nested): then block Krylov steps
+    from them (symblade.block_krylov) replace the Lanczos run, and Lanczos is the fallback should they not
     converge.  Either way the frequencies agree with the dense path to about tol^2 (relative),
     the modes to about tol.
     """
@@ -113,12 +113,7 @@ def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None,
 
 
 def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol, max_blocks=3):
-    """symblade.block_krylov.refine_modes from start modes (omega, q)."""
-    omega, q = (np.asarray(part) for part in start)
-    if q.ndim != 2 or q.shape[0] != mass_factor.shape[0] or q.shape[1] < n_modes or \
-            omega.shape != (q.shape[1],) or not np.all(omega > 0):
-        raise ValueError(f"start must be (omega (k,) > 0, q ({mass_factor.shape[0]}, k)) with "
-                         f"k >= n_modes = {n_modes}")
+    """symblade.block_krylov.refine_modes from start modes (omega, q) or a callable giving them."""
     kind, band_factor, cholesky, coupling, lengths = stiffness
 
     def solve_stiffness(load):
@@ -132,11 +127,26 @@ def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol, max_blocks=
                                         out[:, column], work)
         return out
 
-    a = q * (-1j / omega)  # (a, z) = (mu y, Um y), mu = -i / omega
-    z = np.empty((q.shape[0], 2 * q.shape[1]))
-    banded.upper_product_columns(mass_factor, np.ascontiguousarray(np.hstack([q.real, q.imag])), z)
-    return block_krylov.refine_modes(solve_stiffness, gyroscopic, mass_factor,
-                                     np.hstack([a.real, a.imag]), z, n_modes, tol, max_blocks)
+    def start_block():
+        """(a, z) = (mu y, Um y), mu = -i / omega: the real and imaginary parts side by side,
+        built with as few copies of the block as possible (fine meshes)."""
+        omega, q = (np.asarray(part) for part in (start() if callable(start) else start))
+        if q.ndim != 2 or q.shape[0] != mass_factor.shape[0] or q.shape[1] < n_modes or \
+                omega.shape != (q.shape[1],) or not np.all(omega > 0):
+            raise ValueError(f"start must be (omega (k,) > 0, q ({mass_factor.shape[0]}, k)) "
+                             f"with k >= n_modes = {n_modes}")
+        k = q.shape[1]
+        a = np.hstack([q.real, q.imag])  # (Re y, Im y) for now
+        del q
+        z = np.empty_like(a)
+        banded.upper_product_columns(mass_factor, a, z)
+        real = a[:, :k].copy()
+        a[:, :k] = a[:, k:] / omega  # Re(mu y) = Im y / omega
+        a[:, k:] = real / -omega  # Im(mu y) = -Re y / omega
+        return a, z
+
+    return block_krylov.refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block,
+                                     n_modes, tol, max_blocks)
 
 
 def _dense(matrix) -> np.ndarray:

@@ -45,7 +45,9 @@ def prolongate(vectors: np.ndarray, coarse_positions: np.ndarray, order: int,
         k = vectors.shape[1]
         both = prolongate(np.hstack([vectors.real, vectors.imag]), coarse_positions, order,
                           fine_positions)
-        return both[:, :k] + 1j * both[:, k:]
+        out = np.empty((both.shape[0], k), dtype=complex)
+        out.real, out.imag = both[:, :k], both[:, k:]
+        return out
     coarse_elements = coarse_positions.size - 1
     h = (coarse_positions[-1] - coarse_positions[0]) / coarse_elements
     polynomials = _shape_polynomials(order, h)

@@ -86,18 +86,23 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
                       "(2e-5 relative at 1024, 12 % at 10000 elements for the paper's blade); "
                       "the default sparse path solves in deformation coordinates and keeps them",
                       RuntimeWarning, stacklevel=2)
-    matrices = assemble(blade, n_elements, order)
     coarse_elements = NESTED_COARSE[1] if n_elements >= 4 * NESTED_COARSE[1] else NESTED_COARSE[0]
     # a coarse mesh resolves its lowest modes well only up to a fraction of its element count
-    if method not in ("auto", "sparse") or n_elements < NESTED_ABOVE or \
-            4 * (n_modes + NESTED_GUARD) > coarse_elements:
-        return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
+    if method not in ("auto", "sparse") or not isinstance(n_elements, (int, np.integer)) or \
+            n_elements < NESTED_ABOVE or 4 * (n_modes + NESTED_GUARD) > coarse_elements:
+        return solve_matrices(assemble(blade, n_elements, order), blade, speed, n_modes, method,
+                              coriolis)
+    # the coarse solve first: its memory is released before the fine mesh is assembled
     coarse = solve(blade, speed, coarse_elements, n_modes + NESTED_GUARD, order, method, coriolis)
+    matrices = assemble(blade, n_elements, order)
     if not coarse.method.startswith("sparse"):  # K not positive definite: no start to refine
         return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
-    start = (2.0 * math.pi * coarse.frequencies_hz,
-             nested.prolongate(coarse.vectors, coarse.node_positions, order,
-                               matrices.node_positions))
+
+    def start():
+        return (2.0 * math.pi * coarse.frequencies_hz,
+                nested.prolongate(coarse.vectors, coarse.node_positions, order,
+                                  matrices.node_positions))
+
     result = solve_matrices(matrices, blade, speed, n_modes, method, coriolis, start)
     agreement = np.abs(result.frequencies_hz / coarse.frequencies_hz[:n_modes] - 1.0)
     if result.method != "sparse-lanczos" and agreement.max() > NESTED_AGREEMENT:
