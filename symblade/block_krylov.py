@@ -1,7 +1,7 @@
 """Refinement of approximate modes by block Krylov steps and Rayleigh-Ritz (nested iteration).
 
-Given approximate modes of the gyroscopic problem -- a coarse mesh's modes carried over to a fine
-mesh, or the modes of the previous rotor speed of a sweep -- the wanted invariant subspace is
+Given approximate modes of the gyroscopic problem that include every wanted one -- a coarse
+mesh's modes carried over to a fine mesh (symblade.nested) -- the wanted invariant subspace is
 found from a few blocks of the skew-adjoint operator C of symblade.lanczos,
 
     V = [X_0, X_1, ...],  X_0 = orth(C U),  X_{j+1} = orth(C X_j against V),
@@ -9,18 +9,19 @@ found from a few blocks of the skew-adjoint operator C of symblade.lanczos,
 with U the start block: the real and imaginary parts of each start mode's (a, z) = (mu y, Um y).
 Applying C before anything else damps the start's error in the high modes (an interpolation's
 error lives there) by the ratio of the frequencies.  The projected matrix H = V^T <C V> is skew
-(block tridiagonal up to rounding); the Ritz values 1/omega are the eigenvalues of i H and the
-residual norm of a Ritz pair is ||R_m s_m||, R_m the last block's coupling (the block Arnoldi
-relation; the basis is kept orthonormal by classical Gram-Schmidt applied twice).  The converged
-pairs satisfy the same test as symblade.lanczos, residual <= tol * 1/omega, so both solvers return
-the same eigenpairs to about tol^2 in the frequencies.
+(block tridiagonal up to rounding); the Ritz values 1/omega are the eigenvalues of i H, and the
+residual of a Ritz pair V s is R s_last, R the part of C X_last outside the basis, whose Gram
+matrix gives its norm (the block Arnoldi relation).  One classical Gram-Schmidt pass is enough
+for that test; when the basis grows, a second pass makes the new block orthogonal to rounding.
+The converged pairs pass the test of symblade.lanczos, residual <= tol * 1/omega, so both solvers
+return the same eigenpairs, the frequencies to about tol^2.
 
 Every operation on the basis is a matrix product of blocks (BLAS 3) and every solve with K takes
 a block of right-hand sides (symblade.chain.solve_columns): on fine meshes that is many times
 cheaper than single-vector Lanczos, whose full reorthogonalisation streams the whole basis from
-memory once per vector.  Nothing here checks that the start block has a component in every wanted
-mode: the caller gives a start that is known to (the complete spectrum of a coarse mesh, found
-with the missing-mode probe of symblade.lanczos) or compares the result with it.
+memory once per vector.  Nothing here checks that the start has a component in every wanted
+mode: the caller gives a start known to (the complete spectrum of a converged coarse mesh, found
+with the missing-mode probe of symblade.lanczos) and compares the result with it.
 """
 from __future__ import annotations
 
@@ -92,8 +93,8 @@ def _orthonormalise(block, gram, floor, solve_stiffness):
 
 
 def _project_out(blocks, p, z, a=None):
-    """One classical Gram-Schmidt pass: (coefficients per block, p, z, a) with the components
-    along the orthonormal ``blocks`` removed (a only if given)."""
+    """One classical Gram-Schmidt pass: removes from (p, z) -- and a, if given -- in place their
+    components along the orthonormal ``blocks``; returns the coefficients, one matrix per block."""
     coefficients = [_inner(block, (p, z)) for block in blocks]
     for block, c in zip(blocks, coefficients):
         for part, basis in zip((p, z) if a is None else (p, z, a), block):
@@ -102,9 +103,12 @@ def _project_out(blocks, p, z, a=None):
 
 
 def _subtract_product(target, basis, coefficients):
-    """target -= basis @ coefficients in place (C-ordered (n, k) arrays, BLAS dgemm with beta=1:
-    no temporary of the size of the basis)."""
-    blas.dgemm(-1.0, coefficients.T, basis.T, beta=1.0, c=target.T, overwrite_c=True)
+    """target -= basis @ coefficients in place; for C-ordered arrays by BLAS dgemm with beta=1,
+    without a temporary of the size of the basis."""
+    if target.flags.c_contiguous and basis.flags.c_contiguous:
+        blas.dgemm(-1.0, coefficients.T, basis.T, beta=1.0, c=target.T, overwrite_c=True)
+    else:  # dgemm would work on a copy of target
+        target -= basis @ coefficients
 
 
 def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes: int,

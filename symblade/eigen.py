@@ -7,8 +7,10 @@ all eigenvalues are ``lambda = i omega`` with real omega; the dense path diagona
 Hermitian matrix directly and is the reference.  The sparse path runs shift-invert Lanczos in
 real arithmetic on an equivalent skew-adjoint operator that needs only solves with K
 (symblade.lanczos): by a band Cholesky factor, or for a blade by symblade.chain, which stays
-accurate on fine meshes.  If K is not positive definite (divergence), a general dense solver
-takes over with a warning, and says so if modes grow.
+accurate on fine meshes.  Given approximate modes that include every wanted one (a coarse mesh's,
+symblade.nested), block Krylov steps from them (symblade.block_krylov) take the place of the
+Lanczos run.  If K is not positive definite (divergence), a general dense solver takes over with
+a warning, and says so if modes grow.
 """
 from __future__ import annotations
 
@@ -89,10 +91,10 @@ def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None,
     accurate on any mesh); otherwise K is factorised in band storage.  ``start``: approximate
     modes (omega (k,), q (n, k) complex) known to include every wanted one, k >= n_modes, or a
     callable returning them (built when needed and released once used: the memory of fine
-    meshes) -- a coarse mesh's modes on this mesh (symblade.nested): then block Krylov steps
-    from them (symblade.block_krylov) replace the Lanczos run, and Lanczos is the fallback should they not
-    converge.  Either way the frequencies agree with the dense path to about tol^2 (relative),
-    the modes to about tol.
+    meshes), such as a coarse mesh's modes on this mesh (symblade.nested).  Block Krylov steps
+    from them (symblade.block_krylov) then replace the Lanczos run, which remains the fallback
+    should they not converge.  Either way the frequencies agree with the dense path to about
+    tol^2 (relative), the modes to about tol.
     """
     M, G = as_band(M, False), as_band(G, True)
     mass_factor = _band_cholesky(M.upper, "mass")

@@ -71,7 +71,9 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     ``order`` is the polynomial degree of the axial and twist fields (1 = GYRBLAD's linear
     element); ``method`` chooses the eigen-solver (see symblade.eigen.solve_gyroscopic);
     ``coriolis=False`` drops the gyroscopic matrix, as codes like BModes do, to reproduce their
-    numbers (the modes are then real up to a phase).
+    numbers (the modes are then real up to a phase).  From NESTED_ABOVE elements on, the sparse
+    solver starts from a coarser mesh's modes (nested iteration, see NESTED_COARSE); the
+    result's ``method`` names the solver that produced the modes.
     """
     if not isinstance(blade, Blade):
         raise ValueError(f"blade must be a symblade.Blade, got {type(blade).__name__}")

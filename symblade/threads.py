@@ -9,7 +9,8 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 
 THREADS = 2
-# Below this many entries (rows x columns) one thread is faster than handing half away.
+# Below this many entries (rows x columns) handing half of the work to the other thread costs
+# about as much as it saves (some tens of microseconds).
 MINIMUM_SIZE = 50_000
 
 _pool: ThreadPoolExecutor | None = None

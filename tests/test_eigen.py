@@ -130,3 +130,27 @@ def test_chain_solve_matches_a_dense_solve():
     chain.solve(*matrices.chain_factors(omega), load, out)
     expected = np.linalg.solve(matrices.stiffness(omega).toarray(), load)
     assert np.allclose(out, expected, rtol=1e-11, atol=1e-11 * np.abs(expected).max())
+
+
+def test_block_solves_and_products_match_single_vectors():
+    """The block kernels (rows or columns shared between two threads on a mesh this fine)
+    against one vector at a time and scipy.sparse."""
+    matrices = assemble(symblade.princeton_blade("IV"), 1024)
+    factors = matrices.chain_factors(2 * np.pi * 6.0)
+    load = np.random.default_rng(5).standard_normal((matrices.n_dofs, 24))
+    out = np.empty_like(load)
+    chain.solve_columns(*factors, load, out)
+    for column in (0, 11, 23):
+        single = np.empty(matrices.n_dofs)
+        chain.solve(*factors, np.ascontiguousarray(load[:, column]), single)
+        assert np.allclose(out[:, column], single, rtol=0, atol=1e-13 * np.abs(single).max())
+    for matrix in (matrices.Ms, matrices.Dg, matrices.Kg):
+        expected = matrix.to_sparse() @ load
+        assert np.allclose(matrix @ load, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
+    factor, _ = banded.cholesky_upper(matrices.Ms.upper)
+    upper = BandMatrix(factor).to_sparse()
+    upper = sps.triu(upper).tocsr()  # U itself: the band holds its rows
+    for kernel, reference in ((banded.upper_product_columns, upper @ load),
+                              (banded.upper_transposed_product_columns, upper.T @ load)):
+        kernel(factor, load, out)
+        assert np.allclose(out, reference, rtol=0, atol=1e-13 * np.abs(reference).max())
