@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import blas
 
+from . import threads
 from .banded import add_band_product_columns, upper_product_columns, upper_transposed_product_columns
 
 
@@ -47,19 +48,32 @@ def _apply(gyroscopic, mass_factor, a, z, overwrite=False):
     return p_new, z_new
 
 
+# The products of (n, k) blocks below run on row ranges shared between two threads
+# (symblade.threads; BLAS itself stays on one thread, whose idle workers would spin against
+# the compiled kernels).
+
 def _times(part, transform):
     """part @ transform, in place when transform is square (row blocks: no second copy of a
     fine mesh's block)."""
     if transform.shape[0] != transform.shape[1]:
         return part @ transform
-    for rows in range(0, part.shape[0], 4096):
-        part[rows:rows + 4096] = part[rows:rows + 4096] @ transform
+
+    def rows(first, stop):
+        for start in range(first, stop, 4096):
+            end = min(start + 4096, stop)
+            part[start:end] = part[start:end] @ transform
+
+    threads.split(rows, part.shape[0], part.size)
     return part
 
 
 def _inner(first, second):
     """<first_i, second_j> = a_i^T p_j + z_i^T z_j; first a (p, z, a) block, second (p, z)."""
-    return first[2].T @ second[0] + first[1].T @ second[1]
+    def rows(start, stop):
+        return first[2][start:stop].T @ second[0][start:stop] + \
+            first[1][start:stop].T @ second[1][start:stop]
+
+    return sum(threads.split(rows, first[1].shape[0], first[1].size))
 
 
 def _orthonormalise(block, gram, floor, solve_stiffness):
@@ -105,10 +119,15 @@ def _project_out(blocks, p, z, a=None):
 def _subtract_product(target, basis, coefficients):
     """target -= basis @ coefficients in place; for C-ordered arrays by BLAS dgemm with beta=1,
     without a temporary of the size of the basis."""
-    if target.flags.c_contiguous and basis.flags.c_contiguous:
-        blas.dgemm(-1.0, coefficients.T, basis.T, beta=1.0, c=target.T, overwrite_c=True)
-    else:  # dgemm would work on a copy of target
-        target -= basis @ coefficients
+    if not (target.flags.c_contiguous and basis.flags.c_contiguous):
+        target -= basis @ coefficients  # dgemm would work on a copy of target
+        return
+
+    def rows(start, stop):
+        blas.dgemm(-1.0, coefficients.T, basis[start:stop].T, beta=1.0, c=target[start:stop].T,
+                   overwrite_c=True)
+
+    threads.split(rows, target.shape[0], target.size)
 
 
 def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes: int,

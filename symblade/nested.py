@@ -10,10 +10,11 @@ shift-invert operator damps by the ratio of their frequencies to the wanted ones
 """
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from . import kernels
-from .assembly import NODE_DOFS, element_dof_map, nodal_index_table
+from .assembly import NODE_DOFS, element_dof_map
 
 FIELD_ROWS = (0, 2, 3, 5, 6, 8)  # u, v, v', w, w', phi of the field vector g (theory.kinematics)
 
@@ -52,47 +53,71 @@ def prolongate(vectors: np.ndarray, coarse_positions: np.ndarray, order: int,
     h = (coarse_positions[-1] - coarse_positions[0]) / coarse_elements
     polynomials = _shape_polynomials(order, h)
     padded = np.vstack([vectors, np.zeros((1, vectors.shape[1]))])  # index -1: the clamped root
-    element_values = padded[element_dof_map(coarse_elements, order)]  # (elements, dofs, k)
-
-    def coarse_fields(x):
-        """(points, 6, k): u, v, v', w, w', phi of the coarse mesh at ascending span positions x."""
-        local = (x - coarse_positions[0]) / h
-        element = np.clip(local.astype(np.int64), 0, coarse_elements - 1)
-        powers = (local - element)[:, None] ** np.arange(polynomials.shape[0])
-        shape = (powers @ polynomials.reshape(polynomials.shape[0], -1)).reshape(
-            x.size, len(FIELD_ROWS), -1)
-        values = np.empty((x.size, len(FIELD_ROWS), vectors.shape[1]))
-        bounds = np.searchsorted(element, np.arange(coarse_elements + 1))
-        for e in np.flatnonzero(np.diff(bounds)):  # one product per coarse element
-            points = slice(bounds[e], bounds[e + 1])
-            values[points] = shape[points] @ element_values[e]
-        return values
-
+    element_values = np.ascontiguousarray(padded[element_dof_map(coarse_elements, order)])
     fine_elements = fine_positions.size - 1
-    out = np.zeros((fine_elements * (NODE_DOFS + 2 * (order - 1)), vectors.shape[1]))
-    rows = nodal_index_table(fine_elements, order)[1:]  # (fine nodes, 6)
-    dof_map = element_dof_map(fine_elements, order)
+    fine_h = (fine_positions[-1] - fine_positions[0]) / fine_elements
     bubbles = order - 1
-    if bubbles:
-        fine_h = (fine_positions[-1] - fine_positions[0]) / fine_elements
-        interior = np.arange(1, bubbles + 1) / (bubbles + 1)
-        fine_shapes = np.einsum("pd,dfj->pfj", interior[:, None] ** np.arange(
-            polynomials.shape[0]), _shape_polynomials(order, fine_h))  # (points, 6, dofs)
-    for chunk in np.array_split(np.arange(fine_elements), max(1, fine_elements // 2048)):
-        out[rows[chunk].ravel()] = coarse_fields(fine_positions[chunk + 1]).reshape(
-            -1, vectors.shape[1])
-        if not bubbles:
-            continue
-        x = fine_positions[chunk][:, None] + interior[None, :] * fine_h
-        target = coarse_fields(x.ravel()).reshape(chunk.size, bubbles, 6, -1)
-        nodal = out[np.where(dof_map[chunk, :2 * NODE_DOFS] >= 0, dof_map[chunk, :2 * NODE_DOFS],
-                             out.shape[0] - 1)]
-        nodal[dof_map[chunk, :2 * NODE_DOFS] < 0] = 0.0  # the clamped root
-        for field, first in ((0, 2 * NODE_DOFS), (5, 2 * NODE_DOFS + bubbles)):  # u, phi
-            columns = slice(first, first + bubbles)
-            rest = target[:, :, field].transpose(1, 0, 2) - np.tensordot(
-                fine_shapes[:, field, :2 * NODE_DOFS], nodal, axes=([1], [1]))
-            amplitudes = np.tensordot(np.linalg.inv(fine_shapes[:, field, columns]), rest, 1)
-            out[dof_map[chunk, columns].ravel()] = amplitudes.transpose(1, 0, 2).reshape(
-                -1, vectors.shape[1])
+    interior = np.arange(1, bubbles + 1) / (bubbles + 1)  # where the fine bubbles are fitted
+    fine_shapes = np.einsum("pd,dfj->pfj", interior[:, None] ** np.arange(polynomials.shape[0]),
+                            _shape_polynomials(order, fine_h))  # (points, 6, element dofs)
+    fitted = [np.linalg.inv(fine_shapes[:, field, first:first + bubbles]) if bubbles else
+              np.zeros((0, 0)) for field, first in ((0, 2 * NODE_DOFS),
+                                                    (5, 2 * NODE_DOFS + bubbles))]
+    out = np.zeros((fine_elements * (NODE_DOFS + 2 * bubbles), vectors.shape[1]))
+    _carry(polynomials, element_values, h, fine_h, interior, fine_shapes, np.array(fitted),
+           element_dof_map(fine_elements, order), out)
     return out
+
+
+@numba.njit(cache=True)
+def _coarse_fields(polynomials, element_values, h, x, out):
+    """out (6, k) = u, v, v', w, w', phi of the coarse mesh at span position x (from the root)."""
+    coarse_elements = element_values.shape[0]
+    element = min(max(int(x / h), 0), coarse_elements - 1)
+    xi = x / h - element
+    for f in range(out.shape[0]):
+        for c in range(out.shape[1]):
+            out[f, c] = 0.0
+    for f in range(polynomials.shape[1]):
+        for j in range(polynomials.shape[2]):
+            shape, power = 0.0, 1.0
+            for d in range(polynomials.shape[0]):
+                shape += polynomials[d, f, j] * power
+                power *= xi
+            if shape != 0.0:
+                for c in range(out.shape[1]):
+                    out[f, c] += shape * element_values[element, j, c]
+
+
+@numba.njit(cache=True)
+def _carry(polynomials, element_values, h, fine_h, interior, fine_shapes, fitted, dof_map, out):
+    """The loop of prolongate over the fine elements, root to tip (see there)."""
+    node = 6
+    k = out.shape[1]
+    bubbles = interior.size
+    inboard, outboard = np.zeros((node, k)), np.empty((node, k))  # the root is clamped
+    fields, rest = np.empty((node, k)), np.empty((bubbles, k))
+    for e in range(dof_map.shape[0]):
+        _coarse_fields(polynomials, element_values, h, (e + 1) * fine_h, outboard)
+        for f in range(node):
+            for c in range(k):
+                out[dof_map[e, node + f], c] = outboard[f, c]
+        for which in range(2):  # the bubbles of u and phi
+            field = 0 if which == 0 else 5
+            first = 2 * node + which * bubbles
+            for i in range(bubbles):
+                _coarse_fields(polynomials, element_values, h, (e + interior[i]) * fine_h, fields)
+                for c in range(k):
+                    value = fields[field, c]
+                    for j in range(node):
+                        value -= fine_shapes[i, field, j] * inboard[j, c]
+                        value -= fine_shapes[i, field, node + j] * outboard[j, c]
+                    rest[i, c] = value
+            for r in range(bubbles):
+                row = dof_map[e, first + r]
+                for c in range(k):
+                    value = 0.0
+                    for i in range(bubbles):
+                        value += fitted[which, r, i] * rest[i, c]
+                    out[row, c] = value
+        inboard, outboard = outboard, inboard

@@ -1,4 +1,5 @@
-"""Share a compiled kernel's rows or columns between two threads (the kernels release the GIL).
+"""Share a kernel's rows or columns between two threads (Numba kernels compiled with nogil and
+BLAS calls release the GIL).
 
 The reference machine has two cores; Numba's own ``parallel=True`` would bring an OpenMP
 runtime that does not survive ``fork`` (a ProcessPoolExecutor sweep) -- plain threads do.
@@ -24,13 +25,11 @@ def _executor() -> ThreadPoolExecutor:
     return _pool
 
 
-def split(kernel, size: int, work: int, *arguments) -> None:
-    """kernel(*arguments, first, stop) for two halves of range(size), one on another thread;
-    ``work`` (entries touched) decides whether sharing pays."""
+def split(kernel, size: int, work: int, *arguments) -> list:
+    """[kernel(*arguments, first, stop) for two halves of range(size)], the second half on the
+    other thread; ``work`` (entries touched) decides whether sharing pays."""
     if THREADS < 2 or work < MINIMUM_SIZE or size < 2:
-        kernel(*arguments, 0, size)
-        return
+        return [kernel(*arguments, 0, size)]
     half = size // 2
     other = _executor().submit(kernel, *arguments, half, size)
-    kernel(*arguments, 0, half)
-    other.result()
+    return [kernel(*arguments, 0, half), other.result()]

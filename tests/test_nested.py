@@ -17,13 +17,14 @@ from symblade.solve import solve_matrices, system_matrices
 from test_eigen import gyroscopic_system
 
 
-def test_prolongation_is_exact_on_a_subdividing_mesh():
+@pytest.mark.parametrize("order", [1, 2, 3])
+def test_prolongation_is_exact_on_a_subdividing_mesh(order):
     """Every coarse field (bubbles included) is a field of a mesh that subdivides the coarse
     one, so the element integrals -- kinetic, strain, gyroscopic -- are unchanged."""
     blade = symblade.princeton_blade("IV")
-    coarse, fine = assemble(blade, 8), assemble(blade, 24)
+    coarse, fine = assemble(blade, 8, order), assemble(blade, 24, order)
     vectors = np.random.default_rng(1).standard_normal((coarse.n_dofs, 3))
-    carried = nested.prolongate(vectors, coarse.node_positions, 3, fine.node_positions)
+    carried = nested.prolongate(vectors, coarse.node_positions, order, fine.node_positions)
     for name in ("Ms", "Ks", "Dg"):
         before = vectors.T @ (getattr(coarse, name) @ vectors)
         after = carried.T @ (getattr(fine, name) @ carried)
