@@ -35,6 +35,7 @@ if BLAS_THREADS != "default":
 
 import argparse  # noqa: E402
 import cProfile
+import json
 import datetime
 import logging
 import math
@@ -232,7 +233,7 @@ def machine_info() -> dict:
             "cpu": cpu, "cores": f"{os.cpu_count()} (usable by this process: {usable})",
             "platform": platform.platform(), "python": platform.python_version(),
             "numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__,
-            "Numba threads (parallel block kernels)": str(numba.get_num_threads()),
+            "symblade threads (block kernels, symblade.threads)": str(symblade.threads.THREADS),
             "BLAS threads": (f"{BLAS_THREADS} ({', '.join(BLAS_ENV)} set by the script)"
                              if BLAS_THREADS != "default" else "the library's default"),
             "load average (1, 5, 15 min) at start": load_average()}
@@ -476,19 +477,32 @@ def main(argv=None) -> int:
 
     # ---------------- (d) scaling
     say("\n(d) scaling: symblade.solve time (assembly + eigen-solver + shares), 18 modes")
+    # each size in a fresh process (one warm-up solve, then the timed ones), so that no item
+    # before it -- the dense eig's large arrays, pybmodes -- shares its heap or caches
+    scaling_code = ("import json, statistics, time, symblade\n"
+                    "blade = symblade.princeton_blade({case!r})\n"
+                    "symblade.solve(blade, {speed}, {n}, {modes})\n"
+                    "times = []\n"
+                    "for _ in range({reps}):\n"
+                    "    start = time.perf_counter()\n"
+                    "    res = symblade.solve(blade, {speed}, {n}, {modes})\n"
+                    "    times.append(time.perf_counter() - start)\n"
+                    "print(json.dumps([statistics.median(times), times, res.frequencies_hz[0], "
+                    "res.frequencies_hz[-1], res.method]))")
     scaling = {}
     for size in sorted((*SCALING_SIZES, TEN_THOUSAND)):
         if size <= 1024:
             reps = 3 if args.quick else 7
         else:
-            reps = 1 if args.quick else 3
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="n_elements=", category=RuntimeWarning)
-            t_size, _, res = timed(lambda: symblade.solve(blade, SPEED_HZ, size, N_MODES), reps)
-        scaling[size] = (t_size, res.frequencies_hz[0], res.frequencies_hz[N_MODES - 1],
-                         res.method)
-        say(f"    {size:6d} elements ({10 * size:7d} DOFs): {fmt_time(t_size)} ({res.method}); "
-            f"f1 = {res.frequencies_hz[0]:.10f} Hz, f18 = {res.frequencies_hz[-1]:.8f} Hz")
+            reps = 1 if args.quick else 5
+        _, done = run_subprocess_timed(scaling_code.format(case=BLADE_CASE, speed=SPEED_HZ, n=size,
+                                                           modes=N_MODES, reps=reps))
+        if done.returncode:
+            raise RuntimeError(f"(d) at {size} elements failed: {done.stderr[-500:]}")
+        t_size, times, f1, f18, solver = json.loads(done.stdout.strip().splitlines()[-1])
+        scaling[size] = (t_size, f1, f18, solver)
+        say(f"    {size:6d} elements ({10 * size:7d} DOFs): {fmt_time(t_size)} ({solver}; runs "
+            f"{', '.join(fmt_time(t) for t in times)}); f1 = {f1:.10f} Hz, f18 = {f18:.8f} Hz")
     f1_ref, f18_ref = scaling[256][1], scaling[256][2]
     for size, (_, f1, f18, _) in scaling.items():
         say(f"    {size:6d}: f1 / f1(256) - 1 = {f1 / f1_ref - 1:+.2e}, "
@@ -519,7 +533,8 @@ def main(argv=None) -> int:
                  "starts from a coarser mesh's modes (256 elements, and 1024 for 4096 elements "
                  "and more; symblade.nested) and refines them with block Krylov steps "
                  "(symblade.block_krylov, method sparse-block-krylov); each time includes the "
-                 "coarse solves.")
+                 "coarse solves.  Each size runs in a fresh process: one warm-up solve, then the "
+                 "median of the timed ones (all runs are printed by the script).")
 
     # ---------------- (e) cold start
     say("\n(e) cold start: fresh interpreter, import symblade + one 64-element solve "
