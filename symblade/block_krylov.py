@@ -178,7 +178,7 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes:
         ends = vectors[offsets[last]:]  # ||C V s - mu V s|| = ||residual block s_last||
         residual = np.sqrt(np.maximum(np.einsum("ij,ij->j", ends.conj(),
                                                 0.5 * (gram + gram.T) @ ends).real, 0.0))
-        if values[-1] > 0 and np.all(residual <= tol * values):
+        if values.size == n_modes and values[-1] > 0 and np.all(residual <= tol * values):
             ritz = np.zeros((p.shape[0], n_modes), dtype=complex)
             for block, start in zip(blocks, offsets):  # real products: no complex copy of a
                 part = vectors[start:start + block[2].shape[1]]

@@ -169,7 +169,8 @@ def _cholesky_solve_columns(lower, b):
 def solve_columns(cholesky, coupling, lengths, load, out):
     """out = K^-1 load for a block of columns (n_dofs, k), C order: ``solve`` with the inner
     loops along the columns, several times cheaper per column than one solve each; the columns
-    are shared between two threads."""
+    are shared between two threads.  (``solve`` stays written for one vector: for Lanczos'
+    single right-hand sides it is twice as fast as this with one column.)"""
     threads.split(_solve_column_range, load.shape[1], load.size, cholesky, coupling, lengths,
                   load, out)
 
