@@ -529,11 +529,10 @@ def main(argv=None) -> int:
                  f"meshes: {drift}.  The solves with K run in deformation coordinates "
                  "(symblade.chain), so the n^4 condition number of the nodal stiffness costs no "
                  "digits; a nodal-coordinate factorisation lost 2e-5 at 1024 elements and 29 % "
-                 "at 16384 (measured before the change).  From 1024 elements on, symblade.solve "
-                 "starts from a coarser mesh's modes (256 elements, and 1024 for 4096 elements "
-                 "and more; symblade.nested) and refines them with block Krylov steps "
-                 "(symblade.block_krylov, method sparse-block-krylov); each time includes the "
-                 "coarse solves.  Each size runs in a fresh process: one warm-up solve, then the "
+                 "at 16384 (measured before the change).  From 4096 elements on, symblade.solve "
+                 "starts from a 1024-element mesh's modes (symblade.nested) and refines them with "
+                 "block Krylov steps (symblade.block_krylov, method sparse-block-krylov); each "
+                 "time includes the coarse solve.  Each size runs in a fresh process: one warm-up solve, then the "
                  "median of the timed ones (all runs are printed by the script).")
 
     # ---------------- (e) cold start

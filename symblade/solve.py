@@ -20,13 +20,14 @@ DEFAULT_ORDER = 3
 ACCURATE_ELEMENTS = 512
 NODAL_COMPONENTS = ("axial", "lag", "lag_slope", "flap", "flap_slope", "twist")
 # Nested iteration (symblade.nested): a mesh of at least NESTED_ABOVE elements starts its
-# eigen-solver from the modes of a coarser mesh, NESTED_GUARD more of them than wanted (they
-# speed up the convergence of the highest wanted ones).  The coarse mesh's error in the start
-# falls as its element length cubed; for the paper's blade two blocks of the solver finish from
-# 256 elements and one from 1024 (measured), so meshes of 4096 elements and more start from
-# 1024, themselves started from 256.
-NESTED_ABOVE = 1024
-NESTED_COARSE = (256, 1024)  # for n_elements >= NESTED_ABOVE, >= 4 * 1024
+# eigen-solver from the modes of a NESTED_COARSE-element mesh, NESTED_GUARD more of them than
+# wanted (they speed up the convergence of the highest wanted ones).  The start's error is the
+# coarse mesh's own; from 1024 elements one block of the solver finishes the paper's blade and the
+# DTU 10 MW blade, three the BModes sample blade (measured at 4096 elements), each a fraction of
+# a Lanczos run there.  Linear axial/twist elements (order 1) converge as h^2 and needed four
+# blocks, no faster than Lanczos: they are not nested.
+NESTED_ABOVE = 4096
+NESTED_COARSE = 1024
 NESTED_GUARD = 2
 # The fine mesh's frequencies must agree with the coarse mesh's to this (relative), else the
 # coarse mesh is not converged for the blade and the fine mesh is solved without a start.
@@ -71,9 +72,9 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     ``order`` is the polynomial degree of the axial and twist fields (1 = GYRBLAD's linear
     element); ``method`` chooses the eigen-solver (see symblade.eigen.solve_gyroscopic);
     ``coriolis=False`` drops the gyroscopic matrix, as codes like BModes do, to reproduce their
-    numbers (the modes are then real up to a phase).  From NESTED_ABOVE elements on, the sparse
-    solver starts from a coarser mesh's modes (nested iteration, see NESTED_COARSE); the
-    result's ``method`` names the solver that produced the modes.
+    numbers (the modes are then real up to a phase).  From NESTED_ABOVE elements on (order >= 2),
+    the sparse solver starts from a coarser mesh's modes (nested iteration, see NESTED_COARSE);
+    the result's ``method`` names the solver that produced the modes.
     """
     if not isinstance(blade, Blade):
         raise ValueError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
@@ -88,14 +89,13 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
                       "(2e-5 relative at 1024, 12 % at 10000 elements for the paper's blade); "
                       "the default sparse path solves in deformation coordinates and keeps them",
                       RuntimeWarning, stacklevel=2)
-    coarse_elements = NESTED_COARSE[1] if n_elements >= 4 * NESTED_COARSE[1] else NESTED_COARSE[0]
-    # a coarse mesh resolves its lowest modes well only up to a fraction of its element count
-    if method not in ("auto", "sparse") or not isinstance(n_elements, (int, np.integer)) or \
-            n_elements < NESTED_ABOVE or 4 * (n_modes + NESTED_GUARD) > coarse_elements:
+    if method not in ("auto", "sparse") or order == 1 or \
+            not isinstance(n_elements, (int, np.integer)) or n_elements < NESTED_ABOVE or \
+            4 * (n_modes + NESTED_GUARD) > NESTED_COARSE:  # modes the coarse mesh resolves
         return solve_matrices(assemble(blade, n_elements, order), blade, speed, n_modes, method,
                               coriolis)
     # the coarse solve first: its memory is released before the fine mesh is assembled
-    coarse = solve(blade, speed, coarse_elements, n_modes + NESTED_GUARD, order, method, coriolis)
+    coarse = solve(blade, speed, NESTED_COARSE, n_modes + NESTED_GUARD, order, method, coriolis)
     matrices = assemble(blade, n_elements, order)
     if not coarse.method.startswith("sparse"):  # K not positive definite: no start to refine
         return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)

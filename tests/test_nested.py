@@ -109,27 +109,34 @@ def test_start_of_the_wrong_shape_is_refused():
 
 
 def test_fine_mesh_from_a_coarse_start_matches_lanczos():
-    """symblade.solve on 1024 elements starts from 256 elements' modes; Lanczos on the same
+    """symblade.solve on 4096 elements starts from 1024 elements' modes; Lanczos on the same
     matrices without a start is the reference (frequencies to rounding, modes to the
     solver's tolerance)."""
     blade = symblade.princeton_blade("IV")
-    nested_result = symblade.solve(blade, 6.0, 1024, 18)
+    nested_result = symblade.solve(blade, 6.0, 4096, 18)
     assert nested_result.method == "sparse-block-krylov"
-    reference = solve_matrices(assemble(blade, 1024), blade, 6.0, 18)
+    matrices = assemble(blade, 4096)
+    reference = solve_matrices(matrices, blade, 6.0, 18)
     assert reference.method == "sparse-lanczos"
     assert np.allclose(nested_result.frequencies_hz, reference.frequencies_hz, rtol=1e-12)
-    weight = assemble(blade, 1024).Ms
-    mac = np.abs(np.einsum("ij,ij->j", nested_result.vectors.conj(), weight @ reference.vectors))
+    mac = np.abs(np.einsum("ij,ij->j", nested_result.vectors.conj(),
+                           matrices.Ms @ reference.vectors))
     assert np.allclose(mac, 1.0, atol=1e-10)
     assert math.isclose(nested_result.frequencies_hz[0], 2.2923971, rel_tol=1e-7)
+
+
+def test_linear_elements_are_not_nested():
+    """Order 1 converges as h^2: a coarse start would need more blocks than Lanczos costs."""
+    result = symblade.solve(symblade.princeton_blade("IV"), 6.0, 4096, 4, order=1)
+    assert result.method == "sparse-lanczos"
 
 
 def test_a_fine_mesh_that_disagrees_with_its_coarse_mesh_is_solved_afresh(monkeypatch):
     """The safeguard against a coarse mesh that is not converged for the blade: with no
     disagreement tolerated the fine mesh is solved without a start, with the same result."""
     blade = symblade.princeton_blade("II")
-    nested_result = symblade.solve(blade, 4.0, 1024, 6)
+    nested_result = symblade.solve(blade, 4.0, 4096, 6)
     monkeypatch.setattr(sys.modules["symblade.solve"], "NESTED_AGREEMENT", 0.0)
-    afresh = symblade.solve(blade, 4.0, 1024, 6)
+    afresh = symblade.solve(blade, 4.0, 4096, 6)
     assert (nested_result.method, afresh.method) == ("sparse-block-krylov", "sparse-lanczos")
     assert np.allclose(afresh.frequencies_hz, nested_result.frequencies_hz, rtol=1e-12)
