@@ -21,7 +21,7 @@ class NotPositiveDefinite(np.linalg.LinAlgError):
     divergence; M: bad section data)."""
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def cholesky_upper(upper):
     """U with A = U^T U, in the same band layout; (U, i) with i = -1 on success, else the row
     whose pivot is not positive (A is then not positive definite)."""
@@ -44,7 +44,7 @@ def cholesky_upper(upper):
     return factor, -1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def solve_upper(factor, y, out):
     """out = U^-1 y (back substitution)."""
     n, width = factor.shape
@@ -55,7 +55,7 @@ def solve_upper(factor, y, out):
         out[i] = total / factor[i, 0]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def solve_upper_transposed(factor, y, out):
     """out = U^-T y (forward substitution, column-oriented so that rows stay contiguous)."""
     n, width = factor.shape
@@ -67,7 +67,7 @@ def solve_upper_transposed(factor, y, out):
             out[i + d] -= factor[i, d] * value
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def upper_product(factor, x, out):
     """out = U x."""
     n, width = factor.shape
@@ -78,7 +78,7 @@ def upper_product(factor, x, out):
         out[i] = total
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def upper_transposed_product(factor, x, out):
     """out = U^T x."""
     n, width = factor.shape
@@ -88,7 +88,7 @@ def upper_transposed_product(factor, x, out):
             out[i + d] += factor[i, d] * x[i]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def add_band_product(upper, sign, x, out):
     """out += A x for a band matrix given by its upper band; sign = +1 symmetric, -1 skew (the
     diagonal of a skew matrix is zero).  x and out are vectors."""
@@ -101,8 +101,9 @@ def add_band_product(upper, sign, x, out):
             out[i + d] += sign * value * x[i]
 
 
-# The block kernels below take a range of output rows and are written as gathers (each row sums
-# its own band), so two threads can share the rows without adding into the same one.
+# All kernels release the GIL (nogil): a coarse mesh's solve runs beside the fine assembly, and
+# the block kernels below take a range of output rows, written as gathers (each row sums its own
+# band) so that two threads can share the rows without adding into the same one.
 
 @numba.njit(cache=True, nogil=True)
 def _upper_product_rows(factor, x, out, first, stop):
@@ -163,7 +164,7 @@ def add_band_product_columns(upper, sign, x, out):
     threads.split(_add_band_product_rows, x.shape[0], x.size, upper, sign, x, out)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def scatter_elements(element, dof_map, sign, out):
     """Add the upper part of element matrices (n_elements, n, n) into the band ``out``; global
     indices ``dof_map`` (n_elements, n), -1 for a clamped DOF; sign as in add_band_product."""
@@ -179,7 +180,7 @@ def scatter_elements(element, dof_map, sign, out):
                     out[row, column - row] += element[e, a, b]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def block_energies(upper, components, n_components, vectors):
     """(n_modes, n_components): Re q^H A q restricted to the diagonal blocks of each component,
     for complex mode columns ``vectors`` (n, n_modes) and a symmetric band matrix A."""

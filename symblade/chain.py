@@ -31,7 +31,7 @@ from . import threads
 NODE = 6
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def transport(length):
     """Rigid transport of (u, v, v', w, w', phi) over ``length``: v_b = v_a + length v'_a, ..."""
     p = np.eye(NODE)
@@ -40,7 +40,7 @@ def transport(length):
     return p
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def factor(clamped, centrifugal, tip, lengths):
     """Cholesky factors (lower) of H_xx and W = H_xx^-1 H_xq of every element, tip first.
 
@@ -85,7 +85,7 @@ def factor(clamped, centrifugal, tip, lengths):
     return cholesky, coupling, -1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _cholesky_solve(lower, b):
     """b <- (L L^T)^-1 b in place."""
     m = lower.shape[0]
@@ -101,7 +101,7 @@ def _cholesky_solve(lower, b):
         b[i] = total / lower[i, i]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def solve(cholesky, coupling, lengths, load, out):
     """out = K^-1 load in global DOFs (per element: bubbles, then the outboard node's values).
 
@@ -144,7 +144,7 @@ def solve(cholesky, coupling, lengths, load, out):
         out[k * m:k * m + bubbles] = x[NODE:]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _cholesky_solve_columns(lower, b):
     """b <- (L L^T)^-1 b in place for a block of columns b (m, k)."""
     m, k_columns = b.shape

@@ -32,7 +32,7 @@ from .banded import add_band_product, solve_upper, solve_upper_transposed, upper
 BAND, CHAIN = 0, 1  # how K^-1 is applied
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def stiffness_solve(stiffness, load, out, work):
     """out = K^-1 load; stiffness = (kind, band factor Uk of K = Uk^T Uk, chain cholesky,
     chain coupling, element lengths), the arrays of the other kind unused."""
@@ -44,13 +44,13 @@ def stiffness_solve(stiffness, load, out, work):
         chain.solve(cholesky, coupling, lengths, load, out)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _b_inner(basis_a, basis_z, w_p, w_z, j):
     """<q_k, w> for the rows k < j."""
     return basis_a[:j] @ w_p + basis_z[:j] @ w_z
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def lanczos_steps(stiffness, gyroscopic, mass_factor, locked, basis, beta, start, stop):
     """Extend the Lanczos basis from ``start`` to ``stop`` vectors.
 

@@ -73,7 +73,7 @@ def prolongate(vectors: np.ndarray, coarse_positions: np.ndarray, order: int,
     return out
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _coarse_fields(polynomials, element_values, h, x, out):
     """out (6, k) = u, v, v', w, w', phi of the coarse mesh at span position x (from the root)."""
     coarse_elements = element_values.shape[0]
@@ -93,7 +93,7 @@ def _coarse_fields(polynomials, element_values, h, x, out):
                     out[f, c] += shape * element_values[element, j, c]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _carry(polynomials, element_values, h, fine_h, interior, fine_shapes, fitted, dof_map, out):
     """The loop of prolongate over the fine elements, root to tip (see there)."""
     node = 6

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,6 +11,7 @@ import numpy as np
 from . import eigen, modes, nested
 from .assembly import BladeMatrices, assemble
 from .blade import Blade
+from .block_krylov import NotConverged
 
 DEFAULT_ORDER = 3
 # Above this many elements a factorisation of K in nodal coordinates, whose condition number
@@ -94,22 +96,28 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
             4 * (n_modes + NESTED_GUARD) > NESTED_COARSE:  # modes the coarse mesh resolves
         return solve_matrices(assemble(blade, n_elements, order), blade, speed, n_modes, method,
                               coriolis)
-    # the coarse solve first: its memory is released before the fine mesh is assembled
-    coarse = solve(blade, speed, NESTED_COARSE, n_modes + NESTED_GUARD, order, method, coriolis)
-    matrices = assemble(blade, n_elements, order)
-    if not coarse.method.startswith("sparse"):  # K not positive definite: no start to refine
-        return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
+    # the coarse solve on another thread while this one assembles and factorises the fine mesh
+    # (the compiled kernels release the GIL); the start waits for it
+    with ThreadPoolExecutor(max_workers=1) as background:
+        coarse_solve = background.submit(solve, blade, speed, NESTED_COARSE,
+                                         n_modes + NESTED_GUARD, order, method, coriolis)
+        matrices = assemble(blade, n_elements, order)
 
-    def start():
-        return (2.0 * math.pi * coarse.frequencies_hz,
-                nested.prolongate(coarse.vectors, coarse.node_positions, order,
-                                  matrices.node_positions))
+        def start():
+            coarse = coarse_solve.result()
+            if not coarse.method.startswith("sparse"):  # K not positive definite: no start
+                raise NotConverged("the coarse mesh has no sparse solution")
+            return (2.0 * math.pi * coarse.frequencies_hz,
+                    nested.prolongate(coarse.vectors, coarse.node_positions, order,
+                                      matrices.node_positions))
 
-    result = solve_matrices(matrices, blade, speed, n_modes, method, coriolis, start)
-    agreement = np.abs(result.frequencies_hz / coarse.frequencies_hz[:n_modes] - 1.0)
-    if result.method != "sparse-lanczos" and agreement.max() > NESTED_AGREEMENT:
-        # the coarse mesh is not converged for this blade (or lacks a mode): start afresh
-        return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
+        result = solve_matrices(matrices, blade, speed, n_modes, method, coriolis, start)
+        coarse = coarse_solve.result()
+    if result.method == "sparse-block-krylov":
+        agreement = np.abs(result.frequencies_hz / coarse.frequencies_hz[:n_modes] - 1.0)
+        if agreement.max() > NESTED_AGREEMENT:
+            # the coarse mesh is not converged for this blade (or lacks a mode): start afresh
+            return solve_matrices(matrices, blade, speed, n_modes, method, coriolis)
     return result
 
 
