@@ -130,16 +130,22 @@ def _subtract_product(target, basis, coefficients):
     threads.split(rows, target.shape[0], target.size)
 
 
+# The basis may take this much memory; it caps the number of blocks on fine meshes.
+BASIS_MEMORY = 512 * 2**20
+
+
 def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes: int,
-                 tol: float = 1e-7, max_blocks: int = 3):
+                 tol: float = 1e-7, max_blocks: int = 4):
     """The n_modes largest 1/omega (descending) and their modes y ~ a (n, n_modes) complex.
 
     ``solve_stiffness(p)``: K^-1 p for a block of columns (n, k); ``gyroscopic``: G's upper band
     (skew); ``mass_factor``: band Cholesky factor Um, M = Um^T Um; ``start_block()``: returns the
     start block U as real (a, z), each (n, k) with k >= 2 n_modes (see the module docstring) --
     a callable, so that its memory is released once C has been applied to it.  Raises
-    NotConverged if ``max_blocks`` blocks of C do not converge every wanted pair to
-    residual <= tol / omega.  Memory: about 3 (max_blocks + 2) k vectors of length n."""
+    NotConverged if ``max_blocks`` blocks of C (fewer if the basis would take more than
+    BASIS_MEMORY, at least 2) do not converge every wanted pair to residual <= tol / omega, or
+    as soon as the rate at which the residuals fall says they will not.  Memory: about
+    3 (max_blocks + 2) k vectors of length n."""
 
     def image_of(a, z, overwrite=False):
         """(p, z) of C applied to a block given by its a and z."""
@@ -150,6 +156,7 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes:
     if p.shape[1] < 2 * n_modes:
         raise ValueError(f"start block of {p.shape[1]} columns for {n_modes} modes: need >= 2 "
                          "per mode")
+    max_blocks = min(max_blocks, max(2, BASIS_MEMORY // (3 * p.nbytes)))
     image = (p, z, solve_stiffness(p))
     del p, z
     gram = _inner(image, image[:2])
@@ -158,6 +165,7 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes:
     del image
     blocks = [current]
     couplings = {}  # (i, j): X_i^T <C X_j>, the blocks of the projected matrix H
+    worst = None  # the largest residual / value after the previous block
     while True:
         last = len(blocks) - 1
         p, z = image_of(blocks[-1][2], blocks[-1][1])
@@ -185,10 +193,14 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes:
                 ritz.real += block[2] @ part.real
                 ritz.imag += block[2] @ part.imag
             return values, ritz
-        if len(blocks) == max_blocks:
+        previous, worst = worst, np.max(residual / np.abs(values))
+        left = max_blocks - len(blocks)
+        # the residuals fall about geometrically from block to block
+        hopeless = previous is not None and worst * min(worst / previous, 1.0) ** left > tol
+        if left == 0 or hopeless:
             raise NotConverged(f"block Krylov refinement: {n_modes} modes not converged in "
-                               f"{len(blocks)} blocks (largest residual / value "
-                               f"{np.max(residual / np.abs(values)):.2e}, tolerance {tol:.1e})")
+                               f"{len(blocks)} blocks (largest residual / value {worst:.2e}, "
+                               f"tolerance {tol:.1e}, at most {max_blocks} blocks)")
         # continuing: the second pass makes the new block orthogonal to rounding; what it
         # removes is tiny, so a follows along without another solve
         for i, c in enumerate(_project_out(blocks, p, z, a)):
