@@ -102,6 +102,19 @@ def test_a_poor_start_falls_back_to_lanczos():
     assert np.allclose(pairs.omega, eigen.solve_dense(M, G, K, 8).omega, rtol=1e-11)
 
 
+def test_a_hopeless_refinement_stops_early():
+    """Random start vectors on a 64-element blade: the residuals fall far too slowly for the
+    tolerance, and the refinement says so after a few blocks instead of running to the limit."""
+    matrices = assemble(symblade.princeton_blade("IV"), 64)
+    M, G, K = system_matrices(matrices, 6.0)
+    rng = np.random.default_rng(6)
+    n = matrices.n_dofs
+    start = (np.ones(8), rng.standard_normal((n, 8)) + 1j * rng.standard_normal((n, 8)))
+    mass_factor, _ = banded.cholesky_upper(M.upper)
+    with pytest.raises(block_krylov.NotConverged, match=r"in [2-5] blocks .* at most 30 blocks"):
+        eigen._refine(_band_stiffness(K), G.upper, mass_factor, start, 8, 1e-12, 30)
+
+
 def test_start_of_the_wrong_shape_is_refused():
     M, G, K = gyroscopic_system()
     with pytest.raises(ValueError, match="start must be"):
