@@ -157,10 +157,22 @@ def _dense(matrix) -> np.ndarray:
     return np.asarray(matrix.toarray() if sps.issparse(matrix) else matrix, dtype=float)
 
 
+# The general dense solver's limit: its 2n x 2n pencil of 6000 takes about a minute and 1 GiB;
+# memory grows as n^2 and time as n^3, and 1024 elements (10240 DOFs) would not fit in memory.
+GENERAL_DENSE_DOFS = 3000
+
+
 def solve_general(M, G, K, n_modes: int) -> Eigenpairs:
-    """Companion linearisation and a general dense eigen-solver (any K)."""
-    M, G, K = (_dense(m) for m in (M, G, K))
+    """Companion linearisation and a general dense eigen-solver (any K), up to
+    GENERAL_DENSE_DOFS degrees of freedom."""
     n = K.shape[0]
+    if n > GENERAL_DENSE_DOFS:
+        raise NotPositiveDefinite(
+            f"the stiffness matrix is not positive definite (the blade may be past a divergence), "
+            f"and the general dense eigen-solver that would find the growing modes takes at most "
+            f"{GENERAL_DENSE_DOFS} degrees of freedom, not {n} (its memory grows as n^2): solve "
+            "this case on a coarser mesh")
+    M, G, K = (_dense(m) for m in (M, G, K))
     a = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -G]])
     b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
     values, vectors = sla.eig(a, b)

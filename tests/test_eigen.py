@@ -49,6 +49,17 @@ def test_structured_solvers_match_a_general_solver(method):
         assert np.isclose(np.real(q.conj() @ M @ q), 1.0)
 
 
+def test_an_indefinite_stiffness_too_large_for_the_dense_solver_is_refused():
+    """Past a divergence only the general dense solver applies; a fine mesh would exhaust the
+    memory, so the error says so instead (case IV with precone at 6 Hz is past one)."""
+    import dataclasses
+
+    blade = dataclasses.replace(symblade.princeton_blade("IV"), precone_deg=2.5)
+    with pytest.warns(RuntimeWarning, match="not positive definite"):
+        with pytest.raises(eigen.NotPositiveDefinite, match="at most 3000 degrees of freedom"):
+            symblade.solve(blade, 6.0, 1024, 6)
+
+
 def test_indefinite_stiffness_falls_back_with_a_warning():
     M, G, K = gyroscopic_system()
     K = K - 60 * np.eye(K.shape[0]) * 10  # past divergence
