@@ -87,12 +87,10 @@ def _orthonormalise(block, gram, floor, solve_stiffness):
     values, vectors = np.linalg.eigh(scale[:, None] * gram[np.ix_(kept, kept)] * scale[None, :])
     independent = values > 1e-14 * values[-1]
     values, vectors = values[independent], vectors[:, independent]
-    transform = scale[:, None] * vectors / np.sqrt(values)
+    transform = np.zeros((gram.shape[0], values.size))  # zero rows for the dropped columns
+    transform[kept] = scale[:, None] * vectors / np.sqrt(values)
     coupling = np.zeros((values.size, gram.shape[0]))
     coupling[:, kept] = (np.sqrt(values)[:, None] * vectors.T) / scale[None, :]
-    if kept.size < gram.shape[0]:  # rows of zeros rather than a copy of the kept columns
-        transform = np.zeros((gram.shape[0], values.size))
-        transform[kept] = scale[:, None] * vectors / np.sqrt(values)
     x = tuple(_times(part, transform) for part in block)  # block is overwritten
     if values[0] < 1e-4 * values[-1]:
         # ill-conditioned: the combination cancelled; a = K^-1 p afresh (combined along with p

@@ -116,7 +116,7 @@ def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None,
 
 def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol, max_blocks=4):
     """symblade.block_krylov.refine_modes from start modes (omega, q) or a callable giving them."""
-    kind, band_factor, cholesky, coupling, lengths = stiffness
+    kind, _, cholesky, coupling, lengths = stiffness
 
     def solve_stiffness(load):
         out = np.empty_like(load)

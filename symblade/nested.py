@@ -96,7 +96,7 @@ def _coarse_fields(polynomials, element_values, h, x, out):
 @numba.njit(cache=True, nogil=True)
 def _carry(polynomials, element_values, h, fine_h, interior, fine_shapes, fitted, dof_map, out):
     """The loop of prolongate over the fine elements, root to tip (see there)."""
-    node = 6
+    node = NODE_DOFS
     k = out.shape[1]
     bubbles = interior.size
     inboard, outboard = np.zeros((node, k)), np.empty((node, k))  # the root is clamped
