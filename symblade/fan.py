@@ -15,6 +15,8 @@ import sys
 import warnings
 from dataclasses import dataclass, field
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
@@ -22,6 +24,7 @@ from .assembly import assemble
 from .blade import Blade
 from .modes import COMPONENTS
 from .solve import DEFAULT_ORDER, ModalResult, solve_matrices
+from .threads import THREADS
 
 FIGURE_LETTERS = {"flap": "ZZ", "lag": "YY", "torsion": "TT", "elongation": "XX"}
 # Extra modes solved beyond the tracked ones, so that a branch can be followed when an
@@ -97,13 +100,16 @@ def _progress(total: int, enabled):
 
 def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 13,
                 order: int = DEFAULT_ORDER, mac_threshold: float = 0.9, max_halvings: int = 6,
-                progress=None) -> FanDiagram:
+                progress=None, threads: int = THREADS) -> FanDiagram:
     """Track the lowest ``n_modes`` branches of the blade over ``rotor_speeds_hz`` [Hz].
 
     ``mac_threshold``: the least acceptable MAC of an assignment between neighbouring speeds;
     below it the step is halved up to ``max_halvings`` times (a warning names the speed if the
     MAC is still below the threshold then).  ``progress``: show a progress bar (default: when
-    standard error is a terminal).
+    standard error is a terminal).  ``threads``: the requested speeds are solved on this many
+    threads (the compiled solver releases the GIL; each solve is deterministic, so the result
+    does not depend on the count); the tracking, and the solves of a halved step, follow on
+    this one.
     """
     speeds = np.asarray(rotor_speeds_hz, dtype=float)
     if speeds.ndim != 1 or speeds.size < 2 or not np.all(np.isfinite(speeds)):
@@ -112,16 +118,38 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
         raise ValueError("rotor_speeds_hz must be strictly increasing")
     if not 0 < mac_threshold < 1:
         raise ValueError(f"mac_threshold must lie in (0, 1), got {mac_threshold!r}")
+    if not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise ValueError(f"threads must be a positive integer, got {threads!r}")
     matrices = assemble(blade, n_elements, order)
     weight = matrices.Ms
     n_solve = n_modes + SPARE_MODES
 
-    solved = {}
+    def solve_one(speed) -> ModalResult:
+        return solve_matrices(matrices, blade, float(speed), n_solve)
+
+    # the requested speeds in order, on threads > 1: the tracking waits for each in turn
+    pool = ThreadPoolExecutor(threads) if threads > 1 else None
+    requested = {speed: pool.submit(solve_one, speed) for speed in speeds} if pool else {}
+    solved = {}  # on this thread: the halved steps' speeds, and all with threads=1
 
     def solve_at(speed) -> ModalResult:
+        if speed in requested:
+            return requested[speed].result()
         if speed not in solved:
-            solved[speed] = solve_matrices(matrices, blade, float(speed), n_solve)
+            solved[speed] = solve_one(speed)
         return solved[speed]
+
+    try:
+        return _track(blade, speeds, solve_at, weight, n_modes, mac_threshold, max_halvings,
+                      progress)
+    finally:
+        if pool is not None:  # after an error: drop the solves not yet started
+            pool.shutdown(cancel_futures=True)
+
+
+def _track(blade, speeds, solve_at, weight, n_modes, mac_threshold, max_halvings,
+           progress) -> FanDiagram:
+    """Follow the branches from speed to speed, halving a step where the MAC is too low."""
 
     def match(previous: ModalResult, current: ModalResult, tracked: np.ndarray):
         mac = modal_assurance(previous.vectors[:, tracked], current.vectors, weight)
@@ -147,7 +175,7 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
             if mac.min() < mac_threshold:
                 warnings.warn(f"fan diagram: branch tracking uncertain between {previous_speed:.6g} "
                               f"and {speed:.6g} Hz (MAC {mac.min():.3f} < {mac_threshold})",
-                              RuntimeWarning, stacklevel=2)
+                              RuntimeWarning, stacklevel=3)
             stack.pop()
             history.append((speed, current, columns, speed == target))
             macs.append(mac)

@@ -105,3 +105,21 @@ def test_bad_speeds_are_rejected():
 def test_public_name_of_the_issue():
     fan = symblade.fan_diagram(symblade.princeton_blade("I"), [0.0, 3.0, 6.0], n_elements=8, n_modes=3)
     assert fan.frequencies_hz.shape == (3, 3) and fan.labels[0] == "1.ZZ"
+
+
+def test_threads_do_not_change_the_fan():
+    """The requested speeds are solved concurrently; each solve is deterministic, so one thread
+    and three give the same branches, bit for bit, halved steps included (case IV on 15 speeds
+    inserts 12)."""
+    speeds = np.linspace(0.0, 7.0, 15)
+    one, three = (fan_diagram(symblade.princeton_blade("IV"), speeds, 32, BRANCHES["IV"],
+                              threads=count) for count in (1, 3))
+    assert len(one.rotor_speeds_hz) > len(speeds)
+    assert np.array_equal(one.rotor_speeds_hz, three.rotor_speeds_hz)
+    assert np.array_equal(one.frequencies_hz, three.frequencies_hz)
+    assert np.array_equal(one.mac, three.mac)
+
+
+def test_bad_thread_count_is_rejected():
+    with pytest.raises(ValueError, match="threads must be a positive integer, got 0"):
+        fan_diagram(symblade.princeton_blade("I"), [0.0, 2.0], 8, 3, threads=0)
