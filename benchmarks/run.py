@@ -57,6 +57,7 @@ from symblade.assembly import assemble
 from symblade.eigen import solve_gyroscopic
 from symblade.fan import fan_diagram
 from symblade.solve import system_matrices
+from symblade.threads import THREADS
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 BLADE_CASE = "IV"
@@ -273,6 +274,51 @@ def profile_one_solve(blade, repeats: int) -> list:
     return rows
 
 
+def lanczos_floor(blade) -> dict:
+    """What the Lanczos run of one (a) solve costs at least: its operator applications (counted)
+    times the measured cost of the kernels one application needs (a solve with K, three band
+    products, a reorthogonalisation against a basis of half the final size)."""
+    from symblade import banded, chain, lanczos
+
+    built = []
+    original = lanczos.lanczos_steps
+
+    def counting(*arguments):
+        result = original(*arguments)
+        built.append(result - arguments[-2])  # vectors added by this call
+        return result
+
+    lanczos.lanczos_steps = counting
+    try:
+        symblade.solve(blade, SPEED_HZ, N_ELEMENTS, N_MODES)
+    finally:
+        lanczos.lanczos_steps = original
+    matrices = assemble(blade, N_ELEMENTS)
+    mass, gyroscopic, _ = system_matrices(matrices, SPEED_HZ)
+    cholesky, coupling, lengths = matrices.chain_factors(2 * math.pi * SPEED_HZ)
+    mass_factor, _ = banded.cholesky_upper(mass.upper)
+    n, steps = mass.shape[0], sum(built)
+    x, out = np.random.default_rng(0).standard_normal(n), np.empty(n)
+    basis = np.random.default_rng(1).standard_normal((steps // 2, n))
+
+    def kernel_time(function, *arguments, repeats=2000):
+        function(*arguments)
+        start = time.perf_counter()
+        for _ in range(repeats):
+            function(*arguments)
+        return (time.perf_counter() - start) / repeats
+
+    solve_time = kernel_time(chain.solve, cholesky, coupling, lengths, x, out)
+    product_time = (2 * kernel_time(banded.upper_product, mass_factor, x, out)
+                    + kernel_time(banded.add_band_product, gyroscopic.upper, -1.0, x, out))
+    # one classical Gram-Schmidt pass over the (p, z) pair: two inner products, two updates
+    coefficients = basis @ x
+    orthogonalise_time = 2 * (kernel_time(np.dot, basis, x) + kernel_time(np.dot, basis.T, coefficients))
+    step = solve_time + product_time + orthogonalise_time
+    return {"steps": steps, "runs": len(built), "solve": solve_time, "products": product_time,
+            "orthogonalise": orthogonalise_time, "step": step, "floor": steps * step}
+
+
 def run_subprocess_timed(code: str):
     start = time.perf_counter()
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
@@ -367,6 +413,18 @@ def main(argv=None) -> int:
                  fmt_time(t_pyb) if t_pyb else f"not available ({pyb_reason})",
                  f"pybmodes / symblade = {t_pyb / t_solve:.2f}" if t_pyb else "n/a", "pybmodes / symblade >= 20",
                  (t_pyb / t_solve >= 20) if t_pyb else None))
+    floor = lanczos_floor(blade)
+    budget = f"{fmt_time(t_pyb / 20)} (pybmodes / 20)" if t_pyb else "n/a"
+    say(f"    Lanczos operator applications in (a): {floor['steps']} in {floor['runs']} calls; "
+        f"one costs at least {fmt_time(floor['step'])} (K solve {fmt_time(floor['solve'])}, "
+        f"band products {fmt_time(floor['products'])}, one Gram-Schmidt pass at half the final "
+        f"basis {fmt_time(floor['orthogonalise'])}): {fmt_time(floor['floor'])} of kernels alone; "
+        f"the 20x budget is {budget}")
+    rows.append(("(a'') the Lanczos kernels of (a) alone (a lower bound of its time)",
+                 fmt_time(floor["floor"]), "20x budget of (a)", budget,
+                 f"{floor['steps']} operator applications x {fmt_time(floor['step'])} (K solve "
+                 f"{fmt_time(floor['solve'])}, band products {fmt_time(floor['products'])}, "
+                 f"Gram-Schmidt {fmt_time(floor['orthogonalise'])})", "-", None))
 
     # ---------------- (a') the same solve with the BLAS library's default threads
     say("\n(a') the solve of (a) in fresh processes: BLAS limited to 1 thread vs the library's "
@@ -436,11 +494,23 @@ def main(argv=None) -> int:
     if per_pyb_fan:
         say(f"    time ratio pybmodes / symblade per point: {per_pyb_fan / per_fan:.2f} "
             "(pybmodes without Coriolis terms)")
-    rows.append(("(b) fan diagram, 71 speeds, 13 branches, per point", fmt_time(per_fan),
+    t_fan_one, _, fan_one = timed(lambda: fan_diagram(blade, FAN_SPEEDS, N_ELEMENTS, FAN_MODES,
+                                                      progress=False, threads=1),
+                                  fan_repeats, warmup=0)
+    identical = np.array_equal(fan_one.frequencies_hz, fan.frequencies_hz)
+    say(f"    symblade on one thread: {fmt_time(t_fan_one / len(FAN_SPEEDS))} per point; "
+        f"identical branches: {identical}")
+    rows.append(("(b) fan diagram, 71 speeds, 13 branches, per point "
+                 f"(fan_diagram's default {THREADS} threads)", fmt_time(per_fan),
                  "pybmodes campbell_sweep per point (no Coriolis)",
                  fmt_time(per_pyb_fan) if per_pyb_fan else "not available",
                  f"pybmodes / symblade = {per_pyb_fan / per_fan:.2f}" if per_pyb_fan else "n/a", "pybmodes / symblade >= 20",
                  (per_pyb_fan / per_fan >= 20) if per_pyb_fan else None))
+    rows.append(("(b') the fan of (b) on one thread (threads=1), per point",
+                 fmt_time(t_fan_one / len(FAN_SPEEDS)), f"(b), {THREADS} threads", fmt_time(per_fan),
+                 f"one / {THREADS} threads = {t_fan_one / t_fan:.2f}; identical branches: {identical}"
+                 + (f"; pybmodes / symblade = {per_pyb_fan * len(FAN_SPEEDS) / t_fan_one:.2f}"
+                    if per_pyb_fan else ""), "-", None))
 
     # ---------------- (c) sparse solver vs dense eig of the 2N pencil
     say(f"\n(c) solve_gyroscopic(method='sparse') vs dense scipy.linalg.eig of the 2N pencil, "
