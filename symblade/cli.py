@@ -5,6 +5,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from .threads import THREADS
+
 
 def _generate(args) -> int:
     from . import codegen
@@ -63,7 +65,7 @@ def _fan(args) -> int:
         blade = read_blade(args.blade)
         speeds = np.linspace(args.start, args.to, args.steps)
         fan = fan_diagram(blade, speeds, args.elements, args.modes, order=args.order,
-                          mac_threshold=args.mac_threshold)
+                          mac_threshold=args.mac_threshold, threads=args.threads)
     except (BladeFileError, ValueError) as error:
         print(f"symblade fan: {error}", file=sys.stderr)
         return 2
@@ -174,6 +176,8 @@ def build_parser() -> argparse.ArgumentParser:
     fan.add_argument("--order", type=int, default=3, help="axial/twist polynomial degree (1-3)")
     fan.add_argument("--mac-threshold", type=float, default=0.9,
                      help="least MAC accepted between steps before the step is halved (default 0.9)")
+    fan.add_argument("--threads", type=int, default=THREADS,
+                     help=f"threads solving the requested speeds (default {THREADS})")
     fan.add_argument("--plot", default=None, help="write the fan diagram to this PNG file")
     fan.add_argument("--csv", default=None, help="write the tracked branches to this CSV file")
     fan.add_argument("--netcdf", default=None, help="write the tracked branches as NetCDF (xarray)")

@@ -92,9 +92,11 @@ def test_csv_round_trip(fans, tmp_path):
 def test_fan_command_writes_plot_and_csv(tmp_path, capsys):
     png, table = tmp_path / "fan.png", tmp_path / "fan.csv"
     code = main(["fan", str(example_blade_path("IV")), "--to", "7", "--steps", "8", "--modes", "4",
-                 "--elements", "16", "--plot", str(png), "--csv", str(table)])
+                 "--elements", "16", "--threads", "1", "--plot", str(png), "--csv", str(table)])
     assert code == 0 and png.stat().st_size > 10000 and table.exists()
     assert "1.YY" in capsys.readouterr().out
+    code = main(["fan", str(example_blade_path("IV")), "--steps", "8", "--threads", "0"])
+    assert code != 0 and "threads must be a positive integer, got 0" in capsys.readouterr().err
 
 
 def test_bad_speeds_are_rejected():
