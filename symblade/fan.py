@@ -13,9 +13,8 @@ from __future__ import annotations
 import csv
 import sys
 import warnings
-from dataclasses import dataclass, field
-
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -118,7 +117,7 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
         raise ValueError("rotor_speeds_hz must be strictly increasing")
     if not 0 < mac_threshold < 1:
         raise ValueError(f"mac_threshold must lie in (0, 1), got {mac_threshold!r}")
-    if not isinstance(threads, (int, np.integer)) or threads < 1:
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
         raise ValueError(f"threads must be a positive integer, got {threads!r}")
     matrices = assemble(blade, n_elements, order)
     weight = matrices.Ms
