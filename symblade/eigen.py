@@ -10,7 +10,10 @@ real arithmetic on an equivalent skew-adjoint operator that needs only solves wi
 accurate on fine meshes.  Given approximate modes that include every wanted one (a coarse mesh's,
 symblade.nested), block Krylov steps from them (symblade.block_krylov) take the place of the
 Lanczos run.  If K is not positive definite (divergence), a general dense solver takes over with
-a warning, and says so if modes grow.
+a warning, and says so if modes grow.  That no mode below the highest one found is missing
+(a single Krylov sequence finds one vector of a multiple eigenvalue) is checked by Sylvester's
+inertia of ``K - w^2 M + i w G`` on small systems (frequencies_below), by a probe run in the
+complement of the converged modes on large ones.
 """
 from __future__ import annotations
 
@@ -110,8 +113,38 @@ def solve_sparse(M, G, K, n_modes: int, tol: float = 1e-7, chain_factors=None,
             return _finish(1.0 / inverse_omega, q, M, "sparse-block-krylov")
         except block_krylov.NotConverged:
             pass  # the start was not good enough: the method that needs none
-    inverse_omega, q = lanczos.lowest_modes(stiffness, G.upper, mass_factor, n_modes, tol)
+    count_below = None
+    if K.shape[0] <= INERTIA_DOFS:
+        K_band = as_band(K, False)
+
+        def count_below(omega):
+            return frequencies_below(M, G, K_band, omega)
+
+    inverse_omega, q = lanczos.lowest_modes(stiffness, G.upper, mass_factor, n_modes, tol,
+                                            count_below)
     return _finish(1.0 / inverse_omega, q, M, "sparse-lanczos")
+
+
+# The count of frequencies factorises Q(sigma) in the coordinates K is given in; for a blade's
+# nodal K, whose condition number grows as n^4, up to this many DOFs (512 elements of order 3):
+# beyond, the Lanczos solver's probe run checks that no mode is missing.
+INERTIA_DOFS = 5120
+# A pivot smaller than this (relative to the largest diagonal entry) makes a count unreliable.
+INERTIA_PIVOT = 1e-12
+
+
+def frequencies_below(M, G, K, omega: float):
+    """The number of eigenfrequencies in (0, omega) of M q'' + G q' + K q = 0 (K, M positive
+    definite), or None if the factorisation cannot tell.
+
+    With x = (q, omega q) the problem is the definite pencil ``A x = omega B x``, A = diag(K, M),
+    B = [[-iG, M], [M, 0]]; the Schur complement of ``B - A / sigma`` on its lower block is
+    ``-Q(sigma) / sigma`` with the Hermitian ``Q(sigma) = K - sigma^2 M + i sigma G``, so by
+    Sylvester's law of inertia the count is the number of negative eigenvalues of Q(sigma),
+    read off an LDL^H factorisation of its band (symblade.banded.quadratic_inertia)."""
+    M, G, K = as_band(M, False), as_band(G, True), as_band(K, False)
+    negative, smallest = banded.quadratic_inertia(K.upper, M.upper, G.upper, omega)
+    return int(negative) if smallest > INERTIA_PIVOT else None
 
 
 def _refine(stiffness, gyroscopic, mass_factor, start, n_modes, tol, max_blocks=4):

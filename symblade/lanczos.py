@@ -27,7 +27,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import chain
-from .banded import add_band_product, solve_upper, solve_upper_transposed, upper_product, upper_transposed_product
+from .banded import solve_upper, solve_upper_transposed
 
 BAND, CHAIN = 0, 1  # how K^-1 is applied
 
@@ -42,6 +42,29 @@ def stiffness_solve(stiffness, load, out, work):
         solve_upper(band_factor, work, out)
     else:
         chain.solve(cholesky, coupling, lengths, load, out)
+
+
+@numba.njit(cache=True, nogil=True)
+def _apply(mass_factor, gyroscopic, a, z, w_p, w_z):
+    """(w_p, w_z) = (-(G a + Um^T z), Um a) in one pass over the bands' rows (G skew, from its
+    strict upper band)."""
+    n, mass_width = mass_factor.shape
+    gyroscopic_width = gyroscopic.shape[1]
+    w_p[:] = 0.0
+    for i in range(n):
+        z_i, a_i = z[i], a[i]
+        mass_part = 0.0
+        for d in range(min(mass_width, n - i)):
+            value = mass_factor[i, d]
+            mass_part += value * a[i + d]
+            w_p[i + d] -= value * z_i
+        gyroscopic_part = 0.0
+        for d in range(1, min(gyroscopic_width, n - i)):
+            value = gyroscopic[i, d]
+            gyroscopic_part += value * a[i + d]
+            w_p[i + d] += value * a_i
+        w_z[i] = mass_part
+        w_p[i] -= gyroscopic_part
 
 
 @numba.njit(cache=True, nogil=True)
@@ -65,10 +88,7 @@ def lanczos_steps(stiffness, gyroscopic, mass_factor, locked, basis, beta, start
     w_p, w_z, w_a, work = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     for j in range(start - 1, stop - 1):
         a = basis_a[j]
-        upper_transposed_product(mass_factor, basis_z[j], w_p)
-        add_band_product(gyroscopic, -1.0, a, w_p)  # G skew, from its strict upper band
-        w_p *= -1.0  # w_p = -(G a + Um^T z)
-        upper_product(mass_factor, a, w_z)
+        _apply(mass_factor, gyroscopic, a, basis_z[j], w_p, w_z)
         if j > 0:
             w_p += beta[j - 1] * basis_p[j - 1]
             w_z += beta[j - 1] * basis_z[j - 1]
@@ -128,8 +148,8 @@ def _krylov_run(operator, locked, n_modes, tol, rng, max_steps=None):
     """Largest n_modes Ritz pairs restricted to the complement of ``locked``.
 
     Runs until all are converged (``max_steps`` None) or for ``max_steps`` steps.  Returns
-    (values descending, Ritz vectors as a (p, z, a) triple of (n, n_modes) complex arrays,
-    converged)."""
+    (values descending, ritz, converged), ``ritz(part)`` giving the Ritz vectors' part 0, 1 or
+    2 (p, z or a) as an (n, n_modes) complex array, each built only when asked for."""
     stiffness, _, _ = operator
     n = locked[0].shape[1]
     # the Krylov space, capped: 18 modes of a blade converge in about 80 steps, and a basis
@@ -160,8 +180,11 @@ def _krylov_run(operator, locked, n_modes, tol, rng, max_steps=None):
         steps = min(available - available % 2, steps + 2 * max(2, steps // 16))
     # Ritz vectors Q D s with D = diag(i^j): even rows real, odd rows imaginary
     signs = np.where(np.arange(m) % 4 < 2, 1.0, -1.0)[:, None] * vectors
-    ritz = tuple(rows[0:m:2].T @ signs[0::2] + 1j * (rows[1:m:2].T @ signs[1::2])
-                 for rows in basis)
+
+    def ritz(part):
+        rows = basis[part]
+        return rows[0:m:2].T @ signs[0::2] + 1j * (rows[1:m:2].T @ signs[1::2])
+
     return values, ritz, converged
 
 
@@ -179,20 +202,33 @@ def _orthonormalised(columns, locked):
     return tuple(np.ascontiguousarray(part.T) for part in (p, z, a))
 
 
-def lowest_modes(stiffness, gyroscopic, mass_factor, n_modes: int, tol: float = 1e-7):
+# The count of frequencies is taken just above the highest one found: a frequency within this
+# (relative) distance above it sends the solver to the probe run, which is merely slower.
+COUNT_MARGIN = 1e-3
+
+
+def lowest_modes(stiffness, gyroscopic, mass_factor, n_modes: int, tol: float = 1e-7,
+                 count_below=None):
     """The n_modes largest 1/omega (descending) with their modes y = K^-1 p (n, n_modes).
 
     ``stiffness``: the tuple of stiffness_solve.  Converged when every wanted pair's residual
     ``beta_m |s_m|`` is at most ``tol`` times its Ritz value: the frequency error is then of
     order tol^2 / (relative gap to the next one), the mode's of order tol.  A single Krylov
     sequence finds one vector of a multiple eigenvalue (a section with equal flap and lag
-    properties at rest); so a second, short run in the complement of the converged modes looks
-    for any 1/omega above the smallest one found, and such modes are converged and merged until
-    none is left.  Raises RuntimeError if the Krylov space is exhausted first."""
+    properties at rest).  ``count_below(omega)``, if given, returns the number of frequencies in
+    (0, omega) or None if it cannot tell (symblade.eigen: Sylvester's inertia); when it counts
+    exactly the modes found below (1 + COUNT_MARGIN) times the highest, none is missing.
+    Otherwise a second, short run in the complement of the converged modes looks for any
+    1/omega above the smallest one found, and such modes are converged and merged until none
+    is left.  Raises RuntimeError if the Krylov space is exhausted first."""
     operator = (stiffness, gyroscopic, mass_factor)
     rng = np.random.default_rng(20261212)  # deterministic results
     n = mass_factor.shape[0]
-    values, ritz, converged = _krylov_run(operator, _empty_triple(0, n), n_modes, tol, rng)
+    values, ritz_of, converged = _krylov_run(operator, _empty_triple(0, n), n_modes, tol, rng)
+    if converged and count_below is not None and \
+            count_below((1.0 + COUNT_MARGIN) / values[-1]) == n_modes:
+        return values, ritz_of(2)
+    ritz = tuple(ritz_of(part) for part in range(3))
     while converged:
         locked = _orthonormalised(tuple(np.column_stack([part.real, part.imag]) for part in ritz),
                                   _empty_triple(0, n))
@@ -201,7 +237,8 @@ def lowest_modes(stiffness, gyroscopic, mass_factor, n_modes: int, tol: float = 
         probe, _, _ = _krylov_run(operator, locked, 1, tol, rng, max_steps=max(8, n_modes))
         if probe[0] <= values[-1] * (1.0 + tol):
             return values, ritz[2]
-        extra, extra_ritz, converged = _krylov_run(operator, locked, n_modes, tol, rng)
+        extra, extra_ritz_of, converged = _krylov_run(operator, locked, n_modes, tol, rng)
+        extra_ritz = tuple(extra_ritz_of(part) for part in range(3))
         merged = np.argsort(np.concatenate([values, extra]))[::-1][:n_modes]
         values = np.concatenate([values, extra])[merged]
         ritz = tuple(np.column_stack([old, new])[:, merged] for old, new in zip(ritz, extra_ritz))

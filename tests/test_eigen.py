@@ -11,6 +11,7 @@ import symblade
 from symblade import banded, chain, eigen
 from symblade.assembly import assemble
 from symblade.banded import BandMatrix
+from symblade.solve import system_matrices
 
 
 def banded_spd(n, rng, bandwidth=3):
@@ -94,7 +95,8 @@ def test_fast_path_matches_the_dense_reference_on_the_paper_cases(case):
 
 def test_a_double_eigenvalue_is_found_twice():
     """Equal flap and lag properties at rest: every bending frequency is double.  One Krylov
-    sequence sees a single vector of each pair; the probe in the complement finds the other."""
+    sequence sees a single vector of each pair; the count of frequencies (at 32 elements) finds
+    more than were found, and the probe in the complement finds the others."""
     base = symblade.princeton_blade("I")
     section = dataclasses.replace(base.section, EI_lag=base.section.EI_flap,
                                   mass_inertia_lag=base.section.mass_inertia_flap)
@@ -165,3 +167,52 @@ def test_block_solves_and_products_match_single_vectors():
                               (banded.upper_transposed_product_columns, upper.T @ load)):
         kernel(factor, load, out)
         assert np.allclose(out, reference, rtol=0, atol=1e-13 * np.abs(reference).max())
+
+
+def test_quadratic_inertia_counts_the_negative_eigenvalues():
+    """Of the Hermitian K - w^2 M + i w G for random bands of different widths."""
+    rng = np.random.default_rng(7)
+    n = 60
+
+    def band(width, skew):
+        a = np.triu(rng.standard_normal((n, n)), 1 if skew else 0)
+        a *= np.subtract.outer(np.arange(n), np.arange(n)) >= -width
+        return BandMatrix.from_matrix(a - a.T if skew else a + np.triu(a, 1).T, skew)
+
+    K, M, G = band(4, False), band(2, False), band(3, True)
+    omega = 0.7
+    full = K.toarray() - omega**2 * M.toarray() + 1j * omega * G.toarray()
+    negative, smallest = banded.quadratic_inertia(K.upper, M.upper, G.upper, omega)
+    assert 10 < negative < 50 and negative == np.sum(np.linalg.eigvalsh(full) < 0)
+    assert 0 < smallest < 1
+
+
+def test_frequency_count_follows_the_spectrum():
+    """frequencies_below (Sylvester's inertia of K - w^2 M + i w G) between the frequencies of a
+    general dense solver, for a random gyroscopic system and for the paper's rotating blade."""
+    M, G, K = gyroscopic_system(40, seed=2)
+    blade = system_matrices(assemble(symblade.princeton_blade("IV"), 12), 6.0)
+    for matrices, omegas in (((M, G, K), reference_omegas(M, G, K, 12)),
+                             (blade, 2 * np.pi * symblade.solve(symblade.princeton_blade("IV"), 6.0,
+                                                                12, 12, method="general").frequencies_hz)):
+        between = np.concatenate([[0.5 * omegas[0]], np.sqrt(omegas[:-1] * omegas[1:])])
+        counts = [eigen.frequencies_below(*matrices, omega) for omega in between]
+        assert counts == list(range(len(omegas)))
+
+
+def test_the_frequency_count_replaces_the_probe_and_changes_nothing(monkeypatch):
+    """Up to INERTIA_DOFS the count of frequencies below the highest one found stands in for the
+    Lanczos solver's probe run; both accept the same Krylov run here, bit for bit."""
+    from symblade import lanczos
+
+    runs = []
+    krylov_run = lanczos._krylov_run
+    monkeypatch.setattr(lanczos, "_krylov_run", lambda *a, **k: runs.append(1) or krylov_run(*a, **k))
+    blade = symblade.princeton_blade("IV")
+    counted = symblade.solve(blade, 6.0, 64, 18)
+    assert len(runs) == 1  # no probe run
+    monkeypatch.setattr(eigen, "INERTIA_DOFS", 0)
+    probed = symblade.solve(blade, 6.0, 64, 18)
+    assert len(runs) == 3  # the probe's
+    assert np.array_equal(counted.frequencies_hz, probed.frequencies_hz)
+    assert np.array_equal(counted.vectors, probed.vectors)
