@@ -263,7 +263,8 @@ def profile_one_solve(blade, repeats: int) -> list:
               ("lanczos.py", "lanczos_steps",
                "  Lanczos steps (Numba: K solves, band products, reorthogonalisation)"),
               ("lanczos.py", "_largest_eigenpairs", "  projected problem (bidiagonal SVD)"),
-              ("lanczos.py", "_orthonormalised", "  locking the converged modes for the probe"),
+              ("eigen.py", "frequencies_below",
+               "  count of the frequencies below the highest found (Sylvester's inertia)"),
               ("modes.py", "participation", "modes.participation (energy shares)")]
     rows = []
     for file_part, function, title in wanted:
