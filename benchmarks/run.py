@@ -277,8 +277,8 @@ def profile_one_solve(blade, repeats: int) -> list:
 
 def lanczos_floor(blade) -> dict:
     """What the Lanczos run of one (a) solve costs at least: its operator applications (counted)
-    times the measured cost of the kernels one application needs (a solve with K, three band
-    products, a reorthogonalisation against a basis of half the final size)."""
+    times the measured cost of the kernels one application needs (a solve with K, the pass of
+    three band products, a reorthogonalisation against a basis of half the final size)."""
     from symblade import banded, chain, lanczos
 
     built = []
@@ -310,8 +310,8 @@ def lanczos_floor(blade) -> dict:
         return (time.perf_counter() - start) / repeats
 
     solve_time = kernel_time(chain.solve, cholesky, coupling, lengths, x, out)
-    product_time = (2 * kernel_time(banded.upper_product, mass_factor, x, out)
-                    + kernel_time(banded.add_band_product, gyroscopic.upper, -1.0, x, out))
+    product_time = kernel_time(lanczos._apply, mass_factor, gyroscopic.upper, x, x.copy(), out,
+                               np.empty(n))
     # one classical Gram-Schmidt pass over the (p, z) pair: two inner products, two updates
     coefficients = basis @ x
     orthogonalise_time = 2 * (kernel_time(np.dot, basis, x) + kernel_time(np.dot, basis.T, coefficients))

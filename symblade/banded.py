@@ -103,40 +103,6 @@ def solve_upper_transposed(factor, y, out):
             out[i + d] -= factor[i, d] * value
 
 
-@numba.njit(cache=True, nogil=True)
-def upper_product(factor, x, out):
-    """out = U x."""
-    n, width = factor.shape
-    for i in range(n):
-        total = 0.0
-        for d in range(min(width, n - i)):
-            total += factor[i, d] * x[i + d]
-        out[i] = total
-
-
-@numba.njit(cache=True, nogil=True)
-def upper_transposed_product(factor, x, out):
-    """out = U^T x."""
-    n, width = factor.shape
-    out[:] = 0.0
-    for i in range(n):
-        for d in range(min(width, n - i)):
-            out[i + d] += factor[i, d] * x[i]
-
-
-@numba.njit(cache=True, nogil=True)
-def add_band_product(upper, sign, x, out):
-    """out += A x for a band matrix given by its upper band; sign = +1 symmetric, -1 skew (the
-    diagonal of a skew matrix is zero).  x and out are vectors."""
-    n, width = upper.shape
-    for i in range(n):
-        out[i] += upper[i, 0] * x[i]
-        for d in range(1, min(width, n - i)):
-            value = upper[i, d]
-            out[i] += value * x[i + d]
-            out[i + d] += sign * value * x[i]
-
-
 # All kernels release the GIL (nogil): a coarse mesh's solve runs beside the fine assembly, and
 # the block kernels below take a range of output rows, written as gathers (each row sums its own
 # band) so that two threads can share the rows without adding into the same one.
@@ -196,14 +162,16 @@ def upper_transposed_product_columns(factor, x, out):
 
 
 def add_band_product_columns(upper, sign, x, out):
-    """out += A x for a block of columns x (n, k), C order; see add_band_product."""
+    """out += A x for a block of columns x (n, k), C order; A by its upper band, sign = +1
+    symmetric, -1 skew (the diagonal of a skew matrix is zero)."""
     threads.split(_add_band_product_rows, x.shape[0], x.size, upper, sign, x, out)
 
 
 @numba.njit(cache=True, nogil=True)
 def scatter_elements(element, dof_map, sign, out):
     """Add the upper part of element matrices (n_elements, n, n) into the band ``out``; global
-    indices ``dof_map`` (n_elements, n), -1 for a clamped DOF; sign as in add_band_product."""
+    indices ``dof_map`` (n_elements, n), -1 for a clamped DOF; sign as in
+    add_band_product_columns."""
     n_elements, size = dof_map.shape
     for e in range(n_elements):
         for a in range(size):
