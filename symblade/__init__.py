@@ -15,7 +15,7 @@ from .errors import (InputError, InputFileError, NotConverged, NotPositiveDefini
                      SymbladeError, SymbladeWarning, TheoryError)
 
 _PUBLIC = {
-    "Blade": "fem.blade", "Section": "fem.blade", "SectionTable": "fem.blade",
+    "Blade": "fem.blade", "Section": "fem.blade", "MatrixSection": "fem.matrix_section", "SectionTable": "fem.blade",
     "TipMass": "fem.blade", "Root": "fem.blade", "princeton_blade": "fem.blade",
     "cutting_forces": "fem.prestress", "CuttingForces": "fem.prestress",
     "solve": "analysis.modal", "ModalResult": "analysis.modal",
