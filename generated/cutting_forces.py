@@ -7,14 +7,14 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "36752f9422e7079f"
-BODY_HASH = "5168a76a5ff18fcf"
+THEORY_SOURCE_HASH = "7c36176ea3e21e28"
+BODY_HASH = "d66e561ab02f8653"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')
 
 
 @njit(cache=True)
-def element_cutting_forces(xi, length, radius_start, mass_per_length, EA, EI_flap, EI_lag, GJ, mass_inertia_flap, mass_inertia_lag, eta_M, zeta_M, eta_N, zeta_N, eta_S, zeta_S, pitch, E3_eee, E3_eez, E3_ezz, E3_zzz, E4_eeee, E4_eeez, E4_eezz, E4_ezzz, E4_zzzz, precone, outboard_N_x, outboard_Q_y, outboard_Q_z, outboard_M_x, outboard_M_y, outboard_M_z, out):
+def element_cutting_forces(xi, length, radius_start, C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, outboard_N_x, outboard_Q_y, outboard_Q_z, outboard_M_x, outboard_M_y, outboard_M_z, out):
     """out[:] = resultants at local coordinate xi (0 = element start, 1 = end)."""
     c_5145dbed2d = length**2*mass_per_length
     c_17e6a5e1c0 = (0.5)*c_5145dbed2d
@@ -48,57 +48,65 @@ def element_cutting_forces(xi, length, radius_start, mass_per_length, EA, EI_fla
     c_3cc3f74e8b = c_92a5ebb333**2
     c_e1bdaa4b9d = c_df882887c1*c_f105d58f94
     c_ada13a7973 = c_1d709de30c*c_df882887c1
+    c_4257894e80 = c_3aaf5b0835**2
+    c_590d410cfa = c_3cc3f74e8b*length
+    c_9ffb60432f = c_590d410cfa*mass_product_of_inertia
+    c_03478d89a9 = c_4257894e80*c_9ffb60432f
     c_caf4c6b349 = c_ffbb894657**2
+    c_5e34da151e = c_9ffb60432f*c_caf4c6b349
     c_94a89c90e7 = c_8b11e3941e*zeta_S
     c_ba21c959da = c_94a89c90e7*c_caf4c6b349
-    c_4257894e80 = c_3aaf5b0835**2
     c_9d91252624 = c_4257894e80*c_94a89c90e7
-    c_a35372eef2 = length*mass_inertia_flap
-    c_f303aeebb3 = c_3aaf5b0835*c_3cc3f74e8b
-    c_b84bf6eb17 = c_f303aeebb3*c_ffbb894657
-    c_b162d1a467 = c_a35372eef2*c_b84bf6eb17
+    c_51b2410b67 = c_3aaf5b0835*c_ffbb894657
+    c_361e5ea143 = c_51b2410b67*c_590d410cfa
+    c_aedaf6061c = c_361e5ea143*mass_inertia_flap
     c_c55637775e = c_2031b3942a*eta_S
     c_da86bfe3f9 = c_c55637775e*c_caf4c6b349
     c_22022810cf = c_4257894e80*c_c55637775e
-    c_75824a5793 = length*mass_inertia_lag
-    c_fc7a249944 = c_75824a5793*c_b84bf6eb17
-    c_ff852d0559 = c_8b11e3941e*zeta_M
-    c_8a27801ef5 = c_3cc3f74e8b*c_ff852d0559
-    c_c98f6f3a26 = c_4257894e80*c_8a27801ef5
+    c_ce06e36e06 = c_361e5ea143*mass_inertia_lag
+    c_16a341f0cb = c_4257894e80*c_8b11e3941e
+    c_bd9e0f8ad2 = c_3cc3f74e8b*zeta_M
+    c_fbce194c2b = c_16a341f0cb*c_bd9e0f8ad2
     c_7c43e0bfc9 = c_da86bfe3f9*xi
-    c_d893f385b0 = zeta_M**2
-    c_f9998ad681 = c_b84bf6eb17*c_cc958689eb
-    c_bf2ec09467 = c_d893f385b0*c_f9998ad681
+    c_b6314a0277 = c_cc958689eb*zeta_M**2
+    c_d75a078e3b = c_3cc3f74e8b*c_51b2410b67
+    c_494f8dcd05 = c_b6314a0277*c_d75a078e3b
     c_253aab4927 = c_ffbb894657*eta_S
     c_0557de8298 = c_3aaf5b0835*zeta_M
     c_9cca048d6e = c_9d91252624*xi
-    c_fa5a06a1ab = c_8a27801ef5*c_caf4c6b349
-    c_99dc1fa9a9 = eta_M**2
-    c_19ad576bec = c_99dc1fa9a9*c_f9998ad681
+    c_41e4b6fa92 = c_8b11e3941e*c_caf4c6b349
+    c_e2cf2d48c2 = c_41e4b6fa92*c_bd9e0f8ad2
+    c_d7dbaa09c1 = c_cc958689eb*eta_M**2
+    c_e0eb9e6488 = c_d75a078e3b*c_d7dbaa09c1
     c_d799302438 = c_ffbb894657*eta_M
     c_4cb628ed19 = c_3aaf5b0835*zeta_S
-    c_26dc7867f8 = c_f303aeebb3*eta_S
+    c_5987436770 = c_3aaf5b0835*eta_S
+    c_895209cbb5 = c_3cc3f74e8b*c_5987436770
     c_fe6b0715e2 = c_ffbb894657*zeta_S
     c_d624af297a = c_3cc3f74e8b*c_fe6b0715e2
     c_d45c99ddf2 = length*outboard_Q_z
-    c_5987436770 = c_3aaf5b0835*eta_S
     c_cdbbd6b1b5 = c_df882887c1*length**3*mass_per_length
     c_c847466685 = c_3aaf5b0835*eta_M
     c_f81798955d = c_5145dbed2d*xi
+    c_da10f9a990 = c_c847466685*c_f81798955d
     c_9097c2cf08 = c_ffbb894657*zeta_M
     c_268bf49f71 = c_9097c2cf08*c_f81798955d
-    c_a9a6412f52 = c_f303aeebb3*eta_M
-    c_c285828249 = c_3cc3f74e8b*c_9097c2cf08
+    c_018bebb2c5 = c_17e6a5e1c0*c_3cc3f74e8b
     c_7f243b6c70 = c_318e27e7c6*c_5145dbed2d
+    c_b297c67d50 = c_df882887c1*length
+    c_b899f8eb9e = c_b297c67d50*c_caf4c6b349
+    c_ca5ccad969 = c_b899f8eb9e*mass_inertia_flap
+    c_b1a1b8d28c = c_4257894e80*c_b297c67d50
+    c_e048db6038 = c_b1a1b8d28c*mass_inertia_lag
+    c_bd71abe0f9 = c_3cc3f74e8b*c_df31337cd0
+    c_89735e7b6d = c_d7dbaa09c1*c_df882887c1
+    c_fc373e7910 = c_4257894e80*c_89735e7b6d
     c_c4f9a17568 = c_caf4c6b349*c_df882887c1
-    c_8c1770a790 = c_a35372eef2*c_c4f9a17568
-    c_b81d2ae6e4 = c_4257894e80*c_df882887c1
-    c_eb30a53703 = c_75824a5793*c_b81d2ae6e4
-    c_acd03ca4be = c_99dc1fa9a9*c_cc958689eb
-    c_54e2252ef9 = c_acd03ca4be*c_b81d2ae6e4
-    c_dac2a5b665 = c_cc958689eb*c_d893f385b0
-    c_16eb414878 = c_c4f9a17568*c_dac2a5b665
-    c_ca416bbcec = c_8b11e3941e*c_b81d2ae6e4*eta_S
+    c_89049fe694 = c_b6314a0277*c_c4f9a17568
+    c_91296a46dc = c_51b2410b67*c_b297c67d50
+    c_85261d65fa = 2*c_91296a46dc*mass_product_of_inertia
+    c_027bdf23a4 = c_16a341f0cb*c_df882887c1
+    c_b277922a99 = c_027bdf23a4*eta_S
     c_093451b34b = c_2031b3942a*c_c4f9a17568*zeta_S
     c_731c7b98eb = c_76a1016679*c_df882887c1
     c_19df8de9cf = c_c2dbe0a826*c_df882887c1
@@ -106,19 +114,20 @@ def element_cutting_forces(xi, length, radius_start, mass_per_length, EA, EI_fla
     c_93bc077dfc = c_df882887c1*c_e5955f7214
     c_e2fff4d2c7 = c_73e2c8140a*c_df882887c1
     c_4433089df7 = length*outboard_Q_y
-    c_260dbd99e3 = c_3aaf5b0835*c_df882887c1*c_ffbb894657
-    c_f8a30f4541 = c_260dbd99e3*c_75824a5793
-    c_8bbb847ea9 = c_260dbd99e3*c_a35372eef2
-    c_ee65639cbe = c_c4f9a17568*c_ff852d0559
-    c_1818052ebf = c_260dbd99e3*c_acd03ca4be
-    c_9d5a76b995 = c_b81d2ae6e4*c_ff852d0559
-    c_81ad8847f4 = c_260dbd99e3*c_dac2a5b665
+    c_1989892e12 = c_b899f8eb9e*mass_product_of_inertia
+    c_d6d1f5e6c5 = c_b1a1b8d28c*mass_product_of_inertia
+    c_cd0eb79f07 = c_91296a46dc*mass_inertia_lag
+    c_e024e025c9 = c_91296a46dc*mass_inertia_flap
+    c_ddd8a3801a = c_41e4b6fa92*c_df882887c1*zeta_M
+    c_7baa6f1aee = c_51b2410b67*c_89735e7b6d
+    c_c8e3853f1a = c_027bdf23a4*zeta_M
+    c_11e0269455 = c_51b2410b67*c_b6314a0277*c_df882887c1
     out[0] = c_17e6a5e1c0 - c_1d709de30c + c_58bc01c6d6 - c_5fde282b9d + c_7fb9d04804 + c_871e066db9*c_df882887c1 - c_9d64eea2bc*c_df882887c1 - c_b39a7f3069 - c_be00fb1f84*c_df882887c1 - c_df31337cd0 + c_df882887c1*c_e0f5f3ba9a + c_f105d58f94 + outboard_N_x
     out[1] = c_73e2c8140a + c_76a1016679 - c_c2dbe0a826 - c_e5955f7214 + outboard_Q_y
     out[2] = -c_2e09a288af + c_3cc3f74e8b*c_871e066db9 - c_3cc3f74e8b*c_9d64eea2bc - c_3cc3f74e8b*c_be00fb1f84 + c_3cc3f74e8b*c_e0f5f3ba9a + c_81feb318ac - c_871e066db9 + c_9d64eea2bc + c_ada13a7973 + c_be00fb1f84 - c_e0f5f3ba9a - c_e1bdaa4b9d + outboard_Q_z
-    out[3] = c_0557de8298*c_2e09a288af - c_0557de8298*c_81feb318ac - c_0557de8298*c_ada13a7973 + c_0557de8298*c_e1bdaa4b9d + c_19ad576bec*xi - c_19ad576bec + c_22022810cf*xi - c_22022810cf + c_253aab4927*c_2e09a288af - c_253aab4927*c_81feb318ac - c_253aab4927*c_ada13a7973 + c_253aab4927*c_e1bdaa4b9d + c_26dc7867f8*c_76a1016679 - c_26dc7867f8*c_e5955f7214 - c_2e09a288af*c_4cb628ed19 - c_2e09a288af*c_d799302438 - c_3cc3f74e8b*c_7c43e0bfc9 + c_3cc3f74e8b*c_9cca048d6e - c_3cc3f74e8b*c_9d91252624 + c_3cc3f74e8b*c_da86bfe3f9 + c_4cb628ed19*c_81feb318ac + c_4cb628ed19*c_ada13a7973 - c_4cb628ed19*c_e1bdaa4b9d + c_73e2c8140a*c_d624af297a + c_7c43e0bfc9 + c_81feb318ac*c_d799302438 - c_9cca048d6e + c_9d91252624 + c_ada13a7973*c_d799302438 - c_b162d1a467*xi + c_b162d1a467 - c_ba21c959da*xi + c_ba21c959da - c_bf2ec09467*xi + c_bf2ec09467 - c_c2dbe0a826*c_d624af297a - c_c98f6f3a26*xi + c_c98f6f3a26 - c_d799302438*c_e1bdaa4b9d - c_da86bfe3f9 + c_fa5a06a1ab*xi - c_fa5a06a1ab + c_fc7a249944*xi - c_fc7a249944 + outboard_M_x
-    out[4] = -c_093451b34b*xi + c_093451b34b + c_16eb414878*xi - c_16eb414878 - c_17e6a5e1c0*c_5987436770 + c_17e6a5e1c0*c_a9a6412f52 + c_17e6a5e1c0*c_c285828249 - c_17e6a5e1c0*c_fe6b0715e2 + c_19df8de9cf*c_253aab4927 + c_1d709de30c*c_5987436770 - c_1d709de30c*c_9097c2cf08 - c_1d709de30c*c_c847466685 + c_1d709de30c*c_fe6b0715e2 - c_253aab4927*c_e2fff4d2c7 - c_268bf49f71*c_3cc3f74e8b + c_268bf49f71 + c_2e09a288af*radius_start + c_4cb628ed19*c_731c7b98eb - c_4cb628ed19*c_93bc077dfc + c_54e2252ef9*xi - c_54e2252ef9 - c_58bc01c6d6*c_5987436770 + c_58bc01c6d6*c_9097c2cf08 + c_58bc01c6d6*c_c847466685 - c_58bc01c6d6*c_fe6b0715e2 + c_5987436770*c_5fde282b9d - c_5987436770*c_7fb9d04804 + c_5987436770*c_b39a7f3069 + c_5987436770*c_df31337cd0 - c_5987436770*c_f105d58f94 - c_5fde282b9d*c_9097c2cf08 - c_5fde282b9d*c_c847466685 + c_5fde282b9d*c_fe6b0715e2 - c_731c7b98eb*c_950eb94030 - c_7f243b6c70*c_9097c2cf08 - c_7f243b6c70*c_c847466685 + c_7fb9d04804*c_9097c2cf08 + c_7fb9d04804*c_c847466685 - c_7fb9d04804*c_fe6b0715e2 + c_81feb318ac*radius_start + c_8c1770a790*xi - c_8c1770a790 - c_9097c2cf08*c_b39a7f3069 + c_9097c2cf08*c_f105d58f94 + c_93bc077dfc*c_950eb94030 + c_a9a6412f52*c_df31337cd0 - c_a9a6412f52*c_f81798955d - c_b39a7f3069*c_c847466685 + c_b39a7f3069*c_fe6b0715e2 + c_c285828249*c_df31337cd0 + c_c847466685*c_f105d58f94 + c_c847466685*c_f81798955d - c_ca416bbcec*xi + c_ca416bbcec + (0.16666666666666666)*c_cdbbd6b1b5*xi**3 - 0.5*c_cdbbd6b1b5*xi + (0.3333333333333333)*c_cdbbd6b1b5 + c_d45c99ddf2*xi - c_d45c99ddf2 + c_df31337cd0*c_fe6b0715e2 - c_df882887c1*c_f81798955d*radius_start + c_eb30a53703*xi - c_eb30a53703 - c_f105d58f94*c_fe6b0715e2 + outboard_M_y
-    out[5] = -c_0557de8298*c_1d709de30c + c_0557de8298*c_58bc01c6d6 - c_0557de8298*c_5fde282b9d - c_0557de8298*c_7f243b6c70 + c_0557de8298*c_7fb9d04804 - c_0557de8298*c_b39a7f3069 + c_0557de8298*c_f105d58f94 + c_0557de8298*c_f81798955d + c_17e6a5e1c0*c_253aab4927 - c_17e6a5e1c0*c_4cb628ed19 - c_1818052ebf*xi + c_1818052ebf + c_19df8de9cf*c_fe6b0715e2 - c_1d709de30c*c_253aab4927 + c_1d709de30c*c_4cb628ed19 + c_1d709de30c*c_d799302438 + c_253aab4927*c_58bc01c6d6 - c_253aab4927*c_5fde282b9d + c_253aab4927*c_7fb9d04804 - c_253aab4927*c_b39a7f3069 - c_253aab4927*c_df31337cd0 + c_253aab4927*c_f105d58f94 - c_4433089df7*xi + c_4433089df7 - c_4cb628ed19*c_58bc01c6d6 + c_4cb628ed19*c_5fde282b9d - c_4cb628ed19*c_7fb9d04804 + c_4cb628ed19*c_b39a7f3069 + c_4cb628ed19*c_df31337cd0 - c_4cb628ed19*c_f105d58f94 - c_58bc01c6d6*c_d799302438 - c_5987436770*c_731c7b98eb + c_5987436770*c_93bc077dfc + c_5fde282b9d*c_d799302438 + c_7c43e0bfc9*c_df882887c1 + c_7f243b6c70*c_d799302438 - c_7fb9d04804*c_d799302438 + c_81ad8847f4*xi - c_81ad8847f4 + c_8bbb847ea9*xi - c_8bbb847ea9 - c_9cca048d6e*c_df882887c1 + c_9d5a76b995*xi - c_9d5a76b995 + c_9d91252624*c_df882887c1 + c_b39a7f3069*c_d799302438 - c_d799302438*c_f105d58f94 - c_d799302438*c_f81798955d - c_da86bfe3f9*c_df882887c1 - c_e2fff4d2c7*c_fe6b0715e2 - c_ee65639cbe*xi + c_ee65639cbe - c_f8a30f4541*xi + c_f8a30f4541 + outboard_M_z
+    out[3] = -c_03478d89a9*xi + c_03478d89a9 + c_0557de8298*c_2e09a288af - c_0557de8298*c_81feb318ac - c_0557de8298*c_ada13a7973 + c_0557de8298*c_e1bdaa4b9d + c_22022810cf*xi - c_22022810cf + c_253aab4927*c_2e09a288af - c_253aab4927*c_81feb318ac - c_253aab4927*c_ada13a7973 + c_253aab4927*c_e1bdaa4b9d - c_2e09a288af*c_4cb628ed19 - c_2e09a288af*c_d799302438 - c_3cc3f74e8b*c_7c43e0bfc9 + c_3cc3f74e8b*c_9cca048d6e - c_3cc3f74e8b*c_9d91252624 + c_3cc3f74e8b*c_da86bfe3f9 - c_494f8dcd05*xi + c_494f8dcd05 + c_4cb628ed19*c_81feb318ac + c_4cb628ed19*c_ada13a7973 - c_4cb628ed19*c_e1bdaa4b9d + c_5e34da151e*xi - c_5e34da151e + c_73e2c8140a*c_d624af297a + c_76a1016679*c_895209cbb5 + c_7c43e0bfc9 + c_81feb318ac*c_d799302438 - c_895209cbb5*c_e5955f7214 - c_9cca048d6e + c_9d91252624 + c_ada13a7973*c_d799302438 - c_aedaf6061c*xi + c_aedaf6061c - c_ba21c959da*xi + c_ba21c959da - c_c2dbe0a826*c_d624af297a + c_ce06e36e06*xi - c_ce06e36e06 - c_d799302438*c_e1bdaa4b9d - c_da86bfe3f9 + c_e0eb9e6488*xi - c_e0eb9e6488 + c_e2cf2d48c2*xi - c_e2cf2d48c2 - c_fbce194c2b*xi + c_fbce194c2b + outboard_M_x
+    out[4] = c_018bebb2c5*c_9097c2cf08 + c_018bebb2c5*c_c847466685 - c_093451b34b*xi + c_093451b34b - c_17e6a5e1c0*c_5987436770 - c_17e6a5e1c0*c_fe6b0715e2 + c_19df8de9cf*c_253aab4927 + c_1d709de30c*c_5987436770 - c_1d709de30c*c_9097c2cf08 - c_1d709de30c*c_c847466685 + c_1d709de30c*c_fe6b0715e2 - c_253aab4927*c_e2fff4d2c7 - c_268bf49f71*c_3cc3f74e8b + c_268bf49f71 + c_2e09a288af*radius_start - c_3cc3f74e8b*c_da10f9a990 + c_4cb628ed19*c_731c7b98eb - c_4cb628ed19*c_93bc077dfc - c_58bc01c6d6*c_5987436770 + c_58bc01c6d6*c_9097c2cf08 + c_58bc01c6d6*c_c847466685 - c_58bc01c6d6*c_fe6b0715e2 + c_5987436770*c_5fde282b9d - c_5987436770*c_7fb9d04804 + c_5987436770*c_b39a7f3069 + c_5987436770*c_df31337cd0 - c_5987436770*c_f105d58f94 - c_5fde282b9d*c_9097c2cf08 - c_5fde282b9d*c_c847466685 + c_5fde282b9d*c_fe6b0715e2 - c_731c7b98eb*c_950eb94030 - c_7f243b6c70*c_9097c2cf08 - c_7f243b6c70*c_c847466685 + c_7fb9d04804*c_9097c2cf08 + c_7fb9d04804*c_c847466685 - c_7fb9d04804*c_fe6b0715e2 + c_81feb318ac*radius_start + c_85261d65fa*xi - c_85261d65fa + c_89049fe694*xi - c_89049fe694 - c_9097c2cf08*c_b39a7f3069 + c_9097c2cf08*c_bd71abe0f9 + c_9097c2cf08*c_f105d58f94 + c_93bc077dfc*c_950eb94030 - c_b277922a99*xi + c_b277922a99 - c_b39a7f3069*c_c847466685 + c_b39a7f3069*c_fe6b0715e2 + c_bd71abe0f9*c_c847466685 + c_c847466685*c_f105d58f94 + c_ca5ccad969*xi - c_ca5ccad969 + (0.16666666666666666)*c_cdbbd6b1b5*xi**3 - 0.5*c_cdbbd6b1b5*xi + (0.3333333333333333)*c_cdbbd6b1b5 + c_d45c99ddf2*xi - c_d45c99ddf2 + c_da10f9a990 + c_df31337cd0*c_fe6b0715e2 - c_df882887c1*c_f81798955d*radius_start + c_e048db6038*xi - c_e048db6038 - c_f105d58f94*c_fe6b0715e2 + c_fc373e7910*xi - c_fc373e7910 + outboard_M_y
+    out[5] = -c_0557de8298*c_1d709de30c + c_0557de8298*c_58bc01c6d6 - c_0557de8298*c_5fde282b9d - c_0557de8298*c_7f243b6c70 + c_0557de8298*c_7fb9d04804 - c_0557de8298*c_b39a7f3069 + c_0557de8298*c_f105d58f94 + c_0557de8298*c_f81798955d + c_11e0269455*xi - c_11e0269455 + c_17e6a5e1c0*c_253aab4927 - c_17e6a5e1c0*c_4cb628ed19 - c_1989892e12*xi + c_1989892e12 + c_19df8de9cf*c_fe6b0715e2 - c_1d709de30c*c_253aab4927 + c_1d709de30c*c_4cb628ed19 + c_1d709de30c*c_d799302438 + c_253aab4927*c_58bc01c6d6 - c_253aab4927*c_5fde282b9d + c_253aab4927*c_7fb9d04804 - c_253aab4927*c_b39a7f3069 - c_253aab4927*c_df31337cd0 + c_253aab4927*c_f105d58f94 - c_4433089df7*xi + c_4433089df7 - c_4cb628ed19*c_58bc01c6d6 + c_4cb628ed19*c_5fde282b9d - c_4cb628ed19*c_7fb9d04804 + c_4cb628ed19*c_b39a7f3069 + c_4cb628ed19*c_df31337cd0 - c_4cb628ed19*c_f105d58f94 - c_58bc01c6d6*c_d799302438 - c_5987436770*c_731c7b98eb + c_5987436770*c_93bc077dfc + c_5fde282b9d*c_d799302438 - c_7baa6f1aee*xi + c_7baa6f1aee + c_7c43e0bfc9*c_df882887c1 + c_7f243b6c70*c_d799302438 - c_7fb9d04804*c_d799302438 - c_9cca048d6e*c_df882887c1 + c_9d91252624*c_df882887c1 + c_b39a7f3069*c_d799302438 + c_c8e3853f1a*xi - c_c8e3853f1a - c_cd0eb79f07*xi + c_cd0eb79f07 + c_d6d1f5e6c5*xi - c_d6d1f5e6c5 - c_d799302438*c_f105d58f94 - c_d799302438*c_f81798955d - c_da86bfe3f9*c_df882887c1 - c_ddd8a3801a*xi + c_ddd8a3801a + c_e024e025c9*xi - c_e024e025c9 - c_e2fff4d2c7*c_fe6b0715e2 + outboard_M_z
 
 
 @njit(cache=True)
@@ -130,5 +139,5 @@ def fill_outboard_resultants(parameters, tip):
     outboard = tip.copy()
     for e in range(parameters.shape[0] - 1, -1, -1):  # statically determinate: tip first
         p = parameters[e]
-        p[26:32] = outboard
-        element_cutting_forces(0.0, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], outboard)
+        p[39:45] = outboard
+        element_cutting_forces(0.0, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], outboard)

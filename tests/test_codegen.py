@@ -48,8 +48,8 @@ def test_comments_and_docstrings_are_no_theory_change(tmp_path):
         sources.append(copy)
     assert fingerprint.theory_source_hash(sources) == fingerprint.theory_source_hash()
     energies = tmp_path / "theory" / "energies.py"
-    energies.write_text(energies.read_text().replace("kin.GJ * kappa1[0] ** 2 / 2",
-                                                     "kin.GJ * kappa1[0] ** 2 / 3"))
+    energies.write_text(energies.read_text().replace("k**2 * twist**2 * ep4 / 2",
+                                                     "k**2 * twist**2 * ep4 / 3"))
     assert fingerprint.theory_source_hash(sources) != fingerprint.theory_source_hash()
     with pytest.warns(SymbladeWarning, match="symblade generate"):
         assert not kernels.check_theory(sources)
@@ -73,12 +73,13 @@ def test_an_edited_generated_module_is_refused(tmp_path):
 def test_an_undeclared_symbol_is_refused():
     foundation = sp.Symbol("k_foundation")
     with pytest.raises(TheoryError, match="k_foundation"):
-        codegen.check_symbols([kin.EA * kin.du**2 + foundation * kin.w**2],
+        codegen.check_symbols([kin.mass_per_length * kin.du**2 + foundation * kin.w**2],
                               ELEMENT_PARAMETERS + kin.FIELDS, "strain energy")
 
 
 def test_the_strain_fields_are_those_no_rigid_motion_loads():
-    assert strain_fields() == (kin.du, kin.ddv, kin.ddw, kin.dphi)
+    assert strain_fields() == (kin.du, kin.ddv, kin.ddw, kin.dphi, kin.gamma_y, kin.dgamma_y,
+                               kin.gamma_z, kin.dgamma_z)
     assert stiffness_parts() == {"Ks": "deformation", "Kf": "nodal", "Kg": "nodal"}
 
 
@@ -89,7 +90,7 @@ def _random_parameters(rng):
     typical = dict(mass_per_length=30.0, EA=7e8, EI_flap=2e5, EI_lag=3e6, GJ=1.8e5,
                    mass_inertia_flap=0.006, mass_inertia_lag=0.09)
     declarations = kernels.declarations()
-    for constant in (*declarations.SECTION_CONSTANTS, *declarations.BLADE_CONSTANTS):
+    for constant in (*declarations.KERNEL_CONSTANTS, *declarations.BLADE_CONSTANTS):
         for component in constant["components"]:
             values[component] = typical.get(component, 0.2 if constant["rule"] == "real" else 1.0)
     values["precone"] = 0.05

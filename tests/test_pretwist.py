@@ -13,7 +13,7 @@ import pytest
 
 import symblade
 from symblade.fem import kernels
-from symblade.fem.assembly import section_values
+from symblade.fem.sections import kernel_values
 
 CHORD, THICKNESS, LENGTH = 0.1, 0.01, 1.0
 YOUNG, SHEAR, DENSITY = 2.1e11, 8.1e10, 7850.0
@@ -45,12 +45,13 @@ def test_condensed_twist_stiffness_is_chus_thin_strip_result():
     rate = math.radians(TWIST_DEG) / LENGTH
     section = strip()
     module = kernels.station_module()
-    values = dict(section_values(section), twist_rate=rate, radius=1.0,
+    values = dict(kernel_values(section), twist_rate=rate, radius=1.0,
                   **{name: 0.0 for name in ("N_x", "Q_y", "Q_z", "M_x", "M_y", "M_z")})
     arguments = kernels.table(kernels.declarations().STATION_PARAMETERS, values, 1)[0]
-    densities = np.zeros((len(kernels.declarations().OUTPUTS), 10, 10))
+    fields = kernels.declarations().FIELDS
+    densities = np.zeros((len(kernels.declarations().OUTPUTS), len(fields), len(fields)))
     module.density_matrices(*arguments, densities)
-    du, dphi = 1, 9  # positions in the field vector (u, du, v, dv, ddv, w, dw, ddw, phi, dphi)
+    du, dphi = fields.index("du"), fields.index("dphi")
     stiffness = densities[0]
     condensed = stiffness[dphi, dphi] - stiffness[du, dphi] ** 2 / stiffness[du, du]
     chu = section.GJ + rate**2 * YOUNG * (CHORD**5 * THICKNESS + CHORD * THICKNESS**5) / 180

@@ -8,7 +8,8 @@ import pytest
 
 import symblade
 from symblade.fem import kernels
-from symblade.fem.assembly import element_matrices, section_values
+from symblade.fem.assembly import element_matrices
+from symblade.fem.sections import kernel_values
 
 
 def tapered_blade(offsets=True, pitch_deg=10.0):
@@ -50,7 +51,7 @@ def _piecewise_uniform_frequencies(blade, rotor_speed_hz, n_pieces, n_modes):
     previous_shear = None
     for e in range(n_pieces - 1, -1, -1):
         section = interpolated_section(blade.section, (e + 0.5) * h)
-        values = section_values(section)
+        values = kernel_values(section)
         theta = values["pitch"]
         shear = np.array([0.0, values["eta_S"] * math.cos(theta) - values["zeta_S"] * math.sin(theta),
                           values["eta_S"] * math.sin(theta) + values["zeta_S"] * math.cos(theta)])

@@ -84,8 +84,9 @@ def foundation_copy(tmp_path_factory):
     """A Winkler foundation 1/2 k_f w^2 in the strain energy, k_f declared after GJ."""
     copy = Copy(tmp_path_factory.mktemp("foundation"))
     copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (3,)")  # test speed
-    copy.edit("theory/energies.py", "return sp.expand(axial_bending + kin.GJ * kappa1[0] ** 2 / 2)",
-              "return sp.expand(axial_bending + kin.GJ * kappa1[0] ** 2 / 2\n"
+    copy.edit("theory/energies.py",
+              "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist)",
+              "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist\n"
               "                     + sp.Symbol('foundation_stiffness') * kin.w**2 / 2)")
     return copy
 
@@ -187,10 +188,9 @@ def rayleigh_free_copy(tmp_path_factory):
     fields of degree 4 besides 3."""
     copy = Copy(tmp_path_factory.mktemp("euler_bernoulli"))
     copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (3, 4)")
-    copy.edit("theory/energies.py",
-              "    velocity = kin.as_rates(kin.displacement_first_order(_mass_position()))",
-              "    motion = kin.displacement_first_order(_mass_position()).xreplace({kin.dv: 0, kin.dw: 0})\n"
-              "    velocity = kin.as_rates(motion)")
+    copy.edit("theory/equation.py",
+              '    MatrixTerm("Mr", "mass", 0, 1.0, "rotary inertia of the bending rotations",\n'
+              "               _mass(energies.kinetic_energy_rotary)),\n", "")
     copy.generate()
     return {"euler_bernoulli": copy.results(EULER_BERNOULLI),
             "convergence": copy.results(CONVERGENCE)}

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import InputError, SymbladeError
 from ..fem.assembly import BladeMatrices, assemble, dofs_per_element_block, root_free_values
+from ..fem.sections import blade_shear_flexible
 from ..fem.blade import Blade
 from ..linalg import resources
 from ..linalg.banded import BandMatrix
@@ -24,7 +25,8 @@ SPEED_LIMIT = 1e150
 
 def n_dofs(blade: Blade, n_elements: int, order: int) -> int:
     """The degrees of freedom of the blade's mesh, before assembling it."""
-    return len(root_free_values(blade.root)) + n_elements * dofs_per_element_block(order)
+    return len(root_free_values(blade.root)) + n_elements * dofs_per_element_block(
+        order, blade_shear_flexible(blade))
 
 
 def solver_path(n: int, n_modes: int, method: str) -> str:

@@ -69,7 +69,8 @@ def _count(name: str, value) -> int:
     return int(value)
 
 
-def check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis) -> float:
+def check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis,
+                    rotary_inertia=True) -> float:
     """Refuse arguments of the wrong kind with a message naming them; returns the speed [Hz]."""
     if not isinstance(blade, Blade):
         raise InputError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
@@ -84,18 +85,23 @@ def check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, c
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if not isinstance(coriolis, (bool, np.bool_)):
         raise InputError(f"coriolis must be True or False, got {coriolis!r}")
+    if not isinstance(rotary_inertia, (bool, np.bool_)):
+        raise InputError(f"rotary_inertia must be True or False, got {rotary_inertia!r}")
     return float(rotor_speed_hz)
 
 
 def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_modes: int = 18,
           order: int = DEFAULT_ORDER, method: str = "auto", coriolis: bool = True,
-          options: SolverOptions | None = None, memory_limit=None) -> ModalResult:
+          options: SolverOptions | None = None, memory_limit=None,
+          rotary_inertia: bool = True) -> ModalResult:
     """Lowest ``n_modes`` of the blade at ``rotor_speed_hz`` [Hz] with ``n_elements`` elements.
 
     ``order`` is the polynomial degree of the axial and twist fields (1 = GYRBLAD's linear
     element); ``method`` chooses the eigen-solver (see symblade.linalg.gyroscopic.solve_gyroscopic);
     ``coriolis=False`` drops the gyroscopic matrix, as codes like BModes do, to reproduce their
-    numbers (the modes are then real up to a phase).  ``options``: the solvers' tolerances,
+    numbers (the modes are then real up to a phase); ``rotary_inertia=False`` drops the rotary
+    inertia of the bending rotations (the matrix Mr; the torsional inertia stays), the
+    Euler-Bernoulli beam of BModes and ElastoDyn.  ``options``: the solvers' tolerances,
     limits and thread budget (symblade.SolverOptions; None: the defaults).  From
     ``options.nested_above`` elements on (order >= 2), the sparse solver starts from a coarser
     mesh's modes (nested iteration, see SolverOptions); the result's ``method`` names the solver
@@ -103,7 +109,8 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     InputError stating the estimate beyond it (default: the environment variable
     SYMBLADE_MEMORY_LIMIT, else half the physical memory; see symblade.linalg.resources).
     """
-    speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis)
+    speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis,
+                            rotary_inertia)
     options = resolve(options)
     guards.check_speed(speed)
     guards.check_resources(blade, n_elements, n_modes, order, method, memory_limit)
@@ -111,10 +118,11 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
             n_elements > options.accurate_elements:
         _warn_inaccurate(n_elements, method, options.accurate_elements)
     if not _nested(n_elements, n_modes, order, method, options):
-        return solve_matrices(guards.checked_assemble(blade, n_elements, order), blade, speed,
+        matrices = guards.checked_assemble(blade, n_elements, order)
+        return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade, speed,
                               n_modes, method, coriolis, options=options, memory_limit=memory_limit)
     return _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, options,
-                         memory_limit)
+                         memory_limit, rotary_inertia)
 
 
 def _warn_inaccurate(n_elements, method, accurate_elements):
@@ -138,7 +146,7 @@ def _nested(n_elements, n_modes, order, method, options) -> bool:
 
 
 def _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, options,
-                  memory_limit):
+                  memory_limit, rotary_inertia):
     """Nested iteration: the coarse mesh's modes, carried onto the fine mesh
     (symblade.fem.prolongation), start the sparse solver; the guard modes speed up the
     convergence of the highest wanted ones.  The coarse solve runs beside the fine mesh's
@@ -146,8 +154,9 @@ def _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, op
     with threads.background(options.threads) as background:
         coarse_solve = background.submit(solve, blade, speed, options.nested_coarse,
                                          n_modes + options.nested_guard, order, method, coriolis,
-                                         options, memory_limit)
-        matrices = guards.checked_assemble(blade, n_elements, order)
+                                         options, memory_limit, rotary_inertia)
+        matrices = guards.checked_assemble(blade, n_elements, order).switched(
+            rotary_inertia=rotary_inertia)
 
         def start():
             coarse = coarse_solve.result()
@@ -155,7 +164,8 @@ def _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, op
                 return None
             return (2.0 * math.pi * coarse.frequencies_hz,
                     prolongation.prolongate(coarse.vectors, coarse.node_positions, order,
-                                            matrices.node_positions, matrices.root_free))
+                                            matrices.node_positions, matrices.root_free,
+                                            matrices.shear_flexible))
 
         result = solve_matrices(matrices, blade, speed, n_modes, method, coriolis, start, options,
                                 memory_limit)

@@ -32,8 +32,9 @@ from ..fingerprint import (BODY_MARKER, body_hash, body_matches, generated_direc
                            recorded_hashes, split_module,
                           theory_source_hash)
 from ..theory import element as element_theory_module
-from ..theory import equation, parameters, root, tip
+from ..theory import classic, equation, parameters, root, tip
 from ..theory import interpolation as interp
+from ..theory import kinematics as kin
 from ..theory.element import (ELEMENT_PARAMETERS, LOAD_PARAMETERS, STATION_PARAMETERS,
                              element_theory, outboard_force)
 
@@ -226,10 +227,11 @@ def station_module_source(source_hash: str) -> str:
     densities = element_theory_module.output_densities()
     check_symbols([e for d in densities.values() for e in d], STATION_PARAMETERS,
                   "station density matrices")
-    n_outputs = len(densities)
-    lines = ["@njit(cache=True)",
+    n_outputs, n_fields = len(densities), len(kin.FIELDS)
+    lines = [f"N_FIELDS = {n_fields}\n\n", "@njit(cache=True)",
              f"def density_matrices({_names(STATION_PARAMETERS)}, out):",
-             '    """out[k] (k over OUTPUTS): 10x10 energy densities, each per its power of Omega."""',
+             '    """out[k] (k over OUTPUTS): energy densities over the field vector g (N_FIELDS),',
+             '    each per its power of Omega."""',
              "    out[:] = 0.0"]
     lines += _scoped_assignments(_matrix_scopes(densities, "d"), printer)
     lines += ["\n\n@njit(cache=True)",
@@ -237,7 +239,7 @@ def station_module_source(source_hash: str) -> str:
               '    """out[e, k] = L sum_q w_q B_q^T D_k B_q, the Gauss rule for element e\'s matrices with',
               "    D = density_matrices at row parameters[e, q] (columns STATION_PARAMETERS) and",
               '    B_q = shape_values[q] (shape_functions_order{p} at the points)."""',
-              f"    densities = np.empty(({n_outputs}, 10, 10))",
+              f"    densities = np.empty(({n_outputs}, {n_fields}, {n_fields}))",
               "    out[:] = 0.0",
               "    for e in range(parameters.shape[0]):",
               "        for q in range(weights.size):",
@@ -263,7 +265,7 @@ def station_module_source(source_hash: str) -> str:
         shape = interp.field_interpolation(order)
         lines += ["\n\n@njit(cache=True)",
                   f"def shape_functions_order{order}(xi, length, out):",
-                  f'    """out (10, {shape.shape[1]}): the field vector g = out @ q_element at xi."""',
+                  f'    """out {shape.shape}: the field vector g = out @ q_element at xi."""',
                   "    out[:] = 0.0"]
         lines += [f"    out[{i}, {j}] = {printer.doprint(shape[i, j])}"
                   for i in range(shape.shape[0]) for j in range(shape.shape[1]) if shape[i, j] != 0]
@@ -289,14 +291,45 @@ def _point_module_source(description, function, arguments, matrices, load, sourc
     return _module(description, lines, source_hash)
 
 
+def classic_module_source(source_hash: str) -> str:
+    """The kernel constants of classic sections (symblade.theory.classic), a row per section."""
+    printer = _printer()
+    arguments = parameters.section_symbols()
+    values = classic.kernel_constants()
+    targets = classic.kernel_constant_symbols()
+    check_symbols([values[t] for t in targets], arguments, "classic section")
+    lines = ["@njit(cache=True)",
+             f"def kernel_constants({_names(arguments)}, out):",
+             '    """out[:] = the kernel constants (KERNEL_PARAMETERS of symblade.generated.parameters)',
+             '    of a classic section (SECTION_PARAMETERS)."""', "    out[:] = 0.0"]
+    lines += _scoped_assignments([("k_", [(f"out[{i}]", values[t]) for i, t in enumerate(targets)])],
+                                 printer)
+    lines += ["\n\n@njit(cache=True)",
+              "def kernel_constants_batch(parameters, out):",
+              '    """out[i] = kernel_constants of row parameters[i] (columns SECTION_PARAMETERS)."""',
+              "    for i in range(parameters.shape[0]):",
+              "        p = parameters[i]",
+              f"        kernel_constants({_columns('p', len(arguments))}, out[i])"]
+    return _module("Classic sections (EA, EI, GJ, GA, offsets) as the kernels' section constants.",
+                   lines, source_hash)
+
+
 def parameters_module_source(source_hash: str) -> str:
     """The declarations as plain data for the numeric layers (which never import SymPy)."""
     records = parameters.as_records()
     matrices = tuple(dict(name=m.name, role=m.role, speed_power=m.speed_power, factor=m.factor,
-                          description=m.description) for m in equation.MATRICES)
-    values = {"SECTION_CONSTANTS": records["section"], "BLADE_CONSTANTS": records["blade"],
+                          description=m.description, switch=m.switch) for m in equation.MATRICES)
+    passthrough = [r for r in records["section"]
+                   if r["name"] in {c.name for c in classic.passthrough()}]
+    values = {"SECTION_CONSTANTS": records["section"],
+              "KERNEL_CONSTANTS": (*records["kernel"], *passthrough),
+              "BLADE_CONSTANTS": records["blade"], "STRAINS": parameters.STRAINS,
               "MATRICES": matrices, "OUTPUTS": element_theory_module.output_names(),
               "STIFFNESS_PARTS": element_theory_module.stiffness_parts(), "ORDERS": interp.ORDERS,
+              "NODE_FIELDS": interp.NODE_FIELDS, "SHEAR_DOFS": interp.SHEAR_DOFS,
+              "FIELDS": tuple(str(f) for f in kin.FIELDS),
+              "SECTION_PARAMETERS": tuple(str(p) for p in parameters.section_symbols()),
+              "KERNEL_PARAMETERS": tuple(str(p) for p in classic.kernel_constant_symbols()),
               "ELEMENT_PARAMETERS": tuple(str(p) for p in ELEMENT_PARAMETERS),
               "STATION_PARAMETERS": tuple(str(p) for p in STATION_PARAMETERS),
               "LOAD_PARAMETERS": tuple(str(p) for p in LOAD_PARAMETERS),
@@ -317,6 +350,7 @@ def generated_sources() -> dict:
         sources[f"element_order{order}.py"] = element_module_source(order, source_hash)
     sources["cutting_forces.py"] = cutting_forces_module_source(source_hash)
     sources["station.py"] = station_module_source(source_hash)
+    sources["classic.py"] = classic_module_source(source_hash)
     sources["tip_body.py"] = _point_module_source(
         "Rigid tip body: nodal matrices on (u, v, v', w, w', phi) and tip load.",
         "tip_body_matrices", tip.TIP_PARAMETERS, tip.tip_energies(), tip.tip_load(), source_hash)

@@ -1,25 +1,27 @@
 """Global matrices of the clamped blade from the element kernels, in band storage.
 
 Global degrees of freedom, interleaved for a narrow band: for node k = 1..n the six nodal values
-(u, v, v', w, w', phi) then, for order p > 1, the 2 (p - 1) bubble amplitudes of element k
-(u then phi) -- bubbles of element k come before node k's values.  The clamped root node is
-removed; the free values of a root with springs or hinges come first.  ``nodal_indices`` maps
-back.
+(u, v, dv, w, dw, phi: dv, dw the section rotations) after the internal degrees of freedom of
+element k: for order p > 1 the 2 (p - 1) bubble amplitudes (u then phi) and, where the sections
+are flexible in shear, the element's four shear strains (gamma_y, gamma_z at its two ends).  The
+clamped root node is removed; the free values of a root with springs or hinges come first.
+``nodal_indices`` maps back.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
 
-from . import deformation, kernels, quadrature
+from . import deformation, kernels, quadrature, sections
 from ..errors import InputError, NotPositiveDefinite
 from ..linalg.banded import BandMatrix, scatter_elements
-from .blade import Blade, Section, SectionTable
+from .blade import Blade
 from .dofs import COMPONENTS, component_of_dof
 
 NODE_DOFS = 6
+SHEAR_DOFS = 4  # per element: gamma_y and gamma_z at both ends (symblade.theory.interpolation)
 
 
 @dataclass(frozen=True)
@@ -41,12 +43,27 @@ class BladeMatrices:
     nodal_stiffness: dict
     tip_stiffness: dict
     root_stiffness: dict
+    shear_flexible: bool = False  # the elements carry transverse shear strains (Timoshenko)
 
     def __getattr__(self, name):
         matrices = self.__dict__.get("matrices", {})
         if name in matrices:
             return matrices[name]
         raise AttributeError(f"{type(self).__name__} has no attribute {name!r}")
+
+    def switched(self, **switches) -> "BladeMatrices":
+        """The matrices without the terms whose switch (symblade.theory.equation) is False,
+        e.g. ``switched(rotary_inertia=False)``; a switch no term declares is an error."""
+        declared = {t.get("switch") for t in self.terms} - {None}
+        unknown = set(switches) - declared
+        if unknown:
+            raise InputError(f"no matrix of the theory has the switch {sorted(unknown)[0]!r} "
+                             f"(declared: {sorted(declared)})")
+        dropped = {t["name"] for t in self.terms if switches.get(t.get("switch"), True) is False}
+        if not dropped:
+            return self
+        return replace(self, matrices={k: v for k, v in self.matrices.items() if k not in dropped},
+                       terms=tuple(t for t in self.terms if t["name"] not in dropped))
 
     def _combined(self, role: str, omega: float):
         """sum of factor Omega^p matrix over the matrices of a role, grouped by power (None if
@@ -95,7 +112,7 @@ class BladeMatrices:
     @property
     def nodal_shape(self) -> tuple:
         """Shape of the elements' nodal stiffness: (n_elements, 6 + m, 6 + m)."""
-        size = NODE_DOFS + dofs_per_element_block(self.order)
+        size = NODE_DOFS + dofs_per_element_block(self.order, self.shear_flexible)
         return (self.n_elements, size, size)
 
     @property
@@ -109,10 +126,11 @@ class BladeMatrices:
     @cached_property
     def dof_components(self) -> np.ndarray:
         """Index into symblade.fem.dofs.COMPONENTS of every global DOF."""
-        names = kernels.element_module(self.order).DOF_NAMES
+        names = element_dof_names(self.order, self.shear_flexible)
         kinds = np.array([COMPONENTS.index(component_of_dof(n)) for n in names])
         result = np.empty(self.n_dofs, dtype=np.int64)
-        dof_map = element_dof_map(self.n_elements, self.order, self.root_free)
+        dof_map = element_dof_map(self.n_elements, self.order, self.root_free,
+                                  self.shear_flexible)
         keep = dof_map >= 0
         result[dof_map[keep]] = np.broadcast_to(kinds, dof_map.shape)[keep]
         return result
@@ -120,7 +138,7 @@ class BladeMatrices:
     @cached_property
     def nodal_indices(self) -> np.ndarray:
         """(n_nodes, 6) global index of each nodal value, -1 where the root is clamped."""
-        return nodal_index_table(self.n_elements, self.order, self.root_free)
+        return nodal_index_table(self.n_elements, self.order, self.root_free, self.shear_flexible)
 
 
 def _by_power(terms, role: str, arrays: dict) -> dict:
@@ -161,14 +179,23 @@ def root_free_values(root) -> tuple:
     return tuple(i for i, name in enumerate(names) if name in root.free)
 
 
-def dofs_per_element_block(order: int) -> int:
-    return NODE_DOFS + 2 * (order - 1)
+def element_dof_names(order: int, shear_flexible: bool) -> tuple:
+    """The element's degrees of freedom (symblade.theory.interpolation), the shear strains
+    left out where the sections are rigid in shear."""
+    names = kernels.element_module(order).DOF_NAMES
+    return tuple(names) if shear_flexible else tuple(names[:len(names) - SHEAR_DOFS])
 
 
-def nodal_index_table(n_elements: int, order: int, root_free: tuple = ()) -> np.ndarray:
+def dofs_per_element_block(order: int, shear_flexible: bool = False) -> int:
+    """Global degrees of freedom per element: its internal ones and its outboard node's."""
+    return len(element_dof_names(order, shear_flexible)) - NODE_DOFS
+
+
+def nodal_index_table(n_elements: int, order: int, root_free: tuple = (),
+                      shear_flexible: bool = False) -> np.ndarray:
     """(n_nodes, 6) global index of every nodal value: the root's free values first, then per
-    element its bubbles and its outboard node's values; -1 for a clamped root value."""
-    block = dofs_per_element_block(order)
+    element its internal values and its outboard node's values; -1 for a clamped root value."""
+    block = dofs_per_element_block(order, shear_flexible)
     r = len(root_free)
     table = -np.ones((n_elements + 1, NODE_DOFS), dtype=np.int64)
     table[0, list(root_free)] = np.arange(r)
@@ -177,26 +204,14 @@ def nodal_index_table(n_elements: int, order: int, root_free: tuple = ()) -> np.
     return table
 
 
-def element_dof_map(n_elements: int, order: int, root_free: tuple = ()) -> np.ndarray:
+def element_dof_map(n_elements: int, order: int, root_free: tuple = (),
+                    shear_flexible: bool = False) -> np.ndarray:
     """(n_elements, n_element_dofs) global index of each element DOF, -1 where clamped."""
-    nodes = nodal_index_table(n_elements, order, root_free)
-    block = dofs_per_element_block(order)
+    nodes = nodal_index_table(n_elements, order, root_free, shear_flexible)
+    block = dofs_per_element_block(order, shear_flexible)
     e = np.arange(n_elements)
     bubbles = len(root_free) + (e[:, None] * block + np.arange(block - NODE_DOFS)[None, :])
     return np.hstack([nodes[:-1], nodes[1:], bubbles])
-
-
-def section_values(section: Section, precone_deg: float = 0.0) -> dict:
-    """Kernel arguments of a section and the blade's precone, by name (angles in radians)."""
-    declarations = kernels.declarations()
-    values = {}
-    for constant in declarations.SECTION_CONSTANTS:
-        value = getattr(section, constant["name"])
-        components = (value,) if len(constant["components"]) == 1 else value
-        values.update(zip(constant["components"], kernels.radians(constant, components)))
-    (precone,) = declarations.BLADE_CONSTANTS
-    values.update(zip(precone["components"], kernels.radians(precone, (precone_deg,))))
-    return values
 
 
 def tip_parameters(blade: Blade) -> np.ndarray | None:
@@ -208,7 +223,7 @@ def tip_parameters(blade: Blade) -> np.ndarray | None:
                   tip_zeta=tip.center[2], tip_radius=blade.hub_radius + blade.length,
                   **dict(zip(("tip_Ixx", "tip_Iyy", "tip_Izz", "tip_Ixy", "tip_Ixz", "tip_Iyz"),
                              tip.inertia)),
-                  **section_values(blade.tip_section, blade.precone_deg))
+                  **sections.kernel_values(blade.tip_section, blade.precone_deg))
     return kernels.table(kernels.declarations().TIP_PARAMETERS, values, 1)[0]
 
 
@@ -244,7 +259,7 @@ def element_parameter_table(blade: Blade, n_elements: int) -> np.ndarray:
         raise InputError("element_parameter_table is for uniform blades; span-varying blades "
                          "are integrated by Gauss quadrature (assembly.element_matrices)")
     length = blade.length / n_elements
-    values = dict(section_values(blade.section, blade.precone_deg), length=length,
+    values = dict(sections.kernel_values(blade.section, blade.precone_deg), length=length,
                   radius_start=blade.hub_radius + length * np.arange(n_elements),
                   **{name: 0.0 for name in OUTBOARD})
     table = kernels.table(kernels.declarations().ELEMENT_PARAMETERS, values, n_elements)
@@ -256,23 +271,20 @@ OUTBOARD = ("outboard_N_x", "outboard_Q_y", "outboard_Q_z", "outboard_M_x", "out
             "outboard_M_z")
 
 
-def section_table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
-    """(stations, {kernel argument: values at the stations}) of a span-varying blade."""
-    rows = [section_values(s, precone_deg) for s in table.sections]
-    return (np.asarray(table.stations, dtype=float),
-            {name: np.array([row[name] for row in rows]) for name in rows[0]})
-
-
 def element_matrices(blade: Blade, n_elements: int, order: int) -> np.ndarray:
     """(n_elements, outputs, n, n): closed-form kernels for a uniform blade, quadrature
-    otherwise (outputs: OUTPUTS of the declarations)."""
+    otherwise (outputs: OUTPUTS of the declarations); the shear strains left out where the
+    sections are rigid in shear."""
     _check_elements(n_elements)
-    if blade.uniform:
-        return kernels.element_matrices(order, element_parameter_table(blade, n_elements))
     kernels.element_module(order)  # validates the order
-    stations, values = section_table_values(blade.section, blade.precone_deg)
-    return quadrature.element_matrices(stations, values, blade.hub_radius, blade.length,
-                                       n_elements, order, tip_resultants(blade))
+    if blade.uniform:
+        element = kernels.element_matrices(order, element_parameter_table(blade, n_elements))
+    else:
+        stations, values = sections.table_values(blade.section, blade.precone_deg)
+        element = quadrature.element_matrices(stations, values, blade.hub_radius, blade.length,
+                                              n_elements, order, tip_resultants(blade))
+    n = len(element_dof_names(order, sections.blade_shear_flexible(blade)))
+    return element if n == element.shape[-1] else np.ascontiguousarray(element[..., :n, :n])
 
 
 def _stiffness_parts(terms, element, outputs, tip, root) -> tuple:
@@ -312,27 +324,28 @@ def assemble(blade: Blade, n_elements: int = 64, order: int = 3) -> BladeMatrice
         module.root_matrices(*root_parameters(blade), nodal)
         points["root"] = dict(zip(module.MATRIX_NAMES, nodal))
     return from_elements(element, order, np.linspace(0.0, blade.length, n_elements + 1),
-                         root_free, points.get("tip", {}), points.get("root", {}))
+                         root_free, points.get("tip", {}), points.get("root", {}),
+                         sections.blade_shear_flexible(blade))
 
 
 def from_elements(element: np.ndarray, order: int, node_positions: np.ndarray,
                   root_free: tuple = (), tip: dict | None = None,
-                  root: dict | None = None) -> BladeMatrices:
+                  root: dict | None = None, shear_flexible: bool = False) -> BladeMatrices:
     """BladeMatrices from element matrices (n_elements, outputs, n, n) in the order OUTPUTS of
     the declarations, with point matrices (name -> 6x6) on the tip and the root node."""
     declarations = kernels.declarations()
     terms, outputs = declarations.MATRICES, declarations.OUTPUTS
     tip, root = tip or {}, root or {}
     n_elements = element.shape[0]
-    dof_map = element_dof_map(n_elements, order, root_free)
-    n_dofs = len(root_free) + n_elements * dofs_per_element_block(order)
+    dof_map = element_dof_map(n_elements, order, root_free, shear_flexible)
+    n_dofs = len(root_free) + n_elements * dofs_per_element_block(order, shear_flexible)
     width = 1 + max(int(dofs.max() - dofs[dofs >= 0].min()) for dofs in (dof_map[0], dof_map[-1]))
     roles = {t["name"]: t["role"] for t in terms}
     bands = {name: np.zeros((n_dofs, width)) for name in roles}
     for name in roles:
         sign = -1.0 if roles[name] == "gyroscopic" else 1.0
         scatter_elements(element[:, outputs.index(name)], dof_map, sign, bands[name])
-    nodes = nodal_index_table(n_elements, order, root_free)
+    nodes = nodal_index_table(n_elements, order, root_free, shear_flexible)
     for matrices, index in ((tip, nodes[-1]), (root, nodes[0])):
         for name, matrix in matrices.items():
             sign = -1.0 if roles[name] == "gyroscopic" else 1.0
@@ -344,4 +357,5 @@ def from_elements(element: np.ndarray, order: int, node_positions: np.ndarray,
     return BladeMatrices(matrices, terms, n_elements=n_elements, order=order,
                          node_positions=node_positions, root_free=tuple(root_free),
                          deformation_stiffness=deformation, nodal_stiffness=nodal_parts,
-                         tip_stiffness=tip_parts, root_stiffness=root_parts)
+                         tip_stiffness=tip_parts, root_stiffness=root_parts,
+                         shear_flexible=shear_flexible)

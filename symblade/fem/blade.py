@@ -13,6 +13,7 @@ import numbers
 from dataclasses import dataclass, field, fields, make_dataclass
 
 from . import kernels
+from .matrix_section import MatrixSection
 from ..errors import InputError
 
 
@@ -27,8 +28,11 @@ def _finite(owner: str, name: str, value) -> float:
 
 
 def _checked(owner: str, constant: dict, value):
-    """A declared constant's value, validated by its rule: a float or a tuple of floats."""
+    """A declared constant's value, validated by its rule: a float or a tuple of floats (or
+    None for an optional constant)."""
     name, n, rule = constant["name"], len(constant["components"]), constant["rule"]
+    if value is None and constant["default"] == (None,):
+        return None
     if n == 1:
         values = (_finite(owner, name, value),)
     else:
@@ -48,6 +52,10 @@ def _section_post_init(self):
     for constant in kernels.declarations().SECTION_CONSTANTS:
         object.__setattr__(self, constant["name"],
                            _checked("Section", constant, getattr(self, constant["name"])))
+    if (self.GA_flap is None) != (self.GA_lag is None):
+        raise InputError(f"Section.GA_flap ({self.GA_flap!r}) and Section.GA_lag "
+                         f"({self.GA_lag!r}) go together: give both shear stiffnesses or "
+                         "neither (rigid in shear)")
     fourth = self.stiffness_fourth_moments
     if min(fourth[0::2]) < 0:
         raise InputError(f"Section.stiffness_fourth_moments: int E eta^4, int E eta^2 zeta^2 and "
@@ -70,6 +78,8 @@ def _section_fields():
         default = constant["default"]
         if default is None:
             required.append((constant["name"], float))
+        elif default == (None,):
+            optional.append((constant["name"], float | None, field(default=None, kw_only=True)))
         else:
             value = default[0] if len(default) == 1 else tuple(default)
             optional.append((constant["name"], float if len(default) == 1 else tuple,
@@ -93,18 +103,32 @@ RECTANGLE_FIELDS = ("mass_per_length", "EA", "EI_flap", "EI_lag", "GJ", "mass_in
                     "mass_inertia_lag", "stiffness_fourth_moments")
 
 
+# Timoshenko's shear coefficient of a solid rectangle (the value of Section.rectangle's
+# ``shear_coefficient`` for a thick beam; Cowper's 10 (1 + nu) / (12 + 11 nu) is within 2 % of it).
+RECTANGLE_SHEAR_COEFFICIENT = 5.0 / 6.0
+
+
 class _SectionMethods:
     @classmethod
-    def rectangle(cls, chord, thickness, young, shear, density, torsion_coefficient, **others):
+    def rectangle(cls, chord, thickness, young, shear, density, torsion_coefficient,
+                  shear_coefficient=None, **others):
         """Solid rectangle, chord along eta and thickness along zeta, J = eta b h^3 / 3; its
-        E-weighted moments are taken about its centre (third moments zero).  ``others``: the
-        section's other constants (offsets, pitch_deg, ...)."""
-        for name, value in (("chord", chord), ("thickness", thickness), ("young", young),
-                            ("shear", shear), ("density", density),
-                            ("torsion_coefficient", torsion_coefficient)):
+        E-weighted moments are taken about its centre (third moments zero).
+        ``shear_coefficient`` k: None keeps the section rigid in shear (Euler-Bernoulli), a
+        number gives GA_flap = GA_lag = k G b h (RECTANGLE_SHEAR_COEFFICIENT = 5/6 for a thick
+        rectangle).  ``others``: the section's other constants (offsets, pitch_deg, ...)."""
+        checked = [("chord", chord), ("thickness", thickness), ("young", young),
+                   ("shear", shear), ("density", density),
+                   ("torsion_coefficient", torsion_coefficient)]
+        if shear_coefficient is not None:
+            checked.append(("shear_coefficient", shear_coefficient))
+        for name, value in checked:
             if _finite("Section.rectangle", name, value) <= 0:
                 raise InputError(f"Section.rectangle.{name} must be positive, got {value!r}")
         b, h = float(chord), float(thickness)
+        if shear_coefficient is not None:
+            others = dict(others, GA_flap=shear_coefficient * shear * b * h,
+                          GA_lag=shear_coefficient * shear * b * h)
         try:
             area = b * h
             fourth = (young * h * b**5 / 80, 0.0, young * b**3 * h**3 / 144, 0.0,
@@ -128,6 +152,26 @@ class _SectionMethods:
                              "double precision (overflow to inf or underflow to 0)")
         return cls(**constants, **others)
 
+    def to_matrix_section(self):
+        """The same section as a symblade.MatrixSection: its 6x6 stiffness at the pitch axis
+        from the classic mapping (symblade.theory.classic), its rigid-slice mass matrix.  Needs
+        the shear stiffnesses (a 6x6 stiffness is never rigid in shear).  The third and fourth
+        stiffness moments (the helical fibres of a pre-twisted blade) have no place in a 6x6
+        matrix and are not carried: the two sections agree wherever the pitch does not vary
+        along the span."""
+        from .matrix_section import MatrixSection
+        from .sections import classic_fields, kernel_values_of_classic
+
+        if self.GA_flap is None:
+            raise InputError("Section.to_matrix_section needs GA_flap and GA_lag: a 6x6 "
+                             "section stiffness is flexible in shear")
+        values = kernel_values_of_classic(classic_fields(self))
+        stiffness = [[values[f"C{min(i, j) + 1}{max(i, j) + 1}"] for j in range(6)]
+                     for i in range(6)]
+        return MatrixSection.from_constants(
+            stiffness, self.mass_per_length, self.center_of_gravity, self.mass_inertia_flap,
+            self.mass_inertia_lag, 0.0, self.pitch_deg)
+
 
 Section = make_dataclass("Section", _section_fields(), bases=(_SectionMethods,), frozen=True,
                          namespace={"__post_init__": _section_post_init, "__doc__": _section_doc()})
@@ -136,8 +180,10 @@ Section.__module__ = __name__
 
 @dataclass(frozen=True)
 class SectionTable:
-    """Sections at span stations [m from the clamped root], linear in between (every field,
-    offsets and pitch included).  The mesh of a solve is independent of the stations."""
+    """Sections (``Section`` or ``MatrixSection``) at span stations [m from the clamped root],
+    linear in between: every field of classic sections, offsets and pitch included; the
+    stiffness entries, mass constants and pitch of matrix sections (symblade.fem.sections).
+    The mesh of a solve is independent of the stations."""
 
     stations: tuple
     sections: tuple
@@ -150,9 +196,9 @@ class SectionTable:
             raise InputError("SectionTable needs at least two stations and one section per "
                              f"station, got {len(stations)} stations and {len(sections)} sections")
         for i, section in enumerate(sections):
-            if not isinstance(section, Section):
-                raise InputError(f"SectionTable.sections[{i}] must be a symblade.Section, got "
-                                 f"{type(section).__name__}")
+            if not isinstance(section, (Section, MatrixSection)):
+                raise InputError(f"SectionTable.sections[{i}] must be a symblade.Section or "
+                                 f"MatrixSection, got {type(section).__name__}")
         if stations[0] != 0.0:
             raise InputError(f"SectionTable.stations[0] must be 0 (the root), got {stations[0]!r}")
         for i in range(1, len(stations)):
@@ -257,18 +303,24 @@ class Root:
         return tuple(f.name for f in fields(self) if math.isfinite(getattr(self, f.name)))
 
 
-def interpolated_section(table: SectionTable, x: float) -> Section:
-    """The section at span position x [m], linear between the table's stations."""
+def interpolated_section(table: SectionTable, x: float):
+    """The section at span position x [m], linear between the table's stations (a
+    MatrixSection where either neighbour is one)."""
     stations = table.stations
     if not stations[0] <= x <= stations[-1]:
         raise InputError(f"x must lie in [{stations[0]}, {stations[-1]}] m, got {x!r}")
     k = max(i for i in range(len(stations) - 1) if stations[i] <= x) if x < stations[-1] else len(stations) - 2
     t = (x - stations[k]) / (stations[k + 1] - stations[k])
     a, b = table.sections[k], table.sections[k + 1]
+    if isinstance(a, MatrixSection) or isinstance(b, MatrixSection):
+        a, b = (s if isinstance(s, MatrixSection) else s.to_matrix_section() for s in (a, b))
+        return a.interpolated(b, t)
     values = {}
     for f in fields(Section):
         left, right = getattr(a, f.name), getattr(b, f.name)
-        if isinstance(left, tuple):  # points and moments, component by component
+        if left is None:  # rigid in shear at both (the table is one or the other)
+            values[f.name] = None
+        elif isinstance(left, tuple):  # points and moments, component by component
             values[f.name] = tuple((1 - t) * p + t * q for p, q in zip(left, right))
         else:
             values[f.name] = (1 - t) * left + t * right
@@ -280,7 +332,8 @@ class Blade:
     """A straight blade whose inboard end is ``hub_radius`` [m] from the rotor axis, held there
     by ``root`` (clamped by default; see Root).
 
-    ``section`` is a uniform Section or a SectionTable of span-varying sections, which must reach
+    ``section`` is a uniform Section or MatrixSection, or a SectionTable of span-varying
+    sections, which must reach
     from the root (0) to the tip (``length``); ``tip_mass`` an optional rigid TipMass;
     ``precone_deg`` [deg] tilts the blade axis out of the rotor plane toward the rotor axis
     (+z), the hub radius and the span being measured along the coned axis.
@@ -300,9 +353,9 @@ class Blade:
         hub = _finite("Blade", "hub_radius", self.hub_radius)
         if hub < 0:
             raise InputError(f"Blade.hub_radius must be non-negative, got {self.hub_radius!r}")
-        if not isinstance(self.section, (Section, SectionTable)):
-            raise InputError("Blade.section must be a symblade.Section or SectionTable, got "
-                             f"{type(self.section).__name__}")
+        if not isinstance(self.section, (Section, MatrixSection, SectionTable)):
+            raise InputError("Blade.section must be a symblade.Section, MatrixSection or "
+                             f"SectionTable, got {type(self.section).__name__}")
         if isinstance(self.section, SectionTable) and abs(self.section.stations[-1] - length) > 1e-9 * length:
             raise InputError(f"Blade.section: the last station ({self.section.stations[-1]!r}) must "
                              f"be the tip, Blade.length = {length!r}")
@@ -319,12 +372,12 @@ class Blade:
         object.__setattr__(self, "hub_radius", hub)
 
     @property
-    def tip_section(self) -> Section:
+    def tip_section(self):
         return self.section if self.uniform else self.section.sections[-1]
 
     @property
     def uniform(self) -> bool:
-        return isinstance(self.section, Section)
+        return not isinstance(self.section, SectionTable)
 
 
 # The paper's generic blade, section 3 (also symblade/data/princeton_I.toml ... _IV.toml).

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 COMPONENTS = ("flap", "lag", "torsion", "elongation")
 # Element-local DOF name prefixes of each component (symblade.theory.interpolation).
-_COMPONENT_DOFS = {"flap": ("w_", "dw_"), "lag": ("v_", "dv_"), "torsion": ("phi_",),
-                   "elongation": ("u_",)}
+_COMPONENT_DOFS = {"flap": ("w_", "dw_", "gamma_z_"), "lag": ("v_", "dv_", "gamma_y_"),
+                   "torsion": ("phi_",), "elongation": ("u_",)}
 
 
 def component_of_dof(name: str) -> str:

@@ -109,6 +109,11 @@ def root_module():
     return _module("root")
 
 
+def classic_module():
+    """The mapping of classic sections to the kernels' section constants."""
+    return _module("classic")
+
+
 def station_module():
     """Density, load and shape-function kernels at one station (span-varying blades)."""
     return _module("station")

@@ -144,6 +144,11 @@ class MatrixSection:
     __hash__ = None
 
     @property
+    def neutral_axis(self) -> tuple:
+        """The tension centre, under the name of the classic section's field."""
+        return self.tension_center
+
+    @property
     def tension_center(self) -> tuple:
         """(eta, zeta) [m] of the point where an axial strain loads no bending moment."""
         c = self.stiffness
@@ -159,10 +164,37 @@ class MatrixSection:
                                         [-c[1, 3], -c[2, 3]])
         return (float(eta_s), float(zeta_s))
 
+    @classmethod
+    def from_constants(cls, stiffness, mass_per_length, center_of_gravity, mass_inertia_flap,
+                       mass_inertia_lag, mass_product_of_inertia=0.0, pitch_deg=0.0):
+        """The section of a 6x6 stiffness and the mass constants of a thin slice: mass per
+        length [kg/m], centre of gravity (eta, zeta) [m], second moments int rho zeta^2,
+        int rho eta^2 and int rho eta zeta about it [kg m]."""
+        m = mass_per_length
+        eta, zeta = center_of_gravity
+        flap = mass_inertia_flap + m * zeta**2
+        lag = mass_inertia_lag + m * eta**2
+        product = mass_product_of_inertia + m * eta * zeta
+        skew = np.array([[0.0, -zeta, eta], [zeta, 0.0, 0.0], [-eta, 0.0, 0.0]])
+        mass = np.zeros((6, 6))
+        mass[:3, :3] = m * np.eye(3)
+        mass[:3, 3:] = -m * skew
+        mass[3:, :3] = m * skew
+        mass[3:, 3:] = [[flap + lag, 0.0, 0.0], [0.0, flap, -product], [0.0, -product, lag]]
+        return cls(stiffness, mass, pitch_deg)
+
     def interpolated(self, other: "MatrixSection", t: float) -> "MatrixSection":
-        """The section a fraction t of the way to ``other``: every entry of both matrices and
-        the pitch linear in t (a convex combination of positive definite matrices stays
-        positive definite)."""
-        return MatrixSection((1 - t) * self.stiffness + t * other.stiffness,
-                             (1 - t) * self.mass + t * other.mass,
-                             (1 - t) * self.pitch_deg + t * other.pitch_deg)
+        """The section a fraction t of the way to ``other``: the stiffness entries, the mass
+        constants (mass, centre of gravity, second moments about it) and the pitch linear in t,
+        as the span interpolation of symblade.fem.sections (positive definite throughout)."""
+        def between(a, b):
+            return (1 - t) * np.asarray(a) + t * np.asarray(b)
+
+        return MatrixSection.from_constants(
+            between(self.stiffness, other.stiffness),
+            float(between(self.mass_per_length, other.mass_per_length)),
+            tuple(between(self.center_of_gravity, other.center_of_gravity)),
+            float(between(self.mass_inertia_flap, other.mass_inertia_flap)),
+            float(between(self.mass_inertia_lag, other.mass_inertia_lag)),
+            float(between(self.mass_product_of_inertia, other.mass_product_of_inertia)),
+            float(between(self.pitch_deg, other.pitch_deg)))

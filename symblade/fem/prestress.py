@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernels, quadrature
-from .assembly import element_parameter_table, section_table_values, tip_resultants
-from .blade import Blade, interpolated_section
+from . import kernels, quadrature, sections
+from .assembly import element_parameter_table, tip_resultants
+from .blade import Blade
 from ..errors import InputError
 
 RESULTANTS = ("normal_force", "lag_shear", "flap_shear", "torsion_moment", "flap_moment",
@@ -70,16 +70,19 @@ def cutting_forces(blade: Blade, rotor_speed_hz: float, stations) -> CuttingForc
         element = element_parameter_table(blade, 1)[0]  # one element: exact for a uniform blade
         about_shear_center = np.array([kernels.element_cutting_forces(x / blade.length, element)
                                        for x in stations])
-        sections = [blade.section] * len(stations)
+        points = {name: np.full(stations.size, value)
+                  for name, value in sections.kernel_values(blade.section).items()}
     else:
-        table_stations, table = section_table_values(blade.section, blade.precone_deg)
+        table_stations, table = sections.table_values(blade.section, blade.precone_deg)
         about_shear_center = quadrature.cutting_forces_at(table_stations, table, blade.hub_radius,
                                                           blade.length, stations,
                                                           tip_resultants(blade))
-        sections = [interpolated_section(blade.section, x) for x in stations]
+        points = quadrature.interpolate_sections(table_stations, table, stations)
     about_shear_center = about_shear_center * omega_squared
-    arm = np.array([_in_blade_frame(s.shear_center, math.radians(s.pitch_deg))
-                    - _in_blade_frame(s.neutral_axis, math.radians(s.pitch_deg)) for s in sections])
+    arm = np.array([_in_blade_frame((eta_s - eta_n, zeta_s - zeta_n), pitch)
+                    for eta_s, zeta_s, eta_n, zeta_n, pitch in zip(
+                        points["eta_S"], points["zeta_S"], points["eta_N"], points["zeta_N"],
+                        points["pitch"])])
     force = about_shear_center[:, :3]
     about_neutral_axis = about_shear_center[:, 3:] + np.cross(arm, force)  # M_N = M_S + (S - N) x F
     return CuttingForces(stations, float(rotor_speed_hz), force[:, 0], force[:, 1], force[:, 2],

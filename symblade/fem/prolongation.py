@@ -17,48 +17,53 @@ import numba
 import numpy as np
 
 from . import kernels
-from .assembly import NODE_DOFS, element_dof_map
+from .assembly import NODE_DOFS, SHEAR_DOFS, dofs_per_element_block, element_dof_map
 
-FIELD_ROWS = (0, 2, 3, 5, 6, 8)  # u, v, v', w, w', phi of the field vector g (theory.kinematics)
+FIELD_ROWS = (0, 2, 3, 5, 6, 8)  # u, v, dv, w, dw, phi of the field vector g (theory.kinematics)
+SHEAR_ROWS = (10, 12)  # gamma_y, gamma_z
 
 
-def _shape_polynomials(order: int, length: float) -> np.ndarray:
-    """(degree + 1, 6, n_element_dofs): coefficients in xi of the nodal fields' shape functions."""
+def _shape_polynomials(order: int, length: float, rows=FIELD_ROWS) -> np.ndarray:
+    """(degree + 1, len(rows), n_element_dofs): coefficients in xi of the shape functions of
+    the fields ``rows`` of g."""
     kernel = getattr(kernels.station_module(), f"shape_functions_order{order}")
     degree = max(3, order)
     samples = np.linspace(0.0, 1.0, degree + 1)
     values = []
     for xi in samples:
-        out = np.empty((10, kernels.element_module(order).N_DOFS))
+        out = np.empty((kernels.station_module().N_FIELDS, kernels.element_module(order).N_DOFS))
         kernel(float(xi), float(length), out)
-        values.append(out[list(FIELD_ROWS)])
+        values.append(out[list(rows)])
     vandermonde = np.vander(samples, degree + 1, increasing=True)
     return np.linalg.solve(vandermonde, np.array(values).reshape(degree + 1, -1)).reshape(
-        degree + 1, len(FIELD_ROWS), -1)
+        degree + 1, len(rows), -1)
 
 
 def prolongate(vectors: np.ndarray, coarse_positions: np.ndarray, order: int,
-               fine_positions: np.ndarray, root_free: tuple = ()) -> np.ndarray:
+               fine_positions: np.ndarray, root_free: tuple = (),
+               shear_flexible: bool = False) -> np.ndarray:
     """Global DOF vectors (n_coarse_dofs, k) of a uniform coarse mesh -> the fine mesh's.
 
     Both meshes are uniform (symblade.fem.assembly) and span the same blade; ``order`` is the
     elements' axial/twist degree.  The fine nodal values are the coarse fields at the fine nodes;
     the fine bubbles of u and phi are fitted at interior points of each fine element, so a fine
     mesh that subdivides the coarse one represents the coarse fields exactly.  ``root_free``:
-    the root's free values (symblade.fem.assembly), the same on both meshes."""
+    the root's free values (symblade.fem.assembly), the same on both meshes.  The shear strains
+    of a fine element (``shear_flexible``) are the coarse ones at its ends."""
     if np.iscomplexobj(vectors):  # the map is real
         k = vectors.shape[1]
         both = prolongate(np.hstack([vectors.real, vectors.imag]), coarse_positions, order,
-                          fine_positions, root_free)
+                          fine_positions, root_free, shear_flexible)
         out = np.empty((both.shape[0], k), dtype=complex)
         out.real, out.imag = both[:, :k], both[:, k:]
         return out
     coarse_elements = coarse_positions.size - 1
     h = (coarse_positions[-1] - coarse_positions[0]) / coarse_elements
-    polynomials = _shape_polynomials(order, h)
+    coarse_map = element_dof_map(coarse_elements, order, root_free, shear_flexible)
+    n = coarse_map.shape[1]
+    polynomials = np.ascontiguousarray(_shape_polynomials(order, h)[:, :, :n])
     padded = np.vstack([vectors, np.zeros((1, vectors.shape[1]))])  # index -1: the clamped root
-    element_values = np.ascontiguousarray(padded[element_dof_map(coarse_elements, order,
-                                                                 root_free)])
+    element_values = np.ascontiguousarray(padded[coarse_map])
     fine_elements = fine_positions.size - 1
     fine_h = (fine_positions[-1] - fine_positions[0]) / fine_elements
     bubbles = order - 1
@@ -69,11 +74,32 @@ def prolongate(vectors: np.ndarray, coarse_positions: np.ndarray, order: int,
               np.zeros((0, 0)) for field, first in ((0, 2 * NODE_DOFS),
                                                     (5, 2 * NODE_DOFS + bubbles))]
     r = len(root_free)
-    out = np.zeros((r + fine_elements * (NODE_DOFS + 2 * bubbles), vectors.shape[1]))
+    out = np.zeros((r + fine_elements * dofs_per_element_block(order, shear_flexible),
+                    vectors.shape[1]))
     out[:r] = vectors[:r]
+    fine_map = element_dof_map(fine_elements, order, root_free, shear_flexible)
     _carry(polynomials, element_values, h, fine_h, interior, fine_shapes, np.array(fitted),
-           element_dof_map(fine_elements, order, root_free), out)
+           fine_map, out)
+    if shear_flexible:
+        shear = np.ascontiguousarray(_shape_polynomials(order, h, SHEAR_ROWS)[:, :, :n])
+        _shear_strains(shear, element_values, h, fine_h, fine_map, out)
     return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _shear_strains(polynomials, element_values, h, fine_h, dof_map, out):
+    """The fine elements' shear strains (the last SHEAR_DOFS of each: gamma_y, gamma_z at the
+    element's two ends) from the coarse fields just inside each end."""
+    first = dof_map.shape[1] - 4
+    values = np.empty((2, out.shape[1]))
+    for e in range(dof_map.shape[0]):
+        for end in range(2):
+            x = (e + end + (1e-9 if end == 0 else -1e-9)) * fine_h
+            _coarse_fields(polynomials, element_values, h, x, values)
+            for strain in range(2):
+                row = dof_map[e, first + 2 * strain + end]
+                for c in range(out.shape[1]):
+                    out[row, c] = values[strain, c]
 
 
 @numba.njit(cache=True, nogil=True)

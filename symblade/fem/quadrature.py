@@ -13,15 +13,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from . import kernels
+from . import kernels, sections
 
 POINTS, WEIGHTS = np.polynomial.legendre.leggauss(6)
 POINTS, WEIGHTS = 0.5 * (POINTS + 1.0), 0.5 * WEIGHTS  # on [0, 1]
 
 
 def interpolate_sections(stations: np.ndarray, values: dict, x: np.ndarray) -> dict:
-    """{kernel argument: values at span positions x}, linear between the stations."""
-    return {name: np.interp(x, stations, column) for name, column in values.items()}
+    """{kernel argument: values at span positions x}: the table's values linear between the
+    stations, as kernel constants (symblade.fem.sections.to_kernel)."""
+    return sections.to_kernel({name: np.interp(x, stations, column)
+                               for name, column in values.items()})
 
 
 def _shear_centers(sections: dict) -> np.ndarray:
@@ -90,27 +92,20 @@ def _cross(a, b):
 
 def twist_rate(stations, values, x) -> np.ndarray:
     """The pre-twist rate d pitch / dx [rad/m] at span positions x (constant between stations,
-    where the pitch is linear).
-
-    Between stations whose sections do not give fourth moments (all zero, as from the BModes and
-    HAWC2 readers) the rate is set to zero: the helical-fibre terms need them (without the
-    k^2 int E p^4 stiffening the extension-twist coupling alone can make K indefinite), so
-    there the pre-twist enters through the turning principal axes only."""
-    pitch = values["pitch"]
+    where the pitch is linear).  It enters the helical-fibre terms only, through the pre-twist
+    moments (zero where the sections do not give them: symblade.fem.sections)."""
     segment = np.clip(np.searchsorted(stations, x, side="right") - 1, 0, len(stations) - 2)
-    fourth = [values[name] for name in ("E4_eeee", "E4_eeez", "E4_eezz", "E4_ezzz", "E4_zzzz")]
-    given = np.any(np.array(fourth) != 0.0, axis=0)
-    return (np.diff(pitch) / np.diff(stations) * (given[:-1] & given[1:]))[segment]
+    return (np.diff(values["pitch"]) / np.diff(stations))[segment]
 
 
 def element_matrices(stations, values, hub_radius, length, n_elements, order, tip=None) -> np.ndarray:
     """(n_elements, outputs, n, n) element matrices of a span-varying blade; ``values``: the
-    sections' kernel arguments at the stations, by name (assembly.section_table_values)."""
+    sections' values at the stations, by name (symblade.fem.sections.table_values)."""
     module = kernels.station_module()
     shape_kernel = getattr(module, f"shape_functions_order{order}")
     n_dofs = kernels.element_module(order).N_DOFS
     h = length / n_elements
-    shape_values = np.zeros((POINTS.size, 10, n_dofs))
+    shape_values = np.zeros((POINTS.size, module.N_FIELDS, n_dofs))
     for q, xi in enumerate(POINTS):
         shape_kernel(xi, h, shape_values[q])
     x = ((np.arange(n_elements)[:, None] + POINTS[None, :]) * h).ravel()

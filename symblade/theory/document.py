@@ -19,7 +19,7 @@ from functools import lru_cache
 import sympy as sp
 from sympy.simplify.fu import TR8
 
-from . import energies
+from . import classic, energies
 from . import kinematics as kin
 from . import interpolation as interp
 from .element import (MATRIX_NAMES, density_matrices, element_cutting_forces, element_theory,
@@ -147,7 +147,8 @@ def _reduce_polynomial(expr):
 # Field families, section-constant families, names.
 FAMILIES = {kin.u: "axial", kin.du: "axial", kin.v: "lag", kin.dv: "lag", kin.ddv: "lag",
             kin.w: "flap", kin.dw: "flap", kin.ddw: "flap", kin.phi: "torsion",
-            kin.dphi: "torsion"}
+            kin.dphi: "torsion", kin.gamma_y: "lag", kin.dgamma_y: "lag", kin.gamma_z: "flap",
+            kin.dgamma_z: "flap"}
 FAMILIES.update({r: FAMILIES[f] for f, r in zip(kin.FIELDS, kin.FIELD_RATES)})
 FAMILY_ORDER = ("axial", "lag", "flap", "torsion")
 COUPLING_NAMES = {
@@ -162,12 +163,13 @@ N_x, Q_y, Q_z = energies.cutting_force
 M_x, M_y, M_z = energies.cutting_moment
 CONSTANT_FAMILIES = {
     "mass": (kin.mass_per_length,),
-    "rotary inertia": (kin.mass_inertia_lag, kin.mass_inertia_flap),
-    "axial stiffness": (kin.EA,),
-    "bending stiffness": (kin.EI_lag, kin.EI_flap),
-    "torsional stiffness": (kin.GJ,),
-    "third stiffness moments": kin.stiffness_third_moments,
-    "fourth stiffness moments": kin.stiffness_fourth_moments,
+    "rotary inertia": (kin.mass_inertia_lag, kin.mass_inertia_flap, kin.mass_product_of_inertia),
+    "axial stiffness": (classic.EA,),
+    "bending stiffness": (classic.EI_lag, classic.EI_flap),
+    "torsional stiffness": (classic.GJ,),
+    "shear stiffness": (classic.GA_lag, classic.GA_flap),
+    "third stiffness moments": classic.stiffness_third_moments,
+    "fourth stiffness moments": classic.stiffness_fourth_moments,
     "tension": (N_x,),
     "shear forces": (Q_y, Q_z),
     "torque": (M_x,),
@@ -180,8 +182,9 @@ OFFSET_NAMES = {"e_NS": "the neutral-axis offset e_NS", "e_MS": "the centre-of-g
 # The energy densities, their symbols and the frame of the offsets they are printed in: the
 # stiffness moments are section-frame integrals, the inertial terms act along the blade axes.
 ENERGIES = {
-    "strain": (energies.strain_energy, "U_{strain}", "section"),
+    "strain": (lambda: classic_strain_energy(), "U_{strain}", "section"),
     "mass": (energies.kinetic_energy_mass, "T_{mass}", "pitched"),
+    "rotary": (energies.kinetic_energy_rotary, "T_{rot}", "pitched"),
     "gyroscopic": (energies.kinetic_energy_gyroscopic, "T_{gyro}", "pitched"),
     "centrifugal": (energies.centrifugal_energy, "T_{cf}", "pitched"),
     "prestress": (energies.prestress_energy, "U_{pre}", "pitched"),
@@ -395,13 +398,15 @@ def _latex(expr) -> str:
 _LATEX_NAMES = {kin.pitch: r"\theta", kin.precone: r"\beta", kin.twist_rate: "k",
                 energies.radius: "x", kin.mass_per_length: "m",
                 kin.mass_inertia_lag: r"I_{m,lag}", kin.mass_inertia_flap: r"I_{m,flap}",
-                kin.EI_lag: r"EI_{lag}", kin.EI_flap: r"EI_{flap}", N_x: "N_x",
+                classic.EI_lag: r"EI_{lag}", classic.EI_flap: r"EI_{flap}", N_x: "N_x",
                 interp.length: "L", radius_start: "x_0", interp.xi: r"\xi",
                 **{f: f"{f.name.split('_', 1)[1][0]}_{{b,{f.name.split('_', 2)[2]}}}"
                    for f in (*outboard_force, *outboard_moment)}}
-_PRIMES = {kin.u: ("u", 0), kin.du: ("u", 1), kin.v: ("v", 0), kin.dv: ("v", 1),
-           kin.ddv: ("v", 2), kin.w: ("w", 0), kin.dw: ("w", 1), kin.ddw: ("w", 2),
-           kin.phi: (r"\phi", 0), kin.dphi: (r"\phi", 1)}
+_PRIMES = {kin.u: ("u", 0), kin.du: ("u", 1), kin.v: ("v", 0), kin.dv: (r"\vartheta_z", 0),
+           kin.ddv: (r"\vartheta_z", 1), kin.w: ("w", 0), kin.dw: (r"\vartheta_y", 0),
+           kin.ddw: (r"\vartheta_y", 1), kin.phi: (r"\phi", 0), kin.dphi: (r"\phi", 1),
+           kin.gamma_y: (r"\gamma_y", 0), kin.dgamma_y: (r"\gamma_y", 1),
+           kin.gamma_z: (r"\gamma_z", 0), kin.dgamma_z: (r"\gamma_z", 1)}
 for _f, _r in zip(kin.FIELDS, kin.FIELD_RATES):
     _base, _n = _PRIMES[_f]
     _LATEX_NAMES[_f] = _base + "'" * _n
@@ -412,9 +417,9 @@ for _name, _symbols in (("NS", NS_SECTION), ("MS", MS_SECTION)):
 for _name, _symbols in (("NS", NS_PITCHED), ("MS", MS_PITCHED), ("S", S_PITCHED)):
     _LATEX_NAMES[_symbols[0]] = f"y_{{{_name}}}"
     _LATEX_NAMES[_symbols[1]] = f"z_{{{_name}}}"
-for _s, _l in zip(kin.stiffness_third_moments, ("eee", "eez", "ezz", "zzz")):
+for _s, _l in zip(classic.stiffness_third_moments, ("eee", "eez", "ezz", "zzz")):
     _LATEX_NAMES[_s] = rf"E_{{3,{_l}}}"
-for _s, _l in zip(kin.stiffness_fourth_moments, ("eeee", "eeez", "eezz", "ezzz", "zzzz")):
+for _s, _l in zip(classic.stiffness_fourth_moments, ("eeee", "eeez", "eezz", "ezzz", "zzzz")):
     _LATEX_NAMES[_s] = rf"E_{{4,{_l}}}"
 
 
@@ -441,7 +446,13 @@ def _energy_section(energy: str, title: str) -> str:
 
 
 MATRIX_OF_ENERGY = {"strain": "Ks", "centrifugal": "Kf", "prestress": "Kg", "gyroscopic": "Dg",
-                    "mass": "Ms"}
+                    "mass": "Ms", "rotary": "Mr"}
+
+
+def classic_strain_energy() -> sp.Expr:
+    """The strain energy of a classic section: the general one with the 6x6 stiffness and the
+    pre-twist moments of symblade.theory.classic."""
+    return sp.expand(energies.strain_energy().xreplace(classic.kernel_constants()))
 
 
 @lru_cache(maxsize=None)
@@ -450,7 +461,7 @@ def _energy(energy: str) -> sp.Expr:
 
 
 # the pre-twist terms: the twist rate and the E-weighted third and fourth moments
-TWIST_CONSTANTS = (kin.twist_rate, *kin.stiffness_third_moments, *kin.stiffness_fourth_moments)
+TWIST_CONSTANTS = (kin.twist_rate, *classic.stiffness_third_moments, *classic.stiffness_fourth_moments)
 
 
 def _constant_table() -> str:

@@ -16,7 +16,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from . import energies, equation, parameters
+from . import classic, energies, equation, parameters
 from . import interpolation as interp
 from . import kinematics as kin
 
@@ -24,8 +24,9 @@ radius_start = sp.Symbol("radius_start", positive=True)
 outboard_force = sp.Matrix(sp.symbols("outboard_N_x outboard_Q_y outboard_Q_z", real=True))
 outboard_moment = sp.Matrix(sp.symbols("outboard_M_x outboard_M_y outboard_M_z", real=True))
 
-# The constants of a section and of the blade, in declaration order (symblade.theory.parameters).
-CONSTANTS = (*parameters.section_symbols(), *parameters.blade_symbols())
+# The kernels' section constants and the blade's, in declaration order
+# (symblade.theory.parameters.KERNEL and BLADE).
+CONSTANTS = (*classic.kernel_constant_symbols(), *parameters.blade_symbols())
 # Kernel arguments, by name: a uniform element ...
 ELEMENT_PARAMETERS = (interp.length, radius_start, *CONSTANTS, *outboard_force, *outboard_moment)
 # ... one span station of a span-varying blade (its radius and cutting forces per Omega^2) ...

@@ -34,38 +34,53 @@ def _in_plane(a: sp.Matrix) -> sp.Matrix:
 
 
 def strain_energy() -> sp.Expr:
-    """U_strain = 1/2 int E eps^2 dA + 1/2 GJ phi'^2, eps the linear axial strain of a fibre.
+    """U_strain = 1/2 e^T C e + U_pretwist: the general section of a 6x6 stiffness C at the pitch
+    axis (strains e of kinematics.section_strains; a classic section fills C through
+    symblade.theory.classic).
 
-    ``eps = Gamma1_x + (kappa1 x p)_x + k phi' |p|^2`` with ``p = r - r_S``: at the neutral axis
-    the first two terms are ``u'``, and the section integral over the E-weighted moments about N
-    gives EA and both bending stiffnesses rotated with the pitch, product term included.
-
-    The last term is the pre-twisted beam's (k = twist_rate = d pitch / dx): a fibre at distance
-    |p| from the twist axis is a helix inclined by k |p|, and a twist rate phi' stretches it by
-    k phi' |p|^2 (the linear theory of pre-twisted rods, Rosen 1980; Hodges 1980).  It couples
-    extension and twist through k int E |p|^2, bending and twist through the third moments, and
-    stiffens the twist by k^2 int E |p|^4: with the extension condensed, GJ + k^2 (int E p^4 -
-    (int E p^2)^2 / EA), the classical GJ + E t b^5 k^2 / 180 of a thin strip (attributed to
-    Chu 1951; citations here from memory, not checked against a stored copy).  Left out: the
-    helical shape of offset S and N lines (exact when they lie on the twist axis) and the
-    tension's work on the fibres' inclination (the trapeze effect).  Rigid motions have phi' = 0,
-    so the term adds no stiffness to them.
+    ``U_pretwist = k phi' (Gamma_x(S) Ep2 + kappa_eta Ep2_zeta - kappa_zeta Ep2_eta)
+    + 1/2 k^2 phi'^2 Ep4`` is the pre-twisted beam's (k = twist_rate = d pitch / dx): a fibre at
+    distance |p| from the twist axis S is a helix inclined by k |p|, and a twist rate phi'
+    stretches it by k phi' |p|^2 (the linear theory of pre-twisted rods, Rosen 1980; Hodges
+    1980).  Its product with the fibre strain ``Gamma_x(S) + kappa_eta p_zeta - kappa_zeta p_eta``
+    and its square, integrated over the section, give the pre-twist moments Ep2.. Ep4.  It
+    couples extension and twist, bending and twist, and stiffens the twist by k^2 int E p^4: with
+    the extension condensed, GJ + k^2 (int E p^4 - (int E p^2)^2 / EA), the classical
+    GJ + E t b^5 k^2 / 180 of a thin strip (attributed to Chu 1951; citations here from memory,
+    not checked against a stored copy).  Left out: the helical shape of offset S and N lines
+    (exact when they lie on the twist axis) and the tension's work on the fibres' inclination
+    (the trapeze effect).  Rigid motions have phi' = 0, so the term adds no stiffness to them.
     """
-    gamma1, _, kappa1, _ = kin.beam_strains()
-    arm = kin.STIFFNESS_POINT.position - kin.shear_center_position()
-    # |p|^2 in the section's own axes, where the pitch drops out
-    (eta_n, zeta_n), (eta_s, zeta_s) = kin.neutral_axis, kin.shear_center
-    radius_squared = (eta_n - eta_s + kin.local_eta) ** 2 + (zeta_n - zeta_s + kin.local_zeta) ** 2
-    helix = kin.twist_rate * kappa1[0] * radius_squared
-    fibre_strain = gamma1[0] + kappa1.cross(arm)[0] + helix
-    axial_bending = kin.section_integral(fibre_strain**2, kin.STIFFNESS_MOMENTS) / 2
-    return sp.expand(axial_bending + kin.GJ * kappa1[0] ** 2 / 2)
+    strains = kin.section_strains()
+    gamma1, _, _, _ = kin.beam_strains()
+    twist, curvature_eta, curvature_zeta = strains[3:]
+    ep2, ep2_eta, ep2_zeta, ep4 = kin.pretwist_moments
+    k = kin.twist_rate
+    pretwist = (k * twist * (gamma1[0] * ep2 + curvature_eta * ep2_zeta - curvature_zeta * ep2_eta)
+                + k**2 * twist**2 * ep4 / 2)
+    return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist)
 
 
 def kinetic_energy_mass() -> sp.Expr:
-    """T_mass = 1/2 int rho |d1_t|^2 dA: translational and rotary inertia (Rayleigh beam)."""
+    """T_mass = 1/2 int rho |d1_t|^2 dA - T_rotary: translational and torsional inertia."""
     velocity = kin.as_rates(kin.displacement_first_order(_mass_position()))
-    return sp.expand(kin.section_integral(velocity.dot(velocity), kin.MASS_MOMENTS) / 2)
+    total = kin.section_integral(velocity.dot(velocity), kin.MASS_MOMENTS) / 2
+    return sp.expand(total - kinetic_energy_rotary())
+
+
+def kinetic_energy_rotary() -> sp.Expr:
+    """T_rotary = 1/2 int rho |w_b x r_M|^2 dA: the rotary inertia of the bending rotations
+    ``w_b = (0, -dw_t, dv_t)`` about the centre of gravity (Rayleigh beam).
+
+    With the section's first moments about M zero, ``1/2 int rho |d1_t|^2`` is
+    ``1/2 m |U_M,t|^2 + 1/2 int rho |th_t x r_M|^2``, and for a point in the section plane
+    ``|th x r|^2 = phi^2 |r|^2 + |w_b x r|^2``: the torsional and the bending rotary inertia add
+    without coupling, so the bending part can be switched off alone (``rotary_inertia=False``,
+    the Euler-Bernoulli beams of BModes and ElastoDyn)."""
+    bending = kin.as_rates(sp.Matrix([0, -kin.dw, kin.dv]))
+    local = kin.in_blade_frame((kin.local_eta, kin.local_zeta))
+    rotation = bending.cross(local)
+    return sp.expand(kin.section_integral(rotation.dot(rotation), kin.MASS_MOMENTS) / 2)
 
 
 def kinetic_energy_gyroscopic() -> sp.Expr:

@@ -32,7 +32,8 @@ class MatrixTerm:
     speed_power: int
     factor: float
     description: str
-    density: Callable[[], sp.Matrix]  # the 10x10 density over g (stiffness) or its rates
+    density: Callable[[], sp.Matrix]  # the density over g (stiffness) or its rates
+    switch: str | None = None  # a keyword of symblade.solve that leaves the term out when False
 
     def __post_init__(self):
         if self.role not in ROLES:
@@ -49,8 +50,8 @@ def _gyroscopic():
     return (coupling - coupling.T) / 2
 
 
-def _mass():
-    return energies.quadratic_form(energies.kinetic_energy_mass(), kin.FIELD_RATES)
+def _mass(energy):
+    return lambda: energies.quadratic_form(energy(), kin.FIELD_RATES)
 
 
 MATRICES = (
@@ -61,7 +62,10 @@ MATRICES = (
     MatrixTerm("Kg", "stiffness", 2, 1.0, "geometric stiffness per Omega^2 (work of the "
                "centrifugal pre-stress)", _stiffness(energies.prestress_energy)),
     MatrixTerm("Dg", "gyroscopic", 1, 2.0, "Coriolis matrix per Omega (skew)", _gyroscopic),
-    MatrixTerm("Ms", "mass", 0, 1.0, "mass matrix (translational and rotary inertia)", _mass),
+    MatrixTerm("Ms", "mass", 0, 1.0, "mass matrix (translational and torsional inertia)",
+               _mass(energies.kinetic_energy_mass)),
+    MatrixTerm("Mr", "mass", 0, 1.0, "rotary inertia of the bending rotations",
+               _mass(energies.kinetic_energy_rotary), switch="rotary_inertia"),
 )
 MATRIX_NAMES = tuple(m.name for m in MATRICES)
 

@@ -11,9 +11,12 @@ Frames and conventions (docs/theory.md):
 
 Displacement field (the cross-section rigid in its plane): a section point at
 offset ``r`` from the span axis moves to ``x e1 + r_S + U_S + R (r - r_S)`` with ``U_S`` the
-displacement of the shear centre and ``R`` the section rotation with rotation vector ``th``.
-The Euler-Bernoulli constraint sits at S, ``th = (phi, -w_S', v_S')``; the axial degree of
-freedom is the displacement ``u`` of the neutral axis N.
+displacement of the shear centre and ``R`` the section rotation with rotation vector
+``th = (phi, -dw, dv)``: ``dv`` and ``dw`` are the section's lag and flap rotations, which differ
+from the slopes of S's line by the transverse shear strains, ``v_S' = dv + gamma_y`` and
+``w_S' = dw + gamma_z`` (Timoshenko).  Rigid in shear, gamma = 0 and the rotations are the
+slopes (Euler-Bernoulli).  The axial degree of freedom is the displacement ``u`` of the neutral
+axis N.
 """
 from __future__ import annotations
 
@@ -23,23 +26,18 @@ import sympy as sp
 
 from . import parameters
 
-# The declared section and blade constants (symblade.theory.parameters), by name.
+# The declared kernel and blade constants (symblade.theory.parameters), by name.
+stiffness_matrix = parameters.stiffness_matrix()  # 6x6 at the pitch axis, section frame
+pretwist_moments = parameters.symbol("pretwist_moments")
 mass_per_length = parameters.symbol("mass_per_length")
-EA = parameters.symbol("EA")
-EI_flap = parameters.symbol("EI_flap")  # integral of E zeta^2 about N
-EI_lag = parameters.symbol("EI_lag")  # integral of E eta^2 about N
-GJ = parameters.symbol("GJ")
 mass_inertia_flap = parameters.symbol("mass_inertia_flap")  # integral of rho zeta^2 about M
 mass_inertia_lag = parameters.symbol("mass_inertia_lag")  # integral of rho eta^2 about M
+mass_product_of_inertia = parameters.symbol("mass_product_of_inertia")  # rho eta zeta about M
 center_of_gravity = parameters.symbol("center_of_gravity")
 neutral_axis = parameters.symbol("neutral_axis")
 shear_center = parameters.symbol("shear_center")
 pitch = parameters.symbol("pitch_deg")  # radians in the theory
 precone = parameters.symbol("precone_deg")  # radians in the theory
-# E3_eez = int E eta^2 zeta dA, ... (e: eta, z: zeta), about N in the section's own axes: the
-# helical fibres of a pre-twisted beam bring them into the strain energy (energies.strain_energy)
-stiffness_third_moments = parameters.symbol("stiffness_third_moments")
-stiffness_fourth_moments = parameters.symbol("stiffness_fourth_moments")
 
 # Pre-twist: the rate d(pitch)/dx [rad/m] of a blade whose sections turn along the span, derived
 # by the assembler from the pitch distribution.
@@ -51,10 +49,12 @@ local_eta, local_zeta = sp.symbols("eta_local zeta_local", real=True)
 
 # The displacement fields at a span station and their span derivatives (the "field vector" g).
 u, du = sp.symbols("u du")  # axial displacement of N and its span derivative
-v, dv, ddv = sp.symbols("v dv ddv")  # lag displacement of S
-w, dw, ddw = sp.symbols("w dw ddw")  # flap displacement of S
+v, dv, ddv = sp.symbols("v dv ddv")  # lag displacement of S, lag rotation and its derivative
+w, dw, ddw = sp.symbols("w dw ddw")  # flap displacement of S, flap rotation and its derivative
 phi, dphi = sp.symbols("phi dphi")  # twist about S
-FIELDS = (u, du, v, dv, ddv, w, dw, ddw, phi, dphi)
+gamma_y, dgamma_y = sp.symbols("gamma_y dgamma_y")  # lag (y) transverse shear strain at S
+gamma_z, dgamma_z = sp.symbols("gamma_z dgamma_z")  # flap (z) transverse shear strain at S
+FIELDS = (u, du, v, dv, ddv, w, dw, ddw, phi, dphi, gamma_y, dgamma_y, gamma_z, dgamma_z)
 # Their time derivatives, one symbol per field (most enter only the kinetic energy).
 FIELD_RATES = tuple(sp.Symbol(f"{f.name}_t") for f in FIELDS)
 
@@ -114,20 +114,16 @@ class SectionPoint:
 
 
 MASS_POINT = SectionPoint(center_of_gravity)
-STIFFNESS_POINT = SectionPoint(neutral_axis)
 
 # Section integrals of monomials in the local coordinates: {(i, j): integral of weight eta^i zeta^j}.
 MASS_MOMENTS = {(0, 0): mass_per_length, (1, 0): 0, (0, 1): 0,
-                (2, 0): mass_inertia_lag, (0, 2): mass_inertia_flap, (1, 1): 0}
-STIFFNESS_MOMENTS = {(0, 0): EA, (1, 0): 0, (0, 1): 0,
-                     (2, 0): EI_lag, (0, 2): EI_flap, (1, 1): 0,
-                     **dict(zip([(3, 0), (2, 1), (1, 2), (0, 3)], stiffness_third_moments)),
-                     **dict(zip([(4, 0), (3, 1), (2, 2), (1, 3), (0, 4)], stiffness_fourth_moments))}
+                (2, 0): mass_inertia_lag, (0, 2): mass_inertia_flap,
+                (1, 1): mass_product_of_inertia}
 
 
 def section_integral(integrand: sp.Expr, moments: dict) -> sp.Expr:
-    """Integrate a polynomial in the local section coordinates over the section (degree <= 2 for
-    the mass moments, <= 4 for the stiffness moments)."""
+    """Integrate a polynomial in the local section coordinates over the section, given the
+    section's moments (MASS_MOMENTS, or symblade.theory.classic.STIFFNESS_MOMENTS)."""
     poly = sp.Poly(sp.expand(integrand), local_eta, local_zeta)
     total = sp.S.Zero
     for (i, j), coefficient in poly.terms():
@@ -142,7 +138,7 @@ def shear_center_position() -> sp.Matrix:
 
 
 def rotation_vector() -> sp.Matrix:
-    """Small rotation of the section under the Euler-Bernoulli constraint at S."""
+    """Small rotation of the section: twist phi, flap rotation dw (about -y), lag rotation dv."""
     return sp.Matrix([phi, -dw, dv])
 
 
@@ -151,14 +147,17 @@ def rotation_vector_derivative() -> sp.Matrix:
 
 
 def shear_center_displacement() -> sp.Matrix:
-    """U_S with the axial part expressed through the axial displacement u of N (first order)."""
-    offset = in_blade_frame(neutral_axis) - shear_center_position()
-    return sp.Matrix([u + dv * offset[1] + dw * offset[2], v, w])
+    """U_S with the axial part expressed through the axial displacement u of N (first order):
+    S is carried by the section from N, ``u_S = u + (th x (r_S - r_N))_x``."""
+    arm = shear_center_position() - in_blade_frame(neutral_axis)
+    return sp.Matrix([u + rotation_vector().cross(arm)[0], v, w])
 
 
 def shear_center_displacement_derivative() -> sp.Matrix:
-    offset = in_blade_frame(neutral_axis) - shear_center_position()
-    return sp.Matrix([du + ddv * offset[1] + ddw * offset[2], dv, dw])
+    """U_S' of a uniform section; the slopes are the rotations plus the shear strains."""
+    arm = shear_center_position() - in_blade_frame(neutral_axis)
+    return sp.Matrix([du + rotation_vector_derivative().cross(arm)[0], dv + gamma_y,
+                      dw + gamma_z])
 
 
 def rotation_matrix(th: sp.Matrix) -> sp.Matrix:
@@ -210,3 +209,21 @@ def beam_strains():
     gamma1, gamma2 = _split_orders(force_strain)
     kappa1, kappa2 = _split_orders(moment_strain)
     return gamma1, gamma2, kappa1, kappa2
+
+
+def to_section_frame(a: sp.Matrix) -> sp.Matrix:
+    """Blade-frame components (x, y, z) of a vector -> section-frame ones (x, eta, zeta)."""
+    eta_zeta = pitch_rotation().T * sp.Matrix(a[1:])
+    return sp.Matrix([a[0], *eta_zeta])
+
+
+def section_strains() -> sp.Matrix:
+    """The strains e of the section at the pitch axis B, section frame, first order:
+    ``(Gamma_x, gamma_eta, gamma_zeta, kappa_x, kappa_eta, kappa_zeta)`` (parameters.STRAINS).
+
+    Moved from S to B by the rigid section, ``Gamma_B = Gamma_S + kappa x (r_B - r_S)``; kappa is
+    the same everywhere in the section."""
+    gamma1, _, kappa1, _ = beam_strains()
+    at_pitch_axis = gamma1 - kappa1.cross(shear_center_position())
+    return sp.Matrix([*to_section_frame(at_pitch_axis), *to_section_frame(kappa1)]).applyfunc(
+        sp.expand)

@@ -1,16 +1,23 @@
-"""The declaration of every section constant the energies may contain (SymPy only).
+"""The declaration of every section constant (SymPy only).
 
-One entry per constant: its name (the field of ``symblade.Section`` and the key of blade files),
-the names of its components (the kernel arguments, one SymPy symbol each), unit, validation rule,
-default and description.  Everything else is derived from this list: the Section fields and
-their validation, the kernel argument order, the blade-file keys, the readers' targets and the
-test fixtures.  Adding a constant is one entry here plus its use in an energy
-(``symbol("name")``); ``symblade generate`` refuses an energy that contains a symbol declared
-nowhere.
+One entry per constant: its name, the names of its components (one SymPy symbol each), unit,
+validation rule, default and description.  Two lists:
+
+* ``SECTION``: the classic section of ``symblade.Section`` (stiffnesses EA, EI, GJ, GA, the
+  offsets of M, N and S, pitch): the Section fields and their validation, the blade-file keys,
+  the readers' targets and the test fixtures come from it;
+* ``KERNEL``: the constants the energies contain (symblade.theory.energies), the arguments of the
+  generated kernels: a general 6x6 section stiffness, the mass constants, the points the degrees
+  of freedom refer to and the pitch.  A classic section fills them through
+  symblade.theory.classic, a ``symblade.MatrixSection`` directly.
+
+Adding a constant is one entry here plus its use in an energy (``symbol("name")``);
+``symblade generate`` refuses an energy that contains a symbol declared nowhere.
 
 Rules: ``positive`` (> 0), ``nonnegative`` (>= 0), ``real`` (any finite value).  A constant
-without a default is required.  ``degrees``: given in degrees at the interface, in radians in the
-kernels.
+without a default is required; a default of ``(None,)`` makes it optional with a meaning of its
+own for None (the description says which).  ``degrees``: given in degrees at the interface, in
+radians in the kernels.
 """
 from __future__ import annotations
 
@@ -39,6 +46,13 @@ class Constant:
             raise ValueError(f"Constant {self.name}: rule must be one of {RULES}, got {self.rule!r}")
         if self.default is not None and len(self.default) != len(self.components):
             raise ValueError(f"Constant {self.name}: one default per component")
+        if self.optional and not self.scalar:
+            raise ValueError(f"Constant {self.name}: only a scalar constant may be None")
+
+    @property
+    def optional(self) -> bool:
+        """None is a value of its own (a default of (None,))."""
+        return self.default == (None,)
 
     @property
     def symbols(self) -> tuple:
@@ -83,6 +97,37 @@ SECTION = (
              "N m^2", "real",
              "int E (eta^4, eta^3 zeta, eta^2 zeta^2, eta zeta^3, zeta^4) dA about N in the "
              "section axes (pre-twisted blades)", (0.0,) * 5),
+    Constant("GA_flap", ("GA_flap",), "N", "positive",
+             "flapwise (zeta) transverse shear stiffness k G A at S; None: rigid in shear "
+             "(Euler-Bernoulli)", (None,)),
+    Constant("GA_lag", ("GA_lag",), "N", "positive",
+             "chordwise (eta) transverse shear stiffness k G A at S; None: rigid in shear "
+             "(Euler-Bernoulli)", (None,)),
+)
+_CLASSIC = {c.name: c for c in SECTION}
+
+# The order of the strains of a section (symblade.theory.kinematics.section_strains): the rows
+# and columns of the 6x6 section stiffness.
+STRAINS = ("axial", "shear_eta", "shear_zeta", "twist", "curvature_eta", "curvature_zeta")
+STIFFNESS_MATRIX_ENTRIES = tuple(f"C{i + 1}{j + 1}" for i in range(6) for j in range(i, 6))
+
+KERNEL = (
+    Constant("stiffness_matrix", STIFFNESS_MATRIX_ENTRIES, "N, N m, N m^2", "real",
+             "6x6 section stiffness at the pitch axis in the unpitched section frame, upper "
+             "triangle row by row (strains in the order of STRAINS)"),
+    Constant("pretwist_moments", ("Ep2", "Ep2_eta", "Ep2_zeta", "Ep4"), "N m^2, N m^3, N m^4",
+             "real", "int E |p|^2 dA, int E |p|^2 (eta, zeta) dA and int E |p|^4 dA with p the "
+             "fibre's offset from S in the section axes: the helical fibres of a pre-twisted "
+             "blade", (0.0,) * 4),
+    _CLASSIC["mass_per_length"],
+    _CLASSIC["center_of_gravity"],
+    _CLASSIC["mass_inertia_flap"],
+    _CLASSIC["mass_inertia_lag"],
+    Constant("mass_product_of_inertia", ("mass_product_of_inertia",), "kg m", "real",
+             "section mass product int rho eta zeta dA about M", (0.0,)),
+    _CLASSIC["neutral_axis"],
+    _CLASSIC["shear_center"],
+    _CLASSIC["pitch_deg"],
 )
 
 # Constants of the blade rather than of a section.
@@ -94,7 +139,7 @@ BLADE = (
 
 
 def section_constant(name: str) -> Constant:
-    for constant in (*SECTION, *BLADE):
+    for constant in (*KERNEL, *SECTION, *BLADE):
         if constant.name == name:
             return constant
     raise KeyError(f"no section or blade constant {name!r} is declared in "
@@ -108,8 +153,19 @@ def symbol(name: str):
 
 
 def section_symbols() -> tuple:
-    """Every component symbol of the section constants, in declaration order."""
+    """Every component symbol of the classic section constants, in declaration order."""
     return tuple(s for constant in SECTION for s in constant.symbols)
+
+
+def kernel_symbols() -> tuple:
+    """Every component symbol of the kernels' section constants, in declaration order."""
+    return tuple(s for constant in KERNEL for s in constant.symbols)
+
+
+def stiffness_matrix() -> sp.Matrix:
+    """The symmetric 6x6 section stiffness of the declared entries C11 ... C66."""
+    entries = dict(zip(STIFFNESS_MATRIX_ENTRIES, symbol("stiffness_matrix")))
+    return sp.Matrix(6, 6, lambda i, j: entries[f"C{min(i, j) + 1}{max(i, j) + 1}"])
 
 
 def blade_symbols() -> tuple:
@@ -123,4 +179,5 @@ def as_records() -> dict:
         return dict(name=c.name, components=c.components, unit=c.unit, rule=c.rule,
                     description=c.description, default=c.default, degrees=c.degrees)
     return {"section": tuple(record(c) for c in SECTION),
+            "kernel": tuple(record(c) for c in KERNEL),
             "blade": tuple(record(c) for c in BLADE)}

@@ -1,7 +1,7 @@
 """The reference state is an equilibrium: the first-order energy vanishes for every motion."""
 import sympy as sp
 
-from symblade.theory import energies
+from symblade.theory import classic, energies
 from symblade.theory import interpolation as interp
 from symblade.theory import kinematics as kin
 from symblade.theory.element import element_cutting_forces, outboard_force, outboard_moment, radius_start
@@ -9,8 +9,8 @@ from symblade.theory.element import element_cutting_forces, outboard_force, outb
 
 # a general section (offsets, pitch, precone) with exact rational constants keeps the integral
 # exact and fast; the motion stays symbolic
-SECTION = {kin.mass_per_length: sp.Rational(28), kin.EA: sp.Rational(7, 10) * 10**9,
-           kin.EI_flap: 10**5, kin.EI_lag: 3 * 10**6, kin.GJ: 2 * 10**5,
+SECTION = {kin.mass_per_length: sp.Rational(28), classic.EA: sp.Rational(7, 10) * 10**9,
+           classic.EI_flap: 10**5, classic.EI_lag: 3 * 10**6, classic.GJ: 2 * 10**5,
            kin.mass_inertia_flap: sp.Rational(1, 100), kin.mass_inertia_lag: sp.Rational(9, 100),
            **dict(zip(kin.center_of_gravity, (sp.Rational(1, 5), sp.Rational(1, 10)))),
            **dict(zip(kin.neutral_axis, (-sp.Rational(1, 5), -sp.Rational(1, 10)))),

@@ -1,0 +1,135 @@
+"""The kernels' section constants of classic and matrix sections, by name (angles in radians).
+
+The generated kernels take a general section (symblade.theory.parameters.KERNEL): a 6x6
+stiffness at the pitch axis, the mass constants, the points N and S the degrees of freedom refer
+to, and the pitch.  A classic ``Section`` fills them through the generated mapping of
+symblade.theory.classic; a ``MatrixSection`` directly, its N and S being the tension and shear
+centres of its stiffness.
+
+Span interpolation (``SectionTable``): a table of classic sections interpolates their fields
+linearly and maps them at each point; a table holding matrix sections interpolates the kernel
+constants linearly (the stiffness entries, the mass per length, the centre of gravity and the
+second moments about it, N, S and the pitch).  Both keep the stiffness positive definite between
+stations.  N and S only say where the degrees of freedom sit: any smooth choice gives the same
+converged physics, which is in the stiffness at the pitch axis.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import kernels
+from .blade import Section, SectionTable
+from .matrix_section import MatrixSection
+from ..errors import InputError
+
+PRETWIST = ("Ep2", "Ep2_eta", "Ep2_zeta", "Ep4")  # zero for a matrix section (their default)
+FOURTH_MOMENTS = ("E4_eeee", "E4_eeez", "E4_eezz", "E4_ezzz", "E4_zzzz")
+
+
+def shear_flexible(section) -> bool:
+    """Whether the section has transverse shear stiffnesses (always for a matrix section)."""
+    return isinstance(section, MatrixSection) or section.GA_flap is not None
+
+
+def blade_shear_flexible(blade) -> bool:
+    """One element type per blade: every section flexible in shear, or none."""
+    sections = [blade.section] if blade.uniform else list(blade.section.sections)
+    flexible = [shear_flexible(s) for s in sections]
+    if any(flexible) and not all(flexible):
+        first = flexible.index(not flexible[0])
+        raise InputError(f"Blade.section: sections[{first}] is "
+                         f"{'flexible' if flexible[first] else 'rigid'} in shear but sections[0] "
+                         f"is not; give GA_flap and GA_lag to every section or to none")
+    return flexible[0]
+
+
+def classic_fields(section: Section) -> dict:
+    """The classic section's components by name (SECTION_PARAMETERS; GA None as 0: rigid in
+    shear, its shear degrees of freedom are left out of the element), angles in radians."""
+    values = {}
+    for constant in kernels.declarations().SECTION_CONSTANTS:
+        value = getattr(section, constant["name"])
+        if value is None:
+            value = 0.0
+        components = (value,) if len(constant["components"]) == 1 else value
+        values.update(zip(constant["components"], kernels.radians(constant, components)))
+    return values
+
+
+def kernel_values_of_classic(values: dict) -> dict:
+    """Kernel constants from classic components by name (arrays of equal length or numbers).
+
+    The pre-twist moments are kept only where the section gives fourth stiffness moments:
+    without the k^2 int E p^4 stiffening the extension-twist coupling alone can make K
+    indefinite, so a section without them takes the pre-twist through its turning axes only."""
+    declarations = kernels.declarations()
+    columns = np.broadcast_arrays(*[np.asarray(values[c], dtype=float)
+                                    for c in declarations.SECTION_PARAMETERS])
+    shape = columns[0].shape
+    table = np.ascontiguousarray(np.column_stack([c.ravel() for c in columns]))
+    out = np.empty((table.shape[0], len(declarations.KERNEL_PARAMETERS)))
+    kernels.classic_module().kernel_constants_batch(table, out)
+    result = {name: out[:, k].reshape(shape) for k, name in enumerate(declarations.KERNEL_PARAMETERS)}
+    given = np.any(np.array([np.asarray(values[name]) != 0.0 for name in FOURTH_MOMENTS]), axis=0)
+    for name in PRETWIST:
+        result[name] = np.where(given, result[name], 0.0)
+    if not shape:
+        result = {name: float(value) for name, value in result.items()}
+    return result
+
+
+def matrix_values(section: MatrixSection) -> dict:
+    """A matrix section's kernel constants by name (constants the 6x6 matrices do not hold at
+    their declared defaults)."""
+    stiffness = section.stiffness
+    values = {f"C{i + 1}{j + 1}": float(stiffness[i, j]) for i in range(6) for j in range(i, 6)}
+    (eta_n, zeta_n), (eta_s, zeta_s) = section.tension_center, section.shear_center
+    values.update(mass_per_length=section.mass_per_length, eta_M=section.center_of_gravity[0],
+                  zeta_M=section.center_of_gravity[1], mass_inertia_flap=section.mass_inertia_flap,
+                  mass_inertia_lag=section.mass_inertia_lag,
+                  mass_product_of_inertia=section.mass_product_of_inertia, eta_N=eta_n,
+                  zeta_N=zeta_n, eta_S=eta_s, zeta_S=zeta_s, pitch=math.radians(section.pitch_deg))
+    for constant in kernels.declarations().KERNEL_CONSTANTS:
+        if constant["components"][0] not in values and constant["default"] not in (None, (None,)):
+            values.update(zip(constant["components"],
+                              kernels.radians(constant, constant["default"])))
+    return values
+
+
+def blade_values(precone_deg: float) -> dict:
+    (precone,) = kernels.declarations().BLADE_CONSTANTS
+    return dict(zip(precone["components"], kernels.radians(precone, (precone_deg,))))
+
+
+def kernel_values(section, precone_deg: float = 0.0) -> dict:
+    """The kernel constants of one section and the blade's precone, by name."""
+    if isinstance(section, MatrixSection):
+        values = matrix_values(section)
+    else:
+        values = kernel_values_of_classic(classic_fields(section))
+    return {**values, **blade_values(precone_deg)}
+
+
+def table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
+    """(stations, {name: values at the stations}) to be interpolated linearly along the span
+    and passed through ``to_kernel`` at each point (module docstring)."""
+    stations = np.asarray(table.stations, dtype=float)
+    if all(isinstance(s, Section) for s in table.sections):
+        rows = [classic_fields(s) for s in table.sections]
+    else:
+        rows = [kernel_values(s) for s in table.sections]
+    values = {name: np.array([row[name] for row in rows]) for name in rows[0]}
+    values.update({name: np.full(stations.size, value)
+                   for name, value in blade_values(precone_deg).items()})
+    return stations, values
+
+
+def to_kernel(values: dict) -> dict:
+    """Interpolated table values -> kernel constants (classic ones mapped, others unchanged)."""
+    if "EA" not in values:
+        return values
+    mapped = kernel_values_of_classic(values)
+    return {**mapped, **{name: values[name] for name in values if name not in mapped and
+                         name not in kernels.declarations().SECTION_PARAMETERS}}
