@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "7c36176ea3e21e28"
+THEORY_SOURCE_HASH = "803ac3693a3058a3"
 BODY_HASH = "d66e561ab02f8653"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "7c36176ea3e21e28"
+THEORY_SOURCE_HASH = "803ac3693a3058a3"
 BODY_HASH = "9e6b881629471c6c"
 # ---- generated body ----
 N_FIELDS = 14

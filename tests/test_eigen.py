@@ -89,7 +89,7 @@ def test_fast_path_matches_the_dense_reference_on_the_paper_cases(case):
     assert fast.method == "sparse-lanczos" and dense.method == "dense-hermitian"
     assert np.max(np.abs(fast.frequencies_hz / dense.frequencies_hz - 1)) < 1e-8
     assert fast.labels == dense.labels
-    mass = assemble(blade, 64).Ms
+    mass = assemble(blade, 64).mass()
     overlap = np.abs(np.einsum("ij,ij->j", fast.vectors.conj(), mass @ dense.vectors))
     assert np.all(overlap > 1 - 1e-8)  # both mass-normalised: |<q_fast, q_dense>_M| = 1
 

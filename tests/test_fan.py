@@ -74,7 +74,7 @@ def test_mac_of_a_mode_with_itself_is_one():
     result = symblade.solve(symblade.princeton_blade("IV"), 6.0, 16, 6)
     from symblade.fem.assembly import assemble
 
-    mac = modal_assurance(result.vectors, result.vectors, assemble(symblade.princeton_blade("IV"), 16).Ms)
+    mac = modal_assurance(result.vectors, result.vectors, assemble(symblade.princeton_blade("IV"), 16).mass())
     assert np.allclose(np.diag(mac), 1.0)
     assert np.all(mac <= 1.0 + 1e-12)
 

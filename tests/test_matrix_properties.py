@@ -29,13 +29,14 @@ def test_symmetry_and_skewness(case, order):
         assert np.abs(a - sign * a.transpose(0, 2, 1)).max() <= 1e-12 * np.abs(a).max(), name
     m = assemble(symblade.princeton_blade(case), 8, order)
     assert np.all(np.linalg.eigvalsh(dense(m.Ms)) > 0)
+    assert np.all(np.linalg.eigvalsh(dense(m.Mr)) >= -1e-12 * np.abs(dense(m.Mr)).max())
     assert np.all(np.linalg.eigvalsh(dense(m.Ks)) > 0)
 
 
 def test_rotation_terms_vanish_at_rest():
     m = assemble(symblade.princeton_blade("IV"), 8)
     M, G, K = system_matrices(m, 0.0)
-    assert np.array_equal(M.upper, m.Ms.upper)
+    assert np.array_equal(M.upper, m.Ms.upper + m.Mr.upper)
     assert not np.any(G.upper)
     assert np.array_equal(K.upper, m.Ks.upper)
 

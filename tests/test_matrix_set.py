@@ -33,7 +33,7 @@ def test_a_damping_matrix_is_carried_by_the_general_solver():
     undamped = solve_matrices(matrices, blade, 0.0, 6).frequencies_hz
     term = dict(name="Cm", role="damping", speed_power=0, factor=0.3, description="test")
     damped = dataclasses.replace(matrices, terms=(*matrices.terms, term),
-                                 matrices={**matrices.matrices, "Cm": BandMatrix(matrices.Ms.upper)})
+                                 matrices={**matrices.matrices, "Cm": BandMatrix(matrices.mass().upper)})
     with pytest.warns(symblade.SymbladeWarning, match="damping"):
         result = solve_matrices(damped, blade, 0.0, 6)
     assert result.method == "general-dense"

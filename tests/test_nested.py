@@ -134,7 +134,7 @@ def test_fine_mesh_from_a_coarse_start_matches_lanczos():
     assert reference.method == "sparse-lanczos"
     assert np.allclose(nested_result.frequencies_hz, reference.frequencies_hz, rtol=1e-12)
     mac = np.abs(np.einsum("ij,ij->j", nested_result.vectors.conj(),
-                           matrices.Ms @ reference.vectors))
+                           matrices.mass() @ reference.vectors))
     assert np.allclose(mac, 1.0, atol=1e-10)
     assert math.isclose(nested_result.frequencies_hz[0], 2.2923971, rel_tol=1e-7)
 

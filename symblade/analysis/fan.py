@@ -132,7 +132,7 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
     guards.check_resources(blade, n_elements, n_modes + SPARE_MODES, order, "auto")
     guards.check_speed(float(np.max(np.abs(speeds))))
     matrices = guards.checked_assemble(blade, n_elements, order)
-    weight = matrices.Ms
+    weight = matrices.mass()
     n_solve = n_modes + SPARE_MODES
 
     def solve_one(speed) -> ModalResult:

@@ -30,7 +30,7 @@ import numpy as np
 
 from ..analysis import modes
 from ..errors import InputError
-from ..fem.blade import Blade
+from ..fem.blade import Blade, Section
 from ..linalg import gyroscopic
 
 # Letters of the joint coordinates: s elongation (at N), x torsion (at S), y flap and z lag
@@ -113,6 +113,10 @@ def build_chain(blade: Blade, n_bodies: int, sequence: str = SEQUENCE) -> Chain:
         raise InputError("the multibody chain takes uniform blades without tip mass or precone, "
                          "clamped at the root; span-varying sections, tip masses, precone and "
                          "root springs or hinges are FEM-only")
+    if not isinstance(blade.section, Section) or blade.section.GA_flap is not None:
+        raise InputError("the multibody chain takes classic sections rigid in shear (its "
+                         "springs are EA, EI and GJ); matrix sections and transverse shear are "
+                         "FEM-only")
     if sorted(sequence) != sorted("sxyz"):
         raise ValueError(f"sequence must order the letters s, x, y, z, got {sequence!r}")
     s = blade.section

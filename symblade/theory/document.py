@@ -578,13 +578,16 @@ def _main_document(theory_hash: str) -> str:
         "(torsion, flap, lag).\n",
         "## Kinematics\n",
         "Fields at a span station (u: axial displacement of N; v, w: lag and flap displacement "
-        "of S; phi: twist about S; a prime is d/dx, a dot d/dt):\n",
+        "of S; vartheta_z, vartheta_y: the section's lag and flap rotations; phi: twist about "
+        "S; gamma_y, gamma_z: the transverse shear strains, so that v' = vartheta_z + gamma_y "
+        "and w' = vartheta_y + gamma_z; a prime is d/dx, a dot d/dt).  Rigid in shear the "
+        "strains vanish and the rotations are the slopes (Euler-Bernoulli):\n",
         f"$$ g = ({', '.join(g)}) $$\n",
-        f"Small rotation under the Euler-Bernoulli constraint at S: "
+        f"Small rotation of the section: "
         f"$\\theta = {_vector(kin.rotation_vector())}$.  A section point r moves by "
         "$d_1 = U_S + \\theta \\times (r - r_S)$ and, to second order, "
         "$d_2 = \\tfrac12 \\theta \\times (\\theta \\times (r - r_S))$, with "
-        "$U_S = (u + v' y_{NS} + w' z_{NS}, v, w)$.\n",
+        "$U_S = (u + (\\theta \\times (r_S - r_N))_x, v, w)$.\n",
         "Strains of the rigid section: "
         r"$\Gamma = R^T(e_1 + U_S') - e_1$, $[\kappa\times] = R^T R'$, $R = \exp[\theta\times]$ "
         "to second order:\n",
@@ -597,12 +600,15 @@ def _main_document(theory_hash: str) -> str:
         "coupling, by the section constant it carries [in brackets] and by the offsets it "
         "involves; the terms sum exactly to the energies of `symblade.theory.energies` "
         "(checked by the tests).\n",
-        _energy_section("strain", "Strain energy U_strain"),
+        _general_section(),
+        _energy_section("strain", "Strain energy U_strain of a classic section"),
         "The fibre strain is the linear axial strain u' - y v'' - z w'' about N plus, for the "
         "pre-twisted section, k phi' |p|^2 with p the fibre's position from S (the helix "
         "term): without pre-twist the offsets do not enter the strain energy, since u is the "
         "displacement of N.\n",
-        _energy_section("mass", "Kinetic energy T_mass (translational and rotary inertia)"),
+        _energy_section("mass", "Kinetic energy T_mass (translational and torsional inertia)"),
+        _energy_section("rotary", "Kinetic energy T_rot (rotary inertia of the bending "
+                        "rotations, the matrix Mr)"),
         _energy_section("gyroscopic", "Coriolis term T_gyro / Omega"),
         _energy_section("centrifugal", "Centrifugal term T_cf / Omega^2"),
         "T_cf = 1/2 int rho (|P d_1|^2 + 2 P X . P d_2) dA, P the projection normal to the rotor "
@@ -647,6 +653,36 @@ def _main_document(theory_hash: str) -> str:
         _constant_table(),
     ]
     return "\n".join(parts)
+
+
+def _general_section() -> str:
+    """The 6x6 strain energy, its strains, and the classic section's 6x6 (classic.py)."""
+    from . import parameters
+
+    strains = kin.section_strains()
+    lines = ["### The general section\n",
+             "The strain energy is $U = \\tfrac12 e^T C e + U_{pretwist}$ with C the 6x6 section "
+             "stiffness at the pitch axis B in the unpitched section frame (21 constants C11 .. "
+             "C66; a `symblade.MatrixSection` gives them) and e the strains of B, rotated into "
+             "the section frame (first order, pitched offsets from S):\n"]
+    for name, strain in zip(parameters.STRAINS, strains):
+        lines.append(f"- {name.replace('_', ' ')}: ${_latex(in_offsets(strain, 'pitched'))}$")
+    lines += ["", "A classic section is one way to fill C (symblade.theory.classic: the Hessian "
+              "of 1/2 int E eps^2 dA + 1/2 GJ kappa_x^2 + 1/2 GA_lag gamma_eta(S)^2 + 1/2 "
+              "GA_flap gamma_zeta(S)^2 in the strains of B, section-frame offsets of N and S "
+              "from B).  Its nonzero entries:\n"]
+    mapping = classic.kernel_constants()
+    for name, symbol in zip(parameters.STIFFNESS_MATRIX_ENTRIES,
+                            parameters.symbol("stiffness_matrix")):
+        value = mapping[symbol]
+        if value != 0:
+            lines.append(f"- {name}: ${_latex(sp.factor(value))}$")
+    lines += ["", "Rigid in shear (GA None) the shear strains are no degrees of freedom and the "
+              "GA entries are not used.  The pre-twist moments Ep2 .. Ep4 of U_pretwist are "
+              "the E-weighted integrals of |p|^2 and |p|^4 about S (p the fibre's offset from "
+              "S); a matrix section has none.  The classic strain energy below is the general "
+              "one with this C.\n"]
+    return "\n".join(lines) + "\n"
 
 
 def _cutting_force_collected(component):
