@@ -33,8 +33,8 @@ def test_bmodes_sample_matches_bmodes_on_its_own_discretisation():
     reference = reference_frequencies("bmodes_test01")
     ours = symblade.solve(bmodes_discretisation(case), case.rotor_speed_hz, 100, len(reference),
                           coriolis=False).frequencies_hz
-    # BModes has no bending rotary inertia and its own element; 12 modes within 1.5 %
-    assert np.all(np.abs(ours / reference - 1) < 0.015)
+    # BModes has no bending rotary inertia and its own element; 12 modes within 1.2 %
+    assert np.all(np.abs(ours / reference - 1) < 0.012)
     assert np.all(np.abs(ours[:2] / reference[:2] - 1) < 1e-3)
 
 
@@ -112,9 +112,54 @@ def test_blades_report_command(tmp_path):
     assert "BModes sample blade" in text and "DTU 10 MW" in text
 
 
-def test_bmodes_tip_mass_that_is_no_rigid_body_is_refused():
-    with pytest.raises(BModesFileError, match="do not make a rigid body.*triangle inequality"):
-        read_bmodes(data_path("Test02_blade_with_tip_mass.bmi"))
+TEST02 = data_path("Test02_blade_with_tip_mass.bmi")
+
+
+def test_bmodes_tip_inertias_that_make_no_rigid_body_are_read_with_a_warning():
+    with pytest.warns(symblade.SymbladeWarning) as caught:
+        case = read_bmodes(TEST02)
+    message = str(caught[0].message)
+    assert "Test02_blade_with_tip_mass.bmi:19" in message  # the tip_mass line
+    assert "ixx_tip = 10, iyy_tip = 1.75, izz_tip = 2.5" in message
+    assert "triangle inequality" in message
+    assert "lag = 9.9 > torsion + flap = 2.4 + 1.75 = 4.15" in message  # about the c.g.
+    tip = case.blade.tip_mass
+    assert not tip.physical and tip.mass == 40.0
+    assert tip.inertia[:3] == pytest.approx((2.5 - 40 * 0.05**2, 1.75, 10.0 - 40 * 0.05**2))
+
+
+def test_bmodes_tip_inertias_that_make_no_rigid_body_are_refused_when_strict():
+    with pytest.raises(BModesFileError, match=r"Test02_blade_with_tip_mass.bmi:19: the tip mass "
+                       r"and its inertias .* do not make a rigid body: .*triangle inequality.*"
+                       r"Izz = 9.9 > Ixx \+ Iyy"):
+        read_bmodes(TEST02, strict=True)
+    with pytest.raises(symblade.InputError, match="strict must be True or False, got 'yes'"):
+        read_bmodes(TEST02, strict="yes")
+
+
+def test_bmodes_rigid_tip_inertias_read_without_warning(tmp_path):
+    import warnings
+
+    (tmp_path / "blade_sec_props.dat").write_text(data_path("blade_sec_props.dat").read_text())
+    path = tmp_path / "tip.bmi"
+    path.write_text(TEST02.read_text().replace("10.0      ixx_tip", "4.0       ixx_tip"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert read_bmodes(path, strict=True).blade.tip_mass.physical
+
+
+def test_bmodes_tip_mass_of_independent_inertias_keeps_the_mass_matrix_positive_definite():
+    from symblade.fem.assembly import assemble
+
+    with pytest.warns(symblade.SymbladeWarning):
+        case = read_bmodes(TEST02)
+    mass = assemble(case.blade, 16).Ms.toarray()
+    assert np.linalg.eigvalsh(mass).min() > 0
+    # at rest a tip mass only adds kinetic energy: every frequency of the blade goes down
+    n = 12
+    with_tip = symblade.solve(case.blade, 0.0, 32, n).frequencies_hz
+    without = symblade.solve(read_bmodes(BMI).blade, 0.0, 32, n).frequencies_hz
+    assert np.all(with_tip < without) and np.all(np.isfinite(with_tip))
 
 
 def test_bmodes_tip_mass_is_read(tmp_path):

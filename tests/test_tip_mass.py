@@ -75,3 +75,19 @@ def test_unphysical_tip_inertia_is_rejected():
         symblade.TipMass(40.0, inertia=(2.5, 1.75, 10.0, 0.0, 0.0, 0.0))
     with pytest.raises(ValueError, match="TipMass.mass must be non-negative"):
         symblade.TipMass(-1.0)
+
+
+def test_independent_tip_inertias_waive_only_the_triangle_inequality():
+    tip = symblade.TipMass(40.0, inertia=(2.5, 1.75, 10.0, 0.0, 0.0, 0.0), physical=False)
+    assert tip.inertia[2] == 10.0
+    assert symblade.TipMass.triangle_violation(tip.inertia) == \
+        "Izz = 10 > Ixx + Iyy = 2.5 + 1.75 = 4.25"
+    assert symblade.TipMass.triangle_violation((1.0, 1.0, 1.5, 0.0, 0.0, 0.0)) is None
+    with pytest.raises(ValueError, match="not a physical .positive semi-definite"):
+        symblade.TipMass(1.0, inertia=(-1.0, 1.0, 1.0, 0.0, 0.0, 0.0), physical=False)
+    with pytest.raises(ValueError, match="TipMass.mass must be non-negative"):
+        symblade.TipMass(-1.0, physical=False)
+    with pytest.raises(ValueError, match="TipMass.mass must be finite, got nan"):
+        symblade.TipMass(float("nan"), physical=False)
+    with pytest.raises(ValueError, match="TipMass.physical must be True or False, got 0"):
+        symblade.TipMass(1.0, physical=0)

@@ -168,16 +168,26 @@ class TipMass:
     """A rigid body fixed to the tip section: mass [kg], centre of gravity (axial, eta, zeta) [m]
     from the tip's pitch axis in the section frame, inertia tensor about its centre of gravity
     (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) [kg m^2] in the section frame (x along the span), rotated with
-    the tip pitch.  Products of inertia are the tensor's off-diagonal integrals int rho x y."""
+    the tip pitch.  Products of inertia are the tensor's off-diagonal integrals int rho x y.
+
+    The tensor must be positive semi-definite (the body's rotational kinetic energy is then
+    never negative, and the blade's mass matrix stays positive definite).  ``physical=True``
+    also asks for the triangle inequality of the principal moments (each at most the sum of the
+    other two), which every real body satisfies; ``physical=False`` waives only that, for the
+    independent nodal inertias that BModes and similar codes accept (``triangle_violation``
+    says which inequality a tensor breaks)."""
 
     mass: float
     center: tuple = (0.0, 0.0, 0.0)
     inertia: tuple = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    physical: bool = field(default=True, kw_only=True)
 
     def __post_init__(self):
         mass = _finite("TipMass", "mass", self.mass)
         if mass < 0:
             raise InputError(f"TipMass.mass must be non-negative, got {self.mass!r}")
+        if not isinstance(self.physical, bool):
+            raise InputError(f"TipMass.physical must be True or False, got {self.physical!r}")
         for name, size in (("center", 3), ("inertia", 6)):
             value = getattr(self, name)
             if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or \
@@ -193,13 +203,33 @@ class TipMass:
         if np.linalg.eigvalsh(np.array(tensor)).min() < -1e-12 * max(1.0, abs(ixx) + abs(iyy) + abs(izz)):
             raise InputError(f"TipMass.inertia {inertia!r} is not a physical (positive "
                              "semi-definite) inertia tensor")
-        second = 0.5 * (ixx + iyy + izz)
-        if min(second - ixx, second - iyy, second - izz) < -1e-12 * max(1.0, second):
+        violation = self.triangle_violation(inertia)
+        if self.physical and violation:
             raise InputError(f"TipMass.inertia {inertia!r} violates the triangle inequality of "
-                             "principal moments")
+                             f"principal moments: {violation} (physical=False accepts "
+                             "independent nodal inertias)")
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "center", center)
         object.__setattr__(self, "inertia", inertia)
+
+    @staticmethod
+    def triangle_violation(inertia) -> str | None:
+        """Which triangle inequality of principal moments the tensor (Ixx, Iyy, Izz, Ixy, Ixz,
+        Iyz) breaks, as text with its values (``"I3 = 9.9 > I1 + I2 = 4.15"``), or None."""
+        import numpy as np
+
+        ixx, iyy, izz, ixy, ixz, iyz = (float(c) for c in inertia)
+        tensor = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+        diagonal = not (ixy or ixz or iyz)
+        moments = (ixx, iyy, izz) if diagonal else tuple(np.linalg.eigvalsh(tensor))
+        names = ("Ixx", "Iyy", "Izz") if diagonal else ("I1", "I2", "I3")
+        tolerance = 1e-12 * max(1.0, 0.5 * sum(moments))
+        for k in range(3):
+            i, j = (m for m in range(3) if m != k)
+            if moments[k] > moments[i] + moments[j] + tolerance:
+                return (f"{names[k]} = {moments[k]:.6g} > {names[i]} + {names[j]} = "
+                        f"{moments[i]:.6g} + {moments[j]:.6g} = {moments[i] + moments[j]:.6g}")
+        return None
 
 
 @dataclass(frozen=True)

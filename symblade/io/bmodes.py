@@ -19,9 +19,13 @@ Conventions mapped (sources: BModes v3.00 src/BModes.f90, src/Struct.f90, the .b
   unchanged (mirror symmetries of the rotating blade), so neither sign convention can bias a
   comparison.
 * the tip mass becomes a TipMass (inertias moved from the tip-section axes to its centre of
-  gravity); BModes treats the three inertias as independent nodal values, which need not make a
-  rigid body (Test02's lag inertia 10 kg m^2 exceeds torsion + flap, 4.25 kg m^2): such a file is
-  refused with the reason;
+  gravity).  BModes takes the three inertias as independent nodal values, which need not make a
+  rigid body: the certification case Test02 has a lag inertia (ixx_tip 10 kg m^2, 9.9 about the
+  centre of gravity) above torsion + flap (2.4 + 1.75 kg m^2 there), which breaks the triangle
+  inequality of principal moments.  ``read_bmodes`` reads such a file as BModes does
+  (``TipMass(physical=False)``: the tensor is still positive semi-definite, so the mass matrix
+  stays positive definite) and says so with a SymbladeWarning naming the inequality and its
+  values; ``strict=True`` refuses it;
 * ``precone`` [deg] becomes Blade.precone_deg (hub radius and span along the coned axis, as in
   BModes);
 * not supported yet (a clear error): products of inertia of the tip mass, inertia axes
@@ -29,11 +33,12 @@ Conventions mapped (sources: BModes v3.00 src/BModes.f90, src/Struct.f90, the .b
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..fem.blade import Blade, Section, SectionTable, TipMass
-from ..errors import InputFileError
+from ..errors import InputError, InputFileError, SymbladeWarning
 from .text import fortran_number, quoted_field, read_text_lines
 
 SECTION_COLUMNS = ("sec_loc", "str_tw", "tw_iner", "mass_den", "flp_iner", "edge_iner",
@@ -115,8 +120,16 @@ def read_section_properties(path) -> list:
     return rows
 
 
-def read_bmodes(bmi_path) -> BModesInput:
-    """Read a BModes main file (and the section file it names) into a symblade blade."""
+def read_bmodes(bmi_path, strict: bool = False) -> BModesInput:
+    """Read a BModes main file (and the section file it names) into a symblade blade.
+
+    The blade's properties are linear between the section file's stations; BModes' own
+    piecewise-constant discretisation of them is ``bmodes_discretisation(case)``.  BModes takes
+    the tip mass's three inertias as independent values: inertias that no rigid body has (one
+    principal moment above the sum of the other two) are read as they are with a
+    SymbladeWarning naming the inequality, or refused with ``strict=True``."""
+    if not isinstance(strict, bool):
+        raise InputError(f"read_bmodes strict must be True or False, got {strict!r}")
     path = Path(bmi_path)
     lines = _read_lines(path)
     values, line_of, number = _main_fields(path, lines)
@@ -131,7 +144,7 @@ def read_bmodes(bmi_path) -> BModesInput:
         stations.append(row["sec_loc"] * flexible)
         sections.append(_section(section_file, k, row, multipliers, numeric["bl_thp"]))
     blade = Blade(length=flexible, section=SectionTable(tuple(stations), tuple(sections)),
-                  hub_radius=numeric["hub_rad"], tip_mass=_tip_mass(path, numeric, line_of),
+                  hub_radius=numeric["hub_rad"], tip_mass=_tip_mass(path, numeric, line_of, strict),
                   precone_deg=numeric["precone"])
     rpm = numeric["rot_rpm"] * numeric["rpm_mult"]
     title = lines[1].strip() if len(lines) > 1 else ""
@@ -211,31 +224,49 @@ def _section(section_file, k, row, m, pitch_deg):
         raise BModesFileError(f"{section_file}: row {k}: {error}") from None
 
 
-def _tip_mass(path, numeric, line_of):
+def _tip_mass(path, numeric, line_of, strict):
     """BModes' tip mass: inertias about the tip-section reference axes (izz torsion about the
     span, iyy flap about the chordwise axis, ixx lag about the flapwise axis), moved to the body's
-    centre of gravity (offset cm_loc chordwise toward the trailing edge, cm_axial along the span)."""
+    centre of gravity (offset cm_loc chordwise toward the trailing edge, cm_axial along the span).
+    Inertias that make no rigid body are BModes' independent nodal values: a warning, or with
+    ``strict`` the error."""
     mass = numeric["tip_mass"]
     if mass == 0.0 and not any(numeric[k] for k in ("ixx_tip", "iyy_tip", "izz_tip")):
         return None
     chord, axial = -numeric["cm_loc"], numeric["cm_axial"]
+    inertia = (numeric["izz_tip"] - mass * chord * chord,  # about the span: chordwise offset
+               numeric["iyy_tip"] - mass * axial * axial,  # about the chordwise axis
+               numeric["ixx_tip"] - mass * (chord * chord + axial * axial),  # the flapwise axis
+               0.0, 0.0, 0.0)
+    where = f"{path}:{line_of['tip_mass']}"
+    violation = TipMass.triangle_violation(inertia)
     try:
-        inertia = (numeric["izz_tip"] - mass * chord * chord,  # about the span: chordwise offset
-                   numeric["iyy_tip"] - mass * axial * axial,  # about the chordwise axis
-                   numeric["ixx_tip"] - mass * (chord * chord + axial * axial),  # the flapwise axis
-                   0.0, 0.0, 0.0)
-        return TipMass(mass, center=(axial, chord, 0.0), inertia=inertia)
+        tip = TipMass(mass, center=(axial, chord, 0.0), inertia=inertia,
+                      physical=strict or violation is None)
     except ValueError as error:
-        raise BModesFileError(f"{path}:{line_of['tip_mass']}: the tip mass and its inertias "
-                              f"(ixx_tip, iyy_tip, izz_tip) do not make a rigid body: {error}") from None
+        raise BModesFileError(f"{where}: the tip mass and its inertias (ixx_tip, iyy_tip, "
+                              f"izz_tip) do not make a rigid body: {error}") from None
+    if violation is not None:
+        named = violation.replace("Ixx", "torsion").replace("Iyy", "flap").replace("Izz", "lag")
+        warnings.warn(f"{where}: the tip inertias ixx_tip = {numeric['ixx_tip']:g}, iyy_tip = "
+                      f"{numeric['iyy_tip']:g}, izz_tip = {numeric['izz_tip']:g} kg m^2 (about "
+                      f"the centre of gravity: torsion {inertia[0]:.6g}, flap {inertia[1]:.6g}, "
+                      f"lag {inertia[2]:.6g}) break the triangle inequality of principal "
+                      f"moments, {named} kg m^2, so no rigid body has them; read as BModes' "
+                      "independent nodal inertias (read_bmodes(..., strict=True) refuses them)",
+                      SymbladeWarning, stacklevel=3)
+    return tip
 
 
 def bmodes_discretisation(case: BModesInput) -> Blade:
     """The blade as BModes discretises it: every property constant over each of its elements
     (el_loc) at the element-midpoint value, the structural twist still linear (BModes
-    interpolates it at its Gauss points).  Solve it with a mesh whose nodes include el_loc (e.g.
-    100 elements for the sample's multiples of 0.08 and 0.1) and ``coriolis=False`` to reproduce
-    BModes' own numbers; the difference to ``case.blade`` is BModes' discretisation error."""
+    interpolates it at its Gauss points).  ``case.blade``, what ``read_bmodes`` returns, is
+    instead linear between the section file's stations.  Solve this one with a mesh whose nodes
+    include el_loc (e.g. 100 elements for the sample's multiples of 0.08 and 0.1) and
+    ``coriolis=False`` to reproduce BModes' own numbers; the difference to ``case.blade`` is
+    BModes' discretisation error (on the sample blade the linear properties put the bending
+    frequencies 1.6 to 7 % higher: docs/validation-blades.md)."""
     from dataclasses import replace
 
     from ..fem.blade import interpolated_section
