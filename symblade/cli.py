@@ -256,6 +256,7 @@ def _paper_files(args) -> int:
     if args.validation_doc:
         Path(args.validation_doc).write_text(markdown)
         print(f"wrote {args.validation_doc}")
+    markdown += "\n" + paper.columns_markdown(rows)
     if not args.no_figures:
         figures = paper.write_figures(out, rows, fan_steps=args.fan_steps)
         markdown += "\n" + paper.figures_markdown(figures)

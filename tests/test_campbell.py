@@ -19,13 +19,13 @@ def synthetic_fan():
     speeds = np.linspace(0.0, 1.0, 11)
     linear = 1.0 + 0.5 * speeds  # meets 3P at n = 0.4 exactly, 6P at 1/5.5
     stiffened = np.sqrt(0.8**2 + 2.0 * speeds**2)  # Southwell form: meets 3P at n = 0.8/sqrt(7)
-    return SimpleNamespace(labels=["1.ZZ", "1.YY"], rotor_speeds_hz=speeds,
+    return SimpleNamespace(labels=["1. Flap", "1. Lag"], rotor_speeds_hz=speeds,
                            frequencies_hz=np.column_stack([linear, stiffened]))
 
 
 def test_linear_branch_crossing_is_exact():
     found = branch_crossings(*(lambda f: (f.rotor_speeds_hz, f.frequencies_hz[:, 0]))(
-        synthetic_fan()), 3, "1.ZZ")
+        synthetic_fan()), 3, "1. Flap")
     assert len(found) == 1
     assert math.isclose(found[0].rotor_speed_hz, 0.4, rel_tol=1e-12)
     assert math.isclose(found[0].frequency_hz, 1.2, rel_tol=1e-12)
@@ -44,15 +44,15 @@ def test_curved_branch_crossing_converges_with_the_sampling():
 
 def test_all_crossings_sorted_and_written(tmp_path):
     found = campbell_crossings(synthetic_fan(), orders=(3, 6))
-    assert [(c.branch, c.order) for c in found] == [("1.YY", 6), ("1.ZZ", 6), ("1.YY", 3),
-                                                    ("1.ZZ", 3)]
+    assert [(c.branch, c.order) for c in found] == [("1. Lag", 6), ("1. Flap", 6), ("1. Lag", 3),
+                                                    ("1. Flap", 3)]
     assert math.isclose(found[1].rotor_speed_hz, 1 / 5.5, rel_tol=1e-12)
     path = tmp_path / "crossings.csv"
     write_crossings_csv(found, path)
     lines = path.read_text().splitlines()
     assert lines[0] == "branch,order,rotor_speed_hz,rpm,frequency_hz" and lines[4].startswith(
-        "1.ZZ,3P,0.4,24,1.2")
-    assert "| 1.ZZ | 3P | 24.000 |" in crossings_markdown(found)
+        "1. Flap,3P,0.4,24,1.2")
+    assert "| 1. Flap | 3P | 24.000 |" in crossings_markdown(found)
 
 
 def test_no_crossing_at_rest_and_bad_orders():

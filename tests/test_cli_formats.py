@@ -62,10 +62,10 @@ def test_fan_campbell_options(tmp_path, capsys):
                  "--steps", "7", "--modes", "2", "--elements", "24", "--orders", "3", "6",
                  "--rated", "9.6", "--crossings", str(crossings), "--plot", str(plot)]) == 0
     out = capsys.readouterr().out
-    assert "[rpm]" in out and "1.ZZ x 6P" in out
+    assert "[rpm]" in out and "1. Flap x 6P" in out
     lines = crossings.read_text().splitlines()
     assert lines[0] == "branch,order,rotor_speed_hz,rpm,frequency_hz"
-    assert lines[1].startswith("1.ZZ,6P,") and 6.0 < float(lines[1].split(",")[3]) < 6.8
+    assert lines[1].startswith("1. Flap,6P,") and 6.0 < float(lines[1].split(",")[3]) < 6.8
     assert plot.stat().st_size > 0
 
 

@@ -26,14 +26,14 @@ def crossings(fan, a, b):
 
 
 def test_symmetric_unpitched_first_flap_crosses_first_lag(fans):
-    assert crossings(fans["I"], "1.ZZ", "1.YY") == 1
+    assert crossings(fans["I"], "1. Flap", "1. Lag") == 1
 
 
 def test_pitched_first_flap_and_lag_veer(fans):
     fan = fans["II"]
-    assert crossings(fan, "1.ZZ", "1.YY") == 0
+    assert crossings(fan, "1. Flap", "1. Lag") == 0
     # the veering exchanges the character: the lowest branch is lag-dominated at 7 Hz
-    j = fan.labels.index("1.ZZ")
+    j = fan.labels.index("1. Flap")
     assert fan.participation[0, j].argmax() == 0 and fan.participation[-1, j].argmax() == 1
 
 
@@ -65,9 +65,13 @@ def test_tracking_does_not_depend_on_the_step(fans, case):
     assert np.allclose(coarse.frequencies_hz[-1], fine.frequencies_hz[-1], rtol=1e-9)
 
 
-def test_labels_are_the_lowest_speed_labels(fans):
+def test_labels_are_the_labels_of_the_modes_at_the_lowest_speed(fans):
+    fan = fans["III"]
+    assert fan.label_speed_hz == 0.0
     result = symblade.solve(symblade.princeton_blade("III"), 0.0, 32, 17)
-    assert fans["III"].labels == [figure_label(label) for label in result.labels[:13]]
+    assert fan.labels == list(result.labels[:13])
+    assert fan.label_sources == list(result.label_sources[:13])
+    assert [figure_label(label) for label in fan.labels[:3]] == ["1.ZZ", "1.YY", "2.ZZ"]
 
 
 def test_mac_of_a_mode_with_itself_is_one():
@@ -94,7 +98,7 @@ def test_fan_command_writes_plot_and_csv(tmp_path, capsys):
     code = main(["fan", str(example_blade_path("IV")), "--to", "7", "--steps", "8", "--modes", "4",
                  "--elements", "16", "--threads", "1", "--plot", str(png), "--csv", str(table)])
     assert code == 0 and png.stat().st_size > 10000 and table.exists()
-    assert "1.YY" in capsys.readouterr().out
+    assert "1. Lag" in capsys.readouterr().out
     code = main(["fan", str(example_blade_path("IV")), "--steps", "8", "--threads", "0"])
     assert code != 0 and "threads must be a positive integer, got 0" in capsys.readouterr().err
 
@@ -104,9 +108,9 @@ def test_bad_speeds_are_rejected():
         fan_diagram(symblade.princeton_blade("I"), [0.0, 2.0, 1.0], 8, 3)
 
 
-def test_public_name_of_the_issue():
+def test_fan_diagram_is_public():
     fan = symblade.fan_diagram(symblade.princeton_blade("I"), [0.0, 3.0, 6.0], n_elements=8, n_modes=3)
-    assert fan.frequencies_hz.shape == (3, 3) and fan.labels[0] == "1.ZZ"
+    assert fan.frequencies_hz.shape == (3, 3) and fan.labels[0] == "1. Flap"
 
 
 def test_threads_do_not_change_the_fan():

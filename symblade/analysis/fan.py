@@ -5,8 +5,12 @@ Branches are tracked by the modal assurance criterion between consecutive speeds
 complex modes) and an optimal assignment (scipy.optimize.linear_sum_assignment).  Where the best
 assignment has a MAC below ``mac_threshold`` the speed step is halved, recursively, so a veering
 zone is resolved rather than guessed: branches never swap silently.  Refined speeds are part of
-the result.  Each branch is named at the lowest speed in the paper's figure notation: "1.ZZ" flap,
-"1.YY" lag, "1.TT" torsion, "1.XX" elongation.
+the result.  Each branch is named by the label of its mode at the reference speed, the lowest
+speed of the fan (``FanDiagram.label_speed_hz``): "1. Flap", "2. Lag", "1. Tors", "1. Long" as
+in symblade.analysis.modes, the ordinal from the shape where unambiguous
+(``FanDiagram.label_sources``).  The paper's Figs. 7-10 write the same branches "1.ZZ" (flap,
+displacement along z), "1.YY" (lag, along y), "1.TT" (torsion), "1.XX" (elongation, along x):
+``figure_label`` translates, for captions that quote the paper.
 """
 from __future__ import annotations
 
@@ -24,7 +28,7 @@ from ..linalg import threads as thread_budget
 from ..linalg.options import SolverOptions, resolve
 from . import guards
 from .modal import DEFAULT_ORDER, ModalResult, check_arguments, solve_matrices
-from .modes import COMPONENTS
+from .modes import COMPONENTS, kind_of
 
 FIGURE_LETTERS = {"flap": "ZZ", "lag": "YY", "torsion": "TT", "elongation": "XX"}
 # Extra modes solved beyond the tracked ones, so that a branch can be followed when an
@@ -33,10 +37,9 @@ SPARE_MODES = 4
 
 
 def figure_label(label: str) -> str:
-    """'1. Flap' -> '1.ZZ' (the notation of the paper's Figs. 7-10)."""
-    number, kind = label.split(". ")
-    component = {"Flap": "flap", "Lag": "lag", "Tors": "torsion", "Long": "elongation"}[kind]
-    return f"{number}.{FIGURE_LETTERS[component]}"
+    """'1. Flap' -> '1.ZZ': a symblade label in the notation of the paper's Figs. 7-10 (ZZ flap,
+    YY lag, TT torsion, XX elongation)."""
+    return f"{label.split('. ')[0]}.{FIGURE_LETTERS[kind_of(label)]}"
 
 
 def modal_assurance(a: np.ndarray, b: np.ndarray, weight) -> np.ndarray:
@@ -50,7 +53,9 @@ def modal_assurance(a: np.ndarray, b: np.ndarray, weight) -> np.ndarray:
 
 @dataclass
 class FanDiagram:
-    """Tracked branches: column j of ``frequencies_hz`` is branch ``labels[j]``.
+    """Tracked branches: column j of ``frequencies_hz`` is branch ``labels[j]``, the label of
+    its mode at the lowest speed of the fan (``label_speed_hz``), with ``label_sources[j]``
+    ("shape" or "order", see symblade.analysis.modes).
 
     ``rotor_speeds_hz`` includes speeds inserted by the refinement (``requested`` marks the
     ones asked for); ``mac[k, j]`` is the MAC of branch j between speed k and k + 1, the
@@ -66,6 +71,12 @@ class FanDiagram:
     participation: np.ndarray  # (speeds, branches, 4) shares flap, lag, torsion, elongation
     mac_threshold: float
     results: list = field(repr=False, default_factory=list)
+    label_sources: list = field(default_factory=list)
+
+    @property
+    def label_speed_hz(self) -> float:
+        """The rotor speed [Hz] at which the branches are labelled: the lowest of the fan."""
+        return float(self.rotor_speeds_hz[0])
 
     @property
     def minimum_mac(self) -> float:
@@ -196,8 +207,8 @@ def _track(blade, speeds, solve_at, weight, n_modes, mac_threshold, max_halvings
     rotor_speeds = np.array([h[0] for h in history])
     frequencies = np.array([h[1].frequencies_hz[h[2]] for h in history])
     shares = np.array([h[1].participation[h[2]] for h in history])
-    labels = [figure_label(first.labels[j]) for j in range(n_modes)]
     return FanDiagram(blade=blade, rotor_speeds_hz=rotor_speeds, frequencies_hz=frequencies,
-                      labels=labels, mac=np.array(macs), requested=np.array([h[3] for h in history]),
-                      participation=shares, mac_threshold=mac_threshold,
-                      results=[h[1] for h in history])
+                      labels=list(first.labels[:n_modes]), mac=np.array(macs),
+                      requested=np.array([h[3] for h in history]), participation=shares,
+                      mac_threshold=mac_threshold, results=[h[1] for h in history],
+                      label_sources=list(first.label_sources[:n_modes]))

@@ -30,6 +30,11 @@ class ModalResult:
     at the clamped root, components NODAL_COMPONENTS = axial displacement of N [m], lag
     displacement of S [m], its slope dv/dx, flap displacement of S [m], its slope dw/dx, twist
     about S [rad]; mass-normalised (q^H Ms q = 1), the largest DOF real and positive.
+
+    ``labels``: "k. Kind" per mode (symblade.analysis.modes): the kind its dominant energy
+    share, k from its shape (zero crossings of the kind's displacement + 1) where the modes of
+    that kind give distinct, ascending ordinals, else its rank among them in frequency;
+    ``label_sources`` says which, "shape" or "order", per mode.
     """
 
     blade: Blade
@@ -43,6 +48,7 @@ class ModalResult:
     vectors: np.ndarray  # all global DOFs (n_dofs, n_modes), bubbles included
     participation: np.ndarray  # (n_modes, 4) shares (flap, lag, torsion, elongation), analysis.modes
     labels: tuple  # "1. Flap", "1. Lag", ... per mode
+    label_sources: tuple = ()  # "shape" | "order" per mode: how each label's ordinal was found
 
 
 def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bool = True):
@@ -196,8 +202,9 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
     padded = np.vstack([pairs.vectors, np.zeros((1, pairs.vectors.shape[1]))])
     shapes = padded[index].transpose(2, 0, 1)  # root row index -1 -> zeros
     shares = modes.participation(pairs.vectors, K, matrices.dof_components)
+    labels, sources = modes.label_modes(shares, shapes, matrices.node_positions)
     return ModalResult(blade=blade, rotor_speed_hz=rotor_speed_hz, n_elements=matrices.n_elements,
                        order=matrices.order, frequencies_hz=pairs.omega / (2.0 * math.pi),
                        mode_shapes=shapes, node_positions=matrices.node_positions,
                        method=pairs.method, vectors=pairs.vectors, participation=shares,
-                       labels=tuple(modes.labels(shares)))
+                       labels=tuple(labels), label_sources=tuple(sources))

@@ -6,8 +6,16 @@ K(Omega) = Ks + Omega^2 (Kg - Kf) over that component's degrees of freedom: axia
 (v, v' of S), flap (w, w' of S) and torsion (phi about S).  At rest the blocks are the exact
 split of the strain energy into EA u'^2, lag and flap bending and GJ phi'^2; the coupling blocks
 (the flap-lag product stiffness of a pitched section, the offset terms of the pre-stress) are left
-out, and the shares normalised to sum to one.  A mode is labelled by its dominant share and
-numbered per kind in ascending frequency.
+out, and the shares normalised to sum to one.
+
+Labels "k. Kind": the kind is the dominant share.  The ordinal k is counted from the shape as
+engineers count it: one plus the number of zero crossings along the span of the kind's own
+displacement -- flap w, lag v, twist phi, axial u -- so the first flap mode, without a crossing,
+is "1. Flap", the second, with one, "2. Flap".  This holds where it is unambiguous: the shape
+ordinals of all solved modes of one kind must come out distinct and ascending with frequency.
+Otherwise (a crossing hidden by strong coupling, a mesh too coarse for the shape) the modes of
+that kind are numbered in ascending frequency instead.  Which of the two numbered a mode is its
+label source, "shape" or "order" (``ModalResult.label_sources``).
 """
 from __future__ import annotations
 
@@ -34,12 +42,81 @@ def participation(vectors: np.ndarray, stiffness, dof_components: np.ndarray) ->
     return shares / shares.sum(axis=1, keepdims=True)
 
 
+# Per kind: the column of its displacement and, for bending, of its slope in a mode shape
+# (symblade.analysis.modal.NODAL_COMPONENTS: axial, lag, lag_slope, flap, flap_slope, twist).
+DISPLACEMENT_COLUMNS = {"flap": (3, 4), "lag": (1, 2), "torsion": (5, None),
+                        "elongation": (0, None)}
+# Values below this fraction of the largest are passed over when counting sign changes: the
+# clamped root and round-off about a node line are no crossings.
+CROSSING_FLOOR = 0.01
+# Points per element at which a bending displacement is evaluated between the nodes.
+HERMITE_SAMPLES = 8
+
+
+def _along_span(values, slopes, positions) -> np.ndarray:
+    """The displacement at the nodes and, with slopes, between them (the element's own cubic
+    Hermite interpolation, so that a crossing between two nodes is seen)."""
+    if slopes is None:
+        return values
+    t = np.linspace(0.0, 1.0, HERMITE_SAMPLES, endpoint=False)[:, None]
+    h = np.diff(positions)[None, :]
+    inner = ((1 - 3 * t**2 + 2 * t**3) * values[None, :-1] + h * (t - 2 * t**2 + t**3) * slopes[None, :-1]
+             + (3 * t**2 - 2 * t**3) * values[None, 1:] + h * (t**3 - t**2) * slopes[None, 1:])
+    return np.append(inner.T.ravel(), values[-1])
+
+
+def zero_crossings(values, positions=None, slopes=None) -> int:
+    """Sign changes along the span of a (complex) displacement given at the nodes (with its
+    slopes: also between them): turned so that its largest value is real, its real part, values
+    below CROSSING_FLOOR of the largest passed over."""
+    field = _along_span(np.asarray(values, dtype=complex),
+                        None if slopes is None else np.asarray(slopes, dtype=complex),
+                        None if positions is None else np.asarray(positions, dtype=float))
+    turn = field[np.argmax(np.abs(field))]
+    if turn == 0:
+        return 0
+    real = np.real(field * (abs(turn) / turn))
+    signs = np.sign(real[np.abs(real) > CROSSING_FLOOR * np.abs(real).max()])
+    return int(np.count_nonzero(signs[1:] != signs[:-1]))
+
+
+def shape_ordinal(kind: str, shape: np.ndarray, positions) -> int:
+    """One plus the zero crossings of the kind's own displacement in a mode shape (n_nodes, 6)."""
+    column, slope = DISPLACEMENT_COLUMNS[kind]
+    return 1 + zero_crossings(shape[:, column], positions,
+                              None if slope is None else shape[:, slope])
+
+
+def label_modes(shares: np.ndarray, shapes=None, positions=None) -> tuple:
+    """(labels, sources) of modes in ascending frequency: 'k. Kind' and, per mode, "shape" if
+    k is its shape ordinal (zero crossings + 1), "order" if k counts the modes of its kind in
+    ascending frequency -- the fallback for a kind whose shape ordinals are not distinct and
+    ascending, and for every mode without ``shapes`` (n_modes, n_nodes, 6) at ``positions``."""
+    kinds = [COMPONENTS[int(np.argmax(row))] for row in shares]
+    ordinals, sources = [0] * len(kinds), ["order"] * len(kinds)
+    for kind in set(kinds):
+        members = [i for i, k in enumerate(kinds) if k == kind]
+        counted = list(range(1, len(members) + 1))
+        source = "order"
+        if shapes is not None:
+            from_shape = [shape_ordinal(kind, shapes[i], positions) for i in members]
+            if all(b > a for a, b in zip(from_shape, from_shape[1:])):
+                counted, source = from_shape, "shape"
+        for i, k in zip(members, counted):
+            ordinals[i], sources[i] = k, source
+    return ([f"{k}. {LABEL_NAMES[kind]}" for k, kind in zip(ordinals, kinds)], sources)
+
+
+def kind_of(label: str) -> str:
+    """The component (flap, lag, torsion, elongation) a label "k. Kind" names."""
+    names = {name: component for component, name in LABEL_NAMES.items()}
+    try:
+        return names[label.split(". ", 1)[1]]
+    except (IndexError, KeyError):
+        raise ValueError(f"not a mode label 'k. Kind' (Kind one of "
+                         f"{', '.join(LABEL_NAMES.values())}): {label!r}") from None
+
+
 def labels(shares: np.ndarray) -> list:
     """'k. Kind' for each mode, k counting modes of that kind in the given (ascending) order."""
-    counts = {c: 0 for c in COMPONENTS}
-    result = []
-    for row in shares:
-        kind = COMPONENTS[int(np.argmax(row))]
-        counts[kind] += 1
-        result.append(f"{counts[kind]}. {LABEL_NAMES[kind]}")
-    return result
+    return label_modes(shares)[0]

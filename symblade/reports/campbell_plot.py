@@ -3,45 +3,54 @@ excitation orders nP, a rated-speed line and the crossings; or per rev (f / n ag
 the rotorcraft form, where the orders are horizontal lines.
 
 Every branch has its own colour; the line style tells the kind (flap solid, lag dashed, torsion
-dash-dot, elongation dotted).  Branch names go in a legend beside the axes, order labels at the
-place on their line farthest from every branch, the rated-speed label in the
-widest gap between the branches, so that no text sits on a curve.
+dash-dot, elongation dotted).  Branch names ("1. Flap": the label of the branch's mode at the
+lowest speed of the fan, symblade.analysis.fan) go in a legend beside the axes, order labels
+outside the axes where their line leaves them, the rated-speed label in the widest gap between
+the branches, so that no text sits on a curve.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..analysis.campbell import WIND_ORDERS, campbell_crossings
+from ..analysis.modes import kind_of
 
 UNITS = ("rpm", "hz", "per-rev")
-KIND_STYLES = {"ZZ": "-", "YY": "--", "TT": "-.", "XX": ":"}
-KIND_NAMES = {"ZZ": "flap", "YY": "lag", "TT": "torsion", "XX": "elongation"}
+KIND_STYLES = {"flap": "-", "lag": "--", "torsion": "-.", "elongation": ":"}
+# Branch colours: distinct hues (tab10 without its grey, which the n/rev lines have, and six
+# more), so that no two branches of a fan diagram look alike; the line style tells the kind.
+BRANCH_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
+                  "tab:pink", "black", "tab:olive", "tab:cyan", "navy", "gold", "lime",
+                  "darkmagenta", "teal")
 
 
-def _colours(count: int):
-    import matplotlib
-
-    cmap = matplotlib.colormaps["tab10" if count <= 10 else "tab20"]
-    return [cmap(i % cmap.N) for i in range(count)]
-
-
-def _clearance(x, y, curves_x, curves, x_span, y_span):
-    """Least distance (axes fractions) of the point (x, y) from the curves, vertically."""
-    values = [np.interp(x, curves_x, c) for c in curves]
-    return min((abs(v - y) / y_span for v in values), default=1.0) if x_span else 1.0
+def branch_styles(labels) -> list:
+    """(colour, line style, marker) per branch: a colour of its own (markers added once the
+    colours run out), the line style of its kind."""
+    markers = (None, "o", "s", "^")
+    return [(BRANCH_COLOURS[j % len(BRANCH_COLOURS)], KIND_STYLES[kind_of(label)],
+             markers[(j // len(BRANCH_COLOURS)) % len(markers)]) for j, label in enumerate(labels)]
 
 
-def _order_label(ax, k, x, scale, top, curves):
-    """The label of the order line f = k n (x = n * scale), put on the line where it is
-    farthest from every branch, inside the axes."""
-    x_end = min(x[-1], top * scale / k)
-    candidates = np.linspace(x[0] + 0.3 * (x_end - x[0]), 0.97 * x_end, 40)
-    spans = (x[-1] - x[0], top)
-    best = max(candidates, key=lambda c: _clearance(c, k * c / scale, x, curves, *spans))
-    ax.annotate(f"{k}P", (best, k * best / scale), xytext=(0, 0), textcoords="offset points",
-                fontsize=8, color="0.2", ha="center", va="center",
-                bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="0.6",
-                          linewidth=0.5), zorder=6)
+def _speed_text(fan, unit) -> str:
+    """The speed at which the branches are labelled (the fan's lowest), in the axis unit."""
+    speed = float(np.asarray(fan.rotor_speeds_hz, dtype=float)[0])
+    return f"{speed * 60:g} rpm" if unit == "rpm" else f"{speed:g} Hz"
+
+
+def order_label(ax, k, x, scale, top, text=None):
+    """The label (``text``, default "kP") of the order line f = k n (x = n * scale), outside
+    the axes where the line leaves them -- beside the right edge, or above the top edge for a
+    line that leaves through the top -- so that it covers no branch."""
+    x_end = x[-1]
+    if k * x_end / scale <= top:
+        ax.annotate(text or f"{k}P", (x_end, k * x_end / scale), xytext=(3, 0),
+                    textcoords="offset points", fontsize=8, color="0.3", ha="left",
+                    va="center", annotation_clip=False)
+    else:
+        ax.annotate(text or f"{k}P", (top * scale / k, top), xytext=(0, 2),
+                    textcoords="offset points", fontsize=8, color="0.3", ha="center",
+                    va="bottom", annotation_clip=False)
 
 
 def _rated_label(ax, rated, unit, top, x, curves):
@@ -74,9 +83,9 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
         figure = ax.figure
     speeds = np.asarray(fan.rotor_speeds_hz, dtype=float)
     frequencies = np.asarray(fan.frequencies_hz, dtype=float)
-    colours = _colours(len(fan.labels))
+    styles = branch_styles(fan.labels)
     if unit == "per-rev":
-        _per_rev(ax, fan, speeds, frequencies, colours, orders, rated)
+        _per_rev(ax, fan, speeds, frequencies, styles, orders, rated)
     else:
         scale = 60.0 if unit == "rpm" else 1.0
         x = speeds * scale
@@ -84,11 +93,11 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
         curves = [frequencies[:, j] for j in range(frequencies.shape[1])]
         for k in orders:
             ax.plot(x, k * speeds, color="0.55", linewidth=0.9, zorder=1)
-            _order_label(ax, k, x, scale, top, curves)
-        for j, label in enumerate(fan.labels):
-            kind = label.split(".")[1]
-            ax.plot(x, frequencies[:, j], color=colours[j], linestyle=KIND_STYLES[kind],
-                    linewidth=1.7, label=f"{label} ({KIND_NAMES[kind]})", zorder=3)
+            order_label(ax, k, x, scale, top)
+        for j, (label, (colour, style, marker)) in enumerate(zip(fan.labels, styles)):
+            ax.plot(x, frequencies[:, j], color=colour, linestyle=style, marker=marker,
+                    markevery=max(1, len(x) // 8), markersize=4, linewidth=1.7, label=label,
+                    zorder=3)
         if crossings:
             found = [c for c in campbell_crossings(fan, orders) if c.frequency_hz <= top]
             if found:
@@ -104,13 +113,14 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
         ax.set_ylabel("frequency [Hz]")
     ax.set_title(title or "Campbell diagram")
     ax.grid(True, linewidth=0.3, color="0.85")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="branch",
-              title_fontsize=8, frameon=False)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.06, 1.0),
+              title=f"branch: its mode\nat {_speed_text(fan, unit)}", title_fontsize=8,
+              frameon=False)
     figure.tight_layout()
     return figure
 
 
-def _per_rev(ax, fan, speeds, frequencies, colours, orders, rated):
+def _per_rev(ax, fan, speeds, frequencies, styles, orders, rated):
     """f / n against n (or n / rated): the orders are horizontal lines."""
     moving = speeds > 0
     x = speeds[moving] / rated if rated else speeds[moving]
@@ -118,16 +128,13 @@ def _per_rev(ax, fan, speeds, frequencies, colours, orders, rated):
     top = max(max(orders, default=0) + 1.0, float(ratio[-1].max()) * 1.1)  # all at top speed
     for k in orders:
         ax.axhline(k, color="0.55", linewidth=0.9, zorder=1)
-        candidates = np.linspace(x[0] + 0.03 * (x[-1] - x[0]), x[-1] - 0.03 * (x[-1] - x[0]), 40)
-        curves = [ratio[:, j] for j in range(ratio.shape[1])]
-        best = max(candidates, key=lambda c: _clearance(c, k, x, curves, x[-1] - x[0], top))
-        ax.annotate(f"{k}P", (best, k), fontsize=8, color="0.2", ha="center", va="center",
-                    bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="0.6",
-                              linewidth=0.5), zorder=6)
-    for j, label in enumerate(fan.labels):
-        kind = label.split(".")[1]
-        ax.plot(x, ratio[:, j], color=colours[j], linestyle=KIND_STYLES[kind], linewidth=1.7,
-                label=f"{label} ({KIND_NAMES[kind]})", zorder=3)
+        if k <= top:  # beside the right edge, where it covers no branch
+            ax.annotate(f"{k}P", (x[-1], k), xytext=(3, 0), textcoords="offset points",
+                        fontsize=8, color="0.3", ha="left", va="center", annotation_clip=False)
+    for j, (label, (colour, style, marker)) in enumerate(zip(fan.labels, styles)):
+        ax.plot(x, ratio[:, j], color=colour, linestyle=style, marker=marker,
+                markevery=max(1, len(x) // 8), markersize=4, linewidth=1.7, label=label,
+                zorder=3)
     if rated:
         ax.axvline(1.0, color="k", linestyle=(0, (5, 3)), linewidth=1.0)
     ax.set_xlim(x[0], x[-1])

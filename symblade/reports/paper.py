@@ -13,6 +13,7 @@ from importlib import resources
 import numpy as np
 
 from .. import mbs
+from ..analysis import modes
 from ..analysis.extrapolation import extrapolate
 from ..analysis.modal import solve
 from ..analysis.progress import progress_bar
@@ -88,6 +89,8 @@ def reproduce(discretisations=DISCRETISATIONS, rows=None, progress=None) -> list
             row[f"{column}_vs_simpack_extrap_pct"] = relative_difference_pct(value, row["simpack_extrap"])
         result = results[row["case"], row["rotor_speed_hz"], main]
         row["symblade_label"] = result.labels[row["mode"] - 1]
+        row["symblade_label_source"] = result.label_sources[row["mode"] - 1]
+        row["symblade_label_by_order"] = modes.labels(result.participation)[row["mode"] - 1]
         shares = result.participation[row["mode"] - 1]
         for name, share in zip(("flap", "lag", "torsion", "elongation"), shares):
             row[f"share_{name}"] = float(share)
@@ -107,6 +110,71 @@ def same_mode(results, index: int) -> list:
     if results[-2].labels[index] == label and all(label in r.labels for r in results):
         return [float(r.frequencies_hz[r.labels.index(label)]) for r in results]
     return [float(r.frequencies_hz[index]) for r in results]
+
+
+# tables.csv, column by column: (unit, meaning); the model columns come from DISCRETISATIONS
+# and MBS_BODIES (column_description).
+FIXED_COLUMNS = {
+    "table": ("-", "the paper's table, 1-12 (1-6: SIMPACK's multibody convergence; 7-12: "
+                   "GYRBLAD's FEM next to SIMPACK; tables t and t + 6 are one case)"),
+    "case": ("-", "the blade case, I-IV (symblade.princeton_blade: III and IV with offsets, "
+                  "II and IV at 15 deg pitch)"),
+    "rotor_speed_hz": ("Hz", "rotor speed n"),
+    "pitch_deg": ("deg", "pitch angle of the blade"),
+    "offsets": ("-", "True: centre of gravity, neutral axis and shear centre off the pitch axis"),
+    "mode": ("-", "position of the mode in ascending frequency, 1-18"),
+    "label": ("-", "the paper's label of the mode"),
+    "symblade_label": ("-", "symblade's label of the mode on 64 elements, 'k. Kind' "
+                            "(symblade.analysis.modes)"),
+    "symblade_label_source": ("-", "how k of symblade_label was counted: 'shape' (zero "
+                                   "crossings + 1) or 'order' (rank in frequency in its kind)"),
+    "symblade_label_by_order": ("-", "the label k counted in frequency order only, for "
+                                     "comparison"),
+}
+SHARES = ("flap", "lag", "torsion", "elongation")
+
+
+def column_description(name: str):
+    """(unit, meaning) of a column of tables.csv, or None for a column this does not know."""
+    paper = {"gyrblad_32": "GYRBLAD, 32 elements", "gyrblad_64": "GYRBLAD, 64 elements",
+             **{f"simpack_{n}": f"SIMPACK, {n} bodies" for n in MBS_BODIES},
+             "simpack_extrap": "SIMPACK, extrapolated from 32, 64, 128 bodies (eqs. 4-5)"}
+    ours = {**{f"mbs_{n}": f"symblade's multibody chain, {n} bodies" for n in MBS_BODIES},
+            "mbs_extrap": "symblade's multibody chain, extrapolated from 32, 64, 128 bodies"}
+    for column, n_elements, order in DISCRETISATIONS:
+        element = "cubic axial and twist fields" if order == 3 else \
+            ("GYRBLAD's linear axial and twist fields" if order == 1 else f"order {order}")
+        ours[column] = f"symblade FEM, {n_elements} elements, {element}"
+    if name in FIXED_COLUMNS:
+        return FIXED_COLUMNS[name]
+    if name in paper:
+        return "Hz", f"paper: frequency, {paper[name]}"
+    if name.endswith("_err_pct") and name[:-len("_err_pct")] in paper:
+        return "%", (f"paper: difference of {name[:-len('_err_pct')]} as printed, to GYRBLAD's "
+                     "64 elements of the same case (in Tables 1-6 those of Table t + 6)")
+    if name in ours:
+        return "Hz", f"frequency, {ours[name]}"
+    if name.endswith("_pct") and "_vs_" in name:
+        value, reference = name[:-len("_pct")].split("_vs_")
+        if value in ours and reference in paper:
+            return "%", f"100 ({value} / {reference} - 1)"
+    if name.startswith("share_") and name[len("share_"):] in SHARES:
+        return "-", (f"the {name[len('share_'):]} share of the mode's potential energy on 64 "
+                     "elements (the four shares sum to 1)")
+    return None
+
+
+def columns_markdown(rows) -> str:
+    """The column dictionary of tables.csv: unit and meaning of every column."""
+    lines = ["# tables.csv: the columns", "",
+             "One row per (table, mode); a column a table does not have is empty (GYRBLAD only in "
+             "Tables 7-12, SIMPACK's 32 bodies and its extrapolation and symblade's multibody "
+             "chain only in Tables 1-6).", "",
+             "| column | unit | meaning |", "|---|---|---|"]
+    for name in rows[0]:
+        unit, meaning = column_description(name)
+        lines.append(f"| `{name}` | {unit} | {meaning} |")
+    return "\n".join(lines) + "\n"
 
 
 def write_csv(rows, path) -> None:
@@ -204,8 +272,13 @@ def validation_markdown(rows) -> str:
              "Written by `symblade paper` from `symblade.reports.paper.reproduce()`; do not edit by hand. "
              "symblade-N: N elements with cubic axial and twist fields (the default element); "
              "linear-N: GYRBLAD's linear axial/twist interpolation; 256: the mesh-converged reference. "
-             "Differences in percent. Labels: symblade's, from the dominant share of the mode's "
-             "potential energy (symblade.analysis.modes), next to the paper's.", ""]
+             "Differences in percent. Labels: symblade's (symblade.analysis.modes), next to the "
+             "paper's: the kind from the dominant share of the mode's potential energy, the "
+             "ordinal from the mode's shape (one plus the zero crossings of flap w, lag v, twist "
+             "phi or axial u along the span) where the modes of that kind give distinct ordinals "
+             "ascending with frequency, else the rank in frequency among the modes of that kind; "
+             "below each table: which, and any label the two ways of counting give differently.",
+             ""]
     tables = sorted({r["table"] for r in rows})
     fem_tables = [t for t in tables if t >= 7] + [t for t in tables if t < 7]
     for table in fem_tables:
@@ -262,11 +335,34 @@ LABEL_NOTE = (
     "section may dominate the picture of the mode.")
 
 
+def _ordinal_notes(table_rows) -> list:
+    """Which labels count from the shape, which in frequency order, and where the two differ."""
+    by_kind = {}
+    for r in table_rows:
+        by_kind.setdefault(r["symblade_label"].split(". ")[1], set()).add(r["symblade_label_source"])
+    shape = sum(r["symblade_label_source"] == "shape" for r in table_rows)
+    ordered = sorted(k for k, sources in by_kind.items() if "order" in sources)
+    text = f"Ordinals from the shape: {shape} of {len(table_rows)} modes"
+    if ordered:
+        text += (f"; {', '.join(ordered)} in frequency order (the zero crossings of those "
+                 "strongly coupled modes do not give distinct, ascending ordinals)")
+    changed = [r for r in table_rows if r["symblade_label"] != r["symblade_label_by_order"]]
+    if changed:
+        text += ". Counted from the shape, these labels differ from the frequency order: " + \
+            "; ".join(f"mode {r['mode']} {r['symblade_label']} (frequency order: "
+                      f"{r['symblade_label_by_order']})" for r in changed) + \
+            " -- a mode of the kind lies outside the 18 solved or is counted under another kind."
+    else:
+        text += ". Every label is the one the frequency order gives."
+    return [text, ""]
+
+
 def _label_notes(table_rows) -> list:
     differing = [r for r in table_rows if r["label"].split(". ")[1] != r["symblade_label"].split(". ")[1]]
     if not differing:
-        return ["Mode kinds: the same sequence as the paper's label column.", ""]
-    lines = [LABEL_NOTE, ""]
+        return ["Mode kinds: the same sequence as the paper's label column.", "",
+                *_ordinal_notes(table_rows)]
+    lines = [*_ordinal_notes(table_rows), LABEL_NOTE, ""]
     for r in differing:
         shares = ", ".join(f"{r[f'share_{c}']:.2f}" for c in ("flap", "lag", "torsion", "elongation"))
         lines.append(f"- mode {r['mode']}: paper {r['label']}, symblade {r['symblade_label']} "
@@ -276,20 +372,27 @@ def _label_notes(table_rows) -> list:
 
 # The paper's figures: (file name, caption)
 FIGURES = {
-    "fig05_cutting_forces_III.png": "Fig. 5: cutting forces, offsets, 0 deg pitch, n = 6 Hz",
-    "fig06_cutting_forces_IV.png": "Fig. 6: cutting forces, offsets, 15 deg pitch, n = 6 Hz",
-    "fig07_fan_I.png": "Fig. 7: first 10 branches, symmetric blade, 0 deg pitch",
-    "fig08_fan_II.png": "Fig. 8: first 10 branches, symmetric blade, 15 deg pitch",
-    "fig09_fan_III.png": "Fig. 9: first 13 branches, offsets, 0 deg pitch",
-    "fig10_fan_IV.png": "Fig. 10: first 13 branches, offsets, 15 deg pitch",
-    "fig11_mode6_IV.png": "Fig. 11: 6th mode, offsets, 15 deg pitch, n = 6 Hz",
-    "fig12_mode8_IV.png": "Fig. 12: 8th mode, offsets, 15 deg pitch, n = 6 Hz",
-    "fig13_mode10_IV.png": "Fig. 13: 10th mode, offsets, 15 deg pitch, n = 6 Hz",
-    "fig14_components_mode5_IV.png": "Fig. 14: components of the 5th mode, offsets, 15 deg, n = 6 Hz",
-    "fig15_components_mode6_IV.png": "Fig. 15: components of the 6th mode, offsets, 15 deg, n = 6 Hz",
-    "fig16_components_mode7_IV.png": "Fig. 16: components of the 7th mode, offsets, 15 deg, n = 6 Hz",
-    "fig17_components_mode8_IV.png": "Fig. 17: components of the 8th mode, offsets, 15 deg, n = 6 Hz",
+    "fig05_cutting_forces_III.png": "Fig. 5: cutting forces, case III (offsets, 0 deg pitch), n = 6 Hz",
+    "fig06_cutting_forces_IV.png": "Fig. 6: cutting forces, case IV (offsets, 15 deg pitch), n = 6 Hz",
+    "fig07_fan_I.png": "Fig. 7: first 10 branches, case I (symmetric blade, 0 deg pitch)",
+    "fig08_fan_II.png": "Fig. 8: first 10 branches, case II (symmetric blade, 15 deg pitch)",
+    "fig09_fan_III.png": "Fig. 9: first 13 branches, case III (offsets, 0 deg pitch)",
+    "fig10_fan_IV.png": "Fig. 10: first 13 branches, case IV (offsets, 15 deg pitch)",
+    "fig11_mode6_IV.png": "Fig. 11: 6th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
+    "fig12_mode8_IV.png": "Fig. 12: 8th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
+    "fig13_mode10_IV.png": "Fig. 13: 10th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
+    "fig14_components_mode5_IV.png": "Fig. 14: components of the 5th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
+    "fig15_components_mode6_IV.png": "Fig. 15: components of the 6th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
+    "fig16_components_mode7_IV.png": "Fig. 16: components of the 7th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
+    "fig17_components_mode8_IV.png": "Fig. 17: components of the 8th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
 }
+# What the captions of the fan diagrams add in the report.
+FAN_CAPTION_NOTE = (
+    "Lines: symblade's FEM branches, each named by the label of its mode at the lowest speed of "
+    "the fan, n = 0 Hz, each in its own colour, the line style telling the kind (flap solid, lag "
+    "dashed, torsion dash-dot, elongation dotted); x: symblade's multibody chain; +: the paper's "
+    "SIMPACK 128 bodies where it tabulates them; grey: the n/rev lines. The paper's Figs. 7-10 "
+    "write the same branches 1.ZZ (1. Flap), 1.YY (1. Lag), 1.TT (1. Tors), 1.XX (1. Long).")
 MBS_FAN_SPEEDS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0)
 # case: (figure, branches, paper table at n = 6 Hz, paper table at rest or None)
 FAN_CASES = {"I": ("fig07_fan_I.png", 10, 8, 7), "II": ("fig08_fan_II.png", 10, 9, None),
@@ -328,14 +431,16 @@ def write_figures(out, rows, n_elements=64, fan_steps=71, progress=None) -> dict
                                        n_branches).frequencies_hz for speed in MBS_FAN_SPEEDS}
         markers = {f"symblade MBS, {n_elements} bodies": ("x", mbs_points),
                    "paper: SIMPACK, 128 bodies": ("+", paper_points)}
-        figure = plots.plot_fan(fan, title=FIGURES[name] + " (FEM: lines, MBS: x)", markers=markers)
+        figure = plots.plot_fan(fan, title=FIGURES[name] + "\nFEM: lines, symblade's multibody "
+                                "chain: x, the paper's SIMPACK-128: +", markers=markers,
+                                paper_notation=True)
         plots.save(figure, out / name)
     result = solve(princeton_blade("IV"), 6.0, n_elements, N_MODES)
     for mode, name in ((6, "fig11_mode6_IV.png"), (8, "fig12_mode8_IV.png"), (10, "fig13_mode10_IV.png")):
-        plots.save(plots.plot_deformed_mode(result, mode - 1), out / name)
+        plots.save(plots.plot_deformed_mode(result, mode - 1, title=FIGURES[name]), out / name)
     for mode in (5, 6, 7, 8):
         name = f"fig{9 + mode}_components_mode{mode}_IV.png"
-        plots.save(plots.plot_mode_components(result, mode - 1), out / name)
+        plots.save(plots.plot_mode_components(result, mode - 1, title=FIGURES[name]), out / name)
     return dict(FIGURES)
 
 
@@ -343,4 +448,6 @@ def figures_markdown(figures: dict) -> str:
     lines = ["# Figures", ""]
     for name, caption in figures.items():
         lines += [f"## {caption}", "", f"![{caption}]({name})", ""]
+        if "_fan_" in name:
+            lines += [FAN_CAPTION_NOTE, ""]
     return "\n".join(lines)

@@ -1,11 +1,11 @@
 """Figures like the paper's: fan diagrams (Figs. 7-10), cutting forces (Figs. 5-6), mode
-components (Figs. 14-17) and line drawings of deformed modes (Figs. 11-13).  matplotlib."""
+components (Figs. 14-17) and drawings of deformed modes (Figs. 11-13).  matplotlib."""
 from __future__ import annotations
 
 import numpy as np
 
-BRANCH_COLORS = {"ZZ": "tab:blue", "YY": "tab:red", "TT": "tab:green", "XX": "tab:purple"}
-LINESTYLES = ("-", "--", "-.", ":")
+# The paper's Figs. 7-10 name branches in their own notation; symblade's labels translate so.
+PAPER_NOTATION = "paper's notation: 1. Flap = 1.ZZ, 1. Lag = 1.YY, 1. Tors = 1.TT, 1. Long = 1.XX"
 
 
 def _axes(ax, **subplot):
@@ -17,27 +17,31 @@ def _axes(ax, **subplot):
     return ax.figure, ax
 
 
-def plot_fan(fan, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None, markers=None):
-    """Tracked branches over rotor speed; colour by kind at the lowest speed, n/rev lines grey.
+def plot_fan(fan, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None, markers=None,
+             paper_notation=False):
+    """Tracked branches over rotor speed, each in its own colour with the line style of its kind
+    (flap solid, lag dashed, torsion dash-dot, elongation dotted); the n/rev lines grey, each
+    labelled where it is farthest from the branches.  Branches are named by their mode at the
+    fan's lowest speed (symblade.analysis.fan), in a legend beside the axes.
 
     ``markers``: optional {legend text: (matplotlib marker, {rotor_speed_hz: frequencies})},
-    e.g. a second method's results at a few speeds (the paper's "x").
+    e.g. a second method's results at a few speeds (the paper's "x").  ``paper_notation``:
+    the legend also translates the labels into the notation of the paper's Figs. 7-10.
     """
-    figure, ax = _axes(ax, figsize=(8.5, 5.5))
+    from .campbell_plot import branch_styles, order_label
+
+    figure, ax = _axes(ax, figsize=(10.0, 6.0))
     speeds = fan.rotor_speeds_hz
-    counts = {}
-    for j, label in enumerate(fan.labels):
-        kind = label.split(".")[1]
-        style = LINESTYLES[counts.get(kind, 0) % len(LINESTYLES)]
-        counts[kind] = counts.get(kind, 0) + 1
-        ax.plot(speeds, fan.frequencies_hz[:, j], color=BRANCH_COLORS[kind], linestyle=style,
-                linewidth=1.6, label=label)
     top = fan.frequencies_hz.max() * 1.05
+    for j, (label, (colour, style, marker)) in enumerate(zip(fan.labels,
+                                                             branch_styles(fan.labels))):
+        ax.plot(speeds, fan.frequencies_hz[:, j], color=colour, linestyle=style, linewidth=1.6,
+                marker=marker, markevery=max(1, len(speeds) // 8), markersize=4, label=label,
+                zorder=3)
     for k in per_rev:
-        ax.plot(speeds, k * speeds, color="0.6", linewidth=0.8, zorder=0)
-        end = min(speeds[-1], top / k)
-        ax.annotate(f"{k}/rev", (end, k * end), fontsize=7, color="0.4",
-                    xytext=(2, -8 if end < speeds[-1] else 2), textcoords="offset points")
+        ax.plot(speeds, k * speeds, color="0.6", linewidth=0.8, zorder=1)
+        if k * speeds[-1] > 0.02 * top:
+            order_label(ax, k, speeds, 1.0, top, text=f"{k}/rev")
     for text, (marker, points) in (markers or {}).items():
         if not points:
             continue
@@ -51,8 +55,11 @@ def plot_fan(fan, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None, markers=None)
     ax.set_ylabel("eigenfrequency f [Hz]")
     ax.set_title(title or "Fan diagram")
     ax.grid(True, linewidth=0.3)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="branch",
-              title_fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.07, 1.0), title_fontsize=8,
+              title=f"branch: its mode at n = {fan.rotor_speeds_hz[0]:g} Hz"
+                    + (f"\n({PAPER_NOTATION})".replace(", 1. Lag", ",\n1. Lag")
+                       .replace(", 1. Tors", ",\n1. Tors") if paper_notation else ""))
+    figure.tight_layout()
     return figure
 
 
@@ -81,7 +88,19 @@ def plot_cutting_forces(forces, title=None):
 
 
 COMPONENT_PANELS = (("flap", 3, "flap w [-]"), ("lag", 1, "lag v [-]"),
-                    ("elongation", 0, "elongation u [-]"), ("torsion", 5, "torsion phi [rad/m]"))
+                    ("elongation", 0, "elongation u [-]"),
+                    ("torsion", 5, "twist phi [rad per m of\nlargest displacement]"))
+
+
+def _mode_title(result, mode: int, title) -> str:
+    """The caller's title (e.g. the figure's caption with the case) above the mode's own line:
+    its number, label, frequency and the rotor speed."""
+    f = result.frequencies_hz[mode]
+    speed = f"n = {result.rotor_speed_hz:g} Hz"
+    line = f"mode {mode + 1}: {result.labels[mode]}, f = {f:.4g} Hz"
+    if not title:
+        return f"{line}, rotor speed {speed}"
+    return f"{title}\n{line}" if speed in title else f"{title}\n{line}, rotor speed {speed}"
 
 
 def plot_mode_components(result, mode: int, title=None):
@@ -97,7 +116,7 @@ def plot_mode_components(result, mode: int, title=None):
     scale = np.abs(displacements).max()
     largest = np.unravel_index(np.argmax(np.abs(displacements)), displacements.shape)
     shape = shape * (np.abs(displacements[largest]) / displacements[largest]) / scale
-    figure, axes = plt.subplots(4, 1, figsize=(7.0, 8.0), sharex=True)
+    figure, axes = plt.subplots(4, 1, figsize=(8.0, 9.0), sharex=True)
     x = result.node_positions
     for ax, (_, column, ylabel) in zip(axes, COMPONENT_PANELS):
         ax.plot(x, shape[:, column].real, label="real part")
@@ -107,51 +126,105 @@ def plot_mode_components(result, mode: int, title=None):
         ax.axhline(0, color="0.3", linewidth=0.6)
     axes[0].legend(fontsize=8, loc="upper left")
     axes[-1].set_xlabel("span position x [m]")
-    f = result.frequencies_hz[mode]
-    axes[0].set_title(title or f"Mode {mode + 1} ({result.labels[mode]}), f = {f:.4f} Hz, "
-                               f"n = {result.rotor_speed_hz:g} Hz")
+    axes[0].set_title(_mode_title(result, mode, title), fontsize=10)
     figure.tight_layout()
     return figure
 
 
+# The largest twist a deformed-mode drawing shows: beyond it a rotation reads as a scribble.
+MAX_DRAWN_TWIST_DEG = 40.0
+
+
 def plot_deformed_mode(result, mode: int, amplitude: float = 0.08, title=None):
-    """3-D line drawing of the blade's leading and trailing edges, undeformed and deformed
-    (the real part of the mode, largest displacement scaled to ``amplitude`` x length)."""
+    """The deformed blade of a mode (the real part, turned so that its largest displacement is
+    real): above, a 3-D line drawing of leading and trailing edges and chord lines, undeformed
+    and deformed; below, the displacements w, v, u along the span and, on an axis of its own,
+    the twist.
+
+    The displacements are drawn with the largest one ``amplitude`` x length.  The chord is drawn
+    widened to a visible size (the factor is stated), which leaves the angles true; the twist is
+    drawn at the displacements' scale, unless that would turn a section by more than
+    MAX_DRAWN_TWIST_DEG (a torsion mode, whose displacements are small), when it is reduced to
+    that largest angle and the legend says so.
+    """
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     blade = result.blade
     shape = result.mode_shapes[mode]
-    scale = amplitude * blade.length / np.abs(shape[:, [0, 1, 3]]).max()
-    q = np.real(shape * scale)
+    displacements = shape[:, [0, 1, 3]]
+    largest = displacements.flat[np.argmax(np.abs(displacements))]
+    shape = shape * (abs(largest) / largest)  # the largest displacement real and positive
+    scale = amplitude * blade.length / abs(largest)
+    q = np.real(shape) * scale
+    twist = np.real(shape[:, 5]) * scale
+    twist_limit = np.radians(MAX_DRAWN_TWIST_DEG)
+    reduced = np.abs(twist).max() > twist_limit
+    if reduced:
+        twist *= twist_limit / np.abs(twist).max()
     x = result.node_positions
     # the width of a solid rectangle with the section's lag mass inertia (exact for the paper's)
     root = blade.section if blade.uniform else blade.section.sections[0]
     chord = np.sqrt(12.0 * root.mass_inertia_lag / root.mass_per_length)
+    widening = max(1.0, 0.1 * blade.length / chord)
     theta = np.radians(root.pitch_deg)
-    edge = 0.5 * chord * np.array([np.cos(theta), np.sin(theta)])
-    figure = plt.figure(figsize=(8.0, 4.5))
-    ax = figure.add_subplot(projection="3d")
-    for sign in (-1, 1):
-        y0, z0 = sign * edge
-        ax.plot(x, np.full_like(x, y0), np.full_like(x, z0), color="0.7", linewidth=0.8)
-        # a point of the section moves with the shear centre and the twist about it
-        y = y0 + q[:, 1] - q[:, 5] * z0
-        z = z0 + q[:, 3] + q[:, 5] * y0
-        ax.plot(x + q[:, 0], y, z, color="tab:blue", linewidth=1.5)
-    for k in range(0, len(x), max(1, len(x) // 16)):
-        ys = [sign * edge[0] + q[k, 1] - q[k, 5] * sign * edge[1] for sign in (-1, 1)]
-        zs = [sign * edge[1] + q[k, 3] + q[k, 5] * sign * edge[0] for sign in (-1, 1)]
-        ax.plot([x[k] + q[k, 0]] * 2, ys, zs, color="tab:blue", linewidth=0.6)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y lag [m]")
-    ax.set_zlabel("z flap [m]")
-    ax.set_box_aspect((4, 1, 1))
-    from matplotlib.ticker import MaxNLocator
+    half = 0.5 * chord * widening
 
+    figure = plt.figure(figsize=(11.0, 8.5))
+    grid = figure.add_gridspec(2, 1, height_ratios=(2.0, 1.0), hspace=0.0)
+    ax = figure.add_subplot(grid[0], projection="3d")
+
+    def edges(deformed: bool, sign: float):
+        angle = theta + (twist if deformed else np.zeros_like(x))
+        y = sign * half * np.cos(angle) + (q[:, 1] if deformed else 0.0)
+        z = sign * half * np.sin(angle) + (q[:, 3] if deformed else 0.0)
+        return x + (q[:, 0] if deformed else 0.0), y, z
+
+    for deformed, colour, width in ((False, "0.65", 0.8), (True, "tab:blue", 1.6)):
+        label = ("deformed" if deformed else "undeformed")
+        for sign in (-1.0, 1.0):
+            ax.plot(*edges(deformed, sign), color=colour, linewidth=width,
+                    label=label if sign > 0 else None)
+        ends = [edges(deformed, sign) for sign in (-1.0, 1.0)]
+        for k in range(0, len(x), max(1, len(x) // 24)):
+            ax.plot([ends[0][0][k], ends[1][0][k]], [ends[0][1][k], ends[1][1][k]],
+                    [ends[0][2][k], ends[1][2][k]], color=colour, linewidth=0.6)
+    note = (f"displacements: largest = {amplitude:g} x length; chord drawn x{widening:.3g}; "
+            + (f"twist reduced to at most {MAX_DRAWN_TWIST_DEG:g} deg" if reduced
+               else "twist at the displacements' scale"))
+    ax.plot([], [], " ", label=note)
+    ax.legend(fontsize=8, loc="upper left", frameon=False)
+    ax.set_xlabel("span x [m]", labelpad=14)
+    ax.set_ylabel("lag y [m]", labelpad=10)
+    ax.set_zlabel("flap z [m]", labelpad=10)
+    ax.set_box_aspect((4, 1, 1), zoom=1.25)
+    ax.view_init(elev=22, azim=-58)
     for axis in (ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(3))
-    f = result.frequencies_hz[mode]
-    ax.set_title(title or f"Mode {mode + 1} ({result.labels[mode]}), f = {f:.3f} Hz")
+    ax.tick_params(labelsize=8, pad=2)
+    ax.set_title(_mode_title(result, mode, title), fontsize=11)
+
+    components = figure.add_subplot(grid[1])
+    norm = np.real(shape) / abs(largest)
+    for column, name, style in ((3, "flap w", "-"), (1, "lag v", "--"), (0, "axial u", ":")):
+        components.plot(x, norm[:, column], style, color="tab:blue" if column == 3 else
+                        ("tab:red" if column == 1 else "tab:purple"), label=name)
+    components.set_ylabel("displacement /\nlargest displacement [-]")
+    components.set_xlabel("span position x [m]")
+    components.axhline(0, color="0.3", linewidth=0.6)
+    components.grid(True, linewidth=0.3)
+    angle = components.twinx()
+    angle.plot(x, norm[:, 5], "-.", color="tab:green", linewidth=1.6, label="twist phi")
+    angle.set_ylabel("twist phi [rad per m of\nlargest displacement]", color="tab:green")
+    angle.tick_params(axis="y", colors="tab:green")
+    lines = components.get_legend_handles_labels()
+    twist_line = angle.get_legend_handles_labels()
+    components.legend(lines[0] + twist_line[0], lines[1] + twist_line[1], fontsize=8,
+                      loc="upper left", ncol=4, frameon=False)
+    limit = np.abs(norm[:, 5]).max() * 1.1 or 1.0
+    angle.set_ylim(-limit, limit)
+    span = max(np.abs(norm[:, [0, 1, 3]]).max() * 1.1, 1e-12)
+    components.set_ylim(-span, span)
     return figure
 
 
