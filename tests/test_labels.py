@@ -59,6 +59,13 @@ def test_shape_ordinals_not_distinct_and_ascending_fall_back_to_frequency_order(
     assert sources == ["order", "shape", "order", "order"]  # per kind
 
 
+def test_a_kind_whose_lowest_mode_has_a_crossing_is_counted_in_frequency_order():
+    kinds = ["lag", "torsion", "torsion"]
+    shapes = np.array([_shape("lag", 0), _shape("torsion", 1), _shape("torsion", 2)])
+    labels, sources = modes.label_modes(_shares(kinds), shapes, X)
+    assert labels == ["1. Lag", "1. Tors", "2. Tors"] and sources == ["shape", "order", "order"]
+
+
 def test_a_symmetric_blade_is_labelled_from_its_shapes_as_its_frequencies_order_it():
     result = symblade.solve(symblade.princeton_blade("I"), 0.0, 64, 18)
     assert set(result.label_sources) == {"shape"}

@@ -12,9 +12,12 @@ Labels "k. Kind": the kind is the dominant share.  The ordinal k is counted from
 engineers count it: one plus the number of zero crossings along the span of the kind's own
 displacement -- flap w, lag v, twist phi, axial u -- so the first flap mode, without a crossing,
 is "1. Flap", the second, with one, "2. Flap".  This holds where it is unambiguous: the shape
-ordinals of all solved modes of one kind must come out distinct and ascending with frequency.
-Otherwise (a crossing hidden by strong coupling, a mesh too coarse for the shape) the modes of
-that kind are numbered in ascending frequency instead.  Which of the two numbered a mode is its
+ordinals of all solved modes of one kind must come out distinct and ascending with frequency,
+starting at 1 (the kind's lowest mode without a crossing; the solved modes are the lowest ones,
+so none of a kind lies below its lowest solved one).  Otherwise (a crossing hidden by strong
+coupling, a kind's lowest mode counted under another kind, a mesh too coarse for the shape)
+the modes of that kind are numbered in ascending frequency instead.  Both ways count within
+the solved modes, so a label can change with their number where modes are strongly coupled.  Which of the two numbered a mode is its
 label source, "shape" or "order" (``ModalResult.label_sources``).
 """
 from __future__ import annotations
@@ -90,8 +93,8 @@ def shape_ordinal(kind: str, shape: np.ndarray, positions) -> int:
 def label_modes(shares: np.ndarray, shapes=None, positions=None) -> tuple:
     """(labels, sources) of modes in ascending frequency: 'k. Kind' and, per mode, "shape" if
     k is its shape ordinal (zero crossings + 1), "order" if k counts the modes of its kind in
-    ascending frequency -- the fallback for a kind whose shape ordinals are not distinct and
-    ascending, and for every mode without ``shapes`` (n_modes, n_nodes, 6) at ``positions``."""
+    ascending frequency -- the fallback for a kind whose shape ordinals are not distinct,
+    ascending and starting at 1, and for every mode without ``shapes`` (n_modes, n_nodes, 6) at ``positions``."""
     kinds = [COMPONENTS[int(np.argmax(row))] for row in shares]
     ordinals, sources = [0] * len(kinds), ["order"] * len(kinds)
     for kind in set(kinds):
@@ -100,7 +103,7 @@ def label_modes(shares: np.ndarray, shapes=None, positions=None) -> tuple:
         source = "order"
         if shapes is not None:
             from_shape = [shape_ordinal(kind, shapes[i], positions) for i in members]
-            if all(b > a for a, b in zip(from_shape, from_shape[1:])):
+            if from_shape[0] == 1 and all(b > a for a, b in zip(from_shape, from_shape[1:])):
                 counted, source = from_shape, "shape"
         for i, k in zip(members, counted):
             ordinals[i], sources[i] = k, source

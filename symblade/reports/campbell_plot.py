@@ -44,7 +44,7 @@ def order_label(ax, k, x, scale, top, text=None):
     line that leaves through the top -- so that it covers no branch."""
     x_end = x[-1]
     if k * x_end / scale <= top:
-        ax.annotate(text or f"{k}P", (x_end, k * x_end / scale), xytext=(3, 0),
+        ax.annotate(text or f"{k}P", (x_end, k * x_end / scale), xytext=(8, 0),
                     textcoords="offset points", fontsize=8, color="0.3", ha="left",
                     va="center", annotation_clip=False)
     else:

@@ -276,7 +276,7 @@ def validation_markdown(rows) -> str:
              "paper's: the kind from the dominant share of the mode's potential energy, the "
              "ordinal from the mode's shape (one plus the zero crossings of flap w, lag v, twist "
              "phi or axial u along the span) where the modes of that kind give distinct ordinals "
-             "ascending with frequency, else the rank in frequency among the modes of that kind; "
+             "ascending with frequency from 1, else the rank in frequency among the modes of that kind; "
              "below each table: which, and any label the two ways of counting give differently.",
              ""]
     tables = sorted({r["table"] for r in rows})
@@ -345,7 +345,7 @@ def _ordinal_notes(table_rows) -> list:
     text = f"Ordinals from the shape: {shape} of {len(table_rows)} modes"
     if ordered:
         text += (f"; {', '.join(ordered)} in frequency order (the zero crossings of those "
-                 "strongly coupled modes do not give distinct, ascending ordinals)")
+                 "strongly coupled modes do not give distinct ordinals ascending from 1)")
     changed = [r for r in table_rows if r["symblade_label"] != r["symblade_label_by_order"]]
     if changed:
         text += ". Counted from the shape, these labels differ from the frequency order: " + \
