@@ -17,8 +17,9 @@ starting at 1 (the kind's lowest mode without a crossing; the solved modes are t
 so none of a kind lies below its lowest solved one).  Otherwise (a crossing hidden by strong
 coupling, a kind's lowest mode counted under another kind, a mesh too coarse for the shape)
 the modes of that kind are numbered in ascending frequency instead.  Both ways count within
-the solved modes, so a label can change with their number where modes are strongly coupled.  Which of the two numbered a mode is its
-label source, "shape" or "order" (``ModalResult.label_sources``).
+the solved modes, so a label can change with their number where modes are strongly coupled.
+Which of the two numbered a mode is its label source, "shape" or "order"
+(``ModalResult.label_sources``).
 """
 from __future__ import annotations
 
@@ -63,7 +64,8 @@ def _along_span(values, slopes, positions) -> np.ndarray:
         return values
     t = np.linspace(0.0, 1.0, HERMITE_SAMPLES, endpoint=False)[:, None]
     h = np.diff(positions)[None, :]
-    inner = ((1 - 3 * t**2 + 2 * t**3) * values[None, :-1] + h * (t - 2 * t**2 + t**3) * slopes[None, :-1]
+    inner = ((1 - 3 * t**2 + 2 * t**3) * values[None, :-1]
+             + h * (t - 2 * t**2 + t**3) * slopes[None, :-1]
              + (3 * t**2 - 2 * t**3) * values[None, 1:] + h * (t**3 - t**2) * slopes[None, 1:])
     return np.append(inner.T.ravel(), values[-1])
 
@@ -94,7 +96,8 @@ def label_modes(shares: np.ndarray, shapes=None, positions=None) -> tuple:
     """(labels, sources) of modes in ascending frequency: 'k. Kind' and, per mode, "shape" if
     k is its shape ordinal (zero crossings + 1), "order" if k counts the modes of its kind in
     ascending frequency -- the fallback for a kind whose shape ordinals are not distinct,
-    ascending and starting at 1, and for every mode without ``shapes`` (n_modes, n_nodes, 6) at ``positions``."""
+    ascending and starting at 1, and for every mode without ``shapes`` (n_modes, n_nodes, 6) at
+    ``positions``."""
     kinds = [COMPONENTS[int(np.argmax(row))] for row in shares]
     ordinals, sources = [0] * len(kinds), ["order"] * len(kinds)
     for kind in set(kinds):

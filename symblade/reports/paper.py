@@ -339,7 +339,8 @@ def _ordinal_notes(table_rows) -> list:
     """Which labels count from the shape, which in frequency order, and where the two differ."""
     by_kind = {}
     for r in table_rows:
-        by_kind.setdefault(r["symblade_label"].split(". ")[1], set()).add(r["symblade_label_source"])
+        kind = r["symblade_label"].split(". ")[1]
+        by_kind.setdefault(kind, set()).add(r["symblade_label_source"])
     shape = sum(r["symblade_label_source"] == "shape" for r in table_rows)
     ordered = sorted(k for k, sources in by_kind.items() if "order" in sources)
     text = f"Ordinals from the shape: {shape} of {len(table_rows)} modes"

@@ -147,8 +147,9 @@ def _tip_mass_part(reference_01, emulated_01) -> list:
     raw = case.values
     axis_tip = TipMass(tip.mass, inertia=(float(raw["izz_tip"]), float(raw["iyy_tip"]),
                                           float(raw["ixx_tip"]), 0.0, 0.0, 0.0), physical=False)
-    centred = solve(bmodes_discretisation(replace(case, blade=replace(case.blade, tip_mass=axis_tip))),
-                    case.rotor_speed_hz, BMODES_MESH_ELEMENTS, len(reference), coriolis=False)
+    on_axis_case = replace(case, blade=replace(case.blade, tip_mass=axis_tip))
+    centred = solve(bmodes_discretisation(on_axis_case), case.rotor_speed_hz,
+                    BMODES_MESH_ELEMENTS, len(reference), coriolis=False)
     on_axis = 100 * (centred.frequencies_hz / emulated.frequencies_hz - 1)
     lines = ["## BModes sample blade with a tip mass (Test02_blade_with_tip_mass.bmi)", "",
              f"The same blade with a {tip.mass:g} kg tip mass {-tip.center[1]:g} m behind the "
