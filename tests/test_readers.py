@@ -170,3 +170,29 @@ def test_bmodes_tip_mass_is_read(tmp_path):
     tip = read_bmodes(path).blade.tip_mass
     assert tip.mass == 40.0 and tip.center == pytest.approx((0.0, -0.05, 0.0))
     assert tip.inertia[:3] == pytest.approx((2.5 - 40 * 0.05**2, 1.75, 4.0 - 40 * 0.05**2))
+
+
+def test_bmodes_tip_mass_case_against_bmodes_on_its_own_discretisation():
+    """Test02: BModes carries the tip mass in its mass matrix only, without its centrifugal
+    force; symblade carries both.  So the torsion modes, which that force hardly moves, agree
+    as for Test01, and the tip mass lowers every mode in both codes, the flap modes less in
+    symblade (the tip's tension stiffens them)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", symblade.SymbladeWarning)
+        case = read_bmodes(TEST02)
+    reference = reference_frequencies("bmodes_test02")
+    reference_01 = reference_frequencies("bmodes_test01")
+    n = len(reference)
+    ours = symblade.solve(bmodes_discretisation(case), case.rotor_speed_hz, 100, n,
+                          coriolis=False)
+    ours_01 = symblade.solve(bmodes_discretisation(read_bmodes(BMI)), case.rotor_speed_hz, 100,
+                             n, coriolis=False).frequencies_hz
+    f = ours.frequencies_hz
+    torsion = np.array(["Tors" in label for label in ours.labels])
+    flap = np.array(["Flap" in label for label in ours.labels])
+    assert torsion.sum() == 3 and flap.sum() == 5
+    assert np.all(np.abs(f[torsion] / reference[torsion] - 1) < 0.012)
+    assert np.all(f < ours_01) and np.all(reference < reference_01)
+    assert np.all(f[flap] / ours_01[flap] > reference[flap] / reference_01[flap])
