@@ -25,6 +25,7 @@ _PUBLIC = {
     "data_path": "io.shipped", "read_elastodyn": "io.elastodyn",
     "elastodyn_coefficients": "analysis.elastodyn_shapes",
     "campbell_crossings": "analysis.campbell", "read_blade_file": "io.formats",
+    "read_beamdyn": "io.beamdyn", "read_windio": "io.windio",
 }
 _SUBMODULES = {"mbs": "mbs", "results": "io.results"}
 

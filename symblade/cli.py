@@ -220,14 +220,17 @@ def _file_options(parser) -> None:
     parser.add_argument("--set", type=int, nargs=2, default=(1, 1), metavar=("MAIN", "SUB"),
                         help="HAWC2 st file: the main set and sub set to read (default 1 1)")
     parser.add_argument("--length", type=float, default=None,
-                        help="ElastoDyn blade file: the blade length TipRad - HubRad [m] (default: "
-                             "from a main ElastoDyn file beside it)")
+                        help="ElastoDyn or BeamDyn blade file: the blade length [m] (ElastoDyn: "
+                             "TipRad - HubRad; default: from a main ElastoDyn or BeamDyn primary "
+                             "file beside it)")
     parser.add_argument("--hub-radius", type=float, default=None,
-                        help="ElastoDyn blade file: the hub radius HubRad [m]")
+                        help="ElastoDyn, BeamDyn or WindIO blade: the hub radius [m] (ElastoDyn: "
+                             "HubRad; WindIO: default half the hub diameter)")
 
 
-FILE_HELP = ("blade file: TOML (.toml), BModes (.bmi), HAWC2 st (.st, .dat; see --set) or "
-             "ElastoDyn blade (.dat; see --length), the format told from the file")
+FILE_HELP = ("blade file: TOML (.toml), BModes (.bmi), HAWC2 st, classic or FPM (.st, .dat; see "
+             "--set), ElastoDyn or BeamDyn blade (.dat; see --length) or WindIO (.yaml), the "
+             "format told from the file")
 
 
 def _paper(args) -> int:

@@ -5,7 +5,13 @@
 * ``.st``, or a ``.dat``/``.txt`` whose data lines follow HAWC2's ``#n`` main-set and ``$k rows``
   sub-set markers: a HAWC2 structural file (symblade.io.hawc2; one main/sub set);
 * a ``.dat`` with ElastoDyn's ``NBlInpSt`` line and ``BlFract`` table: an ElastoDyn blade file
-  (symblade.io.elastodyn; the blade length is given or found in the main ElastoDyn file).
+  (symblade.io.elastodyn; the blade length is given or found in the main ElastoDyn file);
+* a file with BeamDyn's ``station_total`` line and ``DISTRIBUTED PROPERTIES`` section: a BeamDyn
+  blade input file (symblade.io.beamdyn; the blade length is given or found in a BeamDyn primary
+  file beside it);
+* ``.yaml``, ``.yml``: a WindIO turbine file (symblade.io.windio; its blade's 6x6 matrices).
+
+The HAWC2 reader tells a classic from a fully populated (FPM) st file by its columns.
 
 Anything else is refused with one error that lists the formats.
 """
@@ -16,10 +22,13 @@ from pathlib import Path
 
 from ..errors import InputFileError
 from ..fem.blade import Blade
+from .beamdyn import looks_like_beamdyn_blade
 
-FORMATS = ("toml", "bmodes", "hawc2", "elastodyn")
-DESCRIPTION = ("symblade TOML (.toml), BModes main input (.bmi), HAWC2 structural file (.st, or "
-               ".dat with #n/$k sets), ElastoDyn blade file (.dat with NBlInpSt and BlFract)")
+FORMATS = ("toml", "bmodes", "hawc2", "elastodyn", "beamdyn", "windio")
+DESCRIPTION = ("symblade TOML (.toml), BModes main input (.bmi), HAWC2 structural file, classic "
+               "or FPM (.st, or .dat with #n/$k sets), ElastoDyn blade file (.dat with NBlInpSt "
+               "and BlFract), BeamDyn blade file (station_total and DISTRIBUTED PROPERTIES), "
+               "WindIO turbine file (.yaml, .yml)")
 
 
 class UnknownFormatError(InputFileError):
@@ -58,11 +67,15 @@ def detect_format(path) -> str:
         return "toml"
     if suffix == ".bmi":
         return "bmodes"
+    if suffix in (".yaml", ".yml"):
+        return "windio"
     text = _head(path)
     if suffix == ".st" or (suffix in (".dat", ".txt", "") and _looks_like_hawc2(text)):
         return "hawc2"
     if "NBlInpSt" in text and "BlFract" in text:
         return "elastodyn"
+    if looks_like_beamdyn_blade(text):
+        return "beamdyn"
     if "[blade]" in text and "[section" in text:
         return "toml"
     if "beam_type" in text and "sec_props_file" in text:
@@ -72,8 +85,9 @@ def detect_format(path) -> str:
 
 def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None) -> BladeFile:
     """The blade in ``path``, whatever its format (module docstring).  ``hawc2_set``: (main set,
-    sub set) of a HAWC2 file; ``length``, ``hub_radius`` [m]: of an ElastoDyn blade (see
-    symblade.io.elastodyn.read_elastodyn)."""
+    sub set) of a HAWC2 file; ``length``, ``hub_radius`` [m]: of an ElastoDyn or BeamDyn blade
+    (see symblade.io.elastodyn.read_elastodyn, symblade.io.beamdyn.read_beamdyn), ``hub_radius``
+    of a WindIO blade (default: the file's hub)."""
     kind = detect_format(path)
     if kind == "toml":
         from .blade_toml import read_blade
@@ -88,6 +102,14 @@ def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None) -> Bla
         from .hawc2 import read_hawc2_st
 
         return BladeFile(read_hawc2_st(path, *hawc2_set), kind)
+    if kind == "beamdyn":
+        from .beamdyn import read_beamdyn
+
+        return BladeFile(read_beamdyn(path, length=length, hub_radius=hub_radius or 0.0), kind)
+    if kind == "windio":
+        from .windio import read_windio
+
+        return BladeFile(read_windio(path, hub_radius=hub_radius).blade, kind)
     from .elastodyn import read_elastodyn
 
     return BladeFile(read_elastodyn(path, length=length, hub_radius=hub_radius), kind)
