@@ -87,18 +87,19 @@ def _matrix(path, rows, name, eta) -> np.ndarray:
     if bad:
         i, j = bad
         raise BeamDynFileError(f"{path}:{rows[i][0]}: the {name} matrix of station eta = {eta!r} "
-                               f"must be symmetric: [{i + 1},{j + 1}] = {matrix[i, j]!r} but "
-                               f"[{j + 1},{i + 1}] = {matrix[j, i]!r} (line {rows[j][0]})")
+                               f"must be symmetric: [{i + 1},{j + 1}] = {float(matrix[i, j])!r} but "
+                               f"[{j + 1},{i + 1}] = {float(matrix[j, i])!r} (line {rows[j][0]})")
     reason = not_positive_definite((matrix + matrix.T) / 2)
     if reason:
         raise BeamDynFileError(f"{path}:{rows[0][0]}: the {name} matrix of station eta = {eta!r} "
                                f"must be positive definite: {reason}")
-    return (matrix + matrix.T) / 2
+    return matrix
 
 
 def read_beamdyn_stations(path) -> list:
     """[(line number, eta, stiffness, mass), ...] of a blade input file, the matrices as the file
-    gives them (BeamDyn's frame and order, checked symmetric and positive definite)."""
+    gives them (BeamDyn's frame and order; checked symmetric within 1e-9 of their largest entry
+    and positive definite; symblade.MatrixSection takes their symmetric part)."""
     path = Path(path)
     lines = read_text_lines(path, BeamDynFileError, "BeamDyn blade input file")
     labelled = _labelled(lines)

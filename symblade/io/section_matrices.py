@@ -106,7 +106,7 @@ def not_positive_definite(matrix: np.ndarray) -> str | None:
     diagonal = np.diag(matrix)
     for i, d in enumerate(diagonal):
         if not d > 0:
-            return f"its diagonal entry [{i + 1},{i + 1}] = {d!r} is not positive"
+            return f"its diagonal entry [{i + 1},{i + 1}] = {float(d)!r} is not positive"
     scaled = matrix / np.sqrt(np.outer(diagonal, diagonal))
     smallest = float(np.linalg.eigvalsh((scaled + scaled.T) / 2)[0])
     if smallest <= 1e-12:

@@ -99,7 +99,8 @@ class _Document:
 
         if self._root is None:
             try:
-                self._root = yaml.compose(self.text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+                self._root = yaml.compose(self.text,
+                                          Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
             except yaml.YAMLError:
                 return None
         node = self._root
@@ -192,7 +193,9 @@ def _matrices_v1(doc: _Document, base) -> tuple:
             raise doc.error(keys, f"must hold one list of 21 numbers per grid point "
                                   f"({len(grid)}), got {len(rows) if isinstance(rows, list) else rows!r}")
         out.append([from_upper_triangle(doc.numbers((*keys, i), 21)) for i in range(len(grid))])
-    return grid, out[0], out[1], [(*base, "stiff_matrix", "values", i) for i in range(len(grid))]
+    keys = [((*base, "stiff_matrix", "values", i), (*base, "inertia_matrix", "values", i))
+            for i in range(len(grid))]
+    return grid, out[0], out[1], keys
 
 
 def _matrices_v2(doc: _Document, base) -> tuple:
@@ -216,7 +219,8 @@ def _matrices_v2(doc: _Document, base) -> tuple:
         matrix[2, 4] = matrix[4, 2] = -m * x
         matrix[3, 4] = matrix[4, 3] = -fields["i_cp"][i]
         mass.append(matrix)
-    return grid, stiffness, mass, [(*base, "stiffness_matrix") for _ in range(len(grid))]
+    keys = [((*base, "stiffness_matrix"), (*base, "inertia_matrix")) for _ in range(len(grid))]
+    return grid, stiffness, mass, keys
 
 
 def _axis(doc: _Document, keys, grid) -> tuple:
@@ -255,19 +259,19 @@ def read_windio_sections(path) -> tuple:
     twist_deg = np.interp(grid, twist_grid, twist)
     sections, sources = [], []
     for i, (k, m) in enumerate(zip(stiffness, mass)):
-        for name, matrix, where in (("stiffness", k, keys[i]), ("inertia", m, keys[i])):
+        for name, matrix, where in (("stiffness", k, keys[i][0]), ("inertia", m, keys[i][1])):
+            point = f"at grid point {i} ({float(grid[i])!r})"
             bad = asymmetric_entry(matrix)
             if bad:
-                raise doc.error(where, f"{name} matrix at grid {grid[i]!r} must be symmetric "
-                                       f"(entry {bad})")
+                raise doc.error(where, f"must give a symmetric {name} matrix {point}: entry "
+                                       f"[{bad[0] + 1},{bad[1] + 1}] differs from its mirror")
             reason = not_positive_definite(matrix)
             if reason:
-                raise doc.error(where if name == "stiffness" else
-                                (*base, "inertia_matrix"),
-                                f"{name} matrix at grid point {i} ({grid[i]!r}) must be "
-                                f"positive definite: {reason}")
-        line = doc._line(keys[i])
-        source = f"{path}:{line}: {_dotted(keys[i])}" if line else f"{path}: {_dotted(keys[i])}"
+                raise doc.error(where, f"must give a positive definite {name} matrix {point}: "
+                                       f"{reason}")
+        line = doc._line(keys[i][0])
+        source = f"{path}:{line}: {_dotted(keys[i][0])}" if line else \
+            f"{path}: {_dotted(keys[i][0])}"
         sections.append(matrix_section(relabelled(k, BEAMDYN_FROM_SYMBLADE),
                                        relabelled(m, BEAMDYN_FROM_SYMBLADE), -twist_deg[i],
                                        source, WindIOFileError))
