@@ -42,11 +42,11 @@ Frames and signs mapped:
   elastic centre, no product of inertia; FPM: the mass matrix of a rigid slice with mass m, centre
   of gravity M and inertia m ri_x^2, m ri_y^2 (polar: their sum) about the elastic centre's
   principal axes, no product of inertia about them (st files have none), moved to C1/2.  The two
-  differ by the product of inertia m dy dz about M (up to 2 % of sqrt(flap lag) on the IEA 15 MW
+  differ by the product of inertia m dy dz about M (up to 1.4 % of sqrt(flap lag) on the IEA 15 MW
   blade).  In the IEA 15 MW files m ri_y^2 is the lag inertia about the centre of gravity of the
   BeamDyn and WindIO files of the same blade (not about the elastic centre): read as HAWC2
-  defines it, the st files' lag and polar inertias are m dy^2 smaller than those files' (up to 11 %
-  of the polar inertia at mid-span).
+  defines it, the st files' lag and polar inertias are m dy^2 smaller than those files' (the
+  BeamDyn polar inertia is up to 15 % larger, at eta = 0.55).
 """
 from __future__ import annotations
 
