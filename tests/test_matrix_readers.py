@@ -428,3 +428,44 @@ def test_formats_detected():
     assert detect_format(FPM) == "hawc2"
     assert detect_format(BEAMDYN) == "beamdyn"
     assert detect_format(WINDIO) == "windio"
+
+
+# -- blades and the command line ---------------------------------------------------------------
+
+def _tables_take_matrix_sections() -> bool:
+    section = read_hawc2_sections(FPM).sections[0]
+    try:
+        symblade.SectionTable((0.0, 1.0), (section, section))
+    except symblade.InputError:
+        return False
+    return True
+
+
+needs_matrix_blades = pytest.mark.skipif(not _tables_take_matrix_sections(),
+                                         reason="symblade.SectionTable takes no MatrixSection")
+
+
+@needs_matrix_blades
+def test_readers_return_straight_blades(axis_length):
+    fpm = symblade.read_hawc2_st(FPM)
+    assert fpm.length == pytest.approx(117.17944874363) and len(fpm.section.stations) == 26
+    beamdyn = symblade.read_beamdyn(BEAMDYN, length=axis_length, hub_radius=3.97)
+    assert beamdyn.length == axis_length and beamdyn.hub_radius == 3.97
+    read = symblade.read_windio(WINDIO)
+    # read by eye: hub diameter 7.94 m, cone_angle 0.06981317007977318 rad (4 deg)
+    assert read.blade.hub_radius == 3.97 and read.blade.precone_deg == pytest.approx(4.0)
+    assert read.blade.length == axis_length and read.reference_axis.shape == (26, 3)
+    assert read.blade.section.sections == read.sections.sections
+
+
+@needs_matrix_blades
+@pytest.mark.parametrize("name, options", [("IEA_15MW_RWT_Blade_st_FPM.st", []),
+                                           ("IEA-15-240-RWT_BeamDyn_blade.dat",
+                                            ["--length", "117.15"]),
+                                           ("IEA-15-240-RWT.yaml", [])])
+def test_modes_command_reads_matrix_files(name, options, capsys):
+    from symblade.cli import main
+
+    argv = ["modes", str(symblade.data_path(name)), "--elements", "16", "--modes", "3", *options]
+    assert main(argv) == 0
+    assert "1. Flap" in capsys.readouterr().out
