@@ -17,7 +17,9 @@ from hypothesis import strategies as st
 import symblade
 from symblade import SymbladeError
 from symblade.io.bmodes import read_bmodes
+from symblade.io.beamdyn import read_beamdyn
 from symblade.io.hawc2 import read_hawc2_st
+from symblade.io.windio import read_windio
 
 FUZZ = settings(max_examples=40, deadline=5000, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow])
@@ -158,6 +160,23 @@ def test_bmodes_tokens(data, which):
             return case.blade, case.rotor_speed_hz
 
         _check_reader(read)
+
+
+@READER_FUZZ
+@given(data=st.data(), name=st.sampled_from(["IEA_15MW_RWT_Blade_st_FPM.st",
+                                             "IEA-15-240-RWT_BeamDyn_blade.dat",
+                                             "IEA-15-240-RWT.yaml"]))
+def test_matrix_file_tokens(data, name):
+    source = Path(symblade.data_path(name))
+    with tempfile.TemporaryDirectory() as directory:
+        path = Path(directory) / source.name
+        path.write_text(_mutated(source.read_text(), data))
+        if name.endswith(".st"):
+            _check_reader(lambda: (read_hawc2_st(path), 0.1))
+        elif name.endswith(".dat"):
+            _check_reader(lambda: (read_beamdyn(path, length=117.0), 0.1))
+        else:
+            _check_reader(lambda: (read_windio(path).blade, 0.1))
 
 
 @READER_FUZZ

@@ -383,6 +383,12 @@ def test_windio_2_layout_reads_as_the_1_layout(tmp_path, windio, windio_data):
         assert ours.pitch_deg == pytest.approx(theirs.pitch_deg, rel=1e-14)
 
 
+def test_windio_numbers_as_yaml_1_2_reads_them(tmp_path, windio):
+    path = tmp_path / "yaml12.yaml"
+    path.write_text(WINDIO.read_text().replace("[6740375994.200792,", "[6.740375994200792e9,", 1))
+    assert read_windio_sections(path)[0].sections[0] == windio[0].sections[0]
+
+
 def test_windio_errors_name_file_line_and_path(tmp_path, windio_data):
     bad = tmp_path / "bad.yaml"
     data = _v2_from_v1(windio_data)

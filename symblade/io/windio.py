@@ -14,6 +14,9 @@ Two layouts, told from the file's content:
   21 values, mass = M11, cm_x = M26 / m, cm_y = -M16 / m, i_edge = M44, i_flap = M55,
   i_plr = M66, i_cp = -M45, the mass matrix being BeamDyn's rigid-slice form).
 
+Numbers are YAML numbers; a string that YAML 1.2 reads as a number (``1e9``, which PyYAML's
+YAML 1.1 leaves a string) is read as that number.
+
 Frames and signs: the grid is the non-dimensional arc length along the (possibly curved)
 reference axis, 0 at the root and 1 at the tip (windIO documentation, blade).  The axis
 coordinates are in the blade root frame "with z aligned with the pitch axis, x pointing towards
@@ -35,6 +38,7 @@ model.  hub_radius defaults to half of ``components.hub.diameter``, precone_deg 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -50,6 +54,7 @@ from .text import read_text
 V1 = ("components", "blade", "elastic_properties_mb", "six_x_six")
 V2 = ("components", "blade", "structure", "elastic_properties")
 INERTIA_FIELDS = ("mass", "cm_x", "cm_y", "i_edge", "i_flap", "i_plr", "i_cp")
+YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?\Z")
 
 
 class WindIOFileError(InputFileError):
@@ -152,6 +157,8 @@ class _Document:
                                    f"{len(values)}")
         out = np.zeros(len(values))
         for i, value in enumerate(values):
+            if isinstance(value, str) and YAML12_FLOAT.match(value.strip()):
+                value = float(value)  # YAML 1.2 reads 1e9 as a number, PyYAML (YAML 1.1) not
             if isinstance(value, bool) or not isinstance(value, (int, float)) or \
                     not math.isfinite(value):
                 raise self.error((*keys, i), f"must be a finite number, got {value!r}")
