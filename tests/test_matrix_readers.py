@@ -267,6 +267,8 @@ def test_beamdyn_primary_file_gives_length_and_twist(tmp_path):
         # eta = 0.5: 0.5 length along the axis, between the first two key points
         middle = table.stations.index(next(s for s in table.stations if s / length > 0.499))
         assert table.sections[middle].pitch_deg == pytest.approx(-10.0 * (1 - 0.5 * length / 60))
+    longer = read_beamdyn_sections(blade_file, length=120.0)  # the length given wins
+    assert longer.stations[-1] == 120.0 and longer.sections[0].pitch_deg == -10.0
     with pytest.raises(BeamDynFileError, match="does not hold the blade length"):
         read_beamdyn_sections(BEAMDYN)
 

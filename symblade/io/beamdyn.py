@@ -24,11 +24,11 @@ Frames and signs mapped (same source):
   (0.5 - pitch_axis) chord along the chord: BeamDyn's is the pitch axis, HAWC2's the half chord;
 * the reference point of the matrices, the blade reference axis, is symblade's pitch axis.
 
-Span and twist: the blade file holds neither the blade length nor the twist.  ``length`` [m] (the
-length of the reference axis, the straight blade's span) is an argument; without it, the
-BeamDyn primary input file ``primary`` (or one beside the blade file whose ``BldFile`` names it)
-gives it as the length of the polyline through its key points (kp_xr, kp_yr, kp_zr) and gives
-the twist: ``initial_twist`` [deg] at the key points, a rotation about -x_3 (IEC), so symblade's
+Span and twist: the blade file holds neither the blade length nor the twist.  The BeamDyn
+primary input file ``primary`` (or one beside the blade file whose ``BldFile`` names it) gives
+the length of the reference axis, the straight blade's span, as the length of the polyline
+through its key points (kp_xr, kp_yr, kp_zr), unless ``length`` [m] is given, and gives the
+twist: ``initial_twist`` [deg] at the key points, a rotation about -x_3 (IEC), so symblade's
 pitch_deg = -initial_twist, linear in the arc length between key points.  Without a primary file,
 pitch_deg is 0: the sections keep their own frames.  The straight-blade solver measures the
 stations along the axis: station = eta * length (pre-bend and sweep of the key points are not
@@ -206,7 +206,7 @@ def read_beamdyn_sections(path, length: float | None = None, primary=None) -> St
     (mapping, length and twist in the module docstring)."""
     path = Path(path)
     stations = read_beamdyn_stations(path)
-    if primary is None and length is None:
+    if primary is None:
         primary = _primary_beside(path)
     arc = twist = None
     if primary is not None:
