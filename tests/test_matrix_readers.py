@@ -477,3 +477,81 @@ def test_modes_command_reads_matrix_files(name, options, capsys):
     argv = ["modes", str(symblade.data_path(name)), "--elements", "16", "--modes", "3", *options]
     assert main(argv) == 0
     assert "1. Flap" in capsys.readouterr().out
+
+
+# -- frequencies of the IEA 15 MW blade at rest, the formats against each other ---------------
+
+ELEMENTS, MODES = 48, 8  # 48 elements: the first 8 frequencies within 2e-6 of 96 elements
+LABELS = ("1. Flap", "1. Lag", "2. Flap", "2. Lag", "3. Flap", "1. Tors", "3. Lag", "4. Flap")
+
+
+def _at_rest(table):
+    blade = symblade.Blade(length=table.stations[-1],
+                           section=symblade.SectionTable(table.stations, table.sections))
+    result = symblade.solve(blade, 0.0, ELEMENTS, MODES)
+    assert result.labels == LABELS
+    return result.frequencies_hz
+
+
+def _inertia_about_gravity(table, path):
+    """The st file's sections with m ri^2 taken about the centre of gravity, as the IEA 15 MW
+    BeamDyn and WindIO files have them (test_beamdyn_lag_inertia_is_the_st_files_m_ri_y_squared)."""
+    from symblade.io.section_matrices import rigid_slice_mass
+
+    sections = []
+    for section, (_, row) in zip(table.sections, read_st_sets(path)[1, 1]):
+        m, pitch = row["m"], math.radians(row["pitch"])
+        flap, lag = m * row["ri_x"] ** 2, m * row["ri_y"] ** 2
+        inertia = rigid_slice_mass(m, (0.0, 0.0), np.diag([flap + lag, flap, lag]))
+        gravity = _principal(row["x_cg"], row["y_cg"], pitch)
+        sections.append(symblade.MatrixSection(section.stiffness,
+                                               moved_to_pitch_axis(inertia, *gravity),
+                                               section.pitch_deg))
+    return type(table)(table.stations, tuple(sections), table.sources)
+
+
+@pytest.fixture(scope="module")
+def frequencies(axis_length, windio):
+    if not _tables_take_matrix_sections():
+        pytest.skip("symblade.SectionTable takes no MatrixSection")
+    fpm = read_hawc2_sections(FPM)
+    windio_untwisted = type(windio[0])(windio[0].stations, tuple(
+        symblade.MatrixSection(s.stiffness, s.mass, 0.0) for s in windio[0].sections), ())
+    return {"fpm": _at_rest(fpm), "classic": _at_rest(read_hawc2_sections(CLASSIC)),
+            "fpm_gravity": _at_rest(_inertia_about_gravity(fpm, FPM)),
+            "beamdyn": _at_rest(read_beamdyn_sections(BEAMDYN, length=axis_length)),
+            "windio": _at_rest(windio[0]), "windio_untwisted": _at_rest(windio_untwisted)}
+
+
+def _differences(frequencies, a, b):
+    return frequencies[a] / frequencies[b] - 1
+
+
+def test_fpm_and_classic_st_frequencies(frequencies):
+    # measured: within 0.19 % (the 3. Lag); the classic file's EA and GA are not the FPM's
+    assert np.all(np.abs(_differences(frequencies, "classic", "fpm")) < 0.01)
+
+
+def test_beamdyn_and_hawc2_frequencies(frequencies):
+    torsion = LABELS.index("1. Tors")
+    bending = [i for i in range(MODES) if i != torsion]
+    difference = _differences(frequencies, "beamdyn", "fpm")
+    # measured: the seven bending modes within 0.15 %
+    assert np.all(np.abs(difference[bending]) < 0.02)
+    # the torsion mode 4.5 % lower: the BeamDyn polar inertia is up to 15 % larger than the st
+    # file's read as HAWC2 defines ri (about the elastic centre); with the st file's m ri^2 about
+    # the centre of gravity instead every mode agrees within 0.1 %
+    assert -0.05 < difference[torsion] < -0.04
+    assert np.all(np.abs(_differences(frequencies, "beamdyn", "fpm_gravity")) < 0.002)
+
+
+def test_windio_and_hawc2_frequencies(frequencies):
+    torsion = LABELS.index("1. Tors")
+    bending = [i for i in range(MODES) if i != torsion]
+    # measured: the bending modes within 0.95 %, torsion as for BeamDyn (same mass matrices)
+    assert np.all(np.abs(_differences(frequencies, "windio", "fpm")[bending]) < 0.02)
+    assert np.all(np.abs(_differences(frequencies, "windio", "fpm_gravity")) < 0.02)
+    # what remains is the twist, which the HAWC2 st reader does not have (its c2_def is in the
+    # .htc file): without it, the WindIO blade is the BeamDyn blade
+    assert np.all(np.abs(_differences(frequencies, "windio_untwisted", "beamdyn")) < 1e-9)
+    assert np.any(np.abs(_differences(frequencies, "windio", "windio_untwisted")) > 0.005)
