@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "36752f9422e7079f"
+THEORY_SOURCE_HASH = "7aa1c3912923216e"
 BODY_HASH = "c02928558f762b24"
 # ---- generated body ----
 @njit(cache=True)

@@ -12,7 +12,7 @@ import importlib
 import sys
 
 from .errors import (InputError, InputFileError, NotConverged, NotPositiveDefinite,
-                     SymbladeError, SymbladeWarning, TheoryError)
+                     StaticsNotConverged, SymbladeError, SymbladeWarning, TheoryError)
 
 _PUBLIC = {
     "Blade": "fem.blade", "Section": "fem.blade", "SectionTable": "fem.blade",
@@ -25,11 +25,13 @@ _PUBLIC = {
     "data_path": "io.shipped", "read_elastodyn": "io.elastodyn",
     "elastodyn_coefficients": "analysis.elastodyn_shapes",
     "campbell_crossings": "analysis.campbell", "read_blade_file": "io.formats",
+    "static_equilibrium": "analysis.statics", "StaticEquilibrium": "analysis.statics",
 }
 _SUBMODULES = {"mbs": "mbs", "results": "io.results"}
 
 __all__ = [*_PUBLIC, *_SUBMODULES, "SymbladeError", "SymbladeWarning", "InputError",
-           "InputFileError", "NotPositiveDefinite", "NotConverged", "TheoryError", "__version__"]
+           "InputFileError", "NotPositiveDefinite", "NotConverged", "StaticsNotConverged",
+           "TheoryError", "__version__"]
 
 
 def __getattr__(name):

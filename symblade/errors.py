@@ -27,6 +27,17 @@ class NotConverged(SymbladeError, RuntimeError):
     """An iteration stopped before reaching its tolerance."""
 
 
+class StaticsNotConverged(NotConverged):
+    """No static equilibrium found: Newton's method failed even with the load step halved to its
+    limit.  ``load_factor``: the share of the load carried by the last equilibrium found;
+    ``history``: the load steps tried (symblade.fem.statics.NewtonStep)."""
+
+    def __init__(self, message: str, load_factor: float = 0.0, history=()):
+        super().__init__(message)
+        self.load_factor = load_factor
+        self.history = tuple(history)
+
+
 class TheoryError(SymbladeError):
     """The theory and its generated kernels do not fit together (an undeclared symbol, stale or
     edited kernels)."""

@@ -32,7 +32,7 @@ from ..fingerprint import (BODY_MARKER, body_hash, body_matches, generated_direc
                            recorded_hashes, split_module,
                           theory_source_hash)
 from ..theory import element as element_theory_module
-from ..theory import equation, parameters, root, tip
+from ..theory import equation, parameters, root, statics, tip
 from ..theory import interpolation as interp
 from ..theory.element import (ELEMENT_PARAMETERS, LOAD_PARAMETERS, STATION_PARAMETERS,
                              element_theory, outboard_force)
@@ -289,6 +289,137 @@ def _point_module_source(description, function, arguments, matrices, load, sourc
     return _module(description, lines, source_hash)
 
 
+def _unpack(names, array: str) -> list:
+    """``name = array[k]`` lines: a kernel's named variables from one row of its table."""
+    return [f"    {name} = {array}[{k}]" for k, name in enumerate(names)]
+
+
+def statics_module_source(source_hash: str) -> str:
+    """Kernels of the geometrically exact statics (symblade.theory.statics).
+
+    ``point_potential``: the potential density, its gradient and Hessian in the 12 fields at a
+    station; ``element_potentials`` sums them over the reduced Gauss rule of every 3-node element
+    (the fields are linear in the nodal values, so ``B^T g`` and ``B^T H B`` are exact);
+    ``element_resultants`` the stress resultants at the Gauss points; ``dead_moment_load`` the
+    generalised force of a dead tip moment; ``classic_section_stiffness`` the 6x6 C of a classic
+    section.
+    """
+    printer = _printer()
+    fields = [str(f) for f in statics.FIELDS]
+    station = [str(p) for p in statics.STATION_PARAMETERS]
+    allowed = (*statics.FIELDS, *statics.STATION_PARAMETERS)
+    density, gradient, hessian = statics.potential_derivatives()
+    check_symbols([density, *gradient, *hessian.values()], allowed, "statics potential")
+    points, weights = statics.gauss_rule()
+    values, slopes = statics.element_interpolation()
+    n_fields = len(fields)
+
+    def constant(rows):
+        return "np.array(" + repr([[float(v) for v in row] for row in rows]) + ")"
+
+    lines = [f"FIELDS = {tuple(fields)!r}", f"STATION_PARAMETERS = {tuple(station)!r}",
+             f"CLASSIC_PARAMETERS = {tuple(str(p) for p in statics.CLASSIC_PARAMETERS)!r}",
+             f"NODE_XI = {tuple(float(x) for x in statics.NODE_XI)!r}",
+             f"NODE_VALUES = {statics.NODE_VALUES}",
+             f"GAUSS_POINTS = np.array({[float(x) for x in points]!r})",
+             f"GAUSS_WEIGHTS = np.array({[float(w) for w in weights]!r})",
+             f"SHAPE_VALUES = {constant(values)}  # [Gauss point, node]",
+             f"SHAPE_SLOPES = {constant(slopes)}  # d/dxi, [Gauss point, node]\n\n",
+             "@njit(cache=True)",
+             "def point_potential(fields, parameters, gradient, hessian):",
+             '    """Potential density at a station (returned), gradient[:] and hessian[:, :] in',
+             '    FIELDS; parameters: a row of STATION_PARAMETERS."""']
+    lines += _unpack(fields, "fields") + _unpack(station, "parameters")
+    pairs = [("density", density)] + [(f"gradient[{i}]", g) for i, g in enumerate(gradient)]
+    pairs += [(f"hessian[{i}, {j}]", h) for (i, j), h in hessian.items()]
+    zero = [f"    hessian[:, :] = 0.0", f"    gradient[:] = 0.0", "    density = 0.0"]
+    lines += zero + _scoped_assignments([("p_", pairs)], printer)
+    lines += [f"    for i in range({n_fields}):", "        for j in range(i):",
+              "            hessian[i, j] = hessian[j, i]", "    return density"]
+    resultants = statics.stress_resultants()
+    check_symbols(resultants, allowed, "statics resultants")
+    lines += ["\n\n@njit(cache=True)",
+              "def point_resultants(fields, parameters, out):",
+              '    """out[:6] = (n, m) in the blade frame, out[6:] = C e in the section frame."""']
+    lines += _unpack(fields, "fields") + _unpack(station, "parameters")
+    lines += _scoped_assignments([("r_", [(f"out[{i}]", r) for i, r in enumerate(resultants)])],
+                                 printer)
+    lines += ["\n\n@njit(cache=True)",
+              "def _element_fields(nodes, e, q, length, out):",
+              '    """The 12 fields at Gauss point q of element e (nodes 2e, 2e+1, 2e+2)."""',
+              "    out[:] = 0.0",
+              "    for a in range(3):",
+              "        node = nodes[2 * e + a]",
+              "        value = SHAPE_VALUES[q, a]",
+              "        slope = SHAPE_SLOPES[q, a] / length",
+              "        for k in range(3):",
+              "            out[k] += value * node[k]",
+              "            out[3 + k] += slope * node[k]",
+              "            out[6 + k] += value * node[3 + k]",
+              "            out[9 + k] += slope * node[3 + k]",
+              "\n\n@njit(cache=True)",
+              "def _field_matrix(q, length, out):",
+              '    """B (12, 18): fields at Gauss point q = B @ (the element\'s three nodes\' values)."""',
+              "    out[:, :] = 0.0",
+              "    for a in range(3):",
+              "        value = SHAPE_VALUES[q, a]",
+              "        slope = SHAPE_SLOPES[q, a] / length",
+              "        for k in range(3):",
+              "            out[k, 6 * a + k] = value",
+              "            out[3 + k, 6 * a + k] = slope",
+              "            out[6 + k, 6 * a + 3 + k] = value",
+              "            out[9 + k, 6 * a + 3 + k] = slope",
+              "\n\n@njit(cache=True)",
+              "def element_potentials(nodes, lengths, parameters, energy, gradient, hessian):",
+              '    """Element e: energy[e], gradient[e] (18) and hessian[e] (18, 18) of the potential by',
+              "    the Gauss rule, from nodes (n_nodes, 6: x, y, z, c_x, c_y, c_z), lengths (n_elements)",
+              '    and parameters (n_elements, Gauss points, STATION_PARAMETERS)."""',
+              f"    fields = np.empty({n_fields})",
+              f"    g = np.empty({n_fields})",
+              f"    h = np.empty(({n_fields}, {n_fields}))",
+              f"    b = np.empty(({n_fields}, 18))",
+              "    for e in range(lengths.size):",
+              "        energy[e] = 0.0",
+              "        gradient[e, :] = 0.0",
+              "        hessian[e, :, :] = 0.0",
+              "        for q in range(GAUSS_WEIGHTS.size):",
+              "            _element_fields(nodes, e, q, lengths[e], fields)",
+              "            _field_matrix(q, lengths[e], b)",
+              "            weight = GAUSS_WEIGHTS[q] * lengths[e]",
+              "            energy[e] += weight * point_potential(fields, parameters[e, q], g, h)",
+              "            gradient[e] += weight * (b.T @ g)",
+              "            hessian[e] += weight * (b.T @ h @ b)",
+              "\n\n@njit(cache=True)",
+              "def element_resultants(nodes, lengths, parameters, out):",
+              '    """out[e, q] (12): point_resultants at Gauss point q of element e."""',
+              f"    fields = np.empty({n_fields})",
+              "    for e in range(lengths.size):",
+              "        for q in range(GAUSS_WEIGHTS.size):",
+              "            _element_fields(nodes, e, q, lengths[e], fields)",
+              "            point_resultants(fields, parameters[e, q], out[e, q])"]
+    load, jacobian = statics.dead_moment_load()
+    moment_arguments = (*statics.gibbs, *statics.tip_moment)
+    check_symbols([*load, *jacobian], moment_arguments, "dead moment load")
+    lines += ["\n\n@njit(cache=True)",
+              f"def dead_moment_load({_names(moment_arguments)}, load, jacobian):",
+              '    """load[:] = T(c)^T M, the generalised force of the dead moment M on c;',
+              '    jacobian[:, :] = its derivative in c."""']
+    lines += _scoped_assignments(
+        [("m_", [(f"load[{i}]", v) for i, v in enumerate(load)]
+          + [(f"jacobian[{i}, {j}]", jacobian[i, j]) for i in range(3) for j in range(3)])],
+        printer)
+    stiffness = statics.classic_section_stiffness()
+    check_symbols(stiffness, statics.CLASSIC_PARAMETERS, "classic section stiffness")
+    lines += ["\n\n@njit(cache=True)",
+              f"def classic_section_stiffness({_names(statics.CLASSIC_PARAMETERS)}, out):",
+              '    """out (6, 6): the section stiffness C at B (section frame) of a classic section."""',
+              "    out[:, :] = 0.0"]
+    lines += _scoped_assignments([("k_", [(f"out[{i}, {j}]", stiffness[i, j])
+                                          for i in range(6) for j in range(6)])], printer)
+    return _module("Geometrically exact statics: potential density, resultants, dead moment, "
+                   "classic section stiffness.", lines, source_hash)
+
+
 def parameters_module_source(source_hash: str) -> str:
     """The declarations as plain data for the numeric layers (which never import SymPy)."""
     records = parameters.as_records()
@@ -323,6 +454,7 @@ def generated_sources() -> dict:
     sources["root.py"] = _point_module_source(
         "Root springs: nodal matrices on the root node's (u, v, v', w, w', phi).",
         "root_matrices", root.ROOT_PARAMETERS, root.root_energies(), None, source_hash)
+    sources["statics.py"] = statics_module_source(source_hash)
     expression_hash = hashlib.sha256("".join(split_module(t)[1] for t in sources.values())
                                      .encode()).hexdigest()[:16]
     sources["__init__.py"] = _module(

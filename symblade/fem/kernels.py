@@ -109,6 +109,11 @@ def root_module():
     return _module("root")
 
 
+def statics_module():
+    """The geometrically exact statics: potential, resultants, dead moment, classic section."""
+    return _module("statics")
+
+
 def station_module():
     """Density, load and shape-function kernels at one station (span-varying blades)."""
     return _module("station")

@@ -1,0 +1,175 @@
+"""``static_equilibrium``: the geometrically nonlinear static deflection of a clamped blade.
+
+The blade is a geometrically exact (Simo-Reissner) beam along its pitch axis
+(symblade.theory.statics): strains ``Gamma = R^T x' - e1``, ``kappa = axial(R^T R')`` in the
+section frame, strain energy ``1/2 e^T C e`` with the section's 6x6 stiffness C at the pitch
+axis, rotations by Gibbs parameters (below 180 deg), three-node quadratic elements on the
+reduced two-point Gauss rule; Newton's method with load stepping (symblade.fem.statics).
+"""
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..fem import statics as fem_statics
+from ..fem.blade import Blade
+
+
+@dataclass(frozen=True)
+class StaticEquilibrium:
+    """The deformed blade, node by node from root to tip (3-node elements: 2 n_elements + 1
+    nodes).  Blade frame: x radial (span), y lag, z flap; lengths in m from the undeformed root's
+    pitch axis.
+
+    ``span``: the nodes' undeformed span positions; ``node_positions`` (n_nodes, 3): the deformed
+    positions of the pitch axis; ``displacements``: node_positions minus (span, 0, 0);
+    ``rotations`` (n_nodes, 3): rotation vectors (angle [rad] times unit axis, blade frame) of the
+    sections relative to their undeformed orientation; ``gibbs`` the rotation parameters
+    c = 2 tan(angle / 2) axis the solver uses.
+
+    ``cutting_forces`` (n_nodes, 6): (n_x, n_y, n_z, m_x, m_y, m_z) in the blade frame, the force
+    [N] and the moment [N m] about the deformed pitch axis point that the part outboard of a
+    section exerts on the part inboard (tension positive); ``section_forces`` the same in the
+    section frame of the deformed section (N, Q_eta, Q_zeta, M_x, M_eta, M_zeta) = C e.  Both come
+    from the constitutive law at the reduced Gauss points, linear within an element and averaged
+    at shared nodes (second-order accurate in the element length; exact for constant resultants).
+    ``root_reaction`` (6): force and moment (about the root) of the clamp on the blade, from the
+    discrete equilibrium (exact for the discrete solution).
+
+    ``load_factors``: the load factor of every load step tried (a failed step is halved);
+    ``residual_norms``: per step, the residual norm [N, N m mixed] before each Newton iteration;
+    ``converged_steps``: per step, whether it converged.
+    """
+
+    span: np.ndarray
+    node_positions: np.ndarray
+    displacements: np.ndarray
+    rotations: np.ndarray
+    gibbs: np.ndarray
+    cutting_forces: np.ndarray
+    section_forces: np.ndarray
+    root_reaction: np.ndarray
+    load_factors: tuple
+    residual_norms: tuple
+    converged_steps: tuple
+    n_elements: int
+
+    @property
+    def tip_position(self) -> np.ndarray:
+        return self.node_positions[-1]
+
+    @property
+    def iterations(self) -> int:
+        """Newton iterations over all load steps."""
+        return sum(len(r) - 1 for r in self.residual_norms)
+
+    def rotation_matrices(self) -> np.ndarray:
+        """(n_nodes, 3, 3): R of every node (blade-frame components), from the Gibbs parameters."""
+        c = self.gibbs
+        k = np.zeros((c.shape[0], 3, 3))
+        k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -c[:, 2], c[:, 1], -c[:, 0]
+        k = k - np.transpose(k, (0, 2, 1))
+        factor = 4.0 / (4.0 + np.einsum("ij,ij->i", c, c))
+        return np.eye(3) + factor[:, None, None] * (k + 0.5 * k @ k)
+
+
+def _vector(name: str, value) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"static_equilibrium: {name} must be three numbers, got {value!r}") \
+            from None
+    if array.shape != (3,):
+        raise InputError(f"static_equilibrium: {name} must be three numbers (x, y, z), got "
+                         f"{value!r}")
+    if not np.all(np.isfinite(array)):
+        raise InputError(f"static_equilibrium: {name} must be finite, got {value!r}")
+    return array
+
+
+def _distributed(value, model) -> np.ndarray | None:
+    """The distributed force at the Gauss points (n_elements, 2, 3): from a callable of the span
+    position s [m] returning (f_x, f_y, f_z) [N/m], or from an array (n_nodes, 3) of nodal values
+    interpolated quadratically within each element."""
+    if value is None:
+        return None
+    from ..fem import kernels
+
+    if callable(value):
+        out = np.empty(model.gauss_span.shape + (3,))
+        for index in np.ndindex(model.gauss_span.shape):
+            s = float(model.gauss_span[index])
+            out[index] = _vector(f"distributed_load({s:.6g})", value(s))
+        return out
+    try:
+        nodal = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("static_equilibrium: distributed_load must be a callable of the span "
+                         f"position or an array (n_nodes, 3), got {value!r}") from None
+    if nodal.shape != (model.n_nodes, 3):
+        raise InputError(f"static_equilibrium: distributed_load as an array must have one row "
+                         f"(f_x, f_y, f_z) per node, shape ({model.n_nodes}, 3) for "
+                         f"{model.n_elements} elements, got shape {nodal.shape}")
+    if not np.all(np.isfinite(nodal)):
+        raise InputError("static_equilibrium: distributed_load must be finite")
+    shape = kernels.statics_module().SHAPE_VALUES  # [Gauss point, node]
+    elements = np.stack([nodal[0:-1:2], nodal[1::2], nodal[2::2]], axis=1)  # (e, node, 3)
+    return np.einsum("qa,ead->eqd", shape, elements)
+
+
+def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64,
+                       tip_force=(0.0, 0.0, 0.0), tip_moment=(0.0, 0.0, 0.0),
+                       distributed_load=None, gravity=None) -> StaticEquilibrium:
+    """The static equilibrium of the clamped blade under dead loads and the centrifugal field.
+
+    Loads, all in the (rotating) blade frame: ``tip_force`` [N] at the tip's pitch axis and
+    ``tip_moment`` [N m], both dead (fixed in direction); ``distributed_load`` [N/m] at the pitch
+    axis, dead: a callable ``f(s) -> (f_x, f_y, f_z)`` of the undeformed span position s [m] or an
+    array (2 n_elements + 1, 3) of nodal values; ``gravity`` [m/s^2] acting on the mass (at the
+    centre of gravity); the centrifugal field of ``rotor_speed_hz`` about the rotor axis (+z,
+    tilted by the blade's precone) at the deformed positions of the mass, hub radius included.
+
+    Raises symblade.StaticsNotConverged (a NotConverged) when Newton's method fails with the load
+    step halved down to symblade.fem.statics.MIN_LOAD_STEP, e.g. when a section would turn by
+    180 deg or more.
+    """
+    if not isinstance(blade, Blade):
+        raise InputError(f"static_equilibrium: blade must be a symblade.Blade, got "
+                         f"{type(blade).__name__}")
+    fem_statics.check_blade(blade)
+    if isinstance(n_elements, bool) or not isinstance(n_elements, numbers.Integral) or \
+            n_elements < 1:
+        raise InputError(f"static_equilibrium: n_elements must be a positive integer, got "
+                         f"{n_elements!r}")
+    if isinstance(rotor_speed_hz, bool) or not isinstance(rotor_speed_hz, numbers.Real) or \
+            not math.isfinite(rotor_speed_hz):
+        raise InputError(f"static_equilibrium: rotor_speed_hz must be a finite number, got "
+                         f"{rotor_speed_hz!r}")
+    model = fem_statics.build_model(blade, int(n_elements))
+    loads = fem_statics.StaticLoads(
+        rotor_speed_squared=(2.0 * math.pi * float(rotor_speed_hz)) ** 2,
+        gravity=np.zeros(3) if gravity is None else _vector("gravity", gravity),
+        tip_force=_vector("tip_force", tip_force), tip_moment=_vector("tip_moment", tip_moment),
+        distributed=_distributed(distributed_load, model))
+    nodes, history = fem_statics.solve(model, loads)
+    forces = fem_statics.resultants(model, nodes, loads)
+    state = fem_statics.linearise(model, nodes, model.loaded_table(loads, 1.0), loads, 1.0)
+    c = nodes[:, 3:]
+    size = np.linalg.norm(c, axis=1)
+    angle = 2.0 * np.arctan(size / 2.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        axis_scale = np.where(size > 0.0, angle / np.where(size > 0.0, size, 1.0), 1.0)
+    positions = nodes[:, :3].copy()
+    reference = np.zeros_like(positions)
+    reference[:, 0] = model.span
+    return StaticEquilibrium(
+        span=model.span.copy(), node_positions=positions, displacements=positions - reference,
+        rotations=c * axis_scale[:, None], gibbs=c.copy(), cutting_forces=forces[:, :6],
+        section_forces=forces[:, 6:], root_reaction=state.root.copy(),
+        load_factors=tuple(s.load_factor for s in history),
+        residual_norms=tuple(tuple(s.residual_norms) for s in history),
+        converged_steps=tuple(s.converged for s in history), n_elements=int(n_elements))

@@ -1,0 +1,365 @@
+"""Geometrically nonlinear statics of the clamped blade: assembly and Newton's method.
+
+The potential and its derivatives come from the generated kernels of symblade.theory.statics
+(a Simo-Reissner beam with Gibbs rotation parameters, three-node quadratic elements on the
+reduced two-point Gauss rule).  Here: the station table (sections at the Gauss points, their 6x6
+stiffness C, mass constants and loads), the assembly of gradient and tangent into band storage,
+the dead tip loads, and Newton's method with load stepping.
+
+Unknowns: per node the deformed position (x, y, z) of the pitch axis point B [m, from the
+undeformed root] and the Gibbs parameters (c_x, c_y, c_z) of the section rotation, node by node
+root to tip; the root node is clamped (x = 0, c = 0).  Nodes 2e, 2e + 1, 2e + 2 belong to
+element e, so the tangent is a band of half-width 17.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+from numba import njit
+
+from . import kernels
+from .blade import Blade, Section, interpolated_section
+from ..errors import InputError, StaticsNotConverged
+
+# Shear stiffness of a section rigid in shear [N]: GA = SHEAR_PENALTY max(EI_flap, EI_lag) /
+# L^2, so that a cantilever's shear deflection, 3 EI / (GA L^2) of its bending deflection, is
+# 3e-8 of it; per element GA h^2 / EI = 1e8 / n^2 keeps the tangent well conditioned.
+SHEAR_PENALTY = 1e8
+HALF_BAND = 17  # an element couples 18 consecutive values
+ELEMENT_VALUES = 18
+
+MAX_ITERATIONS = 20
+# a residual this many times the load's: Newton has left its basin, the step is halved
+DIVERGENCE = 1e12
+# Newton stops when the residual is below RESIDUAL_TOLERANCE of the load's (the residual of the
+# undeformed blade under the full load), or when the last increment moved no position by more
+# than INCREMENT_TOLERANCE of the blade length and no rotation parameter by more and the
+# residual stopped falling: it is then at round-off (for stiff sections under small loads,
+# EA eps can exceed the relative residual tolerance).
+RESIDUAL_TOLERANCE = 1e-10
+INCREMENT_TOLERANCE = 1e-12
+MIN_LOAD_STEP = 1.0 / 1024  # load stepping halves the step down to this before giving up
+# |c| of a rotation by 179 deg: beyond it an iterate is taken as leaving the parametrisation's
+# range (rotations below 180 deg)
+GIBBS_LIMIT = 2.0 * math.tan(math.radians(179.0) / 2.0)
+
+
+def _statics():
+    return kernels.statics_module()
+
+
+def shear_stiffness(section: Section, length: float) -> tuple:
+    """(GA_lag, GA_flap) [N] of a section rigid in shear on a blade of this length (see
+    SHEAR_PENALTY)."""
+    value = SHEAR_PENALTY * max(section.EI_flap, section.EI_lag) / (length * length)
+    return value, value
+
+
+def section_stiffness(section: Section, length: float) -> np.ndarray:
+    """The 6x6 stiffness C at the pitch axis, section frame (conventions), of a classic
+    Section, with the shear stiffnesses of ``shear_stiffness`` (the kernel
+    classic_section_stiffness, the Hessian of the classic section energy)."""
+    ga_lag, ga_flap = shear_stiffness(section, length)
+    (eta_n, zeta_n), (eta_s, zeta_s) = section.neutral_axis, section.shear_center
+    out = np.empty((6, 6))
+    _statics().classic_section_stiffness(section.EA, section.EI_flap, section.EI_lag,
+                                         section.GJ, eta_n, zeta_n, eta_s, zeta_s, ga_lag,
+                                         ga_flap, out)
+    return out
+
+
+@dataclass(frozen=True)
+class StaticLoads:
+    """Loads in the blade frame: rotor speed squared [rad^2/s^2], gravity [m/s^2], dead tip
+    force [N] and moment [N m], distributed force per unit span at the Gauss points
+    (n_elements, 2, 3) [N/m] or None."""
+
+    rotor_speed_squared: float = 0.0
+    gravity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    tip_force: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    tip_moment: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    distributed: np.ndarray | None = None
+
+
+@dataclass
+class StaticModel:
+    """The mesh and station table of a blade: node span positions, element lengths and the
+    kernels' STATION_PARAMETERS at every Gauss point (n_elements, 2, columns) without loads."""
+
+    blade: Blade
+    n_elements: int
+    span: np.ndarray  # (n_nodes,) [m]
+    lengths: np.ndarray  # (n_elements,) [m]
+    gauss_span: np.ndarray  # (n_elements, 2) [m]
+    table: np.ndarray
+
+    @property
+    def n_nodes(self) -> int:
+        return self.span.size
+
+    def reference_nodes(self) -> np.ndarray:
+        nodes = np.zeros((self.n_nodes, 6))
+        nodes[:, 0] = self.span
+        return nodes
+
+    def loaded_table(self, loads: StaticLoads, factor: float) -> np.ndarray:
+        """The station table with the loads scaled by the load factor."""
+        columns = _statics().STATION_PARAMETERS
+        table = self.table.copy()
+        table[..., columns.index("rotor_speed_squared")] = factor * loads.rotor_speed_squared
+        for k, name in enumerate(("g_x", "g_y", "g_z")):
+            table[..., columns.index(name)] = factor * loads.gravity[k]
+        if loads.distributed is not None:
+            for k, name in enumerate(("f_x", "f_y", "f_z")):
+                table[..., columns.index(name)] = factor * loads.distributed[..., k]
+        return table
+
+
+def build_model(blade: Blade, n_elements: int) -> StaticModel:
+    """Uniform mesh of n_elements three-node elements; sections at the Gauss points (linear
+    between a SectionTable's stations)."""
+    statics = _statics()
+    length = blade.length
+    span = np.linspace(0.0, length, 2 * n_elements + 1)
+    lengths = np.diff(span[::2])
+    gauss_span = span[:-1:2, None] + lengths[:, None] * statics.GAUSS_POINTS[None, :]
+    columns = statics.STATION_PARAMETERS
+    table = np.zeros((n_elements, statics.GAUSS_POINTS.size, len(columns)))
+    index = {name: k for k, name in enumerate(columns)}
+    cache = {}
+    for e in range(n_elements):
+        for q in range(statics.GAUSS_POINTS.size):
+            section = blade.section if blade.uniform else \
+                interpolated_section(blade.section, float(gauss_span[e, q]))
+            row = table[e, q]
+            key = id(section) if blade.uniform else None
+            if key is None or key not in cache:
+                cache[key] = section_stiffness(section, length)
+            stiffness = cache[key]
+            for i in range(6):
+                for j in range(i, 6):
+                    row[index[f"C_{i + 1}{j + 1}"]] = stiffness[i, j]
+            row[index["pitch"]] = math.radians(section.pitch_deg)
+            row[index["precone"]] = math.radians(blade.precone_deg)
+            row[index["hub_radius"]] = blade.hub_radius
+            row[index["mass_per_length"]] = section.mass_per_length
+            row[index["eta_M"]], row[index["zeta_M"]] = section.center_of_gravity
+            row[index["mass_inertia_flap"]] = section.mass_inertia_flap
+            row[index["mass_inertia_lag"]] = section.mass_inertia_lag
+    return StaticModel(blade, n_elements, span, lengths, gauss_span, table)
+
+
+@njit(cache=True)
+def _scatter(gradient, hessian, out_gradient, out_band, out_root):
+    """Element arrays -> the free values' gradient and general band (rows u + i - j, u = l =
+    HALF_BAND), the clamped root node's gradient into out_root."""
+    out_gradient[:] = 0.0
+    out_band[:, :] = 0.0
+    out_root[:] = 0.0
+    u = 17
+    for e in range(gradient.shape[0]):
+        for a in range(18):
+            i = 12 * e + a - 6
+            if i < 0:
+                out_root[a] += gradient[e, a]
+                continue
+            out_gradient[i] += gradient[e, a]
+            for b in range(18):
+                j = 12 * e + b - 6
+                if j >= 0:
+                    out_band[u + i - j, j] += hessian[e, a, b]
+
+
+@dataclass
+class Linearisation:
+    """Residual (n_free,), tangent in general band storage, energy (of the conservative part)
+    and the root's residual (the negative of the support's reaction)."""
+
+    residual: np.ndarray
+    band: np.ndarray
+    energy: float
+    root: np.ndarray
+
+
+def linearise(model: StaticModel, nodes: np.ndarray, table: np.ndarray, loads: StaticLoads,
+              factor: float) -> Linearisation:
+    """Residual and tangent at the nodal values ``nodes`` (n_nodes, 6) under factor x loads:
+    gradient of the potential minus the dead tip loads' generalised forces."""
+    statics = _statics()
+    n = model.n_elements
+    energy = np.empty(n)
+    gradient = np.empty((n, ELEMENT_VALUES))
+    hessian = np.empty((n, ELEMENT_VALUES, ELEMENT_VALUES))
+    statics.element_potentials(np.ascontiguousarray(nodes), model.lengths, table, energy,
+                               gradient, hessian)
+    n_free = 6 * (model.n_nodes - 1)
+    residual = np.empty(n_free)
+    band = np.empty((2 * HALF_BAND + 1, n_free))
+    root = np.empty(6)
+    _scatter(gradient, hessian, residual, band, root)
+    tip = nodes[-1]
+    force = factor * loads.tip_force
+    residual[-6:-3] -= force
+    total = float(energy.sum()) - float(force @ tip[:3])
+    moment = factor * loads.tip_moment
+    if np.any(moment):
+        load, jacobian = np.empty(3), np.empty((3, 3))
+        statics.dead_moment_load(*tip[3:], *moment, load, jacobian)
+        residual[-3:] -= load
+        for i in range(3):
+            for j in range(3):
+                row, column = n_free - 3 + i, n_free - 3 + j
+                band[HALF_BAND + row - column, column] -= jacobian[i, j]
+    return Linearisation(residual, band, total, root)
+
+
+def band_to_dense(band: np.ndarray) -> np.ndarray:
+    """The full matrix of a general band (tests and diagnostics)."""
+    n = band.shape[1]
+    dense = np.zeros((n, n))
+    for j in range(n):
+        for i in range(max(0, j - HALF_BAND), min(n, j + HALF_BAND + 1)):
+            dense[i, j] = band[HALF_BAND + i - j, j]
+    return dense
+
+
+def _free(nodes: np.ndarray) -> np.ndarray:
+    return nodes[1:].reshape(-1)
+
+
+def _with_free(nodes: np.ndarray, values: np.ndarray) -> np.ndarray:
+    out = nodes.copy()
+    out[1:] = values.reshape(-1, 6)
+    return out
+
+
+@dataclass
+class NewtonStep:
+    """One load step: its load factor, the residual norms (before each iteration and after the
+    last), the increments' largest position and rotation-parameter changes, and whether it
+    converged (a failed step is halved)."""
+
+    load_factor: float
+    residual_norms: list
+    increment_norms: list
+    converged: bool
+    reason: str = ""
+
+
+def _newton(model, nodes, loads, factor, scale):
+    """Newton's method at one load factor from ``nodes``: (nodes, NewtonStep)."""
+    table = model.loaded_table(loads, factor)
+    length = model.blade.length
+    step = NewtonStep(factor, [], [], False)
+    for _ in range(MAX_ITERATIONS + 1):
+        state = linearise(model, nodes, table, loads, factor)
+        norm = float(np.linalg.norm(state.residual))
+        step.residual_norms.append(norm)
+        if not math.isfinite(norm) or norm > DIVERGENCE * scale:
+            step.reason = "Newton's method diverged"
+            return nodes, step
+        if norm <= RESIDUAL_TOLERANCE * scale:
+            step.converged = True
+            return nodes, step
+        if step.increment_norms and step.increment_norms[-1] <= INCREMENT_TOLERANCE and \
+                norm > 0.1 * step.residual_norms[-2]:  # the residual stalls: round-off reached
+            step.converged = True
+            return nodes, step
+        if len(step.increment_norms) == MAX_ITERATIONS:
+            step.reason = f"no convergence in {MAX_ITERATIONS} iterations"
+            return nodes, step
+        try:
+            increment = scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), state.band,
+                                                  -state.residual, check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            step.reason = "the tangent is singular"
+            return nodes, step
+        increment = increment.reshape(-1, 6)
+        if not np.all(np.isfinite(increment)):
+            step.reason = "the tangent is singular"
+            return nodes, step
+        size = max(float(np.abs(increment[:, :3]).max()) / length,
+                   float(np.abs(increment[:, 3:]).max()))
+        step.increment_norms.append(size)
+        nodes = _with_free(nodes, _free(nodes) + increment.reshape(-1))
+        if float(np.linalg.norm(nodes[:, 3:], axis=1).max()) > GIBBS_LIMIT:
+            step.reason = "a rotation reached 180 deg, the end of the rotation parameters' range"
+            return nodes, step
+    return nodes, step  # not reached
+
+
+def rotation_angles_deg(nodes: np.ndarray) -> np.ndarray:
+    """The rotation angle of every node's section [deg] (2 atan(|c| / 2))."""
+    return np.degrees(2.0 * np.arctan(np.linalg.norm(nodes[:, 3:], axis=1) / 2.0))
+
+
+def solve(model: StaticModel, loads: StaticLoads):
+    """Nodal values (n_nodes, 6) of the equilibrium under the loads, and the list of
+    NewtonSteps; the load factor goes from 0 to 1 in steps, a step halved when Newton fails.
+    Raises StaticsNotConverged when the step falls below MIN_LOAD_STEP."""
+    nodes = model.reference_nodes()
+    reference = linearise(model, nodes, model.loaded_table(loads, 1.0), loads, 1.0)
+    scale = float(np.linalg.norm(reference.residual))
+    history = []
+    if scale == 0.0:
+        return nodes, history
+    factor, size = 0.0, 1.0
+    previous = None  # the equilibrium before the last, for the secant predictor
+    while factor < 1.0:
+        target = min(1.0, factor + size)
+        start = nodes
+        if previous is not None:  # secant predictor along the load path
+            start = nodes + (target - factor) / (factor - previous[0]) * (nodes - previous[1])
+        trial, step = _newton(model, start, loads, target, scale)
+        history.append(step)
+        if step.converged:
+            previous = (factor, nodes)
+            nodes, factor = trial, target
+            if len(step.residual_norms) <= 8:  # an easy step: try a longer one next
+                size = min(1.0, 2.0 * size)
+            continue
+        size /= 2.0
+        if size < MIN_LOAD_STEP:
+            angle = float(rotation_angles_deg(nodes).max())
+            raise StaticsNotConverged(
+                f"static equilibrium not found: Newton failed at load factor {target:.6g} "
+                f"({step.reason}) with the load step halved to {size * 2:.3g} of the load; the "
+                f"last equilibrium found carries {factor:.6g} of the load, its largest section "
+                f"rotation {angle:.1f} deg (the rotation parameters cover rotations below 180 "
+                "deg; a load beyond that, or past a limit point, has no equilibrium here)",
+                load_factor=factor, history=history)
+    return nodes, history
+
+
+def resultants(model: StaticModel, nodes: np.ndarray, loads: StaticLoads) -> np.ndarray:
+    """(n_nodes, 12): the stress resultants (n, m in the blade frame, then C e in the section
+    frame), linear in each element through its two Gauss points' values, averaged at the nodes
+    elements share."""
+    statics = _statics()
+    table = model.loaded_table(loads, 1.0)
+    at_points = np.empty((model.n_elements, statics.GAUSS_POINTS.size, 12))
+    statics.element_resultants(np.ascontiguousarray(nodes), model.lengths, table, at_points)
+    first, second = statics.GAUSS_POINTS
+    out = np.zeros((model.n_nodes, 12))
+    count = np.zeros(model.n_nodes)
+    for a, xi in enumerate(statics.NODE_XI):
+        t = (xi - first) / (second - first)
+        values = at_points[:, 0] + t * (at_points[:, 1] - at_points[:, 0])
+        index = 2 * np.arange(model.n_elements) + a
+        np.add.at(out, index, values)
+        np.add.at(count, index, 1.0)
+    return out / count[:, None]
+
+
+def check_blade(blade: Blade) -> None:
+    """The blades this solver carries: clamped, without a tip mass (said by name otherwise)."""
+    if blade.tip_mass is not None:
+        raise InputError("static_equilibrium: Blade.tip_mass is not supported by the nonlinear "
+                         "statics (give the tip body's loads as tip_force / tip_moment)")
+    if blade.root.free:
+        raise InputError(f"static_equilibrium: Blade.root must be clamped, got free directions "
+                         f"{', '.join(blade.root.free)}")
+

@@ -1,0 +1,264 @@
+"""Geometrically exact statics of the rotating blade: a Simo-Reissner beam (SymPy only).
+
+Configuration of a span station s (the undeformed pitch axis B at s e1, measured from the root,
+blade frame x radial, y lag, z flap): the deformed position ``x(s)`` of B and the rotation
+``R(s)`` of the section relative to its undeformed orientation.  The section's material frame is
+``Lambda = R Q_p`` with ``Q_p`` the pitch rotation about x, so that strains and resultants in
+the section frame (x, eta, zeta) of symblade's conventions are
+
+    Gamma = Q_p^T (R^T x' - e1),      kappa = Q_p^T axial(R^T R')                      (S1)
+
+(Simo 1985; the pre-twist of a span-varying pitch drops out: with Lambda = R Q_p(s) the material
+curvature is Q_p^T axial(R^T R') + axial(Q_p^T Q_p'), whose second part is the reference
+curvature).  Strain energy per unit span ``1/2 e^T C e`` with ``e = (Gamma, kappa)`` and the 6x6
+section stiffness C at B in the section frame (conventions: order Gamma_x, gamma_eta,
+gamma_zeta, kappa_x, kappa_eta, kappa_zeta).                                               (S2)
+
+Rotations are parametrised by the Gibbs (Cayley-Rodrigues) vector ``c = 2 tan(angle/2) n``:
+
+    R = I + 4 / (4 + c.c) (skew(c) + skew(c)^2 / 2),                                      (S3)
+
+rational in c, so that every derived expression stays rational (no trigonometric functions of the
+unknowns); it covers rotation angles below 180 deg.  Its curvature, derived below, is
+``axial(R^T R') = 4 / (4 + c.c) (c' - c x c' / 2)`` and its spatial variation
+``delta theta = 4 / (4 + c.c) (delta c + c x delta c / 2)``.
+
+Loads (potential energies per unit span, all with the deformed configuration):
+
+* centrifugal: ``-1/2 Omega^2 int rho |P X|^2 dA``, X the position of a section point from the
+  rotor centre, ``X = hub_radius e1 + x + R Q_p r`` (r over the section), P the projection normal
+  to the rotor axis (tilted by the precone, symblade.theory.kinematics.rotor_axis).  The section
+  integral gives ``m |P X_M|^2 + trace(P R J R^T P)`` with M the centre of gravity and J the
+  section's second mass moments about M;                                                    (S4)
+* gravity: ``-m g . (x + R Q_p r_M)``;                                                      (S5)
+* a distributed dead force f per unit span at the pitch axis: ``-f . x``.                   (S6)
+
+Tip loads are dead (fixed in the blade frame): a force F at the tip's pitch axis with potential
+``-F . x_tip``, and a moment M whose virtual work ``M . delta theta`` has no potential in general
+(a fixed-axis moment is not conservative for rotations about two axes, Argyris 1982): its load
+vector ``T(c)^T M`` and that vector's Jacobian are derived here (``dead_moment_load``).
+
+The element (``element_interpolation``): three nodes at xi = 0, 1/2, 1 carrying (x, c), quadratic
+Lagrange interpolation of positions and rotation parameters (total Lagrangian), integrated by the
+reduced two-point Gauss rule, which leaves no shear locking and no spurious zero-energy mode
+(12 strains at two points against 18 - 6 rigid-body values).
+
+The classic section (``classic_section_stiffness``): the energy
+``1/2 EA eps_N^2 + 1/2 EI_flap kappa_eta^2 + 1/2 EI_lag kappa_zeta^2 + 1/2 GJ kappa_x^2 +
+1/2 GA_lag gamma_eta,S^2 + 1/2 GA_flap gamma_zeta,S^2`` with the axial strain of the tension
+centre N and the shear strains of the shear centre S written in the strains at B; its Hessian in
+e is the 6x6 C of the conventions.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import sympy as sp
+
+from . import kinematics as kin
+
+# ---- fields at a span station (the kernel's variables) ---------------------------------------
+# deformed position of the pitch axis point B from the undeformed root, blade frame [m]
+position = sp.Matrix(sp.symbols("x_B y_B z_B", real=True))
+position_slope = sp.Matrix(sp.symbols("dx_B dy_B dz_B", real=True))  # d/ds [-]
+# Gibbs rotation parameters of the section rotation R (blade frame) and their span derivative
+gibbs = sp.Matrix(sp.symbols("c_x c_y c_z", real=True))
+gibbs_slope = sp.Matrix(sp.symbols("dc_x dc_y dc_z", real=True))  # [1/m]
+FIELDS = (*position, *position_slope, *gibbs, *gibbs_slope)
+
+# ---- constants at a station ----------------------------------------------------------------
+# 6x6 section stiffness at B in the section frame (symmetric: the upper triangle names it)
+_STIFFNESS_NAMES = [[f"C_{min(i, j) + 1}{max(i, j) + 1}" for j in range(6)] for i in range(6)]
+section_stiffness = sp.Matrix(6, 6, lambda i, j: sp.Symbol(_STIFFNESS_NAMES[i][j], real=True))
+STIFFNESS_ENTRIES = tuple(section_stiffness[i, j] for i in range(6) for j in range(i, 6))
+rotor_speed_squared = sp.Symbol("rotor_speed_squared", nonnegative=True)  # Omega^2 [rad^2/s^2]
+hub_radius = sp.Symbol("hub_radius", nonnegative=True)  # root's distance from the rotor centre
+gravity = sp.Matrix(sp.symbols("g_x g_y g_z", real=True))  # [m/s^2], blade frame
+distributed_force = sp.Matrix(sp.symbols("f_x f_y f_z", real=True))  # [N/m] at B, blade frame
+MASS_CONSTANTS = (kin.mass_per_length, *kin.center_of_gravity, kin.mass_inertia_flap,
+                  kin.mass_inertia_lag)
+STATION_PARAMETERS = (kin.pitch, kin.precone, hub_radius, rotor_speed_squared, *MASS_CONSTANTS,
+                      *gravity, *distributed_force, *STIFFNESS_ENTRIES)
+
+# tip moment [N m], blade frame, and shear stiffnesses of a classic section [N]
+tip_moment = sp.Matrix(sp.symbols("M_x M_y M_z", real=True))
+GA_lag = sp.Symbol("GA_lag", positive=True)  # chordwise (eta) shear stiffness k G A
+GA_flap = sp.Symbol("GA_flap", positive=True)  # flapwise (zeta) shear stiffness
+CLASSIC_PARAMETERS = (kin.EA, kin.EI_flap, kin.EI_lag, kin.GJ, *kin.neutral_axis,
+                      *kin.shear_center, GA_lag, GA_flap)
+
+# ---- element ---------------------------------------------------------------------------------
+xi = sp.Symbol("xi", real=True)  # element coordinate, 0 at its inboard node, 1 at its outboard
+NODE_XI = (sp.S.Zero, sp.Rational(1, 2), sp.S.One)
+NODE_VALUES = 6  # (x, y, z, c_x, c_y, c_z) per node
+
+
+def _lagrange(points, k):
+    value = sp.S.One
+    for j, p in enumerate(points):
+        if j != k:
+            value *= (xi - p) / (points[k] - p)
+    return sp.expand(value)
+
+
+def shape_functions() -> tuple:
+    """Quadratic Lagrange polynomials on the element's three nodes (xi = 0, 1/2, 1)."""
+    return tuple(_lagrange(NODE_XI, k) for k in range(len(NODE_XI)))
+
+
+def gauss_rule() -> tuple:
+    """The reduced two-point Gauss rule on [0, 1]: (points, weights), exact for cubics."""
+    roots = sp.Poly(sp.legendre(2, 2 * xi - 1), xi).all_roots()
+    return tuple(sp.nsimplify(r) for r in roots), (sp.Rational(1, 2), sp.Rational(1, 2))
+
+
+def element_interpolation():
+    """(values, slopes): the shape functions and their xi-derivatives at the Gauss points,
+    each a tuple per Gauss point of a tuple per node (divide slopes by the element length)."""
+    points, _ = gauss_rule()
+    functions = shape_functions()
+    values = tuple(tuple(sp.nsimplify(f.subs(xi, p)) for f in functions) for p in points)
+    slopes = tuple(tuple(sp.nsimplify(sp.diff(f, xi).subs(xi, p)) for f in functions)
+                   for p in points)
+    return values, slopes
+
+
+# ---- rotations -------------------------------------------------------------------------------
+def gibbs_rotation(c: sp.Matrix = gibbs) -> sp.Matrix:
+    """R(c) of (S3): orthogonal for every c, rotation angle 2 atan(|c| / 2)."""
+    k = kin.skew(c)
+    return (sp.eye(3) + 4 / (4 + c.dot(c)) * (k + k * k / 2)).applyfunc(sp.factor)
+
+
+def _rotation_derivative(increment: sp.Matrix) -> sp.Matrix:
+    """dR = sum_k dR/dc_k increment_k: the derivative of R along c's increment (or slope)."""
+    rotation = gibbs_rotation()
+    return sum((rotation.diff(gibbs[k]) * increment[k] for k in range(3)), sp.zeros(3, 3))
+
+
+@lru_cache(maxsize=None)
+def material_curvature() -> sp.Matrix:
+    """axial(R^T R') in the blade axes of the undeformed section, from (S3) and c'."""
+    return kin.axial_vector(gibbs_rotation().T * _rotation_derivative(gibbs_slope)) \
+        .applyfunc(sp.factor)
+
+
+@lru_cache(maxsize=None)
+def spatial_variation_matrix() -> sp.Matrix:
+    """T(c) with delta theta = T delta c, skew(delta theta) = delta R R^T (blade frame)."""
+    increments = sp.Matrix(sp.symbols("delta_c_x delta_c_y delta_c_z", real=True))
+    variation = kin.axial_vector(_rotation_derivative(increments) * gibbs_rotation().T)
+    return variation.applyfunc(sp.factor).jacobian(increments).applyfunc(sp.factor)
+
+
+def pitch_rotation_3d() -> sp.Matrix:
+    """Q_p: the section frame (x, eta, zeta) in blade-frame components."""
+    c, s = sp.cos(kin.pitch), sp.sin(kin.pitch)
+    return sp.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+@lru_cache(maxsize=None)
+def section_strains() -> sp.Matrix:
+    """e = (Gamma, kappa) of (S1) in the section frame."""
+    rotation = gibbs_rotation()
+    pitch = pitch_rotation_3d()
+    force_strain = (rotation.T * position_slope - kin.e1).applyfunc(sp.factor)
+    return sp.Matrix([*(pitch.T * force_strain), *(pitch.T * material_curvature())])
+
+
+# ---- energies per unit span ------------------------------------------------------------------
+def strain_energy_density() -> sp.Expr:
+    """(S2): 1/2 e^T C e."""
+    e = section_strains()
+    return (e.T * section_stiffness * e)[0, 0] / 2
+
+
+def _center_of_gravity_offset() -> sp.Matrix:
+    """R Q_p r_M: the deformed offset of M from the axis point B."""
+    return gibbs_rotation() * pitch_rotation_3d() * sp.Matrix([0, *kin.center_of_gravity])
+
+
+def centrifugal_potential_density() -> sp.Expr:
+    """(S4): -1/2 Omega^2 int rho |P X|^2 dA of the deformed section."""
+    n = kin.rotor_axis()
+    projection = sp.eye(3) - n * n.T
+    center = hub_radius * kin.e1 + position + _center_of_gravity_offset()
+    in_plane = projection * center
+    rotation = gibbs_rotation() * pitch_rotation_3d()
+    # int rho rho_local rho_local^T about M, section frame (no product of inertia declared)
+    inertia = sp.diag(0, kin.mass_inertia_lag, kin.mass_inertia_flap)
+    spread = (projection * rotation * inertia * rotation.T * projection).trace()
+    return -rotor_speed_squared / 2 * (kin.mass_per_length * in_plane.dot(in_plane) + spread)
+
+
+def gravity_potential_density() -> sp.Expr:
+    """(S5): -m g . x_M."""
+    return -kin.mass_per_length * gravity.dot(position + _center_of_gravity_offset())
+
+
+def distributed_load_potential_density() -> sp.Expr:
+    """(S6): -f . x."""
+    return -distributed_force.dot(position)
+
+
+def potential_density() -> sp.Expr:
+    """The total potential energy per unit span at a station: strain energy plus the
+    potentials of the centrifugal field, gravity and the distributed dead force."""
+    return (strain_energy_density() + centrifugal_potential_density()
+            + gravity_potential_density() + distributed_load_potential_density())
+
+
+@lru_cache(maxsize=None)
+def potential_derivatives():
+    """(density, gradient, Hessian) of ``potential_density`` in FIELDS: the element's
+    contribution at a Gauss point is ``w L B^T gradient`` and ``w L B^T Hessian B``, exact since
+    the fields are linear in the nodal values."""
+    density = potential_density()
+    gradient = [sp.diff(density, f) for f in FIELDS]
+    hessian = {(i, j): sp.diff(gradient[i], FIELDS[j])
+               for i in range(len(FIELDS)) for j in range(i, len(FIELDS))}
+    return density, gradient, hessian
+
+
+@lru_cache(maxsize=None)
+def stress_resultants() -> sp.Matrix:
+    """(n, m) in the blade frame then (N, M) = C e in the section frame: 12 values.
+
+    n, m: force and moment (about the deformed B) that the outboard part exerts on the inboard
+    part across the section, ``n = R Q_p N``, ``m = R Q_p M``."""
+    material = section_stiffness * section_strains()
+    frame = gibbs_rotation() * pitch_rotation_3d()
+    return sp.Matrix([*(frame * material[:3, 0]), *(frame * material[3:, 0]), *material])
+
+
+@lru_cache(maxsize=None)
+def dead_moment_load():
+    """(load, Jacobian): the generalised force ``T(c)^T M`` of a dead moment M on the rotation
+    parameters (virtual work ``M . delta theta``) and its derivative in c (not symmetric)."""
+    load = (spatial_variation_matrix().T * tip_moment).applyfunc(sp.factor)
+    return load, load.jacobian(gibbs)
+
+
+# ---- classic section --------------------------------------------------------------------------
+def classic_section_energy() -> sp.Expr:
+    """The classic section's strain energy in the strains at B (section frame).
+
+    The tension centre N at (eta_N, zeta_N) stretches by ``Gamma_x + kappa_eta zeta_N -
+    kappa_zeta eta_N`` (a fibre's axial strain, conventions); the shear centre S at (eta_S,
+    zeta_S) shears by ``gamma + kappa x r_S`` (in-plane part); bending about N, torsion GJ."""
+    e = sp.Matrix(sp.symbols("Gamma_x gamma_eta gamma_zeta kappa_x kappa_eta kappa_zeta",
+                             real=True))
+    (eta_n, zeta_n), (eta_s, zeta_s) = kin.neutral_axis, kin.shear_center
+    stretch = e[0] + e[4] * zeta_n - e[5] * eta_n
+    curvature = sp.Matrix(e[3:])
+    shear = sp.Matrix(e[:3]) + curvature.cross(sp.Matrix([0, eta_s, zeta_s]))
+    energy = (kin.EA * stretch**2 + kin.EI_flap * e[4] ** 2 + kin.EI_lag * e[5] ** 2
+              + kin.GJ * e[3] ** 2 + GA_lag * shear[1] ** 2 + GA_flap * shear[2] ** 2) / 2
+    return energy, e
+
+
+@lru_cache(maxsize=None)
+def classic_section_stiffness() -> sp.Matrix:
+    """The 6x6 C of a classic section: the Hessian of ``classic_section_energy`` in e."""
+    energy, e = classic_section_energy()
+    return sp.hessian(energy, e).applyfunc(sp.expand)

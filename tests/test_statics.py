@@ -1,0 +1,414 @@
+"""Geometrically nonlinear statics (symblade.static_equilibrium) against independent answers.
+
+Oracles: the circular arc of a cantilever under a tip moment; the elastica under a tip force
+(integrated here by shooting); the closed-form axial solution of a rotating bar; the linear
+Euler-Bernoulli element of symblade.fem.assembly for small loads; equilibrium of the whole
+blade; invariance under a rotation of section and loads; finite differences of the residual.
+
+The test sections are rigid in shear (the penalty GA = 1e8 EI / L^2 of symblade.fem.statics:
+shear deflection 3e-8 of bending) and nearly inextensible (EA = 1e8 EI / L^2: a tip force P
+stretches the blade by P L / EA = 1e-8 L at P L^2 / EI = 1), so the inextensible
+Euler-Bernoulli answers apply to about 1e-8 L.
+"""
+import math
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+import symblade
+from symblade.fem import assembly
+from symblade.fem import statics as fem_statics
+
+LENGTH = 2.0
+EI = 3.0
+SLENDER = symblade.Section(mass_per_length=1.5, EA=1e8 * EI / LENGTH**2, EI_flap=EI, EI_lag=EI,
+                           GJ=2.0, mass_inertia_flap=0.0, mass_inertia_lag=0.0)
+BEAM = symblade.Blade(length=LENGTH, section=SLENDER)
+
+
+def elastica_tip(load: float):
+    """(x, z) / L of the tip of the inextensible cantilever under a dead tip force P normal to
+    its axis, load = P L^2 / EI: theta'' = -load cos(theta), theta(0) = 0, theta'(1) = 0."""
+    def shoot(curvature):
+        solution = solve_ivp(lambda s, y: [y[1], -load * math.cos(y[0]), math.cos(y[0]),
+                                           math.sin(y[0])],
+                             (0.0, 1.0), [0.0, curvature, 0.0, 0.0], rtol=1e-12, atol=1e-14)
+        return solution.y[:, -1]
+
+    curvature = brentq(lambda k: shoot(k)[1], 1e-12, load, xtol=1e-15)
+    end = shoot(curvature)
+    return end[2], end[3]
+
+
+def test_tip_moment_bends_the_cantilever_into_the_quarter_circle():
+    """M L / EI = pi / 2: the exact arc of radius rho = EI / M = 2 L / pi, tip at (rho, 0, rho),
+    the tip section turned by 90 deg about -y; every node on the arc."""
+    moment = math.pi / 2 * EI / LENGTH
+    result = symblade.static_equilibrium(BEAM, n_elements=64, tip_moment=(0.0, -moment, 0.0))
+    rho = 2 * LENGTH / math.pi
+    assert np.linalg.norm(result.tip_position - [rho, 0.0, rho]) < 1e-4 * LENGTH
+    assert np.linalg.norm(result.tip_position - [rho, 0.0, rho]) < 1e-8 * LENGTH  # measured 2e-9
+    radius = np.hypot(result.node_positions[:, 0], result.node_positions[:, 2] - rho)
+    assert np.abs(radius - rho).max() < 1e-8 * LENGTH
+    angle = result.span / rho  # the arc's angle at each node
+    np.testing.assert_allclose(result.rotations[:, 1], -angle, atol=1e-8)
+    np.testing.assert_allclose(result.rotations[:, [0, 2]], 0.0, atol=1e-12)
+    # a constant bending moment throughout, in the section frame (the eta axis stays y): at the
+    # Gauss points to 1e-9, at the tip node, extrapolated from them, to 6e-7 (measured)
+    np.testing.assert_allclose(result.section_forces[:, 4], -moment, rtol=1e-6)
+    np.testing.assert_allclose(result.section_forces[:-1, 4], -moment, rtol=1e-7)
+
+
+def test_tip_force_gives_the_elastica():
+    """P L^2 / EI = 1: tip deflection 0.30172 L, shortening 0.05643 L (the elastica)."""
+    x, z = elastica_tip(1.0)
+    assert (round(z, 5), round(1 - x, 5)) == (0.30172, 0.05643)
+    result = symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0.0, 0.0, EI / LENGTH**2))
+    error = result.tip_position / LENGTH - [x, 0.0, z]
+    assert np.abs(error).max() < 1e-4
+    assert np.abs(error).max() < 5e-8  # measured 1e-8: the extension P L / EA
+
+
+def test_elastica_converges_at_the_fourth_power_of_the_element_length():
+    """Quadratic elements on the reduced Gauss rule: nodal errors fall as h^4 (measured 3.9 to
+    4.2 between 2 and 16 elements; the extension floor 1e-8 L limits finer meshes)."""
+    x, z = elastica_tip(1.0)
+    errors = []
+    for n in (2, 4, 8, 16):
+        result = symblade.static_equilibrium(BEAM, n_elements=n, tip_force=(0, 0, EI / LENGTH**2))
+        errors.append(np.linalg.norm(result.tip_position / LENGTH - [x, 0.0, z]))
+    rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert rates.min() > 3.7, rates
+    assert errors[-1] < 1e-7
+
+
+def test_quarter_circle_converges_at_the_fourth_power_of_the_element_length():
+    moment = math.pi / 2 * EI / LENGTH
+    rho = 2 * LENGTH / math.pi
+    errors = [np.linalg.norm(symblade.static_equilibrium(
+        BEAM, n_elements=n, tip_moment=(0, -moment, 0)).tip_position - [rho, 0, rho])
+        for n in (4, 8, 16, 32)]
+    rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert rates.min() > 3.9, rates  # measured 4.31, 4.09, 4.02
+
+
+def test_rotating_bar_stretches_as_the_closed_form_solution():
+    """EA u'' = -m Omega^2 (R + x + u), u(0) = 0, N(L) = 0: with k^2 = m Omega^2 / EA,
+    u = R cos(kx) + B sin(kx) - (R + x), B = (1 + R k sin(kL)) / (k cos(kL)).  The strain
+    Gamma_x = |x'| - 1 of a straight bar is u' exactly, so the nonlinear bar obeys exactly this
+    equation (deformation-dependent centrifugal field included)."""
+    length, hub, mass, stiffness, speed_hz = 10.0, 2.0, 12.0, 4e6, 3.0
+    section = symblade.Section(mass_per_length=mass, EA=stiffness, EI_flap=1e5, EI_lag=2e5,
+                               GJ=1e5, mass_inertia_flap=0.0, mass_inertia_lag=0.0)
+    blade = symblade.Blade(length=length, section=section, hub_radius=hub)
+    omega = 2 * math.pi * speed_hz
+    k = math.sqrt(mass * omega**2 / stiffness)
+    b = (1 + hub * k * math.sin(k * length)) / (k * math.cos(k * length))
+
+    def exact(x):
+        return hub * np.cos(k * x) + b * np.sin(k * x) - (hub + x)
+
+    result = symblade.static_equilibrium(blade, rotor_speed_hz=speed_hz, n_elements=16)
+    assert exact(length) > 0.05  # a large stretch: 6.2 cm
+    np.testing.assert_allclose(result.displacements[:, 0], exact(result.span),
+                               rtol=0, atol=1e-7 * exact(length))  # measured 1.7e-8 (h^4)
+    np.testing.assert_allclose(result.displacements[:, 1:], 0.0, atol=1e-12)
+    # the normal force EA u' at the root against the closed form's
+    root_force = stiffness * (b * k - 1)  # EA u'(0)
+    assert result.cutting_forces[0, 0] == pytest.approx(root_force, rel=1e-3)
+    assert -result.root_reaction[0] == pytest.approx(root_force, rel=1e-9)
+
+
+def _linear_tip_response(blade, n_elements, force, moment):
+    """Tip displacement of B and rotation from symblade's linear element: K q = f with the
+    tip loads' generalised forces on (u_N, v_S, v', w_S, w', phi).
+
+    Linear kinematics (symblade.theory.kinematics): the section turns by theta = (phi, -w',
+    v'); B's displacement is d_B = (u + v' eta_N,y + w' zeta_N,z, v + phi z_S, w - phi y_S)
+    with N and S in blade-frame components."""
+    matrices = assembly.assemble(blade, n_elements=n_elements, order=3)
+    stiffness = matrices.Ks.to_sparse().tocsc()
+    section = blade.tip_section
+    pitch = math.radians(section.pitch_deg)
+    rotate = np.array([[math.cos(pitch), -math.sin(pitch)], [math.sin(pitch), math.cos(pitch)]])
+    n_y, n_z = rotate @ section.neutral_axis
+    s_y, s_z = rotate @ section.shear_center
+    #               u    v    v'   w    w'   phi
+    to_b = np.array([[1, 0, n_y, 0, n_z, 0],
+                     [0, 1, 0, 0, 0, s_z],
+                     [0, 0, 0, 1, 0, -s_y]], dtype=float)
+    to_theta = np.array([[0, 0, 0, 0, 0, 1], [0, 0, 0, 0, -1, 0], [0, 0, 1, 0, 0, 0]],
+                        dtype=float)
+    load = np.zeros(matrices.n_dofs)
+    tip = matrices.nodal_indices[-1]
+    load[tip] = to_b.T @ force + to_theta.T @ moment
+    q = scipy.sparse.linalg.spsolve(stiffness, load)
+    return to_b @ q[tip], to_theta @ q[tip]
+
+
+def test_small_loads_reproduce_the_linear_element():
+    """The paper's blade with offsets and 15 deg pitch under a small tip force and moment.
+
+    Differences allowed, relative to the tip response: the nonlinear terms, of the order of
+    the tip rotation (here 7e-8 rad; at 100 times the load the shortening 1/2 int w'^2 ds is
+    1.5e-6 of the response), and the round-off of positions of the order of L (1e-15 m, 5e-9 of
+    the response); the shear flexibility of the penalty, 3e-8; both elements are nodally exact
+    for tip loads on a uniform blade."""
+    blade = symblade.princeton_blade("IV")
+    force = np.array([0.2, 1.0, -1.5]) * 1e-4
+    moment = np.array([0.3, -0.5, 0.8]) * 1e-4
+    linear_b, linear_theta = _linear_tip_response(blade, 16, force, moment)
+    result = symblade.static_equilibrium(blade, n_elements=16, tip_force=force,
+                                         tip_moment=moment)
+    scale = np.abs(linear_b).max()
+    assert 1e-9 * blade.length < scale < 1e-7 * blade.length
+    np.testing.assert_allclose(result.displacements[-1], linear_b, rtol=0, atol=1e-6 * scale)
+    np.testing.assert_allclose(result.rotations[-1], linear_theta,
+                               atol=1e-6 * np.abs(linear_theta).max())
+
+
+def test_small_loads_on_a_span_varying_blade_reproduce_the_linear_element():
+    """The DTU 10 MW blade's sections (SectionTable, 51 stations, structural pitch from -43 to
+    +4 deg) without their offsets under a small tip force: both models interpolate the sections
+    between the stations and converge to the same beam; at 64 elements they agree within 1e-4
+    of the tip deflection (measured 1.5e-5; 4e-7 at 128 elements).
+
+    With the offsets (shear centres up to 0.4 m off the pitch axis, varying along the span) the
+    two differ by 0.5 % of the flap deflection, converged: the linear element constrains the
+    shear-centre line's slopes (w at S), the 6x6 stiffness at B the pitch axis' (C of a classic
+    section sees its offsets as locally constant), which differ by phi d(S)/ds."""
+    import dataclasses
+
+    stations = symblade.read_hawc2_st(symblade.data_path("DTU_10MW_RWT_Blade_st.dat")).section
+    centred = tuple(dataclasses.replace(s, neutral_axis=(0.0, 0.0), shear_center=(0.0, 0.0),
+                                        center_of_gravity=(0.0, 0.0)) for s in stations.sections)
+    blade = symblade.Blade(length=stations.stations[-1],
+                           section=symblade.SectionTable(stations.stations, centred))
+    force = np.array([0.0, 2.0, 10.0])
+    linear_b, _ = _linear_tip_response(blade, 64, force, np.zeros(3))
+    result = symblade.static_equilibrium(blade, n_elements=64, tip_force=force)
+    scale = np.abs(linear_b).max()
+    assert scale > 1e-4
+    np.testing.assert_allclose(result.displacements[-1], linear_b, rtol=0, atol=1e-4 * scale)
+
+
+def test_large_loads_step_and_impossible_loads_raise_the_clear_error():
+    """P L^2 / EI = 10 does not converge in one Newton solve from the straight blade: the step
+    is halved, then lengthened again, and the equilibrium is the elastica's.  A tip moment that
+    would turn the tip by 1.9 * 180 deg is past the rotation parameters' range (180 deg)."""
+    x, z = elastica_tip(10.0)
+    result = symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, 10 * EI / LENGTH**2))
+    assert not all(result.converged_steps) and result.converged_steps[-1]
+    assert result.load_factors[-1] == 1.0 and min(result.load_factors) < 0.5
+    assert np.abs(result.tip_position / LENGTH - [x, 0.0, z]).max() < 1e-6
+    with pytest.raises(symblade.StaticsNotConverged, match="180 deg") as caught:
+        symblade.static_equilibrium(BEAM, n_elements=16,
+                                    tip_moment=(0, -1.9 * math.pi * EI / LENGTH, 0))
+    assert isinstance(caught.value, symblade.NotConverged)
+    assert 0.4 < caught.value.load_factor < 0.53  # 0.526 of the moment turns the tip by 180 deg
+    assert caught.value.history and not caught.value.history[-1].converged
+
+
+def _offset_section(pitch_deg):
+    return symblade.Section(mass_per_length=20.0, EA=5e7, EI_flap=4e4, EI_lag=9e4, GJ=3e4,
+                            mass_inertia_flap=0.02, mass_inertia_lag=0.1,
+                            center_of_gravity=(0.05, 0.02), neutral_axis=(-0.03, 0.01),
+                            shear_center=(0.02, -0.015), pitch_deg=pitch_deg)
+
+
+def _about_x(angle_deg):
+    c, s = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def test_a_load_rotated_with_the_section_gives_the_rotated_answer():
+    """Pitching the sections by 35 deg and turning every dead load with them by 35 deg about
+    the span turns the whole deformed blade (positions, rotation vectors, resultants)."""
+    q = _about_x(35.0)
+    loads = dict(tip_force=np.array([-800.0, 1500.0, 2500.0]),
+                 tip_moment=np.array([300.0, -900.0, 400.0]), gravity=np.array([1.0, -4.0, -9.0]))
+    distributed = np.array([10.0, 80.0, -150.0])
+    first = symblade.static_equilibrium(symblade.Blade(length=4.0, section=_offset_section(10.0)),
+                                        n_elements=12, distributed_load=lambda s: distributed,
+                                        **loads)
+    turned = symblade.static_equilibrium(
+        symblade.Blade(length=4.0, section=_offset_section(45.0)), n_elements=12,
+        distributed_load=lambda s: q @ distributed, **{k: q @ v for k, v in loads.items()})
+    assert np.abs(first.rotations).max() > 0.3  # large rotations
+    np.testing.assert_allclose(turned.node_positions, first.node_positions @ q.T, atol=1e-10)
+    np.testing.assert_allclose(turned.rotations, first.rotations @ q.T, atol=1e-9)
+    # the resultants carry the shear penalty's round-off, GA eps L / h (GA = 6e11 N here)
+    scale = np.abs(first.cutting_forces).max()
+    np.testing.assert_allclose(turned.cutting_forces[:, :3], first.cutting_forces[:, :3] @ q.T,
+                               rtol=0, atol=1e-6 * scale)
+    np.testing.assert_allclose(turned.cutting_forces[:, 3:], first.cutting_forces[:, 3:] @ q.T,
+                               rtol=0, atol=1e-6 * scale)
+    np.testing.assert_allclose(turned.section_forces, first.section_forces, rtol=0,
+                               atol=1e-6 * scale)
+
+
+def _loaded_model(tip_moment):
+    blade = symblade.Blade(length=4.0, section=_offset_section(20.0), hub_radius=1.5,
+                           precone_deg=4.0)
+    model = fem_statics.build_model(blade, 3)
+    loads = fem_statics.StaticLoads(
+        rotor_speed_squared=30.0, gravity=np.array([2.0, -3.0, -9.81]),
+        tip_force=np.array([100.0, -200.0, 300.0]), tip_moment=np.array(tip_moment),
+        distributed=np.full((3, 2, 3), [5.0, -20.0, 40.0]))
+    rng = np.random.default_rng(7)
+    nodes = model.reference_nodes()
+    nodes[1:] += 0.2 * rng.standard_normal(nodes[1:].shape)
+    return model, loads, nodes
+
+
+def _finite_difference(function, values, step=1e-6):
+    columns = []
+    for k in range(values.size):
+        delta = np.zeros(values.size)
+        delta[k] = step
+        columns.append((function(values + delta) - function(values - delta)) / (2 * step))
+    return np.array(columns).T
+
+
+def test_tangent_is_the_derivative_of_the_residual():
+    """At a random deformed state with every load (centrifugal with precone, gravity,
+    distributed, tip force and a dead moment about three axes)."""
+    model, loads, nodes = _loaded_model([300.0, -900.0, 400.0])
+    table = model.loaded_table(loads, 1.0)
+
+    def residual(free):
+        state = fem_statics.linearise(model, fem_statics._with_free(nodes, free), table, loads,
+                                      1.0)
+        return state.residual
+
+    state = fem_statics.linearise(model, nodes, table, loads, 1.0)
+    tangent = fem_statics.band_to_dense(state.band)
+    numeric = _finite_difference(residual, fem_statics._free(nodes))
+    assert np.abs(tangent - numeric).max() < 1e-7 * np.abs(tangent).max()
+    # a dead moment about several axes is not conservative: the tangent's skew part is that of
+    # its load stiffness, in the tip's rotation parameters
+    load, jacobian = np.empty(3), np.empty((3, 3))
+    fem_statics.kernels.statics_module().dead_moment_load(*nodes[-1, 3:], *loads.tip_moment,
+                                                          load, jacobian)
+    skew = tangent - tangent.T
+    assert np.abs(jacobian - jacobian.T).max() > 100.0  # N m
+    np.testing.assert_allclose(skew[-3:, -3:], -(jacobian - jacobian.T), rtol=0, atol=1e-2)
+    skew[-3:, -3:] = 0.0
+    assert np.abs(skew).max() < 1e-12 * np.abs(tangent).max()
+
+
+def test_without_a_tip_moment_the_residual_is_the_gradient_of_the_energy():
+    """Conservative loads: the residual is the gradient of the potential energy and the
+    tangent is symmetric (to round-off)."""
+    model, loads, nodes = _loaded_model([0.0, 0.0, 0.0])
+    table = model.loaded_table(loads, 1.0)
+
+    def energy(free):
+        return np.array([fem_statics.linearise(model, fem_statics._with_free(nodes, free),
+                                               table, loads, 1.0).energy])
+
+    state = fem_statics.linearise(model, nodes, table, loads, 1.0)
+    gradient = _finite_difference(energy, fem_statics._free(nodes))[0]
+    assert np.abs(gradient - state.residual).max() < 1e-7 * np.abs(state.residual).max()
+    tangent = fem_statics.band_to_dense(state.band)
+    assert np.abs(tangent - tangent.T).max() < 1e-12 * np.abs(tangent).max()
+
+
+def test_the_root_carries_the_tip_loads():
+    """Equilibrium of the whole deformed blade: the clamp's force is -F and its moment about the
+    root -(x_tip x F + M), exact for the discrete solution up to the sum of the residual Newton
+    leaves (at most sqrt(n_values) 1e-10 of the load, measured 8e-10); near the tip the resultants are the
+    tip loads, at a node the moment M + (x_tip - x) x F (to the element's accuracy)."""
+    force, moment = np.array([300.0, -500.0, 900.0]), np.array([200.0, -400.0, 100.0])
+    result = symblade.static_equilibrium(symblade.Blade(length=4.0, section=_offset_section(20.0)),
+                                         n_elements=32, tip_force=force, tip_moment=moment)
+    tip = result.tip_position
+    assert np.abs(result.rotations).max() > 0.05
+    scale = np.abs(force).max()
+    np.testing.assert_allclose(result.root_reaction[:3], -force, rtol=0, atol=1e-8 * scale)
+    np.testing.assert_allclose(result.root_reaction[3:], -(np.cross(tip, force) + moment),
+                               rtol=0, atol=1e-8 * scale * 4.0)
+    lever = tip - result.node_positions
+    expected = np.hstack([np.broadcast_to(force, lever.shape), moment + np.cross(lever, force)])
+    np.testing.assert_allclose(result.cutting_forces, expected, rtol=0,
+                               atol=1e-4 * np.abs(expected).max())
+
+
+def test_distributed_load_as_nodal_array_equals_the_callable():
+    """A load linear in the span as a callable and as its nodal values: the same quadrature."""
+    def load(s):
+        return np.array([0.0, 20.0 * s, -50.0 + 10.0 * s])
+
+    blade = symblade.Blade(length=4.0, section=_offset_section(20.0))
+    first = symblade.static_equilibrium(blade, n_elements=8, distributed_load=load)
+    nodal = np.array([load(s) for s in np.linspace(0.0, 4.0, 17)])
+    second = symblade.static_equilibrium(blade, n_elements=8, distributed_load=nodal)
+    np.testing.assert_allclose(second.node_positions, first.node_positions, atol=1e-13)
+    total = np.array([0.0, 20.0 * 8.0, -50.0 * 4.0 + 10.0 * 8.0])  # int_0^4 f ds
+    np.testing.assert_allclose(first.root_reaction[:3], -total, rtol=0, atol=1e-8 * 200.0)
+
+
+def test_gravity_weighs_the_blade_at_its_centre_of_gravity():
+    """The clamp carries the weight m g L, and the moment of the weight hanging at the deformed
+    centres of gravity x + R Q_p r_M (Simpson's rule over the nodes)."""
+    blade = symblade.Blade(length=4.0, section=_offset_section(20.0))
+    g = np.array([0.0, 0.0, -9.81])
+    result = symblade.static_equilibrium(blade, n_elements=32, gravity=g)
+    weight = 20.0 * 4.0 * g
+    np.testing.assert_allclose(result.root_reaction[:3], -weight, rtol=0, atol=1e-8 * 784.8)
+    offset = _about_x(20.0) @ [0.0, *blade.section.center_of_gravity]
+    centres = result.node_positions + result.rotation_matrices() @ offset
+    assert np.abs(centres[:, 2] - result.node_positions[:, 2] - offset[2]).max() > 5e-5
+    weights = np.full(65, 2.0)
+    weights[1::2] = 4.0
+    weights[[0, -1]] = 1.0
+    weights *= (4.0 / 64) / 3  # Simpson's rule on the 65 nodes
+    moment = np.einsum("n,nk->k", weights, np.cross(centres, 20.0 * g))
+    np.testing.assert_allclose(result.root_reaction[3:], -moment, rtol=0, atol=1e-6 * 1569.0)
+
+
+def test_a_blade_of_two_equal_stations_is_the_uniform_blade():
+    section = _offset_section(20.0)
+    uniform = symblade.Blade(length=4.0, section=section)
+    table = symblade.Blade(length=4.0, section=symblade.SectionTable((0.0, 4.0), (section, section)))
+    kwargs = dict(n_elements=8, tip_force=(0, 2000.0, 5000.0), rotor_speed_hz=2.0)
+    np.testing.assert_allclose(symblade.static_equilibrium(table, **kwargs).node_positions,
+                               symblade.static_equilibrium(uniform, **kwargs).node_positions,
+                               atol=1e-12)
+
+
+def test_a_newton_solve_of_64_elements_takes_milliseconds():
+    import time
+
+    symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, EI / LENGTH**2))  # compiled
+    start = time.perf_counter()
+    result = symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, EI / LENGTH**2))
+    elapsed = time.perf_counter() - start
+    assert result.iterations <= 10
+    assert elapsed < 0.25, elapsed  # measured 8 ms alone (8 iterations), four users on 2 cores
+
+
+@pytest.mark.parametrize("arguments, field", [
+    (dict(tip_force=(1.0, 2.0)), "tip_force"),
+    (dict(tip_moment=(0.0, math.nan, 0.0)), "tip_moment"),
+    (dict(gravity="down"), "gravity"),
+    (dict(distributed_load=np.zeros((5, 3))), "distributed_load"),
+    (dict(distributed_load=lambda s: (0.0, 1.0)), "distributed_load"),
+    (dict(n_elements=0), "n_elements"),
+    (dict(rotor_speed_hz=math.inf), "rotor_speed_hz"),
+])
+def test_bad_arguments_are_refused_by_name(arguments, field):
+    with pytest.raises(symblade.InputError, match=field):
+        symblade.static_equilibrium(BEAM, **arguments)
+
+
+def test_blades_the_statics_does_not_carry_are_refused_by_name():
+    with pytest.raises(symblade.InputError, match="tip_mass"):
+        symblade.static_equilibrium(symblade.Blade(length=2.0, section=SLENDER,
+                                                   tip_mass=symblade.TipMass(1.0)))
+    with pytest.raises(symblade.InputError, match="root"):
+        symblade.static_equilibrium(symblade.Blade(length=2.0, section=SLENDER,
+                                                   root=symblade.Root.hinge()))

@@ -1,0 +1,103 @@
+"""The SymPy statics (symblade.theory.statics) and its generated kernels.
+
+Oracles written out by hand: the closed forms of the Gibbs rotation's curvature and variation,
+the classic section's 6x6 stiffness as the conventions list it; the kernels against the SymPy
+expressions evaluated at random values.
+"""
+import numpy as np
+import pytest
+import sympy as sp
+
+from symblade.fem import kernels
+from symblade.theory import kinematics as kin
+from symblade.theory import statics
+
+
+def test_the_gibbs_rotation_is_a_rotation_by_twice_the_arctangent():
+    rotation = statics.gibbs_rotation()
+    assert (rotation.T * rotation - sp.eye(3)).applyfunc(sp.cancel) == sp.zeros(3, 3)
+    angle = sp.Symbol("angle", real=True)
+    about_y = rotation.subs({statics.gibbs[0]: 0, statics.gibbs[2]: 0,
+                             statics.gibbs[1]: 2 * sp.tan(angle / 2)})
+    expected = sp.Matrix([[sp.cos(angle), 0, sp.sin(angle)], [0, 1, 0],
+                          [-sp.sin(angle), 0, sp.cos(angle)]])
+    assert (about_y - expected).applyfunc(lambda e: sp.simplify(sp.expand_trig(e))) == \
+        sp.zeros(3, 3)
+
+
+def test_curvature_and_variation_have_their_closed_forms():
+    """axial(R^T R') = 4/(4 + c.c) (c' - c x c'/2); delta theta = 4/(4 + c.c) (I + skew(c)/2)."""
+    c, dc = statics.gibbs, statics.gibbs_slope
+    factor = 4 / (4 + c.dot(c))
+    curvature = factor * (dc - c.cross(dc) / 2)
+    assert (statics.material_curvature() - curvature).applyfunc(sp.cancel) == sp.zeros(3, 1)
+    variation = factor * (sp.eye(3) + kin.skew(c) / 2)
+    assert (statics.spatial_variation_matrix() - variation).applyfunc(sp.cancel) == \
+        sp.zeros(3, 3)
+
+
+def test_the_classic_section_stiffness_is_that_of_the_conventions():
+    ea, ei_f, ei_l, gj = kin.EA, kin.EI_flap, kin.EI_lag, kin.GJ
+    (eta_n, zeta_n), (eta_s, zeta_s) = kin.neutral_axis, kin.shear_center
+    ga_l, ga_f = statics.GA_lag, statics.GA_flap
+    expected = sp.zeros(6, 6)
+    expected[0, 0] = ea
+    expected[4, 4] = ei_f + ea * zeta_n**2
+    expected[5, 5] = ei_l + ea * eta_n**2
+    expected[0, 4] = expected[4, 0] = ea * zeta_n
+    expected[0, 5] = expected[5, 0] = -ea * eta_n
+    expected[4, 5] = expected[5, 4] = -ea * eta_n * zeta_n
+    expected[1, 1], expected[2, 2] = ga_l, ga_f
+    expected[1, 3] = expected[3, 1] = -ga_l * zeta_s
+    expected[2, 3] = expected[3, 2] = ga_f * eta_s
+    expected[3, 3] = gj + ga_l * zeta_s**2 + ga_f * eta_s**2
+    assert (statics.classic_section_stiffness() - expected).applyfunc(sp.expand) == \
+        sp.zeros(6, 6)
+
+
+def _random_station(rng):
+    module = kernels.statics_module()
+    names = module.STATION_PARAMETERS
+    values = dict(zip(names, rng.uniform(-1.0, 1.0, len(names))))
+    stiffness = rng.standard_normal((6, 6))
+    stiffness = stiffness @ stiffness.T + 6 * np.eye(6)
+    for i in range(6):
+        for j in range(i, 6):
+            values[f"C_{i + 1}{j + 1}"] = stiffness[i, j]
+    values["rotor_speed_squared"] = 4.0
+    values["hub_radius"] = 1.3
+    values["mass_per_length"] = 2.0
+    return np.array([values[n] for n in names]), values
+
+
+def test_the_potential_kernel_is_the_sympy_potential():
+    rng = np.random.default_rng(3)
+    row, values = _random_station(rng)
+    fields = rng.uniform(-0.8, 0.8, 12)
+    module = kernels.statics_module()
+    gradient, hessian = np.empty(12), np.empty((12, 12))
+    energy = module.point_potential(fields, row, gradient, hessian)
+    density, sym_gradient, sym_hessian = statics.potential_derivatives()
+    at = {sp.Symbol(n): v for n, v in values.items()}
+    at.update(dict(zip(statics.FIELDS, fields)))
+    by_name = {s.name: s for s in density.free_symbols}
+    substitution = {by_name.get(k.name, k): v for k, v in at.items()}
+    assert energy == pytest.approx(float(density.xreplace(substitution)), rel=1e-12)
+    np.testing.assert_allclose(gradient, [float(g.xreplace(substitution)) for g in sym_gradient],
+                               rtol=1e-11, atol=1e-11 * np.abs(gradient).max())
+    for (i, j), h in list(sym_hessian.items())[::7]:
+        assert hessian[i, j] == pytest.approx(float(h.xreplace(substitution)), rel=1e-10,
+                                              abs=1e-11 * np.abs(hessian).max())
+        assert hessian[j, i] == hessian[i, j]
+
+
+def test_the_dead_moment_kernel_is_its_sympy_load():
+    module = kernels.statics_module()
+    c, moment = np.array([0.3, -0.7, 0.4]), np.array([2.0, -1.0, 5.0])
+    load, jacobian = np.empty(3), np.empty((3, 3))
+    module.dead_moment_load(*c, *moment, load, jacobian)
+    expression, derivative = statics.dead_moment_load()
+    at = dict(zip([*statics.gibbs, *statics.tip_moment], [*c, *moment]))
+    np.testing.assert_allclose(load, [float(e.xreplace(at)) for e in expression], rtol=1e-13)
+    np.testing.assert_allclose(jacobian, np.array(derivative.xreplace(at), dtype=float),
+                               rtol=1e-12)
