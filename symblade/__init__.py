@@ -26,6 +26,7 @@ _PUBLIC = {
     "elastodyn_coefficients": "analysis.elastodyn_shapes",
     "campbell_crossings": "analysis.campbell", "read_blade_file": "io.formats",
     "static_equilibrium": "analysis.statics", "StaticEquilibrium": "analysis.statics",
+    "read_hawc2_htc": "io.hawc2_htc", "HAWC2Axis": "io.hawc2_htc",
 }
 _SUBMODULES = {"mbs": "mbs", "results": "io.results"}
 

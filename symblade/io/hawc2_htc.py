@@ -1,0 +1,399 @@
+"""Reader for the blade axis of a HAWC2 model file (.htc): c2_def, st file, hub radius, cone.
+
+The htc syntax: blocks ``begin NAME; ... end NAME;``, one command per line terminated by ``;``,
+everything after the ``;`` (and every line starting with one) a comment.  Read here:
+
+* ``main_body`` with ``name BODY``: its ``timoschenko_input`` (``filename``, ``set main sub``,
+  ``fpm``) and its ``c2_def`` (``nsec n`` and n lines ``sec i x y z twist``); a body that is
+  ``copy_main_body OTHER`` is OTHER's;
+* ``orientation``: the ``relative`` block whose ``body2`` is the blade names the hub body
+  (``body1 HUB last``); the hub radius is the length of the hub's c2_def; the cone is the
+  rotation about x of the trailing ``body2_eulerang`` lines of the hub's own relative block (each
+  with no y or z angle), plus those of the blade's.
+
+HAWC2's conventions, as the open CASEToolBox translator of HAWC2 models
+(casestab/HAWC2_blade_translator.py: chord_coordinate_system_in_HAWC2) and DTU's Wind Energy
+Toolbox (wetb, "twist ... negative when leading edge is twisted towards wind") use them, and as
+the DTU 10 MW model confirms (pre-bend and cone both move the tip upwind, -y):
+
+* body coordinates: z along the blade from root to tip, y flapwise (downwind in the rotor), x
+  chordwise toward the leading edge; c2_def gives the half-chord point (x, y, z) [m] and the twist
+  [deg], a right-handed rotation about z (from x toward y: a positive twist turns the leading edge
+  downwind);
+* symblade's blade frame is the cyclic relabelling (x, y, z)_symblade = (z, x, y)_HAWC2 of the
+  st reader (symblade.io.hawc2): span, lag toward the leading edge (the direction the blade moves
+  for a rotor turning right-handed about the downwind axis), flap downwind; a HAWC2 twist is
+  then a positive symblade pitch, and the section's total pitch is twist + the st file's
+  structural pitch (CASEToolBox: angle_ref = twist + pitch);
+* the cone angle rotates the hub's frame about its x: +2.5 deg turns the blade's z toward -y
+  (upwind); in symblade's frame, whose z is HAWC2's downwind y, that is precone_deg = -cone.
+
+The st file's radius r is taken as the c2_def z of the station (as CASEToolBox interpolates
+it); the straightened blade measures it along the axis' arc length.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import Akima1DInterpolator
+
+from ..errors import InputFileError, SymbladeWarning
+from ..fem.blade import Blade, SectionTable
+from .hawc2 import read_hawc2_st
+from .text import read_text_lines
+
+
+class HTCFileError(InputFileError):
+    """A HAWC2 model file (.htc) symblade cannot read; the message names file, line and block."""
+
+
+@dataclass
+class _Block:
+    name: str
+    line: int
+    commands: list  # (keyword, values (tuple of str), line)
+    blocks: list
+
+    def first(self, keyword):
+        for command in self.commands:
+            if command[0] == keyword:
+                return command
+        return None
+
+    def children(self, name):
+        return [b for b in self.blocks if b.name == name]
+
+
+def _parse(path: Path) -> _Block:
+    """The htc file as a tree of blocks."""
+    root = _Block("(file)", 0, [], [])
+    stack = [root]
+    for number, text in enumerate(read_text_lines(path, HTCFileError, "HAWC2 htc file"), 1):
+        stripped = text.strip()
+        if not stripped or stripped.startswith(";"):
+            continue
+        command, separator, _ = stripped.partition(";")
+        where = f"{path}:{number} (in block {stack[-1].name!r})"
+        if not separator:
+            raise HTCFileError(f"{where}: a command must end with ';', got {stripped!r}")
+        tokens = command.split()
+        if not tokens:
+            continue
+        keyword = tokens[0].lower()
+        if keyword == "begin":
+            if len(tokens) < 2:
+                raise HTCFileError(f"{where}: 'begin' without a block name")
+            block = _Block(tokens[1].lower(), number, [], [])
+            stack[-1].blocks.append(block)
+            stack.append(block)
+        elif keyword == "end":
+            name = tokens[1].lower() if len(tokens) > 1 else ""
+            if len(stack) == 1:
+                raise HTCFileError(f"{path}:{number}: 'end {name}' without an open block")
+            if name != stack[-1].name:
+                raise HTCFileError(f"{path}:{number}: 'end {name}' closes block "
+                                   f"{stack[-1].name!r} opened at line {stack[-1].line}")
+            stack.pop()
+        elif keyword == "exit":
+            break
+        else:
+            stack[-1].commands.append((keyword, tuple(tokens[1:]), number))
+    if len(stack) > 1:
+        raise HTCFileError(f"{path}: block {stack[-1].name!r} opened at line {stack[-1].line} "
+                           "is never closed ('end ...;' missing)")
+    return root
+
+
+def _walk(block: _Block):
+    yield block
+    for child in block.blocks:
+        yield from _walk(child)
+
+
+def _numbers(path, command, count, what, block_name):
+    keyword, values, line = command
+    where = f"{path}:{line} (block {block_name!r})"
+    if len(values) < count:
+        raise HTCFileError(f"{where}: {keyword} needs {count} values ({what}), got "
+                           f"{' '.join(values)!r}")
+    out = []
+    for token in values[:count]:
+        try:
+            value = float(token)
+        except ValueError:
+            raise HTCFileError(f"{where}: {keyword} values ({what}) must be numbers, got "
+                               f"{token!r}") from None
+        if not math.isfinite(value):
+            raise HTCFileError(f"{where}: {keyword} values must be finite, got {token!r}")
+        out.append(value)
+    return out
+
+
+def _main_bodies(root: _Block) -> dict:
+    bodies = {}
+    for block in _walk(root):
+        if block.name == "main_body":
+            name = block.first("name")
+            if name and name[1]:
+                bodies[name[1][0]] = block
+    return bodies
+
+
+def _resolve(bodies: dict, name: str, path: Path) -> _Block:
+    seen = []
+    while True:
+        if name not in bodies:
+            raise HTCFileError(f"{path}: no main_body named {name!r} (bodies: "
+                               f"{', '.join(bodies) or 'none'})")
+        block = bodies[name]
+        copy = block.first("copy_main_body")
+        if copy is None:
+            return block
+        seen.append(name)
+        name = copy[1][0] if copy[1] else ""
+        if name in seen:
+            raise HTCFileError(f"{path}:{copy[2]}: copy_main_body loops through {seen}")
+
+
+def _c2_def(path: Path, body: _Block, body_name: str) -> np.ndarray:
+    """(n, 4): x, y, z, twist of the body's c2_def, checked."""
+    blocks = body.children("c2_def")
+    label = f"c2_def of main_body {body_name}"
+    if not blocks:
+        raise HTCFileError(f"{path}:{body.line}: main_body {body_name} has no c2_def block")
+    block = blocks[0]
+    count = block.first("nsec")
+    if count is None:
+        raise HTCFileError(f"{path}:{block.line} ({label}): no 'nsec n;' line")
+    n = _numbers(path, count, 1, "number of sections", label)[0]
+    if n != int(n) or n < 2:
+        raise HTCFileError(f"{path}:{count[2]} ({label}): nsec must be an integer >= 2, got "
+                           f"{count[1][0]!r}")
+    rows = []
+    for command in block.commands:
+        if command[0] != "sec":
+            continue
+        values = _numbers(path, command, 5, "number, x, y, z, twist", label)
+        if values[0] != len(rows) + 1:
+            raise HTCFileError(f"{path}:{command[2]} ({label}): section number "
+                               f"{command[1][0]} out of order, expected {len(rows) + 1}")
+        if rows and values[3] <= rows[-1][2]:
+            raise HTCFileError(f"{path}:{command[2]} ({label}): z must increase along the body, "
+                               f"got {values[3]!r} after {rows[-1][2]!r}")
+        rows.append(values[1:])
+    if len(rows) != int(n):
+        raise HTCFileError(f"{path}:{block.line} ({label}): nsec {int(n)} announces {int(n)} "
+                           f"sections, the block has {len(rows)}")
+    return np.array(rows)
+
+
+def _orientation(path: Path, root: _Block, blade: str):
+    """(hub body name or None, cone [deg] or None, blade-block rotations not read as cone)."""
+    relatives = [b for block in _walk(root) if block.name == "orientation"
+                 for b in block.children("relative")]
+
+    def body_of(block, key):
+        command = block.first(key)
+        return command[1][0] if command and command[1] else None
+
+    def rotations(block):
+        return [(_numbers(path, c, 3, "rotations about x, y, z [deg]", "relative"), c[2])
+                for c in block.commands if c[0] == "body2_eulerang"]
+
+    to_blade = [b for b in relatives if body_of(b, "body2") == blade]
+    if not to_blade:
+        return None, None, []
+    hub = body_of(to_blade[0], "body1")
+    to_hub = [b for b in relatives if body_of(b, "body2") == hub]
+    cone, ignored = 0.0, []
+    if to_hub:
+        for (x, y, z), _ in reversed(rotations(to_hub[0])):
+            if y or z:
+                break
+            cone += x
+    for (x, y, z), line in rotations(to_blade[0]):
+        if y or z:
+            ignored.append(f"line {line}: {x:g} {y:g} {z:g}")
+        else:
+            cone += x
+    return hub, (cone if to_hub else None), ignored
+
+
+def _arc_length(c2: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Arc length of the c2 curve from its first section to each z, on Akima splines of x(z) and
+    y(z) (CASEToolBox's interpolation of c2_def), by 8-point Gauss-Legendre per section span."""
+    fx = Akima1DInterpolator(c2[:, 2], c2[:, 0]).derivative()
+    fy = Akima1DInterpolator(c2[:, 2], c2[:, 1]).derivative()
+    points, weights = np.polynomial.legendre.leggauss(8)
+
+    def length(a, b):
+        t = 0.5 * (b - a) * points + 0.5 * (a + b)
+        return 0.5 * (b - a) * float(weights @ np.sqrt(1.0 + fx(t) ** 2 + fy(t) ** 2))
+
+    knots = c2[:, 2]
+    out = np.empty(z.size)
+    for i, value in enumerate(z):
+        total, start = 0.0, knots[0]
+        for knot in knots[1:]:
+            end = min(knot, value)
+            if end > start:
+                total += length(start, end)
+            start = knot
+            if knot >= value:
+                break
+        out[i] = total
+    return out
+
+
+@dataclass(frozen=True)
+class HAWC2Axis:
+    """A HAWC2 body's axis and structural input, read from an htc file.
+
+    ``sections`` (n, 4): c2_def's x, y, z [m], twist [deg] as written (HAWC2 body coordinates);
+    ``positions`` (n, 3): the half-chord points in symblade's blade frame, (z, x, y) of HAWC2
+    (span, lag toward the leading edge, flap downwind) from the body's first node; ``arc_length``
+    (n,): distance along the axis [m]; ``twist_deg`` (n,): HAWC2's twist, a symblade pitch.
+    ``hub_radius`` [m] and ``cone_deg`` (HAWC2's sign: positive moves the tip upwind) or None
+    where the file has no orientation; ``st_file``: the st file found (None if not found),
+    ``st_filename`` as written, ``st_set`` (main set, sub-set), ``fpm`` (fully populated 6x6
+    st file).
+    """
+
+    htc_path: Path
+    body: str
+    sections: np.ndarray
+    positions: np.ndarray
+    arc_length: np.ndarray
+    twist_deg: np.ndarray
+    hub_radius: float | None
+    cone_deg: float | None
+    st_file: Path | None
+    st_filename: str
+    st_set: tuple
+    fpm: bool
+
+    @property
+    def length(self) -> float:
+        """The axis' arc length [m]."""
+        return float(self.arc_length[-1])
+
+    @property
+    def prebend(self) -> float:
+        """Flapwise offset of the tip's half-chord point [m] (symblade z, HAWC2 y)."""
+        return float(self.positions[-1, 2] - self.positions[0, 2])
+
+    @property
+    def sweep(self) -> float:
+        """Chordwise (lag) offset of the tip's half-chord point [m] (symblade y, HAWC2 x)."""
+        return float(self.positions[-1, 1] - self.positions[0, 1])
+
+    def curvature_offsets(self) -> np.ndarray:
+        """(n, 2): lag and flap distance [m] of each section from the straight line through the
+        first and last sections."""
+        start, end = self.positions[0], self.positions[-1]
+        direction = (end - start) / np.linalg.norm(end - start)
+        relative = self.positions - start
+        normal = relative - np.outer(relative @ direction, direction)
+        return normal[:, 1:]
+
+    def blade(self, st_file=None) -> Blade:
+        """The straight symblade Blade of this axis: the st file's set read by
+        symblade.read_hawc2_st, each station's pitch plus the c2_def twist at its z (linear
+        between sections), its span position the axis' arc length there; hub radius and cone
+        (as precone_deg = -cone_deg) from the htc where given.
+
+        The straight solver ignores the axis' curvature (pre-bend, sweep): a SymbladeWarning
+        says by how much the axis is curved."""
+        path = Path(st_file) if st_file is not None else self.st_file
+        if path is None:
+            raise HTCFileError(f"{self.htc_path}: the st file {self.st_filename!r} of main_body "
+                               f"{self.body} was not found beside the htc file or its parent "
+                               "folder: give st_file=")
+        if self.fpm:
+            raise HTCFileError(f"{self.htc_path}: main_body {self.body} uses a fully populated "
+                               "(fpm 1) st file, which symblade.read_hawc2_st does not read")
+        straight = read_hawc2_st(path, main_set=self.st_set[0], sub_set=self.st_set[1])
+        table = straight.section
+        z_axis = self.sections[:, 2] - self.sections[0, 2]
+        radii = np.asarray(table.stations)
+        if radii[-1] > z_axis[-1] * (1 + 1e-4):  # beyond the printed digits of both files
+            raise HTCFileError(f"{path}: the st set #{self.st_set[0]} ${self.st_set[1]} reaches "
+                               f"r = {radii[-1]:g} m, beyond the c2_def of {self.body} in "
+                               f"{self.htc_path} (z up to {z_axis[-1]:g} m)")
+        radii = np.minimum(radii, z_axis[-1])
+        twist = np.interp(radii, z_axis, self.twist_deg)
+        span = _arc_length(self.sections, radii + self.sections[0, 2])
+        span = span - span[0]
+        sections = tuple(dataclasses.replace(s, pitch_deg=s.pitch_deg + t)
+                         for s, t in zip(table.sections, twist))
+        offsets = np.abs(self.curvature_offsets()).max(axis=0)
+        if max(offsets) > 1e-9 * self.length:
+            warnings.warn(
+                f"{self.htc_path}: the c2_def axis of {self.body} is curved (tip pre-bend "
+                f"{self.prebend:+.3f} m flapwise, sweep {self.sweep:+.3f} m chordwise; up to "
+                f"{offsets[1]:.3f} m flapwise and {offsets[0]:.3f} m chordwise off the straight "
+                "line through root and tip): the straight-axis blade ignores this curvature "
+                f"(span along the axis' arc length, {span[-1]:.3f} m)", SymbladeWarning,
+                stacklevel=2)
+        return Blade(length=float(span[-1]),
+                     section=SectionTable(tuple(float(s) for s in span), sections),
+                     hub_radius=self.hub_radius or 0.0,
+                     precone_deg=-(self.cone_deg or 0.0))
+
+
+def _st_candidates(htc: Path, filename: str) -> list:
+    name = Path(filename)
+    return [htc.parent / name, htc.parent.parent / name, htc.parent / name.name]
+
+
+def read_hawc2_htc(htc_path, body: str = "blade1", st_file=None) -> HAWC2Axis:
+    """The axis of main_body ``body`` of a HAWC2 htc file (see the module's conventions), its st
+    file and set, the hub radius and the cone.  ``st_file`` overrides the st file's path (HAWC2
+    resolves it from its working directory, here tried beside the htc file, in its parent
+    folder, and by its bare name beside the htc file)."""
+    path = Path(htc_path)
+    root = _parse(path)
+    bodies = _main_bodies(root)
+    block = _resolve(bodies, body, path)
+    c2 = _c2_def(path, block, body)
+    inputs = block.children("timoschenko_input")
+    label = f"timoschenko_input of main_body {body}"
+    if not inputs:
+        raise HTCFileError(f"{path}:{block.line}: main_body {body} has no timoschenko_input")
+    filename = inputs[0].first("filename")
+    if filename is None or not filename[1]:
+        raise HTCFileError(f"{path}:{inputs[0].line} ({label}): no 'filename ...;' line")
+    st_set = inputs[0].first("set")
+    if st_set is None:
+        raise HTCFileError(f"{path}:{inputs[0].line} ({label}): no 'set main sub;' line")
+    numbers = _numbers(path, st_set, 2, "main set, sub-set", label)
+    if any(n != int(n) or n < 1 for n in numbers):
+        raise HTCFileError(f"{path}:{st_set[2]} ({label}): set numbers must be positive "
+                           f"integers, got {' '.join(st_set[1])!r}")
+    fpm = inputs[0].first("fpm")
+    fpm = bool(fpm and _numbers(path, fpm, 1, "0 or 1", label)[0])
+    if st_file is not None:
+        st_path = Path(st_file)
+    else:
+        st_path = next((p for p in _st_candidates(path, filename[1][0]) if p.is_file()), None)
+    hub, cone, ignored = _orientation(path, root, body)
+    hub_radius = None
+    if hub is not None:
+        hub_c2 = _c2_def(path, _resolve(bodies, hub, path), hub)
+        hub_radius = float(np.linalg.norm(hub_c2[-1, :3] - hub_c2[0, :3]))
+    if ignored:
+        warnings.warn(f"{path}: rotations of {body} relative to its hub not read as cone: "
+                      f"{'; '.join(ignored)}", SymbladeWarning, stacklevel=2)
+    origin = c2[0, :3]
+    positions = np.column_stack([c2[:, 2] - origin[2], c2[:, 0] - origin[0],
+                                 c2[:, 1] - origin[1]])
+    return HAWC2Axis(htc_path=path, body=body, sections=c2, positions=positions,
+                     arc_length=_arc_length(c2, c2[:, 2]), twist_deg=c2[:, 3].copy(),
+                     hub_radius=hub_radius, cone_deg=cone, st_file=st_path,
+                     st_filename=filename[1][0], st_set=(int(numbers[0]), int(numbers[1])),
+                     fpm=fpm)
