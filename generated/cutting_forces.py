@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "7aa1c3912923216e"
+THEORY_SOURCE_HASH = "d76a28cb90a49578"
 BODY_HASH = "5168a76a5ff18fcf"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')

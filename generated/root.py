@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "7aa1c3912923216e"
+THEORY_SOURCE_HASH = "d76a28cb90a49578"
 BODY_HASH = "9944999a67ebc243"
 # ---- generated body ----
 MATRIX_NAMES = ('Ks',)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "7aa1c3912923216e"
+THEORY_SOURCE_HASH = "d76a28cb90a49578"
 BODY_HASH = "c02928558f762b24"
 # ---- generated body ----
 @njit(cache=True)

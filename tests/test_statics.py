@@ -198,7 +198,8 @@ def test_small_loads_on_a_span_varying_blade_reproduce_the_linear_element():
 def test_large_loads_step_and_impossible_loads_raise_the_clear_error():
     """P L^2 / EI = 10 does not converge in one Newton solve from the straight blade: the step
     is halved, then lengthened again, and the equilibrium is the elastica's.  A tip moment that
-    would turn the tip by 1.9 * 180 deg is past the rotation parameters' range (180 deg)."""
+    would turn the tip by 1.9 * 180 deg is past the rotation parameters' range (180 deg): the
+    error says how far the load got."""
     x, z = elastica_tip(10.0)
     result = symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, 10 * EI / LENGTH**2))
     assert not all(result.converged_steps) and result.converged_steps[-1]
@@ -210,6 +211,37 @@ def test_large_loads_step_and_impossible_loads_raise_the_clear_error():
     assert isinstance(caught.value, symblade.NotConverged)
     assert 0.4 < caught.value.load_factor < 0.53  # 0.526 of the moment turns the tip by 180 deg
     assert caught.value.history and not caught.value.history[-1].converged
+
+
+def test_near_180_deg_the_mesh_must_resolve_the_rotations():
+    """M L / EI = 0.95 pi turns the tip by 171 deg: resolved by 64 elements (arc within 1e-5 L);
+    0.98 pi (176 deg) is refused with the reason rather than answered by one of the spurious
+    equilibria the Gibbs parameters admit there (tip errors of 1e-2 L)."""
+    curvature = 0.95 * math.pi / LENGTH
+    result = symblade.static_equilibrium(BEAM, n_elements=64,
+                                         tip_moment=(0, -curvature * EI, 0))
+    rho = 1 / curvature
+    exact = [rho * math.sin(curvature * LENGTH), 0.0, rho * (1 - math.cos(curvature * LENGTH))]
+    assert np.linalg.norm(result.tip_position - exact) < 1e-5 * LENGTH  # measured 6e-6
+    with pytest.raises(symblade.StaticsNotConverged, match="does not resolve the rotations"):
+        symblade.static_equilibrium(BEAM, n_elements=64,
+                                    tip_moment=(0, -0.98 * math.pi / LENGTH * EI, 0))
+
+
+def test_a_stiff_axis_converges_in_one_load_step():
+    """EA L^2 / EI = 1e4 with the shear penalty GA = 1e8 EI / L^2: plain Newton diverges from
+    the straight blade (spurious resultants GA O(theta^3) of the first iterate in the tangent)
+    and needed 131 load steps, 1498 iterations, for the quarter circle; the mixed integration
+    point iteration takes one step."""
+    section = symblade.Section(mass_per_length=1.0, EA=1e4 * EI / LENGTH**2, EI_flap=EI,
+                               EI_lag=EI, GJ=2.0, mass_inertia_flap=0.0, mass_inertia_lag=0.0)
+    blade = symblade.Blade(length=LENGTH, section=section)
+    result = symblade.static_equilibrium(blade, n_elements=64,
+                                         tip_moment=(0, -math.pi / 2 * EI / LENGTH, 0))
+    rho = 2 * LENGTH / math.pi
+    assert result.load_factors == (1.0,) and result.iterations <= 8  # measured 6
+    # the extensible arc: the bending moment leaves the axis unstretched
+    assert np.linalg.norm(result.tip_position - [rho, 0.0, rho]) < 1e-8 * LENGTH
 
 
 def _offset_section(pitch_deg):

@@ -69,12 +69,7 @@ class StaticEquilibrium:
 
     def rotation_matrices(self) -> np.ndarray:
         """(n_nodes, 3, 3): R of every node (blade-frame components), from the Gibbs parameters."""
-        c = self.gibbs
-        k = np.zeros((c.shape[0], 3, 3))
-        k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -c[:, 2], c[:, 1], -c[:, 0]
-        k = k - np.transpose(k, (0, 2, 1))
-        factor = 4.0 / (4.0 + np.einsum("ij,ij->i", c, c))
-        return np.eye(3) + factor[:, None, None] * (k + 0.5 * k @ k)
+        return fem_statics.rotation_matrices(self.gibbs)
 
 
 def _vector(name: str, value) -> np.ndarray:

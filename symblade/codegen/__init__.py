@@ -397,6 +397,54 @@ def statics_module_source(source_hash: str) -> str:
               "        for q in range(GAUSS_WEIGHTS.size):",
               "            _element_fields(nodes, e, q, lengths[e], fields)",
               "            point_resultants(fields, parameters[e, q], out[e, q])"]
+    strains, strain_jacobian, curvature = statics.strain_derivatives()
+    weights_names = [str(s) for s in statics.strain_weights]
+    check_symbols([*strains, *strain_jacobian], allowed, "statics strains")
+    check_symbols(curvature.values(), (*allowed, *statics.strain_weights), "strain curvature")
+    lines += ["\n\n@njit(cache=True)",
+              "def point_strains(fields, parameters, strains, jacobian):",
+              '    """strains[:] = e (section frame), jacobian[:, :] = de/dFIELDS (6, 12)."""']
+    lines += _unpack(fields, "fields") + _unpack(station, "parameters")
+    lines += ["    jacobian[:, :] = 0.0"]
+    lines += _scoped_assignments(
+        [("e_", [(f"strains[{i}]", v) for i, v in enumerate(strains)]
+          + [(f"jacobian[{i}, {j}]", strain_jacobian[i, j]) for i in range(6)
+             for j in range(n_fields)])], printer)
+    lines += ["\n\n@njit(cache=True)",
+              "def point_strain_curvature(fields, parameters, weights, out):",
+              '    """out (12, 12) = sum_i weights[i] d2 e_i / dFIELDS^2."""']
+    lines += _unpack(fields, "fields") + _unpack(station, "parameters")
+    lines += _unpack(weights_names, "weights") + ["    out[:, :] = 0.0"]
+    lines += _scoped_assignments([("h_", [(f"out[{i}, {j}]", h)
+                                          for (i, j), h in curvature.items()])], printer)
+    lines += [f"    for i in range({n_fields}):", "        for j in range(i):",
+              "            out[i, j] = out[j, i]",
+              "\n\n@njit(cache=True)",
+              "def element_strains(nodes, lengths, parameters, strains, jacobians):",
+              '    """strains[e, q] (6) and jacobians[e, q] (6, 18): e and de/d(element values) at',
+              '    Gauss point q of element e."""',
+              f"    fields = np.empty({n_fields})",
+              f"    b = np.empty(({n_fields}, 18))",
+              f"    j = np.empty((6, {n_fields}))",
+              "    for e in range(lengths.size):",
+              "        for q in range(GAUSS_WEIGHTS.size):",
+              "            _element_fields(nodes, e, q, lengths[e], fields)",
+              "            _field_matrix(q, lengths[e], b)",
+              "            point_strains(fields, parameters[e, q], strains[e, q], j)",
+              "            jacobians[e, q] = j @ b",
+              "\n\n@njit(cache=True)",
+              "def element_strain_curvature(nodes, lengths, parameters, weights, out):",
+              '    """out[e] (18, 18) = sum_q w_q L B^T (sum_i weights[e, q, i] d2 e_i) B."""',
+              f"    fields = np.empty({n_fields})",
+              f"    b = np.empty(({n_fields}, 18))",
+              f"    h = np.empty(({n_fields}, {n_fields}))",
+              "    for e in range(lengths.size):",
+              "        out[e, :, :] = 0.0",
+              "        for q in range(GAUSS_WEIGHTS.size):",
+              "            _element_fields(nodes, e, q, lengths[e], fields)",
+              "            _field_matrix(q, lengths[e], b)",
+              "            point_strain_curvature(fields, parameters[e, q], weights[e, q], h)",
+              "            out[e] += (GAUSS_WEIGHTS[q] * lengths[e]) * (b.T @ h @ b)"]
     load, jacobian = statics.dead_moment_load()
     moment_arguments = (*statics.gibbs, *statics.tip_moment)
     check_symbols([*load, *jacobian], moment_arguments, "dead moment load")
@@ -408,6 +456,27 @@ def statics_module_source(source_hash: str) -> str:
         [("m_", [(f"load[{i}]", v) for i, v in enumerate(load)]
           + [(f"jacobian[{i}, {j}]", jacobian[i, j]) for i in range(3) for j in range(3)])],
         printer)
+    to_moment = statics.moment_of_generalised_force()
+    check_symbols(to_moment, statics.gibbs, "moment of a generalised force")
+    lines += ["\n\n@njit(cache=True)",
+              "def nodal_moments(gibbs, forces, out):",
+              '    """out[k] = T(c_k)^-T forces[k]: the moments (blade frame) of generalised forces on the',
+              '    rotation parameters gibbs[k] (rows: nodes)."""',
+              "    for k in range(gibbs.shape[0]):",
+              "        c_x = gibbs[k, 0]", "        c_y = gibbs[k, 1]", "        c_z = gibbs[k, 2]"]
+    lines += _scoped_assignments(
+        [("t_", [(f"out[k, {i}]", sum((to_moment[i, j] * sp.Symbol(f"forces[k, {j}]")
+                                       for j in range(3)), sp.S.Zero)) for i in range(3)])],
+        printer, indent="        ")
+    rotation = statics.gibbs_rotation()
+    lines += ["\n\n@njit(cache=True)",
+              "def rotation_matrices(gibbs, out):",
+              '    """out[k] (3, 3) = R(c_k) of the rotation parameters gibbs[k] (rows: nodes)."""',
+              "    for k in range(gibbs.shape[0]):",
+              "        c_x = gibbs[k, 0]", "        c_y = gibbs[k, 1]", "        c_z = gibbs[k, 2]"]
+    lines += _scoped_assignments([("q_", [(f"out[k, {i}, {j}]", rotation[i, j])
+                                          for i in range(3) for j in range(3)])],
+                                 printer, indent="        ")
     stiffness = statics.classic_section_stiffness()
     check_symbols(stiffness, statics.CLASSIC_PARAMETERS, "classic section stiffness")
     lines += ["\n\n@njit(cache=True)",

@@ -34,8 +34,10 @@ ELEMENT_VALUES = 18
 MAX_ITERATIONS = 20
 # a residual this many times the load's: Newton has left its basin, the step is halved
 DIVERGENCE = 1e12
-# Newton stops when the residual is below RESIDUAL_TOLERANCE of the load's (the residual of the
-# undeformed blade under the full load), or when the last increment moved no position by more
+# the largest rotation-resolution indicator of an element (unresolved_elements)
+RESOLUTION = 0.1
+# Newton stops when the residual, as forces and moments (physical_residual), is below
+# RESIDUAL_TOLERANCE of the load's (the residual of the undeformed blade under the full load), or when the last increment moved no position by more
 # than INCREMENT_TOLERANCE of the blade length and no rotation parameter by more and the
 # residual stopped falling: it is then at round-off (for stiff sections under small loads,
 # EA eps can exceed the relative residual tolerance).
@@ -95,6 +97,7 @@ class StaticModel:
     lengths: np.ndarray  # (n_elements,) [m]
     gauss_span: np.ndarray  # (n_elements, 2) [m]
     table: np.ndarray
+    stiffness: np.ndarray  # (n_elements, 2, 6, 6): C at the Gauss points
 
     @property
     def n_nodes(self) -> int:
@@ -129,6 +132,7 @@ def build_model(blade: Blade, n_elements: int) -> StaticModel:
     columns = statics.STATION_PARAMETERS
     table = np.zeros((n_elements, statics.GAUSS_POINTS.size, len(columns)))
     index = {name: k for k, name in enumerate(columns)}
+    stiffnesses = np.empty((n_elements, statics.GAUSS_POINTS.size, 6, 6))
     cache = {}
     for e in range(n_elements):
         for q in range(statics.GAUSS_POINTS.size):
@@ -139,6 +143,7 @@ def build_model(blade: Blade, n_elements: int) -> StaticModel:
             if key is None or key not in cache:
                 cache[key] = section_stiffness(section, length)
             stiffness = cache[key]
+            stiffnesses[e, q] = stiffness
             for i in range(6):
                 for j in range(i, 6):
                     row[index[f"C_{i + 1}{j + 1}"]] = stiffness[i, j]
@@ -149,7 +154,7 @@ def build_model(blade: Blade, n_elements: int) -> StaticModel:
             row[index["eta_M"]], row[index["zeta_M"]] = section.center_of_gravity
             row[index["mass_inertia_flap"]] = section.mass_inertia_flap
             row[index["mass_inertia_lag"]] = section.mass_inertia_lag
-    return StaticModel(blade, n_elements, span, lengths, gauss_span, table)
+    return StaticModel(blade, n_elements, span, lengths, gauss_span, table, stiffnesses)
 
 
 @njit(cache=True)
@@ -249,38 +254,89 @@ class NewtonStep:
     reason: str = ""
 
 
+def _element_values(model: StaticModel, free: np.ndarray) -> np.ndarray:
+    """(n_elements, 18): the values of each element's three nodes from the free values (the
+    clamped root's are zero)."""
+    full = np.zeros((model.n_nodes, 6))
+    full[1:] = free.reshape(-1, 6)
+    index = 2 * np.arange(model.n_elements)[:, None] + np.arange(3)[None, :]
+    return full[index].reshape(model.n_elements, ELEMENT_VALUES)
+
+
+def physical_residual(nodes: np.ndarray, residual: np.ndarray) -> np.ndarray:
+    """The residual as forces [N] and moments [N m] per free node (n_nodes - 1, 6): the
+    generalised forces on the rotation parameters turned into moments, T(c)^-T r."""
+    per_node = residual.reshape(-1, 6)
+    out = per_node.copy()
+    _statics().nodal_moments(np.ascontiguousarray(nodes[1:, 3:]),
+                             np.ascontiguousarray(per_node[:, 3:]), out[:, 3:])
+    return out
+
+
 def _newton(model, nodes, loads, factor, scale):
-    """Newton's method at one load factor from ``nodes``: (nodes, NewtonStep)."""
+    """Newton's method at one load factor from ``nodes``: (nodes, NewtonStep).
+
+    Mixed integration point iteration (Magisano, Leonetti and Garcea 2017): the section
+    resultants at the Gauss points are carried from one iteration to the next, updated with the
+    linearised strains ``sigma = C (e + J delta)``, and the tangent's geometric part takes them in
+    place of ``C e`` of the new iterate.  For stiff constraints (the shear penalty, EA >> EI/L^2)
+    this keeps the spurious resultants of a large step (C times an O(theta^2) strain error) out
+    of the tangent; the right-hand side is the residual itself, so the equilibrium found is the
+    same, and the iteration stays quadratic."""
+    statics = _statics()
     table = model.loaded_table(loads, factor)
     length = model.blade.length
     step = NewtonStep(factor, [], [], False)
+    n_free = 6 * (model.n_nodes - 1)
+    shape = (model.n_elements, statics.GAUSS_POINTS.size)
+    strains = np.empty(shape + (6,))
+    jacobians = np.empty(shape + (6, ELEMENT_VALUES))
+    resultants = None
     for _ in range(MAX_ITERATIONS + 1):
         state = linearise(model, nodes, table, loads, factor)
-        norm = float(np.linalg.norm(state.residual))
+        norm = float(np.linalg.norm(physical_residual(nodes, state.residual)))
         step.residual_norms.append(norm)
         if not math.isfinite(norm) or norm > DIVERGENCE * scale:
             step.reason = "Newton's method diverged"
             return nodes, step
-        if norm <= RESIDUAL_TOLERANCE * scale:
-            step.converged = True
-            return nodes, step
-        if step.increment_norms and step.increment_norms[-1] <= INCREMENT_TOLERANCE and \
-                norm > 0.1 * step.residual_norms[-2]:  # the residual stalls: round-off reached
+        if norm <= RESIDUAL_TOLERANCE * scale or (
+                step.increment_norms and step.increment_norms[-1] <= INCREMENT_TOLERANCE
+                and norm > 0.1 * step.residual_norms[-2]):  # the residual stalls at round-off
+            unresolved = unresolved_elements(model, nodes)
+            if unresolved.size:
+                step.reason = (f"the mesh does not resolve the rotations of elements "
+                               f"{', '.join(map(str, unresolved[:5]))} (near 180 deg the rotation "
+                               "parameters need finer elements)")
+                return nodes, step
             step.converged = True
             return nodes, step
         if len(step.increment_norms) == MAX_ITERATIONS:
             step.reason = f"no convergence in {MAX_ITERATIONS} iterations"
             return nodes, step
+        contiguous = np.ascontiguousarray(nodes)
+        statics.element_strains(contiguous, model.lengths, table, strains, jacobians)
+        if resultants is not None:  # the carried resultants in the geometric stiffness
+            weights = resultants - np.einsum("eqij,eqj->eqi", model.stiffness, strains)
+            correction = np.empty((model.n_elements, ELEMENT_VALUES, ELEMENT_VALUES))
+            statics.element_strain_curvature(contiguous, model.lengths, table,
+                                             np.ascontiguousarray(weights), correction)
+            band = np.empty_like(state.band)
+            _scatter(np.zeros((model.n_elements, ELEMENT_VALUES)), correction,
+                     np.empty(n_free), band, np.empty(6))
+            state.band += band
         try:
             increment = scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), state.band,
                                                   -state.residual, check_finite=False)
         except (np.linalg.LinAlgError, ValueError):
             step.reason = "the tangent is singular"
             return nodes, step
-        increment = increment.reshape(-1, 6)
         if not np.all(np.isfinite(increment)):
             step.reason = "the tangent is singular"
             return nodes, step
+        linearised = strains + np.einsum("eqia,ea->eqi", jacobians,
+                                         _element_values(model, increment))
+        resultants = np.einsum("eqij,eqj->eqi", model.stiffness, linearised)
+        increment = increment.reshape(-1, 6)
         size = max(float(np.abs(increment[:, :3]).max()) / length,
                    float(np.abs(increment[:, 3:]).max()))
         step.increment_norms.append(size)
@@ -289,6 +345,33 @@ def _newton(model, nodes, loads, factor, scale):
             step.reason = "a rotation reached 180 deg, the end of the rotation parameters' range"
             return nodes, step
     return nodes, step  # not reached
+
+
+def rotation_matrices(gibbs: np.ndarray) -> np.ndarray:
+    """(n, 3, 3): R of each row of rotation parameters (the kernel of symblade.theory.statics)."""
+    out = np.empty((gibbs.shape[0], 3, 3))
+    _statics().rotation_matrices(np.ascontiguousarray(gibbs, dtype=np.float64), out)
+    return out
+
+
+def unresolved_elements(model: StaticModel, nodes: np.ndarray) -> np.ndarray:
+    """Indices of the elements whose rotation the quadratic Gibbs parameters do not resolve.
+
+    c = 2 tan(angle / 2) steepens without bound toward 180 deg: the interpolation error of the
+    angle grows as (turn per element)^3 |c|^2 / 4 where |c| is large, and beyond some size the
+    equations have spurious solutions (sections wound between the Gauss points, unseen by the
+    reduced rule).  The indicator psi^3 |c|_max^2 / 4, psi the angle of R_a^T R_b between the
+    element's end nodes, must stay below RESOLUTION.  Calibrated on the cantilever under a tip
+    moment: accepted 4 elements at 90 deg (0.06), 16 at 144 deg (0.04, tip error 4e-6 L) and 64
+    at 171 deg (0.016, 6e-6 L); refused 16 at 162 deg (0.22, 2.4e-4 L) and the spurious
+    equilibria near 180 deg (1.6 and more, errors of 1e-2 L)."""
+    rotations = rotation_matrices(nodes[:, 3:])
+    relative = np.einsum("eji,ejk->eik", rotations[0:-1:2], rotations[2::2])
+    cosine = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+    turn = np.arccos(cosine)
+    size = np.linalg.norm(nodes[:, 3:], axis=1) ** 2
+    largest = np.maximum(np.maximum(size[0:-1:2], size[1::2]), size[2::2])
+    return np.flatnonzero(turn**3 * largest / 4.0 > RESOLUTION)
 
 
 def rotation_angles_deg(nodes: np.ndarray) -> np.ndarray:

@@ -220,6 +220,27 @@ def potential_derivatives():
     return density, gradient, hessian
 
 
+# weights of the strains' second derivatives (the mixed iteration's stress corrections)
+strain_weights = sp.Matrix(sp.symbols("s_1:7", real=True))
+
+
+@lru_cache(maxsize=None)
+def strain_derivatives():
+    """(e, de/dfields (6x12), sum_i s_i d2e_i/dfields^2 (12x12 upper triangle as a dict)).
+
+    For Newton's method with stresses at the Gauss points (the mixed integration point
+    iteration of Magisano, Leonetti and Garcea 2017): the potential's Hessian is
+    ``J^T C J + sum_i (C e)_i H_i + loads``; with resultants ``sigma`` carried at the points,
+    updated by the linearised strains ``sigma = C (e + J delta)``, the tangent takes
+    ``sigma`` in the geometric term, i.e. adds ``sum_i s_i H_i`` with ``s = sigma - C e``."""
+    e = section_strains()
+    jacobian = e.jacobian(FIELDS)
+    weighted = (strain_weights.T * e)[0, 0]
+    curvature = {(i, j): sp.diff(weighted, FIELDS[i], FIELDS[j])
+                 for i in range(len(FIELDS)) for j in range(i, len(FIELDS))}
+    return e, jacobian, curvature
+
+
 @lru_cache(maxsize=None)
 def stress_resultants() -> sp.Matrix:
     """(n, m) in the blade frame then (N, M) = C e in the section frame: 12 values.
@@ -229,6 +250,15 @@ def stress_resultants() -> sp.Matrix:
     material = section_stiffness * section_strains()
     frame = gibbs_rotation() * pitch_rotation_3d()
     return sp.Matrix([*(frame * material[:3, 0]), *(frame * material[3:, 0]), *material])
+
+
+@lru_cache(maxsize=None)
+def moment_of_generalised_force() -> sp.Matrix:
+    """T(c)^-T: the spatial moment whose virtual work M . delta theta equals a generalised force
+    r . delta c on the rotation parameters (r = T^T M).  Near 180 deg T shrinks as 4 / |c|^2, so a
+    residual in c is small there whatever the moment left unbalanced: Newton's convergence is
+    judged on the moments."""
+    return spatial_variation_matrix().T.inv().applyfunc(sp.factor)
 
 
 @lru_cache(maxsize=None)

@@ -101,3 +101,43 @@ def test_the_dead_moment_kernel_is_its_sympy_load():
     np.testing.assert_allclose(load, [float(e.xreplace(at)) for e in expression], rtol=1e-13)
     np.testing.assert_allclose(jacobian, np.array(derivative.xreplace(at), dtype=float),
                                rtol=1e-12)
+
+
+def test_the_strain_kernels_are_the_sympy_strains():
+    rng = np.random.default_rng(5)
+    row, values = _random_station(rng)
+    fields = rng.uniform(-0.8, 0.8, 12)
+    weights = rng.standard_normal(6)
+    module = kernels.statics_module()
+    strains, jacobian, curvature = np.empty(6), np.empty((6, 12)), np.empty((12, 12))
+    module.point_strains(fields, row, strains, jacobian)
+    module.point_strain_curvature(fields, row, weights, curvature)
+    e, sym_jacobian, sym_curvature = statics.strain_derivatives()
+    names = {s.name: s for s in e.free_symbols | sym_jacobian.free_symbols}
+    at = {names[n]: v for n, v in values.items() if n in names}
+    at.update(dict(zip(statics.FIELDS, fields)))
+    at.update(dict(zip(statics.strain_weights, weights)))
+    np.testing.assert_allclose(strains, [float(v.xreplace(at)) for v in e], rtol=1e-12,
+                               atol=1e-14)
+    np.testing.assert_allclose(jacobian, np.array(sym_jacobian.xreplace(at), dtype=float),
+                               rtol=1e-11, atol=1e-13)
+    for (i, j), h in sym_curvature.items():
+        assert curvature[i, j] == pytest.approx(float(h.xreplace(at)), rel=1e-10, abs=1e-12)
+        assert curvature[j, i] == curvature[i, j]
+
+
+def test_rotation_and_moment_kernels_are_their_sympy_matrices():
+    module = kernels.statics_module()
+    c = np.array([[0.3, -0.7, 0.4], [5.0, 1.0, -20.0]])
+    rotations, moments = np.empty((2, 3, 3)), np.empty((2, 3))
+    forces = np.array([[1.0, -2.0, 0.5], [0.2, 0.3, -0.4]])
+    module.rotation_matrices(c, rotations)
+    module.nodal_moments(c, forces, moments)
+    for k in range(2):
+        at = dict(zip(statics.gibbs, c[k]))
+        rotation = np.array(statics.gibbs_rotation().xreplace(at), dtype=float)
+        np.testing.assert_allclose(rotations[k], rotation, rtol=1e-13, atol=1e-15)
+        np.testing.assert_allclose(rotation @ rotation.T, np.eye(3), atol=1e-13)
+        variation = np.array(statics.spatial_variation_matrix().xreplace(at), dtype=float)
+        # the moment of a generalised force: T^T moment = force
+        np.testing.assert_allclose(variation.T @ moments[k], forces[k], rtol=1e-12)
