@@ -12,7 +12,7 @@ import importlib
 import sys
 
 from .errors import (InputError, InputFileError, NotConverged, NotPositiveDefinite,
-                     SymbladeError, SymbladeWarning, TheoryError)
+                     StaticsNotConverged, SymbladeError, SymbladeWarning, TheoryError)
 
 _PUBLIC = {
     "Blade": "fem.blade", "Section": "fem.blade", "MatrixSection": "fem.matrix_section", "SectionTable": "fem.blade",
@@ -27,11 +27,14 @@ _PUBLIC = {
     "elastodyn_coefficients": "analysis.elastodyn_shapes",
     "campbell_crossings": "analysis.campbell", "read_blade_file": "io.formats",
     "read_beamdyn": "io.beamdyn", "read_windio": "io.windio",
+    "static_equilibrium": "analysis.statics", "StaticEquilibrium": "analysis.statics",
+    "read_hawc2_htc": "io.hawc2_htc", "HAWC2Axis": "io.hawc2_htc",
 }
 _SUBMODULES = {"mbs": "mbs", "results": "io.results"}
 
 __all__ = [*_PUBLIC, *_SUBMODULES, "SymbladeError", "SymbladeWarning", "InputError",
-           "InputFileError", "NotPositiveDefinite", "NotConverged", "TheoryError", "__version__"]
+           "InputFileError", "NotPositiveDefinite", "NotConverged", "StaticsNotConverged",
+           "TheoryError", "__version__"]
 
 
 def __getattr__(name):
