@@ -81,6 +81,32 @@ def _positive_definite(name: str, matrix: np.ndarray) -> None:
                          f"{(STRAINS if name == 'stiffness' else MOTIONS)[worst]})")
 
 
+def centring(tension_center, shear_center) -> np.ndarray:
+    """S with e_c = S e: the strains of the pitch axis -> the centred strains (the axial strain
+    of the tension centre N, the shear strains of the shear centre S, the same curvatures),
+    ``Gamma_x(N) = Gamma_x + kappa_eta zeta_N - kappa_zeta eta_N``,
+    ``gamma_eta(S) = gamma_eta - zeta_S kappa_x``, ``gamma_zeta(S) = gamma_zeta + eta_S kappa_x``
+    (symblade.theory.classic).  A classic section's centred stiffness is
+    diag(EA, GA_lag, GA_flap, GJ, EI_flap, EI_lag)."""
+    (eta_n, zeta_n), (eta_s, zeta_s) = tension_center, shear_center
+    s = np.eye(6)
+    s[0, 4], s[0, 5] = zeta_n, -eta_n
+    s[1, 3], s[2, 3] = -zeta_s, eta_s
+    return s
+
+
+def centred_stiffness(stiffness, tension_center, shear_center) -> np.ndarray:
+    """The stiffness in the centred strains: S^-T C S^-1."""
+    inverse = np.linalg.inv(centring(tension_center, shear_center))
+    return inverse.T @ stiffness @ inverse
+
+
+def stiffness_at_pitch_axis(centred, tension_center, shear_center) -> np.ndarray:
+    """The inverse of centred_stiffness: C = S^T C_c S."""
+    s = centring(tension_center, shear_center)
+    return s.T @ centred @ s
+
+
 class MatrixSection:
     """A cross-section given by 6x6 ``stiffness`` and ``mass`` matrices per unit span at the
     pitch axis, in the unpitched section frame (order and signs in this module's docstring), and
@@ -184,14 +210,21 @@ class MatrixSection:
         return cls(stiffness, mass, pitch_deg)
 
     def interpolated(self, other: "MatrixSection", t: float) -> "MatrixSection":
-        """The section a fraction t of the way to ``other``: the stiffness entries, the mass
-        constants (mass, centre of gravity, second moments about it) and the pitch linear in t,
-        as the span interpolation of symblade.fem.sections (positive definite throughout)."""
+        """The section a fraction t of the way to ``other``, as the span interpolation of
+        symblade.fem.sections: the centred stiffness (``centred_stiffness``), the tension and
+        shear centres, the mass constants (mass, centre of gravity, second moments about it)
+        and the pitch linear in t."""
         def between(a, b):
             return (1 - t) * np.asarray(a) + t * np.asarray(b)
 
+        tension = tuple(between(self.tension_center, other.tension_center))
+        shear = tuple(between(self.shear_center, other.shear_center))
+        centred = between(centred_stiffness(self.stiffness, self.tension_center,
+                                            self.shear_center),
+                          centred_stiffness(other.stiffness, other.tension_center,
+                                            other.shear_center))
         return MatrixSection.from_constants(
-            between(self.stiffness, other.stiffness),
+            stiffness_at_pitch_axis(centred, tension, shear),
             float(between(self.mass_per_length, other.mass_per_length)),
             tuple(between(self.center_of_gravity, other.center_of_gravity)),
             float(between(self.mass_inertia_flap, other.mass_inertia_flap)),

@@ -7,11 +7,14 @@ symblade.theory.classic; a ``MatrixSection`` directly, its N and S being the ten
 centres of its stiffness.
 
 Span interpolation (``SectionTable``): a table of classic sections interpolates their fields
-linearly and maps them at each point; a table holding matrix sections interpolates the kernel
-constants linearly (the stiffness entries, the mass per length, the centre of gravity and the
-second moments about it, N, S and the pitch).  Both keep the stiffness positive definite between
-stations.  N and S only say where the degrees of freedom sit: any smooth choice gives the same
-converged physics, which is in the stiffness at the pitch axis.
+linearly and maps them at each point; a table holding matrix sections interpolates linearly the
+centred stiffness (the 6x6 in the axial strain of N and the shear strains of S,
+symblade.fem.matrix_section.centred_stiffness), N, S, the mass per length, the centre of gravity
+and the second moments about it and the pitch, and moves the stiffness back to the pitch axis at
+each point.  For a classic section the centred stiffness is diag(EA, GA, GA, GJ, EI, EI), so both
+interpolate alike; interpolating the stiffness at the pitch axis instead would mix GA (eta_S^2 +
+zeta_S^2), large, into the torsional stiffness between stations.  Both keep the stiffness
+positive definite.
 """
 from __future__ import annotations
 
@@ -21,7 +24,7 @@ import numpy as np
 
 from . import kernels
 from .blade import Section, SectionTable
-from .matrix_section import MatrixSection
+from .matrix_section import MatrixSection, centred_stiffness
 from ..errors import InputError
 
 PRETWIST = ("Ep2", "Ep2_eta", "Ep2_zeta", "Ep4")  # zero for a matrix section (their default)
@@ -119,15 +122,53 @@ def table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
     if all(isinstance(s, Section) for s in table.sections):
         rows = [classic_fields(s) for s in table.sections]
     else:
-        rows = [kernel_values(s) for s in table.sections]
+        rows = [_centred(kernel_values(s)) for s in table.sections]
     values = {name: np.array([row[name] for row in rows]) for name in rows[0]}
     values.update({name: np.full(stations.size, value)
                    for name, value in blade_values(precone_deg).items()})
     return stations, values
 
 
+def _stiffness_names():
+    return [[f"C{min(i, j) + 1}{max(i, j) + 1}" for j in range(6)] for i in range(6)]
+
+
+def _centred(values: dict) -> dict:
+    """Kernel values with the stiffness entries replaced by the centred ones (centred_*)."""
+    names = _stiffness_names()
+    stiffness = np.array([[values[n] for n in row] for row in names])
+    centred = centred_stiffness(stiffness, (values["eta_N"], values["zeta_N"]),
+                                (values["eta_S"], values["zeta_S"]))
+    out = {k: v for k, v in values.items() if not (k.startswith("C") and k[1:].isdigit())}
+    out.update({f"centred_{names[i][j]}": float(centred[i, j])
+                for i in range(6) for j in range(i, 6)})
+    return out
+
+
+def _at_pitch_axis(values: dict) -> dict:
+    """Interpolated centred values -> kernel values (the stiffness moved back to the pitch axis
+    at every point, vectorised over the points)."""
+    names = _stiffness_names()
+    centred = np.array([[np.asarray(values[f"centred_{n}"]) for n in row] for row in names])
+    shape = centred.shape[2:]
+    centred = centred.reshape(6, 6, -1)
+    s = np.zeros((6, 6, centred.shape[2]))
+    s[range(6), range(6)] = 1.0
+    eta_n, zeta_n, eta_s, zeta_s = (np.broadcast_to(np.asarray(values[k]), shape).ravel()
+                                    for k in ("eta_N", "zeta_N", "eta_S", "zeta_S"))
+    s[0, 4], s[0, 5], s[1, 3], s[2, 3] = zeta_n, -eta_n, -zeta_s, eta_s
+    stiffness = np.einsum("kip,klp,ljp->ijp", s, centred, s)  # S^T C_c S per point
+    out = {k: v for k, v in values.items() if not k.startswith("centred_")}
+    out.update({names[i][j]: stiffness[i, j].reshape(shape) for i in range(6)
+                for j in range(i, 6)})
+    return out
+
+
 def to_kernel(values: dict) -> dict:
-    """Interpolated table values -> kernel constants (classic ones mapped, others unchanged)."""
+    """Interpolated table values -> kernel constants (classic ones mapped, centred matrix
+    stiffnesses moved to the pitch axis)."""
+    if "centred_C11" in values:
+        return _at_pitch_axis(values)
     if "EA" not in values:
         return values
     mapped = kernel_values_of_classic(values)
