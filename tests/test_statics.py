@@ -122,6 +122,76 @@ def test_rotating_bar_stretches_as_the_closed_form_solution():
     assert -result.root_reaction[0] == pytest.approx(root_force, rel=1e-9)
 
 
+def test_a_small_load_on_the_rotating_blade_meets_the_linear_stiffness():
+    """The increment of a small tip load on the blade spinning at 6 Hz against K(Omega) q = f of
+    the linear element (Ks - Omega^2 Kf + Omega^2 Kg: centrifugal stiffening, spin softening,
+    the pitch's flap-lag coupling).  The nonlinear base state is the stretched blade (EA = 1e12:
+    stretch 7e-6 m), the linear one the undeformed; measured agreement 2e-6 of the response."""
+    section = symblade.Section(mass_per_length=28.0, EA=1e12, EI_flap=1.5e5, EI_lag=2.4e6,
+                               GJ=5e4, mass_inertia_flap=0.0, mass_inertia_lag=0.0,
+                               pitch_deg=15.0)
+    blade = symblade.Blade(length=8.0, section=section, hub_radius=0.5)
+    speed_hz, force, moment = 6.0, np.array([0.0, 1e-2, 1e-2]), np.array([1e-3, 0.0, 0.0])
+    base = symblade.static_equilibrium(blade, rotor_speed_hz=speed_hz, n_elements=32)
+    loaded = symblade.static_equilibrium(blade, rotor_speed_hz=speed_hz, n_elements=32,
+                                         tip_force=force, tip_moment=moment)
+    response = loaded.displacements[-1] - base.displacements[-1]
+    turn = loaded.rotations[-1] - base.rotations[-1]
+    matrices = assembly.assemble(blade, n_elements=32, order=3)
+    stiffness = matrices.stiffness(2 * math.pi * speed_hz).to_sparse().tocsc()
+    load = np.zeros(matrices.n_dofs)
+    tip = matrices.nodal_indices[-1]
+    to_b = np.array([[1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], [0, 0, 0, 1, 0, 0]], dtype=float)
+    to_theta = np.array([[0, 0, 0, 0, 0, 1], [0, 0, 0, 0, -1, 0], [0, 0, 1, 0, 0, 0]],
+                        dtype=float)
+    load[tip] = to_b.T @ force + to_theta.T @ moment
+    q = scipy.sparse.linalg.spsolve(stiffness, load)
+    at_rest = _linear_tip_response(blade, 32, force, moment)[0]
+    assert np.abs(to_b @ q[tip] - at_rest).max() > 0.3 * np.abs(at_rest).max()  # stiffened
+    np.testing.assert_allclose(response, to_b @ q[tip], rtol=0,
+                               atol=1e-5 * np.abs(response).max())
+    np.testing.assert_allclose(turn, to_theta @ q[tip], rtol=0, atol=1e-5 * np.abs(turn).max())
+
+
+def test_precone_tilts_the_centrifugal_force():
+    """A stiff blade coned by b toward the rotor axis (rotor axis (sin b, 0, cos b) in the blade
+    frame): the clamp carries -int m Omega^2 (R + s) P e1 ds, P e1 = (cos^2 b, 0, -sin b cos b),
+    to the blade's deflection (1e-8 of the span here)."""
+    section = symblade.Section(mass_per_length=30.0, EA=1e13, EI_flap=1e12, EI_lag=1e12,
+                               GJ=1e12, mass_inertia_flap=0.0, mass_inertia_lag=0.0)
+    cone, hub, length, speed_hz = math.radians(8.0), 1.5, 10.0, 2.0
+    blade = symblade.Blade(length=length, section=section, hub_radius=hub, precone_deg=8.0)
+    result = symblade.static_equilibrium(blade, rotor_speed_hz=speed_hz, n_elements=8)
+    total = 30.0 * (2 * math.pi * speed_hz) ** 2 * (hub * length + length**2 / 2)
+    expected = -total * np.array([math.cos(cone) ** 2, 0.0, -math.sin(cone) * math.cos(cone)])
+    np.testing.assert_allclose(result.root_reaction[:3], expected, rtol=1e-7)
+
+
+def test_the_paper_blade_with_offsets_at_6_hz_finds_its_deformed_equilibrium():
+    """Blade IV (M and N 0.45 m apart on a 0.2 m chord, 15 deg pitch) at 6 Hz: the centrifugal
+    force at M and the tension at N bend it by 1.7 m in lag; Newton needs load steps and ends at
+    the residual's round-off (the shear penalty's GA eps).  The clamp carries the centrifugal
+    force of the deformed mass, m Omega^2 P (R + x_M) integrated by Simpson's rule over the nodes
+    (measured 5e-11 of it at 64 elements)."""
+    blade = symblade.princeton_blade("IV")
+    speed = 2 * math.pi * 6.0
+    result = symblade.static_equilibrium(blade, rotor_speed_hz=6.0, n_elements=64)
+    assert len(result.load_factors) > 1 and result.converged_steps[-1]
+    assert result.displacements[-1, 1] < -1.5
+    section = blade.section
+    offset = _about_x(section.pitch_deg) @ [0.0, *section.center_of_gravity]
+    centres = result.node_positions + result.rotation_matrices() @ offset
+    weights = np.full(129, 2.0)
+    weights[1::2] = 4.0
+    weights[[0, -1]] = 1.0
+    weights *= (8.0 / 128) / 3
+    field = centres.copy()
+    field[:, 2] = 0.0  # the rotor plane: P drops z
+    force = section.mass_per_length * speed**2 * np.einsum("n,nk->k", weights, field)
+    np.testing.assert_allclose(result.root_reaction[:3], -force, rtol=0,
+                               atol=1e-9 * np.abs(force).max())
+
+
 def _linear_tip_response(blade, n_elements, force, moment):
     """Tip displacement of B and rotation from symblade's linear element: K q = f with the
     tip loads' generalised forces on (u_N, v_S, v', w_S, w', phi).

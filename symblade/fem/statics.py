@@ -37,11 +37,17 @@ DIVERGENCE = 1e12
 # the largest rotation-resolution indicator of an element (unresolved_elements)
 RESOLUTION = 0.1
 # Newton stops when the residual, as forces and moments (physical_residual), is below
-# RESIDUAL_TOLERANCE of the load's (the residual of the undeformed blade under the full load), or when the last increment moved no position by more
-# than INCREMENT_TOLERANCE of the blade length and no rotation parameter by more and the
-# residual stopped falling: it is then at round-off (for stiff sections under small loads,
-# EA eps can exceed the relative residual tolerance).
+# RESIDUAL_TOLERANCE of the load's (the residual of the undeformed blade under the full load), or
+# when it stopped falling (not halved by an iteration: quadratic convergence would have squared
+# it) and is either below ROUND_OFF_TOLERANCE of the load's or the last increment moved no
+# position by more than INCREMENT_TOLERANCE of the blade length and no rotation parameter by
+# more, or below the round-off estimate ROUND_OFF_FLOOR eps GA sin(theta_max) sqrt(n_values) / h:
+# with the shear penalty GA = 1e8 EI / L^2 the residual's noise is of that size, measured 0.2 N
+# (1.5e-6 of the load) on the paper's blade IV at 6 Hz (sections turned by up to 36 deg), where
+# the estimate is 1.1 N and the answer moves by 1e-7 m against a ten times softer penalty.
 RESIDUAL_TOLERANCE = 1e-10
+ROUND_OFF_TOLERANCE = 1e-6
+ROUND_OFF_FLOOR = 10.0
 INCREMENT_TOLERANCE = 1e-12
 MIN_LOAD_STEP = 1.0 / 1024  # load stepping halves the step down to this before giving up
 # |c| of a rotation by 179 deg: beyond it an iterate is taken as leaving the parametrisation's
@@ -292,16 +298,23 @@ def _newton(model, nodes, loads, factor, scale):
     strains = np.empty(shape + (6,))
     jacobians = np.empty(shape + (6, ELEMENT_VALUES))
     resultants = None
+    shear = float(np.abs(model.stiffness[..., 1:3, 1:3]).max())
     for _ in range(MAX_ITERATIONS + 1):
+        # the residual's round-off: the shear strains R^T x' - e1 of sections turned by theta
+        # carry eps sin(theta) of error, GA times it through the slopes 1/h, over n values
+        turned = math.sin(min(math.radians(float(rotation_angles_deg(nodes).max())), 0.5 * math.pi))
+        floor = ROUND_OFF_FLOOR * np.finfo(float).eps * shear * turned \
+            / float(model.lengths.min()) * math.sqrt(n_free)
         state = linearise(model, nodes, table, loads, factor)
         norm = float(np.linalg.norm(physical_residual(nodes, state.residual)))
         step.residual_norms.append(norm)
         if not math.isfinite(norm) or norm > DIVERGENCE * scale:
             step.reason = "Newton's method diverged"
             return nodes, step
-        if norm <= RESIDUAL_TOLERANCE * scale or (
-                step.increment_norms and step.increment_norms[-1] <= INCREMENT_TOLERANCE
-                and norm > 0.1 * step.residual_norms[-2]):  # the residual stalls at round-off
+        stalled = len(step.residual_norms) > 1 and norm > 0.5 * step.residual_norms[-2]
+        if norm <= RESIDUAL_TOLERANCE * scale or (stalled and (
+                norm <= max(ROUND_OFF_TOLERANCE * scale, floor)
+                or step.increment_norms[-1] <= INCREMENT_TOLERANCE)):
             unresolved = unresolved_elements(model, nodes)
             if unresolved.size:
                 step.reason = (f"the mesh does not resolve the rotations of elements "
@@ -390,16 +403,13 @@ def solve(model: StaticModel, loads: StaticLoads):
     if scale == 0.0:
         return nodes, history
     factor, size = 0.0, 1.0
-    previous = None  # the equilibrium before the last, for the secant predictor
     while factor < 1.0:
+        # each step starts from the last equilibrium (a secant predictor, linear in positions
+        # and rotation parameters, stretches stiff axes: it doubled the iterations on blade IV)
         target = min(1.0, factor + size)
-        start = nodes
-        if previous is not None:  # secant predictor along the load path
-            start = nodes + (target - factor) / (factor - previous[0]) * (nodes - previous[1])
-        trial, step = _newton(model, start, loads, target, scale)
+        trial, step = _newton(model, nodes, loads, target, scale)
         history.append(step)
         if step.converged:
-            previous = (factor, nodes)
             nodes, factor = trial, target
             if len(step.residual_norms) <= 8:  # an easy step: try a longer one next
                 size = min(1.0, 2.0 * size)
