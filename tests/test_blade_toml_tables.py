@@ -1,5 +1,6 @@
 """Span-varying sections in blade TOML files ([[section.stations]]): the documented syntax, exact
 round trips against the Python SectionTable, and errors that name file, key and value."""
+import dataclasses
 import re
 import warnings
 
@@ -152,13 +153,26 @@ NONE_DEFAULTS = [c["name"] for c in kernels.declarations().SECTION_CONSTANTS
                  if c["default"] is not None and all(v is None for v in c["default"])]
 
 
-@pytest.mark.parametrize("key", NONE_DEFAULTS)
-def test_a_constant_that_may_be_left_out_is_given_everywhere_or_nowhere(tmp_path, key):
-    path = _two_stations(tmp_path, root_extra=f"{key} = 1.0e6\n")
-    with pytest.raises(BladeFileError, match=rf"section.stations\[1\].{key} is missing but given "
-                                             rf"at section.stations\[0\]"):
+@pytest.mark.skipif(not NONE_DEFAULTS, reason="no constant declared with a None default")
+def test_constants_that_may_be_left_out_are_given_at_every_station_or_at_none(tmp_path):
+    given = "".join(f"{key} = 1.0e6\n" for key in NONE_DEFAULTS)
+    path = _two_stations(tmp_path, root_extra=given)
+    with pytest.raises(BladeFileError, match=rf"section.stations\[1\].{NONE_DEFAULTS[0]} is "
+                                             rf"missing but given at section.stations\[0\]"):
         read_blade(path)
-    assert getattr(read_blade(_two_stations(tmp_path)).section.sections[0], key) is None
+    everywhere = read_blade(_two_stations(tmp_path, given, given, name="everywhere.toml"))
+    assert all(getattr(section, key) == 1.0e6 for section in everywhere.section.sections
+               for key in NONE_DEFAULTS)
+    nowhere = read_blade(_two_stations(tmp_path, name="nowhere.toml"))
+    assert all(getattr(section, key) is None for section in nowhere.section.sections
+               for key in NONE_DEFAULTS)
+    assert read_blade(tmp_path / "nowhere.toml") == read_blade(
+        _write(tmp_path / "again.toml", to_toml(nowhere)))  # None is written as left out
+
+
+def _write(path, text):
+    path.write_text(text)
+    return path
 
 
 def test_the_readme_example_reads(tmp_path):
@@ -171,3 +185,11 @@ def test_the_readme_example_reads(tmp_path):
     path.write_text(block)
     table = read_blade(path).section
     assert table.stations == (0.0, 8.0) and table.sections[1].center_of_gravity == (0.2, 0.1)
+
+
+def test_a_matrix_section_is_not_written_as_a_blade_file():
+    classic = dataclasses.replace(symblade.princeton_blade("IV").section, GA_flap=1.0e8,
+                                  GA_lag=1.0e8)
+    section = classic.to_matrix_section()
+    with pytest.raises(symblade.InputError, match="blade_toml: Blade.section is a MatrixSection"):
+        to_toml(symblade.Blade(8.0, section))

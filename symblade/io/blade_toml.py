@@ -283,7 +283,15 @@ def _section_lines(section: Section) -> list:
 
 
 def blade_toml(blade: Blade) -> str:
-    """The blade as a blade file (TOML): ``read_blade`` of the text gives the same blade."""
+    """The blade as a blade file (TOML): ``read_blade`` of the text gives the same blade.  Blade
+    files hold classic sections (symblade.Section); a section given by its 6x6 matrices
+    (symblade.MatrixSection) has no keys here and is refused."""
+    sections = (blade.section,) if blade.uniform else blade.section.sections
+    for k, section in enumerate(sections):
+        if not isinstance(section, Section):
+            where = "Blade.section" if blade.uniform else f"Blade.section.sections[{k}]"
+            raise InputError(f"blade_toml: {where} is a {type(section).__name__}; blade files "
+                             "hold classic sections (symblade.Section) only")
     lines = ["[blade]", f"length = {_toml_value(blade.length)}",
              f"hub_radius = {_toml_value(blade.hub_radius)}",
              f"precone_deg = {_toml_value(blade.precone_deg)}", ""]
