@@ -77,8 +77,9 @@ def test_hawc2_blade_frequencies_near_hawcstab2():
     reference = reference_frequencies("dtu10mw")
     result = symblade.solve(blade, 0.0, 64, 3)
     assert list(result.labels) == ["1. Flap", "1. Lag", "2. Flap"]
-    # straight axis, Euler-Bernoulli: the first flap 1.6 %, first edge 3.3 % above HAWCStab2
-    assert np.all(np.abs(result.frequencies_hz / reference[:3] - 1) < 0.04)
+    # straight, untwisted axis, Timoshenko: the first flap 0.8 %, first edge 1.8 %, second flap
+    # 0.5 % above HAWCStab2
+    assert np.all(np.abs(result.frequencies_hz / reference[:3] - 1) < 0.02)
 
 
 def test_hawc2_errors_name_file_line_and_field(tmp_path):

@@ -25,8 +25,10 @@ Frames and signs mapped:
   of the elastic centre N, (x_sh, y_sh) of S and (x_cg, y_cg) of M, in c2 coordinates from the
   half-chord point C1/2 (wetb), are rotated back by the pitch into the principal frame in which
   the sections are given; the reference point (symblade's pitch axis) is C1/2;
-* classic: EI_flap = E I_x (bending about x_e), EI_lag = E I_y, GJ = G I_p, EA = E A; the shear
-  factors are not used (Euler-Bernoulli);
+* classic: EI_flap = E I_x (bending about x_e), EI_lag = E I_y, GJ = G I_p, EA = E A, and the
+  transverse shear stiffnesses at S from the shear factors for forces along the principal axes
+  (wetb: "k_x: shear factor for force in principal bending xe direction"): GA_lag = k_x G A
+  (along x_e, chordwise), GA_flap = k_y G A (Timoshenko, as HAWC2's element);
 * FPM: K relates HAWC2's strains (gamma_x, gamma_y, eps_z, kappa_x, kappa_y, kappa_z) to (Fx, Fy,
   Fz, Mx, My, Mz) (the order BECAS writes: K33 = EA, K44 = E I_x, K66 = GJ; BECAS_Becas2Hawc2.m),
   at the elastic centre in the principal frame: in the IEA 15 MW FPM file K34, K35 (axial-bending)
@@ -177,7 +179,8 @@ def _classic_section(row) -> Section:
                    EI_flap=row["E"] * row["I_x"], EI_lag=row["E"] * row["I_y"],
                    GJ=row["G"] * row["I_p"], mass_inertia_flap=flap,
                    mass_inertia_lag=lag, center_of_gravity=gravity,
-                   neutral_axis=elastic, shear_center=shear, pitch_deg=row["pitch"])
+                   neutral_axis=elastic, shear_center=shear, pitch_deg=row["pitch"],
+                   GA_lag=row["k_x"] * row["G"] * row["A"], GA_flap=row["k_y"] * row["G"] * row["A"])
 
 
 def fpm_matrices(row) -> tuple:
