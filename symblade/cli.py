@@ -391,7 +391,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     blades = commands.add_parser("blades", help="solve the shipped real blades next to BModes/HAWCStab2",
                                  description="The BModes sample blade and the DTU 10 MW st file, "
-                                             "with the other tools' own frequencies.")
+                                             "with the other tools' own frequencies, and the "
+                                             "IEA 15 MW blade from its four formats.")
     blades.add_argument("--out", default="validation-blades.md", help="markdown file to write")
     blades.set_defaults(run=_blades)
     return parser

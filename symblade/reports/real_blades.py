@@ -2,8 +2,9 @@
 
 ``blades_markdown()`` writes docs/validation-blades.md (``symblade blades --out PATH``): the NREL
 BModes sample blade (35 m, non-uniform, pre-twisted, 60 rpm, hub radius 1.75 m), without
-(Test01) and with (Test02) a tip mass, against BModes v3.00's certification output, and the DTU
-10 MW blade's HAWC2 st file against HAWCStab2.
+(Test01) and with (Test02) a tip mass, against BModes v3.00's certification output, the DTU
+10 MW blade's HAWC2 st file against HAWCStab2, and the IEA 15 MW blade read from its four
+formats (HAWC2 classic and FPM st, BeamDyn, WindIO) against each other.
 """
 from __future__ import annotations
 
@@ -125,14 +126,62 @@ def blades_markdown() -> str:
     lines += [f"{blade.length:g} m, {len(blade.section.stations)} stations, clamped, at rest. "
               "HAWCStab2's blade-only frequencies come with the .htc axis (pre-bend, aerodynamic "
               "twist of the c2 frame) and Timoshenko elements; the st file alone gives symblade a "
-              "straight, untwisted c2 frame and Euler-Bernoulli bending; these are the differences we expect to lift the higher modes "
-              "(shear deformation of an 86 m blade, twist coupling flap and edge).", "",
+              "straight, untwisted c2 frame, with the file's shear stiffnesses k G A (Timoshenko "
+              "too); the pre-bend and the twist coupling flap and edge are the differences "
+              "left.", "",
               "| mode | symblade label | HAWCStab2 [Hz] | symblade [Hz] | diff % |",
               "|---:|---|---:|---:|---:|"]
     for k, ref in enumerate(hawc):
         lines.append(f"| {k + 1} | {result.labels[k]} | {ref:.4f} | {result.frequencies_hz[k]:.4f} | "
                      f"{_pct(result.frequencies_hz[k], ref)} |")
+    lines += [""] + _iea15_formats_part()
     return "\n".join(lines) + "\n"
+
+
+IEA15_FILES = {"HAWC2 classic st": "IEA_15MW_RWT_Blade_st_noFPM.st",
+               "HAWC2 FPM st": "IEA_15MW_RWT_Blade_st_FPM.st",
+               "BeamDyn": "IEA-15-240-RWT_BeamDyn_blade.dat", "WindIO": "IEA-15-240-RWT.yaml"}
+IEA15_MODES = 8
+
+
+def iea15_formats() -> dict:
+    """{format: the IEA 15 MW blade read from its shipped file} (IEA15_FILES); the BeamDyn blade
+    with the length of the WindIO reference axis (its primary file is not shipped)."""
+    from ..io.beamdyn import read_beamdyn
+    from ..io.windio import read_windio
+
+    windio = read_windio(data_path(IEA15_FILES["WindIO"]), hub_radius=0.0, precone_deg=0.0)
+    return {"HAWC2 classic st": read_hawc2_st(data_path(IEA15_FILES["HAWC2 classic st"])),
+            "HAWC2 FPM st": read_hawc2_st(data_path(IEA15_FILES["HAWC2 FPM st"])),
+            "BeamDyn": read_beamdyn(data_path(IEA15_FILES["BeamDyn"]),
+                                    length=windio.blade.length),
+            "WindIO": windio.blade}
+
+
+def _iea15_formats_part() -> list:
+    blades = iea15_formats()
+    results = {name: solve(blade, 0.0, N_ELEMENTS, IEA15_MODES) for name, blade in blades.items()}
+    reference = results["HAWC2 FPM st"]
+    names = [n for n in results if n != "HAWC2 FPM st"]
+    lines = ["## IEA 15 MW blade in four formats (HAWC2 classic and FPM st, BeamDyn, WindIO)", "",
+             "One blade, four files (IEAWindTask37/IEA-15-240-RWT), clamped, at rest, "
+             f"{N_ELEMENTS} elements; the differences are those of the files. The classic st "
+             "file's EA and k G A differ from the FPM file's K33, K11, K22 by up to 7.5 % and "
+             "5 %. The BeamDyn and WindIO files hold the same matrices; their polar inertia is up "
+             "to 15 % larger than the st files' read as HAWC2 defines the radii of gyration "
+             "(about the elastic centre: the st files' m ri_y^2 is BeamDyn's lag inertia about "
+             "the centre of gravity), which lowers the torsion mode. WindIO carries the twist, "
+             "which the st files leave to the .htc file; it couples flap and lag. All four are "
+             "read as straight blades (the 4 m pre-bend of the axis is not modelled).", "",
+             "| mode | label | HAWC2 FPM st [Hz] | " + " | ".join(f"{n} [Hz] | diff %"
+                                                           for n in names) + " |",
+             "|---:|---|---:|" + "---:|---:|" * len(names)]
+    for k in range(IEA15_MODES):
+        ref = reference.frequencies_hz[k]
+        cells = " | ".join(f"{results[n].frequencies_hz[k]:.4f} | "
+                           f"{_pct(results[n].frequencies_hz[k], ref)}" for n in names)
+        lines.append(f"| {k + 1} | {reference.labels[k]} | {ref:.4f} | {cells} |")
+    return lines
 
 
 def _tip_mass_part(reference_01, emulated_01) -> list:
