@@ -440,20 +440,6 @@ def test_formats_detected():
 
 # -- blades and the command line ---------------------------------------------------------------
 
-def _tables_take_matrix_sections() -> bool:
-    section = read_hawc2_sections(FPM).sections[0]
-    try:
-        symblade.SectionTable((0.0, 1.0), (section, section))
-    except symblade.InputError:
-        return False
-    return True
-
-
-needs_matrix_blades = pytest.mark.skipif(not _tables_take_matrix_sections(),
-                                         reason="symblade.SectionTable takes no MatrixSection")
-
-
-@needs_matrix_blades
 def test_readers_return_straight_blades(axis_length):
     fpm = symblade.read_hawc2_st(FPM)
     assert fpm.length == pytest.approx(117.17944874363) and len(fpm.section.stations) == 26
@@ -466,7 +452,6 @@ def test_readers_return_straight_blades(axis_length):
     assert read.blade.section.sections == read.sections.sections
 
 
-@needs_matrix_blades
 @pytest.mark.parametrize("name, options", [("IEA_15MW_RWT_Blade_st_FPM.st", []),
                                            ("IEA-15-240-RWT_BeamDyn_blade.dat",
                                             ["--length", "117.15"]),
@@ -512,8 +497,6 @@ def _inertia_about_gravity(table, path):
 
 @pytest.fixture(scope="module")
 def frequencies(axis_length, windio):
-    if not _tables_take_matrix_sections():
-        pytest.skip("symblade.SectionTable takes no MatrixSection")
     fpm = read_hawc2_sections(FPM)
     windio_untwisted = type(windio[0])(windio[0].stations, tuple(
         symblade.MatrixSection(s.stiffness, s.mass, 0.0) for s in windio[0].sections), ())
