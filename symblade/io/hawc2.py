@@ -58,7 +58,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputFileError
-from ..fem.blade import Blade, Section, SectionTable
+from ..fem.blade import Blade, Section
 from .section_matrices import (StationSections, UPPER_NAMES, from_upper_triangle, matrix_section,
                                moved_to_pitch_axis, not_positive_definite, relabelled,
                                rigid_slice_mass, signed_permutation)
@@ -246,8 +246,4 @@ def read_hawc2_sections(path, main_set: int = 1, sub_set: int = 1) -> StationSec
 def read_hawc2_st(path, main_set: int = 1, sub_set: int = 1) -> Blade:
     """The blade of one set of a HAWC2 st file, classic or FPM (straight axis, clamped at r = 0
     of the set)."""
-    table = read_hawc2_sections(path, main_set, sub_set)
-    if isinstance(table.sections[0], Section):
-        return Blade(length=table.stations[-1],
-                     section=SectionTable(table.stations, table.sections))
-    return table.blade(HAWC2FileError, str(path))
+    return read_hawc2_sections(path, main_set, sub_set).blade(HAWC2FileError, str(path))

@@ -65,17 +65,6 @@ def moved_to_pitch_axis(matrix: np.ndarray, eta: float, zeta: float) -> np.ndarr
     return transform.T @ matrix @ transform
 
 
-def rotated_about_span(matrix: np.ndarray, angle_deg: float) -> np.ndarray:
-    """The matrix, given in a section frame turned by ``angle_deg`` about x (from eta toward
-    zeta) against the frame wanted, in the frame wanted (both in symblade's order)."""
-    c, s = np.cos(np.radians(angle_deg)), np.sin(np.radians(angle_deg))
-    rotation = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-    # components in the turned frame from those in the wanted one: v_turned = R^T v_wanted
-    transform = np.zeros((6, 6))
-    transform[:3, :3] = transform[3:, 3:] = rotation.T
-    return transform.T @ matrix @ transform
-
-
 def rigid_slice_mass(mass_per_length: float, center_of_gravity, inertia) -> np.ndarray:
     """The 6x6 mass matrix of a thin rigid slice at its reference point (symblade's order):
     centre of gravity (eta, zeta) and inertia tensor ``inertia`` (3x3, about the reference

@@ -46,9 +46,8 @@ import numpy as np
 
 from ..errors import InputFileError
 from .beamdyn import BEAMDYN_FROM_SYMBLADE
-from .section_matrices import (StationSections, UPPER_NAMES, asymmetric_entry,
-                               from_upper_triangle, matrix_section, not_positive_definite,
-                               relabelled)
+from .section_matrices import (StationSections, UPPER_NAMES, from_upper_triangle,
+                               matrix_section, not_positive_definite, relabelled)
 from .text import read_text
 
 V1 = ("components", "blade", "elastic_properties_mb", "six_x_six")
@@ -268,10 +267,7 @@ def read_windio_sections(path) -> tuple:
     for i, (k, m) in enumerate(zip(stiffness, mass)):
         for name, matrix, where in (("stiffness", k, keys[i][0]), ("inertia", m, keys[i][1])):
             point = f"at grid point {i} ({float(grid[i])!r})"
-            bad = asymmetric_entry(matrix)
-            if bad:
-                raise doc.error(where, f"must give a symmetric {name} matrix {point}: entry "
-                                       f"[{bad[0] + 1},{bad[1] + 1}] differs from its mirror")
+            # symmetric by construction (WindIO lists upper triangles)
             reason = not_positive_definite(matrix)
             if reason:
                 raise doc.error(where, f"must give a positive definite {name} matrix {point}: "
