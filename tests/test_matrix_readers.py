@@ -538,3 +538,10 @@ def test_windio_and_hawc2_frequencies(frequencies):
     # .htc file): without it, the WindIO blade is the BeamDyn blade
     assert np.all(np.abs(_differences(frequencies, "windio_untwisted", "beamdyn")) < 1e-9)
     assert np.any(np.abs(_differences(frequencies, "windio", "windio_untwisted")) > 0.005)
+
+
+def test_blade_file_writer_refuses_matrix_sections():
+    from symblade.io.blade_toml import blade_toml
+
+    with pytest.raises(symblade.InputError, match="6x6 matrix sections"):
+        blade_toml(symblade.read_hawc2_st(FPM))

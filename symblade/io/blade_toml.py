@@ -283,7 +283,13 @@ def _section_lines(section: Section) -> list:
 
 
 def blade_toml(blade: Blade) -> str:
-    """The blade as a blade file (TOML): ``read_blade`` of the text gives the same blade."""
+    """The blade as a blade file (TOML): ``read_blade`` of the text gives the same blade.  The
+    file holds section constants, so a blade of 6x6 matrix sections (symblade.MatrixSection, as
+    read from HAWC2 FPM, BeamDyn or WindIO files) is refused."""
+    sections = (blade.section,) if blade.uniform else blade.section.sections
+    if any(not isinstance(section, Section) for section in sections):
+        raise InputError("blade_toml: a blade file holds section constants; this blade has 6x6 "
+                         "matrix sections (symblade.MatrixSection), which it cannot write")
     lines = ["[blade]", f"length = {_toml_value(blade.length)}",
              f"hub_radius = {_toml_value(blade.hub_radius)}",
              f"precone_deg = {_toml_value(blade.precone_deg)}", ""]
