@@ -383,6 +383,12 @@ def test_windio_2_layout_reads_as_the_1_layout(tmp_path, windio, windio_data):
         assert np.array_equal(ours.stiffness, theirs.stiffness)
         assert np.allclose(ours.mass, theirs.mass, rtol=1e-14, atol=1e-13)
         assert ours.pitch_deg == pytest.approx(theirs.pitch_deg, rel=1e-14)
+    # cone_angle in deg in 2.x, toward -z for an upwind rotor (the default), +z downwind
+    assert symblade.read_windio(path).blade.precone_deg == pytest.approx(-4.0)
+    data = _v2_from_v1(windio_data)
+    data["assembly"] = {"rotor_orientation": "Downwind"}
+    path.write_text(yaml.safe_dump(data))
+    assert symblade.read_windio(path).blade.precone_deg == pytest.approx(4.0)
 
 
 def test_windio_numbers_as_yaml_1_2_reads_them(tmp_path, windio):
@@ -446,8 +452,9 @@ def test_readers_return_straight_blades(axis_length):
     beamdyn = symblade.read_beamdyn(BEAMDYN, length=axis_length, hub_radius=3.97)
     assert beamdyn.length == axis_length and beamdyn.hub_radius == 3.97
     read = symblade.read_windio(WINDIO)
-    # read by eye: hub diameter 7.94 m, cone_angle 0.06981317007977318 rad (4 deg)
-    assert read.blade.hub_radius == 3.97 and read.blade.precone_deg == pytest.approx(4.0)
+    # read by eye: hub diameter 7.94 m, cone_angle 0.06981317007977318 rad (4 deg), an upwind
+    # rotor: the cone tilts the blades upwind, toward the pressure side, symblade's -z
+    assert read.blade.hub_radius == 3.97 and read.blade.precone_deg == pytest.approx(-4.0)
     assert read.blade.length == axis_length and read.reference_axis.shape == (26, 3)
     assert read.blade.section.sections == read.sections.sections
 

@@ -32,8 +32,11 @@ The blade: stations = grid * the length of the reference axis (a polyline throug
 today's solver treats the blade as straight, with span positions measured along the axis, so the
 pre-bend and sweep of the axis are not modelled: the reader keeps them in
 ``WindIOBlade.reference_axis`` (x, y, z at each station [m]) with ``twist_deg``, for a curved-axis
-model.  hub_radius defaults to half of ``components.hub.diameter``, precone_deg to
-``components.hub.cone_angle`` (rad in 1.x, deg in 2.x).
+model.  hub_radius defaults to half of ``components.hub.diameter``, precone_deg to the cone of
+``components.hub.cone_angle`` (rad in 1.x, deg in 2.x; "defined positive for both upwind and
+downwind rotors", schema): it tilts the blades away from the tower, upwind (symblade's -z, as z
+is the suction side, downwind) for ``assembly.rotor_orientation`` Upwind (the schema's default),
+so precone_deg = -cone_angle there and +cone_angle for a downwind rotor.
 """
 from __future__ import annotations
 
@@ -245,8 +248,11 @@ def _axis(doc: _Document, keys, grid) -> tuple:
 def read_windio_sections(path) -> tuple:
     """(StationSections, reference axis at the stations (n x 3) [m], twist [deg] at the
     stations, version) of a WindIO file (module docstring)."""
-    path = Path(path)
-    doc = _Document(path)
+    return _sections(_Document(Path(path)))
+
+
+def _sections(doc: _Document) -> tuple:
+    path = doc.path
     if doc.has(V2):
         version, base = "2", V2
         grid, stiffness, mass, keys = _matrices_v2(doc, base)
@@ -302,7 +308,13 @@ def _hub(doc: _Document, version: str, hub_radius, precone_deg):
             if isinstance(cone, bool) or not isinstance(cone, (int, float)) or \
                     not math.isfinite(cone):
                 raise doc.error((*hub, "cone_angle"), f"must be a number, got {cone!r}")
-            precone_deg = math.degrees(cone) if version == "1" else cone
+            cone = math.degrees(cone) if version == "1" else cone
+            orientation = doc.get(("assembly", "rotor_orientation")) \
+                if doc.has(("assembly", "rotor_orientation")) else "Upwind"
+            if str(orientation).lower() not in ("upwind", "downwind"):
+                raise doc.error(("assembly", "rotor_orientation"), f"must be Upwind or Downwind, "
+                                                                  f"got {orientation!r}")
+            precone_deg = -cone if str(orientation).lower() == "upwind" else cone
     return float(hub_radius), float(precone_deg)
 
 
@@ -310,8 +322,8 @@ def read_windio(path, hub_radius: float | None = None,
                 precone_deg: float | None = None) -> WindIOBlade:
     """The blade of a WindIO file as a straight symblade.Blade, with its reference axis and twist
     (module docstring); ``hub_radius`` [m] and ``precone_deg`` [deg] default to the file's hub."""
-    path = Path(path)
-    table, axis, twist, version = read_windio_sections(path)
-    hub, cone = _hub(_Document(path), version, hub_radius, precone_deg)
-    blade = table.blade(WindIOFileError, str(path), hub_radius=hub, precone_deg=cone)
+    doc = _Document(Path(path))
+    table, axis, twist, version = _sections(doc)
+    hub, cone = _hub(doc, version, hub_radius, precone_deg)
+    blade = table.blade(WindIOFileError, str(doc.path), hub_radius=hub, precone_deg=cone)
     return WindIOBlade(blade, table, axis, twist, version)
