@@ -383,6 +383,12 @@ def test_windio_2_layout_reads_as_the_1_layout(tmp_path, windio, windio_data):
         assert np.array_equal(ours.stiffness, theirs.stiffness)
         assert np.allclose(ours.mass, theirs.mass, rtol=1e-14, atol=1e-13)
         assert ours.pitch_deg == pytest.approx(theirs.pitch_deg, rel=1e-14)
+    # cone_angle in deg in 2.x, toward -z for an upwind rotor (the default), +z downwind
+    assert symblade.read_windio(path).blade.precone_deg == pytest.approx(-4.0)
+    data = _v2_from_v1(windio_data)
+    data["assembly"] = {"rotor_orientation": "Downwind"}
+    path.write_text(yaml.safe_dump(data))
+    assert symblade.read_windio(path).blade.precone_deg == pytest.approx(4.0)
 
 
 def test_windio_numbers_as_yaml_1_2_reads_them(tmp_path, windio):
@@ -440,33 +446,19 @@ def test_formats_detected():
 
 # -- blades and the command line ---------------------------------------------------------------
 
-def _tables_take_matrix_sections() -> bool:
-    section = read_hawc2_sections(FPM).sections[0]
-    try:
-        symblade.SectionTable((0.0, 1.0), (section, section))
-    except symblade.InputError:
-        return False
-    return True
-
-
-needs_matrix_blades = pytest.mark.skipif(not _tables_take_matrix_sections(),
-                                         reason="symblade.SectionTable takes no MatrixSection")
-
-
-@needs_matrix_blades
 def test_readers_return_straight_blades(axis_length):
     fpm = symblade.read_hawc2_st(FPM)
     assert fpm.length == pytest.approx(117.17944874363) and len(fpm.section.stations) == 26
     beamdyn = symblade.read_beamdyn(BEAMDYN, length=axis_length, hub_radius=3.97)
     assert beamdyn.length == axis_length and beamdyn.hub_radius == 3.97
     read = symblade.read_windio(WINDIO)
-    # read by eye: hub diameter 7.94 m, cone_angle 0.06981317007977318 rad (4 deg)
-    assert read.blade.hub_radius == 3.97 and read.blade.precone_deg == pytest.approx(4.0)
+    # read by eye: hub diameter 7.94 m, cone_angle 0.06981317007977318 rad (4 deg), an upwind
+    # rotor: the cone tilts the blades upwind, toward the pressure side, symblade's -z
+    assert read.blade.hub_radius == 3.97 and read.blade.precone_deg == pytest.approx(-4.0)
     assert read.blade.length == axis_length and read.reference_axis.shape == (26, 3)
     assert read.blade.section.sections == read.sections.sections
 
 
-@needs_matrix_blades
 @pytest.mark.parametrize("name, options", [("IEA_15MW_RWT_Blade_st_FPM.st", []),
                                            ("IEA-15-240-RWT_BeamDyn_blade.dat",
                                             ["--length", "117.15"]),
@@ -512,8 +504,6 @@ def _inertia_about_gravity(table, path):
 
 @pytest.fixture(scope="module")
 def frequencies(axis_length, windio):
-    if not _tables_take_matrix_sections():
-        pytest.skip("symblade.SectionTable takes no MatrixSection")
     fpm = read_hawc2_sections(FPM)
     windio_untwisted = type(windio[0])(windio[0].stations, tuple(
         symblade.MatrixSection(s.stiffness, s.mass, 0.0) for s in windio[0].sections), ())
@@ -555,3 +545,10 @@ def test_windio_and_hawc2_frequencies(frequencies):
     # .htc file): without it, the WindIO blade is the BeamDyn blade
     assert np.all(np.abs(_differences(frequencies, "windio_untwisted", "beamdyn")) < 1e-9)
     assert np.any(np.abs(_differences(frequencies, "windio", "windio_untwisted")) > 0.005)
+
+
+def test_blade_file_writer_refuses_matrix_sections():
+    from symblade.io.blade_toml import blade_toml
+
+    with pytest.raises(symblade.InputError, match="6x6 matrix sections"):
+        blade_toml(symblade.read_hawc2_st(FPM))
