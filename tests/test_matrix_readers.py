@@ -550,5 +550,5 @@ def test_windio_and_hawc2_frequencies(frequencies):
 def test_blade_file_writer_refuses_matrix_sections():
     from symblade.io.blade_toml import blade_toml
 
-    with pytest.raises(symblade.InputError, match="6x6 matrix sections"):
+    with pytest.raises(symblade.InputError, match="MatrixSection; blade files hold classic sections"):
         blade_toml(symblade.read_hawc2_st(FPM))
