@@ -57,6 +57,7 @@ import symblade
 from symblade.analysis.fan import fan_diagram
 from symblade.analysis.modal import system_matrices
 from symblade.fem.assembly import assemble
+from symblade.fem.blade import PRINCETON, RECTANGLE_SHEAR_COEFFICIENT
 from symblade.fem.stiffness import deformation_solver
 from symblade.linalg.gyroscopic import solve_gyroscopic
 from symblade.linalg.threads import THREADS
@@ -725,6 +726,25 @@ def bench_profile(run: Run):
     return profile
 
 
+def bench_shear(run: Run):
+    """(e) the Timoshenko element (GA given) against the same blade rigid in shear."""
+    say(f"\n(e) shear-flexible blade vs rigid in shear, {N_ELEMENTS} elements, {N_MODES} modes")
+    shear_stiffness = (RECTANGLE_SHEAR_COEFFICIENT * PRINCETON["shear"] * PRINCETON["chord"]
+                       * PRINCETON["thickness"])
+    flexible = dataclasses.replace(run.blade, section=dataclasses.replace(
+        run.blade.section, GA_flap=shear_stiffness, GA_lag=shear_stiffness))
+    (t_rigid, _, rigid), (t_shear, _, shear) = timed_interleaved(
+        lambda: symblade.solve(run.blade, SPEED_HZ, N_ELEMENTS, N_MODES),
+        lambda: symblade.solve(flexible, SPEED_HZ, N_ELEMENTS, N_MODES), run.repeats)
+    change = np.max(np.abs(shear.frequencies_hz / rigid.frequencies_hz - 1.0))
+    say(f"    rigid {fmt_time(t_rigid)}, shear {fmt_time(t_shear)}: {t_shear / t_rigid:.2f}x; "
+        f"frequencies change by up to {100 * change:.2f} % (k = 5/6)")
+    run.rows.append((f"(e) shear-flexible solve, {N_ELEMENTS} el., {N_MODES} modes",
+                     fmt_time(t_shear), "the same blade rigid in shear", fmt_time(t_rigid),
+                     f"shear / rigid = {t_shear / t_rigid:.2f}", "<= 1.5",
+                     t_shear / t_rigid <= 1.5))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats (a trial run)")
@@ -743,7 +763,7 @@ def main(argv=None) -> int:
     run = Run(args, repeats, symblade.princeton_blade(BLADE_CASE))
     for item in (bench_one_solve, bench_blas_threads, bench_fan, bench_sparse_vs_dense,
                  bench_scaling, bench_cold_start, bench_generate_check, bench_peak_memory,
-                 bench_sweep):
+                 bench_sweep, bench_shear):
         item(run)
     profile = bench_profile(run)
 
