@@ -40,3 +40,13 @@ def test_without_rotary_inertia_the_bending_frequencies_are_euler_bernoulli():
 def test_the_switch_is_checked():
     with pytest.raises(InputError, match="rotary_inertia must be True or False"):
         solve(Blade(LENGTH, Section(**SECTION)), 0.0, 8, 4, rotary_inertia="no")
+
+
+def test_shear_flexible_sections_need_rotary_inertia():
+    """Without rotary inertia a Timoshenko beam's rotations carry no mass: refused by name."""
+    from symblade.fem.blade import RECTANGLE_SHEAR_COEFFICIENT
+
+    section = Section.rectangle(0.2, 0.05, 7e10, 2.7e10, 2800.0, 0.8,
+                                shear_coefficient=RECTANGLE_SHEAR_COEFFICIENT)
+    with pytest.raises(InputError, match="rotary_inertia=False needs sections rigid in shear"):
+        solve(Blade(LENGTH, section), 0.0, 8, 4, rotary_inertia=False)

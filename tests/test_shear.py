@@ -75,18 +75,17 @@ def _euler_bernoulli_roots(n):
 def test_thin_beam_with_shear_does_not_lock():
     """L/h = 1000 with shear on, 64 elements: the exact Timoshenko frequencies within 1e-6, the
     Hermite beam's own mesh error (a locking element would be stiff by orders of magnitude
-    more), and without rotary inertia the
-    Euler-Bernoulli ones within 1e-5 (the physical shear correction of the fourth flap mode,
-    (b h)^2 E / (24 k G) = 1.6e-5, is the only difference beyond)."""
+    more), and the first two Euler-Bernoulli ones within 1e-5 (from the third flap mode on, the
+    physical shear and rotary-inertia correction, of order (b h)^2 (1 + E / (k G)) / 24, exceeds
+    1e-5: 1.3e-5 for the third; the exact comparison covers them)."""
     length, thickness, chord = 10.0, 0.01, 0.05
     section = rectangle(length, thickness, chord)
     exact = exact_frequencies_hz(*matrices_of(section), length, highest_hz=3.5)
     result = solve(Blade(length, section), 0.0, 64, 8)
     assert matched(result.frequencies_hz, exact).max() < 1e-6
-    shear_only = solve(Blade(length, section), 0.0, 64, 8, rotary_inertia=False)
-    flap = np.array(sorted(f for f, label in zip(shear_only.frequencies_hz, shear_only.labels)
-                           if "Flap" in label)[:3])
-    roots = _euler_bernoulli_roots(3)
+    flap = np.array(sorted(f for f, label in zip(result.frequencies_hz, result.labels)
+                           if "Flap" in label)[:2])
+    roots = _euler_bernoulli_roots(2)
     euler_bernoulli = roots**2 / (2 * math.pi * length**2) * math.sqrt(
         section.EI_flap / section.mass_per_length)
     assert np.abs(flap / euler_bernoulli - 1).max() < 1e-5

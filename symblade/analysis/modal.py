@@ -13,6 +13,7 @@ from ..errors import InputError, SymbladeWarning
 from ..fem import kernels, prolongation
 from ..fem.assembly import BladeMatrices
 from ..fem.blade import Blade
+from ..fem.sections import blade_shear_flexible
 from ..fem.stiffness import deformation_solver
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
@@ -117,6 +118,12 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     """
     speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis,
                             rotary_inertia)
+    if not rotary_inertia and blade_shear_flexible(blade):
+        # the rotations of a Timoshenko beam without rotary inertia carry no mass: they would
+        # have to be condensed statically, which the solvers do not do
+        raise InputError("rotary_inertia=False needs sections rigid in shear (no GA_flap, "
+                         "GA_lag, no MatrixSection): without rotary inertia the section "
+                         "rotations of a Timoshenko beam carry no mass")
     options = resolve(options)
     guards.check_speed(speed)
     guards.check_resources(blade, n_elements, n_modes, order, method, memory_limit)
