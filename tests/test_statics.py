@@ -514,3 +514,15 @@ def test_blades_the_statics_does_not_carry_are_refused_by_name():
     with pytest.raises(symblade.InputError, match="root"):
         symblade.static_equilibrium(symblade.Blade(length=2.0, section=SLENDER,
                                                    root=symblade.Root.hinge()))
+
+
+def test_matrix_and_classic_sections_give_the_same_deflection():
+    """A shear-flexible classic section and its MatrixSection: the same static state (C and the
+    mass constants reach the statics by the linear element's path)."""
+    section = symblade.Section.rectangle(0.2, 0.05, 71.73e9, 26.9e9, 2796.0, 0.843,
+                                         shear_coefficient=5 / 6, pitch_deg=15.0,
+                                         neutral_axis=(-0.02, -0.01), shear_center=(0.01, -0.02))
+    loads = dict(rotor_speed_hz=1.0, tip_force=(0.0, 100.0, 300.0), n_elements=16)
+    classic = symblade.static_equilibrium(symblade.Blade(8.0, section), **loads)
+    matrix = symblade.static_equilibrium(symblade.Blade(8.0, section.to_matrix_section()), **loads)
+    assert np.abs(classic.node_positions - matrix.node_positions).max() < 1e-10 * 8.0

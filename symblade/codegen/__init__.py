@@ -326,8 +326,7 @@ def statics_module_source(source_hash: str) -> str:
     station; ``element_potentials`` sums them over the reduced Gauss rule of every 3-node element
     (the fields are linear in the nodal values, so ``B^T g`` and ``B^T H B`` are exact);
     ``element_resultants`` the stress resultants at the Gauss points; ``dead_moment_load`` the
-    generalised force of a dead tip moment; ``classic_section_stiffness`` the 6x6 C of a classic
-    section.
+    generalised force of a dead tip moment.
     """
     printer = _printer()
     fields = [str(f) for f in statics.FIELDS]
@@ -343,7 +342,6 @@ def statics_module_source(source_hash: str) -> str:
         return "np.array(" + repr([[float(v) for v in row] for row in rows]) + ")"
 
     lines = [f"FIELDS = {tuple(fields)!r}", f"STATION_PARAMETERS = {tuple(station)!r}",
-             f"CLASSIC_PARAMETERS = {tuple(str(p) for p in statics.CLASSIC_PARAMETERS)!r}",
              f"NODE_XI = {tuple(float(x) for x in statics.NODE_XI)!r}",
              f"NODE_VALUES = {statics.NODE_VALUES}",
              f"GAUSS_POINTS = np.array({[float(x) for x in points]!r})",
@@ -502,16 +500,8 @@ def statics_module_source(source_hash: str) -> str:
     lines += _scoped_assignments([("q_", [(f"out[k, {i}, {j}]", rotation[i, j])
                                           for i in range(3) for j in range(3)])],
                                  printer, indent="        ")
-    stiffness = statics.classic_section_stiffness()
-    check_symbols(stiffness, statics.CLASSIC_PARAMETERS, "classic section stiffness")
-    lines += ["\n\n@njit(cache=True)",
-              f"def classic_section_stiffness({_names(statics.CLASSIC_PARAMETERS)}, out):",
-              '    """out (6, 6): the section stiffness C at B (section frame) of a classic section."""',
-              "    out[:, :] = 0.0"]
-    lines += _scoped_assignments([("k_", [(f"out[{i}, {j}]", stiffness[i, j])
-                                          for i in range(6) for j in range(6)])], printer)
-    return _module("Geometrically exact statics: potential density, resultants, dead moment, "
-                   "classic section stiffness.", lines, source_hash)
+    return _module("Geometrically exact statics: potential density, resultants, dead moment.",
+                   lines, source_hash)
 
 
 def parameters_module_source(source_hash: str) -> str:

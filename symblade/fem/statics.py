@@ -14,14 +14,14 @@ element e, so the tangent is a band of half-width 17.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg
 from numba import njit
 
-from . import kernels
-from .blade import Blade, Section, interpolated_section
+from . import kernels, quadrature, sections
+from .blade import Blade, Section
 from ..errors import InputError, StaticsNotConverged
 
 # Shear stiffness of a section rigid in shear [N]: GA = SHEAR_PENALTY max(EI_flap, EI_lag) /
@@ -59,24 +59,37 @@ def _statics():
     return kernels.statics_module()
 
 
-def shear_stiffness(section: Section, length: float) -> tuple:
-    """(GA_lag, GA_flap) [N] of a section rigid in shear on a blade of this length (see
-    SHEAR_PENALTY)."""
-    value = SHEAR_PENALTY * max(section.EI_flap, section.EI_lag) / (length * length)
-    return value, value
+def shear_penalty(stiffest_bending: float, length: float) -> float:
+    """The shear stiffness GA [N] given to sections rigid in shear (see SHEAR_PENALTY)."""
+    return SHEAR_PENALTY * stiffest_bending / (length * length)
 
 
-def section_stiffness(section: Section, length: float) -> np.ndarray:
-    """The 6x6 stiffness C at the pitch axis, section frame (conventions), of a classic
-    Section, with the shear stiffnesses of ``shear_stiffness`` (the kernel
-    classic_section_stiffness, the Hessian of the classic section energy)."""
-    ga_lag, ga_flap = shear_stiffness(section, length)
-    (eta_n, zeta_n), (eta_s, zeta_s) = section.neutral_axis, section.shear_center
-    out = np.empty((6, 6))
-    _statics().classic_section_stiffness(section.EA, section.EI_flap, section.EI_lag,
-                                         section.GJ, eta_n, zeta_n, eta_s, zeta_s, ga_lag,
-                                         ga_flap, out)
-    return out
+def gauss_point_sections(blade: Blade, gauss_span: np.ndarray) -> dict:
+    """The kernels' section constants at the Gauss points (symblade.fem.sections: as the linear
+    element interpolates them), by name, arrays shaped like gauss_span.  Sections rigid in shear
+    get ``shear_penalty`` as GA at their shear centre."""
+    shape = gauss_span.shape
+    if blade.uniform:
+        section = blade.section
+        if isinstance(section, Section) and section.GA_flap is None:
+            penalty = shear_penalty(max(section.EI_flap, section.EI_lag), blade.length)
+            section = replace(section, GA_flap=penalty, GA_lag=penalty)
+        values = {name: np.full(shape, value) for name, value in
+                  sections.kernel_values(section, blade.precone_deg).items()}
+    else:
+        stations, table = sections.table_values(blade.section, blade.precone_deg)
+        if "GA_flap" in table and not sections.blade_shear_flexible(blade):
+            penalty = shear_penalty(max(table["EI_flap"].max(), table["EI_lag"].max()),
+                                    blade.length)
+            table = {**table, "GA_flap": np.full(stations.size, penalty),
+                     "GA_lag": np.full(stations.size, penalty)}
+        points = quadrature.interpolate_sections(stations, table, gauss_span.ravel())
+        values = {name: np.asarray(value).reshape(shape) for name, value in points.items()}
+    if np.any(values["mass_product_of_inertia"] != 0.0):
+        raise InputError("static_equilibrium: the sections' mass product of inertia (int rho "
+                         "eta zeta about M) is not carried by the nonlinear statics; give "
+                         "sections whose second mass moments are principal")
+    return values
 
 
 @dataclass(frozen=True)
@@ -138,28 +151,16 @@ def build_model(blade: Blade, n_elements: int) -> StaticModel:
     columns = statics.STATION_PARAMETERS
     table = np.zeros((n_elements, statics.GAUSS_POINTS.size, len(columns)))
     index = {name: k for k, name in enumerate(columns)}
+    values = gauss_point_sections(blade, gauss_span)
     stiffnesses = np.empty((n_elements, statics.GAUSS_POINTS.size, 6, 6))
-    cache = {}
-    for e in range(n_elements):
-        for q in range(statics.GAUSS_POINTS.size):
-            section = blade.section if blade.uniform else \
-                interpolated_section(blade.section, float(gauss_span[e, q]))
-            row = table[e, q]
-            key = id(section) if blade.uniform else None
-            if key is None or key not in cache:
-                cache[key] = section_stiffness(section, length)
-            stiffness = cache[key]
-            stiffnesses[e, q] = stiffness
-            for i in range(6):
-                for j in range(i, 6):
-                    row[index[f"C_{i + 1}{j + 1}"]] = stiffness[i, j]
-            row[index["pitch"]] = math.radians(section.pitch_deg)
-            row[index["precone"]] = math.radians(blade.precone_deg)
-            row[index["hub_radius"]] = blade.hub_radius
-            row[index["mass_per_length"]] = section.mass_per_length
-            row[index["eta_M"]], row[index["zeta_M"]] = section.center_of_gravity
-            row[index["mass_inertia_flap"]] = section.mass_inertia_flap
-            row[index["mass_inertia_lag"]] = section.mass_inertia_lag
+    for i in range(6):
+        for j in range(i, 6):
+            stiffnesses[:, :, i, j] = stiffnesses[:, :, j, i] = values[f"C{i + 1}{j + 1}"]
+            table[..., index[f"C_{i + 1}{j + 1}"]] = values[f"C{i + 1}{j + 1}"]
+    for name in ("pitch", "precone", "mass_per_length", "eta_M", "zeta_M", "mass_inertia_flap",
+                 "mass_inertia_lag"):
+        table[..., index[name]] = values[name]
+    table[..., index["hub_radius"]] = blade.hub_radius
     return StaticModel(blade, n_elements, span, lengths, gauss_span, table, stiffnesses)
 
 

@@ -43,11 +43,9 @@ Lagrange interpolation of positions and rotation parameters (total Lagrangian), 
 reduced two-point Gauss rule, which leaves no shear locking and no spurious zero-energy mode
 (12 strains at two points against 18 - 6 rigid-body values).
 
-The classic section (``classic_section_stiffness``): the energy
-``1/2 EA eps_N^2 + 1/2 EI_flap kappa_eta^2 + 1/2 EI_lag kappa_zeta^2 + 1/2 GJ kappa_x^2 +
-1/2 GA_lag gamma_eta,S^2 + 1/2 GA_flap gamma_zeta,S^2`` with the axial strain of the tension
-centre N and the shear strains of the shear centre S written in the strains at B; its Hessian in
-e is the 6x6 C of the conventions.
+The section stiffness C is the kernels' (symblade.theory.classic for a classic section, the
+matrices of a matrix section), at the Gauss points as the linear element interpolates it
+(symblade.fem.sections).
 """
 from __future__ import annotations
 
@@ -55,7 +53,6 @@ from functools import lru_cache
 
 import sympy as sp
 
-from . import classic, parameters
 from . import kinematics as kin
 
 # ---- fields at a span station (the kernel's variables) ---------------------------------------
@@ -81,10 +78,8 @@ MASS_CONSTANTS = (kin.mass_per_length, *kin.center_of_gravity, kin.mass_inertia_
 STATION_PARAMETERS = (kin.pitch, kin.precone, hub_radius, rotor_speed_squared, *MASS_CONSTANTS,
                       *gravity, *distributed_force, *STIFFNESS_ENTRIES)
 
-# tip moment [N m], blade frame, and shear stiffnesses of a classic section [N]
+# tip moment [N m], blade frame
 tip_moment = sp.Matrix(sp.symbols("M_x M_y M_z", real=True))
-CLASSIC_PARAMETERS = (classic.EA, classic.EI_flap, classic.EI_lag, classic.GJ,
-                      *kin.neutral_axis, *kin.shear_center, classic.GA_lag, classic.GA_flap)
 
 # ---- element ---------------------------------------------------------------------------------
 xi = sp.Symbol("xi", real=True)  # element coordinate, 0 at its inboard node, 1 at its outboard
@@ -266,12 +261,3 @@ def dead_moment_load():
     parameters (virtual work ``M . delta theta``) and its derivative in c (not symmetric)."""
     load = (spatial_variation_matrix().T * tip_moment).applyfunc(sp.factor)
     return load, load.jacobian(gibbs)
-
-
-# ---- classic section --------------------------------------------------------------------------
-@lru_cache(maxsize=None)
-def classic_section_stiffness() -> sp.Matrix:
-    """The 6x6 C of a classic section at B (section frame): symblade.theory.classic's mapping."""
-    mapping = classic.kernel_constants()
-    entries = dict(zip(parameters.STIFFNESS_MATRIX_ENTRIES, parameters.symbol("stiffness_matrix")))
-    return sp.Matrix(6, 6, lambda i, j: mapping[entries[f"C{min(i, j) + 1}{max(i, j) + 1}"]])

@@ -36,25 +36,6 @@ def test_curvature_and_variation_have_their_closed_forms():
         sp.zeros(3, 3)
 
 
-def test_the_classic_section_stiffness_is_that_of_the_conventions():
-    ea, ei_f, ei_l, gj = kin.EA, kin.EI_flap, kin.EI_lag, kin.GJ
-    (eta_n, zeta_n), (eta_s, zeta_s) = kin.neutral_axis, kin.shear_center
-    ga_l, ga_f = statics.GA_lag, statics.GA_flap
-    expected = sp.zeros(6, 6)
-    expected[0, 0] = ea
-    expected[4, 4] = ei_f + ea * zeta_n**2
-    expected[5, 5] = ei_l + ea * eta_n**2
-    expected[0, 4] = expected[4, 0] = ea * zeta_n
-    expected[0, 5] = expected[5, 0] = -ea * eta_n
-    expected[4, 5] = expected[5, 4] = -ea * eta_n * zeta_n
-    expected[1, 1], expected[2, 2] = ga_l, ga_f
-    expected[1, 3] = expected[3, 1] = -ga_l * zeta_s
-    expected[2, 3] = expected[3, 2] = ga_f * eta_s
-    expected[3, 3] = gj + ga_l * zeta_s**2 + ga_f * eta_s**2
-    assert (statics.classic_section_stiffness() - expected).applyfunc(sp.expand) == \
-        sp.zeros(6, 6)
-
-
 def _random_station(rng):
     module = kernels.statics_module()
     names = module.STATION_PARAMETERS
