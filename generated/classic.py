@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "99fe1c94ac967e7b"
+THEORY_SOURCE_HASH = "d4c9bb7ce1f2b723"
 BODY_HASH = "2afb88c761c63e3b"
 # ---- generated body ----
 @njit(cache=True)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "99fe1c94ac967e7b"
+THEORY_SOURCE_HASH = "d4c9bb7ce1f2b723"
 BODY_HASH = "d66e561ab02f8653"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')

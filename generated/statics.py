@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "99fe1c94ac967e7b"
+THEORY_SOURCE_HASH = "d4c9bb7ce1f2b723"
 BODY_HASH = "ce3c40c6f12b3a1b"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')

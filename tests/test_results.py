@@ -15,7 +15,7 @@ def test_modes_netcdf_and_csv_round_trip(tmp_path):
     assert list(back["label"].values) == list(result.labels)
     shapes = back["shape_real"].values + 1j * back["shape_imag"].values
     assert np.array_equal(shapes, result.mode_shapes)
-    assert list(back["component"].values) == ["axial", "lag", "lag_slope", "flap", "flap_slope", "twist"]
+    assert list(back["component"].values) == ["axial", "lag", "lag_rotation", "flap", "flap_rotation", "twist"]
     assert back.attrs["rotor_speed_hz"] == 6.0
     table = tmp_path / "modes.csv"
     results.write_modes_csv(result, table)

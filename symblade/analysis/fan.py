@@ -1,6 +1,6 @@
 """Fan (Campbell) diagrams: frequency branches tracked over rotor speed.
 
-The matrices are polynomials in Omega (equation 3), so a sweep assembles Ks, Kf, Kg, Dg, Ms once.
+The matrices are polynomials in Omega (equation 3), so a sweep assembles the blade's matrices once.
 Branches are tracked by the modal assurance criterion between consecutive speeds (mass-weighted,
 complex modes) and an optimal assignment (scipy.optimize.linear_sum_assignment).  Where the best
 assignment has a MAC below ``mac_threshold`` the speed step is halved, recursively, so a veering

@@ -20,7 +20,7 @@ from ..linalg.banded import BandMatrix
 from ..linalg.options import SolverOptions, resolve
 
 DEFAULT_ORDER = 3
-NODAL_COMPONENTS = ("axial", "lag", "lag_slope", "flap", "flap_slope", "twist")
+NODAL_COMPONENTS = ("axial", "lag", "lag_rotation", "flap", "flap_rotation", "twist")
 
 
 @dataclass(frozen=True)
@@ -29,8 +29,10 @@ class ModalResult:
 
     ``frequencies_hz``: ascending [Hz].  ``mode_shapes``: complex array (n_modes, n_nodes, 6), node 0
     at the clamped root, components NODAL_COMPONENTS = axial displacement of N [m], lag
-    displacement of S [m], its slope dv/dx, flap displacement of S [m], its slope dw/dx, twist
-    about S [rad]; mass-normalised (q^H Ms q = 1), the largest DOF real and positive.
+    displacement of S [m], the section's lag rotation [rad], flap displacement of S [m], the
+    flap rotation [rad], twist about S [rad] (the rotations are the slopes dv/dx, dw/dx where the
+    sections are rigid in shear); mass-normalised (q^H M q = 1, M the mass matrix solved with),
+    the largest DOF real and positive.
 
     ``labels``: "k. Kind" per mode (symblade.analysis.modes): the kind its dominant energy
     share, k from its shape (zero crossings of the kind's displacement + 1) where the modes of
@@ -107,8 +109,9 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     element); ``method`` chooses the eigen-solver (see symblade.linalg.gyroscopic.solve_gyroscopic);
     ``coriolis=False`` drops the gyroscopic matrix, as codes like BModes do, to reproduce their
     numbers (the modes are then real up to a phase); ``rotary_inertia=False`` drops the rotary
-    inertia of the bending rotations (the matrix Mr; the torsional inertia stays), the
-    Euler-Bernoulli beam of BModes and ElastoDyn.  ``options``: the solvers' tolerances,
+    inertia of the bending rotations from the mass matrix (the matrix Mr; the torsional inertia
+    stays), the Euler-Bernoulli beam of BModes and ElastoDyn at rest; the centrifugal and
+    Coriolis terms of that inertia (in Kf and Dg, zero at rest) stay.  ``options``: the solvers' tolerances,
     limits and thread budget (symblade.SolverOptions; None: the defaults).  From
     ``options.nested_above`` elements on (order >= 2), the sparse solver starts from a coarser
     mesh's modes (nested iteration, see SolverOptions); the result's ``method`` names the solver
@@ -219,7 +222,8 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
     padded = np.vstack([pairs.vectors, np.zeros((1, pairs.vectors.shape[1]))])
     shapes = padded[index].transpose(2, 0, 1)  # root row index -1 -> zeros
     shares = modes.participation(pairs.vectors, K, matrices.dof_components)
-    labels, sources = modes.label_modes(shares, shapes, matrices.node_positions)
+    labels, sources = modes.label_modes(shares, shapes, matrices.node_positions,
+                                        not matrices.shear_flexible)
     return ModalResult(blade=blade, rotor_speed_hz=rotor_speed_hz, n_elements=matrices.n_elements,
                        order=matrices.order, frequencies_hz=pairs.omega / (2.0 * math.pi),
                        mode_shapes=shapes, node_positions=matrices.node_positions,

@@ -3,10 +3,11 @@
 The share of a component in a mode is its part of the mode's potential energy
 ``q^H K(Omega) q`` (equal to omega^2 times its kinetic energy), taken from the diagonal blocks of
 K(Omega) = Ks + Omega^2 (Kg - Kf) over that component's degrees of freedom: axial (u at N), lag
-(v, v' of S), flap (w, w' of S) and torsion (phi about S).  At rest the blocks are the exact
-split of the strain energy into EA u'^2, lag and flap bending and GJ phi'^2; the coupling blocks
-(the flap-lag product stiffness of a pitched section, the offset terms of the pre-stress) are left
-out, and the shares normalised to sum to one.
+(v, its rotation dv and shear strain gamma_y of S), flap (w, dw, gamma_z of S) and torsion (phi
+about S).  For a classic section at rest the blocks split the strain energy into EA u'^2, lag
+and flap bending and shear, and GJ phi'^2; the coupling blocks (the flap-lag product stiffness of
+a pitched section, the couplings of a general 6x6 section, the offset terms of the pre-stress)
+are left out, and the shares normalised to sum to one.
 
 Labels "k. Kind": the kind is the dominant share.  The ordinal k is counted from the shape as
 engineers count it: one plus the number of zero crossings along the span of the kind's own
@@ -46,8 +47,9 @@ def participation(vectors: np.ndarray, stiffness, dof_components: np.ndarray) ->
     return shares / shares.sum(axis=1, keepdims=True)
 
 
-# Per kind: the column of its displacement and, for bending, of its slope in a mode shape
-# (symblade.analysis.modal.NODAL_COMPONENTS: axial, lag, lag_slope, flap, flap_slope, twist).
+# Per kind: the column of its displacement and, for bending, of its section rotation in a mode
+# shape (symblade.analysis.modal.NODAL_COMPONENTS), the slope where the sections are rigid in
+# shear.
 DISPLACEMENT_COLUMNS = {"flap": (3, 4), "lag": (1, 2), "torsion": (5, None),
                         "elongation": (0, None)}
 # Values below this fraction of the largest are passed over when counting sign changes: the
@@ -85,19 +87,22 @@ def zero_crossings(values, positions=None, slopes=None) -> int:
     return int(np.count_nonzero(signs[1:] != signs[:-1]))
 
 
-def shape_ordinal(kind: str, shape: np.ndarray, positions) -> int:
-    """One plus the zero crossings of the kind's own displacement in a mode shape (n_nodes, 6)."""
+def shape_ordinal(kind: str, shape: np.ndarray, positions, rotations_are_slopes=True) -> int:
+    """One plus the zero crossings of the kind's own displacement in a mode shape (n_nodes, 6);
+    between the nodes too where the rotations are the slopes (rigid in shear: the Hermite
+    interpolation), else at the nodes only (the slope then holds the shear strain too)."""
     column, slope = DISPLACEMENT_COLUMNS[kind]
-    return 1 + zero_crossings(shape[:, column], positions,
-                              None if slope is None else shape[:, slope])
+    slopes = None if slope is None or not rotations_are_slopes else shape[:, slope]
+    return 1 + zero_crossings(shape[:, column], positions, slopes)
 
 
-def label_modes(shares: np.ndarray, shapes=None, positions=None) -> tuple:
+def label_modes(shares: np.ndarray, shapes=None, positions=None,
+                rotations_are_slopes=True) -> tuple:
     """(labels, sources) of modes in ascending frequency: 'k. Kind' and, per mode, "shape" if
     k is its shape ordinal (zero crossings + 1), "order" if k counts the modes of its kind in
     ascending frequency -- the fallback for a kind whose shape ordinals are not distinct,
     ascending and starting at 1, and for every mode without ``shapes`` (n_modes, n_nodes, 6) at
-    ``positions``."""
+    ``positions``; ``rotations_are_slopes``: see shape_ordinal."""
     kinds = [COMPONENTS[int(np.argmax(row))] for row in shares]
     ordinals, sources = [0] * len(kinds), ["order"] * len(kinds)
     for kind in set(kinds):
@@ -105,7 +110,8 @@ def label_modes(shares: np.ndarray, shapes=None, positions=None) -> tuple:
         counted = list(range(1, len(members) + 1))
         source = "order"
         if shapes is not None:
-            from_shape = [shape_ordinal(kind, shapes[i], positions) for i in members]
+            from_shape = [shape_ordinal(kind, shapes[i], positions, rotations_are_slopes)
+                          for i in members]
             if from_shape[0] == 1 and all(b > a for a, b in zip(from_shape, from_shape[1:])):
                 counted, source = from_shape, "shape"
         for i, k in zip(members, counted):

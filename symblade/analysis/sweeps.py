@@ -44,7 +44,7 @@ GROWTH_THRESHOLD = 1e-8
 PARTIAL_WRITE_INTERVAL_S = 1.0
 
 
-def _eigenvalues(result, coriolis) -> np.ndarray:
+def _eigenvalues(result, coriolis, rotary_inertia=True) -> np.ndarray:
     """lambda of each mode of a general-solver result (its motion q exp(lambda t)).
 
     An eigenvector q of ``(lambda^2 M + lambda G + K) q = 0`` makes the scalar quadratic
@@ -55,7 +55,8 @@ def _eigenvalues(result, coriolis) -> np.ndarray:
     from ..linalg.gyroscopic import _dense
     from .modal import system_matrices
 
-    matrices = assemble(result.blade, result.n_elements, result.order)
+    matrices = assemble(result.blade, result.n_elements, result.order).switched(
+        rotary_inertia=rotary_inertia)
     M, G, K = (_dense(m) for m in system_matrices(matrices, result.rotor_speed_hz, coriolis))
     values = np.empty(result.vectors.shape[1], dtype=complex)
     for k, q in enumerate(result.vectors.T):
@@ -77,7 +78,8 @@ def _solve_point(blade, rotor_speed_hz, options):
         growth = np.zeros(len(frequencies))
         status = "ok"
         if result.method == "general-dense":  # only the general solver finds non-neutral modes
-            values = _eigenvalues(result, options.get("coriolis", True))
+            values = _eigenvalues(result, options.get("coriolis", True),
+                                  options.get("rotary_inertia", True))
             moving = np.abs(values.real) > GROWTH_THRESHOLD * np.abs(values)
             growth = np.where(moving, values.real, 0.0)
             frequencies = np.where(moving, np.abs(values.imag) / (2.0 * math.pi), frequencies)

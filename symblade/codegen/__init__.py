@@ -274,7 +274,7 @@ def station_module_source(source_hash: str) -> str:
 
 
 def _point_module_source(description, function, arguments, matrices, load, source_hash):
-    """Kernels of a point term on one node's (u, v, v', w, w', phi): its matrices (and load)."""
+    """Kernels of a point term on one node's (u, v, dv, w, dw, phi): its matrices (and load)."""
     printer = _printer()
     check_symbols([e for m in matrices.values() for e in m], arguments, description)
     lines = [f"MATRIX_NAMES = {tuple(matrices)!r}\n\n", "@njit(cache=True)",
@@ -542,10 +542,10 @@ def generated_sources() -> dict:
     sources["station.py"] = station_module_source(source_hash)
     sources["classic.py"] = classic_module_source(source_hash)
     sources["tip_body.py"] = _point_module_source(
-        "Rigid tip body: nodal matrices on (u, v, v', w, w', phi) and tip load.",
+        "Rigid tip body: nodal matrices on (u, v, dv, w, dw, phi) and tip load.",
         "tip_body_matrices", tip.TIP_PARAMETERS, tip.tip_energies(), tip.tip_load(), source_hash)
     sources["root.py"] = _point_module_source(
-        "Root springs: nodal matrices on the root node's (u, v, v', w, w', phi).",
+        "Root springs: nodal matrices on the root node's (u, v, dv, w, dw, phi).",
         "root_matrices", root.ROOT_PARAMETERS, root.root_energies(), None, source_hash)
     sources["statics.py"] = statics_module_source(source_hash)
     expression_hash = hashlib.sha256("".join(split_module(t)[1] for t in sources.values())

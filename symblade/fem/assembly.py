@@ -26,7 +26,7 @@ SHEAR_DOFS = 4  # per element: gamma_y and gamma_z at both ends (symblade.theory
 
 @dataclass(frozen=True)
 class BladeMatrices:
-    """The blade's matrices by name (symblade.theory.equation; today Ks, Kf, Kg, Dg, Ms of
+    """The blade's matrices by name (symblade.theory.equation: Ks, Kf, Kg, Dg, Ms, Mr of
     equation (3)) as symblade.linalg.banded.BandMatrix (``.to_sparse()`` for scipy.sparse), each per
     its power of the rotor speed Omega [rad/s] (Kf, Kg per Omega^2, Dg per Omega); ``terms``
     gives each one's role, power and factor.  ``matrices.Ks`` etc. reach them by name."""
@@ -174,7 +174,7 @@ def root_directions() -> tuple:
 
 
 def root_free_values(root) -> tuple:
-    """Indices (into u, v, v', w, w', phi) of the values a Root leaves free."""
+    """Indices (into u, v, dv, w, dw, phi) of the values a Root leaves free."""
     names = root_directions()
     return tuple(i for i, name in enumerate(names) if name in root.free)
 
@@ -332,11 +332,18 @@ def from_elements(element: np.ndarray, order: int, node_positions: np.ndarray,
                   root_free: tuple = (), tip: dict | None = None,
                   root: dict | None = None, shear_flexible: bool = False) -> BladeMatrices:
     """BladeMatrices from element matrices (n_elements, outputs, n, n) in the order OUTPUTS of
-    the declarations, with point matrices (name -> 6x6) on the tip and the root node."""
+    the declarations, with point matrices (name -> 6x6) on the tip and the root node.  The
+    element matrices may hold the shear strains (the generated kernels' full layout); rigid in
+    shear (``shear_flexible`` False) they are left out."""
     declarations = kernels.declarations()
     terms, outputs = declarations.MATRICES, declarations.OUTPUTS
     tip, root = tip or {}, root or {}
     n_elements = element.shape[0]
+    n = len(element_dof_names(order, shear_flexible))
+    if element.shape[-1] < n:
+        raise InputError(f"element matrices of {element.shape[-1]} DOFs, the shear-flexible "
+                         f"element of order {order} has {n}")
+    element = np.ascontiguousarray(element[..., :n, :n])
     dof_map = element_dof_map(n_elements, order, root_free, shear_flexible)
     n_dofs = len(root_free) + n_elements * dofs_per_element_block(order, shear_flexible)
     width = 1 + max(int(dofs.max() - dofs[dofs >= 0].min()) for dofs in (dof_map[0], dof_map[-1]))

@@ -4,7 +4,8 @@ The stiffness of a bending beam in nodal (absolute) coordinates has a condition 
 n^4: its entries are of order EI/h^3 while the lowest modes see EI/L^3, so rounding the assembled
 entries or factorising them costs about eps n^4 of the lowest frequencies
 (docs/performance-notes.md).  The elastic energy of an element depends only on its deformation: with the rigid
-transport ``P`` of the inboard node's values (u, v, v', w, w', phi) over the element length h,
+transport ``P`` of the inboard node's values (u, v, dv, w, dw, phi; dv, dw the section
+rotations) over the element length h,
 
     x_k = (q_k - P q_{k-1}, bubbles of element k),   Ks_e(q_{k-1}, q_k, b) = x_k^T D_k x_k,
 
@@ -33,7 +34,7 @@ NODE = 6
 
 @numba.njit(cache=True, nogil=True)
 def transport(length):
-    """Rigid transport of (u, v, v', w, w', phi) over ``length``: v_b = v_a + length v'_a, ..."""
+    """Rigid transport of (u, v, dv, w, dw, phi) over ``length``: v_b = v_a + length dv_a, ..."""
     p = np.eye(NODE)
     p[1, 2] = length
     p[3, 4] = length

@@ -87,11 +87,14 @@ def centring(tension_center, shear_center) -> np.ndarray:
     ``Gamma_x(N) = Gamma_x + kappa_eta zeta_N - kappa_zeta eta_N``,
     ``gamma_eta(S) = gamma_eta - zeta_S kappa_x``, ``gamma_zeta(S) = gamma_zeta + eta_S kappa_x``
     (symblade.theory.classic).  A classic section's centred stiffness is
-    diag(EA, GA_lag, GA_flap, GJ, EI_flap, EI_lag)."""
-    (eta_n, zeta_n), (eta_s, zeta_s) = tension_center, shear_center
-    s = np.eye(6)
-    s[0, 4], s[0, 5] = zeta_n, -eta_n
-    s[1, 3], s[2, 3] = -zeta_s, eta_s
+    diag(EA, GA_lag, GA_flap, GJ, EI_flap, EI_lag).  The centres may be arrays: S is then
+    (..., 6, 6)."""
+    (eta_n, zeta_n), (eta_s, zeta_s) = (np.broadcast_arrays(*tension_center, *shear_center)[:2],
+                                        np.broadcast_arrays(*tension_center, *shear_center)[2:])
+    s = np.zeros((*np.shape(eta_n), 6, 6))
+    s[..., range(6), range(6)] = 1.0
+    s[..., 0, 4], s[..., 0, 5] = zeta_n, -eta_n
+    s[..., 1, 3], s[..., 2, 3] = -zeta_s, eta_s
     return s
 
 

@@ -104,7 +104,8 @@ def _shear_strains(polynomials, element_values, h, fine_h, dof_map, out):
 
 @numba.njit(cache=True, nogil=True)
 def _coarse_fields(polynomials, element_values, h, x, out):
-    """out (6, k) = u, v, v', w, w', phi of the coarse mesh at span position x (from the root)."""
+    """out (fields, k) = the coarse mesh's fields (rows of ``polynomials``) at span position x
+    (from the root)."""
     coarse_elements = element_values.shape[0]
     element = min(max(int(x / h), 0), coarse_elements - 1)
     xi = x / h - element

@@ -24,7 +24,7 @@ import numpy as np
 
 from . import kernels
 from .blade import Section, SectionTable
-from .matrix_section import MatrixSection, centred_stiffness
+from .matrix_section import MatrixSection, centred_stiffness, centring
 from ..errors import InputError
 
 PRETWIST = ("Ep2", "Ep2_eta", "Ep2_zeta", "Ep4")  # zero for a matrix section (their default)
@@ -64,9 +64,11 @@ def classic_fields(section: Section) -> dict:
 def kernel_values_of_classic(values: dict) -> dict:
     """Kernel constants from classic components by name (arrays of equal length or numbers).
 
-    The pre-twist moments are kept only where the section gives fourth stiffness moments:
-    without the k^2 int E p^4 stiffening the extension-twist coupling alone can make K
-    indefinite, so a section without them takes the pre-twist through its turning axes only."""
+    The pre-twist moments (a term of the theory, U_pretwist) are kept only where the section
+    gives fourth stiffness moments: without the k^2 int E p^4 stiffening the extension-twist
+    coupling alone can make K indefinite, so a section without them takes the pre-twist through
+    its turning axes only.  Between the stations of a table, ``pretwist_given`` (1 at a station
+    that gives them, interpolated) keeps them only where both neighbours give them."""
     declarations = kernels.declarations()
     columns = np.broadcast_arrays(*[np.asarray(values[c], dtype=float)
                                     for c in declarations.SECTION_PARAMETERS])
@@ -75,7 +77,11 @@ def kernel_values_of_classic(values: dict) -> dict:
     out = np.empty((table.shape[0], len(declarations.KERNEL_PARAMETERS)))
     kernels.classic_module().kernel_constants_batch(table, out)
     result = {name: out[:, k].reshape(shape) for k, name in enumerate(declarations.KERNEL_PARAMETERS)}
-    given = np.any(np.array([np.asarray(values[name]) != 0.0 for name in FOURTH_MOMENTS]), axis=0)
+    if "pretwist_given" in values:
+        given = np.asarray(values["pretwist_given"]) == 1.0
+    else:
+        given = np.any(np.array([np.asarray(values[name]) != 0.0 for name in FOURTH_MOMENTS]),
+                       axis=0)
     for name in PRETWIST:
         result[name] = np.where(given, result[name], 0.0)
     if not shape:
@@ -120,7 +126,8 @@ def table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
     and passed through ``to_kernel`` at each point (module docstring)."""
     stations = np.asarray(table.stations, dtype=float)
     if all(isinstance(s, Section) for s in table.sections):
-        rows = [classic_fields(s) for s in table.sections]
+        rows = [dict(classic_fields(s), pretwist_given=float(any(s.stiffness_fourth_moments)))
+                for s in table.sections]
     else:
         rows = [_centred(kernel_values(s)) for s in table.sections]
     values = {name: np.array([row[name] for row in rows]) for name in rows[0]}
@@ -149,18 +156,12 @@ def _at_pitch_axis(values: dict) -> dict:
     """Interpolated centred values -> kernel values (the stiffness moved back to the pitch axis
     at every point, vectorised over the points)."""
     names = _stiffness_names()
-    centred = np.array([[np.asarray(values[f"centred_{n}"]) for n in row] for row in names])
-    shape = centred.shape[2:]
-    centred = centred.reshape(6, 6, -1)
-    s = np.zeros((6, 6, centred.shape[2]))
-    s[range(6), range(6)] = 1.0
-    eta_n, zeta_n, eta_s, zeta_s = (np.broadcast_to(np.asarray(values[k]), shape).ravel()
-                                    for k in ("eta_N", "zeta_N", "eta_S", "zeta_S"))
-    s[0, 4], s[0, 5], s[1, 3], s[2, 3] = zeta_n, -eta_n, -zeta_s, eta_s
-    stiffness = np.einsum("kip,klp,ljp->ijp", s, centred, s)  # S^T C_c S per point
+    centred = np.moveaxis(np.array([[np.asarray(values[f"centred_{n}"]) for n in row]
+                                    for row in names]), (0, 1), (-2, -1))
+    s = centring((values["eta_N"], values["zeta_N"]), (values["eta_S"], values["zeta_S"]))
+    stiffness = np.swapaxes(s, -1, -2) @ centred @ s  # S^T C_c S per point
     out = {k: v for k, v in values.items() if not k.startswith("centred_")}
-    out.update({names[i][j]: stiffness[i, j].reshape(shape) for i in range(6)
-                for j in range(i, 6)})
+    out.update({names[i][j]: stiffness[..., i, j] for i in range(6) for j in range(i, 6)})
     return out
 
 
@@ -169,8 +170,6 @@ def to_kernel(values: dict) -> dict:
     stiffnesses moved to the pitch axis)."""
     if "centred_C11" in values:
         return _at_pitch_axis(values)
-    if "EA" not in values:
-        return values
     mapped = kernel_values_of_classic(values)
     return {**mapped, **{name: values[name] for name in values if name not in mapped and
                          name not in kernels.declarations().SECTION_PARAMETERS}}

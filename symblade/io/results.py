@@ -1,7 +1,7 @@
 """Results files: modal results and fan diagrams as CSV (tidy rows) and NetCDF (xarray).
 
 NetCDF holds labelled dimensions -- ``mode``, ``speed``, ``station`` (span node), ``component``
-(axial, lag, lag_slope, flap, flap_slope, twist) and ``share`` (flap, lag, torsion,
+(axial, lag, lag_rotation, flap, flap_rotation, twist) and ``share`` (flap, lag, torsion,
 elongation) -- with complex mode shapes split into real and imaginary parts (NetCDF has no complex
 type).  ``read_*`` gives back what ``write_*`` wrote, identical to the stored precision.
 

@@ -594,15 +594,15 @@ def _main_document(theory_hash: str) -> str:
         _vector_eq(r"\Gamma_1", gamma1), _vector_eq(r"\Gamma_2", gamma2),
         _vector_eq(r"\kappa_1", kappa1), _vector_eq(r"\kappa_2", kappa2),
         "## Energy densities (per unit span)\n",
-        "Lagrangian density: T_mass + Omega T_gyro + Omega^2 T_cf - U_strain - Omega^2 U_pre, "
-        "which gives (Ks - Omega^2 Kf + Omega^2 Kg) q + 2 Omega Dg q' + Ms q'' = 0. Each energy "
+        "Lagrangian density: T_mass + T_rot + Omega T_gyro + Omega^2 T_cf - U_strain - Omega^2 U_pre, "
+        "which gives (Ks - Omega^2 Kf + Omega^2 Kg) q + 2 Omega Dg q' + (Ms + Mr) q'' = 0. Each energy "
         "is listed term by term, grouped by the pair of fields it couples (bold) and, within a "
         "coupling, by the section constant it carries [in brackets] and by the offsets it "
         "involves; the terms sum exactly to the energies of `symblade.theory.energies` "
         "(checked by the tests).\n",
         _general_section(),
         _energy_section("strain", "Strain energy U_strain of a classic section"),
-        "The fibre strain is the linear axial strain u' - y v'' - z w'' about N plus, for the "
+        "The fibre strain is the linear axial strain u' - y dv' - z dw' about N plus, for the "
         "pre-twisted section, k phi' |p|^2 with p the fibre's position from S (the helix "
         "term): without pre-twist the offsets do not enter the strain energy, since u is the "
         "displacement of N.\n",

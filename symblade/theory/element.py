@@ -1,4 +1,4 @@
-"""Element matrices Ks, Kf, Kg, Dg, Ms of equation (3), integrated from the energy densities.
+"""Element matrices of equation (3) (Ks, Kf, Kg, Dg, Ms, Mr), integrated from the energy densities.
 
 The element spans radius ``radius_start .. radius_start + length``; its section is uniform.  The
 steady cutting forces inside it follow from the centrifugal load and the resultants of the blade
@@ -58,7 +58,7 @@ def element_cutting_forces() -> sp.Matrix:
 
 @lru_cache(maxsize=None)
 def station_density_matrices() -> dict:
-    """The 10x10 energy-density matrices over the field vector g at one span station, one per
+    """The energy-density matrices over the field vector g (kinematics.FIELDS) at one span station, one per
     matrix of symblade.theory.equation.
 
     Functions of the local section constants, the station's radius (energies.radius) and its
@@ -112,7 +112,7 @@ def stiffness_parts() -> dict:
 
 
 def output_densities() -> dict:
-    """Kernel output name -> 10x10 density: the declared matrices, then the nodal parts of the
+    """Kernel output name -> density over g: the declared matrices, then the nodal parts of the
     split stiffness matrices."""
     densities = dict(station_density_matrices())
     for name, part in stiffness_parts().items():

@@ -76,8 +76,9 @@ def kinetic_energy_rotary() -> sp.Expr:
     ``1/2 m |U_M,t|^2 + 1/2 int rho |th_t x r_M|^2``, and for a point in the section plane
     ``|th x r|^2 = phi^2 |r|^2 + |w_b x r|^2``: the torsional and the bending rotary inertia add
     without coupling, so the bending part can be switched off alone (``rotary_inertia=False``,
-    the Euler-Bernoulli beams of BModes and ElastoDyn)."""
-    bending = kin.as_rates(sp.Matrix([0, -kin.dw, kin.dv]))
+    the Euler-Bernoulli beams of BModes and ElastoDyn; the inertia's centrifugal and Coriolis
+    terms stay in T_centrifugal and T_gyroscopic)."""
+    bending = kin.as_rates(kin.rotation_vector().xreplace({kin.phi: 0}))
     local = kin.in_blade_frame((kin.local_eta, kin.local_zeta))
     rotation = bending.cross(local)
     return sp.expand(kin.section_integral(rotation.dot(rotation), kin.MASS_MOMENTS) / 2)

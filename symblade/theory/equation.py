@@ -7,7 +7,8 @@ the rotor speed Omega [rad/s]:
     sum_mass M q'' + (sum_gyroscopic + sum_damping) q' + sum_stiffness K q = 0,
 
 each term ``factor * Omega^speed_power * matrix``.  Today's set gives equation (3) of the paper,
-``Ms q'' + 2 Omega Dg q' + (Ks - Omega^2 Kf + Omega^2 Kg) q = 0``.  Adding a matrix (a damping
+``(Ms + Mr) q'' + 2 Omega Dg q' + (Ks - Omega^2 Kf + Omega^2 Kg) q = 0`` (Mr: the
+rotary inertia of the bending rotations, which the paper's Ms contains).  Adding a matrix (a damping
 matrix, an aerodynamic stiffness) is one more entry here: code generation, assembly and the
 solvers take the set as declared, and a role the gyroscopic solvers cannot carry (``damping``)
 sends the solve to the general eigen-solver with a warning.

@@ -1,12 +1,12 @@
 """Root conditions: springs between the blade's inboard end and the hub (SymPy only).
 
-The root node carries the six nodal values (u, v, v', w, w', phi) of the blade's inboard end.
+The root node carries the six nodal values (u, v, dv, w, dw, phi) of the blade's inboard end.
 A clamped direction is removed from the system; a free one may hold a spring:
 
     U_root = 1/2 sum_i k_i q_i^2,
 
 with the translational springs (axial, lag, flap) in N/m, the torsion spring and the rotational
-springs about the lag axis z (q = v') and the flap axis y (q = w', the rotation being -w') in
+springs about the lag axis z (q = dv) and the flap axis y (q = dw, the rotation being -dw) in
 N m/rad.  A flap or lag hinge at the blade's inboard end is that end with one rotation free and
 everything else clamped; an articulated rotor's hinge offset is the hub radius.
 """
@@ -31,5 +31,5 @@ def root_energy() -> sp.Expr:
 
 
 def root_energies() -> dict:
-    """Quadratic forms over the root node's (u, v, v', w, w', phi): the stiffness Ks."""
+    """Quadratic forms over the root node's (u, v, dv, w, dw, phi): the stiffness Ks."""
     return {"Ks": sp.hessian(root_energy(), NODE_FIELDS)}

@@ -61,7 +61,7 @@ def _position() -> sp.Matrix:
 
 
 def tip_energies() -> dict:
-    """Quadratic forms over the tip node's (u, v, v', w, w', phi): Ms, Dg, Kf (per Omega^2)."""
+    """Quadratic forms over the tip node's (u, v, dv, w, dw, phi): Ms, Dg, Kf (per Omega^2)."""
     point = _position()
     d1 = kin.displacement_first_order(point)
     d2 = kin.displacement_second_order(point)
