@@ -12,6 +12,8 @@ import math
 import numbers
 from dataclasses import dataclass, field, fields, make_dataclass
 
+import numpy as np
+
 from . import kernels
 from .matrix_section import MatrixSection
 from ..errors import InputError
@@ -159,8 +161,7 @@ class _SectionMethods:
         stiffness moments (the helical fibres of a pre-twisted blade) have no place in a 6x6
         matrix and are not carried: the two sections agree wherever the pitch does not vary
         along the span."""
-        from .matrix_section import MatrixSection
-        from .sections import classic_fields, kernel_values_of_classic
+        from .sections import classic_fields, kernel_values_of_classic  # sections imports blade
 
         if self.GA_flap is None:
             raise InputError("Section.to_matrix_section needs GA_flap and GA_lag: a 6x6 "
@@ -244,7 +245,6 @@ class TipMass:
         inertia = tuple(_finite("TipMass", "inertia", c) for c in self.inertia)
         ixx, iyy, izz, ixy, ixz, iyz = inertia
         tensor = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
-        import numpy as np
 
         if np.linalg.eigvalsh(np.array(tensor)).min() < -1e-12 * max(1.0, abs(ixx) + abs(iyy) + abs(izz)):
             raise InputError(f"TipMass.inertia {inertia!r} is not a physical (positive "
@@ -262,7 +262,6 @@ class TipMass:
     def triangle_violation(inertia) -> str | None:
         """Which triangle inequality of principal moments the tensor (Ixx, Iyy, Izz, Ixy, Ixz,
         Iyz) breaks, as text with its values (``"I3 = 9.9 > I1 + I2 = 4.15"``), or None."""
-        import numpy as np
 
         ixx, iyy, izz, ixy, ixz, iyz = (float(c) for c in inertia)
         tensor = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])

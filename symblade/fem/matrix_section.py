@@ -81,6 +81,21 @@ def _positive_definite(name: str, matrix: np.ndarray) -> None:
                          f"{(STRAINS if name == 'stiffness' else MOTIONS)[worst]})")
 
 
+def rigid_slice_mass(mass_per_length: float, center_of_gravity, inertia) -> np.ndarray:
+    """The 6x6 mass matrix of a thin rigid slice at its reference point (this module's order):
+    centre of gravity (eta, zeta) and inertia tensor ``inertia`` (3x3, about the reference
+    point, axes x, eta, zeta)."""
+    m = mass_per_length
+    eta, zeta = center_of_gravity
+    coupling = m * np.array([[0.0, -zeta, eta], [zeta, 0.0, 0.0], [-eta, 0.0, 0.0]])
+    matrix = np.zeros((6, 6))
+    matrix[:3, :3] = m * np.eye(3)
+    matrix[:3, 3:] = -coupling
+    matrix[3:, :3] = coupling
+    matrix[3:, 3:] = inertia
+    return matrix
+
+
 def centring(tension_center, shear_center) -> np.ndarray:
     """S with e_c = S e: the strains of the pitch axis -> the centred strains (the axial strain
     of the tension centre N, the shear strains of the shear centre S, the same curvatures),
@@ -204,13 +219,8 @@ class MatrixSection:
         flap = mass_inertia_flap + m * zeta**2
         lag = mass_inertia_lag + m * eta**2
         product = mass_product_of_inertia + m * eta * zeta
-        skew = np.array([[0.0, -zeta, eta], [zeta, 0.0, 0.0], [-eta, 0.0, 0.0]])
-        mass = np.zeros((6, 6))
-        mass[:3, :3] = m * np.eye(3)
-        mass[:3, 3:] = -m * skew
-        mass[3:, :3] = m * skew
-        mass[3:, 3:] = [[flap + lag, 0.0, 0.0], [0.0, flap, -product], [0.0, -product, lag]]
-        return cls(stiffness, mass, pitch_deg)
+        inertia = [[flap + lag, 0.0, 0.0], [0.0, flap, -product], [0.0, -product, lag]]
+        return cls(stiffness, rigid_slice_mass(m, (eta, zeta), inertia), pitch_deg)
 
     def interpolated(self, other: "MatrixSection", t: float) -> "MatrixSection":
         """The section a fraction t of the way to ``other``, as the span interpolation of

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..fem.matrix_section import MatrixSection
+from ..fem.matrix_section import MatrixSection, rigid_slice_mass  # noqa: F401 (readers' API)
 
 # the 21 entries of a symmetric 6x6 matrix as tools list them: the upper triangle row by row
 UPPER_TRIANGLE = tuple((i, j) for i in range(6) for j in range(i, 6))
@@ -63,20 +63,6 @@ def moved_to_pitch_axis(matrix: np.ndarray, eta: float, zeta: float) -> np.ndarr
     transform = np.eye(6)
     transform[:3, 3:] = -_skew((0.0, eta, zeta))
     return transform.T @ matrix @ transform
-
-
-def rigid_slice_mass(mass_per_length: float, center_of_gravity, inertia) -> np.ndarray:
-    """The 6x6 mass matrix of a thin rigid slice at its reference point (symblade's order):
-    centre of gravity (eta, zeta) and inertia tensor ``inertia`` (3x3, about the reference
-    point, axes x, eta, zeta)."""
-    m = mass_per_length
-    coupling = m * _skew((0.0, *center_of_gravity))
-    matrix = np.zeros((6, 6))
-    matrix[:3, :3] = m * np.eye(3)
-    matrix[:3, 3:] = -coupling
-    matrix[3:, :3] = coupling
-    matrix[3:, 3:] = inertia
-    return matrix
 
 
 def asymmetric_entry(matrix: np.ndarray):
