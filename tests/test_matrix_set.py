@@ -17,8 +17,9 @@ def test_the_declared_set_is_equation_three():
              for t in kernels.declarations().MATRICES}
     assert terms == {"Ks": ("stiffness", 0, 1.0), "Kf": ("stiffness", 2, -1.0),
                      "Kg": ("stiffness", 2, 1.0), "Dg": ("gyroscopic", 1, 2.0),
-                     "Ms": ("mass", 0, 1.0)}
+                     "Ms": ("mass", 0, 1.0), "Mr": ("mass", 0, 1.0)}
     m = assemble(symblade.princeton_blade("IV"), 8)
+    assert np.array_equal(m.mass().toarray(), m.Ms.toarray() + m.Mr.toarray())
     omega = 2 * math.pi * 6.0
     expected = m.Ks.toarray() + omega**2 * (m.Kg.toarray() - m.Kf.toarray())
     assert np.array_equal(m.stiffness(omega).toarray(), expected)
