@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import symblade
+from symblade.fem import kernels
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -142,10 +143,15 @@ def test_the_foundation_shifts_every_flap_mode_by_k_over_m_on_the_default_path(f
 
 
 def test_a_one_term_change_rewrites_only_the_lines_it_touches(foundation_results):
-    """The foundation term enters the w-w coefficients and the 16 entries of the w, w' DOFs;
-    content-named common subexpressions keep every other line of the kernel as it was."""
+    """The foundation term enters the w-w coefficients and the entries between the element
+    DOFs that carry w (w, dw and the flap shear strain at both ends: 6 DOFs, 36 entries with
+    the mirrored ones, each line removed and added); content-named common subexpressions keep
+    every other line of the kernel as it was.  The rest: the header's hashes, the signatures
+    and calls with the new argument, and the new coefficients."""
     changed = foundation_results[0]["changed_lines"]
-    assert 0 < len(changed) <= 60, "\n".join(changed)
+    w_dofs = [n for n in kernels.element_module(3).DOF_NAMES if n[:2] in ("w_", "dw") or n.startswith("gamma_z")]
+    assert len(w_dofs) == 6
+    assert 0 < len(changed) <= 2 * len(w_dofs) ** 2 + 16, "\n".join(changed)
     assert sum("foundation_stiffness" in line for line in changed) >= 2
 
 
@@ -190,7 +196,8 @@ def rayleigh_free_copy(tmp_path_factory):
     copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (3, 4)")
     copy.edit("theory/equation.py",
               '    MatrixTerm("Mr", "mass", 0, 1.0, "rotary inertia of the bending rotations",\n'
-              "               _mass(energies.kinetic_energy_rotary)),\n", "")
+              '               _mass(energies.kinetic_energy_rotary), switch="rotary_inertia"),\n',
+              "")
     copy.generate()
     return {"euler_bernoulli": copy.results(EULER_BERNOULLI),
             "convergence": copy.results(CONVERGENCE)}

@@ -53,9 +53,10 @@ class BladeMatrices:
 
     def switched(self, **switches) -> "BladeMatrices":
         """The matrices without the terms whose switch (symblade.theory.equation) is False,
-        e.g. ``switched(rotary_inertia=False)``; a switch no term declares is an error."""
+        e.g. ``switched(rotary_inertia=False)``; switching off what no term declares is an
+        error (a theory without the term leaves nothing to switch on)."""
         declared = {t.get("switch") for t in self.terms} - {None}
-        unknown = set(switches) - declared
+        unknown = {name for name, on in switches.items() if on is False} - declared
         if unknown:
             raise InputError(f"no matrix of the theory has the switch {sorted(unknown)[0]!r} "
                              f"(declared: {sorted(declared)})")
