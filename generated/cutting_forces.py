@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "e723dfe9bb93aeef"
+THEORY_SOURCE_HASH = "e506fea2bdd9d0eb"
 BODY_HASH = "d66e561ab02f8653"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')

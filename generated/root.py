@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "e723dfe9bb93aeef"
+THEORY_SOURCE_HASH = "e506fea2bdd9d0eb"
 BODY_HASH = "9944999a67ebc243"
 # ---- generated body ----
 MATRIX_NAMES = ('Ks',)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "e723dfe9bb93aeef"
+THEORY_SOURCE_HASH = "e506fea2bdd9d0eb"
 BODY_HASH = "1d9a09b256d1bcef"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')

@@ -36,6 +36,12 @@ class ModalResult:
     share, k from its shape (zero crossings of the kind's displacement + 1) where the modes of
     that kind give distinct, ascending ordinals, else its rank among them in frequency;
     ``label_sources`` says which, "shape" or "order", per mode.
+
+    ``equilibrium_kind``: "undeformed" (the linear element about the straight blade) or
+    "deformed" (the geometrically exact element about the steady state ``equilibrium``, a
+    symblade.StaticEquilibrium; its ``vectors`` are the free nodal values (x, c) of that
+    element, its ``mode_shapes`` the components at the pitch axis in the deformed section's
+    axes, the slopes taken as the section rotations; ``order`` = 2, the element's degree).
     """
 
     blade: Blade
@@ -50,6 +56,10 @@ class ModalResult:
     participation: np.ndarray  # (n_modes, 4) shares (flap, lag, torsion, elongation), analysis.modes
     labels: tuple  # "1. Flap", "1. Lag", ... per mode
     label_sources: tuple = ()  # "shape" | "order" per mode: how each label's ordinal was found
+    # the state the modes are linearised about: "undeformed" (the straight blade, pre-stressed)
+    # or "deformed" (the geometrically exact steady state, then ``equilibrium`` holds it)
+    equilibrium: object = None  # symblade.StaticEquilibrium for "deformed", else None
+    equilibrium_kind: str = "undeformed"
 
 
 def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bool = True):
@@ -68,6 +78,7 @@ def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bo
 
 
 METHODS = ("auto", "sparse", "dense", "general")
+EQUILIBRIA = ("undeformed", "deformed")
 
 
 def _count(name: str, value) -> int:
@@ -100,8 +111,16 @@ def check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, c
 def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_modes: int = 18,
           order: int = DEFAULT_ORDER, method: str = "auto", coriolis: bool = True,
           options: SolverOptions | None = None, memory_limit=None,
-          rotary_inertia: bool = True) -> ModalResult:
+          rotary_inertia: bool = True, equilibrium: str = "undeformed") -> ModalResult:
     """Lowest ``n_modes`` of the blade at ``rotor_speed_hz`` [Hz] with ``n_elements`` elements.
+
+    ``equilibrium``: the state the motion is linearised about.  "undeformed": the straight
+    blade, pre-stressed by the centrifugal field (the linear element of symblade.theory).
+    "deformed": the steady state at the rotor speed (``symblade.static_equilibrium``), about
+    which the geometrically exact beam is linearised (tangent stiffness, mass and Coriolis
+    matrices of the deformed configuration; docs/statics.md); ``order`` and ``options``'
+    nested iteration do not apply (its element is quadratic in every field), a clamped root
+    without tip mass and rotary inertia are required.
 
     ``order`` is the polynomial degree of the axial and twist fields (1 = GYRBLAD's linear
     element); ``method`` chooses the eigen-solver (see symblade.linalg.gyroscopic.solve_gyroscopic);
@@ -118,6 +137,12 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     """
     speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis,
                             rotary_inertia)
+    if not isinstance(equilibrium, str) or equilibrium not in EQUILIBRIA:
+        raise InputError(f"equilibrium must be one of {', '.join(EQUILIBRIA)}, got "
+                         f"{equilibrium!r}")
+    if equilibrium == "deformed":
+        return _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis,
+                                     options, memory_limit, rotary_inertia)
     if not rotary_inertia and blade_shear_flexible(blade):
         # the rotations of a Timoshenko beam without rotary inertia carry no mass: they would
         # have to be condensed statically, which the solvers do not do
@@ -136,6 +161,21 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
                               n_modes, method, coriolis, options=options, memory_limit=memory_limit)
     return _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, options,
                          memory_limit, rotary_inertia)
+
+
+def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, options,
+                          memory_limit, rotary_inertia):
+    from . import deformed_modes
+    from ..fem import statics as fem_statics
+
+    if not rotary_inertia:
+        # the geometrically exact section carries its rotary inertia by construction
+        raise InputError("rotary_inertia=False is not available with equilibrium='deformed' "
+                         "(the geometrically exact element has no switch for the rotary inertia)")
+    fem_statics.check_blade(blade)
+    guards.check_speed(speed)
+    return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes), method,
+                                         coriolis, options, memory_limit)
 
 
 def _warn_inaccurate(n_elements, method, accurate_elements):

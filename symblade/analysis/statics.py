@@ -150,6 +150,12 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
         gravity=np.zeros(3) if gravity is None else _vector("gravity", gravity),
         tip_force=_vector("tip_force", tip_force), tip_moment=_vector("tip_moment", tip_moment),
         distributed=_distributed(distributed_load, model))
+    return equilibrium_of(model, loads)
+
+
+def equilibrium_of(model, loads) -> StaticEquilibrium:
+    """The StaticEquilibrium of a statics model (symblade.fem.statics.build_model) under the
+    loads (symblade.fem.statics.StaticLoads)."""
     nodes, history = fem_statics.solve(model, loads)
     forces = fem_statics.resultants(model, nodes, loads)
     state = fem_statics.linearise(model, nodes, model.loaded_table(loads, 1.0), loads, 1.0)
@@ -167,4 +173,4 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
         section_forces=forces[:, 6:], root_reaction=state.root.copy(),
         load_factors=tuple(s.load_factor for s in history),
         residual_norms=tuple(tuple(s.residual_norms) for s in history),
-        converged_steps=tuple(s.converged for s in history), n_elements=int(n_elements))
+        converged_steps=tuple(s.converged for s in history), n_elements=int(model.n_elements))

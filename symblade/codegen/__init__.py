@@ -32,7 +32,7 @@ from ..fingerprint import (BODY_MARKER, body_hash, body_matches, generated_direc
                            recorded_hashes, split_module,
                           theory_source_hash)
 from ..theory import element as element_theory_module
-from ..theory import classic, equation, parameters, root, statics, tip
+from ..theory import classic, deformed_inertia, equation, parameters, root, statics, tip
 from ..theory import interpolation as interp
 from ..theory import kinematics as kin
 from ..theory.element import (ELEMENT_PARAMETERS, LOAD_PARAMETERS, STATION_PARAMETERS,
@@ -514,6 +514,70 @@ def statics_module_source(source_hash: str) -> str:
                    "classic section stiffness.", lines, source_hash)
 
 
+def deformed_inertia_module_source(source_hash: str) -> str:
+    """Kernels of the inertia about a deformed configuration (symblade.theory.deformed_inertia).
+
+    ``point_inertia``: the mass density (D3) and the gyroscopic density per unit rotor speed
+    (D4), 6x6 in (x, c), at a station; ``element_inertia`` sums them over the three-point Gauss
+    rule of every 3-node element (``N^T M N``, ``N^T G N``, N the shape functions' values).
+    """
+    printer = _printer()
+    configuration = [str(f) for f in deformed_inertia.CONFIGURATION]
+    station = [str(p) for p in deformed_inertia.INERTIA_PARAMETERS]
+    mass, gyroscopic = deformed_inertia.inertia_densities()
+    check_symbols([*mass, *gyroscopic],
+                  (*deformed_inertia.CONFIGURATION, *deformed_inertia.INERTIA_PARAMETERS),
+                  "deformed inertia")
+    points, weights = deformed_inertia.mass_gauss_rule()
+    values = deformed_inertia.mass_interpolation()
+    n = len(configuration)
+    lines = [f"CONFIGURATION = {tuple(configuration)!r}",
+             f"INERTIA_PARAMETERS = {tuple(station)!r}",
+             f"MASS_GAUSS_POINTS = np.array({[float(x) for x in points]!r})",
+             f"MASS_GAUSS_WEIGHTS = np.array({[float(w) for w in weights]!r})",
+             "MASS_SHAPE_VALUES = np.array("
+             + repr([[float(v) for v in row] for row in values]) + ")  # [point, node]\n\n",
+             "@njit(cache=True)",
+             "def point_inertia(configuration, parameters, mass, gyroscopic):",
+             '    """mass[:, :] (D3) and gyroscopic[:, :] (D4, per unit rotor speed) in CONFIGURATION',
+             '    at a station; parameters: a row of INERTIA_PARAMETERS."""']
+    lines += _unpack(configuration, "configuration") + _unpack(station, "parameters")
+    lines += ["    mass[:, :] = 0.0", "    gyroscopic[:, :] = 0.0"]
+    pairs = [(f"mass[{i}, {j}]", mass[i, j]) for i in range(n) for j in range(i, n)]
+    pairs += [(f"gyroscopic[{i}, {j}]", gyroscopic[i, j]) for i in range(n)
+              for j in range(i + 1, n)]
+    lines += _scoped_assignments([("i_", pairs)], printer)
+    lines += [f"    for i in range({n}):", "        for j in range(i):",
+              "            mass[i, j] = mass[j, i]",
+              "            gyroscopic[i, j] = -gyroscopic[j, i]",
+              "\n\n@njit(cache=True)",
+              "def element_inertia(nodes, lengths, parameters, mass, gyroscopic):",
+              '    """Element e: mass[e] and gyroscopic[e] (18, 18, the latter per unit rotor speed)',
+              "    by the three-point rule, from nodes (n_nodes, 6: x, y, z, c_x, c_y, c_z), lengths",
+              '    (n_elements) and parameters (n_elements, 3 points, INERTIA_PARAMETERS)."""',
+              f"    configuration = np.empty({n})",
+              f"    m = np.empty(({n}, {n}))",
+              f"    g = np.empty(({n}, {n}))",
+              f"    b = np.zeros(({n}, 18))",
+              "    for e in range(lengths.size):",
+              "        mass[e, :, :] = 0.0",
+              "        gyroscopic[e, :, :] = 0.0",
+              "        for q in range(MASS_GAUSS_WEIGHTS.size):",
+              "            configuration[:] = 0.0",
+              "            b[:, :] = 0.0",
+              "            for a in range(3):",
+              "                value = MASS_SHAPE_VALUES[q, a]",
+              "                for k in range(6):",
+              "                    configuration[k] += value * nodes[2 * e + a, k]",
+              "                    b[k, 6 * a + k] = value",
+              "            point_inertia(configuration, parameters[e, q], m, g)",
+              "            weight = MASS_GAUSS_WEIGHTS[q] * lengths[e]",
+              "            mass[e] += weight * (b.T @ m @ b)",
+              "            gyroscopic[e] += weight * (b.T @ g @ b)"]
+    return _module("Inertia of the geometrically exact blade about a deformed configuration: "
+                   "mass and gyroscopic densities and element matrices.", lines, source_hash)
+
+
 def parameters_module_source(source_hash: str) -> str:
     """The declarations as plain data for the numeric layers (which never import SymPy)."""
     records = parameters.as_records()
@@ -558,6 +622,7 @@ def generated_sources() -> dict:
         "Root springs: nodal matrices on the root node's (u, v, v', w, w', phi).",
         "root_matrices", root.ROOT_PARAMETERS, root.root_energies(), None, source_hash)
     sources["statics.py"] = statics_module_source(source_hash)
+    sources["deformed_inertia.py"] = deformed_inertia_module_source(source_hash)
     expression_hash = hashlib.sha256("".join(split_module(t)[1] for t in sources.values())
                                      .encode()).hexdigest()[:16]
     sources["__init__.py"] = _module(

@@ -119,6 +119,11 @@ def statics_module():
     return _module("statics")
 
 
+def deformed_inertia_module():
+    """Mass and gyroscopic matrices of the geometrically exact blade about a deformed state."""
+    return _module("deformed_inertia")
+
+
 def station_module():
     """Density, load and shape-function kernels at one station (span-varying blades)."""
     return _module("station")

@@ -59,18 +59,19 @@ def _statics():
     return kernels.statics_module()
 
 
-def shear_stiffness(section: Section, length: float) -> tuple:
-    """(GA_lag, GA_flap) [N] of a section rigid in shear on a blade of this length (see
-    SHEAR_PENALTY)."""
-    value = SHEAR_PENALTY * max(section.EI_flap, section.EI_lag) / (length * length)
+def shear_stiffness(section: Section, length: float, penalty: float | None = None) -> tuple:
+    """(GA_lag, GA_flap) [N] of a section rigid in shear on a blade of this length: ``penalty``
+    max(EI_flap, EI_lag) / L^2, the penalty SHEAR_PENALTY unless given."""
+    penalty = SHEAR_PENALTY if penalty is None else penalty
+    value = penalty * max(section.EI_flap, section.EI_lag) / (length * length)
     return value, value
 
 
-def section_stiffness(section: Section, length: float) -> np.ndarray:
+def section_stiffness(section: Section, length: float, penalty: float | None = None) -> np.ndarray:
     """The 6x6 stiffness C at the pitch axis, section frame (conventions), of a classic
     Section, with the shear stiffnesses of ``shear_stiffness`` (the kernel
     classic_section_stiffness, the Hessian of the classic section energy)."""
-    ga_lag, ga_flap = shear_stiffness(section, length)
+    ga_lag, ga_flap = shear_stiffness(section, length, penalty)
     (eta_n, zeta_n), (eta_s, zeta_s) = section.neutral_axis, section.shear_center
     out = np.empty((6, 6))
     _statics().classic_section_stiffness(section.EA, section.EI_flap, section.EI_lag,
@@ -127,9 +128,9 @@ class StaticModel:
         return table
 
 
-def build_model(blade: Blade, n_elements: int) -> StaticModel:
+def build_model(blade: Blade, n_elements: int, shear_penalty: float | None = None) -> StaticModel:
     """Uniform mesh of n_elements three-node elements; sections at the Gauss points (linear
-    between a SectionTable's stations)."""
+    between a SectionTable's stations); ``shear_penalty`` that of ``shear_stiffness``."""
     statics = _statics()
     length = blade.length
     span = np.linspace(0.0, length, 2 * n_elements + 1)
@@ -147,7 +148,7 @@ def build_model(blade: Blade, n_elements: int) -> StaticModel:
             row = table[e, q]
             key = id(section) if blade.uniform else None
             if key is None or key not in cache:
-                cache[key] = section_stiffness(section, length)
+                cache[key] = section_stiffness(section, length, shear_penalty)
             stiffness = cache[key]
             stiffnesses[e, q] = stiffness
             for i in range(6):

@@ -1,0 +1,103 @@
+"""Modes of the rotating blade linearised about its deformed steady state.
+
+The steady state at the rotor speed is ``static_equilibrium`` (the geometrically exact beam of
+symblade.theory.statics under the centrifugal field); about it the small motion obeys
+``M q'' + Omega G q' + K_T q = 0`` (symblade.theory.deformed_inertia, symblade.fem.deformed):
+K_T the Hessian of the total potential, M and G the mass and Coriolis matrices of the deformed
+configuration.  The modes come from symblade.linalg.gyroscopic.solve_gyroscopic.
+
+Labels: a mode's nodal increments are turned into the straight element's components in the
+axes of the deformed section (without pitch, symblade.fem.deformed.local_transformations): the
+axial displacement of the tension centre (elongation), the lag and flap displacements of the
+shear centre with the rotations about z (lag) and y (flap), the rotation about x (torsion); the
+shares are the diagonal blocks of K_T in those coordinates (symblade.analysis.modes
+.participation), the shapes those components, the slopes taken as the rotations.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.sparse
+
+from . import guards, modes
+from .statics import StaticEquilibrium, equilibrium_of
+from ..fem import deformed as fem_deformed
+from ..fem import statics as fem_statics
+from ..fem.dofs import COMPONENTS
+from ..linalg import gyroscopic, threads
+from ..linalg.banded import BandMatrix
+from ..linalg.options import resolve
+
+# The shear penalty of the modes (GA = MODAL_SHEAR_PENALTY max(EI) / L^2), softer than the
+# statics' 1e8: the tangent's condition number grows with it, and on the paper's blade I at 64
+# elements the penalty 1e8 cost 3e-4 of the first flap frequency (round-off; the same with
+# iterative refinement of the solves), 1e7 1.2e-6; the shear flexibility it leaves shifts the
+# second lag frequency by 1.6e-6 (1.6e-5 at 1e6).  The steady state is solved with the same
+# penalty, so that K_T is the Hessian at its equilibrium.
+MODAL_SHEAR_PENALTY = 1e7
+# the statics element's polynomial degree (quadratic Lagrange in every field)
+ELEMENT_ORDER = 2
+# component of each local value (dx, dy, dz, theta_x, theta_y, theta_z), indices of COMPONENTS
+_LOCAL_COMPONENTS = tuple(COMPONENTS.index(c) for c in
+                          ("elongation", "lag", "flap", "torsion", "flap", "lag"))
+
+
+def equilibrium_nodes(equilibrium: StaticEquilibrium) -> np.ndarray:
+    """(n_nodes, 6): the solver's nodal values (position of B, Gibbs parameters)."""
+    return np.column_stack([equilibrium.node_positions, equilibrium.gibbs])
+
+
+def system_matrices(blade, rotor_speed_hz: float, n_elements: int, coriolis: bool = True,
+                    equilibrium: StaticEquilibrium | None = None):
+    """(M, G, K_T, equilibrium, model, nodes) about the steady state at the rotor speed (solved
+    with MODAL_SHEAR_PENALTY unless given): BandMatrix of the free values, G = Omega G_1 (zero
+    without Coriolis)."""
+    model = fem_statics.build_model(blade, n_elements, MODAL_SHEAR_PENALTY)
+    omega = 2.0 * math.pi * rotor_speed_hz
+    loads = fem_statics.StaticLoads(rotor_speed_squared=omega * omega)
+    if equilibrium is None:
+        equilibrium = equilibrium_of(model, loads)
+    nodes = equilibrium_nodes(equilibrium)
+    stiffness = fem_deformed.tangent_stiffness(model, nodes, loads)
+    mass, per_speed = fem_deformed.inertia_matrices(model, nodes)
+    coriolis_matrix = BandMatrix(per_speed.upper * (omega if coriolis else 0.0), skew=True)
+    return mass, coriolis_matrix, stiffness, equilibrium, model, nodes
+
+
+def solve_deformed(blade, rotor_speed_hz: float, n_elements: int, n_modes: int, method: str,
+                   coriolis: bool, options=None, memory_limit=None):
+    """The ModalResult of the modes about the deformed steady state (``equilibrium_kind`` =
+    "deformed", ``equilibrium`` the StaticEquilibrium)."""
+    from .modal import ModalResult
+
+    options = resolve(options)
+    M, G, K, equilibrium, model, nodes = system_matrices(blade, rotor_speed_hz, n_elements,
+                                                         coriolis)
+    guards.check_system(M, G, K, rotor_speed_hz)
+    with threads.budget(options.threads):
+        pairs = gyroscopic.solve_gyroscopic(M, G, K, n_modes, method, options=options,
+                                            memory_limit=memory_limit)
+    guards.check_frequencies(pairs.omega, f"{n_elements} elements about the deformed state at "
+                             f"rotor_speed_hz={rotor_speed_hz!r}")
+    transformation = fem_deformed.local_transformations(model, nodes)[1:]  # free nodes
+    n_free = pairs.vectors.shape[0]
+    local = np.einsum("nij,njm->nim", transformation,
+                      pairs.vectors.reshape(-1, 6, pairs.vectors.shape[1])).reshape(n_free, -1)
+    # K in the local coordinates y = A q: A^-T K A^-1 (block diagonal A keeps the band)
+    inverse = scipy.sparse.block_diag(np.linalg.inv(transformation), format="csr")
+    stiffness_local = (inverse.T @ K.to_sparse() @ inverse).tocsr()
+    components = np.tile(np.array(_LOCAL_COMPONENTS), n_free // 6)
+    shares = modes.participation(local, 0.5 * (stiffness_local + stiffness_local.T), components)
+    per_node = local.T.reshape(local.shape[1], -1, 6)
+    shapes = np.zeros((local.shape[1], model.n_nodes, 6), dtype=complex)
+    # NODAL_COMPONENTS: axial, lag, lag slope, flap, flap slope, twist (the slopes as the
+    # section rotations: theta_z for lag, -theta_y for flap)
+    shapes[:, 1:] = per_node[:, :, [0, 1, 5, 2, 4, 3]] * np.array([1, 1, 1, 1, -1, 1])
+    labels, sources = modes.label_modes(shares, shapes, model.span)
+    return ModalResult(blade=blade, rotor_speed_hz=rotor_speed_hz, n_elements=n_elements,
+                       order=ELEMENT_ORDER, frequencies_hz=pairs.omega / (2.0 * math.pi),
+                       mode_shapes=shapes, node_positions=model.span.copy(),
+                       method=pairs.method, vectors=pairs.vectors, participation=shares,
+                       labels=tuple(labels), label_sources=tuple(sources),
+                       equilibrium=equilibrium, equilibrium_kind="deformed")
