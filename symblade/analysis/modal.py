@@ -174,6 +174,10 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
                          "(the geometrically exact element has no switch for the rotary inertia)")
     fem_statics.check_blade(blade)
     guards.check_speed(speed)
+    free_values = 12 * int(n_elements)  # two free nodes of six values per element
+    if n_modes > free_values:
+        raise InputError(f"n_modes={n_modes!r} is more than the {free_values} free values of "
+                         f"n_elements={n_elements!r} about the deformed state")
     return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes), method,
                                          coriolis, options, memory_limit)
 
