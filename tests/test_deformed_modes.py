@@ -42,6 +42,20 @@ def test_at_rest_the_deformed_path_equals_the_straight_element(case):
     assert deformed.labels == straight.labels
 
 
+def test_both_elements_converge_to_the_same_frequencies_as_h4():
+    """Case I at rest against the linear element at 256 elements: the sixth mode (4. Flap)
+    of the geometrically exact element converges as h^4 (errors 6.9e-3, 4.5e-4, 2.8e-5 at 8,
+    16, 32 elements; rates 3.9, 4.0) to the same limit, until the floor of about 1.5e-6 that
+    the shear penalty and the round-off leave at 64."""
+    blade = symblade.princeton_blade("I")
+    reference = symblade.solve(blade, 0.0, n_elements=256, n_modes=6).frequencies_hz[5]
+    errors = [abs(symblade.solve(blade, 0.0, n_elements=n, n_modes=6, equilibrium="deformed")
+                  .frequencies_hz[5] / reference - 1.0) for n in (8, 16, 32)]
+    rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(rates > 3.7), rates
+    assert errors[-1] < 5e-5
+
+
 def test_uniform_rotating_blade_without_offsets_agrees_with_the_straight_linearisation():
     """Case I at 6 Hz: the steady state is the centrifugal stretch (axial strain 1.8e-3 at the
     root), which the straight linearisation leaves out: the two differ by O(strain), measured
