@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "d4c9bb7ce1f2b723"
+THEORY_SOURCE_HASH = "ffe3ab5663702e70"
 BODY_HASH = "9944999a67ebc243"
 # ---- generated body ----
 MATRIX_NAMES = ('Ks',)

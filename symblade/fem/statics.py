@@ -59,28 +59,32 @@ def _statics():
     return kernels.statics_module()
 
 
-def shear_penalty(stiffest_bending: float, length: float) -> float:
-    """The shear stiffness GA [N] given to sections rigid in shear (see SHEAR_PENALTY)."""
-    return SHEAR_PENALTY * stiffest_bending / (length * length)
+def shear_stiffness(stiffest_bending: float, length: float, penalty: float | None = None) -> float:
+    """The shear stiffness GA [N] given to sections rigid in shear: ``penalty`` (SHEAR_PENALTY
+    unless given) times the largest EI over L^2."""
+    penalty = SHEAR_PENALTY if penalty is None else penalty
+    return penalty * stiffest_bending / (length * length)
 
 
-def gauss_point_sections(blade: Blade, gauss_span: np.ndarray) -> dict:
+def gauss_point_sections(blade: Blade, gauss_span: np.ndarray,
+                         shear_penalty: float | None = None) -> dict:
     """The kernels' section constants at the Gauss points (symblade.fem.sections: as the linear
     element interpolates them), by name, arrays shaped like gauss_span.  Sections rigid in shear
-    get ``shear_penalty`` as GA at their shear centre."""
+    get ``shear_stiffness`` (with ``shear_penalty``) as GA at their shear centre."""
     shape = gauss_span.shape
     if blade.uniform:
         section = blade.section
         if isinstance(section, Section) and section.GA_flap is None:
-            penalty = shear_penalty(max(section.EI_flap, section.EI_lag), blade.length)
+            penalty = shear_stiffness(max(section.EI_flap, section.EI_lag), blade.length,
+                                      shear_penalty)
             section = replace(section, GA_flap=penalty, GA_lag=penalty)
         values = {name: np.full(shape, value) for name, value in
                   sections.kernel_values(section, blade.precone_deg).items()}
     else:
         stations, table = sections.table_values(blade.section, blade.precone_deg)
         if "GA_flap" in table and not sections.blade_shear_flexible(blade):
-            penalty = shear_penalty(max(table["EI_flap"].max(), table["EI_lag"].max()),
-                                    blade.length)
+            penalty = shear_stiffness(max(table["EI_flap"].max(), table["EI_lag"].max()),
+                                      blade.length, shear_penalty)
             table = {**table, "GA_flap": np.full(stations.size, penalty),
                      "GA_lag": np.full(stations.size, penalty)}
         points = quadrature.interpolate_sections(stations, table, gauss_span.ravel())
@@ -140,9 +144,9 @@ class StaticModel:
         return table
 
 
-def build_model(blade: Blade, n_elements: int) -> StaticModel:
+def build_model(blade: Blade, n_elements: int, shear_penalty: float | None = None) -> StaticModel:
     """Uniform mesh of n_elements three-node elements; sections at the Gauss points (linear
-    between a SectionTable's stations)."""
+    between a SectionTable's stations); ``shear_penalty``: see ``shear_stiffness``."""
     statics = _statics()
     length = blade.length
     span = np.linspace(0.0, length, 2 * n_elements + 1)
@@ -151,7 +155,7 @@ def build_model(blade: Blade, n_elements: int) -> StaticModel:
     columns = statics.STATION_PARAMETERS
     table = np.zeros((n_elements, statics.GAUSS_POINTS.size, len(columns)))
     index = {name: k for k, name in enumerate(columns)}
-    values = gauss_point_sections(blade, gauss_span)
+    values = gauss_point_sections(blade, gauss_span, shear_penalty)
     stiffnesses = np.empty((n_elements, statics.GAUSS_POINTS.size, 6, 6))
     for i in range(6):
         for j in range(i, 6):
