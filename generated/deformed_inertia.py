@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "ffe3ab5663702e70"
+THEORY_SOURCE_HASH = "2c8b0675b6cc5920"
 BODY_HASH = "91ec5c5c8574cb31"
 # ---- generated body ----
 CONFIGURATION = ('x_B', 'y_B', 'z_B', 'c_x', 'c_y', 'c_z')

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "ffe3ab5663702e70"
+THEORY_SOURCE_HASH = "2c8b0675b6cc5920"
 BODY_HASH = "ce3c40c6f12b3a1b"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')

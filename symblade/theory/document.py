@@ -618,7 +618,9 @@ def _main_document(theory_hash: str) -> str:
         HODGES_DOWELL,
         "## Centrifugal load and cutting forces (per Omega^2)\n",
         "Distributed force f = int rho P X dA and moment about S m_S = int rho (r - r_S) x P X dA:\n",
-        _vector_eq("f", force), _vector_eq("m_S", moment),
+        _vector_eq("f", force),
+        *(f"$$ m_{{S,{axis}}} = {_latex(in_offsets(component, 'pitched'))} $$\n"
+          for axis, component in zip("xyz", moment)),
         "Inside an element (xi from 0 to 1, length L, start radius x_0, outboard resultants "
         "F_b, M_b at its end), static equilibrium of the part outboard of xi: "
         "F(xi) = F_b + int_xi^1 f L ds, M(xi) = M_b + (1 - xi) L e_1 x F_b + "
