@@ -3,7 +3,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symblade.fem import kernels
+from symblade.fem import kernels, sections
 
 offset = st.floats(-0.3, 0.3)
 positive = lambda lo, hi: st.floats(lo, hi)
@@ -19,17 +19,21 @@ positive = lambda lo, hi: st.floats(lo, hi)
        order=st.sampled_from([1, 2, 3]))
 def test_element_matrices_are_symmetric_skew_and_definite(length, radius, mass, stiffness, inertia,
                                                           points, pitch, precone, outboard, order):
-    names = ("length", "radius_start", "mass_per_length", "EA", "EI_flap", "EI_lag", "GJ",
-             "mass_inertia_flap", "mass_inertia_lag", "eta_M", "zeta_M", "eta_N", "zeta_N",
-             "eta_S", "zeta_S", "pitch", "precone", "outboard_N_x", "outboard_Q_y",
-             "outboard_Q_z", "outboard_M_x", "outboard_M_y", "outboard_M_z")
-    values = dict(zip(names, [length, radius, mass, *stiffness, *inertia, *points, pitch, precone,
-                              *outboard]))
+    names = ("mass_per_length", "EA", "EI_flap", "EI_lag", "GJ", "mass_inertia_flap",
+             "mass_inertia_lag", "eta_M", "zeta_M", "eta_N", "zeta_N", "eta_S", "zeta_S", "pitch")
+    classic = dict(zip(names, [mass, *stiffness, *inertia, *points, pitch]))
+    classic.update({name: 0.0 for name in kernels.declarations().SECTION_PARAMETERS
+                    if name not in classic})  # third and fourth moments
+    classic.update(GA_flap=0.4 * stiffness[0], GA_lag=0.3 * stiffness[0])  # flexible in shear
+    values = dict(sections.kernel_values_of_classic(classic), length=length, radius_start=radius,
+                  precone=precone, **dict(zip(("outboard_N_x", "outboard_Q_y", "outboard_Q_z",
+                                               "outboard_M_x", "outboard_M_y", "outboard_M_z"),
+                                              outboard)))
     columns = kernels.declarations().ELEMENT_PARAMETERS
-    values.update({name: 0.0 for name in columns if name not in values})  # pre-twist moments
     outputs = kernels.element_matrices(order, kernels.table(columns, values, 1))[0]
-    ks, kf, kg, dg, ms = (outputs[kernels.declarations().OUTPUTS.index(n)]
-                          for n in ("Ks", "Kf", "Kg", "Dg", "Ms"))
+    ks, kf, kg, dg, ms, mr = (outputs[kernels.declarations().OUTPUTS.index(n)]
+                              for n in ("Ks", "Kf", "Kg", "Dg", "Ms", "Mr"))
+    ms = ms + mr
     for a in (ks, kf, kg, ms):
         assert np.allclose(a, a.T, rtol=0, atol=1e-11 * np.abs(a).max())
     assert np.allclose(dg, -dg.T, rtol=0, atol=1e-11 * np.abs(dg).max())

@@ -12,6 +12,7 @@ from symblade.theory.element import element_cutting_forces, outboard_force, outb
 SECTION = {kin.mass_per_length: sp.Rational(28), classic.EA: sp.Rational(7, 10) * 10**9,
            classic.EI_flap: 10**5, classic.EI_lag: 3 * 10**6, classic.GJ: 2 * 10**5,
            kin.mass_inertia_flap: sp.Rational(1, 100), kin.mass_inertia_lag: sp.Rational(9, 100),
+           kin.mass_product_of_inertia: sp.Rational(1, 200),
            **dict(zip(kin.center_of_gravity, (sp.Rational(1, 5), sp.Rational(1, 10)))),
            **dict(zip(kin.neutral_axis, (-sp.Rational(1, 5), -sp.Rational(1, 10)))),
            **dict(zip(kin.shear_center, (sp.Rational(1, 10), -sp.Rational(1, 5)))),
@@ -22,14 +23,17 @@ def test_first_order_energy_vanishes_with_the_derived_cutting_forces():
     # the whole blade as one element: x = xi L, clamped at the hub radius, free tip
     xi, length = interp.xi, interp.length
     cutting = element_cutting_forces().xreplace({s: 0 for s in (*outboard_force, *outboard_moment)})
-    a = sp.symbols("a0:8")
-    # admissible motions: vanish (with the slopes of v, w) at the root
+    a = sp.symbols("a0:10")
+    # admissible motions: vanish (with the section rotations) at the root; shear strains too
     u = a[0] * xi + a[1] * xi**2
     v = a[2] * xi**2 + a[3] * xi**3
     w = a[4] * xi**2 + a[5] * xi**3
     phi = a[6] * xi + a[7] * xi**3
+    gamma_y, gamma_z = a[8] * xi, a[9] * xi**2
     d = lambda f: sp.diff(f, xi) / length
-    fields = dict(zip(kin.FIELDS, (u, d(u), v, d(v), d(d(v)), w, d(w), d(d(w)), phi, d(phi))))
+    lag, flap = d(v) - gamma_y, d(w) - gamma_z  # the section rotations
+    fields = dict(zip(kin.FIELDS, (u, d(u), v, lag, d(lag), w, flap, d(flap), phi, d(phi),
+                                   gamma_y, d(gamma_y), gamma_z, d(gamma_z))))
     station = {energies.radius: radius_start + xi * length}
     station.update(zip([*energies.cutting_force, *energies.cutting_moment], cutting))
     station = {k: v.xreplace(SECTION) if hasattr(v, "xreplace") else v for k, v in station.items()}

@@ -13,8 +13,8 @@ def test_second_order_strains_match_the_closed_forms():
     expected_kappa2 = -th.cross(dth) / 2
     assert (gamma2 - expected_gamma2).applyfunc(sp.expand) == sp.zeros(3, 1)
     assert (kappa2 - expected_kappa2).applyfunc(sp.expand) == sp.zeros(3, 1)
-    # Euler-Bernoulli at S: no transverse shear strain to first order
-    assert gamma1[1] == 0 and gamma1[2] == 0
+    # the transverse shear strains at S are the shear fields (zero where rigid in shear)
+    assert gamma1[1] == kin.gamma_y and gamma1[2] == kin.gamma_z
     assert kappa1 == dth
 
 
