@@ -161,14 +161,13 @@ class _SectionMethods:
         stiffness moments (the helical fibres of a pre-twisted blade) have no place in a 6x6
         matrix and are not carried: the two sections agree wherever the pitch does not vary
         along the span."""
-        from .sections import classic_fields, kernel_values_of_classic  # sections imports blade
+        from .sections import classic_fields, kernel_values_of_classic, stiffness_of  # (cycle)
 
         if self.GA_flap is None:
             raise InputError("Section.to_matrix_section needs GA_flap and GA_lag: a 6x6 "
                              "section stiffness is flexible in shear")
         values = kernel_values_of_classic(classic_fields(self))
-        stiffness = [[values[f"C{min(i, j) + 1}{max(i, j) + 1}"] for j in range(6)]
-                     for i in range(6)]
+        stiffness = stiffness_of(values)
         return MatrixSection.from_constants(
             stiffness, self.mass_per_length, self.center_of_gravity, self.mass_inertia_flap,
             self.mass_inertia_lag, 0.0, self.pitch_deg)

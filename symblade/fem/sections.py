@@ -93,7 +93,8 @@ def matrix_values(section: MatrixSection) -> dict:
     """A matrix section's kernel constants by name (constants the 6x6 matrices do not hold at
     their declared defaults)."""
     stiffness = section.stiffness
-    values = {f"C{i + 1}{j + 1}": float(stiffness[i, j]) for i in range(6) for j in range(i, 6)}
+    values = {name: float(stiffness[i, j]) for i, row in enumerate(stiffness_names())
+              for j, name in enumerate(row) if j >= i}
     (eta_n, zeta_n), (eta_s, zeta_s) = section.tension_center, section.shear_center
     values.update(mass_per_length=section.mass_per_length, eta_M=section.center_of_gravity[0],
                   zeta_M=section.center_of_gravity[1], mass_inertia_flap=section.mass_inertia_flap,
@@ -136,15 +137,22 @@ def table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
     return stations, values
 
 
-def _stiffness_names():
+def stiffness_names() -> list:
+    """names[i][j]: the kernel constant of the stiffness entry (i, j), the upper triangle's for
+    both (symblade.theory.parameters.STIFFNESS_MATRIX_ENTRIES)."""
     return [[f"C{min(i, j) + 1}{max(i, j) + 1}" for j in range(6)] for i in range(6)]
+
+
+def stiffness_of(values: dict) -> np.ndarray:
+    """The 6x6 stiffness (..., 6, 6) of kernel constants by name."""
+    return np.moveaxis(np.array([[np.asarray(values[n]) for n in row]
+                                 for row in stiffness_names()]), (0, 1), (-2, -1))
 
 
 def _centred(values: dict) -> dict:
     """Kernel values with the stiffness entries replaced by the centred ones (centred_*)."""
-    names = _stiffness_names()
-    stiffness = np.array([[values[n] for n in row] for row in names])
-    centred = centred_stiffness(stiffness, (values["eta_N"], values["zeta_N"]),
+    names = stiffness_names()
+    centred = centred_stiffness(stiffness_of(values), (values["eta_N"], values["zeta_N"]),
                                 (values["eta_S"], values["zeta_S"]))
     out = {k: v for k, v in values.items() if not (k.startswith("C") and k[1:].isdigit())}
     out.update({f"centred_{names[i][j]}": float(centred[i, j])
@@ -155,9 +163,8 @@ def _centred(values: dict) -> dict:
 def _at_pitch_axis(values: dict) -> dict:
     """Interpolated centred values -> kernel values (the stiffness moved back to the pitch axis
     at every point, vectorised over the points)."""
-    names = _stiffness_names()
-    centred = np.moveaxis(np.array([[np.asarray(values[f"centred_{n}"]) for n in row]
-                                    for row in names]), (0, 1), (-2, -1))
+    names = stiffness_names()
+    centred = stiffness_of({n: values[f"centred_{n}"] for row in names for n in row})
     s = centring((values["eta_N"], values["zeta_N"]), (values["eta_S"], values["zeta_S"]))
     stiffness = np.swapaxes(s, -1, -2) @ centred @ s  # S^T C_c S per point
     out = {k: v for k, v in values.items() if not k.startswith("centred_")}

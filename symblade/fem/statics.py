@@ -157,10 +157,10 @@ def build_model(blade: Blade, n_elements: int, shear_penalty: float | None = Non
     index = {name: k for k, name in enumerate(columns)}
     values = gauss_point_sections(blade, gauss_span, shear_penalty)
     stiffnesses = np.empty((n_elements, statics.GAUSS_POINTS.size, 6, 6))
+    stiffnesses[:] = sections.stiffness_of(values)
     for i in range(6):
         for j in range(i, 6):
-            stiffnesses[:, :, i, j] = stiffnesses[:, :, j, i] = values[f"C{i + 1}{j + 1}"]
-            table[..., index[f"C_{i + 1}{j + 1}"]] = values[f"C{i + 1}{j + 1}"]
+            table[..., index[f"C_{i + 1}{j + 1}"]] = stiffnesses[:, :, i, j]
     for name in ("pitch", "precone", "mass_per_length", "eta_M", "zeta_M", "mass_inertia_flap",
                  "mass_inertia_lag"):
         table[..., index[name]] = values[name]
