@@ -97,6 +97,32 @@ def test_a_straight_axis_is_the_straight_blade():
     np.testing.assert_array_equal(a.node_positions, b.node_positions)
 
 
+def test_a_two_point_axis_is_a_straight_line():
+    """Two points: the straight line between them (Akima needs three points); along x it is the
+    blade without an axis, turned it keeps the frequencies (as the five-point axes above)."""
+    section = _section(None)
+    along_x = ReferenceAxis([[0.0, 0.0, 0.0], [LENGTH, 0.0, 0.0]])
+    assert along_x.straight
+    assert along_x.length == LENGTH  # the chord, not the quadrature's round-off
+    np.testing.assert_allclose(along_x.positions(np.array([0.0, 1.0, LENGTH])),
+                               [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [LENGTH, 0.0, 0.0]], atol=1e-14)
+    np.testing.assert_allclose(along_x.frames([0.0, LENGTH]),
+                               np.broadcast_to(np.eye(3), (2, 3, 3)), atol=1e-15)
+    reference = symblade.solve(Blade(LENGTH, section), 4.0, 16, 8, equilibrium="deformed")
+    straight = symblade.solve(Blade(LENGTH, section, axis=along_x), 4.0, 16, 8)
+    np.testing.assert_array_equal(straight.frequencies_hz, reference.frequencies_hz)
+    direction = np.array([np.cos(0.3), 0.2, np.sin(0.3)]) / np.linalg.norm([np.cos(0.3), 0.2,
+                                                                            np.sin(0.3)])
+    turned_axis = ReferenceAxis([[0.0, 0.0, 0.0], LENGTH * direction])
+    np.testing.assert_allclose(turned_axis.positions([0.5 * LENGTH]), [0.5 * LENGTH * direction],
+                               atol=1e-14)
+    np.testing.assert_allclose(turned_axis.tangents([0.0, LENGTH]), [direction, direction],
+                               atol=1e-15)
+    at_rest = symblade.solve(Blade(LENGTH, _section()), 0.0, 16, 8, equilibrium="deformed")
+    turned = symblade.solve(Blade(turned_axis.length, _section(), axis=turned_axis), 0.0, 16, 8)
+    np.testing.assert_allclose(turned.frequencies_hz, at_rest.frequencies_hz, rtol=5e-8)
+
+
 @pytest.mark.parametrize("direction", [(np.cos(0.3), np.sin(0.3), 0.0),
                                        (np.cos(0.3), 0.0, np.sin(0.3)),
                                        (np.cos(0.3), 0.2, np.sin(0.3))])

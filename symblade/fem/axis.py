@@ -39,7 +39,8 @@ def _spline(parameter: np.ndarray, values: np.ndarray):
             def __call__(self, u, nu=0):
                 u = np.asarray(u, dtype=float)
                 if nu == 0:
-                    return values[0] + slope * (u - parameter[0])
+                    # one row per parameter, like Akima1DInterpolator with axis=0
+                    return values[0] + (u - parameter[0])[..., None] * slope
                 return np.full(u.shape + values.shape[1:], slope) if nu == 1 else \
                     np.zeros(u.shape + values.shape[1:])
         return _Line()
@@ -99,7 +100,9 @@ class ReferenceAxis:
         object.__setattr__(self, "twist_deg", twist)
         object.__setattr__(self, "_parameter", parameter)
         object.__setattr__(self, "_curve", _spline(parameter, points))
-        knots = np.concatenate([[0.0], np.cumsum(self._arc(parameter[:-1], parameter[1:]))])
+        # a line's chord parameter is its arc length: exact, not the quadrature's round-off
+        knots = parameter if parameter.size == 2 else np.concatenate(
+            [[0.0], np.cumsum(self._arc(parameter[:-1], parameter[1:]))])
         object.__setattr__(self, "_knot_arc", knots)
 
     def __eq__(self, other):
