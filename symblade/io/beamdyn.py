@@ -177,9 +177,10 @@ def read_primary_axis(path) -> ReferenceAxis:
             raise BeamDynFileError(f"{path}: kp_total = {int(count)} key points announced, the "
                                    f"file ends after {len(points)}")
         tokens = lines[number - 1].split()
-        if len(tokens) < 4:
-            raise BeamDynFileError(f"{path}:{number}: a key point reads kp_xr kp_yr kp_zr "
-                                   f"initial_twist, got {lines[number - 1].strip()!r}")
+        if len(tokens) != 4:
+            raise BeamDynFileError(f"{path}:{number}: a key point reads the 4 values kp_xr kp_yr "
+                                   f"kp_zr initial_twist, found {len(tokens)}: "
+                                   f"{lines[number - 1].strip()!r}")
         names = ("kp_xr", "kp_yr", "kp_zr", "initial_twist")
         values = [_number(path, number, name, t) for name, t in zip(names, tokens)]
         points.append(values[:3])

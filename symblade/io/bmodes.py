@@ -105,8 +105,10 @@ def read_section_properties(path) -> list:
             break
         if not tokens:
             continue
-        if len(tokens) < len(names):
-            raise BModesFileError(f"{path}:{number}: expected {len(names)} values, got {len(tokens)}")
+        if len(tokens) != len(names):
+            # a value too many or too few would shift every later column of the row
+            raise BModesFileError(f"{path}:{number}: expected {len(names)} values (the columns of "
+                                  f"the header on line {header + 1}), found {len(tokens)}")
         rows.append({name: _number(path, number, name, token) for name, token in zip(names, tokens)})
     if len(rows) != int(count):
         raise BModesFileError(f"{path}: n_secs = {int(count)} but {len(rows)} rows found")

@@ -109,6 +109,7 @@ def read_properties(path) -> list:
     if count != int(count) or count < 2:
         raise ElastoDynFileError(f"{path}:{line}: NBlInpSt must be an integer >= 2, got {token!r}")
     header = _header_row(path, lines)
+    columns = len(lines[header - 1].split())
     rows, number = [], header + 1  # the units line follows the header
     for _ in range(int(count)):
         number += 1
@@ -116,9 +117,11 @@ def read_properties(path) -> list:
             raise ElastoDynFileError(f"{path}: NBlInpSt = {int(count)} stations announced, the "
                                      f"file ends after {len(rows)}")
         values = lines[number - 1].split()
-        if len(values) < len(COLUMNS):
-            raise ElastoDynFileError(f"{path}:{number}: {len(COLUMNS)} columns expected "
-                                     f"({', '.join(COLUMNS)}), got {len(values)}")
+        if len(values) != columns:
+            # a value too many or too few would shift every later column of the row
+            raise ElastoDynFileError(f"{path}:{number}: {columns} columns expected (the header "
+                                     f"on line {header}: {' '.join(lines[header - 1].split())}), "
+                                     f"found {len(values)}")
         rows.append((number, {name: _number(path, number, name, token)
                               for name, token in zip(COLUMNS, values)}))
     return rows

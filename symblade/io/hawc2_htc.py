@@ -134,9 +134,14 @@ def _walk(block: _Block):
         yield from _walk(child)
 
 
-def _numbers(path, command, count, what, block_name):
+def _numbers(path, command, count, what, block_name, exact=False):
+    """The first ``count`` values of a command as floats; ``exact``: a table row, where a value
+    too many would shift the others, must hold exactly ``count``."""
     keyword, values, line = command
     where = f"{path}:{line} (block {block_name!r})"
+    if exact and len(values) != count:
+        raise HTCFileError(f"{where}: {keyword} needs exactly {count} values ({what}), found "
+                           f"{len(values)}: {' '.join(values)!r}")
     if len(values) < count:
         raise HTCFileError(f"{where}: {keyword} needs {count} values ({what}), got "
                            f"{' '.join(values)!r}")
@@ -197,7 +202,7 @@ def _c2_def(path: Path, body: _Block, body_name: str) -> np.ndarray:
     for command in block.commands:
         if command[0] != "sec":
             continue
-        values = _numbers(path, command, 5, "number, x, y, z, twist", label)
+        values = _numbers(path, command, 5, "number, x, y, z, twist", label, exact=True)
         if values[0] != len(rows) + 1:
             raise HTCFileError(f"{path}:{command[2]} ({label}): section number "
                                f"{command[1][0]} out of order, expected {len(rows) + 1}")
