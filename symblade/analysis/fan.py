@@ -17,6 +17,7 @@ displacement along z), "1.YY" (lag, along y), "1.TT" (torsion), "1.XX" (elongati
 from __future__ import annotations
 
 import csv
+import math
 import sys
 import warnings
 from concurrent.futures import Future
@@ -26,6 +27,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import InputError, SymbladeWarning
+from ..fem import steady_state
 from ..fem.blade import Blade
 from ..linalg import threads as thread_budget
 from ..linalg.options import SolverOptions, resolve
@@ -188,12 +190,18 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
 
 def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool):
     """(solve_at(speed) -> ModalResult, weight_of(result) -> the MAC's mass matrix) about the
-    straight blade: the matrices assembled once; the requested speeds on the pool, if any."""
-    matrices = guards.checked_assemble(blade, n_elements, order)
-    mass = matrices.mass()
+    straight blade: the matrices assembled once (per speed where hinge springs make the steady
+    hinge angles depend on it); the requested speeds on the pool, if any."""
+    per_speed = steady_state.hinged(blade) and any(
+        0.0 < getattr(blade.root, name) < math.inf for name in ("flap_rotation", "lag_rotation"))
+    # free hinges keep their angles at every speed: the fan's fastest speed gives them
+    matrices = None if per_speed else guards.checked_assemble(
+        steady_state.steady_blade(blade, float(np.max(np.abs(speeds)))), n_elements, order)
 
     def solve_one(speed) -> ModalResult:
-        return solve_matrices(matrices, blade, float(speed), n_solve, options=options)
+        at_speed = matrices or guards.checked_assemble(
+            steady_state.steady_blade(blade, float(speed)), n_elements, order)
+        return solve_matrices(at_speed, blade, float(speed), n_solve, options=options)
 
     # the requested speeds in order, on threads > 1: the tracking waits for each in turn
     requested = {speed: pool.submit(solve_one, speed) for speed in speeds} if pool else {}
@@ -206,6 +214,10 @@ def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool)
             solved[speed] = solve_one(speed)
         return solved[speed]
 
+    # the MAC's weight: the mass matrix, which the hinge angles leave as it is (they turn the
+    # blade and move its section points together)
+    mass = (matrices or guards.checked_assemble(steady_state.steady_blade(blade, 0.0),
+                                                n_elements, order)).mass()
     return solve_at, lambda result: mass
 
 

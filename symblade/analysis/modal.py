@@ -10,7 +10,7 @@ import numpy as np
 
 from . import guards, modes
 from ..errors import InputError, SymbladeWarning
-from ..fem import kernels, prolongation
+from ..fem import kernels, prolongation, steady_state
 from ..fem.assembly import BladeMatrices
 from ..fem.blade import Blade
 from ..fem.sections import blade_shear_flexible
@@ -174,7 +174,8 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
             n_elements > options.accurate_elements:
         _warn_inaccurate(n_elements, method, options.accurate_elements)
     if not _nested(n_elements, n_modes, order, method, options):
-        matrices = guards.checked_assemble(blade, n_elements, order)
+        matrices = guards.checked_assemble(steady_state.steady_blade(blade, speed), n_elements,
+                                           order)
         return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade, speed,
                               n_modes, method, coriolis, options=options, memory_limit=memory_limit)
     return _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, options,
@@ -237,8 +238,8 @@ def _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, op
         coarse_solve = background.submit(solve, blade, speed, options.nested_coarse,
                                          n_modes + options.nested_guard, order, method, coriolis,
                                          options, memory_limit, rotary_inertia)
-        matrices = guards.checked_assemble(blade, n_elements, order).switched(
-            rotary_inertia=rotary_inertia)
+        matrices = guards.checked_assemble(steady_state.steady_blade(blade, speed), n_elements,
+                                           order).switched(rotary_inertia=rotary_inertia)
 
         def start():
             coarse = coarse_solve.result()

@@ -53,11 +53,12 @@ def _eigenvalues(result, coriolis, rotary_inertia=True) -> np.ndarray:
     residual is smaller is the mode's (the other need not be an eigenvalue).  The result keeps
     only |lambda| as its frequency, so lambda is recovered from the system matrices."""
     from ..fem.assembly import assemble
+    from ..fem.steady_state import steady_blade
     from ..linalg.gyroscopic import _dense
     from .modal import system_matrices
 
-    matrices = assemble(result.blade, result.n_elements, result.order).switched(
-        rotary_inertia=rotary_inertia)
+    matrices = assemble(steady_blade(result.blade, result.rotor_speed_hz), result.n_elements,
+                        result.order).switched(rotary_inertia=rotary_inertia)
     M, G, K = (_dense(m) for m in system_matrices(matrices, result.rotor_speed_hz, coriolis))
     values = np.empty(result.vectors.shape[1], dtype=complex)
     for k, q in enumerate(result.vectors.T):

@@ -1,4 +1,5 @@
-"""Steady cutting forces of the rotating cantilever (paper section 5, Figs. 5-6).
+"""Steady cutting forces of the rotating cantilever (paper section 5, Figs. 5-6), and of the
+hinged blade at its steady hinge angles (symblade.fem.steady_state).
 
 Signs: the resultants are those the outboard part of the blade exerts on the inboard part across
 the cut at span station x, in rotating-frame components (x radial, y lag, z flap): the normal
@@ -15,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernels, quadrature, sections
-from .assembly import check_straight, element_parameter_table, tip_resultants
+from . import steady_state
+from .assembly import check_straight
 from .blade import Blade
 from ..errors import InputError
 
@@ -44,13 +45,13 @@ class CuttingForces:
         return np.column_stack([getattr(self, name) for name in RESULTANTS])
 
 
-def _in_blade_frame(point, pitch_rad):
-    c, s = math.cos(pitch_rad), math.sin(pitch_rad)
-    return np.array([0.0, point[0] * c - point[1] * s, point[0] * s + point[1] * c])
-
-
 def cutting_forces(blade: Blade, rotor_speed_hz: float, stations) -> CuttingForces:
-    """The cutting forces at span stations [m, 0 = root, blade.length = tip] and rotor speed [Hz]."""
+    """The cutting forces at span stations [m, 0 = root, blade.length = tip] and rotor speed [Hz].
+
+    On a hinged root (Root.hinge, or finite rotation springs) they are the blade's at its steady
+    hinge angles (symblade.fem.steady_state.root_steady_state), in the components of the turned
+    blade frame: the hinge moment (``flap_moment``, ``lag_moment`` at the root) is zero at a free
+    hinge and the spring's at a sprung one."""
     if not isinstance(blade, Blade):
         raise InputError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
     check_straight(blade, "cutting_forces (the straight blade's pre-stress)")
@@ -67,25 +68,12 @@ def cutting_forces(blade: Blade, rotor_speed_hz: float, stations) -> CuttingForc
     if not np.all(np.isfinite(stations)) or np.any(stations < 0) or np.any(stations > blade.length):
         raise InputError(f"stations must lie in [0, {blade.length}] m, got {stations!r}")
     omega_squared = (2.0 * math.pi * float(rotor_speed_hz)) ** 2
-    if blade.uniform:
-        element = element_parameter_table(blade, 1)[0]  # one element: exact for a uniform blade
-        about_shear_center = np.array([kernels.element_cutting_forces(x / blade.length, element)
-                                       for x in stations])
-        points = {name: np.full(stations.size, value)
-                  for name, value in sections.kernel_values(blade.section).items()}
-    else:
-        table_stations, table = sections.table_values(blade.section, blade.precone_deg)
-        about_shear_center = quadrature.cutting_forces_at(table_stations, table, blade.hub_radius,
-                                                          blade.length, stations,
-                                                          tip_resultants(blade))
-        points = quadrature.interpolate_sections(table_stations, table, stations)
+    # a hinged root carries no moment (or its spring's): the blade at its steady hinge angles
+    held = steady_state.steady_blade(blade, float(rotor_speed_hz))
+    about_shear_center, points = steady_state.resultants(held, stations)
     about_shear_center = about_shear_center * omega_squared
-    arm = np.array([_in_blade_frame((eta_s - eta_n, zeta_s - zeta_n), pitch)
-                    for eta_s, zeta_s, eta_n, zeta_n, pitch in zip(
-                        points["eta_S"], points["zeta_S"], points["eta_N"], points["zeta_N"],
-                        points["pitch"])])
     force = about_shear_center[:, :3]
-    about_neutral_axis = about_shear_center[:, 3:] + np.cross(arm, force)  # M_N = M_S + (S - N) x F
+    about_neutral_axis = steady_state.moments_about_neutral_axis(about_shear_center, points)
     return CuttingForces(stations, float(rotor_speed_hz), force[:, 0], force[:, 1], force[:, 2],
                          about_shear_center[:, 3], about_neutral_axis[:, 1],
                          about_neutral_axis[:, 2])
