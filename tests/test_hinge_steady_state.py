@@ -167,3 +167,41 @@ def test_a_lag_hinge_refuses_a_matrix_section_it_would_have_to_move(readme_hinge
         symblade.solve(matrix, SPEED, 8, 2)
     flap_only = dataclasses.replace(matrix, root=Root.hinge(flap=True))
     assert root_steady_state(flap_only, SPEED).flap_angle_deg < 0
+
+
+def _sprung(direction, spring, hub_radius=0.5, **section):
+    values = dict.fromkeys(("axial", "lag", "flap", "torsion", "lag_rotation", "flap_rotation"),
+                           math.inf)
+    values[direction] = spring
+    blade = rigid_blade(Root.springs(**values), hub_radius)
+    return dataclasses.replace(blade, section=dataclasses.replace(blade.section, **section))
+
+
+def test_translational_root_springs_carry_the_root_force():
+    """The rigid blade moves out (in) until k t = Omega^2 m L (e + t + L / 2) (resp. the lag
+    force Omega^2 m L (y + t) of a lag offset y)."""
+    spring = 3e6
+    state = root_steady_state(_sprung("axial", spring), SPEED)
+    expected = OMEGA**2 * MASS * LENGTH * (0.5 + LENGTH / 2) / (spring - OMEGA**2 * MASS * LENGTH)
+    assert state.root_displacement[0] == pytest.approx(expected, rel=1e-9)
+    blade = _sprung("lag", 2e5, center_of_gravity=(OFFSET, 0.0))
+    state = root_steady_state(blade, SPEED)
+    expected = OMEGA**2 * MASS * LENGTH * OFFSET / (2e5 - OMEGA**2 * MASS * LENGTH)
+    assert state.root_displacement[1] == pytest.approx(expected, rel=1e-9)
+    assert symblade.cutting_forces(blade, SPEED, [0.0]).lag_shear[0] == pytest.approx(
+        2e5 * expected, rel=1e-9)
+
+
+def test_a_torsion_spring_carries_the_propeller_moment():
+    """-Omega^2 L (i_lag - i_flap) sin 2 (theta + phi) / 2 = k phi: the section twists toward
+    the rotor plane."""
+    spring, pitch = 500.0, math.radians(20.0)
+    blade = _sprung("torsion", spring, mass_inertia_lag=0.02, mass_inertia_flap=0.002,
+                    pitch_deg=20.0)
+    state = root_steady_state(blade, SPEED)
+    phi = brentq(lambda p: -OMEGA**2 * LENGTH * 0.018 / 2 * math.sin(2 * (pitch + p)) - spring * p,
+                 -1.0, 1.0, xtol=1e-15)
+    assert math.radians(state.torsion_angle_deg) == pytest.approx(phi, rel=1e-9)
+    assert symblade.cutting_forces(blade, SPEED, [0.0]).torsion_moment[0] == pytest.approx(
+        spring * phi, rel=1e-9)
+

@@ -190,10 +190,10 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
 
 def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool):
     """(solve_at(speed) -> ModalResult, weight_of(result) -> the MAC's mass matrix) about the
-    straight blade: the matrices assembled once (per speed where hinge springs make the steady
-    hinge angles depend on it); the requested speeds on the pool, if any."""
-    per_speed = steady_state.hinged(blade) and any(
-        0.0 < getattr(blade.root, name) < math.inf for name in ("flap_rotation", "lag_rotation"))
+    straight blade: the matrices assembled once (per speed where root springs make the root's
+    steady state depend on it); the requested speeds on the pool, if any."""
+    per_speed = any(0.0 < getattr(blade.root, name) < math.inf
+                    for name in steady_state.DIRECTIONS)
     # free hinges keep their angles at every speed: the fan's fastest speed gives them
     matrices = None if per_speed else guards.checked_assemble(
         steady_state.steady_blade(blade, float(np.max(np.abs(speeds)))), n_elements, order)
