@@ -19,6 +19,7 @@ _PUBLIC = {
     "TipMass": "fem.blade", "Root": "fem.blade", "princeton_blade": "fem.blade",
     "ReferenceAxis": "fem.axis",
     "cutting_forces": "fem.prestress", "CuttingForces": "fem.prestress",
+    "root_steady_state": "fem.steady_state", "RootSteadyState": "fem.steady_state",
     "solve": "analysis.modal", "ModalResult": "analysis.modal",
     "fan_diagram": "analysis.fan", "FanDiagram": "analysis.fan",
     "sweep": "analysis.sweeps", "extrapolate": "analysis.extrapolation",

@@ -112,6 +112,49 @@ def test_blade_fields(length, hub, precone, tip, speed):
     assert np.all(np.isfinite(result.frequencies_hz))
 
 
+HINGE_FUZZ = settings(max_examples=20, deadline=10000, derandomize=True,
+                      suppress_health_check=[HealthCheck.too_slow])
+OFFSETS = st.tuples(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5))
+
+
+SPRINGS = st.one_of(st.just(0.0), st.floats(0.0, 1e7), st.just(math.inf))
+
+
+@HINGE_FUZZ
+@given(hinges=st.sampled_from([(True, False), (False, True), (True, True)]),
+       flap_spring=SPRINGS, lag_spring=SPRINGS, hub=st.floats(0.0, 2.0),
+       precone=st.floats(-10.0, 10.0), center_of_gravity=OFFSETS, neutral_axis=OFFSETS,
+       pitch=st.floats(-30.0, 30.0), speed=st.floats(0.0, 10.0))
+def test_hinged_roots(hinges, flap_spring, lag_spring, hub, precone, center_of_gravity,
+                      neutral_axis, pitch, speed):
+    """Hinged roots with random springs, offsets, precone and speeds (the bad values of each
+    field are the other tests' and tests/test_input_validation.py's): a result with finite
+    frequencies and a free hinge that carries no moment, or a SymbladeError."""
+    flap, lag = hinges
+    base = symblade.princeton_blade("I")
+
+    def make():
+        section = replace(base.section, center_of_gravity=center_of_gravity,
+                          neutral_axis=neutral_axis, pitch_deg=pitch)
+        return symblade.Blade(base.length, section, hub_radius=hub, precone_deg=precone,
+                              root=symblade.Root.hinge(flap, lag, flap_spring, lag_spring))
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            blade = make()
+            result = symblade.solve(blade, speed, n_elements=4, n_modes=2)
+            forces = symblade.cutting_forces(blade, speed, [0.0])
+        except SymbladeError:
+            return
+    assert np.all(np.isfinite(result.frequencies_hz))
+    scale = abs(forces.normal_force[0]) * blade.length
+    for free, spring, moment in ((flap, flap_spring, forces.flap_moment[0]),
+                                 (lag, lag_spring, forces.lag_moment[0])):
+        if free and spring == 0.0:
+            assert abs(moment) <= 1e-8 * scale + 1e-12, (moment, scale)
+
+
 TOKENS = st.one_of(st.sampled_from(["nan", "inf", "-inf", "-1", "0", "0.0", "1e309", "1e-309",
                                     "1e300", "-1e300", "abc", "1.5", "2", "1D3", "'", "''",
                                     "'a b'", "#1", "$1", "$1 2", "0x10", "\u00e9", "999999999"]),

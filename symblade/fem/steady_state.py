@@ -58,11 +58,12 @@ from ..errors import InputError
 
 # The section points (section frame, from the pitch axis) that move with a sideways shift.
 POINTS = ("center_of_gravity", "neutral_axis", "shear_center")
-# Newton's method on the hinge angles: the central-difference step [rad], the tolerance on the
-# step [rad] and the iteration limit.
+# Newton's method on the root's motion: the central-difference step, the tolerance on the step
+# and the largest step [rad, or blade lengths for a translation], the iteration limit.
 ANGLE_STEP = 1e-6
 ANGLE_TOLERANCE = 1e-13
 MAX_ITERATIONS = 50
+MAX_STEP = 0.2
 
 
 def resultants(blade: Blade, stations: np.ndarray) -> tuple:
@@ -277,6 +278,9 @@ def _solve_motion(blade: Blade, speed: float, springs: np.ndarray,
         rows = np.abs(jacobian).max(axis=1)
         rows[rows == 0.0] = 1.0
         change = np.linalg.lstsq(jacobian / rows[:, None], -value / rows, rcond=1e-10)[0]
+        # at most MAX_STEP rad (or blade lengths) a step: far from the state, the trigonometry
+        # of a full step can throw the angles around the circle
+        change *= min(1.0, MAX_STEP / max(float(np.max(np.abs(change) / units[unknown])), 1e-300))
         motion[unknown] += change
         if np.all(np.abs(change) <= ANGLE_TOLERANCE * units[unknown]) or \
                 np.all(np.abs(value) <= 1e-15 * scale):
