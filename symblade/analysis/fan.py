@@ -199,7 +199,7 @@ def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool)
         steady_state.steady_blade(blade, float(np.max(np.abs(speeds)))), n_elements, order)
 
     def solve_one(speed) -> ModalResult:
-        at_speed = matrices or guards.checked_assemble(
+        at_speed = matrices if matrices is not None else guards.checked_assemble(
             steady_state.steady_blade(blade, float(speed)), n_elements, order)
         return solve_matrices(at_speed, blade, float(speed), n_solve, options=options)
 
@@ -216,8 +216,8 @@ def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool)
 
     # the MAC's weight: the mass matrix, which the hinge angles leave as it is (they turn the
     # blade and move its section points together)
-    mass = (matrices or guards.checked_assemble(steady_state.steady_blade(blade, 0.0),
-                                                n_elements, order)).mass()
+    mass = (matrices if matrices is not None else guards.checked_assemble(
+        steady_state.steady_blade(blade, 0.0), n_elements, order)).mass()
     return solve_at, lambda result: mass
 
 

@@ -1,5 +1,5 @@
-"""Steady cutting forces of the rotating cantilever (paper section 5, Figs. 5-6), and of the
-hinged blade at its steady hinge angles (symblade.fem.steady_state).
+"""Steady cutting forces of the rotating cantilever (paper section 5, Figs. 5-6), and of a blade
+on a hinged or sprung root at its steady state there (symblade.fem.steady_state).
 
 Signs: the resultants are those the outboard part of the blade exerts on the inboard part across
 the cut at span station x, in rotating-frame components (x radial, y lag, z flap): the normal
@@ -48,10 +48,10 @@ class CuttingForces:
 def cutting_forces(blade: Blade, rotor_speed_hz: float, stations) -> CuttingForces:
     """The cutting forces at span stations [m, 0 = root, blade.length = tip] and rotor speed [Hz].
 
-    On a hinged root (Root.hinge, or finite rotation springs) they are the blade's at its steady
-    hinge angles (symblade.fem.steady_state.root_steady_state), in the components of the turned
-    blade frame: the hinge moment (``flap_moment``, ``lag_moment`` at the root) is zero at a free
-    hinge and the spring's at a sprung one."""
+    On a hinged or sprung root (Root.hinge, Root.springs) they are the blade's at its steady
+    state on the root (symblade.root_steady_state), in the components of the turned blade frame:
+    the hinge moment (``flap_moment``, ``lag_moment`` at the root) is zero at a free hinge and
+    spring x steady angle at a sprung one."""
     if not isinstance(blade, Blade):
         raise InputError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
     check_straight(blade, "cutting_forces (the straight blade's pre-stress)")
@@ -68,7 +68,7 @@ def cutting_forces(blade: Blade, rotor_speed_hz: float, stations) -> CuttingForc
     if not np.all(np.isfinite(stations)) or np.any(stations < 0) or np.any(stations > blade.length):
         raise InputError(f"stations must lie in [0, {blade.length}] m, got {stations!r}")
     omega_squared = (2.0 * math.pi * float(rotor_speed_hz)) ** 2
-    # a hinged root carries no moment (or its spring's): the blade at its steady hinge angles
+    # a hinge carries no moment (a spring its own): the blade at its steady state on the root
     held = steady_state.steady_blade(blade, float(rotor_speed_hz))
     about_shear_center, points = steady_state.resultants(held, stations)
     about_shear_center = about_shear_center * omega_squared

@@ -1,6 +1,6 @@
 """The steady state of the rotating blade on its root: the resultants of the centrifugal load
-and, on a hinged root, the steady hinge angles (SI units; angles in degrees at the interface,
-radians inside).
+and, on a hinged or sprung root, the blade's steady state there (SI units; angles in degrees at
+the interface, radians inside).
 
 Resultants (``resultants``): the six cutting forces per Omega^2 of the undeformed blade, from
 the generated kernel of the SymPy equilibrium (symblade.theory.element.element_cutting_forces;
@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,8 +61,8 @@ from ..errors import InputError
 POINTS = ("center_of_gravity", "neutral_axis", "shear_center")
 # Newton's method on the root's motion: the central-difference step, the tolerance on the step
 # and the largest step [rad, or blade lengths for a translation], the iteration limit.
-ANGLE_STEP = 1e-6
-ANGLE_TOLERANCE = 1e-13
+DIFFERENCE_STEP = 1e-6
+STEP_TOLERANCE = 1e-13
 MAX_ITERATIONS = 50
 MAX_STEP = 0.2
 
@@ -226,6 +227,10 @@ def root_steady_state(blade: Blade, rotor_speed_hz: float) -> RootSteadyState:
     blade (module docstring); a clamped blade is its own steady blade, with no motion."""
     if not isinstance(blade, Blade):
         raise InputError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
+    if isinstance(rotor_speed_hz, bool) or not isinstance(rotor_speed_hz, numbers.Real) or \
+            not abs(rotor_speed_hz) <= 1e150:
+        raise InputError(f"rotor_speed_hz must be a finite number [Hz] of at most 1e150, got "
+                         f"{rotor_speed_hz!r}")
     speed = float(rotor_speed_hz)
     omega_squared = (2.0 * math.pi * speed) ** 2
     springs = np.array([getattr(blade.root, name) for name in DIRECTIONS])
@@ -273,7 +278,7 @@ def _solve_motion(blade: Blade, speed: float, springs: np.ndarray,
         jacobian = np.empty((unknown.size, unknown.size))
         for j, k in enumerate(unknown):
             step = np.zeros(6)
-            step[k] = ANGLE_STEP * units[k]
+            step[k] = DIFFERENCE_STEP * units[k]
             jacobian[:, j] = (residual(motion + step) - residual(motion - step)) / (2 * step[k])
         rows = np.abs(jacobian).max(axis=1)
         rows[rows == 0.0] = 1.0
@@ -282,7 +287,7 @@ def _solve_motion(blade: Blade, speed: float, springs: np.ndarray,
         # of a full step can throw the angles around the circle
         change *= min(1.0, MAX_STEP / max(float(np.max(np.abs(change) / units[unknown])), 1e-300))
         motion[unknown] += change
-        if np.all(np.abs(change) <= ANGLE_TOLERANCE * units[unknown]) or \
+        if np.all(np.abs(change) <= STEP_TOLERANCE * units[unknown]) or \
                 np.all(np.abs(value) <= 1e-15 * scale):
             break
     remaining = residual(motion)
