@@ -205,3 +205,15 @@ def test_a_torsion_spring_carries_the_propeller_moment():
     assert symblade.cutting_forces(blade, SPEED, [0.0]).torsion_moment[0] == pytest.approx(
         spring * phi, rel=1e-9)
 
+
+
+def test_case_iv_on_a_flap_hinge_carries_no_root_moment():
+    """The paper's case IV on a flap hinge: the cantilever's root flap moment (3.8e5 N m at
+    6 Hz) was the hinged blade's; at the steady flap angle the hinge carries none."""
+    blade = dataclasses.replace(symblade.princeton_blade("IV"), root=Root.hinge())
+    clamped = symblade.cutting_forces(symblade.princeton_blade("IV"), SPEED, [0.0]).flap_moment[0]
+    hinged = symblade.cutting_forces(blade, SPEED, [0.0, 4.0])
+    assert abs(clamped) > 3e5
+    assert abs(hinged.flap_moment[0]) < 1e-12 * abs(clamped)
+    assert abs(hinged.flap_moment[1]) > 1e-3 * abs(clamped)  # the span still bends
+    assert root_steady_state(blade, SPEED).flap_angle_deg < -3.0
