@@ -115,9 +115,7 @@ def test_blade_fields(length, hub, precone, tip, speed):
 HINGE_FUZZ = settings(max_examples=20, deadline=10000, derandomize=True,
                       suppress_health_check=[HealthCheck.too_slow])
 OFFSETS = st.tuples(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5))
-
-
-SPRINGS = st.one_of(st.just(0.0), st.floats(0.0, 1e7), st.just(math.inf))
+SPRINGS = st.one_of(st.just(0.0), st.floats(0.0, 1e7), st.just(math.inf))  # N m/rad
 
 
 @HINGE_FUZZ

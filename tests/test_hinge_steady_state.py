@@ -38,7 +38,8 @@ def rigid_blade(root, hub_radius=0.0, center_of_gravity=(0.0, 0.0)):
 def flap_balance(beta, e, z=OFFSET):
     """g(beta) = int X Z dm of the rigid blade turned by beta about the flap hinge."""
     c, s = math.cos(beta), math.sin(beta)
-    return (MASS * (e * (LENGTH**2 / 2 * s + z * LENGTH * c) + s * c * (LENGTH**3 / 3 - z * z * LENGTH)
+    return (MASS * (e * (LENGTH**2 / 2 * s + z * LENGTH * c)
+                    + s * c * (LENGTH**3 / 3 - z * z * LENGTH)
                     + z * (c * c - s * s) * LENGTH**2 / 2) - s * c * SECTION_INERTIA * LENGTH)
 
 
@@ -94,8 +95,8 @@ def test_the_hinged_rigid_blade_swings_about_its_steady_angle():
     inertia = MASS * (LENGTH**3 / 3 + OFFSET**2 * LENGTH) + SECTION_INERTIA * LENGTH
     flap = symblade.solve(rigid_blade(Root.hinge(), e, (0.0, OFFSET)), SPEED, 32, 1)
     assert flap.labels[0] == "1. Flap"
-    assert flap.frequencies_hz[0] == pytest.approx(OMEGA * math.sqrt(slope / inertia) / (2 * math.pi),
-                                                   rel=1e-7)
+    assert flap.frequencies_hz[0] == pytest.approx(
+        OMEGA * math.sqrt(slope / inertia) / (2 * math.pi), rel=1e-7)
     zeta = math.atan(-2 * OFFSET / LENGTH)
     stiffness = MASS * e * (LENGTH**2 / 2 * math.cos(zeta) - OFFSET * LENGTH * math.sin(zeta))
     inertia = MASS * (LENGTH**3 / 3 + OFFSET**2 * LENGTH) + SECTION_INERTIA * LENGTH

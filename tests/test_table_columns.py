@@ -29,7 +29,8 @@ def _edited(folder, name, line, edit, companions=()):
 
 def _split(index):
     """The token at ``index`` typed with a blank after its first three characters."""
-    return lambda tokens: tokens[:index] + [tokens[index][:3], tokens[index][3:]] + tokens[index + 1:]
+    return lambda tokens: (tokens[:index] + [tokens[index][:3], tokens[index][3:]]
+                           + tokens[index + 1:])
 
 
 def _drop(index):
