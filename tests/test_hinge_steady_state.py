@@ -148,16 +148,20 @@ def test_a_free_hinge_keeps_its_angles_at_rest(readme_hinged):
                                                                         rel=1e-12)
 
 
-def test_the_fan_and_the_sweep_take_the_steady_angles(readme_hinged):
+@pytest.mark.parametrize("root", [Root.hinge(flap=True, lag=True, lag_spring=5e3),
+                                  Root.hinge(flap=True, lag=True)], ids=["sprung", "free"])
+def test_the_fan_and_the_sweep_take_the_steady_angles(readme_hinged, root):
+    """A spring's angles change with the speed (the fan assembles per speed), free hinges keep
+    theirs (assembled once)."""
+    blade = dataclasses.replace(readme_hinged, root=root)
     speeds = [3.0, 6.0]
-    fan = symblade.fan_diagram(readme_hinged, speeds, n_elements=16, n_modes=3)
+    fan = symblade.fan_diagram(blade, speeds, n_elements=16, n_modes=3)
     for k, speed in enumerate(speeds):
-        alone = symblade.solve(readme_hinged, speed, 16, 3).frequencies_hz
+        alone = symblade.solve(blade, speed, 16, 3).frequencies_hz
         np.testing.assert_allclose(np.sort(fan.frequencies_hz[k]), np.sort(alone), rtol=1e-7)
-    table = symblade.sweep({"hinged": readme_hinged}, rotor_speeds_hz=[6.0], n_elements=16,
-                           n_modes=3)
+    table = symblade.sweep({"hinged": blade}, rotor_speeds_hz=[6.0], n_elements=16, n_modes=3)
     np.testing.assert_allclose(np.sort(table.frequency_hz.to_numpy()),
-                               np.sort(symblade.solve(readme_hinged, 6.0, 16, 3).frequencies_hz),
+                               np.sort(symblade.solve(blade, 6.0, 16, 3).frequencies_hz),
                                rtol=1e-9)
 
 
