@@ -1,5 +1,5 @@
-"""Command line: ``symblade generate | modes | fan | elastodyn | paper | blades`` (``python -m
-symblade ...`` too)."""
+"""Command line: ``symblade generate | modes | fan | elastodyn | paper | blades | report |
+examples`` (``python -m symblade ...`` too)."""
 from __future__ import annotations
 
 import argparse
@@ -40,7 +40,7 @@ def _generate(args) -> int:
 OPTION_NAMES = {"rotor_speeds_hz": "--start/--to/--steps", "rotor_speed_hz": "--rotor-speed",
                 "n_elements": "--elements", "n_modes": "--modes", "mac_threshold": "--mac-threshold",
                 "threads": "--threads", "order": "--order", "length": "--length",
-                "main_set": "--set MAIN", "sub_set": "--set SUB"}
+                "main_set": "--set MAIN", "sub_set": "--set SUB", "primary": "--primary"}
 
 
 def _error(command, error) -> int:
@@ -58,7 +58,7 @@ def _read(args):
     from .io.formats import read_blade_file
 
     return read_blade_file(args.blade, hawc2_set=tuple(args.set), length=args.length,
-                           hub_radius=args.hub_radius)
+                           hub_radius=args.hub_radius, primary=args.primary)
 
 
 def _modes(args) -> int:
@@ -247,16 +247,21 @@ def _file_options(parser) -> None:
     parser.add_argument("--length", type=float, default=None,
                         help="ElastoDyn or BeamDyn blade file: the blade length [m] (ElastoDyn: "
                              "TipRad - HubRad; default: from a main ElastoDyn or BeamDyn primary "
-                             "file beside it)")
+                             "file beside it, or the main ElastoDyn file given as the blade)")
+    parser.add_argument("--primary", default=None,
+                        help="BeamDyn blade file: its primary input file (the key points of the "
+                             "reference axis and the twist; default: one beside it naming it)")
     parser.add_argument("--hub-radius", type=float, default=None,
                         help="ElastoDyn, BeamDyn or WindIO blade: the hub radius [m] (ElastoDyn: "
                              "HubRad; WindIO: default half the hub diameter)")
 
 
 FILE_HELP = ("blade file: TOML (.toml), BModes (.bmi), HAWC2 model (.htc: blade1 along its "
-             "c2_def), HAWC2 st, classic or FPM (.st, .dat; see --set), ElastoDyn or BeamDyn "
-             "blade (.dat; see --length; BeamDyn along the axis of its primary file) or WindIO "
-             "(.yaml, along its reference axis), the format told from the file")
+             "c2_def), HAWC2 st, classic or FPM (.st, .dat; see --set), main ElastoDyn file (its "
+             "blade file, TipRad, HubRad, PreCone, RotSpeed), ElastoDyn or BeamDyn blade (.dat; "
+             "see --length; BeamDyn along the axis of its primary file, see --primary), BeamDyn "
+             "primary file (its blade file along its key points) or WindIO (.yaml, along its "
+             "reference axis), the format told from the file")
 
 
 def _paper(args) -> int:
@@ -312,6 +317,98 @@ def _blades(args) -> int:
     return _write_outputs("blades", [(args.out, write)])
 
 
+def _report(args) -> int:
+    from .files import ResultsFileExists
+    from .reports.blade_report import ReportSettings, write_blade_report
+
+    out = Path(args.out) if args.out else Path(f"{Path(args.blade).stem}-report")
+    try:
+        read = _read(args)
+        speed_hz = args.rpm / 60.0 if args.rpm is not None else (read.rotor_speed_hz or 0.0)
+        settings = ReportSettings(rotor_speed_hz=speed_hz,
+                                  top_speed_hz=None if args.to is None else args.to / 60.0,
+                                  steps=args.steps, n_elements=args.elements, n_modes=args.modes,
+                                  equilibrium=args.equilibrium)
+        written = write_blade_report(read, Path(args.blade).name, out, settings, args.force)
+    except ResultsFileExists as error:
+        return _error("report", str(error).replace("; pass overwrite=True", " (use --force") + ")")
+    except ValueError as error:
+        return _error("report", error)
+    except OSError as error:
+        print(_output_error("report", error.filename or out, error), file=sys.stderr)
+        return 2
+    print(f"wrote {len(written)} files to {out}: {', '.join(p.name for p in written)}")
+    return 0
+
+
+def _examples(args) -> int:
+    import shutil
+
+    from .io.shipped import data_path, shipped_names
+
+    names = shipped_names()
+    if not args.copy:
+        print("shipped example files (symblade examples --copy DIR copies them):")
+        for name in names:
+            print(f"  {name}")
+        return 0
+    target = Path(args.copy)
+    existing = [n for n in names if (target / n).exists()]
+    if existing and not args.force:
+        print(f"symblade examples: {target / existing[0]} exists (use --force to replace it)",
+              file=sys.stderr)
+        return 2
+    try:
+        for name in names:
+            (target / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(data_path(name), target / name)
+    except OSError as error:
+        print(_output_error("examples", error.filename or target, error), file=sys.stderr)
+        return 2
+    print(f"copied {len(names)} files to {target} (try: symblade modes "
+          f"{target / 'blades' / 'Test01_nonunif_blade.bmi'})")
+    return 0
+
+
+def _user_commands(commands) -> None:
+    """The commands for a user's own files: ``report`` and ``examples``."""
+    report = commands.add_parser(
+        "report", help="markdown report with figures for one blade file",
+        description="Solve one blade file and write report.md with its figures into a "
+                    "directory: the frequencies, labels and energy shares at the operating "
+                    "speed, a Campbell diagram from rest to a top speed with its table and "
+                    "crossings, the lowest mode shapes, and ElastoDyn's mode-shape "
+                    "coefficients where the blade has the modes they need.")
+    report.add_argument("blade", help=FILE_HELP)
+    _file_options(report)
+    report.add_argument("--rpm", type=float, default=None,
+                        help="operating rotor speed [rpm] (default: a BModes or main ElastoDyn "
+                             "file's, else 0)")
+    report.add_argument("--to", type=float, default=None,
+                        help="highest rotor speed of the Campbell diagram [rpm] (default 1.25 x "
+                             "the operating speed; at rest: the speed whose 1P meets the lowest "
+                             "frequency)")
+    report.add_argument("--steps", type=int, default=13,
+                        help="requested speeds of the Campbell diagram (default 13)")
+    report.add_argument("--elements", type=int, default=48, help="number of elements (default 48)")
+    report.add_argument("--modes", type=int, default=10,
+                        help="modes solved and branches tracked (default 10)")
+    _equilibrium_option(report)
+    report.add_argument("--out", default=None,
+                        help="output directory (default: the file's name + '-report')")
+    report.add_argument("--force", action="store_true", help="replace existing output files")
+    report.set_defaults(run=_report)
+
+    examples = commands.add_parser(
+        "examples", help="list or copy the shipped example blade files",
+        description="List the blade files shipped with symblade (the paper's blades, BModes, "
+                    "HAWC2, ElastoDyn, BeamDyn and WindIO files of real blades), or copy them.")
+    examples.add_argument("--copy", default=None, metavar="DIR",
+                          help="copy every shipped file into DIR (its folders kept)")
+    examples.add_argument("--force", action="store_true", help="replace existing files")
+    examples.set_defaults(run=_examples)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="symblade",
@@ -339,7 +436,7 @@ def build_parser() -> argparse.ArgumentParser:
                                 description="Solve one blade file at one rotor speed.")
     modes.add_argument("blade", help=FILE_HELP)
     modes.add_argument("--rotor-speed", type=float, default=None,
-                       help="rotor speed n [Hz] (default: a BModes file's, else 0)")
+                       help="rotor speed n [Hz] (default: a BModes or main ElastoDyn file's, else 0)")
     _file_options(modes)
     modes.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")
     modes.add_argument("--modes", type=int, default=18, help="number of modes (default 18)")
@@ -419,6 +516,7 @@ def build_parser() -> argparse.ArgumentParser:
                                              "IEA 15 MW blade from its four formats.")
     blades.add_argument("--out", default="validation-blades.md", help="markdown file to write")
     blades.set_defaults(run=_blades)
+    _user_commands(commands)
     return parser
 
 

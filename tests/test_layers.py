@@ -27,8 +27,9 @@ PACKAGE = ROOT / "symblade"
 NUMERIC = ("errors", "linalg", "fem", "analysis", "mbs", "io", "reports")
 TOP = ("cli", "__main__", "__init__")
 # Upward imports that are allowed, each inside the one function that needs it: FanDiagram.plot
-# draws itself with the reports' plotting (imported when called).
-ALLOWED_UPWARD = {("symblade.analysis.fan", "symblade.reports.plots")}
+# and ModalResult.plot_mode draw themselves with the reports' plotting (imported when called).
+ALLOWED_UPWARD = {("symblade.analysis.fan", "symblade.reports.plots"),
+                  ("symblade.analysis.modal", "symblade.reports.plots")}
 
 
 def _module_name(path: Path) -> str:

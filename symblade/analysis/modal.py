@@ -63,6 +63,73 @@ class ModalResult:
     equilibrium: object = None  # symblade.StaticEquilibrium for "deformed", else None
     equilibrium_kind: str = "undeformed"
 
+    def _mode_index(self, index) -> int:
+        count = len(self.frequencies_hz)
+        if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or \
+                not -count <= index < count:
+            raise InputError(f"index must be an integer mode index 0..{count - 1} (0 the lowest "
+                             f"mode), got {index!r}")
+        return int(index) % count
+
+    def plot_mode(self, index: int, style: str = "components", title=None, amplitude=0.08):
+        """A matplotlib figure of mode ``index`` (0-based, as ``frequencies_hz``); its axes are
+        ``figure.axes``.  ``style`` "components": the real and imaginary parts of flap, lag,
+        elongation and torsion along the span (symblade.reports.plots.plot_mode_components);
+        "deformed": a 3-D drawing of the deformed blade, the largest displacement ``amplitude``
+        x length (plot_deformed_mode).  The title names the mode, its label and how the label's
+        ordinal was found."""
+        from ..reports import plots
+
+        index = self._mode_index(index)
+        if style == "components":
+            return plots.plot_mode_components(self, index, title=title)
+        if style == "deformed":
+            return plots.plot_deformed_mode(self, index, amplitude=amplitude, title=title)
+        raise InputError(f"style must be 'components' or 'deformed', got {style!r}")
+
+    def to_json(self) -> str:
+        """The result as a JSON document (MODES_JSON_FORMAT): frequencies [Hz], labels and their
+        sources, energy shares, the complex mode shapes (real and imaginary parts, components
+        NODAL_COMPONENTS) at the nodes [m along the span], the rotor speed [Hz], the mesh, the
+        solver and the equilibrium kind; the blade by its length, hub radius [m] and precone
+        [deg] only.  Floats are written to the last digit; symblade.results.read_modes_json
+        reads it back."""
+        import json
+
+        from .modes import COMPONENTS
+
+        shapes = np.asarray(self.mode_shapes)
+        sources = self.label_sources or ("",) * len(self.labels)
+        document = {
+            "format": MODES_JSON_FORMAT, "rotor_speed_hz": float(self.rotor_speed_hz),
+            "n_elements": int(self.n_elements), "order": int(self.order), "method": self.method,
+            "equilibrium_kind": self.equilibrium_kind,
+            "blade": {"length_m": float(self.blade.length),
+                      "hub_radius_m": float(self.blade.hub_radius),
+                      "precone_deg": float(self.blade.precone_deg)},
+            "components": list(NODAL_COMPONENTS), "shares": list(COMPONENTS),
+            "node_positions_m": [float(x) for x in self.node_positions],
+            "modes": [{"frequency_hz": float(f), "label": label, "label_source": source,
+                       "participation": [float(v) for v in shares],
+                       "shape_real": shape.real.tolist(), "shape_imag": shape.imag.tolist()}
+                      for f, label, source, shares, shape in
+                      zip(self.frequencies_hz, self.labels, sources, self.participation, shapes)]}
+        return json.dumps(document, indent=1)
+
+    def save(self, path, overwrite: bool = False) -> None:
+        """Write ``to_json()`` to ``path``, atomically (symblade.files.atomic_output: a file
+        that exists is replaced only with ``overwrite``)."""
+        from ..files import atomic_output
+
+        text = self.to_json()
+        with atomic_output(path, overwrite) as temporary:
+            with open(temporary, "w") as handle:
+                handle.write(text + "\n")
+
+
+# The "format" field of ModalResult.to_json's document (and the version of its layout).
+MODES_JSON_FORMAT = "symblade modes json 1"
+
 
 def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bool = True):
     """(M, G, K) of M q'' + G q' + K q = 0 at the rotor speed, each the sum of the declared

@@ -191,6 +191,28 @@ def read_primary_axis(path) -> ReferenceAxis:
                                f"no reference axis: {error}") from None
 
 
+def looks_like_beamdyn_primary(text: str) -> bool:
+    """True if the text reads like a BeamDyn primary input file (key points and a blade file)."""
+    return "kp_total" in text and "BldFile" in text
+
+
+def primary_blade_file(path) -> Path:
+    """The blade input file a BeamDyn primary input file names (``BldFile``): as written,
+    relative to the primary file's folder, else by its bare name beside the primary file."""
+    path = Path(path)
+    for number, line in enumerate(read_text_lines(path, BeamDynFileError,
+                                                  "BeamDyn primary input file"), 1):
+        if "BldFile" in line.split():
+            name = quoted_field(line, "BldFile")
+            for candidate in (path.parent / name, path.parent / Path(name.replace("\\", "/")).name):
+                if candidate.is_file():
+                    return candidate
+            raise BeamDynFileError(f"{path}:{number}: BldFile names {name!r}, which is neither at "
+                                   f"{path.parent / name} nor beside the primary file")
+    raise BeamDynFileError(f"{path}: no BldFile line (the blade input file); not a BeamDyn "
+                           "primary input file?")
+
+
 def _primary_beside(path: Path):
     """A BeamDyn primary input file in the blade file's folder whose BldFile names it, else None."""
     for candidate in sorted(path.parent.iterdir()):

@@ -31,6 +31,7 @@ x^2 .. x^6 of the polynomial mode shapes; ``read_mode_shapes`` returns them and
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputFileError
@@ -163,6 +164,74 @@ def _main_file_geometry(path: Path):
         precone = _number(candidate, cone[0], "PreCone(1)", cone[1]) if cone else 0.0
         return tip - hub, hub, precone
     return None
+
+
+MAIN_FIELDS = ("TipRad", "HubRad")
+
+
+@dataclass(frozen=True)
+class ElastoDynMain:
+    """What a main ElastoDyn input file says about its first blade: the blade file it names
+    (``BldFile1`` or ``BldFile(1)``, resolved beside the main file), ``TipRad``, ``HubRad`` [m],
+    ``PreCone(1)`` [deg] and the initial or fixed rotor speed ``RotSpeed`` [rpm] (None where the
+    file has no RotSpeed line)."""
+
+    path: Path
+    blade_file: Path
+    tip_radius: float
+    hub_radius: float
+    precone_deg: float
+    rotor_speed_rpm: float | None
+
+    @property
+    def length(self) -> float:
+        """The flexible blade length TipRad - HubRad [m]."""
+        return self.tip_radius - self.hub_radius
+
+
+def looks_like_elastodyn_main(text: str) -> bool:
+    """True if the text reads like a main ElastoDyn input file (rotor radii and a blade file)."""
+    return all(name in text for name in MAIN_FIELDS) and "BldFile" in text
+
+
+def _blade_file_of(path: Path, lines) -> Path:
+    """The first blade's file named by a main ElastoDyn file: as written (relative to the main
+    file's folder), else by its bare name beside the main file (a file copied out of its tree)."""
+    from .text import quoted_field
+
+    for number, line in enumerate(lines, 1):
+        tokens = line.split()
+        labels = [t for t in tokens if t.startswith("BldFile")]
+        if not labels or labels[0] not in ("BldFile1", "BldFile(1)", "BldFile"):
+            continue
+        name = quoted_field(line, labels[0])
+        for candidate in (path.parent / name, path.parent / Path(name.replace("\\", "/")).name):
+            if candidate.is_file():
+                return candidate
+        raise ElastoDynFileError(f"{path}:{number}: {labels[0]} names {name!r}, which is neither "
+                                 f"at {path.parent / name} nor beside the main file")
+    raise ElastoDynFileError(f"{path}: no BldFile1 line (the first blade's file); not a main "
+                             "ElastoDyn input file?")
+
+
+def read_elastodyn_main(path) -> ElastoDynMain:
+    """The first blade's file and geometry of a main ElastoDyn input file (ElastoDynMain)."""
+    path = Path(path)
+    lines = _read_lines(path)
+    labelled = _labelled(lines)
+    values = {}
+    for name in (*MAIN_FIELDS, "PreCone(1)", "RotSpeed"):
+        if name in labelled:
+            line, token = labelled[name]
+            values[name] = _number(path, line, name, token)
+        elif name in MAIN_FIELDS:
+            raise ElastoDynFileError(f"{path}: no {name} line; not a main ElastoDyn input file?")
+    if not values["HubRad"] >= 0 or not values["TipRad"] > values["HubRad"]:
+        raise ElastoDynFileError(f"{path}:{labelled['TipRad'][0]}: TipRad must exceed HubRad >= 0 "
+                                 f"(the blade length is TipRad - HubRad), got TipRad "
+                                 f"{values['TipRad']!r}, HubRad {values['HubRad']!r}")
+    return ElastoDynMain(path, _blade_file_of(path, lines), values["TipRad"], values["HubRad"],
+                         values.get("PreCone(1)", 0.0), values.get("RotSpeed"))
 
 
 def read_elastodyn(path, length: float | None = None, hub_radius: float | None = None,

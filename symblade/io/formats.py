@@ -8,9 +8,14 @@
   sub-set markers: a HAWC2 structural file (symblade.io.hawc2; one main/sub set);
 * a ``.dat`` with ElastoDyn's ``NBlInpSt`` line and ``BlFract`` table: an ElastoDyn blade file
   (symblade.io.elastodyn; the blade length is given or found in the main ElastoDyn file);
+* a main ElastoDyn input file (``TipRad``, ``HubRad`` and ``BldFile`` lines): its first
+  blade's file, read with TipRad - HubRad as the length, HubRad, PreCone(1) and the rotor speed
+  RotSpeed (symblade.io.elastodyn.read_elastodyn_main);
 * a file with BeamDyn's ``station_total`` line and ``DISTRIBUTED PROPERTIES`` section: a BeamDyn
-  blade input file (symblade.io.beamdyn; along the curved reference axis of a BeamDyn primary
-  file beside it, else straight with the length given);
+  blade input file (symblade.io.beamdyn; along the curved reference axis of the BeamDyn primary
+  file given as ``primary`` or found beside it, else straight with the length given);
+* a BeamDyn primary input file (``kp_total`` and ``BldFile`` lines): the blade file it names,
+  along its key points;
 * ``.yaml``, ``.yml``: a WindIO turbine file (symblade.io.windio; its blade's 6x6 matrices along
   its curved reference axis).
 
@@ -25,12 +30,16 @@ from pathlib import Path
 
 from ..errors import InputError, InputFileError
 from ..fem.blade import Blade
-from .beamdyn import looks_like_beamdyn_blade
+from .beamdyn import looks_like_beamdyn_blade, looks_like_beamdyn_primary
+from .elastodyn import looks_like_elastodyn_main
 
-FORMATS = ("toml", "bmodes", "htc", "hawc2", "elastodyn", "beamdyn", "windio")
+FORMATS = ("toml", "bmodes", "htc", "hawc2", "elastodyn", "elastodyn_main", "beamdyn",
+           "beamdyn_primary", "windio")
 DESCRIPTION = ("symblade TOML (.toml), BModes main input (.bmi), HAWC2 model file (.htc), HAWC2 "
                "structural file, classic or FPM (.st, or .dat with #n/$k sets), ElastoDyn blade "
-               "file (.dat with NBlInpSt and BlFract), BeamDyn blade file (station_total and DISTRIBUTED PROPERTIES), "
+               "file (.dat with NBlInpSt and BlFract), main ElastoDyn file (TipRad, HubRad, "
+               "BldFile), BeamDyn blade file (station_total and DISTRIBUTED PROPERTIES), BeamDyn "
+               "primary file (kp_total, BldFile), "
                "WindIO turbine file (.yaml, .yml)")
 
 
@@ -79,8 +88,12 @@ def detect_format(path) -> str:
         return "hawc2"
     if "NBlInpSt" in text and "BlFract" in text:
         return "elastodyn"
+    if looks_like_elastodyn_main(text):
+        return "elastodyn_main"
     if looks_like_beamdyn_blade(text):
         return "beamdyn"
+    if looks_like_beamdyn_primary(text):
+        return "beamdyn_primary"
     if "[blade]" in text and "[section" in text:
         return "toml"
     if "beam_type" in text and "sec_props_file" in text:
@@ -88,12 +101,18 @@ def detect_format(path) -> str:
     raise UnknownFormatError(f"{path}: unknown blade file format; symblade reads {DESCRIPTION}")
 
 
-def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None) -> BladeFile:
+def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None,
+                    primary=None) -> BladeFile:
     """The blade in ``path``, whatever its format (module docstring).  ``hawc2_set``: (main set,
     sub set) of a HAWC2 file; ``length``, ``hub_radius`` [m]: of an ElastoDyn or BeamDyn blade
-    (see symblade.io.elastodyn.read_elastodyn, symblade.io.beamdyn.read_beamdyn), ``hub_radius``
-    of a WindIO blade or a HAWC2 model file (default: the file's hub)."""
+    (see symblade.io.elastodyn.read_elastodyn, symblade.io.beamdyn.read_beamdyn; a main
+    ElastoDyn file gives both, and they override it), ``hub_radius`` of a WindIO blade or a HAWC2
+    model file (default: the file's hub); ``primary``: the BeamDyn primary input file of a
+    BeamDyn blade file (default: one beside it that names it)."""
     kind = detect_format(path)
+    if primary is not None and kind != "beamdyn":
+        raise InputError(f"{path}: primary={str(primary)!r} is the primary input file of a "
+                         f"BeamDyn blade file; this is a {kind} file")
     if kind == "toml":
         from .blade_toml import read_blade
 
@@ -120,7 +139,22 @@ def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None) -> Bla
     if kind == "beamdyn":
         from .beamdyn import read_beamdyn
 
-        return BladeFile(read_beamdyn(path, length=length, hub_radius=hub_radius or 0.0), kind)
+        return BladeFile(read_beamdyn(path, length=length, primary=primary,
+                                      hub_radius=hub_radius or 0.0), kind)
+    if kind == "beamdyn_primary":
+        from .beamdyn import primary_blade_file, read_beamdyn
+
+        return BladeFile(read_beamdyn(primary_blade_file(path), length=length, primary=path,
+                                      hub_radius=hub_radius or 0.0), kind)
+    if kind == "elastodyn_main":
+        from .elastodyn import read_elastodyn, read_elastodyn_main
+
+        deck = read_elastodyn_main(path)
+        blade = read_elastodyn(deck.blade_file, length=deck.length if length is None else length,
+                               hub_radius=deck.hub_radius if hub_radius is None else hub_radius,
+                               precone_deg=deck.precone_deg)
+        speed = None if deck.rotor_speed_rpm is None else deck.rotor_speed_rpm / 60.0
+        return BladeFile(blade, kind, speed)
     if kind == "windio":
         from .windio import read_windio
 

@@ -334,3 +334,53 @@ def write_fan_csv(fan, path, overwrite: bool = False) -> None:
     """FanDiagram.to_csv's table, written atomically (see atomic_output)."""
     with atomic_output(path, overwrite) as temporary:
         fan.to_csv(temporary)
+
+
+def read_modes_json(path) -> dict:
+    """What ModalResult.save (ModalResult.to_json) wrote, with the keys of read_modes_csv --
+    'kind' ("fem"), 'components', 'frequency_hz', 'label', 'station', 'mode_shapes',
+    'metadata' (rotor speed, mesh, solver, equilibrium kind, the blade's length, hub radius
+    and precone) -- and 'label_source', 'participation'.
+
+    Raises InputFileError naming the file for a file that is not such a document: not JSON,
+    another format, a missing field, modes of unequal shapes."""
+    import json
+
+    from ..analysis.modal import MODES_JSON_FORMAT
+
+    try:
+        with open(path) as handle:
+            document = json.load(handle)
+    except (OSError, UnicodeDecodeError) as error:
+        reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
+        raise InputFileError(f"{path}: cannot read ({reason})") from None
+    except json.JSONDecodeError as error:
+        raise InputFileError(f"{path}: line {error.lineno}: not JSON ({error.msg})") from None
+    if not isinstance(document, dict) or document.get("format") != MODES_JSON_FORMAT:
+        found = document.get("format") if isinstance(document, dict) else type(document).__name__
+        raise InputFileError(f"{path}: not a symblade modes JSON file (format {found!r}, "
+                             f"expected {MODES_JSON_FORMAT!r})")
+    try:
+        modes = document["modes"]
+        stations = np.array(document["node_positions_m"], dtype=float)
+        shapes = np.array([np.array(m["shape_real"], dtype=float)
+                           + 1j * np.array(m["shape_imag"], dtype=float) for m in modes])
+        frequencies = np.array([m["frequency_hz"] for m in modes], dtype=float)
+        participation = np.array([m["participation"] for m in modes], dtype=float)
+        labels = [str(m["label"]) for m in modes]
+        sources = [str(m["label_source"]) for m in modes]
+        metadata = {key: document[key] for key in ("rotor_speed_hz", "n_elements", "order",
+                                                   "method", "equilibrium_kind", "blade")}
+    except KeyError as error:
+        raise InputFileError(f"{path}: no field {error.args[0]!r}") from None
+    except (TypeError, ValueError) as error:  # ragged or non-numeric arrays
+        raise InputFileError(f"{path}: malformed modes ({error})") from None
+    expected = (len(modes), len(stations), len(NODAL_COMPONENTS))
+    if not modes or shapes.shape != expected or participation.shape != (len(modes),
+                                                                           len(COMPONENTS)):
+        raise InputFileError(f"{path}: mode shapes of shape {shapes.shape} and shares of shape "
+                             f"{participation.shape}; expected {expected} and "
+                             f"({len(modes)}, {len(COMPONENTS)})")
+    return {"kind": "fem", "components": NODAL_COMPONENTS, "frequency_hz": frequencies,
+            "label": labels, "label_source": sources, "station": stations,
+            "mode_shapes": shapes, "participation": participation, "metadata": metadata}

@@ -1,0 +1,197 @@
+"""A report on a user's blade (``symblade report FILE``): a markdown file and its figures.
+
+``write_blade_report`` solves the blade at its operating speed (the frequencies, labels, their
+sources and energy shares), tracks its branches from rest to a top speed (a Campbell diagram,
+symblade.reports.campbell_plot, with its table and crossings), draws the lowest modes
+(symblade.reports.plots.plot_mode_components) and fits ElastoDyn's mode-shape polynomials where
+the blade has the modes they need (symblade.analysis.elastodyn_shapes,
+symblade.reports.elastodyn_report).  Rotor speeds are Hz inside, rpm in the report's text.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis.campbell import campbell_crossings
+from ..analysis.fan import fan_diagram
+from ..analysis.modal import solve
+from ..errors import InputError, SymbladeError
+from ..files import ResultsFileExists, atomic_output
+
+# The fan's top speed, without one given: this many times the operating speed, or, for a blade
+# without one, the speed at which the 1P line meets the lowest frequency at rest.
+TOP_OVER_OPERATING = 1.25
+SHAPE_FIGURES = 6  # the lowest modes drawn
+ORDERS = (1, 2, 3, 6, 9)
+
+
+@dataclass(frozen=True)
+class ReportSettings:
+    """The solves of a report: ``rotor_speed_hz`` the operating speed [Hz]; ``top_speed_hz`` the
+    fan's highest speed [Hz] (None: TOP_OVER_OPERATING x the operating speed, or the lowest
+    frequency at rest for a blade at rest); ``steps`` requested fan speeds; the mesh and the
+    number of modes (and fan branches); ``equilibrium`` as symblade.solve takes it."""
+
+    rotor_speed_hz: float = 0.0
+    top_speed_hz: float | None = None
+    steps: int = 13
+    n_elements: int = 48
+    n_modes: int = 10
+    equilibrium: str | None = None
+
+
+def top_speed_hz(settings: ReportSettings, operating) -> float:
+    """The fan's highest speed [Hz] (ReportSettings); ``operating``: the blade's modes at the
+    operating speed (at rest when it is 0)."""
+    if settings.top_speed_hz is not None:
+        return settings.top_speed_hz
+    if settings.rotor_speed_hz > 0:
+        return TOP_OVER_OPERATING * settings.rotor_speed_hz
+    return float(operating.frequencies_hz[0])
+
+
+def _rpm(speed_hz: float) -> str:
+    return f"{60.0 * speed_hz:.4g} rpm"
+
+
+def _blade_lines(name, blade_file) -> list:
+    blade = blade_file.blade
+    stations = getattr(blade.section, "stations", None)
+    shape = ("curved reference axis (pre-bend or sweep; solved about its deformed steady state)"
+             if blade.axis is not None else "straight")
+    return [f"# {name}: modes, Campbell diagram, mode shapes", "",
+            f"Written by `symblade report`. Read as a {blade_file.format} file: flexible length "
+            f"{blade.length:.6g} m, hub radius {blade.hub_radius:g} m, precone "
+            f"{blade.precone_deg:g} deg, "
+            + (f"{len(stations)} property stations, " if stations is not None else
+               "uniform sections, ") + f"{shape}.", ""]
+
+
+def _frequency_lines(result) -> list:
+    lines = [f"## Frequencies at {_rpm(result.rotor_speed_hz)} "
+             f"({result.rotor_speed_hz:.6g} Hz)", "",
+             f"{result.n_elements} elements, solver {result.method}, linearised about the "
+             f"{result.equilibrium_kind} blade. Label 'k. Kind': the kind by the largest share of "
+             "the mode's potential energy; k from the mode's shape (zero crossings + 1, source "
+             "*shape*) or, where the shapes of that kind do not give distinct ordinals, its rank "
+             "in frequency among the modes of that kind (source *order*).", "",
+             "| mode | frequency [Hz] | label | label source | flap | lag | torsion | "
+             "elongation |", "|---:|---:|---|---|---:|---:|---:|---:|"]
+    sources = result.label_sources or ("",) * len(result.labels)
+    for k, (f, label, source, shares) in enumerate(zip(result.frequencies_hz, result.labels,
+                                                       sources, result.participation), 1):
+        lines.append(f"| {k} | {f:.4f} | {label} | {source} | "
+                     + " | ".join(f"{s:.3f}" for s in shares) + " |")
+    return lines + [""]
+
+
+def table_speed_indices(speeds, columns: int = 7) -> list:
+    """Indices of at most ``columns`` speeds spread over ``speeds``, the first and the last
+    always among them."""
+    count = len(speeds)
+    return sorted({int(round(i)) for i in np.linspace(0, count - 1, min(columns, count))})
+
+
+def _fan_lines(fan, figure_name) -> list:
+    speeds = fan.rotor_speeds_hz
+    shown = table_speed_indices(speeds)
+    first, last = speeds[0], speeds[-1]
+    lines = ["## Campbell diagram", "",
+             f"![Campbell diagram]({figure_name})", "",
+             f"The lowest {len(fan.labels)} branches tracked from {_rpm(first)} to {_rpm(last)} "
+             f"({len(speeds)} speeds, MAC between steps at least {fan.minimum_mac:.3f}); grey: "
+             f"the excitation orders {', '.join(f'{k}P' for k in ORDERS)}; circles: the "
+             "crossings of branches and orders. Each branch is named by its mode at the lowest "
+             "speed; the legend adds the label at the highest speed where the two differ.", "",
+             "| branch | " + " | ".join(f"{60 * speeds[k]:.3g} rpm" for k in shown) + " |",
+             "|---|" + "---:|" * len(shown)]
+    for j, label in enumerate(fan.labels):
+        lines.append(f"| {label} | " + " | ".join(f"{fan.frequencies_hz[k, j]:.4f}"
+                                                  for k in shown) + " |")
+    crossings = "; ".join(f"{c.branch} x {c.order}P at {_rpm(c.rotor_speed_hz)}, "
+                          f"{c.frequency_hz:.4g} Hz" for c in campbell_crossings(fan, ORDERS))
+    return lines + ["", f"Crossings: {crossings or 'none'}.", ""]
+
+
+def _elastodyn_lines(blade, result) -> list:
+    from ..analysis.elastodyn_shapes import elastodyn_fits
+    from . import elastodyn_report
+
+    lines = ["## ElastoDyn mode shapes", ""]
+    if blade.axis is not None:
+        return lines + ["Not fitted: ElastoDyn's polynomial mode shapes are a straight blade's, "
+                        "and this blade has a curved reference axis (`symblade elastodyn` fits "
+                        "its straightened blade).", ""]
+    try:
+        fits = elastodyn_fits(blade, result=result)
+    except (SymbladeError, ValueError) as error:
+        return lines + [f"Not fitted: {error}.", ""]
+    return lines + [f"BldFl1Sh, BldFl2Sh, BldEdgSh fitted to the modes at "
+                    f"{_rpm(result.rotor_speed_hz)} (x^2 .. x^6, summing to 1), in ElastoDyn's "
+                    "layout:", "", "```", elastodyn_report.mode_shapes_section(fits).rstrip(),
+                    "```", "", "Fit quality:", "", "```",
+                    *elastodyn_report.quality_lines(fits), "```", ""]
+
+
+def write_blade_report(blade_file, name: str, out, settings: ReportSettings = ReportSettings(),
+                       overwrite: bool = False) -> list:
+    """Write ``report.md`` and its figures (campbell.png, mode01.png, ...) into the directory
+    ``out`` (created) for the blade of ``blade_file`` (a symblade.io.formats.BladeFile) named
+    ``name``; returns the paths written.  Every file is written atomically; one that exists is
+    replaced only with ``overwrite`` (symblade.files.ResultsFileExists), checked before any
+    solve."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .campbell_plot import plot_campbell
+    from .plots import save
+
+    if settings.steps < 2:
+        raise InputError(f"steps must be at least 2, got {settings.steps!r}")
+    if not settings.rotor_speed_hz >= 0:
+        raise InputError(f"rotor_speed_hz must be zero or positive, got "
+                         f"{settings.rotor_speed_hz!r}")
+    out = Path(out)
+    n_figures = min(SHAPE_FIGURES, settings.n_modes)
+    names = ["report.md", "campbell.png", *(f"mode{k:02d}.png" for k in range(1, n_figures + 1))]
+    existing = [out / n for n in names if (out / n).exists()]
+    if existing and not overwrite:
+        raise ResultsFileExists(f"{existing[0]} exists; pass overwrite=True to replace it")
+    out.mkdir(parents=True, exist_ok=True)
+    blade = blade_file.blade
+    solves = dict(n_elements=settings.n_elements, n_modes=settings.n_modes,
+                  equilibrium=settings.equilibrium)
+    result = solve(blade, settings.rotor_speed_hz, **solves)
+    top = top_speed_hz(settings, result)
+    if not top > 0:
+        raise InputError(f"top_speed_hz must be positive, got {top!r}")
+    fan = fan_diagram(blade, np.linspace(0.0, top, settings.steps), **solves)
+    written = []
+
+    def write_figure(figure, file_name):
+        path = out / file_name
+        with atomic_output(path, overwrite) as temporary:
+            save(figure, temporary)
+        written.append(path)
+
+    rated = 60.0 * settings.rotor_speed_hz if settings.rotor_speed_hz > 0 else None
+    write_figure(plot_campbell(fan, "rpm", ORDERS, rated=rated,
+                               title=f"{name}: Campbell diagram"), "campbell.png")
+    lines = _blade_lines(name, blade_file) + _frequency_lines(result) + \
+        _fan_lines(fan, "campbell.png") + ["## Mode shapes", "",
+                                           "Real and imaginary parts of flap w, lag v, "
+                                           "elongation u (divided by the mode's largest "
+                                           "displacement) and twist phi along the span, at "
+                                           f"{_rpm(result.rotor_speed_hz)}.", ""]
+    for k in range(n_figures):
+        file_name = f"mode{k + 1:02d}.png"
+        write_figure(result.plot_mode(k, title=name), file_name)
+        lines += [f"![mode {k + 1}: {result.labels[k]}]({file_name})", ""]
+    lines += _elastodyn_lines(blade, result)
+    report = out / "report.md"
+    with atomic_output(report, overwrite) as temporary:
+        Path(temporary).write_text("\n".join(lines))
+    written.append(report)
+    return written
