@@ -33,8 +33,9 @@ def test_modes_reads_every_format(kind, capsys):
 
 
 def test_errors_name_options(tmp_path, capsys):
-    elastodyn = str(symblade.data_path(DATA["elastodyn"]))
-    assert main(["modes", elastodyn]) == 2
+    elastodyn = tmp_path / "blade.dat"  # alone: the main ElastoDyn file is shipped beside it
+    elastodyn.write_text(symblade.data_path(DATA["elastodyn"]).read_text())
+    assert main(["modes", str(elastodyn)]) == 2
     assert "--length" in capsys.readouterr().err
     assert main(["modes", str(symblade.data_path(DATA["toml"])), "--elements", "0"]) == 2
     err = capsys.readouterr().err

@@ -87,16 +87,18 @@ def _frequency_lines(result) -> list:
     return lines + [""]
 
 
-def table_speed_indices(speeds, columns: int = 7) -> list:
-    """Indices of at most ``columns`` speeds spread over ``speeds``, the first and the last
-    always among them."""
-    count = len(speeds)
-    return sorted({int(round(i)) for i in np.linspace(0, count - 1, min(columns, count))})
+def table_speed_indices(fan, columns: int = 7) -> list:
+    """Indices into ``fan.rotor_speeds_hz`` of at most ``columns`` of the requested speeds,
+    spread over them, the first and the last always among them."""
+    requested = np.flatnonzero(fan.requested)
+    count = len(requested)
+    return [int(requested[i]) for i in
+            sorted({int(round(i)) for i in np.linspace(0, count - 1, min(columns, count))})]
 
 
 def _fan_lines(fan, figure_name) -> list:
     speeds = fan.rotor_speeds_hz
-    shown = table_speed_indices(speeds)
+    shown = table_speed_indices(fan)
     first, last = speeds[0], speeds[-1]
     lines = ["## Campbell diagram", "",
              f"![Campbell diagram]({figure_name})", "",
