@@ -145,9 +145,9 @@ def _fan(args) -> int:
     print(f"{len(fan.labels)} branches over {len(fan.rotor_speeds_hz)} speeds ({refined} inserted "
           f"by refinement), {EQUILIBRIUM_TEXT[fan.equilibrium_kind]}; least MAC between steps "
           f"{fan.minimum_mac:.3f}")
-    print(f"{'branch':>7} " + " ".join(f"{n * scale:>9.3g}" for n in speeds[:: max(1, len(speeds) // 6)])
+    shown = _table_speeds(fan)
+    print(f"{'branch':>7} " + " ".join(f"{fan.rotor_speeds_hz[k] * scale:>9.3g}" for k in shown)
           + f"  [{unit}]")
-    shown = [np.argmin(np.abs(fan.rotor_speeds_hz - n)) for n in speeds[:: max(1, len(speeds) // 6)]]
     for j, label in enumerate(fan.labels):
         print(f"{label:>7} " + " ".join(f"{fan.frequencies_hz[k, j]:9.4f}" for k in shown))
     if crossings:
@@ -189,6 +189,14 @@ def _fan(args) -> int:
 
         outputs.append((args.crossings, write_crossings))
     return _write_outputs("fan", outputs)
+
+
+def _table_speeds(fan) -> list:
+    """The fan's requested speeds the printed table shows: at most seven, spread from the first
+    to the last."""
+    from .reports.blade_report import table_speed_indices
+
+    return table_speed_indices(fan)
 
 
 def _elastodyn(args) -> int:

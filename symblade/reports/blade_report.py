@@ -87,13 +87,19 @@ def _frequency_lines(result) -> list:
     return lines + [""]
 
 
-def table_speed_indices(fan, columns: int = 7) -> list:
-    """Indices into ``fan.rotor_speeds_hz`` of at most ``columns`` of the requested speeds,
-    spread over them, the first and the last always among them."""
+def table_speed_indices(fan, columns: int = 8) -> list:
+    """Indices into ``fan.rotor_speeds_hz`` of at most ``columns`` of the requested speeds, the
+    first and the last always among them: every s-th, for the smallest s that divides the
+    steps evenly into few enough columns (equally spaced speeds stay round numbers), else
+    spread as evenly as the indices allow."""
     requested = np.flatnonzero(fan.requested)
-    count = len(requested)
-    return [int(requested[i]) for i in
-            sorted({int(round(i)) for i in np.linspace(0, count - 1, min(columns, count))})]
+    steps = len(requested) - 1
+    even = [s for s in range(1, steps + 1) if steps % s == 0 and steps // s + 1 <= columns]
+    if even and steps // even[0] + 1 >= min(4, steps + 1):
+        picked = range(0, steps + 1, even[0])
+    else:
+        picked = sorted({int(round(i)) for i in np.linspace(0, steps, min(columns, steps + 1))})
+    return [int(requested[i]) for i in picked]
 
 
 def _fan_lines(fan, figure_name) -> list:

@@ -4,9 +4,11 @@ the rotorcraft form, where the orders are horizontal lines.
 
 Every branch has its own colour; the line style tells the kind (flap solid, lag dashed, torsion
 dash-dot, elongation dotted).  Branch names ("1. Flap": the label of the branch's mode at the
-lowest speed of the fan, symblade.analysis.fan) go in a legend beside the axes, order labels
-outside the axes where their line leaves them, the rated-speed label in the widest gap between
-the branches, so that no text sits on a curve.
+lowest speed of the fan, symblade.analysis.fan, followed by its label at a second speed, the
+highest by default, where the two differ: legend_labels) go in a legend beside the axes, order
+labels outside the axes where their line leaves them (the title raised above those on the top
+edge), the rated-speed label in the widest gap between the branches, so that no text sits on a
+curve.
 """
 from __future__ import annotations
 
@@ -32,25 +34,60 @@ def branch_styles(labels) -> list:
              markers[(j // len(BRANCH_COLOURS)) % len(markers)]) for j, label in enumerate(labels)]
 
 
-def _speed_text(fan, unit) -> str:
-    """The speed at which the branches are labelled (the fan's lowest), in the axis unit."""
-    speed = float(np.asarray(fan.rotor_speeds_hz, dtype=float)[0])
-    return f"{speed * 60:g} rpm" if unit == "rpm" else f"{speed:g} Hz"
+def _speed_text(speed_hz: float, unit) -> str:
+    """A rotor speed [Hz] in the axis unit."""
+    return f"{speed_hz * 60:.4g} rpm" if unit == "rpm" else f"{speed_hz:.4g} Hz"
 
 
-def order_label(ax, k, x, scale, top, text=None):
+def branch_labels_at(fan, speed_hz: float) -> list | None:
+    """The label of each branch's mode at the fan's speed nearest ``speed_hz`` [Hz] (the mode of
+    that speed's result whose frequency the branch has), or None for a fan without its results."""
+    if not fan.results:
+        return None
+    index = int(np.argmin(np.abs(np.asarray(fan.rotor_speeds_hz) - speed_hz)))
+    result = fan.results[index]
+    return [result.labels[int(np.argmin(np.abs(result.frequencies_hz - f)))]
+            for f in fan.frequencies_hz[index]]
+
+
+def legend_labels(fan, unit: str = "hz", speed_hz: float | None = None) -> tuple:
+    """(legend texts, legend title) of the branches: each branch by its label at the fan's
+    lowest speed, followed by "-> label at <speed>" where its mode at ``speed_hz`` [Hz] (default:
+    the highest speed of the fan) has another label.  ``unit``: "rpm" writes the speeds in
+    rpm, otherwise Hz."""
+    speeds = np.asarray(fan.rotor_speeds_hz, dtype=float)
+    first = _speed_text(float(speeds[0]), unit)
+    speed_hz = float(speeds[-1]) if speed_hz is None else float(speed_hz)
+    index = int(np.argmin(np.abs(speeds - speed_hz)))
+    later = branch_labels_at(fan, speed_hz) if index > 0 else None
+    if later is None or later == list(fan.labels):
+        return list(fan.labels), f"branch: its mode\nat {first}"
+    second = _speed_text(float(speeds[index]), unit)
+    texts = [label if label == other else f"{label} -> {other}"
+             for label, other in zip(fan.labels, later)]
+    return texts, f"branch: its mode at {first}\n-> its mode at {second}\n(where it differs)"
+
+
+def order_label(ax, k, x, scale, top, text=None) -> bool:
     """The label (``text``, default "kP") of the order line f = k n (x = n * scale), outside
     the axes where the line leaves them -- beside the right edge, or above the top edge for a
-    line that leaves through the top -- so that it covers no branch."""
+    line that leaves through the top -- so that it covers no branch.  True for a label above the
+    top edge (the title must then leave room: TITLE_PAD_ABOVE_LABELS)."""
     x_end = x[-1]
     if k * x_end / scale <= top:
         ax.annotate(text or f"{k}P", (x_end, k * x_end / scale), xytext=(8, 0),
                     textcoords="offset points", fontsize=8, color="0.3", ha="left",
                     va="center", annotation_clip=False)
-    else:
-        ax.annotate(text or f"{k}P", (top * scale / k, top), xytext=(0, 2),
-                    textcoords="offset points", fontsize=8, color="0.3", ha="center",
-                    va="bottom", annotation_clip=False)
+        return False
+    ax.annotate(text or f"{k}P", (top * scale / k, top), xytext=(0, 2),
+                textcoords="offset points", fontsize=8, color="0.3", ha="center",
+                va="bottom", annotation_clip=False)
+    return True
+
+
+# The title's distance [points] above the axes when order labels sit on the top edge (their
+# 8-point text 2 points above it), so that the two never touch.
+TITLE_PAD_ABOVE_LABELS = 16.0
 
 
 def _rated_label(ax, rated, unit, top, x, curves):
@@ -64,14 +101,16 @@ def _rated_label(ax, rated, unit, top, x, curves):
 
 
 def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossings=True,
-                  title=None, ax=None, max_frequency_hz=None):
+                  title=None, ax=None, max_frequency_hz=None, label_speed_hz=None):
     """Campbell diagram of a FanDiagram.
 
     ``unit``: "rpm" or "hz" (the rotor speed axis; frequencies in Hz) or "per-rev" (f / n
     against the rotor speed, n / rated when ``rated`` is given).  ``orders``: the excitation
     orders k of the lines f = k n.  ``rated``: the rated rotor speed in the unit of the axis
     (rpm for "rpm", Hz otherwise), drawn as a vertical line.  ``crossings``: mark the crossings
-    of the branches with the orders (analysis.campbell).  Returns the figure.
+    of the branches with the orders (analysis.campbell).  ``label_speed_hz`` [Hz]: the second
+    speed whose labels the legend adds where they differ (legend_labels; default the highest).
+    Returns the figure.
     """
     import matplotlib.pyplot as plt
 
@@ -84,8 +123,10 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
     speeds = np.asarray(fan.rotor_speeds_hz, dtype=float)
     frequencies = np.asarray(fan.frequencies_hz, dtype=float)
     styles = branch_styles(fan.labels)
+    texts, legend_title = legend_labels(fan, unit, label_speed_hz)
+    above = False
     if unit == "per-rev":
-        _per_rev(ax, fan, speeds, frequencies, styles, orders, rated)
+        _per_rev(ax, texts, speeds, frequencies, styles, orders, rated)
     else:
         scale = 60.0 if unit == "rpm" else 1.0
         x = speeds * scale
@@ -93,8 +134,8 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
         curves = [frequencies[:, j] for j in range(frequencies.shape[1])]
         for k in orders:
             ax.plot(x, k * speeds, color="0.55", linewidth=0.9, zorder=1)
-            order_label(ax, k, x, scale, top)
-        for j, (label, (colour, style, marker)) in enumerate(zip(fan.labels, styles)):
+            above |= order_label(ax, k, x, scale, top)
+        for j, (label, (colour, style, marker)) in enumerate(zip(texts, styles)):
             ax.plot(x, frequencies[:, j], color=colour, linestyle=style, marker=marker,
                     markevery=max(1, len(x) // 8), markersize=4, linewidth=1.7, label=label,
                     zorder=3)
@@ -111,16 +152,15 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
         ax.set_ylim(0.0, top)
         ax.set_xlabel(f"rotor speed [{'rpm' if unit == 'rpm' else 'Hz'}]")
         ax.set_ylabel("frequency [Hz]")
-    ax.set_title(title or "Campbell diagram")
+    ax.set_title(title or "Campbell diagram", pad=TITLE_PAD_ABOVE_LABELS if above else None)
     ax.grid(True, linewidth=0.3, color="0.85")
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.06, 1.0),
-              title=f"branch: its mode\nat {_speed_text(fan, unit)}", title_fontsize=8,
-              frameon=False)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.06, 1.0), title=legend_title,
+              title_fontsize=8, frameon=False)
     figure.tight_layout()
     return figure
 
 
-def _per_rev(ax, fan, speeds, frequencies, styles, orders, rated):
+def _per_rev(ax, texts, speeds, frequencies, styles, orders, rated):
     """f / n against n (or n / rated): the orders are horizontal lines."""
     moving = speeds > 0
     x = speeds[moving] / rated if rated else speeds[moving]
@@ -131,7 +171,7 @@ def _per_rev(ax, fan, speeds, frequencies, styles, orders, rated):
         if k <= top:  # beside the right edge, where it covers no branch
             ax.annotate(f"{k}P", (x[-1], k), xytext=(3, 0), textcoords="offset points",
                         fontsize=8, color="0.3", ha="left", va="center", annotation_clip=False)
-    for j, (label, (colour, style, marker)) in enumerate(zip(fan.labels, styles)):
+    for j, (label, (colour, style, marker)) in enumerate(zip(texts, styles)):
         ax.plot(x, ratio[:, j], color=colour, linestyle=style, marker=marker,
                 markevery=max(1, len(x) // 8), markersize=4, linewidth=1.7, label=label,
                 zorder=3)

@@ -387,13 +387,45 @@ FIGURES = {
     "fig16_components_mode7_IV.png": "Fig. 16: components of the 7th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
     "fig17_components_mode8_IV.png": "Fig. 17: components of the 8th mode, case IV (offsets, 15 deg pitch), n = 6 Hz",
 }
-# What the captions of the fan diagrams add in the report.
+# The speed [Hz] of the paper's rotating tables (8, 9, 11, 12): the fan diagrams' legends add
+# each branch's label there where it differs from its label at rest.
+ROTATING_TABLE_SPEED_HZ = 6.0
+# What the captions add in the report, by the kind of figure (the file name's second part).
 FAN_CAPTION_NOTE = (
-    "Lines: symblade's FEM branches, each named by the label of its mode at the lowest speed of "
-    "the fan, n = 0 Hz, each in its own colour, the line style telling the kind (flap solid, lag "
-    "dashed, torsion dash-dot, elongation dotted); x: symblade's multibody chain; +: the paper's "
-    "SIMPACK 128 bodies where it tabulates them; grey: the n/rev lines. The paper's Figs. 7-10 "
-    "write the same branches 1.ZZ (1. Flap), 1.YY (1. Lag), 1.TT (1. Tors), 1.XX (1. Long).")
+    "Lines: symblade's FEM branches (64 elements), each in its own colour, the line style "
+    "telling the kind (flap solid, lag dashed, torsion dash-dot, elongation dotted), each named "
+    "in the legend by the label of its mode at rest, n = 0 Hz, and, after an arrow, by its "
+    f"label at n = {ROTATING_TABLE_SPEED_HZ:g} Hz (the speed of the paper's rotating tables) "
+    "where that differs; x (black): symblade's multibody chain, 64 bodies; + (red, larger): the "
+    "paper's SIMPACK 128 bodies where it tabulates them; grey: the n/rev lines. The paper's "
+    "Figs. 7-10 write the same branches 1.ZZ (1. Flap), 1.YY (1. Lag), 1.TT (1. Tors), 1.XX "
+    "(1. Long).")
+CAPTION_NOTES = {
+    "cutting": (
+        "The pre-stress the rotating modes are linearised about: the cutting forces of the "
+        "centrifugal field along the span (symblade.cutting_forces), above the normal force N "
+        "and the lag and flap shear forces Q_y, Q_z [kN], below the torsion moment M_x about the "
+        "shear centre S and the flap and lag bending moments M_y, M_z about the neutral axis N "
+        "[kN m]."),
+    "mode": (
+        "The mode of Table 12 (64 elements, case IV at n = 6 Hz), its real part turned so that "
+        "its largest displacement is real. Above: the blade's leading and trailing edges and "
+        "chord lines, undeformed (grey) and deformed (blue), the displacements drawn with the "
+        "largest one 0.08 x the length, the chord widened and the twist scaled as the legend "
+        "states. Below: flap w, lag v and axial u divided by the largest displacement (left "
+        "axis) and the twist phi in rad per metre of that displacement (right axis) along the "
+        "span. The title gives symblade's label, how its ordinal k was found (from the shape: "
+        "zero crossings + 1, or the rank in frequency among the modes of its kind) and the "
+        "paper's label of the mode."),
+    "components": (
+        "The mode of Table 12 (64 elements, case IV at n = 6 Hz) component by component along "
+        "the span: flap w, lag v and elongation u divided by the mode's largest displacement, "
+        "and the twist phi in rad per metre of that displacement; solid the real part, dashed "
+        "the imaginary part (the Coriolis coupling; the mode is turned so that its largest "
+        "displacement is real). The title gives symblade's label, how its ordinal k was found "
+        "(from the shape: zero crossings + 1, or the rank in frequency among the modes of its "
+        "kind) and the paper's label of the mode."),
+}
 MBS_FAN_SPEEDS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0)
 # case: (figure, branches, paper table at n = 6 Hz, paper table at rest or None)
 FAN_CASES = {"I": ("fig07_fan_I.png", 10, 8, 7), "II": ("fig08_fan_II.png", 10, 9, None),
@@ -430,25 +462,40 @@ def write_figures(out, rows, n_elements=64, fan_steps=71, progress=None) -> dict
                 paper_points[speed] = values[:n_branches]
         mbs_points = {speed: mbs.solve(princeton_blade(case), speed, n_elements,
                                        n_branches).frequencies_hz for speed in MBS_FAN_SPEEDS}
+        # the paper's "+" drawn larger, in red and above the "x" it often coincides with
         markers = {f"symblade MBS, {n_elements} bodies": ("x", mbs_points),
-                   "paper: SIMPACK, 128 bodies": ("+", paper_points)}
+                   "paper: SIMPACK, 128 bodies": ("+", paper_points,
+                                                  {"color": "tab:red", "markersize": 13,
+                                                   "markeredgewidth": 1.3, "zorder": 6})}
         figure = plots.plot_fan(fan, title=FIGURES[name] + "\nFEM: lines, symblade's multibody "
                                 "chain: x, the paper's SIMPACK-128: +", markers=markers,
-                                paper_notation=True)
+                                paper_notation=True, label_speed_hz=ROTATING_TABLE_SPEED_HZ)
         plots.save(figure, out / name)
     result = solve(princeton_blade("IV"), 6.0, n_elements, N_MODES)
+    paper_labels = {r["mode"]: r["label"] for r in paper_table(12)}
     for mode, name in ((6, "fig11_mode6_IV.png"), (8, "fig12_mode8_IV.png"), (10, "fig13_mode10_IV.png")):
-        plots.save(plots.plot_deformed_mode(result, mode - 1, title=FIGURES[name]), out / name)
+        plots.save(plots.plot_deformed_mode(result, mode - 1, title=FIGURES[name],
+                                            paper_label=paper_labels.get(mode)), out / name)
     for mode in (5, 6, 7, 8):
         name = f"fig{9 + mode}_components_mode{mode}_IV.png"
-        plots.save(plots.plot_mode_components(result, mode - 1, title=FIGURES[name]), out / name)
+        plots.save(plots.plot_mode_components(result, mode - 1, title=FIGURES[name],
+                                              paper_label=paper_labels.get(mode)), out / name)
     return dict(FIGURES)
+
+
+def paper_table(table: int) -> list:
+    """The paper's rows of one table (seed_tables), its labels as the paper prints them."""
+    return [r for r in seed_tables() if r["table"] == table]
+
+
+def caption_note(name: str) -> str:
+    """What a figure's caption says it draws, beyond its title."""
+    kind = name.split("_")[1].rstrip("0123456789")  # fig11_mode6_IV.png -> mode
+    return FAN_CAPTION_NOTE if kind == "fan" else CAPTION_NOTES[kind]
 
 
 def figures_markdown(figures: dict) -> str:
     lines = ["# Figures", ""]
     for name, caption in figures.items():
-        lines += [f"## {caption}", "", f"![{caption}]({name})", ""]
-        if "_fan_" in name:
-            lines += [FAN_CAPTION_NOTE, ""]
+        lines += [f"## {caption}", "", f"![{caption}]({name})", "", caption_note(name), ""]
     return "\n".join(lines)

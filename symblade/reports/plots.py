@@ -18,22 +18,26 @@ def _axes(ax, **subplot):
 
 
 def plot_fan(fan, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None, markers=None,
-             paper_notation=False):
+             paper_notation=False, label_speed_hz=None):
     """Tracked branches over rotor speed, each in its own colour with the line style of its kind
     (flap solid, lag dashed, torsion dash-dot, elongation dotted); the n/rev lines grey, each
-    labelled where it is farthest from the branches.  Branches are named by their mode at the
-    fan's lowest speed (symblade.analysis.fan), in a legend beside the axes.
+    labelled where its line leaves the axes.  Branches are named in a legend beside the axes by
+    their mode at the fan's lowest speed (symblade.analysis.fan) and, where it differs, their
+    mode at ``label_speed_hz`` [Hz] (default the highest speed; campbell_plot.legend_labels).
 
-    ``markers``: optional {legend text: (matplotlib marker, {rotor_speed_hz: frequencies})},
-    e.g. a second method's results at a few speeds (the paper's "x").  ``paper_notation``:
-    the legend also translates the labels into the notation of the paper's Figs. 7-10.
+    ``markers``: optional {legend text: (matplotlib marker, {rotor_speed_hz: frequencies}[,
+    {matplotlib line options}])}, e.g. a second method's results at a few speeds (the paper's
+    "x"); black, 6 points, unless the options say otherwise.  ``paper_notation``: the legend
+    also translates the labels into the notation of the paper's Figs. 7-10.
     """
-    from .campbell_plot import branch_styles, order_label
+    from .campbell_plot import TITLE_PAD_ABOVE_LABELS, branch_styles, legend_labels, order_label
 
     figure, ax = _axes(ax, figsize=(10.0, 6.0))
     speeds = fan.rotor_speeds_hz
     top = fan.frequencies_hz.max() * 1.05
-    for j, (label, (colour, style, marker)) in enumerate(zip(fan.labels,
+    texts, legend_title = legend_labels(fan, "hz", label_speed_hz)
+    above = False
+    for j, (label, (colour, style, marker)) in enumerate(zip(texts,
                                                              branch_styles(fan.labels))):
         ax.plot(speeds, fan.frequencies_hz[:, j], color=colour, linestyle=style, linewidth=1.6,
                 marker=marker, markevery=max(1, len(speeds) // 8), markersize=4, label=label,
@@ -41,22 +45,22 @@ def plot_fan(fan, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None, markers=None,
     for k in per_rev:
         ax.plot(speeds, k * speeds, color="0.6", linewidth=0.8, zorder=1)
         if k * speeds[-1] > 0.02 * top:
-            order_label(ax, k, speeds, 1.0, top, text=f"{k}/rev")
-    for text, (marker, points) in (markers or {}).items():
+            above |= order_label(ax, k, speeds, 1.0, top, text=f"{k}/rev")
+    for text, (marker, points, *options) in (markers or {}).items():
         if not points:
             continue
         speeds_ = np.concatenate([np.full(len(v), n) for n, v in points.items()])
         values = np.concatenate([np.asarray(v, dtype=float) for v in points.values()])
-        ax.plot(speeds_, values, marker, color="k", markersize=6, linestyle="none", clip_on=False,
-                zorder=5, label=text)
+        style = {"color": "k", "markersize": 6, "zorder": 5, **(options[0] if options else {})}
+        ax.plot(speeds_, values, marker, linestyle="none", clip_on=False, label=text, **style)
     ax.set_xlim(speeds[0], speeds[-1])
     ax.set_ylim(0, top)
     ax.set_xlabel("rotor speed n [Hz]")
     ax.set_ylabel("eigenfrequency f [Hz]")
-    ax.set_title(title or "Fan diagram")
+    ax.set_title(title or "Fan diagram", pad=TITLE_PAD_ABOVE_LABELS if above else None)
     ax.grid(True, linewidth=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.07, 1.0), title_fontsize=8,
-              title=f"branch: its mode at n = {fan.rotor_speeds_hz[0]:g} Hz"
+              title=legend_title
                     + (f"\n({PAPER_NOTATION})".replace(", 1. Lag", ",\n1. Lag")
                        .replace(", 1. Tors", ",\n1. Tors") if paper_notation else ""))
     figure.tight_layout()
@@ -92,22 +96,38 @@ COMPONENT_PANELS = (("flap", 3, "flap w [-]"), ("lag", 1, "lag v [-]"),
                     ("torsion", 5, "twist phi [rad per m of\nlargest displacement]"))
 
 
-def _mode_title(result, mode: int, title) -> str:
-    """The caller's title (e.g. the figure's caption with the case) above the mode's own line:
-    its number, label, frequency and the rotor speed."""
+# How a label's ordinal k was found (symblade.analysis.modes), as the figure titles say it.
+LABEL_SOURCE_TEXT = {"shape": "k from its shape: zero crossings + 1",
+                     "order": "k = its rank in frequency among the modes of its kind"}
+
+
+def mode_label_text(result, mode: int, paper_label=None) -> str:
+    """The label of a mode with how its ordinal was found and, if given, the paper's label."""
+    sources = result.label_sources or ()
+    source = LABEL_SOURCE_TEXT.get(sources[mode]) if mode < len(sources) else None
+    text = f"{result.labels[mode]}" + (f" ({source})" if source else "")
+    return text + (f"; paper: {paper_label}" if paper_label else "")
+
+
+def _mode_title(result, mode: int, title, paper_label=None) -> str:
+    """The caller's title (e.g. the figure's caption with the case) above the mode's own lines:
+    its number, label, how the label's ordinal was found, the paper's label if given, its
+    frequency and the rotor speed."""
     f = result.frequencies_hz[mode]
     speed = f"n = {result.rotor_speed_hz:g} Hz"
-    line = f"mode {mode + 1}: {result.labels[mode]}, f = {f:.4g} Hz"
+    line = f"mode {mode + 1}: {mode_label_text(result, mode, paper_label)}\nf = {f:.4g} Hz"
     if not title:
         return f"{line}, rotor speed {speed}"
     return f"{title}\n{line}" if speed in title else f"{title}\n{line}, rotor speed {speed}"
 
 
-def plot_mode_components(result, mode: int, title=None):
+def plot_mode_components(result, mode: int, title=None, paper_label=None):
     """Real and imaginary parts of flap, lag, elongation and torsion along the span.
 
     The displacements are divided by the largest displacement amplitude of the mode, the twist
-    by the same number (so it reads in rad per metre of the largest displacement).
+    by the same number (so it reads in rad per metre of the largest displacement).  The title
+    (``title`` above the mode's own lines, _mode_title) says how the label's ordinal was found
+    and gives ``paper_label``, another source's label of the mode, if given.
     """
     import matplotlib.pyplot as plt
 
@@ -126,7 +146,7 @@ def plot_mode_components(result, mode: int, title=None):
         ax.axhline(0, color="0.3", linewidth=0.6)
     axes[0].legend(fontsize=8, loc="upper left")
     axes[-1].set_xlabel("span position x [m]")
-    axes[0].set_title(_mode_title(result, mode, title), fontsize=10)
+    axes[0].set_title(_mode_title(result, mode, title, paper_label), fontsize=10)
     figure.tight_layout()
     return figure
 
@@ -135,7 +155,8 @@ def plot_mode_components(result, mode: int, title=None):
 MAX_DRAWN_TWIST_DEG = 40.0
 
 
-def plot_deformed_mode(result, mode: int, amplitude: float = 0.08, title=None):
+def plot_deformed_mode(result, mode: int, amplitude: float = 0.08, title=None,
+                       paper_label=None):
     """The deformed blade of a mode (the real part, turned so that its largest displacement is
     real): above, a 3-D line drawing of leading and trailing edges and chord lines, undeformed
     and deformed; below, the displacements w, v, u along the span and, on an axis of its own,
@@ -145,7 +166,8 @@ def plot_deformed_mode(result, mode: int, amplitude: float = 0.08, title=None):
     widened to a visible size (the factor is stated), which leaves the angles true; the twist is
     drawn at the displacements' scale, unless that would turn a section by more than
     MAX_DRAWN_TWIST_DEG (a torsion mode, whose displacements are small), when it is reduced to
-    that largest angle and the legend says so.
+    that largest angle and the legend says so.  ``title``, ``paper_label``: as
+    plot_mode_components.
     """
     import matplotlib.pyplot as plt
     from matplotlib.ticker import MaxNLocator
@@ -202,7 +224,7 @@ def plot_deformed_mode(result, mode: int, amplitude: float = 0.08, title=None):
     for axis in (ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(3))
     ax.tick_params(labelsize=8, pad=2)
-    ax.set_title(_mode_title(result, mode, title), fontsize=11)
+    ax.set_title(_mode_title(result, mode, title, paper_label), fontsize=11)
 
     components = figure.add_subplot(grid[1])
     norm = np.real(shape) / abs(largest)
