@@ -444,7 +444,8 @@ def build_parser() -> argparse.ArgumentParser:
                                 description="Solve one blade file at one rotor speed.")
     modes.add_argument("blade", help=FILE_HELP)
     modes.add_argument("--rotor-speed", type=float, default=None,
-                       help="rotor speed n [Hz] (default: a BModes or main ElastoDyn file's, else 0)")
+                       help="rotor speed n [Hz] (default: a BModes or main ElastoDyn file's, "
+                            "else 0)")
     _file_options(modes)
     modes.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")
     modes.add_argument("--modes", type=int, default=18, help="number of modes (default 18)")

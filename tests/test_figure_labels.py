@@ -1,0 +1,120 @@
+"""Labels and figures an engineer trusts: mode titles say how a label's ordinal was found and
+give the paper's label; legends name each branch at rest and, where it differs, at a second
+speed; order labels on the top edge do not touch the title; the paper's + markers are drawn
+over the x markers; every paper figure has a caption; the printed fan table ends at the last
+speed."""
+from dataclasses import replace
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import symblade  # noqa: E402
+from symblade.analysis.modes import COMPONENTS, kind_of  # noqa: E402
+from symblade.cli import main  # noqa: E402
+from symblade.reports import paper, plots  # noqa: E402
+from symblade.reports.campbell_plot import legend_labels, plot_campbell  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def test01_fan():
+    """The BModes sample blade up to 1.5 Hz, where its first flap and lag branches veer (the
+    lower branch's mode is lag-dominated at the top speed)."""
+    case = symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi"))
+    return symblade.fan_diagram(case.blade, np.linspace(0.0, 1.5, 4), 16, 4, threads=1)
+
+
+def test_legend_names_branches_at_a_second_speed(test01_fan):
+    fan = test01_fan
+    texts, title = legend_labels(fan, "rpm")
+    assert "90 rpm" in title and "0 rpm" in title
+    # the label after the arrow is of the kind with the branch's largest energy share there
+    changed = 0
+    for j, (label, text) in enumerate(zip(fan.labels, texts)):
+        later = text.split(" -> ")[-1]
+        dominant = COMPONENTS[int(np.argmax(fan.participation[-1, j]))]
+        assert kind_of(later) == {"flap": "flap", "lag": "lag", "torsion": "torsion",
+                                  "elongation": "elongation"}[dominant]
+        assert text.startswith(label)
+        changed += " -> " in text
+    assert changed >= 1  # the veering pair
+    at_rest, rest_title = legend_labels(fan, "hz", speed_hz=0.0)
+    assert at_rest == list(fan.labels) and "->" not in rest_title
+    figure = plot_campbell(fan, "rpm", orders=(3,))
+    shown = [t.get_text() for t in figure.axes[0].get_legend().get_texts()]
+    assert shown[:len(texts)] == texts
+    plt.close(figure)
+
+
+# a title across the whole width of the axes, above any order label on the top edge
+LONG_TITLE = ("a Campbell diagram whose title is long enough to reach across the whole axes, "
+              "edge to edge")
+
+
+def _overlap(a, b) -> bool:
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+@pytest.mark.parametrize("draw", ["campbell", "fan"])
+def test_order_labels_on_the_top_edge_clear_the_title(test01_fan, draw):
+    fan = test01_fan
+    if draw == "campbell":  # 9P leaves through the top, near the right edge
+        figure = plot_campbell(fan, "rpm", orders=(3, 6, 9), title=LONG_TITLE)
+    else:
+        figure = plots.plot_fan(fan, per_rev=(1, 2, 3, 4, 5, 6, 8, 10), title=LONG_TITLE)
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    ax = figure.axes[0]
+    title = ax.title.get_window_extent(renderer)
+    above = [t for t in ax.texts if t.get_va() == "bottom"]
+    assert above, "no order label on the top edge: the test does not test"
+    for text in above:
+        assert not _overlap(text.get_window_extent(renderer), title), text.get_text()
+    plt.close(figure)
+
+
+def test_paper_markers_drawn_over_the_multibody_ones(test01_fan):
+    points = {0.0: test01_fan.frequencies_hz[0]}
+    markers = {"x marks": ("x", points),
+               "+ marks": ("+", points, {"color": "tab:red", "markersize": 13, "zorder": 6})}
+    figure = plots.plot_fan(test01_fan, markers=markers)
+    lines = {line.get_label(): line for line in figure.axes[0].lines}
+    cross, plus = lines["x marks"], lines["+ marks"]
+    assert cross.get_markersize() == 6 and cross.get_color() == "k"
+    assert plus.get_markersize() > cross.get_markersize() and plus.get_zorder() > cross.get_zorder()
+    plt.close(figure)
+
+
+def test_mode_titles_say_the_label_source():
+    case = symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi"))
+    result = symblade.solve(case.blade, case.rotor_speed_hz, 12, 3)
+    by_order = replace(result, label_sources=("shape", "order", "shape"))
+    figure = plots.plot_mode_components(by_order, 1, title="Fig. X", paper_label="1. Lag")
+    title = figure.axes[0].get_title()
+    assert title.startswith("Fig. X\nmode 2: ")
+    assert "rank in frequency" in title and "paper: 1. Lag" in title
+    plt.close(figure)
+    figure = plots.plot_deformed_mode(by_order, 0)
+    assert "zero crossings + 1" in figure.axes[0].get_title()
+    plt.close(figure)
+
+
+def test_every_paper_figure_has_a_caption():
+    text = paper.figures_markdown(paper.FIGURES)
+    sections = text.split("\n## ")[1:]
+    assert len(sections) == len(paper.FIGURES)
+    for section in sections:
+        caption = section.split("\n\n")[2]
+        assert len(caption) > 100 and not caption.startswith("!["), section[:60]
+    fans = [s for s in sections if "_fan_" in s]
+    assert all(f"n = {paper.ROTATING_TABLE_SPEED_HZ:g} Hz" in s for s in fans)
+
+
+def test_printed_fan_table_ends_at_the_last_speed(capsys):
+    assert main(["fan", str(symblade.data_path("princeton_I.toml")), "--steps", "71",
+                 "--modes", "2", "--elements", "8", "--threads", "1"]) == 0
+    header = capsys.readouterr().out.splitlines()[1].split()
+    assert header[1:] == ["0", "1", "2", "3", "4", "5", "6", "7", "[Hz]"]
