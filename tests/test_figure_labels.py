@@ -118,3 +118,23 @@ def test_printed_fan_table_ends_at_the_last_speed(capsys):
                  "--modes", "2", "--elements", "8", "--threads", "1"]) == 0
     header = capsys.readouterr().out.splitlines()[1].split()
     assert header[1:] == ["0", "1", "2", "3", "4", "5", "6", "7", "[Hz]"]
+
+
+def test_right_edge_order_labels_do_not_overlap():
+    """A slow rotor: 1P, 2P and 3P end a few points apart on a frequency axis reaching the
+    fourth branch; their labels are spread to LABEL_SPACING_POINTS."""
+    from symblade.reports.campbell_plot import LABEL_SPACING_POINTS, RIGHT_EDGE_LABEL
+
+    case = symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi"))
+    fan = symblade.fan_diagram(case.blade, np.linspace(0.0, 0.15, 3), 12, 4, threads=1)
+    figure = plot_campbell(fan, "rpm", orders=(1, 2, 3))
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    ax = figure.axes[0]
+    labels = [t for t in ax.texts if t.get_gid() == RIGHT_EDGE_LABEL]
+    assert len(labels) == 3
+    ends = sorted(ax.transData.transform(t.xy)[1] * 72 / figure.dpi for t in labels)
+    assert min(np.diff(ends)) < LABEL_SPACING_POINTS  # the lines' ends are crowded
+    boxes = [t.get_window_extent(renderer) for t in labels]
+    assert not any(_overlap(a, b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
+    plt.close(figure)

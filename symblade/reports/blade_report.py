@@ -24,7 +24,9 @@ from ..files import ResultsFileExists, atomic_output
 # without one, the speed at which the 1P line meets the lowest frequency at rest.
 TOP_OVER_OPERATING = 1.25
 SHAPE_FIGURES = 6  # the lowest modes drawn
-ORDERS = (1, 2, 3, 6, 9)
+CAMPBELL_MARGIN = 1.15  # the Campbell diagram's frequency axis above the highest order's end
+CAMPBELL_BRANCHES = 3  # the lowest branches the Campbell diagram shows whole
+ORDERS = (1, 3, 6, 9)  # the excitation orders drawn: 1P and the multiples of 3P
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,16 @@ def top_speed_hz(settings: ReportSettings, operating) -> float:
     if settings.rotor_speed_hz > 0:
         return TOP_OVER_OPERATING * settings.rotor_speed_hz
     return float(operating.frequencies_hz[0])
+
+
+def campbell_top_hz(fan) -> float:
+    """The top of the Campbell diagram's frequency axis [Hz]: the region where the orders cross
+    the branches (CAMPBELL_MARGIN x the highest order at the top speed), widened to show at
+    least the CAMPBELL_BRANCHES lowest branches whole, and never above all of them."""
+    frequencies = np.asarray(fan.frequencies_hz)
+    orders_top = CAMPBELL_MARGIN * max(ORDERS) * float(fan.rotor_speeds_hz[-1])
+    lowest = 1.08 * float(frequencies[:, :CAMPBELL_BRANCHES].max())
+    return min(max(orders_top, lowest), 1.08 * float(frequencies.max()))
 
 
 def _rpm(speed_hz: float) -> str:
@@ -111,8 +123,11 @@ def _fan_lines(fan, figure_name) -> list:
              f"The lowest {len(fan.labels)} branches tracked from {_rpm(first)} to {_rpm(last)} "
              f"({len(speeds)} speeds, MAC between steps at least {fan.minimum_mac:.3f}); grey: "
              f"the excitation orders {', '.join(f'{k}P' for k in ORDERS)}; circles: the "
-             "crossings of branches and orders. Each branch is named by its mode at the lowest "
-             "speed; the legend adds the label at the highest speed where the two differ.", "",
+             "crossings of branches and orders; dashed: the operating speed (if not at rest). "
+             f"Drawn up to {campbell_top_hz(fan):.3g} Hz, where the orders meet the branches "
+             "(the table has them all). Each branch is named by its mode at the lowest speed; "
+             "the legend adds, after an arrow, its label at the highest speed where the two "
+             "differ.", "",
              "| branch | " + " | ".join(f"{60 * speeds[k]:.3g} rpm" for k in shown) + " |",
              "|---|" + "---:|" * len(shown)]
     for j, label in enumerate(fan.labels):
@@ -185,8 +200,9 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
         written.append(path)
 
     rated = 60.0 * settings.rotor_speed_hz if settings.rotor_speed_hz > 0 else None
-    write_figure(plot_campbell(fan, "rpm", ORDERS, rated=rated,
-                               title=f"{name}: Campbell diagram"), "campbell.png")
+    write_figure(plot_campbell(fan, "rpm", ORDERS, rated=rated, rated_name="operating",
+                               title=f"{name}: Campbell diagram",
+                               max_frequency_hz=campbell_top_hz(fan)), "campbell.png")
     lines = _blade_lines(name, blade_file) + _frequency_lines(result) + \
         _fan_lines(fan, "campbell.png") + ["## Mode shapes", "",
                                            "Real and imaginary parts of flap w, lag v, "

@@ -77,7 +77,7 @@ def order_label(ax, k, x, scale, top, text=None) -> bool:
     if k * x_end / scale <= top:
         ax.annotate(text or f"{k}P", (x_end, k * x_end / scale), xytext=(8, 0),
                     textcoords="offset points", fontsize=8, color="0.3", ha="left",
-                    va="center", annotation_clip=False)
+                    va="center", annotation_clip=False, gid=RIGHT_EDGE_LABEL)
         return False
     ax.annotate(text or f"{k}P", (top * scale / k, top), xytext=(0, 2),
                 textcoords="offset points", fontsize=8, color="0.3", ha="center",
@@ -88,20 +88,40 @@ def order_label(ax, k, x, scale, top, text=None) -> bool:
 # The title's distance [points] above the axes when order labels sit on the top edge (their
 # 8-point text 2 points above it), so that the two never touch.
 TITLE_PAD_ABOVE_LABELS = 16.0
+RIGHT_EDGE_LABEL = "order label, right edge"
+LABEL_SPACING_POINTS = 9.0  # least distance of two right-edge labels (8-point text)
 
 
-def _rated_label(ax, rated, unit, top, x, curves):
-    """The rated-speed label beside its line, in the widest gap between the branches."""
-    levels = sorted([0.0, top, *(float(np.interp(rated, x, c)) for c in curves)])
+def spread_edge_labels(ax) -> None:
+    """Move the order labels beside the right edge apart (upwards, in order of height) until
+    neighbours are at least LABEL_SPACING_POINTS apart, so that the labels of lines ending
+    close together (1P, 2P, 3P of a slow rotor) do not print over each other.  Call once the
+    axes' limits and layout are final."""
+    labels = [t for t in ax.texts if t.get_gid() == RIGHT_EDGE_LABEL]
+    points_per_pixel = 72.0 / ax.figure.dpi
+    heights = [(ax.transData.transform(t.xy)[1] * points_per_pixel, t) for t in labels]
+    previous = -np.inf
+    for height, label in sorted(heights, key=lambda item: item[0]):
+        placed = max(height, previous + LABEL_SPACING_POINTS)
+        label.xyann = (label.xyann[0], placed - height)
+        previous = placed
+
+
+def _rated_label(ax, rated, unit, top, x, curves, name="rated"):
+    """The rated-speed label (``name`` and the speed) beside its line, in the widest gap
+    between the branches."""
+    levels = sorted([0.0, top, *(level for level in (float(np.interp(rated, x, c))
+                                                     for c in curves) if level < top)])
     gaps = [(b - a, 0.5 * (a + b)) for a, b in zip(levels, levels[1:])]
     _, middle = max(gaps)
-    ax.annotate(f"rated {rated:g} {'rpm' if unit == 'rpm' else 'Hz'}", (rated, middle),
+    ax.annotate(f"{name} {rated:g} {'rpm' if unit == 'rpm' else 'Hz'}", (rated, middle),
                 xytext=(-4, 0), textcoords="offset points", rotation=90, ha="right",
                 va="center", fontsize=8, zorder=6)
 
 
 def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossings=True,
-                  title=None, ax=None, max_frequency_hz=None, label_speed_hz=None):
+                  title=None, ax=None, max_frequency_hz=None, label_speed_hz=None,
+                  rated_name="rated"):
     """Campbell diagram of a FanDiagram.
 
     ``unit``: "rpm" or "hz" (the rotor speed axis; frequencies in Hz) or "per-rev" (f / n
@@ -110,6 +130,7 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
     (rpm for "rpm", Hz otherwise), drawn as a vertical line.  ``crossings``: mark the crossings
     of the branches with the orders (analysis.campbell).  ``label_speed_hz`` [Hz]: the second
     speed whose labels the legend adds where they differ (legend_labels; default the highest).
+    ``rated_name``: the word the rated line's label starts with (e.g. "operating").
     Returns the figure.
     """
     import matplotlib.pyplot as plt
@@ -147,7 +168,7 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
                         markeredgecolor="k", markeredgewidth=1.0, zorder=5, label="crossing")
         if rated is not None:
             ax.axvline(rated, color="k", linestyle=(0, (5, 3)), linewidth=1.0, zorder=2)
-            _rated_label(ax, rated, unit, top, x, curves)
+            _rated_label(ax, rated, unit, top, x, curves, rated_name)
         ax.set_xlim(x[0], x[-1])
         ax.set_ylim(0.0, top)
         ax.set_xlabel(f"rotor speed [{'rpm' if unit == 'rpm' else 'Hz'}]")
@@ -157,6 +178,7 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.06, 1.0), title=legend_title,
               title_fontsize=8, frameon=False)
     figure.tight_layout()
+    spread_edge_labels(ax)
     return figure
 
 

@@ -30,7 +30,8 @@ def plot_fan(fan, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None, markers=None,
     "x"); black, 6 points, unless the options say otherwise.  ``paper_notation``: the legend
     also translates the labels into the notation of the paper's Figs. 7-10.
     """
-    from .campbell_plot import TITLE_PAD_ABOVE_LABELS, branch_styles, legend_labels, order_label
+    from .campbell_plot import (TITLE_PAD_ABOVE_LABELS, branch_styles, legend_labels, order_label,
+                                spread_edge_labels)
 
     figure, ax = _axes(ax, figsize=(10.0, 6.0))
     speeds = fan.rotor_speeds_hz
@@ -64,6 +65,7 @@ def plot_fan(fan, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None, markers=None,
                     + (f"\n({PAPER_NOTATION})".replace(", 1. Lag", ",\n1. Lag")
                        .replace(", 1. Tors", ",\n1. Tors") if paper_notation else ""))
     figure.tight_layout()
+    spread_edge_labels(ax)
     return figure
 
 
