@@ -192,8 +192,8 @@ def _fan(args) -> int:
 
 
 def _table_speeds(fan) -> list:
-    """The fan's requested speeds the printed table shows: at most seven, spread from the first
-    to the last."""
+    """The fan's requested speeds the printed table shows: at most eight, from the first to the
+    last (symblade.reports.blade_report.table_speed_indices)."""
     from .reports.blade_report import table_speed_indices
 
     return table_speed_indices(fan)

@@ -52,7 +52,7 @@ from ..fem.axis import ReferenceAxis
 from .section_matrices import (StationSections, asymmetric_entry, iec_reference_axis,
                                matrix_section, not_positive_definite, relabelled,
                                signed_permutation)
-from .text import fortran_number, quoted_field, read_text_lines
+from .text import fortran_number, named_file, quoted_field, read_text_lines
 
 # BeamDyn's strains and velocities in its order, as (index, sign) of symblade's
 BEAMDYN_FROM_SYMBLADE = signed_permutation([(2, 1), (1, -1), (0, 1), (5, 1), (4, -1), (3, 1)])
@@ -203,12 +203,8 @@ def primary_blade_file(path) -> Path:
     for number, line in enumerate(read_text_lines(path, BeamDynFileError,
                                                   "BeamDyn primary input file"), 1):
         if "BldFile" in line.split():
-            name = quoted_field(line, "BldFile")
-            for candidate in (path.parent / name, path.parent / Path(name.replace("\\", "/")).name):
-                if candidate.is_file():
-                    return candidate
-            raise BeamDynFileError(f"{path}:{number}: BldFile names {name!r}, which is neither at "
-                                   f"{path.parent / name} nor beside the primary file")
+            return named_file(path, number, "BldFile", quoted_field(line, "BldFile"),
+                              BeamDynFileError)
     raise BeamDynFileError(f"{path}: no BldFile line (the blade input file); not a BeamDyn "
                            "primary input file?")
 

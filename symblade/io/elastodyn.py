@@ -36,7 +36,7 @@ from pathlib import Path
 
 from ..errors import InputFileError
 from ..fem.blade import Blade, Section, SectionTable
-from .text import fortran_number
+from .text import fortran_number, named_file, quoted_field
 
 COLUMNS = ("BlFract", "PitchAxis", "StrcTwst", "BMassDen", "FlpStff", "EdgStff")
 ADJUSTMENTS = ("AdjBlMs", "AdjFlSt", "AdjEdSt")
@@ -197,19 +197,11 @@ def looks_like_elastodyn_main(text: str) -> bool:
 def _blade_file_of(path: Path, lines) -> Path:
     """The first blade's file named by a main ElastoDyn file: as written (relative to the main
     file's folder), else by its bare name beside the main file (a file copied out of its tree)."""
-    from .text import quoted_field
-
     for number, line in enumerate(lines, 1):
-        tokens = line.split()
-        labels = [t for t in tokens if t.startswith("BldFile")]
-        if not labels or labels[0] not in ("BldFile1", "BldFile(1)", "BldFile"):
-            continue
-        name = quoted_field(line, labels[0])
-        for candidate in (path.parent / name, path.parent / Path(name.replace("\\", "/")).name):
-            if candidate.is_file():
-                return candidate
-        raise ElastoDynFileError(f"{path}:{number}: {labels[0]} names {name!r}, which is neither "
-                                 f"at {path.parent / name} nor beside the main file")
+        labels = [t for t in line.split() if t.startswith("BldFile")]
+        if labels and labels[0] in ("BldFile1", "BldFile(1)", "BldFile"):
+            return named_file(path, number, labels[0], quoted_field(line, labels[0]),
+                              ElastoDynFileError)
     raise ElastoDynFileError(f"{path}: no BldFile1 line (the first blade's file); not a main "
                              "ElastoDyn input file?")
 

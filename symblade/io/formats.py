@@ -35,6 +35,11 @@ from .elastodyn import looks_like_elastodyn_main
 
 FORMATS = ("toml", "bmodes", "htc", "hawc2", "elastodyn", "elastodyn_main", "beamdyn",
            "beamdyn_primary", "windio")
+# Each format as a sentence names it.
+FORMAT_NAMES = {"toml": "symblade TOML", "bmodes": "BModes main input", "htc": "HAWC2 model",
+                "hawc2": "HAWC2 structural (st)", "elastodyn": "ElastoDyn blade",
+                "elastodyn_main": "main ElastoDyn", "beamdyn": "BeamDyn blade",
+                "beamdyn_primary": "BeamDyn primary input", "windio": "WindIO turbine"}
 DESCRIPTION = ("symblade TOML (.toml), BModes main input (.bmi), HAWC2 model file (.htc), HAWC2 "
                "structural file, classic or FPM (.st, or .dat with #n/$k sets), ElastoDyn blade "
                "file (.dat with NBlInpSt and BlFract), main ElastoDyn file (TipRad, HubRad, "
@@ -112,7 +117,7 @@ def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None,
     kind = detect_format(path)
     if primary is not None and kind != "beamdyn":
         raise InputError(f"{path}: primary={str(primary)!r} is the primary input file of a "
-                         f"BeamDyn blade file; this is a {kind} file")
+                         f"BeamDyn blade file; this is a {FORMAT_NAMES[kind]} file")
     if kind == "toml":
         from .blade_toml import read_blade
 

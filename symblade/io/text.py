@@ -56,3 +56,15 @@ def fortran_number(path, line, name: str, token: str, error_type) -> float:
     if not math.isfinite(value):
         raise error_type(f"{path}:{line}: {name} must be finite, got {token!r}")
     return value
+
+
+def named_file(path: Path, line: int, label: str, name: str, error_type) -> Path:
+    """The file a field ``label`` on ``line`` of the input file ``path`` names: as written,
+    relative to the input file's folder (as OpenFAST resolves it), else by its bare name beside
+    the input file (files copied out of their tree); else error_type naming both places."""
+    path = Path(path)
+    for candidate in (path.parent / name, path.parent / Path(name.replace("\\", "/")).name):
+        if candidate.is_file():
+            return candidate
+    raise error_type(f"{path}:{line}: {label} names {name!r}, which is neither at "
+                     f"{path.parent / name} nor beside {path.name}")

@@ -19,6 +19,7 @@ from ..analysis.fan import fan_diagram
 from ..analysis.modal import solve
 from ..errors import InputError, SymbladeError
 from ..files import ResultsFileExists, atomic_output
+from ..io.formats import FORMAT_NAMES
 
 # The fan's top speed, without one given: this many times the operating speed, or, for a blade
 # without one, the speed at which the 1P line meets the lowest frequency at rest.
@@ -74,7 +75,8 @@ def _blade_lines(name, blade_file) -> list:
     shape = ("curved reference axis (pre-bend or sweep; solved about its deformed steady state)"
              if blade.axis is not None else "straight")
     return [f"# {name}: modes, Campbell diagram, mode shapes", "",
-            f"Written by `symblade report`. Read as a {blade_file.format} file: flexible length "
+            f"Written by `symblade report`. Read as a {FORMAT_NAMES[blade_file.format]} file: "
+            f"flexible length "
             f"{blade.length:.6g} m, hub radius {blade.hub_radius:g} m, precone "
             f"{blade.precone_deg:g} deg, "
             + (f"{len(stations)} property stations, " if stations is not None else
