@@ -27,6 +27,8 @@ TOP_OVER_OPERATING = 1.25
 SHAPE_FIGURES = 6  # the lowest modes drawn
 CAMPBELL_MARGIN = 1.15  # the Campbell diagram's frequency axis above the highest order's end
 CAMPBELL_BRANCHES = 3  # the lowest branches the Campbell diagram shows whole
+LINEARISED_ABOUT = {"undeformed": "the straight, pre-stressed blade",
+                    "deformed": "its deformed steady state at that speed"}
 ORDERS = (1, 3, 6, 9)  # the excitation orders drawn: 1P and the multiples of 3P
 
 
@@ -86,8 +88,8 @@ def _blade_lines(name, blade_file) -> list:
 def _frequency_lines(result) -> list:
     lines = [f"## Frequencies at {_rpm(result.rotor_speed_hz)} "
              f"({result.rotor_speed_hz:.6g} Hz)", "",
-             f"{result.n_elements} elements, solver {result.method}, linearised about the "
-             f"{result.equilibrium_kind} blade. Label 'k. Kind': the kind by the largest share of "
+             f"{result.n_elements} elements, solver {result.method}, linearised about "
+             f"{LINEARISED_ABOUT[result.equilibrium_kind]}. Label 'k. Kind': the kind by the largest share of "
              "the mode's potential energy; k from the mode's shape (zero crossings + 1, source "
              "*shape*) or, where the shapes of that kind do not give distinct ordinals, its rank "
              "in frequency among the modes of that kind (source *order*).", "",
