@@ -127,7 +127,9 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
     ``unit``: "rpm" or "hz" (the rotor speed axis; frequencies in Hz) or "per-rev" (f / n
     against the rotor speed, n / rated when ``rated`` is given).  ``orders``: the excitation
     orders k of the lines f = k n.  ``rated``: the rated rotor speed in the unit of the axis
-    (rpm for "rpm", Hz otherwise), drawn as a vertical line.  ``crossings``: mark the crossings
+    (rpm for "rpm", Hz otherwise), drawn as a vertical line.  ``max_frequency_hz``: the top of
+    the frequency axis (default: above every branch); branches wholly above it are left out of
+    the drawing and the legend.  ``crossings``: mark the crossings
     of the branches with the orders (analysis.campbell).  ``label_speed_hz`` [Hz]: the second
     speed whose labels the legend adds where they differ (legend_labels; default the highest).
     ``rated_name``: the word the rated line's label starts with (e.g. "operating").
@@ -157,6 +159,8 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
             ax.plot(x, k * speeds, color="0.55", linewidth=0.9, zorder=1)
             above |= order_label(ax, k, x, scale, top)
         for j, (label, (colour, style, marker)) in enumerate(zip(texts, styles)):
+            if frequencies[:, j].min() >= top:  # above the axes throughout: not in the legend
+                continue
             ax.plot(x, frequencies[:, j], color=colour, linestyle=style, marker=marker,
                     markevery=max(1, len(x) // 8), markersize=4, linewidth=1.7, label=label,
                     zorder=3)
