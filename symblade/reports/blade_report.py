@@ -77,9 +77,8 @@ def _blade_lines(name, blade_file) -> list:
     shape = ("curved reference axis (pre-bend or sweep; solved about its deformed steady state)"
              if blade.axis is not None else "straight")
     return [f"# {name}: modes, Campbell diagram, mode shapes", "",
-            f"Written by `symblade report`. Read as a {FORMAT_NAMES[blade_file.format]} file: "
-            f"flexible length "
-            f"{blade.length:.6g} m, hub radius {blade.hub_radius:g} m, precone "
+            f"Written by `symblade report`. Format: {FORMAT_NAMES[blade_file.format]} file; "
+            f"flexible length {blade.length:.6g} m, hub radius {blade.hub_radius:g} m, precone "
             f"{blade.precone_deg:g} deg, "
             + (f"{len(stations)} property stations, " if stations is not None else
                "uniform sections, ") + f"{shape}.", ""]
@@ -89,10 +88,11 @@ def _frequency_lines(result) -> list:
     lines = [f"## Frequencies at {_rpm(result.rotor_speed_hz)} "
              f"({result.rotor_speed_hz:.6g} Hz)", "",
              f"{result.n_elements} elements, solver {result.method}, linearised about "
-             f"{LINEARISED_ABOUT[result.equilibrium_kind]}. Label 'k. Kind': the kind by the largest share of "
-             "the mode's potential energy; k from the mode's shape (zero crossings + 1, source "
-             "*shape*) or, where the shapes of that kind do not give distinct ordinals, its rank "
-             "in frequency among the modes of that kind (source *order*).", "",
+             f"{LINEARISED_ABOUT[result.equilibrium_kind]}. Label 'k. Kind': the kind by the "
+             "largest share of the mode's potential energy; k from the mode's shape (zero "
+             "crossings + 1, source *shape*) or, where the shapes of that kind do not give "
+             "distinct ordinals, its rank in frequency among the modes of that kind (source "
+             "*order*).", "",
              "| mode | frequency [Hz] | label | label source | flap | lag | torsion | "
              "elongation |", "|---:|---:|---|---|---:|---:|---:|---:|"]
     sources = result.label_sources or ("",) * len(result.labels)
