@@ -330,6 +330,11 @@ def _report(args) -> int:
     from .reports.blade_report import ReportSettings, write_blade_report
 
     out = Path(args.out) if args.out else Path(f"{Path(args.blade).stem}-report")
+    if args.steps < 2 or (args.to is not None and not args.to > 0) or \
+            (args.rpm is not None and not args.rpm >= 0):
+        return _error("report", f"--steps must be at least 2, --to positive and --rpm zero or "
+                                f"positive, got --steps {args.steps} --to {args.to} --rpm "
+                                f"{args.rpm}")
     try:
         read = _read(args)
         speed_hz = args.rpm / 60.0 if args.rpm is not None else (read.rotor_speed_hz or 0.0)

@@ -211,5 +211,9 @@ def test_report(tmp_path, capsys):
     assert "BldFl1Sh(2)" in text and text.count("![") == 5
     assert main(argv) == 2
     assert "use --force" in capsys.readouterr().err
+    for bad in (["--steps", "1"], ["--to", "0"], ["--rpm", "-3"]):
+        assert main([*argv, "--force", *bad]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("symblade report: --steps must be") and err.count("\n") == 1
     assert main([*argv, "--force", "--rpm", "30", "--to", "40"]) == 0
     assert "| branch | 0 rpm | 20 rpm | 40 rpm |" in (out / "report.md").read_text()
