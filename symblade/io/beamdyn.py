@@ -52,7 +52,7 @@ from ..fem.axis import ReferenceAxis
 from .section_matrices import (StationSections, asymmetric_entry, iec_reference_axis,
                                matrix_section, not_positive_definite, relabelled,
                                signed_permutation)
-from .text import fortran_number, quoted_field, read_text_lines
+from .text import fortran_number, named_file, quoted_field, read_text_lines
 
 # BeamDyn's strains and velocities in its order, as (index, sign) of symblade's
 BEAMDYN_FROM_SYMBLADE = signed_permutation([(2, 1), (1, -1), (0, 1), (5, 1), (4, -1), (3, 1)])
@@ -190,6 +190,24 @@ def read_primary_axis(path) -> ReferenceAxis:
     except InputError as error:
         raise BeamDynFileError(f"{path}:{header + 2}: the key points (kp_xr, kp_yr, kp_zr) are "
                                f"no reference axis: {error}") from None
+
+
+def looks_like_beamdyn_primary(text: str) -> bool:
+    """True if the text reads like a BeamDyn primary input file (key points and a blade file)."""
+    return "kp_total" in text and "BldFile" in text
+
+
+def primary_blade_file(path) -> Path:
+    """The blade input file a BeamDyn primary input file names (``BldFile``): as written,
+    relative to the primary file's folder, else by its bare name beside the primary file."""
+    path = Path(path)
+    for number, line in enumerate(read_text_lines(path, BeamDynFileError,
+                                                  "BeamDyn primary input file"), 1):
+        if "BldFile" in line.split():
+            return named_file(path, number, "BldFile", quoted_field(line, "BldFile"),
+                              BeamDynFileError)
+    raise BeamDynFileError(f"{path}: no BldFile line (the blade input file); not a BeamDyn "
+                           "primary input file?")
 
 
 def _primary_beside(path: Path):
