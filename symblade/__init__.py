@@ -31,6 +31,8 @@ _PUBLIC = {
     "static_equilibrium": "analysis.statics", "StaticEquilibrium": "analysis.statics",
     "read_hawc2_htc": "io.hawc2_htc", "HAWC2Axis": "io.hawc2_htc",
     "read_hawc2_amp": "io.hawc2_amp", "ModeAmplitudes": "io.hawc2_amp",
+    "Aerodynamics": "aero.sections", "rotor_steady_state": "analysis.rotor",
+    "RotorSteadyState": "analysis.rotor",
 }
 _SUBMODULES = {"mbs": "mbs", "results": "io.results"}
 

@@ -100,13 +100,30 @@ def gauss_point_sections(blade: Blade, gauss_span: np.ndarray,
 class StaticLoads:
     """Loads in the blade frame: rotor speed squared [rad^2/s^2], gravity [m/s^2], dead tip
     force [N] and moment [N m], distributed force per unit span at the Gauss points
-    (n_elements, 2, 3) [N/m] or None."""
+    (n_elements, 2, 3) [N/m] or None, dead moments [N m] at the nodes (n_nodes, 3) or None
+    (a distributed moment's consistent nodal values, ``consistent_nodal_moments``)."""
 
     rotor_speed_squared: float = 0.0
     gravity: np.ndarray = field(default_factory=lambda: np.zeros(3))
     tip_force: np.ndarray = field(default_factory=lambda: np.zeros(3))
     tip_moment: np.ndarray = field(default_factory=lambda: np.zeros(3))
     distributed: np.ndarray | None = None
+    nodal_moments: np.ndarray | None = None
+
+
+def consistent_nodal_moments(lengths: np.ndarray, per_length: np.ndarray) -> np.ndarray:
+    """(n_nodes, 3) [N m]: the nodal moments of a distributed moment [N m/m] given by its nodal
+    values (n_nodes, 3), interpolated quadratically within each element (nodes 2e, 2e + 1,
+    2e + 2): the integrals of each node's shape function times it, h/30 [[4, 2, -1], [2, 16,
+    2], [-1, 2, 4]] per element of length h."""
+    weights = np.array([[4.0, 2.0, -1.0], [2.0, 16.0, 2.0], [-1.0, 2.0, 4.0]]) / 30.0
+    elements = np.stack([per_length[0:-1:2], per_length[1::2], per_length[2::2]], axis=1)
+    local = np.einsum("ab,ebk->eak", weights, elements) * lengths[:, None, None]
+    out = np.zeros_like(per_length)
+    out[0:-1:2] += local[:, 0]
+    out[1::2] += local[:, 1]
+    out[2::2] += local[:, 2]
+    return out
 
 
 @dataclass
@@ -304,15 +321,19 @@ def linearise(model: StaticModel, nodes: np.ndarray, table: np.ndarray, loads: S
     force = factor * loads.tip_force
     residual[-6:-3] -= force
     total -= float(force @ tip[:3])
-    moment = factor * loads.tip_moment
-    if np.any(moment):
-        load, jacobian = np.empty(3), np.empty((3, 3))
-        statics.dead_moment_load(*tip[3:], *moment, load, jacobian)
-        residual[-3:] -= load
+    moments = np.zeros((model.n_nodes, 3))
+    moments[-1] = factor * loads.tip_moment
+    if loads.nodal_moments is not None:
+        moments += factor * loads.nodal_moments
+    root[3:] -= moments[0]  # the clamped root node's rotation parameters are zero: T = I
+    load, jacobian = np.empty(3), np.empty((3, 3))
+    for node in np.flatnonzero(np.any(moments[1:] != 0.0, axis=1)) + 1:
+        statics.dead_moment_load(*nodes[node, 3:], *moments[node], load, jacobian)
+        first = 6 * (node - 1) + 3
+        residual[first:first + 3] -= load
         for i in range(3):
             for j in range(3):
-                row, column = n_free - 3 + i, n_free - 3 + j
-                band[HALF_BAND + row - column, column] -= jacobian[i, j]
+                band[HALF_BAND + i - j, first + j] -= jacobian[i, j]
     return Linearisation(residual, band, total, root)
 
 
@@ -568,8 +589,9 @@ def proportional_factor(loads: StaticLoads, reference: StaticLoads) -> float | N
     """f with ``loads`` = f ``reference`` (every load), or None if they are not proportional."""
     def parts(l):
         distributed = np.zeros(0) if l.distributed is None else np.ravel(l.distributed)
+        moments = np.zeros(0) if l.nodal_moments is None else np.ravel(l.nodal_moments)
         return np.concatenate([[l.rotor_speed_squared], l.gravity, l.tip_force, l.tip_moment,
-                               distributed])
+                               distributed, moments])
 
     a, b = parts(loads), parts(reference)
     if a.shape != b.shape or not np.any(b):

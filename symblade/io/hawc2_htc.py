@@ -270,6 +270,10 @@ class HAWC2Axis:
     st_filename: str
     st_set: tuple
     fpm: bool
+    # the ``begin aero`` block's commands by keyword: (values, line); None without the block
+    aero: dict | None = None
+    # the ``operational_data_filename`` of a ``begin hawcstab2`` block, None without one
+    operation_filename: str | None = None
 
     @property
     def length(self) -> float:
@@ -321,6 +325,107 @@ class HAWC2Axis:
                      section=SectionTable(tuple(float(s) for s in stations), tuple(sections)),
                      hub_radius=self.hub_radius or 0.0,
                      precone_deg=-(self.cone_deg or 0.0), axis=axis)
+
+    def _aero_file(self, keyword: str, given) -> Path:
+        """The file the aero block's ``keyword`` names (beside the htc file, in its parent
+        folder or by its bare name beside it), or ``given``."""
+        if given is not None:
+            return Path(given)
+        if self.aero is None:
+            raise HTCFileError(f"{self.htc_path}: no 'begin aero' block: give the files")
+        if keyword not in self.aero or not self.aero[keyword][0]:
+            raise HTCFileError(f"{self.htc_path}: the aero block has no '{keyword} ...;' line")
+        values, line = self.aero[keyword]
+        found = next((p for p in _st_candidates(self.htc_path, values[0]) if p.is_file()), None)
+        if found is None:
+            raise HTCFileError(f"{self.htc_path}:{line}: {keyword} {values[0]!r} was not found "
+                               "beside the htc file or its parent folder")
+        return found
+
+    def _aero_number(self, keyword: str, count: int = 1):
+        if self.aero is None or keyword not in self.aero:
+            return None
+        values, line = self.aero[keyword]
+        return _numbers(self.htc_path, (keyword, values, line), count, keyword, "aero")
+
+    def aerodynamics(self, ae_file=None, pc_file=None, ae_radius: str = "auto"):
+        """The symblade.Aerodynamics of this blade from the htc's ``begin aero`` block: the
+        ``ae_filename``'s set for this blade (``ae_sets``, by the blade's ``link``; the first
+        set otherwise), the ``pc_filename``'s set its rows name, ``nblades``.  The ae radius r
+        is read as the st file's r is (``ae_radius``: "auto", "arc_length" or "z", see
+        ``blade``); the chord is turned by the c2_def twist (``twist_deg``); A lies a quarter
+        chord toward the leading edge from the c2_def half-chord point, (c / 4, 0) (HAWC2
+        computes the forces at the quarter chord).  An ae set that does not reach the blade's
+        tip, a pc set whose tables do not span -180 .. 180 deg, a thickness outside the pc
+        set's are refused with file, line and field."""
+        from ..aero.sections import Aerodynamics
+        from .hawc2_aero import AeroFileError, read_ae, read_pc
+
+        ae_path, pc_path = self._aero_file("ae_filename", ae_file), \
+            self._aero_file("pc_filename", pc_file)
+        if ae_radius not in ST_RADII:
+            raise HTCFileError(f"{self.htc_path}: ae_radius must be one of "
+                               f"{', '.join(map(repr, ST_RADII))}, got {ae_radius!r}")
+        set_number = 1
+        sets = self.aero.get("ae_sets") if self.aero else None
+        if sets is not None:
+            link = next((int(v[0]) for k, (v, _) in self.aero.items()
+                         if k.startswith("link") and len(v) >= 3 and v[2] == self.body), 1)
+            numbers = self._aero_number("ae_sets", len(sets[0]))
+            set_number = int(numbers[min(link, len(numbers)) - 1])
+        radius, chord, thickness, pc_sets, lines = read_ae(ae_path, set_number)
+        if np.any(pc_sets != pc_sets[0]):
+            k = int(np.flatnonzero(pc_sets != pc_sets[0])[0])
+            raise AeroFileError(f"{ae_path}:{lines[k]}: field 'pc set' {pc_sets[k]} differs "
+                                f"from the first row's {pc_sets[0]}: one pc set per blade")
+        tables, angles, lift, drag, moment = read_pc(pc_path, int(pc_sets[0]))
+        axis = self.reference_axis()
+        z_tip = self.sections[-1, 2] - self.sections[0, 2]
+        if ae_radius == "auto":
+            on_arc = abs(radius[-1] - axis.length) <= ST_RADIUS_DIGITS * axis.length
+            on_z = abs(radius[-1] - z_tip) <= ST_RADIUS_DIGITS * z_tip
+            ae_radius = "z" if on_z and not on_arc else "arc_length"
+        end = z_tip if ae_radius == "z" else axis.length
+        if radius[-1] < end * (1 - ST_RADIUS_DIGITS):
+            raise AeroFileError(f"{ae_path}:{lines[-1]}: field 'r' ends at {radius[-1]:g} m, "
+                                f"short of the blade ({'the c2_def tip z' if ae_radius == 'z' else 'arc length'} "
+                                f"{end:g} m of main_body {self.body} in {self.htc_path})")
+        if radius[-1] > end * (1 + ST_RADIUS_DIGITS):
+            raise AeroFileError(f"{ae_path}:{lines[-1]}: field 'r' reaches {radius[-1]:g} m, "
+                                f"beyond the blade ({end:g} m, main_body {self.body})")
+        if ae_radius == "z":
+            span = _arc_length_at_span(axis, np.minimum(radius, z_tip))
+        else:
+            span = np.minimum(radius, axis.length)
+        span[0] = max(span[0], 0.0)
+        outside = (thickness < tables[0] * (1 - 1e-9)) | (thickness > tables[-1] * (1 + 1e-9))
+        if np.any(outside):
+            k = int(np.flatnonzero(outside)[0])
+            raise AeroFileError(f"{ae_path}:{lines[k]}: field 'thickness' {thickness[k]:g} % "
+                                f"lies outside the thicknesses of pc set {pc_sets[0]} in "
+                                f"{pc_path} ({tables[0]:g} .. {tables[-1]:g} %)")
+        blades = self._aero_number("nblades")
+        return Aerodynamics(span=span, chord=chord,
+                            aerodynamic_center=np.column_stack([chord / 4.0, np.zeros_like(chord)]),
+                            relative_thickness=thickness, angle_deg=angles,
+                            polar_thickness=tables, lift=lift, drag=drag, moment=moment,
+                            twist_deg=axis.twist_at(span),
+                            n_blades=None if blades is None else int(blades[0]),
+                            source=f"{ae_path} (with {pc_path.name})")
+
+    def operation(self, path=None) -> np.ndarray:
+        """(n, 3): the operating points wind speed [m/s], pitch [deg], rotor speed [rpm] of
+        the HAWCStab2 operation file: ``path``, else the ``operational_data_filename`` of the
+        htc's hawcstab2 block, else ``operation.dat`` beside the htc file."""
+        from .hawc2_aero import read_operation
+
+        if path is None:
+            name = self.operation_filename or "operation.dat"
+            path = next((p for p in _st_candidates(self.htc_path, name) if p.is_file()), None)
+            if path is None:
+                raise HTCFileError(f"{self.htc_path}: the operation file {name!r} was not found "
+                                   "beside the htc file or its parent folder: give path=")
+        return read_operation(path)
 
     def _check_layout(self, path: Path, table) -> None:
         """The st set's layout (classic: 19 columns, FPM: 30) must be the one ``fpm`` names."""
@@ -458,4 +563,26 @@ def read_hawc2_htc(htc_path, body: str = "blade1", st_file=None) -> HAWC2Axis:
                      arc_length=ReferenceAxis(positions).arc_length, twist_deg=c2[:, 3].copy(),
                      hub_radius=hub_radius, cone_deg=cone, st_file=st_path,
                      st_filename=filename[1][0], st_set=(int(numbers[0]), int(numbers[1])),
-                     fpm=fpm)
+                     fpm=fpm, aero=_aero_block(root), operation_filename=_operation_name(root))
+
+
+def _aero_block(root: _Block) -> dict | None:
+    """The commands of the ``begin aero`` block by keyword ((values, line)); ``link`` commands
+    keyed ``link 1``, ``link 2``, ... by their number."""
+    blocks = [b for b in root.blocks if b.name == "aero"]
+    if not blocks:
+        return None
+    out = {}
+    for keyword, values, line in blocks[0].commands:
+        key = f"link {values[0]}" if keyword == "link" and values else keyword
+        out.setdefault(key, (values, line))
+    return out
+
+
+def _operation_name(root: _Block) -> str | None:
+    for block in _walk(root):
+        if block.name == "hawcstab2":
+            command = block.first("operational_data_filename")
+            if command and command[1]:
+                return command[1][0]
+    return None

@@ -1,0 +1,1 @@
+"""Section aerodynamics (chord, aerodynamic centre, polars) and blade element momentum theory."""
