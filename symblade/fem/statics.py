@@ -326,15 +326,26 @@ def linearise(model: StaticModel, nodes: np.ndarray, table: np.ndarray, loads: S
     if loads.nodal_moments is not None:
         moments += factor * loads.nodal_moments
     root[3:] -= moments[0]  # the clamped root node's rotation parameters are zero: T = I
+    loaded = np.flatnonzero(np.any(moments[1:] != 0.0, axis=1)) + 1
+    if loaded.size:
+        _dead_moments(statics.dead_moment_load, np.ascontiguousarray(nodes[:, 3:]), moments,
+                      loaded, residual, band)
+    return Linearisation(residual, band, total, root)
+
+
+@njit(cache=True)
+def _dead_moments(kernel, gibbs, moments, loaded, residual, band):
+    """The dead moments at the nodes ``loaded``: their generalised forces T(c)^T M (``kernel``,
+    symblade.theory.statics.dead_moment_load) off the residual, their Jacobian off the band."""
     load, jacobian = np.empty(3), np.empty((3, 3))
-    for node in np.flatnonzero(np.any(moments[1:] != 0.0, axis=1)) + 1:
-        statics.dead_moment_load(*nodes[node, 3:], *moments[node], load, jacobian)
+    for node in loaded:
+        kernel(gibbs[node, 0], gibbs[node, 1], gibbs[node, 2], moments[node, 0],
+               moments[node, 1], moments[node, 2], load, jacobian)
         first = 6 * (node - 1) + 3
-        residual[first:first + 3] -= load
         for i in range(3):
+            residual[first + i] -= load[i]
             for j in range(3):
                 band[HALF_BAND + i - j, first + j] -= jacobian[i, j]
-    return Linearisation(residual, band, total, root)
 
 
 def band_to_dense(band: np.ndarray) -> np.ndarray:
