@@ -7,7 +7,7 @@ Every ``import`` statement of every module counts, at module level or inside a f
 * ``symblade.errors``, ``symblade.fingerprint`` (the kernels' birth certificates, read by the
   generator and by the kernel loader) and ``symblade.files`` (atomic file output) form the
   lowest layer;
-* the numeric layers are ordered errors < linalg < fem < analysis < mbs < io < reports: a module
+* the numeric layers are ordered errors < linalg < fem < aero < analysis < mbs < io < reports: a module
   imports from its own layer and those below, never from one above, and never the theory, the
   code generator or SymPy;
 * ``symblade.cli``, ``symblade.__main__`` and ``symblade/__init__.py`` sit on top and may import
@@ -24,7 +24,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "symblade"
-NUMERIC = ("errors", "linalg", "fem", "analysis", "mbs", "io", "reports")
+NUMERIC = ("errors", "linalg", "fem", "aero", "analysis", "mbs", "io", "reports")
 TOP = ("cli", "__main__", "__init__")
 # Upward imports that are allowed, each inside the one function that needs it: FanDiagram.plot
 # draws itself with the reports' plotting (imported when called).
