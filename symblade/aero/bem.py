@@ -24,6 +24,9 @@ sin phi)), hub: the same with (r - R_hub) / R_hub, phi = atan(|V + w| / |Omega r
     B f . a   = -4 pi rho r (dr/ds) F |V + w| w,                                       (B3)
     B f . e_t = -4 pi rho r (dr/ds) F |V + w| u_t.                                     (B4)
 
+At the tip (r = R, and at the hub radius with the hub loss) F vanishes: the loads there are
+their limit, zero, and the induced velocities reported are the neighbouring station's.
+
 For a wind turbine (V > 0, axial induction a = -w / V) the thrust side of (B3), 4 F a (1 - a)
 in thrust-coefficient form, is replaced above a = 0.4 by Buhl's high-induction correction
 (Buhl 2005, NREL/TP-500-36834), C_T = 8/9 + (4 F - 40/9) a + (50/9 - 4 F) a^2, which meets it
@@ -43,7 +46,7 @@ import numpy as np
 from ..errors import NotConverged
 
 HIGH_INDUCTION = 0.4  # Buhl's correction above this axial induction
-LOSS_FLOOR = 1e-4  # the Prandtl factor where it vanishes (tip, hub): loads of order 1e-4
+EDGE = 1e-12  # relative: a station this close to the tip (hub) radius is at the edge, F = 0
 TOLERANCE = 1e-10  # residual of (B3), (B4) relative to B q c of the station's rotational speed
 MAX_ITERATIONS = 100
 
@@ -111,6 +114,15 @@ class _Problem:
         self.annulus = 4.0 * math.pi * density * self.r * self.dr_ds
         speed = math.hypot(wind_speed, rotor_speed * float(self.r.max()))
         self.velocity_scale = max(speed, 1e-3)
+        # the stations where Prandtl's factor vanishes whatever the flow: no equations there
+        self.edge = np.zeros(self.r.size, dtype=bool)
+        if tip_loss:
+            self.edge |= self.r >= geometry.tip_radius * (1.0 - EDGE)
+        if hub_loss and geometry.hub_radius > 0.0:
+            self.edge |= self.r <= geometry.hub_radius * (1.0 + EDGE)
+        if np.all(self.edge):
+            raise NotConverged("BEM: every station lies at the tip or hub radius, where the "
+                               "loss factor vanishes")
         self.force_scale = n_blades * 0.5 * density * (wind_speed**2 + (rotor_speed * self.r)**2
                                                       + 1e-6) * geometry.chord
 
@@ -136,7 +148,7 @@ class _Problem:
         if self.hub_loss and g.hub_radius > 0.0:
             F *= 2.0 / math.pi * np.arccos(np.exp(-self.B * np.maximum(self.r - g.hub_radius, 0.0)
                                                   / (2.0 * g.hub_radius * sine)))
-        F = np.maximum(F, LOSS_FLOOR)
+        F = np.where(self.edge, 0.0, F)
         return dict(W_n=W_n, speed=speed, alpha=alpha, cl=cl, cd=cd, cm=cm, force=force, q=q,
                     phi=phi, F=F, axial_flow=axial_flow)
 
@@ -154,7 +166,9 @@ class _Problem:
         r1 = self.B * (s["force"] @ self.g.rotor_axis) - thrust
         r2 = self.B * np.einsum("ij,ij->i", s["force"], self.e_t) \
             + self.annulus * F * flow * u
-        return np.column_stack([r1, r2]) / self.force_scale[:, None], s
+        residual = np.column_stack([r1, r2]) / self.force_scale[:, None]
+        residual[self.edge] = 0.0
+        return residual, s
 
 
 def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_speed: float,
@@ -217,6 +231,13 @@ def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_spee
                 f"{norm[k]:.3g} (tolerance {tolerance:g}) at the station {k} of radius "
                 f"{problem.r[k]:.4g} m (angle of attack {math.degrees(state['alpha'][k]):.2f} "
                 f"deg)")
+    if np.any(problem.edge):
+        inner = np.flatnonzero(~problem.edge)
+        nearest = inner[np.abs(np.arange(n)[:, None] - inner[None, :]).argmin(axis=1)]
+        w, u = w[nearest], u[nearest]
+        state = problem.residual(w, u)[1]
+        for name in ("q", "force"):
+            state[name][problem.edge] = 0.0
     s = state
     q_c = s["q"] * geometry.chord
     moment = q_c * s["cm"]

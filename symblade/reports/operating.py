@@ -1,0 +1,104 @@
+"""The DTU 10 MW rotor's aeroelastic steady state at the operating points of its operation file
+against HAWCStab2's (hs2.pwr), the table of docs/aerodynamics.md.
+
+``python -m symblade.reports.operating [docs/aerodynamics.md]`` rewrites the table between the
+markers OPERATING_BEGIN and OPERATING_END of that file (prints it without an argument).
+"""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis.rotor import rotor_steady_state
+from ..io.hawc2_htc import read_hawc2_htc
+from ..io.shipped import data_path
+
+HTC = "DTU_10MW_RWT.htc"
+HAWCSTAB2 = "HAWCStab2_hs2.pwr"
+OPERATING_BEGIN = "<!-- operating table: python -m symblade.reports.operating -->"
+OPERATING_END = "<!-- end of the operating table -->"
+
+
+def hawcstab2_power_curve() -> np.ndarray:
+    """(n, 13): the first 13 columns of HAWCStab2's hs2.pwr: wind speed [m/s], power [kW],
+    thrust [kN], Cp, Ct, pitch torque [N m], flap and edge moments [kN m], pitch [deg], rotor
+    speed [rpm], tip x, y, z [m]."""
+    return np.loadtxt(data_path(HAWCSTAB2), comments="#")[:, :13]
+
+
+def undeformed_tip_y(axis) -> float:
+    """The undeformed tip's HAWC2 y (flapwise, downwind) in the coned hub frame [m]: the
+    c2_def tip (pre-bend) and the hub's length turned by the cone about the hub's x."""
+    cone = math.radians(axis.cone_deg or 0.0)
+    y, z = axis.sections[-1, 1], axis.sections[-1, 2] + (axis.hub_radius or 0.0)
+    return float(y * math.cos(cone) - z * math.sin(cone))
+
+
+def operating_points(n_elements: int = 64):
+    """A pandas DataFrame per operating point of operation.dat: symblade's power, thrust, tip
+    displacement and iterations next to HAWCStab2's power, thrust and flapwise tip deflection
+    (its tip y less the undeformed tip's, ``undeformed_tip_y``)."""
+    import pandas as pd
+
+    axis = read_hawc2_htc(data_path(HTC))
+    blade, aerodynamics = axis.blade(), axis.aerodynamics()
+    reference = {round(row[0], 6): row for row in hawcstab2_power_curve()}
+    tip_y0 = undeformed_tip_y(axis)
+    rows = []
+    for wind, pitch, rpm in axis.operation():
+        state = rotor_steady_state(blade, aerodynamics, rpm / 60.0, wind_speed=wind,
+                                   pitch_deg=pitch, n_elements=n_elements)
+        hs2 = reference.get(round(wind, 6))
+        rows.append(dict(
+            wind_speed=wind, pitch_deg=pitch, rotor_speed_rpm=rpm,
+            power_kw=state.power_w / 1e3, thrust_kn=state.thrust_n / 1e3,
+            tip_flap_m=state.tip_displacement[2], tip_lag_m=state.tip_displacement[1],
+            tip_twist_deg=math.degrees(state.equilibrium.rotations[-1, 0]),
+            coupling_iterations=state.coupling_iterations,
+            hawcstab2_power_kw=np.nan if hs2 is None else hs2[1],
+            hawcstab2_thrust_kn=np.nan if hs2 is None else hs2[2],
+            hawcstab2_tip_flap_m=np.nan if hs2 is None else hs2[11] - tip_y0))
+    return pd.DataFrame(rows)
+
+
+def operating_markdown(table) -> list:
+    """The table's lines (markdown)."""
+    def pct(a, b):
+        return f"{100.0 * (a - b) / b:+.1f} %"
+
+    lines = ["| wind [m/s] | pitch [deg] | rotor [rpm] | power [kW] | HAWCStab2 | diff. | "
+             "thrust [kN] | HAWCStab2 | diff. | tip flap [m] | HAWCStab2 | tip lag [m] | "
+             "tip twist [deg] | iterations |",
+             "|" + "---|" * 14]
+    for row in table.itertuples():
+        lines.append(
+            f"| {row.wind_speed:g} | {row.pitch_deg:.2f} | {row.rotor_speed_rpm:.2f} | "
+            f"{row.power_kw:.0f} | {row.hawcstab2_power_kw:.0f} | "
+            f"{pct(row.power_kw, row.hawcstab2_power_kw)} | {row.thrust_kn:.1f} | "
+            f"{row.hawcstab2_thrust_kn:.1f} | {pct(row.thrust_kn, row.hawcstab2_thrust_kn)} | "
+            f"{row.tip_flap_m:.3f} | {row.hawcstab2_tip_flap_m:.3f} | {row.tip_lag_m:.3f} | "
+            f"{row.tip_twist_deg:.2f} | {row.coupling_iterations} |")
+    return lines
+
+
+def rewrite(path: Path, lines: list) -> None:
+    """Replace the text between the markers of ``path`` by ``lines``."""
+    text = path.read_text()
+    start, end = text.index(OPERATING_BEGIN) + len(OPERATING_BEGIN), text.index(OPERATING_END)
+    path.write_text(text[:start] + "\n" + "\n".join(lines) + "\n" + text[end:])
+
+
+def main(argv=None) -> None:
+    argv = sys.argv[1:] if argv is None else argv
+    lines = operating_markdown(operating_points())
+    if argv:
+        rewrite(Path(argv[0]), lines)
+    else:
+        print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
