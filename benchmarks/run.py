@@ -850,9 +850,39 @@ def bench_deformed_fan(run: Run):
     say_profile(profile_rows(fan_of("deformed", threads=1), DEFORMED_PARTS, 1))
 
 
+def bench_rotor_steady_state(run: Run):
+    """(j) the DTU 10 MW rotor's aeroelastic steady state (BEM coupled to the statics) at
+    11 m/s, warm, and across the 21 operating points of its operation file."""
+    from symblade.reports.operating import HTC
+
+    say("\n(j) rotor_steady_state of the DTU 10 MW blade (64 elements), 11 m/s and the 21 "
+        "operating points of operation.dat")
+    axis = symblade.read_hawc2_htc(symblade.data_path(HTC))
+    blade, aerodynamics, points = axis.blade(), axis.aerodynamics(), axis.operation()
+
+    def one():
+        return symblade.rotor_steady_state(blade, aerodynamics, 9.6 / 60.0, wind_speed=11.0)
+
+    def sweep():
+        return [symblade.rotor_steady_state(blade, aerodynamics, rpm / 60.0, wind_speed=wind,
+                                            pitch_deg=pitch) for wind, pitch, rpm in points]
+
+    t_one, _, state = timed(one, max(3, run.repeats // 3))
+    t_sweep, _, _ = timed(sweep, 1, warmup=0)
+    say(f"    one operating point {fmt_time(t_one)} ({state.coupling_iterations} coupling "
+        f"iterations), 21 points {fmt_time(t_sweep)}")
+    run.rows.append(("(j) DTU 10 MW aeroelastic steady state at 11 m/s, 64 elements, warm",
+                     fmt_time(t_one), "-", "-", f"{state.coupling_iterations} coupling "
+                     "iterations", "< 0.5 s", t_one < 0.5))
+    run.rows.append(("(j) the same across the 21 operating points of operation.dat",
+                     fmt_time(t_sweep), "-", "-", "each point from the undeformed blade",
+                     "< 10 s", t_sweep < 10.0))
+
+
 # every item by name, in the order of a full run (bench_profile closes it)
 ITEMS = ("one_solve", "blas_threads", "fan", "sparse_vs_dense", "scaling", "cold_start",
-         "generate_check", "peak_memory", "sweep", "shear", "deformed_solve", "deformed_fan")
+         "generate_check", "peak_memory", "sweep", "shear", "deformed_solve", "deformed_fan",
+         "rotor_steady_state")
 
 
 def main(argv=None) -> int:

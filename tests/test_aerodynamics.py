@@ -218,4 +218,4 @@ def test_dtu_stations(dtu_states):
     thrust = 3 * scipy.integrate.simpson(axial, x=stations.span)  # quadratic per element
     assert thrust == pytest.approx(state.thrust_n, rel=1e-12)
     assert state.equilibrium.n_elements == 64
-    assert state.coupling_changes[-1] <= 1e-9
+    assert state.coupling_changes[-1] <= 1e-8

@@ -24,8 +24,9 @@ sin phi)), hub: the same with (r - R_hub) / R_hub, phi = atan(|V + w| / |Omega r
     B f . a   = -4 pi rho r (dr/ds) F |V + w| w,                                       (B3)
     B f . e_t = -4 pi rho r (dr/ds) F |V + w| u_t.                                     (B4)
 
-At the tip (r = R, and at the hub radius with the hub loss) F vanishes: the loads there are
-their limit, zero, and the induced velocities reported are the neighbouring station's.
+At the tip (r = R, and at the hub radius with the hub loss) F vanishes, and a station on the
+rotor axis (r = 0) meets no air: the loads there are their limit, zero, and the induced
+velocities reported are the neighbouring station's.
 
 For a wind turbine (V > 0, axial induction a = -w / V) the thrust side of (B3), 4 F a (1 - a)
 in thrust-coefficient form, is replaced above a = 0.4 by Buhl's high-induction correction
@@ -104,9 +105,9 @@ class _Problem:
         along = geometry.position @ a
         perpendicular = geometry.position - along[:, None] * a
         self.r = np.linalg.norm(perpendicular, axis=1)
-        if np.any(self.r <= 0.0):
-            raise NotConverged("BEM: a station lies on the rotor axis (radius 0)")
-        e_r = perpendicular / self.r[:, None]
+        on_axis = self.r <= EDGE * float(self.r.max())
+        e_r = perpendicular / np.where(on_axis, 1.0, self.r)[:, None]
+        e_r[on_axis] = geometry.frames[on_axis, :, 0]  # the blade's direction there
         self.e_t = np.cross(a, e_r)
         self.e1 = geometry.frames[:, :, 0]
         self.e_eta, self.e_zeta = geometry.frames[:, :, 1], geometry.frames[:, :, 2]
@@ -115,14 +116,14 @@ class _Problem:
         speed = math.hypot(wind_speed, rotor_speed * float(self.r.max()))
         self.velocity_scale = max(speed, 1e-3)
         # the stations where Prandtl's factor vanishes whatever the flow: no equations there
-        self.edge = np.zeros(self.r.size, dtype=bool)
+        self.edge = on_axis.copy()  # a station on the rotor axis meets no air
         if tip_loss:
             self.edge |= self.r >= geometry.tip_radius * (1.0 - EDGE)
         if hub_loss and geometry.hub_radius > 0.0:
             self.edge |= self.r <= geometry.hub_radius * (1.0 + EDGE)
         if np.all(self.edge):
-            raise NotConverged("BEM: every station lies at the tip or hub radius, where the "
-                               "loss factor vanishes")
+            raise NotConverged("BEM: every station lies at the tip or hub radius (where the "
+                               "loss factor vanishes) or on the rotor axis")
         self.force_scale = n_blades * 0.5 * density * (wind_speed**2 + (rotor_speed * self.r)**2
                                                       + 1e-6) * geometry.chord
 
@@ -142,15 +143,33 @@ class _Problem:
         phi = np.arctan2(axial_flow, np.abs(self.omega * self.r - u))
         sine = np.maximum(np.sin(phi), 1e-12)
         F = np.ones_like(w)
+        radius = np.where(self.edge, 1.0, self.r)  # the edge's F is zero whatever this gives
         if self.tip_loss:
             F *= 2.0 / math.pi * np.arccos(np.exp(-self.B * np.maximum(g.tip_radius - self.r, 0.0)
-                                                  / (2.0 * self.r * sine)))
+                                                  / (2.0 * radius * sine)))
         if self.hub_loss and g.hub_radius > 0.0:
             F *= 2.0 / math.pi * np.arccos(np.exp(-self.B * np.maximum(self.r - g.hub_radius, 0.0)
                                                   / (2.0 * g.hub_radius * sine)))
         F = np.where(self.edge, 0.0, F)
         return dict(W_n=W_n, speed=speed, alpha=alpha, cl=cl, cd=cd, cm=cm, force=force, q=q,
                     phi=phi, F=F, axial_flow=axial_flow)
+
+    def step_scale(self, w, u, step_w, step_u):
+        """The share of the Newton steps (w, u_t) each station may take: at most a quarter of
+        the station's speed sqrt(V^2 + (Omega r)^2), and at most half the way to where the
+        section's tangential speed Omega r - u_t would vanish (the trivial root W = 0 of
+        (B1)-(B4)) or the flow through the disc V + w would change its sign."""
+        local = 0.25 * np.hypot(self.V, self.omega * self.r) + 1e-9 * self.velocity_scale
+        size = np.maximum(np.abs(step_w), np.abs(step_u))
+        scale = np.minimum(1.0, local / np.maximum(size, 1e-300))
+        relative = self.omega * self.r - u
+        toward = step_u > 0.0
+        scale = np.where(toward, np.minimum(scale, 0.5 * relative / np.where(toward, step_u,
+                                                                             1.0)), scale)
+        flow = self.V + w
+        crossing = flow * step_w < 0.0
+        return np.where(crossing, np.minimum(scale, 0.5 * np.abs(flow) / np.where(
+            crossing, np.abs(step_w), 1.0)), scale)
 
     def residual(self, w, u):
         s = self.state(w, u)
@@ -182,15 +201,15 @@ def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_spee
     problem = _Problem(geometry, sections, rotor_speed, wind_speed, density, n_blades,
                        tip_loss, hub_loss, high_induction)
     n = problem.r.size
-    if initial is None:
-        w = np.full(n, -wind_speed / 3.0 if wind_speed > 0.0 else
-                    -0.05 * problem.velocity_scale + 0.0 * wind_speed)
+    if initial is None:  # a third of the wind; in hover and climb a small downward inflow
+        w = np.full(n, -wind_speed / 3.0) if wind_speed > 0.0 else \
+            -0.05 * problem.omega * problem.r - 1e-3 * problem.velocity_scale
         u = np.zeros(n)
     else:
         w, u = (np.array(v, dtype=float) for v in initial)
     h = 1e-7 * problem.velocity_scale
     residual, state = problem.residual(w, u)
-    norm = np.max(np.abs(residual), axis=1)
+    norm = np.hypot(residual[:, 0], residual[:, 1])
     for iteration in range(MAX_ITERATIONS + 1):
         active = norm > tolerance
         if not np.any(active):
@@ -208,14 +227,12 @@ def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_spee
         det = np.where(np.abs(det) > 0.0, det, 1e-300)
         step_w = -(du[:, 1] * residual[:, 0] - du[:, 0] * residual[:, 1]) / det
         step_u = -(-dw[:, 1] * residual[:, 0] + dw[:, 0] * residual[:, 1]) / det
-        limit = 0.25 * problem.velocity_scale
-        size = np.maximum(np.abs(step_w), np.abs(step_u))
-        scale = np.where(size > limit, limit / np.maximum(size, 1e-300), 1.0)
+        scale = problem.step_scale(w, u, step_w, step_u)
         scale = np.where(active, scale, 0.0)
         for _ in range(30):  # backtracking, station by station
             trial_w, trial_u = w + scale * step_w, u + scale * step_u
             trial, trial_state = problem.residual(trial_w, trial_u)
-            trial_norm = np.max(np.abs(trial), axis=1)
+            trial_norm = np.hypot(trial[:, 0], trial[:, 1])
             worse = active & ~(trial_norm < norm)
             if not np.any(worse):
                 break
@@ -223,7 +240,7 @@ def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_spee
         accept = active & (trial_norm < norm)
         w, u = np.where(accept, trial_w, w), np.where(accept, trial_u, u)
         residual, state = problem.residual(w, u)
-        norm = np.max(np.abs(residual), axis=1)
+        norm = np.hypot(residual[:, 0], residual[:, 1])
         if not np.any(accept):  # no station could improve: a stationary point, not a root
             k = int(np.argmax(norm))
             raise NotConverged(

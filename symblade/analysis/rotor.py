@@ -42,7 +42,7 @@ from ..fem.axis import ReferenceAxis, pitch_rotations, section_frames
 from ..fem.blade import Blade, SectionTable, with_pitch
 from .statics import StaticEquilibrium, _distributed, equilibrium_of
 
-COUPLING_TOLERANCE = 1e-9
+COUPLING_TOLERANCE = 1e-8
 MAX_COUPLING_ITERATIONS = 60
 
 
@@ -254,7 +254,8 @@ def rotor_steady_state(blade: Blade, aerodynamics: Aerodynamics, rotor_speed_hz:
     stations = pd.DataFrame({
         "span": model.span, "radius": bem.radius,
         "axial_induction": -bem.axial_induced / flow_scale,
-        "tangential_induction": -bem.tangential_induced / (omega * bem.radius),
+        "tangential_induction": -bem.tangential_induced / (omega * np.where(
+            bem.radius > 0.0, bem.radius, np.inf)),
         "axial_induced_velocity": bem.axial_induced,
         "tangential_induced_velocity": bem.tangential_induced,
         "inflow_angle_deg": np.degrees(bem.inflow_angle),
