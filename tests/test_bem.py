@@ -253,3 +253,29 @@ def test_rotor_steady_state_refuses_bad_arguments(stiff_blade):
     short = linear_polar([0.0, 30.0], 1.0)
     with pytest.raises(symblade.InputError, match="cover span 0 .. 30 m"):
         symblade.rotor_steady_state(stiff_blade, short, 0.5, wind_speed=8.0)
+
+
+def test_an_ideally_twisted_hovering_rotor_has_uniform_inflow_and_a_figure_of_merit_of_one(
+        stiff_blade):
+    """Hover, no drag, no losses, constant chord, the twist of uniform inflow v in
+    small-angle strip theory (cl = 8 pi v^2 / (B c Omega^2 r), theta = alpha + atan(v / Omega
+    r)): the inflow is v within the small-angle error phi^2 (phi = 9 deg at the root: 2.5 %; the
+    BEM keeps the exact angles and the swirl) and the figure of merit
+    T^(3/2) / (sqrt(2 rho A) P), the ideal power of momentum theory over the power, is within
+    1 % below 1 (the swirl's and the nonuniformity's losses)."""
+    blades, chord, omega, inflow = 4, 1.5, 5.0, 8.0
+    span = np.linspace(0.0, stiff_blade.length, 401)
+    radius = stiff_blade.hub_radius + span
+    cl = 8 * math.pi * inflow**2 / (blades * chord * omega**2 * radius)
+    twist = np.degrees(cl / LIFT_SLOPE + np.arctan(inflow / (omega * radius)))
+    aero = linear_polar(span, chord, twist_deg=twist, n_blades=blades)
+    state = symblade.rotor_steady_state(stiff_blade, aero, omega / (2 * math.pi),
+                                        tip_loss=False, n_elements=64)
+    inner = state.stations.iloc[1:-1]  # the root and tip nodes are the disc's edges
+    largest_phi = math.atan(inflow / (omega * stiff_blade.hub_radius))
+    np.testing.assert_allclose(-inner.axial_induced_velocity, inflow, rtol=largest_phi**2)
+    area = math.pi * ((stiff_blade.hub_radius + stiff_blade.length)**2
+                      - stiff_blade.hub_radius**2)
+    ideal = state.thrust_n**1.5 / math.sqrt(2 * 1.225 * area)
+    assert state.power_w < 0.0  # the rotor takes power from its shaft
+    assert 0.99 < ideal / -state.power_w < 1.0
