@@ -279,3 +279,42 @@ def test_an_ideally_twisted_hovering_rotor_has_uniform_inflow_and_a_figure_of_me
     ideal = state.thrust_n**1.5 / math.sqrt(2 * 1.225 * area)
     assert state.power_w < 0.0  # the rotor takes power from its shaft
     assert 0.99 < ideal / -state.power_w < 1.0
+
+
+def test_high_induction_follows_buhls_thrust_coefficient():
+    """Heavily loaded stations (axial induction above 0.4): the thrust side of the momentum
+    balance is Buhl's C_T = 8/9 + (4 F - 40/9) a + (50/9 - 4 F) a^2; the two balances in (a,
+    a') solved here by scipy's fsolve."""
+    from scipy.optimize import fsolve
+
+    radius = np.array([30.0, 40.0])
+    chord, twist = np.array([5.0, 4.5]), np.array([-2.0, -1.0])
+    tip, omega, wind, blades, drag, density = 45.0, 1.6, 7.0, 3, 0.01, 1.225
+    sections = linear_polar(radius, chord, drag=drag).at(radius)
+    solved = solve_bem(straight_geometry(radius, chord, twist, tip), sections, omega, wind,
+                       density, blades)
+
+    def balances(x, r, c, theta):
+        a, a_prime = x
+        axial, tangential = wind * (1 - a), omega * r * (1 + a_prime)
+        phi = math.atan2(axial, tangential)
+        cl = LIFT_SLOPE * (phi + math.radians(theta))
+        q = 0.5 * density * (axial**2 + tangential**2) * c
+        F = 2 / math.pi * math.acos(math.exp(-blades * (tip - r) / (2 * r * math.sin(phi))))
+        ct = 8 / 9 + (4 * F - 40 / 9) * a + (50 / 9 - 4 * F) * a * a if a > 0.4 else \
+            4 * F * a * (1 - a)
+        thrust = blades * q * (cl * math.cos(phi) + drag * math.sin(phi))
+        torque_force = blades * q * (cl * math.sin(phi) - drag * math.cos(phi))
+        annulus = 2 * math.pi * r
+        return [thrust / (0.5 * density * wind**2 * annulus) - ct,
+                torque_force - 4 * math.pi * density * r * F * axial * a_prime * omega * r]
+
+    for k in range(radius.size):
+        (a, a_prime), _, found, message = fsolve(
+            balances, [0.5, 0.01], args=(radius[k], chord[k], twist[k]), xtol=1e-12,
+            full_output=True)
+        assert found == 1, message
+        assert a > 0.45
+        assert -solved.axial_induced[k] / wind == pytest.approx(a, rel=1e-6)
+        assert -solved.tangential_induced[k] / (omega * radius[k]) == pytest.approx(a_prime,
+                                                                                    rel=1e-6)
