@@ -1,8 +1,10 @@
 """The DTU 10 MW rotor's aeroelastic steady state at the operating points of its operation file
-against HAWCStab2's (hs2.pwr), the table of docs/aerodynamics.md.
+against HAWCStab2's (hs2.pwr), and the paper's blade in hover, the tables of
+docs/aerodynamics.md.
 
-``python -m symblade.reports.operating [docs/aerodynamics.md]`` rewrites the table between the
-markers OPERATING_BEGIN and OPERATING_END of that file (prints it without an argument).
+``python -m symblade.reports.operating [docs/aerodynamics.md]`` rewrites the tables between the
+markers OPERATING_BEGIN and OPERATING_END, HOVER_BEGIN and HOVER_END of that file (prints them
+without an argument).
 """
 from __future__ import annotations
 
@@ -20,6 +22,12 @@ HTC = "DTU_10MW_RWT.htc"
 HAWCSTAB2 = "HAWCStab2_hs2.pwr"
 OPERATING_BEGIN = "<!-- operating table: python -m symblade.reports.operating -->"
 OPERATING_END = "<!-- end of the operating table -->"
+HOVER_BEGIN = "<!-- hover table: python -m symblade.reports.operating -->"
+HOVER_END = "<!-- end of the hover table -->"
+# the paper's blade in hover: 4 blades at 3 Hz (150 m/s at the tip), every section at 8 deg
+# collective (its own pitch plus the blade's: cases II and IV are then I and III), a thin
+# airfoil of the blade's chord with A a quarter chord ahead of B
+HOVER_BLADES, HOVER_SPEED_HZ, HOVER_COLLECTIVE_DEG = 4, 3.0, 8.0
 
 
 def hawcstab2_power_curve() -> np.ndarray:
@@ -84,20 +92,52 @@ def operating_markdown(table) -> list:
     return lines
 
 
-def rewrite(path: Path, lines: list) -> None:
-    """Replace the text between the markers of ``path`` by ``lines``."""
+def hover_markdown(n_elements: int = 64) -> list:
+    """The paper's blades I (symmetric) and III (offsets) in hover (HOVER_*): thrust, power,
+    the tip's displacement and twist against the same blade's static deflection in vacuum at
+    the same rotor speed."""
+    from ..aero.sections import Aerodynamics
+    from ..analysis.statics import static_equilibrium
+    from ..fem.blade import PRINCETON, princeton_blade
+
+    chord = PRINCETON["chord"]
+    aerodynamics = Aerodynamics.thin_airfoil(chord, aerodynamic_center=(chord / 4.0, 0.0),
+                                             n_blades=HOVER_BLADES)
+    lines = ["| case | thrust [N] | power [kW] | tip x, y, z in hover [mm] | in vacuum [mm] | "
+             "tip twist in hover [deg] | in vacuum [deg] |", "|" + "---|" * 7]
+    for case in ("I", "III"):
+        blade = princeton_blade(case)
+        pitch = blade.section.pitch_deg - HOVER_COLLECTIVE_DEG  # toward feather positive
+        hover = rotor_steady_state(blade, aerodynamics, HOVER_SPEED_HZ, pitch_deg=pitch,
+                                   n_elements=n_elements)
+        vacuum = static_equilibrium(hover.blade, HOVER_SPEED_HZ, n_elements=n_elements)
+
+        def tip(displacement):
+            return ", ".join(f"{1e3 * v:.1f}" for v in displacement)
+
+        lines.append(f"| {case} | {hover.thrust_n:.0f} | {-hover.power_w / 1e3:.1f} | "
+                     f"{tip(hover.tip_displacement)} | {tip(vacuum.displacements[-1])} | "
+                     f"{math.degrees(hover.equilibrium.rotations[-1, 0]):.3f} | "
+                     f"{math.degrees(vacuum.rotations[-1, 0]):.3f} |")
+    return lines
+
+
+def rewrite(path: Path, begin: str, end: str, lines: list) -> None:
+    """Replace the text between the markers ``begin`` and ``end`` of ``path`` by ``lines``."""
     text = path.read_text()
-    start, end = text.index(OPERATING_BEGIN) + len(OPERATING_BEGIN), text.index(OPERATING_END)
-    path.write_text(text[:start] + "\n" + "\n".join(lines) + "\n" + text[end:])
+    start, stop = text.index(begin) + len(begin), text.index(end)
+    path.write_text(text[:start] + "\n" + "\n".join(lines) + "\n" + text[stop:])
 
 
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
-    lines = operating_markdown(operating_points())
-    if argv:
-        rewrite(Path(argv[0]), lines)
-    else:
-        print("\n".join(lines))
+    tables = ((OPERATING_BEGIN, OPERATING_END, operating_markdown(operating_points())),
+              (HOVER_BEGIN, HOVER_END, hover_markdown()))
+    for begin, end, lines in tables:
+        if argv:
+            rewrite(Path(argv[0]), begin, end, lines)
+        else:
+            print("\n".join(lines))
 
 
 if __name__ == "__main__":
