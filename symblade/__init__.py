@@ -32,7 +32,8 @@ _PUBLIC = {
     "read_hawc2_htc": "io.hawc2_htc", "HAWC2Axis": "io.hawc2_htc",
     "read_hawc2_amp": "io.hawc2_amp", "ModeAmplitudes": "io.hawc2_amp",
     "Aerodynamics": "aero.sections", "rotor_steady_state": "analysis.rotor",
-    "RotorSteadyState": "analysis.rotor",
+    "RotorSteadyState": "analysis.rotor", "write_steady_state_csv": "io.rotor_results",
+    "read_steady_state_csv": "io.rotor_results",
 }
 _SUBMODULES = {"mbs": "mbs", "results": "io.results"}
 

@@ -219,3 +219,19 @@ def test_dtu_stations(dtu_states):
     assert thrust == pytest.approx(state.thrust_n, rel=1e-12)
     assert state.equilibrium.n_elements == 64
     assert state.coupling_changes[-1] <= 1e-8
+
+
+def test_steady_state_results_file(dtu_states, tmp_path):
+    state = dtu_states[11.0]
+    path = tmp_path / "steady.csv"
+    symblade.write_steady_state_csv(state, path)
+    back = symblade.read_steady_state_csv(path)
+    assert back["power_w"] == state.power_w and back["thrust_n"] == state.thrust_n
+    assert back["n_blades"] == 3 and back["tip_z"] == state.tip_displacement[2]
+    assert back["stations"].equals(state.stations)
+    with pytest.raises(symblade.results.ResultsFileExists):
+        symblade.write_steady_state_csv(state, path)
+    lines = path.read_text().splitlines()
+    path.write_text("\n".join(lines[:-3]) + "\n")
+    with pytest.raises(symblade.InputFileError, match="126 station rows, line 1 declares 129"):
+        symblade.read_steady_state_csv(path)

@@ -265,7 +265,8 @@ def rotor_steady_state(blade: Blade, aerodynamics: Aerodynamics, rotor_speed_hz:
         "moment_coefficient": bem.moment_coefficient, "lift": bem.lift, "drag": bem.drag,
         "moment": bem.moment,
         **{f"force_{c}": bem.force[:, k] for k, c in enumerate("xyz")},
-        **{f"moment_{c}": moment_B[:, k] for k, c in enumerate("xyz")}})
+        **{f"moment_{c}": moment_B[:, k] for k, c in enumerate("xyz")}},
+        columns=list(STATION_COLUMNS))
     return RotorSteadyState(
         power_w=float(torque * omega), thrust_n=float(thrust), torque_nm=float(torque),
         tip_displacement=equilibrium.displacements[-1].copy(), stations=stations,
