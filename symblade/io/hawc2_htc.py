@@ -30,6 +30,11 @@ the DTU 10 MW model confirms (pre-bend and cone both move the tip upwind, -y):
 * the cone angle rotates the hub's frame about its x: +2.5 deg turns the blade's z toward -y
   (upwind); in symblade's frame, whose z is HAWC2's downwind y, that is precone_deg = -cone.
 
+The ``begin aero`` block (``nblades``, ``link``, ``ae_filename``, ``pc_filename``, ``ae_sets``)
+gives ``HAWC2Axis.aerodynamics()`` (symblade.io.hawc2_aero reads the ae and pc files), the
+operation file beside the htc (or a ``hawcstab2`` block's ``operational_data_filename``)
+``HAWC2Axis.operation()``.
+
 The axis' section frames follow HAWC2's c2_def convention (symblade.fem.axis: the flap axis
 normal to the tangent with no chordwise component).
 
@@ -255,7 +260,8 @@ class HAWC2Axis:
     ``hub_radius`` [m] and ``cone_deg`` (HAWC2's sign: positive moves the tip upwind) or None
     where the file has no orientation; ``st_file``: the st file found (None if not found),
     ``st_filename`` as written, ``st_set`` (main set, sub-set), ``fpm`` (fully populated 6x6
-    st file).
+    st file).  ``aero``: the ``begin aero`` block's commands (None without one),
+    ``operation_filename`` the hawcstab2 block's operation file (None without one).
     """
 
     htc_path: Path
@@ -386,10 +392,11 @@ class HAWC2Axis:
             on_z = abs(radius[-1] - z_tip) <= ST_RADIUS_DIGITS * z_tip
             ae_radius = "z" if on_z and not on_arc else "arc_length"
         end = z_tip if ae_radius == "z" else axis.length
+        reach = "the c2_def tip's z" if ae_radius == "z" else "its arc length"
         if radius[-1] < end * (1 - ST_RADIUS_DIGITS):
             raise AeroFileError(f"{ae_path}:{lines[-1]}: field 'r' ends at {radius[-1]:g} m, "
-                                f"short of the blade ({'the c2_def tip z' if ae_radius == 'z' else 'arc length'} "
-                                f"{end:g} m of main_body {self.body} in {self.htc_path})")
+                                f"short of the blade ({reach} {end:g} m, main_body {self.body} "
+                                f"in {self.htc_path})")
         if radius[-1] > end * (1 + ST_RADIUS_DIGITS):
             raise AeroFileError(f"{ae_path}:{lines[-1]}: field 'r' reaches {radius[-1]:g} m, "
                                 f"beyond the blade ({end:g} m, main_body {self.body})")
