@@ -318,3 +318,48 @@ def test_high_induction_follows_buhls_thrust_coefficient():
         assert -solved.axial_induced[k] / wind == pytest.approx(a, rel=1e-6)
         assert -solved.tangential_induced[k] / (omega * radius[k]) == pytest.approx(a_prime,
                                                                                     rel=1e-6)
+
+
+def test_a_coned_rotor_sees_the_axial_flow_normal_to_its_blade():
+    """Precone b: the blade along the coned x, radius r = s cos b, the annulus dr = ds cos b;
+    the section sees the axial flow's part normal to its axis, V (1 - a) cos b (the part along
+    the blade drops out), and its normal force has the share cos b along the rotor axis.  The
+    two balances in (a, a') written in these scalars and solved by fsolve."""
+    from scipy.optimize import fsolve
+
+    cone = math.radians(-12.0)  # toward upwind, as a wind turbine's
+    span = np.array([20.0, 35.0, 50.0])
+    chord, twist = np.array([3.0, 2.2, 1.5]), np.array([-6.0, -3.0, -1.0])
+    tip_span, omega, wind, blades, drag, density = 60.0, 1.0, 9.0, 3, 0.01, 1.225
+    axis = np.array([math.sin(cone), 0.0, math.cos(cone)])
+    geometry = StationGeometry(np.column_stack([span, 0 * span, 0 * span]),
+                               pitch_rotations(np.radians(twist)), chord, axis,
+                               tip_span * math.cos(cone), 0.0)
+    sections = linear_polar(span, chord, drag=drag).at(span)
+    solved = solve_bem(geometry, sections, omega, wind, density, blades)
+
+    def balances(x, s, c, theta):
+        a, a_prime = x
+        r = s * math.cos(cone)
+        axial, tangential = wind * (1 - a), omega * r * (1 + a_prime)
+        normal = axial * math.cos(cone)
+        phi_n = math.atan2(normal, tangential)
+        cl = LIFT_SLOPE * (phi_n + math.radians(theta))
+        q = 0.5 * density * (normal**2 + tangential**2) * c
+        phi = math.atan2(axial, tangential)
+        F = 2 / math.pi * math.acos(math.exp(-blades * (tip_span * math.cos(cone) - r)
+                                             / (2 * r * math.sin(phi))))
+        cn = cl * math.cos(phi_n) + drag * math.sin(phi_n)
+        ct = cl * math.sin(phi_n) - drag * math.cos(phi_n)
+        annulus = 4 * math.pi * density * r * math.cos(cone) * F
+        return [blades * q * cn * math.cos(cone) - annulus * wind**2 * a * (1 - a),
+                blades * q * ct - annulus * axial * a_prime * omega * r]
+
+    for k in range(span.size):
+        (a, a_prime), _, found, message = fsolve(
+            balances, [0.3, 0.01], args=(span[k], chord[k], twist[k]), xtol=1e-12,
+            full_output=True)
+        assert found == 1, message
+        assert -solved.axial_induced[k] / wind == pytest.approx(a, rel=1e-6)
+        r = span[k] * math.cos(cone)
+        assert -solved.tangential_induced[k] / (omega * r) == pytest.approx(a_prime, rel=1e-6)
