@@ -45,10 +45,12 @@ def straight_geometry(radius, chord, twist_deg, tip_radius, hub_radius=0.0):
                            np.array([0.0, 0.0, 1.0]), tip_radius, hub_radius)
 
 
-def textbook_bem(radius, chord, twist_deg, tip_radius, omega, wind, n_blades, drag, density):
+def textbook_bem(radius, chord, twist_deg, tip_radius, omega, wind, n_blades, drag, density,
+                 hub_radius=None):
     """Hansen's fixed point on (a, a'): phi from the induction, alpha = phi + twist, the normal
-    and tangential force coefficients, Prandtl's tip loss, a = 1 / (4 F sin^2 phi / (sigma Cn)
-    + 1), a' = 1 / (4 F sin phi cos phi / (sigma Ct) - 1), relaxed until it stops moving."""
+    and tangential force coefficients, Prandtl's tip loss (times the hub loss, the same form in
+    (r - R_hub) / R_hub, if hub_radius), a = 1 / (4 F sin^2 phi / (sigma Cn) + 1), a' = 1 /
+    (4 F sin phi cos phi / (sigma Ct) - 1), relaxed until it stops moving."""
     a = np.full(np.shape(radius), 0.3)
     a_prime = np.zeros(np.shape(radius))
     sigma = chord * n_blades / (2.0 * math.pi * radius)
@@ -60,6 +62,9 @@ def textbook_bem(radius, chord, twist_deg, tip_radius, omega, wind, n_blades, dr
         tangential = cl * np.sin(phi) - cd * np.cos(phi)
         F = 2.0 / math.pi * np.arccos(np.exp(-n_blades * (tip_radius - radius)
                                              / (2.0 * radius * np.sin(phi))))
+        if hub_radius is not None:
+            F = F * 2.0 / math.pi * np.arccos(np.exp(-n_blades * (radius - hub_radius)
+                                                     / (2.0 * hub_radius * np.sin(phi))))
         new_a = 1.0 / (4.0 * F * np.sin(phi)**2 / (sigma * normal) + 1.0)
         new_prime = 1.0 / (4.0 * F * np.sin(phi) * np.cos(phi) / (sigma * tangential) - 1.0)
         if max(np.abs(new_a - a).max(), np.abs(new_prime - a_prime).max()) < 1e-15:
@@ -70,16 +75,20 @@ def textbook_bem(radius, chord, twist_deg, tip_radius, omega, wind, n_blades, dr
     return dict(a=a, a_prime=a_prime, alpha=alpha, normal=q * normal, tangential=q * tangential)
 
 
-def test_wind_turbine_stations_match_the_textbook_fixed_point():
-    radius = np.array([15.0, 30.0, 45.0, 58.0, 62.0])
-    chord = np.array([3.5, 3.0, 2.4, 1.7, 1.2])
-    twist = np.array([-12.0, -6.0, -3.0, -1.0, -0.5])
+@pytest.mark.parametrize("hub_radius", [None, 4.0])
+def test_wind_turbine_stations_match_the_textbook_fixed_point(hub_radius):
+    radius = np.array([5.0, 15.0, 30.0, 45.0, 58.0, 62.0])
+    chord = np.array([3.5, 3.5, 3.0, 2.4, 1.7, 1.2])
+    twist = np.array([-40.0, -12.0, -6.0, -3.0, -1.0, -0.5])
     tip, omega, wind, blades, drag, density = 63.0, 1.2, 9.0, 3, 0.01, 1.225
     sections = linear_polar(radius, chord, drag=drag).at(radius)
-    solved = solve_bem(straight_geometry(radius, chord, twist, tip), sections, omega, wind,
-                       density, blades, tip_loss=True)
-    oracle = textbook_bem(radius, chord, twist, tip, omega, wind, blades, drag, density)
+    geometry = straight_geometry(radius, chord, twist, tip, hub_radius or 0.0)
+    solved = solve_bem(geometry, sections, omega, wind, density, blades, tip_loss=True,
+                       hub_loss=hub_radius is not None)
+    oracle = textbook_bem(radius, chord, twist, tip, omega, wind, blades, drag, density,
+                          hub_radius)
     assert np.all(oracle["a"] < bem.HIGH_INDUCTION)  # the momentum branch, no correction
+    assert np.all(np.abs(oracle["alpha"]) < math.radians(LINEAR_RANGE_DEG))  # the oracle's cl
     np.testing.assert_allclose(-solved.axial_induced / wind, oracle["a"], rtol=1e-6)
     np.testing.assert_allclose(-solved.tangential_induced / (omega * radius),
                                oracle["a_prime"], rtol=1e-6)
