@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 import symblade
+from symblade import InputError
 from symblade.analysis.sweeps import RESULT_COLUMNS, _solve_point
 
 N_ELEMENTS = 16
@@ -139,9 +140,14 @@ def test_worker_and_arguments_are_picklable(blades):
     (lambda b: symblade.sweep(b, [1.0], n_modes=True), "n_modes must be a positive integer, got True"),
     (lambda b: symblade.sweep(b, [1.0], pitch=3), "unknown solve option 'pitch'"),
     (lambda b: symblade.sweep(b, [1.0], executor=4), "executor must be None, a concurrent.futures"),
+    (lambda b: symblade.sweep(b, [10**400]), "rotor_speeds_hz must be finite, got 1000"),
+    (lambda b: symblade.sweep(b, [1.0], output="x.csv", overwrite="no"),
+     "overwrite must be True or False, got 'no'"),
+    (lambda b: symblade.sweep(b, [1.0], equilibrium="bent"), "equilibrium must be"),
+    (lambda b: symblade.sweep(b, [1.0], options=3), "options"),
 ])
 def test_bad_arguments_are_named(blades, call, message):
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(InputError, match=message):
         call(blades["I"])
 
 

@@ -193,3 +193,29 @@ def test_an_existing_output_is_refused_before_solving(tmp_path, monkeypatch):
     with pytest.raises(ResultsFileExists, match="sweep.csv exists"):
         symblade.sweep(blade_sets(), SPEEDS, output=output)
     assert output.read_text() == "keep me"
+
+
+@pytest.mark.parametrize("where", ["missing directory", "disk full"])
+def test_an_output_that_cannot_be_written_costs_no_result(tmp_path, serial, monkeypatch, where):
+    monkeypatch.setattr(sweep_module, "PARTIAL_WRITE_INTERVAL_S", 0.0)  # a write per point
+    if where == "disk full":  # /dev/full: every write fails with ENOSPC
+        output, reason = "/dev/full", "No space left on device"
+
+        def never(*args):  # the device is written through, never replaced (even as root)
+            raise AssertionError(f"os.replace{args} called for a character device")
+
+        monkeypatch.setattr(os, "replace", never)
+    else:
+        output, reason = tmp_path / "gone" / "sweep.csv", "No such file or directory"
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        frame = symblade.sweep(blade_sets(), SPEEDS, n_elements=N_ELEMENTS, n_modes=N_MODES,
+                               output=output, overwrite=True)
+    pd.testing.assert_frame_equal(frame, serial, check_exact=True)  # every point solved
+    messages = [str(w.message) for w in record if issubclass(w.category, symblade.SymbladeWarning)]
+    assert messages == [  # the partial writes warn once, the final write once
+        f"sweep: cannot write the partial results to {output} ({reason}); the sweep goes on "
+        "solving (the file is tried again) and returns its frame",
+        f"sweep: cannot write the results to {output} ({reason}); the frame is returned, the "
+        "file is left as it was"]
+    assert os.path.exists("/dev/full") and not os.path.isfile("/dev/full")

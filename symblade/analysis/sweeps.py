@@ -16,6 +16,7 @@ import math
 import numbers
 import os
 import time
+import warnings
 from collections import deque
 from collections.abc import Mapping
 from concurrent.futures import (FIRST_COMPLETED, BrokenExecutor, Executor, ProcessPoolExecutor,
@@ -23,6 +24,7 @@ from concurrent.futures import (FIRST_COMPLETED, BrokenExecutor, Executor, Proce
 
 import numpy as np
 
+from ..errors import InputError, SymbladeError, SymbladeWarning
 from ..fem.blade import Blade
 from .modes import COMPONENTS
 from ..linalg.options import resolve
@@ -99,7 +101,7 @@ def _failure(error) -> dict:
 
 def _positive_int(name, value):
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        raise InputError(f"{name} must be a positive integer, got {value!r}")
     return int(value)
 
 
@@ -109,40 +111,40 @@ def _blade_sets(blades):
         return ["blade"], [({"blade": "blade"}, blades)]
     if isinstance(blades, Mapping):
         if not blades:
-            raise ValueError("blades must not be empty, got an empty mapping")
+            raise InputError("blades must not be empty, got an empty mapping")
         sets = []
         for name, blade in blades.items():
             if not isinstance(blade, Blade):
-                raise ValueError(f"blades[{name!r}] must be a symblade.Blade, got "
+                raise InputError(f"blades[{name!r}] must be a symblade.Blade, got "
                                  f"{type(blade).__name__}")
             sets.append(({"blade": name}, blade))
         return ["blade"], sets
     if isinstance(blades, (str, bytes)) or not hasattr(blades, "__iter__"):
-        raise ValueError("blades must be a symblade.Blade, a mapping {name: Blade} or a list of "
+        raise InputError("blades must be a symblade.Blade, a mapping {name: Blade} or a list of "
                          f"(parameters dict, Blade) pairs, got {type(blades).__name__}")
     items = list(blades)
     if not items:
-        raise ValueError("blades must not be empty, got an empty sequence")
+        raise InputError("blades must not be empty, got an empty sequence")
     columns, sets = [], []
     for k, item in enumerate(items):
         if isinstance(item, Blade):
-            raise ValueError(f"blades[{k}] is a bare Blade: a list must hold (parameters dict, "
+            raise InputError(f"blades[{k}] is a bare Blade: a list must hold (parameters dict, "
                              "Blade) pairs; use a mapping {name: Blade} to name blades")
         try:
             parameters, blade = item
         except (TypeError, ValueError):
-            raise ValueError(f"blades[{k}] must be a (parameters dict, Blade) pair, got "
+            raise InputError(f"blades[{k}] must be a (parameters dict, Blade) pair, got "
                              f"{item!r}") from None
         if not isinstance(parameters, Mapping):
-            raise ValueError(f"blades[{k}][0] must be a dict of parameters, got "
+            raise InputError(f"blades[{k}][0] must be a dict of parameters, got "
                              f"{type(parameters).__name__}")
         if not isinstance(blade, Blade):
-            raise ValueError(f"blades[{k}][1] must be a symblade.Blade, got {type(blade).__name__}")
+            raise InputError(f"blades[{k}][1] must be a symblade.Blade, got {type(blade).__name__}")
         for key in parameters:
             if not isinstance(key, str):
-                raise ValueError(f"blades[{k}]: parameter names must be strings, got {key!r}")
+                raise InputError(f"blades[{k}]: parameter names must be strings, got {key!r}")
             if key in RESULT_COLUMNS:
-                raise ValueError(f"blades[{k}]: parameter name {key!r} clashes with a result "
+                raise InputError(f"blades[{k}]: parameter name {key!r} clashes with a result "
                                  f"column (reserved: {', '.join(RESULT_COLUMNS)})")
             if key not in columns:
                 columns.append(key)
@@ -152,23 +154,25 @@ def _blade_sets(blades):
 
 def _speeds(rotor_speeds_hz):
     if isinstance(rotor_speeds_hz, (str, bytes)) or not hasattr(rotor_speeds_hz, "__iter__"):
-        raise ValueError(f"rotor_speeds_hz must be an iterable of speeds in Hz, got "
+        raise InputError(f"rotor_speeds_hz must be an iterable of speeds in Hz, got "
                          f"{rotor_speeds_hz!r}")
     try:
         values = list(rotor_speeds_hz)
     except TypeError:  # e.g. a 0-d numpy array
-        raise ValueError(f"rotor_speeds_hz must be an iterable of speeds in Hz, got "
+        raise InputError(f"rotor_speeds_hz must be an iterable of speeds in Hz, got "
                          f"{rotor_speeds_hz!r}") from None
     if not values:
-        raise ValueError("rotor_speeds_hz must contain at least one speed, got an empty iterable")
+        raise InputError("rotor_speeds_hz must contain at least one speed, got an empty iterable")
     speeds = []
     for value in values:
         try:
             speed = float(value)
         except (TypeError, ValueError):
-            raise ValueError(f"rotor_speeds_hz must hold numbers, got {value!r}") from None
+            raise InputError(f"rotor_speeds_hz must hold numbers, got {value!r}") from None
+        except OverflowError:  # an integer past the range of floats
+            speed = math.inf
         if not math.isfinite(speed):
-            raise ValueError(f"rotor_speeds_hz must be finite, got {value!r}")
+            raise InputError(f"rotor_speeds_hz must be finite, got {value!r}")
         speeds.append(speed)
     return speeds
 
@@ -178,7 +182,7 @@ def _check_executor(executor):
         return
     if callable(getattr(executor, "submit", None)) and callable(getattr(executor, "gather", None)):
         return
-    raise ValueError("executor must be None, a concurrent.futures.Executor or a "
+    raise InputError("executor must be None, a concurrent.futures.Executor or a "
                      f"dask.distributed.Client, got {type(executor).__name__}")
 
 
@@ -324,17 +328,24 @@ def _dask_outcomes(tasks, client):
 
 class _PartialCsv:
     """The rows of the points finished so far, rewritten atomically (symblade.results) at most
-    every PARTIAL_WRITE_INTERVAL_S; ``finish`` writes the complete frame in sweep order."""
+    every PARTIAL_WRITE_INTERVAL_S; ``finish`` writes the complete frame in sweep order.
+
+    The results come first: a write that fails (a full or read-only file system, a file put in
+    its place meanwhile) is a SymbladeWarning naming the file (once for the partial writes,
+    which are tried again); the sweep goes on solving and still returns its frame."""
 
     def __init__(self, path, columns, overwrite):
         from ..files import ResultsFileExists
 
+        if not isinstance(overwrite, bool):
+            raise InputError(f"overwrite must be True or False, got {overwrite!r}")
         self.path, self.overwrite, self.written = path, overwrite, False
         if not overwrite and os.path.lexists(path):  # before any point is solved
             raise ResultsFileExists(f"{path} exists; pass overwrite=True to replace it")
         self.chunks = [",".join(columns) + "\n"]
         self.last = -math.inf
         self.dirty = False
+        self.warned = False
 
     def add(self, frame):
         self.chunks.append(frame.to_csv(header=False, index=False, lineterminator="\n"))
@@ -344,19 +355,35 @@ class _PartialCsv:
 
     def flush(self):
         if self.dirty:
-            self._write(lambda handle: handle.write("".join(self.chunks)))
-            self.dirty = False
+            if self._write(lambda handle: handle.write("".join(self.chunks)), "partial"):
+                self.dirty = False
 
     def finish(self, frame):
-        self._write(lambda handle: frame.to_csv(handle, index=False, lineterminator="\n"))
+        self._write(lambda handle: frame.to_csv(handle, index=False, lineterminator="\n"),
+                    "final")
 
-    def _write(self, write):
+    def _write(self, write, what) -> bool:
         from ..files import atomic_output
 
-        with atomic_output(self.path, overwrite=self.overwrite or self.written) as temporary:
-            with open(temporary, "w", newline="") as handle:
-                write(handle)
+        try:
+            with atomic_output(self.path, overwrite=self.overwrite or self.written) as temporary:
+                with open(temporary, "w", newline="") as handle:
+                    write(handle)
+        except (OSError, SymbladeError) as error:
+            self.last = time.monotonic()  # the next attempt after the interval, not at once
+            reason = getattr(error, "strerror", None) or str(error)
+            if what == "final":
+                warnings.warn(f"sweep: cannot write the results to {self.path} ({reason}); the "
+                              "frame is returned, the file is left as it was", SymbladeWarning,
+                              stacklevel=4)
+            elif not self.warned:
+                warnings.warn(f"sweep: cannot write the partial results to {self.path} "
+                              f"({reason}); the sweep goes on solving (the file is tried again) "
+                              "and returns its frame", SymbladeWarning, stacklevel=5)
+                self.warned = True
+            return False
         self.written, self.last = True, time.monotonic()
+        return True
 
 
 def _point_records(columns, parameters, speed, equilibrium, outcome) -> dict:
@@ -432,7 +459,8 @@ def sweep(blades, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 18, exec
     (in the order they finish, rewritten atomically at most every PARTIAL_WRITE_INTERVAL_S and
     when interrupted), finally the returned frame itself (``DataFrame.to_csv``, no index).  An
     existing file is refused (``ResultsFileExists``, before anything is solved) unless
-    ``overwrite``.  ``progress``: a progress bar of the points (default: when standard error
+    ``overwrite`` (a bool).  A write that fails (disk full, read-only) costs no result: it is a
+    SymbladeWarning naming the file, the sweep goes on and returns its frame.  ``progress``: a progress bar of the points (default: when standard error
     is a terminal).
     """
     columns, sets = _blade_sets(blades)
@@ -442,7 +470,7 @@ def sweep(blades, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 18, exec
                 "equilibrium": equilibrium}
     for name in solve_options:
         if name not in _EXTRA_OPTIONS:
-            raise ValueError(f"unknown solve option {name!r} (symblade.solve accepts "
+            raise InputError(f"unknown solve option {name!r} (symblade.solve accepts "
                              f"{', '.join(_EXTRA_OPTIONS)} besides n_elements and n_modes)")
     defaults.update(solve_options)
     if options is not None:
