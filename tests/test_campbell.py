@@ -50,8 +50,11 @@ def test_all_crossings_sorted_and_written(tmp_path):
     path = tmp_path / "crossings.csv"
     write_crossings_csv(found, path)
     lines = path.read_text().splitlines()
-    assert lines[0] == "branch,order,rotor_speed_hz,rpm,frequency_hz" and lines[4].startswith(
-        "1. Flap,3P,0.4,24,1.2")
+    assert lines[0] == "branch,order,rotor_speed_hz,rpm,frequency_hz"
+    assert lines[4].startswith("1. Flap,3P,")
+    for line, crossing in zip(lines[1:], found):  # every digit
+        assert [float(v) for v in line.split(",")[2:]] == [
+            crossing.rotor_speed_hz, crossing.rpm, crossing.frequency_hz]
     assert "| 1. Flap | 3P | 24.000 |" in crossings_markdown(found)
 
 

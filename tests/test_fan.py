@@ -90,7 +90,9 @@ def test_csv_round_trip(fans, tmp_path):
         rows = list(csv.DictReader(handle))
     assert len(rows) == fans["II"].frequencies_hz.size
     frequencies = np.array([float(r["frequency_hz"]) for r in rows]).reshape(fans["II"].frequencies_hz.shape)
-    assert np.allclose(frequencies, fans["II"].frequencies_hz, rtol=1e-7)
+    assert np.array_equal(frequencies, fans["II"].frequencies_hz)  # every digit
+    speeds = np.array([float(r["rotor_speed_hz"]) for r in rows[::len(fans["II"].labels)]])
+    assert np.array_equal(speeds, fans["II"].rotor_speeds_hz)
 
 
 def test_fan_command_writes_plot_and_csv(tmp_path, capsys):

@@ -76,13 +76,14 @@ def campbell_crossings(fan, orders=WIND_ORDERS) -> list:
 
 
 def write_crossings_csv(crossings, path) -> None:
-    """branch, order, rotor_speed_hz, rpm, frequency_hz per crossing."""
+    """branch, order, rotor_speed_hz, rpm, frequency_hz per crossing (numbers as ``repr``
+    writes them, which reads back exactly)."""
     with open(path, "w", newline="") as handle:
         writer = csv.writer(handle)
         writer.writerow(["branch", "order", "rotor_speed_hz", "rpm", "frequency_hz"])
         for c in crossings:
-            writer.writerow([c.branch, f"{c.order}P", f"{c.rotor_speed_hz:.6g}", f"{c.rpm:.6g}",
-                             f"{c.frequency_hz:.6g}"])
+            writer.writerow([c.branch, f"{c.order}P", repr(float(c.rotor_speed_hz)),
+                             repr(float(c.rpm)), repr(float(c.frequency_hz))])
 
 
 def crossings_markdown(crossings) -> str:

@@ -92,7 +92,7 @@ class FanDiagram:
 
     def to_csv(self, path) -> None:
         """One row per (speed, branch): speed, branch, frequency, MAC to the next speed, shares,
-        the equilibrium kind."""
+        the equilibrium kind; numbers as ``repr`` writes them, which reads back exactly."""
         with open(path, "w", newline="") as handle:
             writer = csv.writer(handle)
             writer.writerow(["rotor_speed_hz", "branch", "frequency_hz", "mac_to_next", "requested",
@@ -100,9 +100,10 @@ class FanDiagram:
             for k, speed in enumerate(self.rotor_speeds_hz):
                 for j, label in enumerate(self.labels):
                     mac = self.mac[k, j] if k < len(self.mac) else ""
-                    writer.writerow([f"{speed:.6g}", label, f"{self.frequencies_hz[k, j]:.8g}",
-                                     mac if mac == "" else f"{mac:.6f}", bool(self.requested[k]),
-                                     *(f"{s:.5f}" for s in self.participation[k, j]),
+                    writer.writerow([repr(float(speed)), label,
+                                     repr(float(self.frequencies_hz[k, j])),
+                                     mac if mac == "" else repr(float(mac)), bool(self.requested[k]),
+                                     *(repr(float(s)) for s in self.participation[k, j]),
                                      self.equilibrium_kind])
 
     def plot(self, ax=None, per_rev=(1, 2, 3, 4, 5, 6), title=None):
