@@ -3,9 +3,11 @@ symblade ...`` too)."""
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
+from .errors import InputError, SymbladeError
 from .linalg.threads import THREADS
 
 
@@ -43,12 +45,14 @@ OPTION_NAMES = {"rotor_speeds_hz": "--start/--to/--steps", "rotor_speed_hz": "--
                 "main_set": "--set MAIN", "sub_set": "--set SUB"}
 
 
-def _error(command, error) -> int:
-    """One line on stderr, naming the command line's options rather than Python arguments."""
+def _error(command, error, names=None) -> int:
+    """One line on stderr, naming the command line's options rather than Python arguments
+    (``names``: a command's own options for some of them)."""
     import re
 
-    message = re.sub(r"\b(" + "|".join(OPTION_NAMES) + r")\b(?=( must|=| =|\)))",
-                     lambda m: OPTION_NAMES[m.group(1)], str(error))
+    names = {**OPTION_NAMES, **(names or {})}
+    message = re.sub(r"\b(" + "|".join(names) + r")\b(?=( must|=| =|\)|\| must))",
+                     lambda m: names[m.group(1)], str(error))
     print(f"symblade {command}: {message}", file=sys.stderr)
     return 2
 
@@ -71,7 +75,7 @@ def _modes(args) -> int:
             args.rotor_speed = read.rotor_speed_hz or 0.0
         result = solve(blade, args.rotor_speed, args.elements, args.modes, order=args.order,
                        equilibrium=args.equilibrium)
-    except ValueError as error:
+    except (ValueError, SymbladeError) as error:  # bad input, or statics not converged
         return _error("modes", error)
     # the results first: a file that cannot be written must not cost the user the answer
     print(f"{args.blade}: n = {args.rotor_speed:g} Hz, {args.elements} elements, solver "
@@ -139,7 +143,7 @@ def _fan(args) -> int:
                           mac_threshold=args.mac_threshold, threads=args.threads,
                           equilibrium=args.equilibrium)
         crossings = campbell_crossings(fan, args.orders)
-    except ValueError as error:
+    except (ValueError, SymbladeError) as error:
         return _error("fan", error)
     refined = int((~fan.requested).sum())
     print(f"{len(fan.labels)} branches over {len(fan.rotor_speeds_hz)} speeds ({refined} inserted "
@@ -197,9 +201,11 @@ def _elastodyn(args) -> int:
     from .reports import elastodyn_report
 
     try:
+        if not math.isfinite(args.rpm):
+            raise InputError(f"--rpm must be finite, got {args.rpm:g}")
         fits = elastodyn_fits(_read(args).blade, args.rpm / 60.0, args.elements, args.modes)
-    except ValueError as error:
-        return _error("elastodyn", error)
+    except (ValueError, SymbladeError) as error:
+        return _error("elastodyn", error, {"rotor_speed_hz": "--rpm/60"})
     section = elastodyn_report.mode_shapes_section(fits)
     print(f"{args.blade}: {args.rpm:g} rpm, {args.elements} elements")
     print("\n".join(elastodyn_report.quality_lines(fits)))
@@ -212,15 +218,24 @@ def _elastodyn(args) -> int:
         outputs.append((args.out, write))
     else:
         print(section, end="")
+    status = 0
     if args.tables:
-        Path(args.tables).mkdir(parents=True, exist_ok=True)
-        for name, path in elastodyn_report.shape_table_paths(fits, args.tables).items():
-            def write_table(fit=fits[name], path=path):
-                with results.atomic_output(path, args.force) as temporary:
-                    elastodyn_report.write_shape_table(fit, temporary)
+        try:
+            Path(args.tables).mkdir(parents=True, exist_ok=True)
+        except OSError as error:  # the other files are still written
+            reason = "not a directory" if isinstance(error, FileExistsError) else \
+                error.strerror or str(error)
+            print(f"symblade elastodyn: cannot make the --tables directory {args.tables}: "
+                  f"{reason}", file=sys.stderr)
+            status = 2
+        else:
+            for name, path in elastodyn_report.shape_table_paths(fits, args.tables).items():
+                def write_table(fit=fits[name], path=path):
+                    with results.atomic_output(path, args.force) as temporary:
+                        elastodyn_report.write_shape_table(fit, temporary)
 
-            outputs.append((path, write_table))
-    return _write_outputs("elastodyn", outputs)
+                outputs.append((path, write_table))
+    return max(status, _write_outputs("elastodyn", outputs))
 
 
 EQUILIBRIUM_TEXT = {"undeformed": "about the straight blade",
@@ -426,6 +441,10 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)
+    except MemoryError as error:  # e.g. --steps past what fits; the guards catch most before
+        print(f"symblade {args.command}: out of memory ({error or 'MemoryError'}); ask for "
+              "fewer elements, modes or speeds", file=sys.stderr)
+        return 2
     except BrokenPipeError:  # output piped into `head` and the like: stop quietly
         import os
 

@@ -187,3 +187,98 @@ def test_hawc2_tokens(data):
         path = Path(directory) / st_file.name
         path.write_text(_mutated(st_file.read_text(), data))
         _check_reader(lambda: (read_hawc2_st(path), 0.1))
+
+
+# --- the command line ------------------------------------------------------------------------
+
+CLI_FUZZ = settings(max_examples=30, deadline=None, derandomize=True,
+                    suppress_health_check=[HealthCheck.too_slow])
+BAD_VALUES = ["0", "-1", "nan", "inf", "-inf", "1e309", "-1e300", "1e-320", "abc", "", "2.5",
+              "1" + "0" * 40, "0x10", "1e100"]
+COUNTS = ["1", "2", "3", *BAD_VALUES]
+# Per command: option -> the values drawn (besides the small mesh every run starts from)
+CLI_OPTIONS = {
+    "modes": {"--rotor-speed": ["0", "6", "20", *BAD_VALUES], "--elements": COUNTS,
+              "--modes": [*COUNTS, "100000"], "--order": ["1", "3", "7", *BAD_VALUES],
+              "--equilibrium": ["undeformed", "deformed", "bent"], "--length": BAD_VALUES,
+              "--hub-radius": BAD_VALUES},
+    "fan": {"--start": ["0", "5", *BAD_VALUES], "--to": ["1", "20", *BAD_VALUES],
+            "--steps": ["2", "3", "1000000000000", *BAD_VALUES], "--modes": COUNTS,
+            "--elements": COUNTS, "--mac-threshold": ["0.5", *BAD_VALUES],
+            "--threads": ["1", "2", "0", "-3", "x"], "--orders": ["3", "0", "-1", "x"],
+            "--rated": BAD_VALUES, "--equilibrium": ["undeformed", "deformed", "bent"]},
+    "elastodyn": {"--rpm": ["0", "7.5", *BAD_VALUES], "--elements": ["4", "6", *BAD_VALUES],
+                  "--modes": ["6", *COUNTS], "--length": ["117", *BAD_VALUES],
+                  "--hub-radius": BAD_VALUES},
+}
+CLI_BASE = {"modes": ["--elements", "2", "--modes", "2"],
+            "fan": ["--elements", "2", "--modes", "2", "--steps", "3", "--threads", "1"],
+            "elastodyn": ["--elements", "4", "--modes", "6", "--length", "117"]}
+# A mesh of this many elements is refused at once by the undeformed solve's resource guard;
+# the deformed statics would first try to build it, so it is not drawn with them.
+HUGE = "1" + "0" * 40
+
+
+@pytest.fixture(scope="module")
+def cli_files(tmp_path_factory):
+    """Blade files for the command line: good ones, and ones no reader can take."""
+    directory = tmp_path_factory.mktemp("cli")
+    (directory / "empty.toml").write_text("")
+    (directory / "binary.bmi").write_bytes(bytes(range(256)) * 8)
+    (directory / "folder.st").mkdir()
+    (directory / "occupied").write_text("a file where a directory is asked")
+    return {"toml": str(symblade.data_path("princeton_IV.toml")),
+            "bmodes": str(symblade.data_path("blades/Test01_nonunif_blade.bmi")),
+            "elastodyn": str(symblade.data_path("blades/IEA-15-240-RWT_ElastoDyn_blade.dat")),
+            "missing": str(directory / "missing.toml"), "empty": str(directory / "empty.toml"),
+            "binary": str(directory / "binary.bmi"), "folder": str(directory / "folder.st"),
+            "occupied": str(directory / "occupied"), "directory": str(directory)}
+
+
+def _cli(argv):
+    """(exit code, stderr) of ``symblade.cli.main(argv)`` in this process; argparse's exit is a
+    code like any other."""
+    import contextlib
+    import io
+
+    from symblade.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            code = main(argv)
+        except SystemExit as exit_:
+            code = exit_.code
+    return code, err.getvalue()
+
+
+@CLI_FUZZ
+@given(data=st.data(), command=st.sampled_from(sorted(CLI_OPTIONS)),
+       blade=st.sampled_from(["good", "good", "missing", "empty", "binary", "folder", "bmodes"]))
+def test_command_line_arguments(cli_files, data, command, blade):
+    """Every run ends with exit code 0, or 2 and its error as the last line on stderr
+    ("symblade <command>: ..."; argparse's usage and error for what it parses), never with a
+    traceback."""
+    good = cli_files["elastodyn" if command == "elastodyn" else "toml"]
+    options = data.draw(st.lists(st.sampled_from(sorted(CLI_OPTIONS[command])), max_size=3,
+                                 unique=True), label="options")
+    argv = [command, good if blade == "good" else cli_files[blade], *CLI_BASE[command]]
+    for option in options:
+        value = data.draw(st.sampled_from(CLI_OPTIONS[command][option]), label=option)
+        argv += [option, value]
+    if "deformed" in argv and HUGE in argv:
+        argv[argv.index(HUGE)] = "3"
+    output = data.draw(st.sampled_from([None, "folder", "occupied", "missing-dir"]),
+                       label="output")
+    if output is not None:
+        target = {"folder": cli_files["folder"], "occupied": cli_files["occupied"],
+                  "missing-dir": cli_files["missing"] + "/out.csv"}[output]
+        argv += ["--tables" if command == "elastodyn" else "--csv", target]
+    code, err = _cli(argv)
+    assert "Traceback" not in err, (argv, err)
+    assert code in (0, 2), (argv, code, err)
+    if code == 2:
+        lines = err.splitlines()
+        assert lines and lines[-1].startswith(f"symblade {command}: "), (argv, err)

@@ -17,6 +17,8 @@ displacement along z), "1.YY" (lag, along y), "1.TT" (torsion), "1.XX" (elongati
 from __future__ import annotations
 
 import csv
+import math
+import numbers
 import sys
 import warnings
 from concurrent.futures import Future
@@ -156,18 +158,25 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
         speeds = np.asarray(rotor_speeds_hz, dtype=float)
     except (TypeError, ValueError):
         raise InputError(f"rotor_speeds_hz must be numbers [Hz], got {rotor_speeds_hz!r}") from None
+    except OverflowError:  # an integer past the range of double precision
+        speeds = np.array([math.inf, math.inf])
     if speeds.ndim != 1 or speeds.size < 2 or not np.all(np.isfinite(speeds)):
         raise InputError(f"rotor_speeds_hz must be at least two finite speeds, got {rotor_speeds_hz!r}")
     if np.any(np.diff(speeds) <= 0):
         raise InputError("rotor_speeds_hz must be strictly increasing")
-    if not 0 < mac_threshold < 1:
-        raise InputError(f"mac_threshold must lie in (0, 1), got {mac_threshold!r}")
+    if isinstance(mac_threshold, bool) or not isinstance(mac_threshold, numbers.Real) or \
+            not 0 < mac_threshold < 1:
+        raise InputError(f"mac_threshold must be a number in (0, 1), got {mac_threshold!r}")
+    if isinstance(max_halvings, bool) or not isinstance(max_halvings, numbers.Integral) or \
+            max_halvings < 0:
+        raise InputError(f"max_halvings must be a non-negative integer, got {max_halvings!r}")
     if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
         raise InputError(f"threads must be a positive integer, got {threads!r}")
-    n_solve = n_modes + SPARE_MODES
     if deformed:
-        check_deformed_arguments(blade, n_elements, n_solve)
+        n_solve = min(n_modes + SPARE_MODES, check_deformed_arguments(blade, n_elements, n_modes))
     else:
+        n_solve = min(n_modes + SPARE_MODES,
+                      guards.check_mode_count(blade, n_elements, n_modes, order))
         guards.check_resources(blade, n_elements, n_solve, order, "auto")
     guards.check_speed(float(np.max(np.abs(speeds))))
     pool = thread_budget.executor(threads) if threads > 1 else None

@@ -29,6 +29,15 @@ def n_dofs(blade: Blade, n_elements: int, order: int) -> int:
         order, blade_shear_flexible(blade))
 
 
+def check_mode_count(blade: Blade, n_elements: int, n_modes: int, order: int) -> int:
+    """The degrees of freedom of the mesh, or an InputError when n_modes exceeds them."""
+    n = n_dofs(blade, n_elements, order)
+    if n_modes > n:
+        raise InputError(f"n_modes must be between 1 and {n} (the degrees of freedom of "
+                         f"n_elements={n_elements}, order={order}), got {n_modes!r}")
+    return n
+
+
 def solver_path(n: int, n_modes: int, method: str) -> str:
     """The eigen-solver a method runs first on n DOFs (symblade.linalg.gyroscopic)."""
     if method == "auto":
@@ -41,7 +50,7 @@ def check_resources(blade: Blade, n_elements: int, n_modes: int, order: int, met
     """The estimated cost of the solve, or an InputError stating it and the memory limit
     (symblade.linalg.resources) when it exceeds it.  ``nested_coarse``: the elements of a coarse
     solve running beside it (nested iteration)."""
-    n = n_dofs(blade, n_elements, order)
+    n = check_mode_count(blade, n_elements, n_modes, order)
     path = solver_path(n, n_modes, method)
     what = f"n_elements={n_elements}, order={order}, n_modes={n_modes}, method={method!r}"
     cost = resources.estimate(n, n_modes, path)

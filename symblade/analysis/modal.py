@@ -112,7 +112,11 @@ def check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, c
         raise InputError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
     if isinstance(rotor_speed_hz, bool) or not isinstance(rotor_speed_hz, numbers.Real):
         raise InputError(f"rotor_speed_hz must be a number [Hz], got {rotor_speed_hz!r}")
-    if not math.isfinite(rotor_speed_hz):
+    try:
+        finite = math.isfinite(rotor_speed_hz)
+    except OverflowError:  # an integer past the range of double precision
+        finite = False
+    if not finite:
         raise InputError(f"rotor_speed_hz must be finite, got {rotor_speed_hz!r}")
     _count("n_elements", n_elements)
     _count("n_modes", n_modes)
@@ -195,9 +199,9 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
                                          coriolis, options, memory_limit)
 
 
-def check_deformed_arguments(blade, n_elements, n_modes) -> None:
+def check_deformed_arguments(blade, n_elements, n_modes) -> int:
     """What the modes about the deformed state need: a blade the statics carry, and no more
-    modes than free values."""
+    modes than free values; returns the count of free values."""
     from ..fem import statics as fem_statics
 
     fem_statics.check_blade(blade)
@@ -205,6 +209,7 @@ def check_deformed_arguments(blade, n_elements, n_modes) -> None:
     if n_modes > free_values:
         raise InputError(f"n_modes={n_modes!r} is more than the {free_values} free values of "
                          f"n_elements={n_elements!r} about the deformed state")
+    return free_values
 
 
 def _warn_inaccurate(n_elements, method, accurate_elements):

@@ -17,6 +17,7 @@ import numpy as np
 from ..errors import InputError
 from ..fem import statics as fem_statics
 from ..fem.blade import Blade
+from . import guards
 
 
 @dataclass(frozen=True)
@@ -89,6 +90,8 @@ def _vector(name: str, value) -> np.ndarray:
     except (TypeError, ValueError):
         raise InputError(f"static_equilibrium: {name} must be three numbers, got {value!r}") \
             from None
+    except OverflowError:  # an integer past the range of double precision
+        array = np.full(3, math.inf)
     if array.shape != (3,):
         raise InputError(f"static_equilibrium: {name} must be three numbers (x, y, z), got "
                          f"{value!r}")
@@ -113,6 +116,9 @@ def _distributed(value, model) -> np.ndarray | None:
         return out
     try:
         nodal = np.asarray(value, dtype=float)
+    except OverflowError:
+        raise InputError("static_equilibrium: distributed_load must be finite (it holds an "
+                         "integer past the range of double precision)") from None
     except (TypeError, ValueError):
         raise InputError("static_equilibrium: distributed_load must be a callable of the span "
                          f"position or an array (n_nodes, 3), got {value!r}") from None
@@ -151,10 +157,15 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
             n_elements < 1:
         raise InputError(f"static_equilibrium: n_elements must be a positive integer, got "
                          f"{n_elements!r}")
-    if isinstance(rotor_speed_hz, bool) or not isinstance(rotor_speed_hz, numbers.Real) or \
-            not math.isfinite(rotor_speed_hz):
+    try:
+        finite = not isinstance(rotor_speed_hz, bool) and \
+            isinstance(rotor_speed_hz, numbers.Real) and math.isfinite(rotor_speed_hz)
+    except OverflowError:  # an integer past the range of double precision
+        finite = False
+    if not finite:
         raise InputError(f"static_equilibrium: rotor_speed_hz must be a finite number, got "
                          f"{rotor_speed_hz!r}")
+    guards.check_speed(float(rotor_speed_hz))  # (2 pi Omega)^2 within double precision
     model = fem_statics.build_model(blade, int(n_elements))
     loads = fem_statics.StaticLoads(
         rotor_speed_squared=(2.0 * math.pi * float(rotor_speed_hz)) ** 2,

@@ -65,6 +65,9 @@ class ReferenceAxis:
         except (TypeError, ValueError):
             raise InputError(f"ReferenceAxis.points must be an (n, 3) array of numbers, got "
                              f"{self.points!r}") from None
+        except OverflowError:
+            raise InputError("ReferenceAxis.points must be finite: they hold an integer past the "
+                             "range of double precision") from None
         if points.ndim != 2 or points.shape[1] != 3 or points.shape[0] < 2:
             raise InputError(f"ReferenceAxis.points must be an (n, 3) array with n >= 2 (x, y, z "
                              f"per row), got shape {points.shape}")
@@ -88,6 +91,9 @@ class ReferenceAxis:
             except (TypeError, ValueError):
                 raise InputError(f"ReferenceAxis.twist_deg must be numbers, got "
                                  f"{self.twist_deg!r}") from None
+            except OverflowError:
+                raise InputError("ReferenceAxis.twist_deg must be finite: it holds an integer "
+                                 "past the range of double precision") from None
             if twist.size != points.shape[0]:
                 raise InputError(f"ReferenceAxis.twist_deg must have one value per point "
                                  f"({points.shape[0]}), got {twist.size}")

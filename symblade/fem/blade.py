@@ -25,7 +25,13 @@ def _finite(owner: str, name: str, value) -> float:
     """A real number: booleans, strings and None are not numbers here."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise InputError(f"{owner}.{name} must be a number, got {value!r}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:  # an integer past the range of double precision
+        digits = str(abs(int(value))) if abs(value) < 10**4000 else ""
+        shown = f"an integer of {len(digits)} digits" if digits else "an integer of over 4000 digits"
+        raise InputError(f"{owner}.{name} must be finite, got {shown}, past the range of "
+                         "double precision (1.8e308)") from None
     if not math.isfinite(number):
         raise InputError(f"{owner}.{name} must be finite, got {value!r}")
     return number
@@ -297,10 +303,15 @@ class Root:
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, numbers.Real) or \
-                    math.isnan(value) or value < 0:
+                    value != value or value < 0:
                 raise InputError(f"Root.{f.name} must be a non-negative number or math.inf "
                                  f"(clamped), got {value!r}")
-            object.__setattr__(self, f.name, float(value))
+            try:
+                number = float(value)
+            except OverflowError:  # an integer past the range of double precision
+                raise InputError(f"Root.{f.name} must be a number within double precision or "
+                                 f"math.inf (clamped), got {value!r}") from None
+            object.__setattr__(self, f.name, number)
 
     @classmethod
     def clamped(cls) -> "Root":

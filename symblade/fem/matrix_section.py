@@ -48,6 +48,9 @@ def _matrix(name: str, value) -> np.ndarray:
     except (TypeError, ValueError):
         raise InputError(f"MatrixSection.{name} must be a 6x6 array of numbers, got "
                          f"{value!r}") from None
+    except OverflowError:
+        raise InputError(f"MatrixSection.{name} must be finite: it holds an integer past the "
+                         "range of double precision") from None
     if matrix.shape != (6, 6):
         raise InputError(f"MatrixSection.{name} must be 6x6, got shape {matrix.shape}")
     bad = np.argwhere(~np.isfinite(matrix))
@@ -134,8 +137,12 @@ class MatrixSection:
                  "mass_inertia_flap", "mass_inertia_lag", "mass_product_of_inertia")
 
     def __init__(self, stiffness, mass, pitch_deg: float = 0.0):
-        if isinstance(pitch_deg, bool) or not isinstance(pitch_deg, numbers.Real) or \
-                not math.isfinite(pitch_deg):
+        try:
+            finite = not isinstance(pitch_deg, bool) and isinstance(pitch_deg, numbers.Real) \
+                and math.isfinite(pitch_deg)
+        except OverflowError:  # an integer past the range of double precision
+            finite = False
+        if not finite:
             raise InputError(f"MatrixSection.pitch_deg must be a finite number, got {pitch_deg!r}")
         set_ = object.__setattr__
         set_(self, "stiffness", _matrix("stiffness", stiffness))

@@ -89,6 +89,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import sys
 from importlib import resources
 from pathlib import Path
 
@@ -105,6 +106,8 @@ from dataclasses import fields
 from ..fem.axis import ReferenceAxis
 from ..fem.blade import RECTANGLE_FIELDS, Blade, Root, Section, SectionTable, TipMass
 
+# The largest finite double: a TOML number beyond it (an integer of 309 digits or more) is none.
+_LARGEST = sys.float_info.max
 RECTANGLE = ("chord", "thickness", "young", "shear", "density", "torsion_coefficient")
 ROOT_KINDS = {"clamped": (), "hinge": ("flap", "lag", "flap_spring", "lag_spring"),
               "springs": ("axial", "lag", "flap", "torsion", "lag_rotation", "flap_rotation")}
@@ -187,7 +190,7 @@ def _section_table(table: dict, length, path) -> SectionTable:
         if "x" not in station:
             raise BladeFileError(f"{path}: missing key {where}.x (m from the root)")
         x = station.pop("x")
-        if isinstance(x, bool) or not isinstance(x, numbers.Real) or not math.isfinite(x):
+        if isinstance(x, bool) or not isinstance(x, numbers.Real) or not abs(x) <= _LARGEST:
             raise BladeFileError(f"{path}: {where}.x must be a number [m from the root], got "
                                  f"{x!r}")
         if positions and not x > positions[-1]:
@@ -206,7 +209,7 @@ def _section_table(table: dict, length, path) -> SectionTable:
         raise BladeFileError(f"{path}: section.stations[0].x must be 0 (the root), got "
                              f"{positions[0]!r}")
     if isinstance(length, numbers.Real) and not isinstance(length, bool) and \
-            abs(positions[-1] - length) > 1e-9 * abs(length):
+            abs(length) <= _LARGEST and abs(positions[-1] - length) > 1e-9 * abs(length):
         raise BladeFileError(f"{path}: section.stations[{len(positions) - 1}].x = "
                              f"{positions[-1]!r} must be the tip, blade.length = {length!r}")
     for constant in kernels.declarations().SECTION_CONSTANTS:

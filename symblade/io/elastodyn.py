@@ -35,7 +35,7 @@ from pathlib import Path
 
 from ..errors import InputFileError
 from ..fem.blade import Blade, Section, SectionTable
-from .text import fortran_number
+from .text import fortran_number, read_text_lines
 
 COLUMNS = ("BlFract", "PitchAxis", "StrcTwst", "BMassDen", "FlpStff", "EdgStff")
 ADJUSTMENTS = ("AdjBlMs", "AdjFlSt", "AdjEdSt")
@@ -51,12 +51,8 @@ class ElastoDynFileError(InputFileError):
 
 
 def _read_lines(path: Path) -> list:
-    try:
-        return path.read_text().splitlines()
-    except OSError as error:
-        raise ElastoDynFileError(f"{path}: cannot read ({error.strerror})") from None
-    except UnicodeDecodeError:
-        raise ElastoDynFileError(f"{path}: not a text file") from None
+    # UTF-8, else Latin-1 (the degree signs and accents of older files); binary data refused
+    return read_text_lines(path, ElastoDynFileError, "blade file (ElastoDyn)")
 
 
 def _number(path, line, name, token) -> float:

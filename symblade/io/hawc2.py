@@ -94,6 +94,7 @@ def read_st_sets(path) -> dict:
     path = Path(path)
     lines = read_text_lines(path, HAWC2FileError, "HAWC2 st file")
     sets, main, number, header = {}, None, 0, None
+    defined_at = {}  # (main, sub) -> the line of its '$sub rows' line
     while number < len(lines):
         tokens = lines[number].split(";")[0].split()
         number += 1
@@ -113,6 +114,11 @@ def read_st_sets(path) -> dict:
             except (ValueError, IndexError):
                 raise HAWC2FileError(f"{path}:{number}: a sub-set line reads '$k rows', got "
                                      f"{lines[number - 1].strip()!r}") from None
+            if (main, sub) in defined_at:
+                raise HAWC2FileError(f"{path}:{number}: sub-set ${sub} of main set #{main} is "
+                                     f"defined a second time (first at line "
+                                     f"{defined_at[main, sub]}); which one is meant is unclear")
+            defined_at[main, sub] = number
             rows, layout = [], None
             for _ in range(count):
                 if number >= len(lines):

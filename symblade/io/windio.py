@@ -69,6 +69,17 @@ INERTIA_FIELDS = ("mass", "cm_x", "cm_y", "i_edge", "i_flap", "i_plr", "i_cp")
 YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?\Z")
 
 
+
+def _finite(value) -> bool:
+    """A finite YAML number: an int or a float, not a bool, not an integer past the range of
+    double precision."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
+
 class WindIOFileError(InputFileError):
     """A WindIO file symblade cannot read."""
 
@@ -173,8 +184,7 @@ class _Document:
         for i, value in enumerate(values):
             if isinstance(value, str) and YAML12_FLOAT.match(value.strip()):
                 value = float(value)  # YAML 1.2 reads 1e9 as a number, PyYAML (YAML 1.1) not
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-                    not math.isfinite(value):
+            if not _finite(value):
                 raise self.error((*keys, i), f"must be a finite number, got {value!r}")
             out[i] = value
         return out
@@ -318,8 +328,7 @@ def _hub(doc: _Document, version: str, hub_radius, precone_deg):
         hub_radius = 0.0
         if doc.has((*hub, "diameter")):
             diameter = doc.get((*hub, "diameter"))
-            if isinstance(diameter, bool) or not isinstance(diameter, (int, float)) or \
-                    not diameter >= 0:
+            if not _finite(diameter) or not diameter >= 0:
                 raise doc.error((*hub, "diameter"), f"must be a non-negative number, got "
                                                     f"{diameter!r}")
             hub_radius = diameter / 2
@@ -327,8 +336,7 @@ def _hub(doc: _Document, version: str, hub_radius, precone_deg):
         precone_deg = 0.0
         if doc.has((*hub, "cone_angle")):
             cone = doc.get((*hub, "cone_angle"))
-            if isinstance(cone, bool) or not isinstance(cone, (int, float)) or \
-                    not math.isfinite(cone):
+            if not _finite(cone):
                 raise doc.error((*hub, "cone_angle"), f"must be a number, got {cone!r}")
             cone = math.degrees(cone) if version == "1" else cone
             orientation = doc.get(("assembly", "rotor_orientation")) \

@@ -28,7 +28,7 @@ import scipy.sparse as sps
 
 from . import banded, block_krylov, lanczos, resources
 from .banded import BandMatrix
-from ..errors import NotConverged, NotPositiveDefinite, SymbladeWarning
+from ..errors import InputError, NotConverged, NotPositiveDefinite, SymbladeWarning
 from .options import SolverOptions, resolve
 
 
@@ -265,9 +265,9 @@ def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solv
     options = resolve(options)
     n = K.shape[0]
     if not 1 <= n_modes <= n:
-        raise ValueError(f"n_modes must be between 1 and {n} (degrees of freedom), got {n_modes!r}")
+        raise InputError(f"n_modes must be between 1 and {n} (degrees of freedom), got {n_modes!r}")
     if method not in ("auto", "sparse", "dense", "general"):
-        raise ValueError(f"method must be auto, sparse, dense or general, got {method!r}")
+        raise InputError(f"method must be auto, sparse, dense or general, got {method!r}")
     if method == "general":
         return solve_general(M, G, K, n_modes, options,
                              reason="the general dense eigen-solver was requested "
