@@ -265,16 +265,18 @@ def test_command_line_arguments(cli_files, data, command, blade):
     options = data.draw(st.lists(st.sampled_from(sorted(CLI_OPTIONS[command])), max_size=3,
                                  unique=True), label="options")
     argv = [command, good if blade == "good" else cli_files[blade], *CLI_BASE[command]]
-    for option in options:
+    for option in options:  # --option=value: a value may start with "-"
         value = data.draw(st.sampled_from(CLI_OPTIONS[command][option]), label=option)
-        argv += [option, value]
-    if "deformed" in argv and HUGE in argv:
-        argv[argv.index(HUGE)] = "3"
+        if value == HUGE and "--equilibrium=deformed" in argv:
+            value = "3"
+        argv.append(f"{option}={value}")
+    if data.draw(st.booleans(), label="--force"):
+        argv.append("--force")
     output = data.draw(st.sampled_from([None, "folder", "occupied", "missing-dir"]),
                        label="output")
     if output is not None:
         target = {"folder": cli_files["folder"], "occupied": cli_files["occupied"],
-                  "missing-dir": cli_files["missing"] + "/out.csv"}[output]
+                  "missing-dir": cli_files["directory"] + "/absent/out.csv"}[output]
         argv += ["--tables" if command == "elastodyn" else "--csv", target]
     code, err = _cli(argv)
     assert "Traceback" not in err, (argv, err)
