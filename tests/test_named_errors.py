@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import symblade
-from symblade import InputError
+from symblade import InputError, mbs
 from symblade.cli import main
 from symblade.io.blade_toml import BladeFileError, read_blade
 from symblade.io.elastodyn import ElastoDynFileError
@@ -51,6 +51,7 @@ def blade():
     (lambda b: symblade.static_equilibrium(b, 0.0, 4, tip_force=(BIG, 0, 0)), "tip_force"),
     (lambda b: symblade.fan_diagram(b, [0, BIG], 4, 3), "rotor_speeds_hz"),
     (lambda b: symblade.sweep(b, [BIG], 4, 3), "rotor_speeds_hz"),
+    (lambda b: mbs.solve(b, BIG, 4, 3), "rotor_speed_hz"),
 ])
 def test_integers_past_double_precision_are_refused_by_name(blade, make, field):
     with pytest.raises(InputError, match=re.escape(field) + r".* must be .*(finite|number)"):
@@ -106,6 +107,8 @@ def test_more_modes_than_degrees_of_freedom_names_the_count_asked(blade):
         symblade.fan_diagram(blade, [0.0, 1.0], 4, 1000, equilibrium="deformed")
     # as many branches as the mesh has: the spare modes shrink to fit
     assert symblade.fan_diagram(blade, [0.0, 1.0], 1, 6, order=1).frequencies_hz.shape == (2, 6)
+    with pytest.raises(InputError, match="n_bodies must be a positive integer, got 0"):
+        mbs.solve(blade, 0.0, 0, 3)
     eye = np.eye(3)
     with pytest.raises(InputError, match=r"n_modes must be between 1 and 3 .*got 4"):
         solve_gyroscopic(eye, 0 * eye, eye, 4)

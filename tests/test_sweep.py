@@ -106,7 +106,7 @@ def test_too_many_modes_for_one_mesh_fails_only_that_point(blades):
     sets = [({"n_modes": 200, "n_elements": 2}, blades["I"]), ({"n_elements": 4}, blades["I"])]
     frame = symblade.sweep(sets, [1.0], n_modes=2)
     assert list(frame["status"]) == ["failed", "ok", "ok"]
-    assert frame["error"][0].startswith("ValueError: n_modes must be between 1 and")
+    assert frame["error"][0].startswith("InputError: n_modes must be between 1 and")
     assert math.isnan(frame["n_modes"][1])  # a parameter missing from a set is NaN
 
 

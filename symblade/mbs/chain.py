@@ -107,7 +107,7 @@ def _pitched(point, pitch_rad):
 
 def build_chain(blade: Blade, n_bodies: int, sequence: str = SEQUENCE) -> Chain:
     if not isinstance(n_bodies, (int, np.integer)) or n_bodies < 1:
-        raise ValueError(f"n_bodies must be a positive integer, got {n_bodies!r}")
+        raise InputError(f"n_bodies must be a positive integer, got {n_bodies!r}")
     if not blade.uniform or blade.tip_mass is not None or blade.precone_deg != 0.0 or \
             blade.root.free or blade.axis is not None:
         raise InputError("the multibody chain takes straight uniform blades without tip mass or "
@@ -119,7 +119,7 @@ def build_chain(blade: Blade, n_bodies: int, sequence: str = SEQUENCE) -> Chain:
                          "springs are EA, EI and GJ); matrix sections and transverse shear are "
                          "FEM-only")
     if sorted(sequence) != sorted("sxyz"):
-        raise ValueError(f"sequence must order the letters s, x, y, z, got {sequence!r}")
+        raise InputError(f"sequence must order the letters s, x, y, z, got {sequence!r}")
     s = blade.section
     theta = math.radians(s.pitch_deg)
     c, si = math.cos(theta), math.sin(theta)
@@ -286,7 +286,7 @@ def equilibrium(chain: Chain, omega: float, hub_radius: float = 0.0,
     (elongated, and with offsets bent and twisted), about which the chain is linearised.
     """
     if reference not in REFERENCES:
-        raise ValueError(f"reference must be one of {REFERENCES}, got {reference!r}")
+        raise InputError(f"reference must be one of {REFERENCES}, got {reference!r}")
     n_dofs = 4 * chain.n_bodies
     start = linearise(chain, np.zeros(n_dofs), omega, hub_radius)
     nominal = -start.gradient if reference == "nominal-forces" else np.zeros(n_dofs)
@@ -318,9 +318,13 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_bodies: int = 64, n_modes
     reference) or "deformed" (Newton's deformed equilibrium); see ``equilibrium``.
     """
     if not isinstance(blade, Blade):
-        raise ValueError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
-    if not math.isfinite(float(rotor_speed_hz)):
-        raise ValueError(f"rotor_speed_hz must be finite, got {rotor_speed_hz!r}")
+        raise InputError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
+    try:
+        finite = math.isfinite(float(rotor_speed_hz))
+    except (TypeError, ValueError, OverflowError):  # not a number, or past double precision
+        finite = False
+    if not finite:
+        raise InputError(f"rotor_speed_hz must be a finite number, got {rotor_speed_hz!r}")
     chain = build_chain(blade, n_bodies)
     omega = 2.0 * math.pi * float(rotor_speed_hz)
     state = equilibrium(chain, omega, blade.hub_radius, reference)
