@@ -29,7 +29,7 @@ READER_FUZZ = settings(max_examples=25, deadline=5000, derandomize=True,
 NUMBERS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from([0.0, -0.0, -1.0, 1e-300, 1e300, -1e300, 5e-324, 1.7e308, math.inf, -math.inf,
-                     math.nan, 1e-12, 1e12]),
+                     math.nan, 1e-12, 1e12, 10**400, -10**400]),  # integers past doubles
     st.integers(min_value=-10**30, max_value=10**30))
 ANYTHING = st.one_of(NUMBERS, st.booleans(), st.none(), st.text(max_size=5),
                      st.tuples(NUMBERS, NUMBERS), st.lists(NUMBERS, max_size=7))

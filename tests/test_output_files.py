@@ -155,3 +155,33 @@ def test_the_fan_csv_keeps_every_digit(tmp_path):
     shares = [[float(r[f"share_{c}"]) for c in ("flap", "lag", "torsion", "elongation")]
               for r in rows]
     assert np.array_equal(np.reshape(shares, (4, 2, 4)), participation)
+
+
+def test_the_temporary_file_of_a_writer_killed_by_sigkill_goes_with_the_next_write(tmp_path, fem):
+    import signal
+    import subprocess
+    import sys
+
+    target = tmp_path / "modes.csv"
+    writer = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time\n"
+         "from symblade.files import atomic_output\n"
+         "with atomic_output(sys.argv[1]) as temporary:\n"
+         "    temporary.write_text('half a file')\n"
+         "    print(temporary, flush=True)\n"
+         "    time.sleep(600)\n", str(target)],
+        stdout=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": os.pathsep.join(
+            [os.path.dirname(os.path.dirname(symblade.__file__)), os.environ.get("PYTHONPATH", "")])})
+    try:
+        temporary = writer.stdout.readline().strip()
+        assert os.path.basename(temporary).startswith(".modes.csv.")
+        results.write_modes_csv(fem, tmp_path / "other.csv")  # another target: not touched
+        assert remove_stale_temporaries(target) == []  # its writer lives and holds the lock
+        writer.send_signal(signal.SIGKILL)
+        writer.wait(30)
+    finally:
+        writer.kill()
+        writer.stdout.close()
+    assert os.path.exists(temporary)  # what SIGKILL leaves behind
+    results.write_modes_csv(fem, target)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["modes.csv", "other.csv"]

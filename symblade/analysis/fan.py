@@ -104,7 +104,8 @@ class FanDiagram:
                     mac = self.mac[k, j] if k < len(self.mac) else ""
                     writer.writerow([repr(float(speed)), label,
                                      repr(float(self.frequencies_hz[k, j])),
-                                     mac if mac == "" else repr(float(mac)), bool(self.requested[k]),
+                                     mac if mac == "" else repr(float(mac)),
+                                     bool(self.requested[k]),
                                      *(repr(float(s)) for s in self.participation[k, j]),
                                      self.equilibrium_kind])
 

@@ -29,7 +29,8 @@ def _finite(owner: str, name: str, value) -> float:
         number = float(value)
     except OverflowError:  # an integer past the range of double precision
         digits = str(abs(int(value))) if abs(value) < 10**4000 else ""
-        shown = f"an integer of {len(digits)} digits" if digits else "an integer of over 4000 digits"
+        shown = (f"an integer of {len(digits)} digits" if digits else
+                 "an integer of over 4000 digits")
         raise InputError(f"{owner}.{name} must be finite, got {shown}, past the range of "
                          "double precision (1.8e308)") from None
     if not math.isfinite(number):
