@@ -64,6 +64,15 @@ def _target(path: Path) -> tuple[Path, str]:
                           "through a character device or FIFO) and does not replace it")
 
 
+def writes_through(path) -> bool:
+    """Whether ``atomic_output(path, overwrite=True)`` writes into ``path`` as it is (a character
+    device or a FIFO, also behind a link) rather than replacing a file."""
+    try:
+        return _target(Path(path))[1] == "through"
+    except (OSError, SymbladeError):
+        return False
+
+
 def _temporary_pattern(path: Path):
     return re.compile(re.escape(f".{path.name}.") + r"[0-9a-f]{8}\.tmp" + re.escape(path.suffix)
                       + r"\Z")

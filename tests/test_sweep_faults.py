@@ -213,9 +213,24 @@ def test_an_output_that_cannot_be_written_costs_no_result(tmp_path, serial, monk
                                output=output, overwrite=True)
     pd.testing.assert_frame_equal(frame, serial, check_exact=True)  # every point solved
     messages = [str(w.message) for w in record if issubclass(w.category, symblade.SymbladeWarning)]
-    assert messages == [  # the partial writes warn once, the final write once
-        f"sweep: cannot write the partial results to {output} ({reason}); the sweep goes on "
-        "solving (the file is tried again) and returns its frame",
+    partial = [f"sweep: cannot write the partial results to {output} ({reason}); the sweep goes "
+               "on solving (the file is tried again) and returns its frame"]
+    assert messages == (partial if where == "missing directory" else []) + [
         f"sweep: cannot write the results to {output} ({reason}); the frame is returned, the "
-        "file is left as it was"]
+        "file is left as it was"]  # the partial writes warn once (a device gets none), the last
     assert os.path.exists("/dev/full") and not os.path.isfile("/dev/full")
+
+
+def test_a_fifo_output_receives_the_frame_once(tmp_path, serial):
+    import threading
+
+    fifo = tmp_path / "sweep.csv"
+    os.mkfifo(fifo)
+    received = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_text()), daemon=True)
+    reader.start()
+    frame = symblade.sweep(blade_sets(), SPEEDS, n_elements=N_ELEMENTS, n_modes=N_MODES,
+                           output=fifo, overwrite=True)
+    reader.join(30)
+    assert received == [frame.to_csv(index=False, lineterminator="\n")]
+    assert [p.name for p in tmp_path.iterdir()] == ["sweep.csv"] and not fifo.is_file()

@@ -335,7 +335,7 @@ class _PartialCsv:
     which are tried again); the sweep goes on solving and still returns its frame."""
 
     def __init__(self, path, columns, overwrite):
-        from ..files import ResultsFileExists
+        from ..files import ResultsFileExists, writes_through
 
         if not isinstance(overwrite, bool):
             raise InputError(f"overwrite must be True or False, got {overwrite!r}")
@@ -346,11 +346,13 @@ class _PartialCsv:
         self.last = -math.inf
         self.dirty = False
         self.warned = False
+        # a pipe or a device (/dev/stdout) receives the frame once, not each rewrite
+        self.stream = overwrite and writes_through(path)
 
     def add(self, frame):
         self.chunks.append(frame.to_csv(header=False, index=False, lineterminator="\n"))
         self.dirty = True
-        if time.monotonic() - self.last >= PARTIAL_WRITE_INTERVAL_S:
+        if not self.stream and time.monotonic() - self.last >= PARTIAL_WRITE_INTERVAL_S:
             self.flush()
 
     def flush(self):
@@ -460,7 +462,9 @@ def sweep(blades, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 18, exec
     when interrupted), finally the returned frame itself (``DataFrame.to_csv``, no index).  An
     existing file is refused (``ResultsFileExists``, before anything is solved) unless
     ``overwrite`` (a bool).  A write that fails (disk full, read-only) costs no result: it is a
-    SymbladeWarning naming the file, the sweep goes on and returns its frame.  ``progress``: a progress bar of the points (default: when standard error
+    SymbladeWarning naming the file, the sweep goes on and returns its frame.  A FIFO or a
+    character device (``/dev/stdout``) as ``output`` receives the frame once, at the end (or
+    the rows finished so far when interrupted).  ``progress``: a progress bar of the points (default: when standard error
     is a terminal).
     """
     columns, sets = _blade_sets(blades)
