@@ -181,3 +181,14 @@ def test_the_elastodyn_reader_reads_latin_1_and_names_binary_files(tmp_path):
     with pytest.raises(ElastoDynFileError, match=r"binary.dat: not a text file \(it holds binary "
                                                  r"data\); expected a blade file \(ElastoDyn\)"):
         symblade.read_elastodyn(binary, length=117.0)
+
+
+@pytest.mark.parametrize("name", ["princeton_IV.toml", "blades/IEA-15-240-RWT.yaml",
+                                  "blades/DTU_10MW_RWT_Blade_st.dat"])
+def test_a_byte_order_mark_is_no_part_of_an_input_file(tmp_path, name):
+    from symblade.io.formats import read_blade_file
+
+    source = symblade.data_path(name)
+    marked = tmp_path / source.name
+    marked.write_bytes(b"\xef\xbb\xbf" + source.read_bytes())
+    assert read_blade_file(str(marked)).blade == read_blade_file(str(source)).blade

@@ -7,8 +7,9 @@ from pathlib import Path
 
 
 def read_text(path: Path, error_type, kind: str) -> str:
-    """The file's text (UTF-8, else Latin-1 for the legacy characters of old input files); a
-    file holding NUL bytes or that cannot be read raises error_type naming it."""
+    """The file's text (UTF-8, a leading byte-order mark dropped as editors on Windows write
+    it, else Latin-1 for the legacy characters of old input files); a file holding NUL bytes or
+    that cannot be read raises error_type naming it."""
     try:
         data = Path(path).read_bytes()
     except OSError as error:
@@ -16,7 +17,7 @@ def read_text(path: Path, error_type, kind: str) -> str:
     if b"\0" in data:
         raise error_type(f"{path}: not a text file (it holds binary data); expected a {kind}")
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
         position = error.start
     text = data.decode("latin-1")
