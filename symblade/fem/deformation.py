@@ -24,15 +24,15 @@ outwards: the operations of a statics hand calculation, accurate to rounding in 
 """
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from ..kernel_cache import njit
 from ..linalg import threads
 
 NODE = 6
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def transport(length):
     """Rigid transport of (u, v, dv, w, dw, phi) over ``length``: v_b = v_a + length dv_a, ..."""
     p = np.eye(NODE)
@@ -41,7 +41,7 @@ def transport(length):
     return p
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def factor(clamped, centrifugal, tip, lengths):
     """Cholesky factors (lower) of H_xx and W = H_xx^-1 H_xq of every element, tip first.
 
@@ -86,7 +86,7 @@ def factor(clamped, centrifugal, tip, lengths):
     return cholesky, coupling, condensed, -1
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _cholesky_solve(lower, b):
     """b <- (L L^T)^-1 b in place."""
     m = lower.shape[0]
@@ -102,7 +102,7 @@ def _cholesky_solve(lower, b):
         b[i] = total / lower[i, i]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def solve(cholesky, coupling, lengths, root_index, root_cholesky, load, out):
     """out = K^-1 load in global DOFs: the free root values (root_index: which of the root
     node's six, root_cholesky: lower factor of their condensed stiffness), then per element its
@@ -157,7 +157,7 @@ def solve(cholesky, coupling, lengths, root_index, root_cholesky, load, out):
         out[r + k * m:r + k * m + bubbles] = x[NODE:]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _cholesky_solve_columns(lower, b):
     """b <- (L L^T)^-1 b in place for a block of columns b (m, k)."""
     m, k_columns = b.shape
@@ -188,7 +188,7 @@ def solve_columns(cholesky, coupling, lengths, root_index, root_cholesky, load, 
                   root_index, root_cholesky, load, out)
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _solve_column_range(cholesky, coupling, lengths, root_index, root_cholesky, load, out,
                         first, stop):
     """solve_columns for the columns first..stop-1."""

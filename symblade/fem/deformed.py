@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ..kernel_cache import njit
 from . import kernels
 from . import statics as fem_statics
 from .axis import pitch_rotations

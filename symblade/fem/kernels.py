@@ -4,7 +4,8 @@ The kernels live in the ``generated`` directory beside the package (a source tre
 install) or inside it (an installed wheel); they are loaded from the files as
 ``symblade.generated.<module>``, and each is checked against its birth certificate first: a
 module whose text was edited after generation is refused (symblade.errors.TheoryError), never
-half used.  Loading is lazy so that ``symblade generate`` runs while ``generated/`` is stale or
+half used.  Their compiled code is cached outside the package (symblade.kernel_cache).  Loading
+is lazy so that ``symblade generate`` runs while ``generated/`` is stale or
 missing.  ``check_theory`` warns when the theory on disk is not the one the kernels were
 generated from.
 """
@@ -20,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import fingerprint
+from .. import fingerprint, kernel_cache
 from ..errors import InputError, SymbladeWarning, TheoryError
 from ..fingerprint import body_matches, recorded_hashes, split_module, theory_source_hash
 
@@ -68,7 +69,8 @@ def _load(name: str):
     if not name:
         return sys.modules[package]
     path = directory / f"{name}.py"
-    _verified_source(path)
+    if "numba" in _verified_source(path):
+        kernel_cache.install()  # before the module's @njit(cache=True) decorators run
     full_name = f"{package}.{name}"
     if full_name not in sys.modules:
         spec = importlib.util.spec_from_file_location(full_name, path)

@@ -13,9 +13,9 @@ error, which falls as its element length cubed (docs/performance-notes.md).
 """
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from ..kernel_cache import njit
 from . import kernels
 from .assembly import NODE_DOFS, SHEAR_DOFS, dofs_per_element_block, element_dof_map
 
@@ -86,7 +86,7 @@ def prolongate(vectors: np.ndarray, coarse_positions: np.ndarray, order: int,
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _shear_strains(polynomials, element_values, h, fine_h, dof_map, out):
     """The fine elements' shear strains (the last SHEAR_DOFS of each: gamma_y, gamma_z at the
     element's two ends) from the coarse fields just inside each end."""
@@ -102,7 +102,7 @@ def _shear_strains(polynomials, element_values, h, fine_h, dof_map, out):
                     out[row, c] = values[strain, c]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _coarse_fields(polynomials, element_values, h, x, out):
     """out (fields, k) = the coarse mesh's fields (rows of ``polynomials``) at span position x
     (from the root)."""
@@ -123,7 +123,7 @@ def _coarse_fields(polynomials, element_values, h, x, out):
                     out[f, c] += shape * element_values[element, j, c]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _carry(polynomials, element_values, h, fine_h, interior, fine_shapes, fitted, dof_map, out):
     """The loop of prolongate over the fine elements, root to tip (see there)."""
     node = NODE_DOFS

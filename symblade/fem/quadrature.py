@@ -11,8 +11,8 @@ gives the closed-form kernels' matrices to round-off (tested).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ..kernel_cache import njit
 from . import kernels, sections
 
 POINTS, WEIGHTS = np.polynomial.legendre.leggauss(6)

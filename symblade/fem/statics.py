@@ -21,8 +21,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg
-from numba import njit
 
+from ..kernel_cache import njit
 from . import kernels, quadrature, sections
 from .axis import section_frames
 from .blade import Blade, Section

@@ -9,15 +9,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 import scipy.sparse as sps
 
+from ..kernel_cache import njit
 from . import threads
 
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def cholesky_upper(upper):
     """U with A = U^T U, in the same band layout; (U, i) with i = -1 on success, else the row
     whose pivot is not positive (A is then not positive definite)."""
@@ -40,7 +40,7 @@ def cholesky_upper(upper):
     return factor, -1
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def quadratic_inertia(stiffness, mass, gyroscopic, omega):
     """(negative pivots, smallest |pivot| / largest |diagonal|) of L D L^H = Q for the Hermitian
     Q = K - omega^2 M + i omega G, from the upper bands of K, M (symmetric) and G (skew), without
@@ -76,7 +76,7 @@ def quadratic_inertia(stiffness, mass, gyroscopic, omega):
     return negative, smallest / largest
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def solve_upper(factor, y, out):
     """out = U^-1 y (back substitution)."""
     n, width = factor.shape
@@ -87,7 +87,7 @@ def solve_upper(factor, y, out):
         out[i] = total / factor[i, 0]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def solve_upper_transposed(factor, y, out):
     """out = U^-T y (forward substitution, column-oriented so that rows stay contiguous)."""
     n, width = factor.shape
@@ -99,7 +99,7 @@ def solve_upper_transposed(factor, y, out):
             out[i + d] -= factor[i, d] * value
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def solve_factored(factor, work, y, out):
     """out = A^-1 y from the factor U of A = U^T U (``work``: n scratch values)."""
     solve_upper_transposed(factor, y, work)
@@ -110,7 +110,7 @@ def solve_factored(factor, work, y, out):
 # the block kernels below take a range of output rows, written as gathers (each row sums its own
 # band) so that two threads can share the rows without adding into the same one.
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _upper_product_rows(factor, x, out, first, stop):
     n, width = factor.shape
     k = x.shape[1]
@@ -123,7 +123,7 @@ def _upper_product_rows(factor, x, out, first, stop):
                 out[i, j] += value * x[i + d, j]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _upper_transposed_product_rows(factor, x, out, first, stop):
     width = factor.shape[1]
     k = x.shape[1]
@@ -136,7 +136,7 @@ def _upper_transposed_product_rows(factor, x, out, first, stop):
                 out[i, j] += value * x[i - d, j]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _add_band_product_rows(upper, sign, x, out, first, stop):
     n, width = upper.shape
     k = x.shape[1]
@@ -170,7 +170,7 @@ def add_band_product_columns(upper, sign, x, out):
     threads.split(_add_band_product_rows, x.shape[0], x.size, upper, sign, x, out)
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def scatter_elements(element, dof_map, sign, out):
     """Add the upper part of element matrices (n_elements, n, n) into the band ``out``; global
     indices ``dof_map`` (n_elements, n), -1 for a clamped DOF; sign as in
@@ -187,7 +187,7 @@ def scatter_elements(element, dof_map, sign, out):
                     out[row, column - row] += element[e, a, b]
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def block_energies(upper, components, n_components, vectors):
     """(n_modes, n_components): Re q^H A q restricted to the diagonal blocks of each component,
     for complex mode columns ``vectors`` (n, n_modes) and a symmetric band matrix A."""

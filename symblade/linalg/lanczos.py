@@ -26,10 +26,10 @@ from __future__ import annotations
 
 from functools import partial
 
-import numba
 import numpy as np
 import scipy.linalg as sla
 
+from ..kernel_cache import njit
 from .banded import solve_factored
 from ..errors import NotConverged
 from .options import SolverOptions, resolve
@@ -40,7 +40,7 @@ def band_solver(band_factor):
     return partial(solve_factored, band_factor, np.empty(band_factor.shape[0]))
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _apply(mass_factor, gyroscopic, a, z, w_p, w_z):
     """(w_p, w_z) = (-(G a + Um^T z), Um a) in one pass over the bands' rows (G skew, from its
     strict upper band)."""
@@ -63,13 +63,13 @@ def _apply(mass_factor, gyroscopic, a, z, w_p, w_z):
         w_p[i] -= gyroscopic_part
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _b_inner(basis_a, basis_z, w_p, w_z, j):
     """<q_k, w> for the rows k < j."""
     return basis_a[:j] @ w_p + basis_z[:j] @ w_z
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _orthogonalise(basis, locked, w_p, w_z, j):
     """One classical Gram-Schmidt pass of (w_p, w_z) against the rows k <= j of the basis and the
     locked vectors; returns the squared norm of the removed part."""
@@ -87,7 +87,7 @@ def _orthogonalise(basis, locked, w_p, w_z, j):
     return part
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _expand(gyroscopic, mass_factor, locked, basis, beta, w_p, w_z, j):
     """w = C q_j + beta_{j-1} q_{j-1}, then its first orthogonalisation pass (returns its part)."""
     basis_p, basis_z, basis_a = basis
@@ -98,7 +98,7 @@ def _expand(gyroscopic, mass_factor, locked, basis, beta, w_p, w_z, j):
     return _orthogonalise(basis, locked, w_p, w_z, j)
 
 
-@numba.njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _after_solve(locked, basis, beta, w_p, w_z, w_a, j, part, removed, passes):
     """After the solve w_a = K^-1 w_p of an orthogonalisation pass: if the pass cancelled little
     of w (or was the third), store q_{j+1} and beta_j and return (-1, 0, removed) -- or

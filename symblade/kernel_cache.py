@@ -1,0 +1,229 @@
+"""Where the compiled kernels are kept: a per-user cache directory, never the package directory.
+
+Every ``@njit(cache=True)`` function of symblade (the generated kernels and the hand-written
+ones) is cached by Numba in
+
+    $SYMBLADE_CACHE_DIR, else $XDG_CACHE_HOME/symblade, else ~/.cache/symblade
+
+under a sub-directory named for the theory hash of the generated kernels, the Numba version and
+the Python version, so that an upgrade never reads another build's machine code and an old
+build's directory can be deleted as a whole.  Files in the package directory are left alone:
+a read-only installation works, and no sequence of installs (plain, then editable) leaves
+cache folders behind in site-packages.  Where the cache directory cannot be written, a private
+temporary directory is used instead (SymbladeWarning).
+
+Only symblade's own functions are steered (a cache locator that answers for files inside the
+package and its generated kernels); Numba's settings for other code are not changed.  A cache
+entry that cannot be read back (a truncated or garbled file) is discarded with a
+SymbladeWarning and the kernel compiled again.  While a kernel really compiles (not when it is
+loaded from the cache), one line "compiling kernels (once) ..." is written to standard error.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import threading
+import warnings
+from functools import lru_cache
+from pathlib import Path
+
+ENVIRONMENT_VARIABLE = "SYMBLADE_CACHE_DIR"
+COMPILING_NOTE = "symblade: compiling kernels (once) ..."
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def cache_root() -> Path:
+    """The user's cache directory for symblade ($SYMBLADE_CACHE_DIR, $XDG_CACHE_HOME/symblade or
+    ~/.cache/symblade)."""
+    configured = os.environ.get(ENVIRONMENT_VARIABLE)
+    if configured:
+        return Path(configured).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "symblade"
+
+
+def _theory_hash() -> str:
+    from .fingerprint import generated_directory, recorded_hashes, split_module
+
+    try:
+        parts = split_module((generated_directory() / "__init__.py").read_text())
+    except OSError:
+        parts = None
+    return (recorded_hashes(parts[0]).get("THEORY_SOURCE_HASH") if parts else None) or "none"
+
+
+def build_key() -> str:
+    """The name of this build's sub-directory: theory hash, Numba and Python versions."""
+    import numba
+
+    return (f"theory-{_theory_hash()}-numba-{numba.__version__}"
+            f"-py{sys.version_info[0]}{sys.version_info[1]}")
+
+
+def _writable(directory: Path) -> bool:
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=directory).close()
+    except OSError:
+        return False
+    return True
+
+
+_DIRECTORY: list = []  # the directory chosen in this process (chosen once, on first use)
+_CHOOSING = threading.Lock()
+
+
+def cache_directory() -> Path:
+    """This build's cache directory (created): cache_root() / build_key(), or a private temporary
+    directory (with a SymbladeWarning) where that cannot be written."""
+    with _CHOOSING:
+        if not _DIRECTORY:
+            preferred = cache_root() / build_key()
+            if _writable(preferred):
+                _DIRECTORY.append(preferred)
+            else:
+                from .errors import SymbladeWarning
+
+                fallback = Path(tempfile.mkdtemp(prefix="symblade-kernels-"))
+                warnings.warn(f"the kernel cache directory {preferred} cannot be written: "
+                              f"compiled kernels are kept in {fallback} for this run only (set "
+                              f"{ENVIRONMENT_VARIABLE} to a writable directory)",
+                              SymbladeWarning, stacklevel=2)
+                _DIRECTORY.append(fallback)
+        return _DIRECTORY[0]
+
+
+@lru_cache(maxsize=None)
+def _source_roots() -> tuple:
+    from .fingerprint import generated_directory
+
+    return _PACKAGE, generated_directory().resolve()
+
+
+@lru_cache(maxsize=None)
+def is_symblade_source(py_file: str) -> bool:
+    """The file is part of this copy of symblade (the package or its generated kernels)."""
+    try:
+        path = Path(py_file).resolve()
+    except (OSError, ValueError):
+        return False
+    return any(path.is_relative_to(root) for root in _source_roots())
+
+
+def _locator_class():
+    from numba.core import caching
+
+    class KernelCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
+        """Numba cache locator for symblade's files: cache_directory(), one sub-directory per
+        source directory (as Numba's own locators name them)."""
+
+        def __init__(self, py_func, py_file):
+            self._py_file = py_file
+            self._lineno = py_func.__code__.co_firstlineno
+            self._cache_path = os.path.join(cache_directory(),
+                                            self.get_suitable_cache_subpath(py_file))
+
+        def get_cache_path(self):
+            return self._cache_path
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if not is_symblade_source(py_file):
+                return None
+            return super().from_function(py_func, py_file)
+
+    return KernelCacheLocator
+
+
+def _guarded_load(original):
+    """Cache.load_overload that, for symblade's functions, treats an entry it cannot read back as
+    missing: warn, delete the function's index and data files, compile again."""
+
+    def load_overload(self, sig, target_context):
+        if not isinstance(getattr(self._impl, "locator", None), _LOCATOR):
+            return original(self, sig, target_context)
+        try:
+            return original(self, sig, target_context)
+        except Exception as error:  # any failure to unpickle or rebuild: the entry is broken
+            from .errors import SymbladeWarning
+
+            removed = _discard_entries(self)
+            warnings.warn(f"a compiled-kernel cache entry of {self._py_func.__qualname__} could "
+                          f"not be read ({type(error).__name__}: {error}); discarded "
+                          f"{removed} file(s) in {self._cache_path} and compiling again",
+                          SymbladeWarning, stacklevel=2)
+            return None
+
+    return load_overload
+
+
+def _discard_entries(cache) -> int:
+    """Delete the index and data files of one cached function; the number deleted."""
+    base = cache._impl.filename_base
+    removed = 0
+    for path in Path(cache._cache_path).glob(f"{base}.*"):
+        if path.suffix in (".nbi", ".nbc"):
+            try:
+                path.unlink()
+                removed += 1
+            except OSError:
+                pass
+    return removed
+
+
+class _CompilationNote:
+    """Numba compile-event listener: the note on standard error, once per process, when one of
+    symblade's functions really compiles."""
+
+    def __init__(self):
+        self.shown = False
+
+    def on_start(self, event):
+        if self.shown:
+            return
+        dispatcher = event.data.get("dispatcher") if isinstance(event.data, dict) else None
+        code = getattr(getattr(dispatcher, "py_func", None), "__code__", None)
+        if code is not None and is_symblade_source(code.co_filename):
+            self.shown = True
+            print(COMPILING_NOTE, file=sys.stderr, flush=True)
+
+    def on_end(self, event):
+        pass
+
+
+_LOCATOR = None
+NOTE = _CompilationNote()
+
+
+def install() -> None:
+    """Put the locator first in Numba's list, guard cache loads, listen for compilations (once;
+    before any of symblade's kernels is defined)."""
+    global _LOCATOR
+    if _LOCATOR is not None:
+        return
+    from numba.core import caching, event
+
+    _LOCATOR = _locator_class()
+    implementation = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+    implementation._locator_classes.insert(0, _LOCATOR)
+    caching.Cache.load_overload = _guarded_load(caching.Cache.load_overload)
+
+    class Listener(event.Listener):
+        def on_start(self, ev):
+            NOTE.on_start(ev)
+
+        def on_end(self, ev):
+            NOTE.on_end(ev)
+
+    event.register("numba:compile", Listener())
+
+
+def njit(*args, **kwargs):
+    """numba.njit with symblade's cache in place (install() first): the decorator of every
+    compiled function in the package."""
+    install()
+    import numba
+
+    return numba.njit(*args, **kwargs)
