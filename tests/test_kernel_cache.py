@@ -1,0 +1,121 @@
+"""The compiled-kernel cache: outside the package, per theory/Numba/Python build, configurable,
+a fallback where it cannot be written, and a broken entry discarded and compiled again."""
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import symblade
+from symblade import kernel_cache
+from symblade.errors import SymbladeWarning
+from symblade.fem import deformation
+
+PACKAGE = Path(symblade.__file__).resolve().parent
+
+
+@pytest.fixture
+def private_cache(tmp_path, monkeypatch):
+    """This process's kernel cache directory moved to tmp_path for the test."""
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    return tmp_path
+
+
+def test_cache_root_follows_the_environment(monkeypatch, tmp_path):
+    monkeypatch.setenv("SYMBLADE_CACHE_DIR", str(tmp_path / "mine"))
+    assert kernel_cache.cache_root() == tmp_path / "mine"
+    monkeypatch.delenv("SYMBLADE_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert kernel_cache.cache_root() == tmp_path / "xdg" / "symblade"
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert kernel_cache.cache_root() == tmp_path / "home" / ".cache" / "symblade"
+
+
+def test_build_key_names_theory_numba_and_python():
+    import numba
+
+    from symblade.fem.kernels import generated_directory
+
+    key = kernel_cache.build_key()
+    theory = (generated_directory() / "__init__.py").read_text().split('THEORY_SOURCE_HASH = "')[1][:16]
+    assert key == f"theory-{theory}-numba-{numba.__version__}-py{os.sys.version_info[0]}" \
+                  f"{os.sys.version_info[1]}"
+
+
+def test_compiled_functions_are_cached_outside_the_package():
+    cache = deformation.transport._cache
+    path = Path(cache.cache_path).resolve()
+    assert not path.is_relative_to(PACKAGE)
+    assert path.is_relative_to(kernel_cache.cache_directory().resolve())
+    assert kernel_cache.cache_directory().name == kernel_cache.build_key()
+
+
+def test_other_code_keeps_numbas_own_cache(tmp_path):
+    import importlib.util
+
+    source = tmp_path / "user_module.py"
+    source.write_text("from numba import njit\n\n@njit(cache=True)\ndef twice(x):\n"
+                      "    return 2 * x\n")
+    spec = importlib.util.spec_from_file_location("user_module", source)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert Path(module.twice._cache.cache_path) == tmp_path / "__pycache__"
+
+
+def test_an_unwritable_cache_directory_falls_back_with_a_warning(monkeypatch, tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a directory")
+    monkeypatch.setenv("SYMBLADE_CACHE_DIR", str(blocker / "cache"))
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [])
+    with pytest.warns(SymbladeWarning, match="cannot be written"):
+        directory = kernel_cache.cache_directory()
+    assert directory.is_dir() and os.access(directory, os.W_OK)
+    assert not directory.resolve().is_relative_to(PACKAGE)
+    # a kernel compiles and runs with its cache there
+    fresh = kernel_cache.njit(cache=True)(deformation.transport.py_func)
+    assert np.array_equal(fresh(2.0), deformation.transport.py_func(2.0))
+    assert Path(fresh._cache.cache_path).is_relative_to(directory)
+
+
+def _compiled_once(private_cache):
+    """A fresh dispatcher of a small kernel, compiled and saved in the private cache."""
+    kernel = kernel_cache.njit(cache=True)(deformation.transport.py_func)
+    kernel(1.5)
+    files = sorted(Path(kernel._cache.cache_path).glob("deformation.transport-*"))
+    assert {f.suffix for f in files} == {".nbi", ".nbc"}
+    return files
+
+
+@pytest.mark.parametrize("broken", ["truncated data", "garbage index"])
+def test_a_broken_cache_entry_is_discarded_and_compiled_again(private_cache, broken):
+    files = _compiled_once(private_cache)
+    if broken == "truncated data":
+        data = next(f for f in files if f.suffix == ".nbc")
+        data.write_bytes(data.read_bytes()[:100])
+    else:
+        index = next(f for f in files if f.suffix == ".nbi")
+        index.write_bytes(b"\x80\x04 not a pickle at all")
+    reloaded = kernel_cache.njit(cache=True)(deformation.transport.py_func)
+    with pytest.warns(SymbladeWarning, match="could not be read.*compiling again"):
+        result = reloaded(1.5)
+    assert np.array_equal(result, deformation.transport.py_func(1.5))
+    # the entry written again is sound: a third dispatcher loads it without a word
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        again = kernel_cache.njit(cache=True)(deformation.transport.py_func)
+        assert np.array_equal(again(1.5), result)
+    assert again.stats.cache_hits and not again.stats.cache_misses
+
+
+def test_the_compiling_note_is_written_only_when_compiling(private_cache, capsys, monkeypatch):
+    monkeypatch.setattr(kernel_cache.NOTE, "shown", False)
+    kernel = kernel_cache.njit(cache=True)(deformation.transport.py_func)
+    kernel(0.5)
+    assert capsys.readouterr().err.strip() == kernel_cache.COMPILING_NOTE
+    monkeypatch.setattr(kernel_cache.NOTE, "shown", False)
+    loaded = kernel_cache.njit(cache=True)(deformation.transport.py_func)
+    loaded(0.5)  # from the cache: no note
+    assert loaded.stats.cache_hits
+    assert capsys.readouterr().err == ""
