@@ -1,0 +1,73 @@
+"""Installs that stay working: a plain install that compiles kernels, then an editable install
+into the same virtual environment, leaves nothing in site-packages that hides the package, and
+`symblade --help` works from another directory.  The environment borrows the running one's
+packages (a .pth file) so that only symblade itself is installed."""
+import shutil
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+COMPILE_ONE_KERNEL = ("import symblade.fem.deformation as d, numpy as np; "
+                      "assert np.allclose(d.transport(2.0)[1, 2], 2.0); "
+                      "print(d.__file__, d.transport._cache.cache_path)")
+
+
+def _run(command, **kwargs):
+    done = subprocess.run(command, capture_output=True, text=True, **kwargs)
+    assert done.returncode == 0, f"{command}: {done.stdout}\n{done.stderr}"
+    return done
+
+
+@pytest.fixture(scope="module")
+def environment(tmp_path_factory):
+    """(python, site-packages, source copy, environment variables) of a fresh venv that sees the
+    running interpreter's packages but not symblade."""
+    base = tmp_path_factory.mktemp("install")
+    source = base / "symblade-src"
+    ignore = shutil.ignore_patterns("build", "dist", "*.egg-info", "__pycache__", ".git", ".*venv*")
+    shutil.copytree(ROOT, source, ignore=ignore)
+    venv = base / "venv"
+    _run([sys.executable, "-m", "venv", "--without-pip", str(venv)])
+    python = venv / "bin" / "python"
+    site = Path(_run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"])
+                .stdout.strip())
+    (site / "running-environment.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    env = {"PATH": f"{venv / 'bin'}:/usr/bin:/bin", "HOME": str(base / "home"),
+           "SYMBLADE_CACHE_DIR": str(base / "kernel-cache"), "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
+    return python, site, source, env
+
+
+def _pip_install(python, env, *target):
+    _run([str(python), "-m", "pip", "install", "--no-deps", "--quiet", *target], env=env)
+
+
+def test_plain_then_editable_install_in_one_venv(environment, tmp_path):
+    python, site, source, env = environment
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    _pip_install(python, env, str(source))
+    installed = site / "symblade"
+    before = sorted(installed.rglob("*"))
+    compiled = _run([str(python), "-c", COMPILE_ONE_KERNEL], cwd=elsewhere, env=env).stdout.split()
+    assert Path(compiled[0]).is_relative_to(site)
+    assert Path(compiled[1]).is_relative_to(Path(env["SYMBLADE_CACHE_DIR"]))
+    assert sorted(installed.rglob("*")) == before  # a run writes nothing in the package
+
+    _pip_install(python, env, "--editable", str(source))
+    assert not installed.exists(), sorted(str(p) for p in installed.rglob("*"))[:5]
+    done = _run([str(python), "-m", "symblade", "--help"], cwd=elsewhere, env=env)
+    assert "modes" in done.stdout
+    done = _run([str(venv_script(python, "symblade")), "--help"], cwd=elsewhere, env=env)
+    assert "modes" in done.stdout
+    where = _run([str(python), "-c", "import symblade; print(symblade.__file__, "
+                  "symblade.princeton_blade('I').length)"], cwd=elsewhere, env=env).stdout.split()
+    assert Path(where[0]).is_relative_to(source)
+
+
+def venv_script(python: Path, name: str) -> Path:
+    return python.parent / name
