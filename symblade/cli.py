@@ -1,5 +1,5 @@
-"""Command line: ``symblade generate | modes | fan | elastodyn | paper | blades`` (``python -m
-symblade ...`` too)."""
+"""Command line: ``symblade generate | modes | fan | elastodyn | paper | blades | warm-up``
+(``python -m symblade ...`` too)."""
 from __future__ import annotations
 
 import argparse
@@ -137,7 +137,7 @@ def _fan(args) -> int:
         speeds = np.linspace(args.start, args.to, args.steps) / scale
         fan = fan_diagram(blade, speeds, args.elements, args.modes, order=args.order,
                           mac_threshold=args.mac_threshold, threads=args.threads,
-                          equilibrium=args.equilibrium)
+                          equilibrium=args.equilibrium, progress=True)
         crossings = campbell_crossings(fan, args.orders)
     except ValueError as error:
         return _error("fan", error)
@@ -279,7 +279,7 @@ def _paper_files(args) -> int:
             print(f"symblade paper: no table {unknown[0]} in the paper (1-12)", file=sys.stderr)
             return 2
         rows = [r for r in rows if r["table"] in args.tables]
-    rows = paper.reproduce(rows=rows)
+    rows = paper.reproduce(rows=rows, progress=True)
     paper.write_csv(rows, out / "tables.csv")
     markdown = paper.validation_markdown(rows)
     if args.validation_doc:
@@ -287,7 +287,7 @@ def _paper_files(args) -> int:
         print(f"wrote {args.validation_doc}")
     markdown += "\n" + paper.columns_markdown(rows)
     if not args.no_figures:
-        figures = paper.write_figures(out, rows, fan_steps=args.fan_steps)
+        figures = paper.write_figures(out, rows, fan_steps=args.fan_steps, progress=True)
         markdown += "\n" + paper.figures_markdown(figures)
         print(f"wrote {len(figures)} figures to {out}")
     (out / "report.md").write_text(markdown)
@@ -310,6 +310,14 @@ def _blades(args) -> int:
             Path(temporary).write_text(markdown)
 
     return _write_outputs("blades", [(args.out, write)])
+
+
+def _warm_up(args) -> int:
+    from .warm_up import warm_up
+
+    total = warm_up(lambda line: print(line, flush=True))
+    print(f"kernels compiled and cached in {total:.1f} s")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -354,8 +362,8 @@ def build_parser() -> argparse.ArgumentParser:
     fan = commands.add_parser(
         "fan", help="fan (Campbell) diagram with mode tracking",
         description="Track the lowest branches of a blade over rotor speed (MAC + optimal "
-                    "assignment, steps halved where the MAC drops). A progress bar shows on a "
-                    "terminal.")
+                    "assignment, steps halved where the MAC drops). Progress on standard "
+                    "error: a bar on a terminal, a line per speed in a log.")
     fan.add_argument("blade", help=FILE_HELP)
     _file_options(fan)
     fan.add_argument("--rpm", action="store_true",
@@ -419,11 +427,21 @@ def build_parser() -> argparse.ArgumentParser:
                                              "IEA 15 MW blade from its four formats.")
     blades.add_argument("--out", default="validation-blades.md", help="markdown file to write")
     blades.set_defaults(run=_blades)
+
+    warm = commands.add_parser(
+        "warm-up", help="compile and cache every kernel now (else each compiles on first use)",
+        description="Compile the Numba kernels of every solver path and keep them in the kernel "
+                    "cache ($SYMBLADE_CACHE_DIR, else $XDG_CACHE_HOME/symblade or "
+                    "~/.cache/symblade), so that later solves start at once.")
+    warm.set_defaults(run=_warm_up)
     return parser
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    from .kernel_cache import NOTE
+
+    NOTE.enabled = True  # say so while kernels compile, in a log too
     try:
         return args.run(args)
     except BrokenPipeError:  # output piped into `head` and the like: stop quietly

@@ -16,7 +16,8 @@ Only symblade's own functions are steered (a cache locator that answers for file
 package and its generated kernels); Numba's settings for other code are not changed.  A cache
 entry that cannot be read back (a truncated or garbled file) is discarded with a
 SymbladeWarning and the kernel compiled again.  While a kernel really compiles (not when it is
-loaded from the cache), one line "compiling kernels (once) ..." is written to standard error.
+loaded from the cache), one line "compiling kernels (once) ..." is written to standard error (by
+the command line always, by the library when standard error is a terminal).
 """
 from __future__ import annotations
 
@@ -175,13 +176,16 @@ def _discard_entries(cache) -> int:
 
 class _CompilationNote:
     """Numba compile-event listener: the note on standard error, once per process, when one of
-    symblade's functions really compiles."""
+    symblade's functions really compiles.  ``enabled``: True (the command line), False, or None
+    for 'standard error is a terminal' (the library's default, as its progress bars)."""
 
     def __init__(self):
         self.shown = False
+        self.enabled = None
 
     def on_start(self, event):
-        if self.shown:
+        enabled = sys.stderr.isatty() if self.enabled is None else self.enabled
+        if self.shown or not enabled:
             return
         dispatcher = event.data.get("dispatcher") if isinstance(event.data, dict) else None
         code = getattr(getattr(dispatcher, "py_func", None), "__code__", None)

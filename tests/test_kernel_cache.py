@@ -110,6 +110,7 @@ def test_a_broken_cache_entry_is_discarded_and_compiled_again(private_cache, bro
 
 
 def test_the_compiling_note_is_written_only_when_compiling(private_cache, capsys, monkeypatch):
+    monkeypatch.setattr(kernel_cache.NOTE, "enabled", True)  # as the command line sets it
     monkeypatch.setattr(kernel_cache.NOTE, "shown", False)
     kernel = kernel_cache.njit(cache=True)(deformation.transport.py_func)
     kernel(0.5)
@@ -118,4 +119,11 @@ def test_the_compiling_note_is_written_only_when_compiling(private_cache, capsys
     loaded = kernel_cache.njit(cache=True)(deformation.transport.py_func)
     loaded(0.5)  # from the cache: no note
     assert loaded.stats.cache_hits
+    assert capsys.readouterr().err == ""
+
+
+def test_the_library_is_quiet_off_a_terminal(private_cache, capsys, monkeypatch):
+    monkeypatch.setattr(kernel_cache.NOTE, "enabled", None)
+    monkeypatch.setattr(kernel_cache.NOTE, "shown", False)
+    kernel_cache.njit(cache=True)(deformation.transport.py_func)(0.5)  # compiles
     assert capsys.readouterr().err == ""

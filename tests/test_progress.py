@@ -28,3 +28,22 @@ def test_paper_progress(capsys):
     assert capsys.readouterr().err == ""
     paper.reproduce(discretisations=(("symblade_8", 8, 3),), rows=rows, progress=True)
     assert "paper tables" in capsys.readouterr().err
+
+
+def test_progress_off_a_terminal_is_a_line_per_step(capsys):
+    """Asked for where standard error is no terminal (a log, a pipe): plain lines, no bar."""
+    blade = symblade.princeton_blade("I")
+    symblade.fan_diagram(blade, np.linspace(0, 1, 3), 8, 2, threads=1, progress=True)
+    lines = capsys.readouterr().err.splitlines()
+    assert [line.split(",")[0] for line in lines] == ["fan diagram: 1/2 speeds",
+                                                      "fan diagram: 2/2 speeds"]
+    assert not any("\r" in line for line in lines)
+
+
+def test_cli_fan_progress_in_a_log(capsys):
+    from symblade.cli import main
+
+    assert main(["fan", str(symblade.data_path("Test01_nonunif_blade.bmi")), "--to", "1",
+                 "--steps", "3", "--elements", "8", "--modes", "2", "--threads", "1"]) == 0
+    err = capsys.readouterr().err
+    assert "fan diagram: 2/2 speeds" in err

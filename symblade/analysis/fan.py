@@ -17,7 +17,6 @@ displacement along z), "1.YY" (lag, along y), "1.TT" (torsion), "1.XX" (elongati
 from __future__ import annotations
 
 import csv
-import sys
 import warnings
 from concurrent.futures import Future
 from dataclasses import dataclass, field
@@ -33,6 +32,7 @@ from . import guards
 from .modal import (DEFAULT_ORDER, ModalResult, check_arguments, check_deformed_arguments,
                     resolve_equilibrium, solve_matrices)
 from .modes import COMPONENTS, kind_of
+from .progress import progress_bar
 
 FIGURE_LETTERS = {"flap": "ZZ", "lag": "YY", "torsion": "TT", "elongation": "XX"}
 # Extra modes solved beyond the tracked ones, so that a branch can be followed when an
@@ -111,14 +111,6 @@ class FanDiagram:
         return plot_fan(self, ax=ax, per_rev=per_rev, title=title)
 
 
-def _progress(total: int, enabled):
-    if enabled is None:
-        enabled = sys.stderr.isatty()
-    from tqdm import tqdm
-
-    return tqdm(total=total, disable=not enabled, unit="speed", desc="fan diagram", leave=False)
-
-
 def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 13,
                 order: int = DEFAULT_ORDER, mac_threshold: float = 0.9, max_halvings: int = 6,
                 progress=None, threads: int | None = None,
@@ -128,8 +120,8 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
 
     ``mac_threshold``: the least acceptable MAC of an assignment between neighbouring speeds;
     below it the step is halved up to ``max_halvings`` times (a warning names the speed if the
-    MAC is still below the threshold then).  ``progress``: show a progress bar (default: when
-    standard error is a terminal).  ``threads``: the requested speeds are solved on this many
+    MAC is still below the threshold then).  ``progress``: show progress (a bar on a terminal, a
+    line per speed elsewhere; default: only on a terminal).  ``threads``: the requested speeds are solved on this many
     threads (default ``options.threads``; the compiled solver releases the GIL; each solve is
     deterministic, so the result does not depend on the count); the tracking, and the solves of
     a halved step, follow on this one.  ``options``: the solvers' tolerances, limits and thread
@@ -278,7 +270,7 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
         order_ = np.argsort(rows)
         return cols[order_], mac[rows[order_], cols[order_]]
 
-    bar = _progress(len(speeds) - 1, progress)
+    bar = progress_bar(len(speeds) - 1, "fan diagram", progress, unit="speed")
     first = solve_at(speeds[0])
     tracked = np.arange(n_modes)  # column of each branch in the current result
     history = [(speeds[0], first, tracked.copy(), True)]

@@ -432,8 +432,8 @@ def sweep(blades, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 18, exec
     (in the order they finish, rewritten atomically at most every PARTIAL_WRITE_INTERVAL_S and
     when interrupted), finally the returned frame itself (``DataFrame.to_csv``, no index).  An
     existing file is refused (``ResultsFileExists``, before anything is solved) unless
-    ``overwrite``.  ``progress``: a progress bar of the points (default: when standard error
-    is a terminal).
+    ``overwrite``.  ``progress``: progress of the points (a bar on a terminal, a line per
+    point elsewhere; default: only on a terminal).
     """
     columns, sets = _blade_sets(blades)
     speeds = _speeds(rotor_speeds_hz)

@@ -52,7 +52,8 @@ def relative_difference_pct(value, reference):
 
 def reproduce(discretisations=DISCRETISATIONS, rows=None, progress=None) -> list:
     """Every seed row with symblade's frequencies, labels and relative differences added.
-    ``progress``: a progress bar of the solves (default: when standard error is a terminal)."""
+    ``progress``: progress of the solves (a bar on a terminal, a line per solve elsewhere;
+    default: only on a terminal)."""
     rows = [dict(r) for r in (rows if rows is not None else seed_tables())]
     cases = sorted({(r["case"], r["rotor_speed_hz"]) for r in rows})
     mbs_cases = sorted({(r["case"], r["rotor_speed_hz"]) for r in rows if r["table"] <= 6})
