@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -65,16 +66,22 @@ def _modes(args) -> int:
     from .analysis.modal import solve
 
     try:
+        if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm >= 0):
+            raise ValueError(f"--rpm must be a finite rotor speed >= 0 [rpm], got {args.rpm!r}")
         read = _read(args)
         blade = read.blade
-        if args.rotor_speed is None:
+        if args.rpm is not None:
+            args.rotor_speed = args.rpm / 60.0
+        elif args.rotor_speed is None:
             args.rotor_speed = read.rotor_speed_hz or 0.0
         result = solve(blade, args.rotor_speed, args.elements, args.modes, order=args.order,
                        equilibrium=args.equilibrium)
     except ValueError as error:
         return _error("modes", error)
     # the results first: a file that cannot be written must not cost the user the answer
-    print(f"{args.blade}: n = {args.rotor_speed:g} Hz, {args.elements} elements, solver "
+    speed = (f"{args.rpm:g} rpm" if args.rpm is not None else
+             f"{args.rotor_speed:g} Hz ({args.rotor_speed * 60.0:g} rpm)")
+    print(f"{args.blade}: n = {speed}, {args.elements} elements, solver "
           f"{result.method}, {EQUILIBRIUM_TEXT[result.equilibrium_kind]}")
     print(f"{'mode':>4} {'frequency [Hz]':>15}  {'label':<9} {'k from':<6} {'flap':>6} {'lag':>6} "
           f"{'tors':>6} {'long':>6}")
@@ -121,6 +128,16 @@ def _write_outputs(command, outputs) -> int:
     return status
 
 
+def _default_top_speed(blade, args) -> float:
+    """The fan's default highest rotor speed [Hz]: the blade's lowest frequency at rest, where
+    the 1P line meets it (blades stiffen with speed, so no branch is lost below it); a fan that
+    meets a divergence on the way stops there (symblade.fan_diagram)."""
+    from .analysis.modal import solve
+
+    return float(solve(blade, 0.0, args.elements, 1, order=args.order,
+                       equilibrium=args.equilibrium).frequencies_hz[0])
+
+
 def _fan(args) -> int:
     import numpy as np
 
@@ -130,10 +147,14 @@ def _fan(args) -> int:
     scale = 60.0 if args.rpm else 1.0  # speeds given in rpm or Hz
     unit = "rpm" if args.rpm else "Hz"
     try:
+        blade = _read(args).blade
+        if args.to is None:
+            args.to = _default_top_speed(blade, args) * scale
+            print(f"--to not given: up to {args.to:.4g} {unit}, where 1P meets the blade's "
+                  "lowest frequency at rest")
         if args.steps < 2 or not args.to > args.start:
             raise ValueError(f"--steps must be at least 2 and --to above --start, got --start "
                              f"{args.start:g} --to {args.to:g} --steps {args.steps}")
-        blade = _read(args).blade
         speeds = np.linspace(args.start, args.to, args.steps) / scale
         fan = fan_diagram(blade, speeds, args.elements, args.modes, order=args.order,
                           mac_threshold=args.mac_threshold, threads=args.threads,
@@ -346,8 +367,11 @@ def build_parser() -> argparse.ArgumentParser:
     modes = commands.add_parser("modes", help="eigenfrequencies and labels of one blade",
                                 description="Solve one blade file at one rotor speed.")
     modes.add_argument("blade", help=FILE_HELP)
-    modes.add_argument("--rotor-speed", type=float, default=None,
+    speed = modes.add_mutually_exclusive_group()
+    speed.add_argument("--rotor-speed", type=float, default=None,
                        help="rotor speed n [Hz] (default: a BModes file's, else 0)")
+    speed.add_argument("--rpm", type=float, default=None,
+                       help="rotor speed n [rpm] (instead of --rotor-speed)")
     _file_options(modes)
     modes.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")
     modes.add_argument("--modes", type=int, default=18, help="number of modes (default 18)")
@@ -377,7 +401,9 @@ def build_parser() -> argparse.ArgumentParser:
     fan.add_argument("--crossings", default=None,
                      help="write the crossings of branches and orders to this CSV file")
     fan.add_argument("--start", type=float, default=0.0, help="lowest rotor speed [Hz; rpm with --rpm] (default 0)")
-    fan.add_argument("--to", type=float, default=7.0, help="highest rotor speed [Hz; rpm with --rpm] (default 7)")
+    fan.add_argument("--to", type=float, default=None,
+                     help="highest rotor speed [Hz; rpm with --rpm] (default: the blade's lowest "
+                          "frequency at rest, where 1P meets it; a divergence below it stops the fan)")
     fan.add_argument("--steps", type=int, default=71, help="number of requested speeds (default 71)")
     fan.add_argument("--modes", type=int, default=13, help="number of tracked branches (default 13)")
     fan.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")

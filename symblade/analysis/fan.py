@@ -24,9 +24,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..errors import InputError, SymbladeWarning
+from ..errors import InputError, NotPositiveDefinite, SymbladeWarning
 from ..fem.blade import Blade
 from ..linalg import threads as thread_budget
+from ..linalg.gyroscopic import not_positive_definite_reason
 from ..linalg.options import SolverOptions, resolve
 from . import guards
 from .modal import (DEFAULT_ORDER, ModalResult, check_arguments, check_deformed_arguments,
@@ -185,7 +186,8 @@ def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool)
     mass = matrices.mass()
 
     def solve_one(speed) -> ModalResult:
-        return solve_matrices(matrices, blade, float(speed), n_solve, options=options)
+        return solve_matrices(matrices, blade, float(speed), n_solve, options=options,
+                              indefinite="raise")
 
     # the requested speeds in order, on threads > 1: the tracking waits for each in turn
     requested = {speed: pool.submit(solve_one, speed) for speed in speeds} if pool else {}
@@ -271,7 +273,11 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
         return cols[order_], mac[rows[order_], cols[order_]]
 
     bar = progress_bar(len(speeds) - 1, "fan diagram", progress, unit="speed")
-    first = solve_at(speeds[0])
+    try:
+        first = solve_at(speeds[0])
+    except NotPositiveDefinite as error:
+        raise InputError(f"the blade is past a divergence at the lowest rotor speed, "
+                         f"{speeds[0]:.6g} Hz: {not_positive_definite_reason(error)}") from None
     tracked = np.arange(n_modes)  # column of each branch in the current result
     history = [(speeds[0], first, tracked.copy(), True)]
     macs = []
@@ -280,7 +286,17 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
         while stack:
             speed, depth = stack[-1]
             previous_speed, previous, previous_tracked, _ = history[-1]
-            current = solve_at(speed)
+            try:
+                current = solve_at(speed)
+            except NotPositiveDefinite:
+                # past a divergence the modes are no vibration about a stable state: say so and
+                # stop, rather than following the branches on the general dense solver
+                warnings.warn(f"fan diagram: the stiffness is not positive definite at "
+                              f"{speed:.6g} Hz (a divergence between {previous_speed:.6g} and "
+                              f"{speed:.6g} Hz): the fan stops at {previous_speed:.6g} Hz",
+                              SymbladeWarning, stacklevel=3)
+                stack = None
+                break
             columns, mac = match(previous, current, previous_tracked)
             if mac.min() < mac_threshold and depth < max_halvings:
                 stack.append((0.5 * (previous_speed + speed), depth + 1))
@@ -292,8 +308,13 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
             stack.pop()
             history.append((speed, current, columns, speed == target))
             macs.append(mac)
+        if stack is None:
+            break
         bar.update(1)
     bar.close()
+    if len(history) < 2:
+        raise InputError(f"the blade diverges between the first two rotor speeds, "
+                         f"{speeds[0]:.6g} and {speeds[1]:.6g} Hz: no fan to track")
 
     rotor_speeds = np.array([h[0] for h in history])
     frequencies = np.array([h[1].frequencies_hz[h[2]] for h in history])

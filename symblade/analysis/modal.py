@@ -263,9 +263,12 @@ def _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, op
 
 def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float, n_modes: int,
                    method: str = "auto", coriolis: bool = True, start=None,
-                   options: SolverOptions | None = None, memory_limit=None) -> ModalResult:
+                   options: SolverOptions | None = None, memory_limit=None,
+                   indefinite: str = "general") -> ModalResult:
     """``start``: approximate modes (omega [rad/s], q) for the sparse solver, see
-    symblade.linalg.gyroscopic.solve_sparse; ``options``, ``memory_limit``: see solve."""
+    symblade.linalg.gyroscopic.solve_sparse; ``options``, ``memory_limit``: see solve;
+    ``indefinite``: a stiffness that is not positive definite goes to the general solver
+    ("general") or raises NotPositiveDefinite ("raise"; see gyroscopic.solve_gyroscopic)."""
     options = resolve(options)
     with guards.finite_arithmetic(f"the system matrices at rotor_speed_hz={rotor_speed_hz!r}"):
         M, G, K = system_matrices(matrices, rotor_speed_hz, coriolis)
@@ -281,7 +284,7 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
                                             stiffness_solver=lambda: deformation_solver(matrices,
                                                                                         omega),
                                             start=start, options=options,
-                                            memory_limit=memory_limit)
+                                            memory_limit=memory_limit, indefinite=indefinite)
     guards.check_frequencies(pairs.omega, f"{matrices.n_elements} elements at "
                              f"rotor_speed_hz={rotor_speed_hz!r}")
     index = matrices.nodal_indices

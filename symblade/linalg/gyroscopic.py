@@ -252,7 +252,7 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
 
 def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solver=None,
                      start=None, options: SolverOptions | None = None,
-                     memory_limit=None) -> Eigenpairs:
+                     memory_limit=None, indefinite: str = "general") -> Eigenpairs:
     """The n_modes lowest modes of M q'' + G q' + K q = 0 (method: auto, sparse, dense, general).
 
     ``stiffness_solver``: a callable returning the StiffnessSolver of K, used by the sparse path
@@ -261,7 +261,9 @@ def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solv
     (default SolverOptions()).  When a path fails, the next one takes over with a
     SymbladeWarning naming what failed: Lanczos not converging -> the dense Hermitian reduction
     (if it fits in ``memory_limit``, see symblade.linalg.resources) -> the general dense solver;
-    a matrix that is not positive definite -> the general dense solver."""
+    a matrix that is not positive definite -> the general dense solver (``indefinite``
+    "general"), or NotPositiveDefinite raised (``indefinite`` "raise": a caller that stops at a
+    divergence rather than paying for the dense solve)."""
     options = resolve(options)
     n = K.shape[0]
     if not 1 <= n_modes <= n:
@@ -293,6 +295,8 @@ def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solv
                       stacklevel=2)
         return solve_dense(M, G, K, n_modes)
     except NotPositiveDefinite as error:
+        if indefinite == "raise":
+            raise
         reason = not_positive_definite_reason(error)
         warnings.warn(f"Hermitian reduction not possible: {reason}; falling back to the general "
                       "dense eigen-solver", SymbladeWarning, stacklevel=2)
