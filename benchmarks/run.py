@@ -899,13 +899,33 @@ def main(argv=None) -> int:
     return 0
 
 
+# A section of docs/performance.md measured by hand (it needs fresh installs), kept as it is
+# when the script rewrites the file.
+KEPT_SECTION = "## First solve after an install"
+
+
+def _kept_section(path: pathlib.Path) -> list:
+    """The lines of KEPT_SECTION in the report at ``path`` (up to the next section), if any."""
+    if not path.exists():
+        return []
+    lines = path.read_text().splitlines()
+    if KEPT_SECTION not in lines:
+        return []
+    start = lines.index(KEPT_SECTION)
+    end = next((k for k in range(start + 1, len(lines)) if lines[k].startswith("## ")),
+               len(lines))
+    return [""] + lines[start:end]
+
+
 def write_report(path: pathlib.Path, info, rows, notes, profile, repeats):
     def met(value):
         return "n/a" if value is None else ("**met**" if value else "**not met**")
 
+    kept = _kept_section(path)
     lines = ["# Performance", "",
              "Written by `python benchmarks/run.py`; every number below was measured in that run "
-             "on this machine (nothing is copied from elsewhere).  Times are medians of "
+             "on this machine (nothing is copied from elsewhere), except the section "
+             f'"{KEPT_SECTION[3:]}", measured by hand as it says.  Times are medians of '
              f"repeated warm calls ({repeats} for single solves, fewer for large meshes and "
              "sweeps) unless stated; ratios compare with a baseline measured in the same run.",
              "", "## Machine", ""]
@@ -929,6 +949,7 @@ def write_report(path: pathlib.Path, info, rows, notes, profile, repeats):
         calls_text = f"{calls:.1f}" if math.isfinite(calls) else ""
         indent = "&nbsp;" * 2 * (len(title) - len(title.lstrip()))
         lines.append(f"| {indent}{title.strip()} | {calls_text} | {fmt_time(seconds)} |")
+    lines += [line.rstrip() for line in kept]
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n")
 

@@ -5,8 +5,8 @@ Every ``import`` statement of every module counts, at module level or inside a f
 * ``symblade.theory`` (SymPy) imports nothing of symblade outside itself;
 * ``symblade.codegen`` imports only the theory and the errors;
 * ``symblade.errors``, ``symblade.fingerprint`` (the kernels' birth certificates, read by the
-  generator and by the kernel loader) and ``symblade.files`` (atomic file output) form the
-  lowest layer;
+  generator and by the kernel loader), ``symblade.files`` (atomic file output) and
+  ``symblade.kernel_cache`` (where compiled kernels are kept) form the lowest layer;
 * the numeric layers are ordered errors < linalg < fem < analysis < mbs < io < reports: a module
   imports from its own layer and those below, never from one above, and never the theory, the
   code generator or SymPy;
@@ -25,7 +25,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "symblade"
 NUMERIC = ("errors", "linalg", "fem", "analysis", "mbs", "io", "reports")
-TOP = ("cli", "__main__", "__init__")
+TOP = ("cli", "__main__", "__init__", "warm_up")
 # Upward imports that are allowed, each inside the one function that needs it: FanDiagram.plot
 # draws itself with the reports' plotting (imported when called).
 ALLOWED_UPWARD = {("symblade.analysis.fan", "symblade.reports.plots")}
@@ -73,7 +73,7 @@ def layer(module: str) -> str:
         return "generated"
     if len(parts) == 1:
         return "top"
-    if parts[1] in ("fingerprint", "files"):
+    if parts[1] in ("fingerprint", "files", "kernel_cache"):
         return "errors"
     return "top" if parts[1] in TOP else parts[1]
 
