@@ -147,14 +147,18 @@ def _fan(args) -> int:
     scale = 60.0 if args.rpm else 1.0  # speeds given in rpm or Hz
     unit = "rpm" if args.rpm else "Hz"
     try:
+        if args.steps < 2 or (args.to is not None and not args.to > args.start):
+            to = "(default)" if args.to is None else f"{args.to:g}"
+            raise ValueError(f"--steps must be at least 2 and --to above --start, got --start "
+                             f"{args.start:g} --to {to} --steps {args.steps}")
         blade = _read(args).blade
         if args.to is None:
             args.to = _default_top_speed(blade, args) * scale
             print(f"--to not given: up to {args.to:.4g} {unit}, where 1P meets the blade's "
                   "lowest frequency at rest")
-        if args.steps < 2 or not args.to > args.start:
-            raise ValueError(f"--steps must be at least 2 and --to above --start, got --start "
-                             f"{args.start:g} --to {args.to:g} --steps {args.steps}")
+            if not args.to > args.start:
+                raise ValueError(f"--start {args.start:g} {unit} is above the default --to "
+                                 f"{args.to:.4g} {unit}: give --to")
         speeds = np.linspace(args.start, args.to, args.steps) / scale
         fan = fan_diagram(blade, speeds, args.elements, args.modes, order=args.order,
                           mac_threshold=args.mac_threshold, threads=args.threads,

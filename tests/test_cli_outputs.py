@@ -1,5 +1,6 @@
 """The command line's output files: results printed first, existing files kept without --force,
 an unwritable output one line on stderr and exit code 2."""
+import re
 import subprocess
 import sys
 
@@ -7,6 +8,7 @@ import pytest
 
 from symblade import results
 from symblade.cli import main
+from symblade.kernel_cache import COMPILING_NOTE
 from symblade.io.blade_toml import example_blade_path
 
 MODES = ["modes", str(example_blade_path("II")), "--rotor-speed", "6", "--modes", "4",
@@ -15,8 +17,13 @@ FAN = ["fan", str(example_blade_path("IV")), "--to", "4", "--steps", "3", "--mod
        "--elements", "8", "--threads", "1"]
 
 
+PROGRESS_LINE = re.compile(r"^[\w ]+: \d+/\d+ \w+, [\d.]+ s$")  # symblade.analysis.progress
+
+
 def one_line(err):
-    lines = err.strip().splitlines()
+    """The one line of stderr besides the progress lines and the compiling note."""
+    lines = [line for line in err.strip().splitlines()
+             if line != COMPILING_NOTE and not PROGRESS_LINE.match(line)]
     assert len(lines) == 1 and "Traceback" not in err, err
     return lines[0]
 

@@ -121,11 +121,13 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
 
     ``mac_threshold``: the least acceptable MAC of an assignment between neighbouring speeds;
     below it the step is halved up to ``max_halvings`` times (a warning names the speed if the
-    MAC is still below the threshold then).  ``progress``: show progress (a bar on a terminal, a
-    line per speed elsewhere; default: only on a terminal).  ``threads``: the requested speeds are solved on this many
-    threads (default ``options.threads``; the compiled solver releases the GIL; each solve is
-    deterministic, so the result does not depend on the count); the tracking, and the solves of
-    a halved step, follow on this one.  ``options``: the solvers' tolerances, limits and thread
+    MAC is still below the threshold then).  ``progress``: show progress (a bar on a terminal,
+    a line per speed elsewhere; default: only on a terminal).  ``threads``: the requested speeds
+    are solved on this many threads (default ``options.threads``; the compiled solver releases
+    the GIL; each solve is deterministic, so the result does not depend on the count); the
+    tracking, and the solves of a halved step, follow on this one.  About the straight blade, a
+    speed whose stiffness is not positive definite (a divergence) ends the fan at the speed
+    before it, with a SymbladeWarning naming both (InputError when that leaves one speed).  ``options``: the solvers' tolerances, limits and thread
     budget (symblade.SolverOptions), for every speed.
 
     ``equilibrium``: the state each speed is linearised about, as in symblade.solve (None:
