@@ -193,11 +193,22 @@ class _CompilationNote:
             self.shown = True
             print(COMPILING_NOTE, file=sys.stderr, flush=True)
 
-    def on_end(self, event):
-        pass
+
+def _compile_listener(base):
+    """A numba.core.event.Listener passing compile starts to NOTE."""
+
+    class Listener(base):
+        def on_start(self, event):
+            NOTE.on_start(event)
+
+        def on_end(self, event):
+            pass
+
+    return Listener()
 
 
 _LOCATOR = None
+_INSTALLING = threading.Lock()
 NOTE = _CompilationNote()
 
 
@@ -205,23 +216,17 @@ def install() -> None:
     """Put the locator first in Numba's list, guard cache loads, listen for compilations (once;
     before any of symblade's kernels is defined)."""
     global _LOCATOR
-    if _LOCATOR is not None:
-        return
-    from numba.core import caching, event
+    with _INSTALLING:
+        if _LOCATOR is not None:
+            return
+        from numba.core import caching, event
 
-    _LOCATOR = _locator_class()
-    implementation = getattr(caching, "CacheImpl", None) or caching._CacheImpl
-    implementation._locator_classes.insert(0, _LOCATOR)
-    caching.Cache.load_overload = _guarded_load(caching.Cache.load_overload)
-
-    class Listener(event.Listener):
-        def on_start(self, ev):
-            NOTE.on_start(ev)
-
-        def on_end(self, ev):
-            NOTE.on_end(ev)
-
-    event.register("numba:compile", Listener())
+        locator = _locator_class()
+        implementation = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+        implementation._locator_classes.insert(0, locator)
+        caching.Cache.load_overload = _guarded_load(caching.Cache.load_overload)
+        event.register("numba:compile", _compile_listener(event.Listener))
+        _LOCATOR = locator
 
 
 def njit(*args, **kwargs):
