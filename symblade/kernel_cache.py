@@ -13,7 +13,8 @@ cache folders behind in site-packages.  Where the cache directory cannot be writ
 temporary directory is used instead (SymbladeWarning).
 
 Only symblade's own functions are steered (a cache locator that answers for files inside the
-package and its generated kernels); Numba's settings for other code are not changed.  A cache
+package and its generated kernels); Numba's settings for other code are not changed, and
+NUMBA_CACHE_DIR does not move symblade's kernels (SYMBLADE_CACHE_DIR does).  A cache
 entry that cannot be read back (a truncated or garbled file) is discarded with a
 SymbladeWarning and the kernel compiled again.  While a kernel really compiles (not when it is
 loaded from the cache), one line "compiling kernels (once) ..." is written to standard error (by
