@@ -407,7 +407,8 @@ def build_parser() -> argparse.ArgumentParser:
     fan.add_argument("--start", type=float, default=0.0, help="lowest rotor speed [Hz; rpm with --rpm] (default 0)")
     fan.add_argument("--to", type=float, default=None,
                      help="highest rotor speed [Hz; rpm with --rpm] (default: the blade's lowest "
-                          "frequency at rest, where 1P meets it; a divergence below it stops the fan)")
+                          "frequency at rest, where 1P meets it; a divergence below it stops "
+                          "the fan)")
     fan.add_argument("--steps", type=int, default=71, help="number of requested speeds (default 71)")
     fan.add_argument("--modes", type=int, default=13, help="number of tracked branches (default 13)")
     fan.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")

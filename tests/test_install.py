@@ -34,8 +34,8 @@ def environment(tmp_path_factory):
     venv = base / "venv"
     _run([sys.executable, "-m", "venv", "--without-pip", str(venv)])
     python = venv / "bin" / "python"
-    site = Path(_run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"])
-                .stdout.strip())
+    where = "import sysconfig; print(sysconfig.get_paths()['purelib'])"
+    site = Path(_run([str(python), "-c", where]).stdout.strip())
     (site / "running-environment.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
     env = {"PATH": f"{venv / 'bin'}:/usr/bin:/bin", "HOME": str(base / "home"),
            "SYMBLADE_CACHE_DIR": str(base / "kernel-cache"), "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
@@ -62,12 +62,8 @@ def test_plain_then_editable_install_in_one_venv(environment, tmp_path):
     assert not installed.exists(), sorted(str(p) for p in installed.rglob("*"))[:5]
     done = _run([str(python), "-m", "symblade", "--help"], cwd=elsewhere, env=env)
     assert "modes" in done.stdout
-    done = _run([str(venv_script(python, "symblade")), "--help"], cwd=elsewhere, env=env)
+    done = _run([str(python.parent / "symblade"), "--help"], cwd=elsewhere, env=env)
     assert "modes" in done.stdout
     where = _run([str(python), "-c", "import symblade; print(symblade.__file__, "
                   "symblade.princeton_blade('I').length)"], cwd=elsewhere, env=env).stdout.split()
     assert Path(where[0]).is_relative_to(source)
-
-
-def venv_script(python: Path, name: str) -> Path:
-    return python.parent / name

@@ -1,6 +1,7 @@
 """The compiled-kernel cache: outside the package, per theory/Numba/Python build, configurable,
 a fallback where it cannot be written, and a broken entry discarded and compiled again."""
 import os
+import sys
 import warnings
 from pathlib import Path
 
@@ -39,9 +40,10 @@ def test_build_key_names_theory_numba_and_python():
     from symblade.fem.kernels import generated_directory
 
     key = kernel_cache.build_key()
-    theory = (generated_directory() / "__init__.py").read_text().split('THEORY_SOURCE_HASH = "')[1][:16]
-    assert key == f"theory-{theory}-numba-{numba.__version__}-py{os.sys.version_info[0]}" \
-                  f"{os.sys.version_info[1]}"
+    header = (generated_directory() / "__init__.py").read_text()
+    theory = header.split('THEORY_SOURCE_HASH = "')[1][:16]
+    assert key == f"theory-{theory}-numba-{numba.__version__}-py{sys.version_info[0]}" \
+                  f"{sys.version_info[1]}"
 
 
 def test_compiled_functions_are_cached_outside_the_package():

@@ -127,8 +127,9 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
     the GIL; each solve is deterministic, so the result does not depend on the count); the
     tracking, and the solves of a halved step, follow on this one.  About the straight blade, a
     speed whose stiffness is not positive definite (a divergence) ends the fan at the speed
-    before it, with a SymbladeWarning naming both (InputError when that leaves one speed).  ``options``: the solvers' tolerances, limits and thread
-    budget (symblade.SolverOptions), for every speed.
+    before it, with a SymbladeWarning naming both (InputError when that leaves one speed).
+    ``options``: the solvers' tolerances, limits and thread budget (symblade.SolverOptions), for
+    every speed.
 
     ``equilibrium``: the state each speed is linearised about, as in symblade.solve (None:
     "undeformed" for a straight blade, "deformed" for one with a reference axis).
