@@ -129,3 +129,18 @@ def test_the_library_is_quiet_off_a_terminal(private_cache, capsys, monkeypatch)
     monkeypatch.setattr(kernel_cache.NOTE, "shown", False)
     kernel_cache.njit(cache=True)(deformation.transport.py_func)(0.5)  # compiles
     assert capsys.readouterr().err == ""
+
+
+def test_warm_up_command_runs_its_steps_and_reports_each(monkeypatch, capsys):
+    """The command's wiring (its real steps compile every kernel: minutes on a cold cache)."""
+    from symblade import warm_up
+    from symblade.cli import main
+
+    ran = []
+    monkeypatch.setattr(warm_up, "STEPS", (("one small kernel", lambda: ran.append(
+        deformation.transport(1.0))),))
+    assert main(["warm-up"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == f"kernel cache: {kernel_cache.cache_directory()}"
+    assert out[1].startswith("[1/1] one small kernel: ") and out[2].startswith("kernels compiled")
+    assert len(ran) == 1
