@@ -644,8 +644,8 @@ def bench_cold_start(run: Run):
     bare, _ = run_subprocess_timed("pass")
     say(f"    first run (cache fill if cold): {fmt_time(t_first)}; second run: {fmt_time(t_cold)} "
         f"(of which bare interpreter {fmt_time(bare)}, import symblade alone {fmt_time(import_only)})")
-    rows.append(("(e) cold start: python -c 'import symblade; solve(...)'", fmt_time(t_cold),
-                 "bare `python -c pass`", fmt_time(bare), f"import symblade alone: "
+    rows.append(("(e) cold start: python -c 'import symblade; solve(...)', kernels cached",
+                 fmt_time(t_cold), "bare `python -c pass`", fmt_time(bare), f"import symblade alone: "
                  f"{fmt_time(import_only)}", "< 3 s", t_cold < 3.0 and second.returncode == 0))
 
 
