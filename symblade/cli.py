@@ -1,5 +1,5 @@
 """Command line: ``symblade generate | modes | fan | elastodyn | paper | blades | report |
-examples`` (``python -m symblade ...`` too)."""
+examples | warm-up`` (``python -m symblade ...`` too)."""
 from __future__ import annotations
 
 import argparse
@@ -69,16 +69,22 @@ def _modes(args) -> int:
     from .analysis.modal import solve
 
     try:
+        if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm >= 0):
+            raise ValueError(f"--rpm must be a finite rotor speed >= 0 [rpm], got {args.rpm!r}")
         read = _read(args)
         blade = read.blade
-        if args.rotor_speed is None:
+        if args.rpm is not None:
+            args.rotor_speed = args.rpm / 60.0
+        elif args.rotor_speed is None:
             args.rotor_speed = read.rotor_speed_hz or 0.0
         result = solve(blade, args.rotor_speed, args.elements, args.modes, order=args.order,
                        equilibrium=args.equilibrium)
     except (ValueError, SymbladeError) as error:  # bad input, or statics not converged
         return _error("modes", error)
     # the results first: a file that cannot be written must not cost the user the answer
-    print(f"{args.blade}: n = {args.rotor_speed:g} Hz, {args.elements} elements, solver "
+    speed = (f"{args.rpm:g} rpm" if args.rpm is not None else
+             f"{args.rotor_speed:g} Hz ({args.rotor_speed * 60.0:g} rpm)")
+    print(f"{args.blade}: n = {speed}, {args.elements} elements, solver "
           f"{result.method}, {EQUILIBRIUM_TEXT[result.equilibrium_kind]}")
     print(f"{'mode':>4} {'frequency [Hz]':>15}  {'label':<9} {'k from':<6} {'flap':>6} {'lag':>6} "
           f"{'tors':>6} {'long':>6}")
@@ -125,6 +131,16 @@ def _write_outputs(command, outputs) -> int:
     return status
 
 
+def _default_top_speed(blade, args) -> float:
+    """The fan's default highest rotor speed [Hz]: the blade's lowest frequency at rest, where
+    the 1P line meets it (blades stiffen with speed, so no branch is lost below it); a fan that
+    meets a divergence on the way stops there (symblade.fan_diagram)."""
+    from .analysis.modal import solve
+
+    return float(solve(blade, 0.0, args.elements, 1, order=args.order,
+                       equilibrium=args.equilibrium).frequencies_hz[0])
+
+
 def _fan(args) -> int:
     import numpy as np
 
@@ -134,14 +150,22 @@ def _fan(args) -> int:
     scale = 60.0 if args.rpm else 1.0  # speeds given in rpm or Hz
     unit = "rpm" if args.rpm else "Hz"
     try:
-        if args.steps < 2 or not args.to > args.start:
+        if args.steps < 2 or (args.to is not None and not args.to > args.start):
+            to = "(default)" if args.to is None else f"{args.to:g}"
             raise ValueError(f"--steps must be at least 2 and --to above --start, got --start "
-                             f"{args.start:g} --to {args.to:g} --steps {args.steps}")
+                             f"{args.start:g} --to {to} --steps {args.steps}")
         blade = _read(args).blade
+        if args.to is None:
+            args.to = _default_top_speed(blade, args) * scale
+            print(f"--to not given: up to {args.to:.4g} {unit}, where 1P meets the blade's "
+                  "lowest frequency at rest")
+            if not args.to > args.start:
+                raise ValueError(f"--start {args.start:g} {unit} is above the default --to "
+                                 f"{args.to:.4g} {unit}: give --to")
         speeds = np.linspace(args.start, args.to, args.steps) / scale
         fan = fan_diagram(blade, speeds, args.elements, args.modes, order=args.order,
                           mac_threshold=args.mac_threshold, threads=args.threads,
-                          equilibrium=args.equilibrium)
+                          equilibrium=args.equilibrium, progress=True)
         crossings = campbell_crossings(fan, args.orders)
     except (ValueError, SymbladeError) as error:
         return _error("fan", error)
@@ -307,7 +331,7 @@ def _paper_files(args) -> int:
             print(f"symblade paper: no table {unknown[0]} in the paper (1-12)", file=sys.stderr)
             return 2
         rows = [r for r in rows if r["table"] in args.tables]
-    rows = paper.reproduce(rows=rows)
+    rows = paper.reproduce(rows=rows, progress=True)
     paper.write_csv(rows, out / "tables.csv")
     markdown = paper.validation_markdown(rows)
     if args.validation_doc:
@@ -315,7 +339,7 @@ def _paper_files(args) -> int:
         print(f"wrote {args.validation_doc}")
     markdown += "\n" + paper.columns_markdown(rows)
     if not args.no_figures:
-        figures = paper.write_figures(out, rows, fan_steps=args.fan_steps)
+        figures = paper.write_figures(out, rows, fan_steps=args.fan_steps, progress=True)
         markdown += "\n" + paper.figures_markdown(figures)
         print(f"wrote {len(figures)} figures to {out}")
     (out / "report.md").write_text(markdown)
@@ -437,6 +461,14 @@ def _user_commands(commands) -> None:
     examples.set_defaults(run=_examples)
 
 
+def _warm_up(args) -> int:
+    from .warm_up import warm_up
+
+    total = warm_up(lambda line: print(line, flush=True))
+    print(f"kernels compiled and cached in {total:.1f} s")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="symblade",
@@ -463,9 +495,12 @@ def build_parser() -> argparse.ArgumentParser:
     modes = commands.add_parser("modes", help="eigenfrequencies and labels of one blade",
                                 description="Solve one blade file at one rotor speed.")
     modes.add_argument("blade", help=FILE_HELP)
-    modes.add_argument("--rotor-speed", type=float, default=None,
-                       help="rotor speed n [Hz] (default: a BModes or main ElastoDyn file's, "
-                            "else 0)")
+    speed = modes.add_mutually_exclusive_group()
+    speed.add_argument("--rotor-speed", type=float, default=None,
+                       help="rotor speed n [Hz] (default: a BModes or main ElastoDyn "
+                            "file's, else 0)")
+    speed.add_argument("--rpm", type=float, default=None,
+                       help="rotor speed n [rpm] (instead of --rotor-speed)")
     _file_options(modes)
     modes.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")
     modes.add_argument("--modes", type=int, default=18, help="number of modes (default 18)")
@@ -480,8 +515,8 @@ def build_parser() -> argparse.ArgumentParser:
     fan = commands.add_parser(
         "fan", help="fan (Campbell) diagram with mode tracking",
         description="Track the lowest branches of a blade over rotor speed (MAC + optimal "
-                    "assignment, steps halved where the MAC drops). A progress bar shows on a "
-                    "terminal.")
+                    "assignment, steps halved where the MAC drops). Progress on standard "
+                    "error: a bar on a terminal, a line per speed in a log.")
     fan.add_argument("blade", help=FILE_HELP)
     _file_options(fan)
     fan.add_argument("--rpm", action="store_true",
@@ -495,7 +530,10 @@ def build_parser() -> argparse.ArgumentParser:
     fan.add_argument("--crossings", default=None,
                      help="write the crossings of branches and orders to this CSV file")
     fan.add_argument("--start", type=float, default=0.0, help="lowest rotor speed [Hz; rpm with --rpm] (default 0)")
-    fan.add_argument("--to", type=float, default=7.0, help="highest rotor speed [Hz; rpm with --rpm] (default 7)")
+    fan.add_argument("--to", type=float, default=None,
+                     help="highest rotor speed [Hz; rpm with --rpm] (default: the blade's lowest "
+                          "frequency at rest, where 1P meets it; a divergence below it stops "
+                          "the fan)")
     fan.add_argument("--steps", type=int, default=71, help="number of requested speeds (default 71)")
     fan.add_argument("--modes", type=int, default=13, help="number of tracked branches (default 13)")
     fan.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")
@@ -545,12 +583,22 @@ def build_parser() -> argparse.ArgumentParser:
                                              "IEA 15 MW blade from its four formats.")
     blades.add_argument("--out", default="validation-blades.md", help="markdown file to write")
     blades.set_defaults(run=_blades)
+
+    warm = commands.add_parser(
+        "warm-up", help="compile and cache every kernel now (else each compiles on first use)",
+        description="Compile the Numba kernels of every solver path and keep them in the kernel "
+                    "cache ($SYMBLADE_CACHE_DIR, else $XDG_CACHE_HOME/symblade or "
+                    "~/.cache/symblade), so that later solves start at once.")
+    warm.set_defaults(run=_warm_up)
     _user_commands(commands)
     return parser
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    from .kernel_cache import NOTE
+
+    NOTE.enabled = True  # say so while kernels compile, in a log too
     try:
         return args.run(args)
     except MemoryError as error:  # e.g. --steps past what fits; the guards catch most before

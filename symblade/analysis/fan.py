@@ -19,7 +19,6 @@ from __future__ import annotations
 import csv
 import math
 import numbers
-import sys
 import warnings
 from concurrent.futures import Future
 from dataclasses import dataclass, field
@@ -27,15 +26,17 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..errors import InputError, SymbladeWarning
+from ..errors import InputError, NotPositiveDefinite, SymbladeWarning
 from ..fem import steady_state
 from ..fem.blade import Blade
 from ..linalg import threads as thread_budget
+from ..linalg.gyroscopic import not_positive_definite_reason
 from ..linalg.options import SolverOptions, resolve
 from . import guards
 from .modal import (DEFAULT_ORDER, ModalResult, check_arguments, check_deformed_arguments,
                     resolve_equilibrium, solve_matrices)
 from .modes import COMPONENTS, kind_of
+from .progress import progress_bar
 
 FIGURE_LETTERS = {"flap": "ZZ", "lag": "YY", "torsion": "TT", "elongation": "XX"}
 # Extra modes solved beyond the tracked ones, so that a branch can be followed when an
@@ -116,14 +117,6 @@ class FanDiagram:
         return plot_fan(self, ax=ax, per_rev=per_rev, title=title)
 
 
-def _progress(total: int, enabled):
-    if enabled is None:
-        enabled = sys.stderr.isatty()
-    from tqdm import tqdm
-
-    return tqdm(total=total, disable=not enabled, unit="speed", desc="fan diagram", leave=False)
-
-
 def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 13,
                 order: int = DEFAULT_ORDER, mac_threshold: float = 0.9, max_halvings: int = 6,
                 progress=None, threads: int | None = None,
@@ -133,12 +126,15 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
 
     ``mac_threshold``: the least acceptable MAC of an assignment between neighbouring speeds;
     below it the step is halved up to ``max_halvings`` times (a warning names the speed if the
-    MAC is still below the threshold then).  ``progress``: show a progress bar (default: when
-    standard error is a terminal).  ``threads``: the requested speeds are solved on this many
-    threads (default ``options.threads``; the compiled solver releases the GIL; each solve is
-    deterministic, so the result does not depend on the count); the tracking, and the solves of
-    a halved step, follow on this one.  ``options``: the solvers' tolerances, limits and thread
-    budget (symblade.SolverOptions), for every speed.
+    MAC is still below the threshold then).  ``progress``: show progress (a bar on a terminal,
+    a line per speed elsewhere; default: only on a terminal).  ``threads``: the requested speeds
+    are solved on this many threads (default ``options.threads``; the compiled solver releases
+    the GIL; each solve is deterministic, so the result does not depend on the count); the
+    tracking, and the solves of a halved step, follow on this one.  About the straight blade, a
+    speed whose stiffness is not positive definite (a divergence) ends the fan at the speed
+    before it, with a SymbladeWarning naming both (InputError when that leaves one speed).
+    ``options``: the solvers' tolerances, limits and thread budget (symblade.SolverOptions), for
+    every speed.
 
     ``equilibrium``: the state each speed is linearised about, as in symblade.solve (None:
     "undeformed" for a straight blade, "deformed" for one with a reference axis).
@@ -211,7 +207,8 @@ def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool)
     def solve_one(speed) -> ModalResult:
         at_speed = matrices if matrices is not None else guards.checked_assemble(
             steady_state.steady_blade(blade, float(speed)), n_elements, order)
-        return solve_matrices(at_speed, blade, float(speed), n_solve, options=options)
+        return solve_matrices(at_speed, blade, float(speed), n_solve, options=options,
+                              indefinite="raise")
 
     # the requested speeds in order, on threads > 1: the tracking waits for each in turn
     requested = {speed: pool.submit(solve_one, speed) for speed in speeds} if pool else {}
@@ -300,8 +297,12 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
         order_ = np.argsort(rows)
         return cols[order_], mac[rows[order_], cols[order_]]
 
-    bar = _progress(len(speeds) - 1, progress)
-    first = solve_at(speeds[0])
+    bar = progress_bar(len(speeds) - 1, "fan diagram", progress, unit="speed")
+    try:
+        first = solve_at(speeds[0])
+    except NotPositiveDefinite as error:
+        raise InputError(f"the blade is past a divergence at the lowest rotor speed, "
+                         f"{speeds[0]:.6g} Hz: {not_positive_definite_reason(error)}") from None
     tracked = np.arange(n_modes)  # column of each branch in the current result
     history = [(speeds[0], first, tracked.copy(), True)]
     macs = []
@@ -310,7 +311,17 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
         while stack:
             speed, depth = stack[-1]
             previous_speed, previous, previous_tracked, _ = history[-1]
-            current = solve_at(speed)
+            try:
+                current = solve_at(speed)
+            except NotPositiveDefinite:
+                # past a divergence the modes are no vibration about a stable state: say so and
+                # stop, rather than following the branches on the general dense solver
+                warnings.warn(f"fan diagram: the stiffness is not positive definite at "
+                              f"{speed:.6g} Hz (a divergence between {previous_speed:.6g} and "
+                              f"{speed:.6g} Hz): the fan stops at {previous_speed:.6g} Hz",
+                              SymbladeWarning, stacklevel=3)
+                stack = None
+                break
             columns, mac = match(previous, current, previous_tracked)
             if mac.min() < mac_threshold and depth < max_halvings:
                 stack.append((0.5 * (previous_speed + speed), depth + 1))
@@ -322,8 +333,13 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
             stack.pop()
             history.append((speed, current, columns, speed == target))
             macs.append(mac)
+        if stack is None:
+            break
         bar.update(1)
     bar.close()
+    if len(history) < 2:
+        raise InputError(f"the blade diverges between the first two rotor speeds, "
+                         f"{speeds[0]:.6g} and {speeds[1]:.6g} Hz: no fan to track")
 
     rotor_speeds = np.array([h[0] for h in history])
     frequencies = np.array([h[1].frequencies_hz[h[2]] for h in history])

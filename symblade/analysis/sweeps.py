@@ -465,8 +465,8 @@ def sweep(blades, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 18, exec
     ``overwrite`` (a bool).  A write that fails (disk full, read-only) costs no result: it is a
     SymbladeWarning naming the file, the sweep goes on and returns its frame.  A FIFO or a
     character device (``/dev/stdout``) as ``output`` receives the frame once, at the end (or
-    the rows finished so far when interrupted).  ``progress``: a progress bar of the points (default: when standard error
-    is a terminal).
+    the rows finished so far when interrupted).  ``progress``: progress of the points (a bar on a terminal, a line per
+    point elsewhere; default: only on a terminal).
     """
     columns, sets = _blade_sets(blades)
     speeds = _speeds(rotor_speeds_hz)
