@@ -21,9 +21,11 @@ from symblade.io.beamdyn import read_beamdyn
 from symblade.io.hawc2 import read_hawc2_st
 from symblade.io.windio import read_windio
 
-FUZZ = settings(max_examples=40, deadline=5000, derandomize=True,
+# no deadline: the examples run on shared CI machines, where a first call also compiles kernels;
+# speed is measured by the benchmarks, not here
+FUZZ = settings(max_examples=40, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow])
-READER_FUZZ = settings(max_examples=25, deadline=5000, derandomize=True,
+READER_FUZZ = settings(max_examples=25, deadline=None, derandomize=True,
                        suppress_health_check=[HealthCheck.too_slow])
 
 NUMBERS = st.one_of(
@@ -112,7 +114,7 @@ def test_blade_fields(length, hub, precone, tip, speed):
     assert np.all(np.isfinite(result.frequencies_hz))
 
 
-HINGE_FUZZ = settings(max_examples=20, deadline=10000, derandomize=True,
+HINGE_FUZZ = settings(max_examples=20, deadline=None, derandomize=True,
                       suppress_health_check=[HealthCheck.too_slow])
 OFFSETS = st.tuples(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5))
 SPRINGS = st.one_of(st.just(0.0), st.floats(0.0, 1e7), st.just(math.inf))  # N m/rad
