@@ -17,7 +17,7 @@ from .errors import (InputError, InputFileError, NotConverged, NotPositiveDefini
 _PUBLIC = {
     "Blade": "fem.blade", "Section": "fem.blade", "MatrixSection": "fem.matrix_section", "SectionTable": "fem.blade",
     "TipMass": "fem.blade", "Root": "fem.blade", "princeton_blade": "fem.blade",
-    "ReferenceAxis": "fem.axis",
+    "ReferenceAxis": "fem.axis", "Damping": "fem.damping",
     "cutting_forces": "fem.prestress", "CuttingForces": "fem.prestress",
     "solve": "analysis.modal", "ModalResult": "analysis.modal",
     "fan_diagram": "analysis.fan", "FanDiagram": "analysis.fan",

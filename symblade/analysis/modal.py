@@ -9,10 +9,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import guards, modes
-from ..errors import InputError, SymbladeWarning
+from ..errors import InputError, NotPositiveDefinite, SymbladeWarning
 from ..fem import kernels, prolongation
 from ..fem.assembly import BladeMatrices
 from ..fem.blade import Blade
+from ..fem.damping import blade_damping
+from ..fem.damping_matrix import DampingMatrix
 from ..fem.sections import blade_shear_flexible
 from ..fem.stiffness import deformation_solver
 from ..linalg import gyroscopic, threads
@@ -27,7 +29,13 @@ NODAL_COMPONENTS = ("axial", "lag", "lag_rotation", "flap", "flap_rotation", "tw
 class ModalResult:
     """Lowest modes of the rotating blade.
 
-    ``frequencies_hz``: ascending [Hz].  ``mode_shapes``: complex array (n_modes, n_nodes, 6), node 0
+    ``frequencies_hz``: the (damped) frequencies Im(lambda) / 2 pi [Hz] of the eigenvalues
+    lambda = -zeta omega_n + i omega_n sqrt(1 - zeta^2), as HAWCStab2 reports them;
+    ``natural_frequencies_hz``: the undamped natural frequencies |lambda| / 2 pi [Hz], ascending
+    (the modes' order); ``damping_ratios``: zeta = -Re(lambda) / |lambda| (a fraction, not %);
+    ``log_decrements``: 2 pi zeta / sqrt(1 - zeta^2), the logarithm of the ratio of successive
+    amplitudes (infinite for an overdamped motion).  Without damping (Blade.damping None or
+    zero) the ratios are zero and the damped and natural frequencies the same.  ``mode_shapes``: complex array (n_modes, n_nodes, 6), node 0
     at the clamped root, components NODAL_COMPONENTS = axial displacement of N [m], lag
     displacement of S [m], the section's lag rotation [rad], flap displacement of S [m], the
     flap rotation [rad], twist about S [rad] (the rotations are the slopes dv/dx, dw/dx where the
@@ -62,21 +70,66 @@ class ModalResult:
     # or "deformed" (the geometrically exact steady state, then ``equilibrium`` holds it)
     equilibrium: object = None  # symblade.StaticEquilibrium for "deformed", else None
     equilibrium_kind: str = "undeformed"
+    natural_frequencies_hz: np.ndarray = None  # |lambda| / 2 pi; None: frequencies_hz (undamped)
+    damping_ratios: np.ndarray = None  # -Re(lambda) / |lambda|; None: zeros (undamped)
+
+    def __post_init__(self):
+        frequencies = np.asarray(self.frequencies_hz, dtype=float)
+        if self.natural_frequencies_hz is None:
+            object.__setattr__(self, "natural_frequencies_hz", frequencies)
+        if self.damping_ratios is None:
+            object.__setattr__(self, "damping_ratios", np.zeros_like(frequencies))
+
+    @property
+    def log_decrements(self) -> np.ndarray:
+        """2 pi zeta / sqrt(1 - zeta^2) per mode (inf where zeta >= 1)."""
+        return log_decrements(self.damping_ratios)
+
+    @property
+    def damped(self) -> bool:
+        """Whether any mode has a damping ratio that is not zero."""
+        return bool(np.any(self.damping_ratios != 0.0))
 
 
-def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bool = True):
+def log_decrements(damping_ratios) -> np.ndarray:
+    """The logarithmic decrement 2 pi zeta / sqrt(1 - zeta^2) of damping ratios zeta (inf for
+    zeta >= 1, an overdamped motion)."""
+    zeta = np.asarray(damping_ratios, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(zeta < 1.0, 2.0 * np.pi * zeta / np.sqrt(np.maximum(1.0 - zeta**2, 0.0)),
+                        np.inf)
+
+
+def frequencies_of(eigenvalues) -> tuple:
+    """(damped frequencies Im / 2 pi [Hz], natural frequencies |lambda| / 2 pi [Hz], damping
+    ratios -Re / |lambda|) of eigenvalues lambda [1/s]."""
+    eigenvalues = np.asarray(eigenvalues, dtype=complex)
+    magnitude = np.abs(eigenvalues)
+    return (np.abs(eigenvalues.imag) / (2.0 * math.pi), magnitude / (2.0 * math.pi),
+            -eigenvalues.real / magnitude)
+
+
+def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bool = True,
+                    declared_damping: bool = True):
     """(M, G, K) of M q'' + G q' + K q = 0 at the rotor speed, each the sum of the declared
     matrices of its role (symblade.theory.equation): G = 2 Omega Dg (0 without Coriolis) plus
-    any damping matrices."""
+    (``declared_damping``) the theory's damping matrices, if any is not zero."""
     omega = 2.0 * math.pi * rotor_speed_hz
     gyroscopic = matrices.gyroscopic(omega)
     if gyroscopic is None:
         gyroscopic = BandMatrix(np.zeros((matrices.n_dofs, 1)), skew=True)
     gyroscopic = gyroscopic * (1.0 if coriolis else 0.0)
-    damping = matrices.damping(omega)
+    damping = declared_damping_matrix(matrices, omega) if declared_damping else None
     if damping is not None:
         gyroscopic = gyroscopic.toarray() + damping.toarray()
     return matrices.mass(), gyroscopic, matrices.stiffness(omega)
+
+
+def declared_damping_matrix(matrices: BladeMatrices, omega: float) -> BandMatrix | None:
+    """The theory's damping matrices (role "damping") at the circular rotor speed, None where
+    the theory declares none or they are all zero for this blade (a coefficient zero)."""
+    damping = matrices.damping(omega)
+    return None if damping is None or not np.any(damping.upper) else damping
 
 
 METHODS = ("auto", "sparse", "dense", "general")
@@ -173,7 +226,8 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     if method in ("dense", "general") and isinstance(n_elements, int) and \
             n_elements > options.accurate_elements:
         _warn_inaccurate(n_elements, method, options.accurate_elements)
-    if not _nested(n_elements, n_modes, order, method, options):
+    if not _nested(n_elements, n_modes, order, method, options) or \
+            blade_damping(blade) is not None:
         matrices = guards.checked_assemble(blade, n_elements, order)
         return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade, speed,
                               n_modes, method, coriolis, options=options, memory_limit=memory_limit)
@@ -200,6 +254,11 @@ def check_deformed_arguments(blade, n_elements, n_modes) -> None:
     modes than free values."""
     from ..fem import statics as fem_statics
 
+    if blade_damping(blade) is not None:
+        raise InputError("Blade.damping is not carried by the modes about the deformed state "
+                         "(equilibrium='deformed', the geometrically exact element): solve the "
+                         "damped blade about the undeformed state, for a blade with a reference "
+                         "axis its blade.straightened()")
     fem_statics.check_blade(blade)
     free_values = 12 * int(n_elements)  # two free nodes of six values per element
     if n_modes > free_values:
@@ -265,23 +324,30 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
                    method: str = "auto", coriolis: bool = True, start=None,
                    options: SolverOptions | None = None, memory_limit=None) -> ModalResult:
     """``start``: approximate modes (omega [rad/s], q) for the sparse solver, see
-    symblade.linalg.gyroscopic.solve_sparse; ``options``, ``memory_limit``: see solve."""
+    symblade.linalg.gyroscopic.solve_sparse; ``options``, ``memory_limit``: see solve.
+
+    A blade with damping (Blade.damping, symblade.fem.damping; or a damping matrix of the
+    theory that is not zero for it) is solved by the sparse state-space solver
+    (symblade.linalg.state_space; "general": the dense companion form); without, by the
+    gyroscopic solvers, untouched by the damping's existence."""
     options = resolve(options)
-    with guards.finite_arithmetic(f"the system matrices at rotor_speed_hz={rotor_speed_hz!r}"):
-        M, G, K = system_matrices(matrices, rotor_speed_hz, coriolis)
-    guards.check_system(M, G, K, rotor_speed_hz)
     omega = 2.0 * math.pi * rotor_speed_hz
-    if not isinstance(G, BandMatrix):  # a damping matrix: only the general solver carries it
-        warnings.warn("the theory declares a damping matrix, which the gyroscopic solvers cannot "
-                      "carry: solving with the general dense eigen-solver", SymbladeWarning,
-                      stacklevel=3)
-        method = "general"
+    with guards.finite_arithmetic(f"the system matrices at rotor_speed_hz={rotor_speed_hz!r}"):
+        M, G, K = system_matrices(matrices, rotor_speed_hz, coriolis, declared_damping=False)
+        damping = _damping(matrices, blade, omega)
+    guards.check_system(M, G, K, rotor_speed_hz)
+    eigenvalues = None
     with threads.budget(options.threads):
-        pairs = gyroscopic.solve_gyroscopic(M, G, K, n_modes, method,
-                                            stiffness_solver=lambda: deformation_solver(matrices,
-                                                                                        omega),
-                                            start=start, options=options,
-                                            memory_limit=memory_limit)
+        if damping is None:
+            pairs = gyroscopic.solve_gyroscopic(M, G, K, n_modes, method,
+                                                stiffness_solver=lambda: deformation_solver(
+                                                    matrices, omega),
+                                                start=start, options=options,
+                                                memory_limit=memory_limit)
+        else:
+            pairs = _solve_damped(matrices, M, G, damping, K, n_modes, method, omega, options,
+                                  memory_limit)
+            eigenvalues = pairs.eigenvalues
     guards.check_frequencies(pairs.omega, f"{matrices.n_elements} elements at "
                              f"rotor_speed_hz={rotor_speed_hz!r}")
     index = matrices.nodal_indices
@@ -290,8 +356,70 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
     shares = modes.participation(pairs.vectors, K, matrices.dof_components)
     labels, sources = modes.label_modes(shares, shapes, matrices.node_positions,
                                         not matrices.shear_flexible)
+    if eigenvalues is None:
+        frequencies, natural, ratios = pairs.omega / (2.0 * math.pi), None, None
+    else:
+        frequencies, natural, ratios = frequencies_of(eigenvalues)
     return ModalResult(blade=blade, rotor_speed_hz=rotor_speed_hz, n_elements=matrices.n_elements,
-                       order=matrices.order, frequencies_hz=pairs.omega / (2.0 * math.pi),
+                       order=matrices.order, frequencies_hz=frequencies,
                        mode_shapes=shapes, node_positions=matrices.node_positions,
                        method=pairs.method, vectors=pairs.vectors, participation=shares,
-                       labels=tuple(labels), label_sources=tuple(sources))
+                       labels=tuple(labels), label_sources=tuple(sources),
+                       natural_frequencies_hz=natural, damping_ratios=ratios)
+
+
+class _VelocityMatrix:
+    """D = G + C of the damped problem: its band parts (the skew G, alpha M, the theory's
+    damping) as one band operator, the strain damping in deformation coordinates
+    (symblade.fem.damping_matrix); ``toarray`` for the dense solver."""
+
+    def __init__(self, parts):
+        from ..linalg.state_space import BandOperator
+
+        self.strain = [p for p in parts if isinstance(p, DampingMatrix)]
+        bands = [p for p in parts if not isinstance(p, DampingMatrix)]
+        bands += [p.mass * p.alpha for p in self.strain if p.alpha]
+        self.bands = BandOperator(bands)
+        self.shape = self.bands.shape
+
+    def __matmul__(self, x):
+        total = self.bands @ x
+        for part in self.strain:
+            total = total + part.strain_times(x)
+        return total
+
+    def toarray(self):
+        return self.bands.toarray() + sum(part.strain.toarray() for part in self.strain)
+
+
+def _damping(matrices: BladeMatrices, blade: Blade, omega: float):
+    """The damping matrices of the solve (the blade's and the theory's), None without any."""
+    from ..fem.damping_matrix import damping_matrix
+
+    parts = [damping_matrix(blade, matrices), declared_damping_matrix(matrices, omega)]
+    return [p for p in parts if p is not None] or None
+
+
+def _solve_damped(matrices, M, G, damping, K, n_modes, method, omega, options, memory_limit):
+    """Eigen-pairs (omega = |lambda|, eigenvalues lambda) of M q'' + (G + C) q' + K q = 0:
+    the sparse state-space solver, or the dense companion form for method "general" and for
+    systems too small for a Krylov method."""
+    from ..linalg import state_space
+
+    if method == "dense":
+        raise InputError("method='dense' is the Hermitian reduction of the undamped gyroscopic "
+                         "problem and cannot carry damping: solve a damped blade with "
+                         "method='auto', 'sparse' or 'general'")
+    velocity = _VelocityMatrix([G, *damping])
+    n = K.shape[0]
+    if method == "general" or 2 * n <= 4 * n_modes + 20:
+        return gyroscopic.solve_general(M, velocity.toarray(), K, n_modes, options,
+                                        reason="the damped blade is solved by the general dense "
+                                               "eigen-solver", memory_limit=memory_limit)
+    try:
+        solver = deformation_solver(matrices, omega)
+    except NotPositiveDefinite:
+        solver = None  # K indefinite (past a divergence): a sparse LU of K instead
+    pairs = state_space.solve_state_space(M, velocity, K, n_modes, solver, options)
+    return gyroscopic.Eigenpairs(np.abs(pairs.eigenvalues), pairs.vectors, pairs.method,
+                                 pairs.eigenvalues)

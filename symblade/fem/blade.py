@@ -17,6 +17,7 @@ import numpy as np
 
 from . import kernels
 from .axis import ReferenceAxis
+from .damping import Damping
 from .matrix_section import MatrixSection
 from ..errors import InputError
 
@@ -373,6 +374,10 @@ class Blade:
     A blade with an axis is solved by the geometrically exact element (symblade.solve with
     equilibrium="deformed", the default for it; symblade.static_equilibrium); the straight
     linear element refuses it.
+
+    ``damping``: its structural damping, a symblade.Damping (Rayleigh or HAWC2's per-direction
+    form, symblade.fem.damping), or None for none; damping whose coefficients are all zero is
+    none.
     """
 
     length: float
@@ -382,6 +387,7 @@ class Blade:
     precone_deg: float = 0.0
     root: Root = Root()
     axis: ReferenceAxis | None = None
+    damping: Damping | None = None
 
     def __post_init__(self):
         length = _finite("Blade", "length", self.length)
@@ -412,6 +418,9 @@ class Blade:
             if abs(self.axis.length - length) > 1e-9 * length:
                 raise InputError(f"Blade.length ({self.length!r}) must be the arc length of "
                                  f"Blade.axis ({self.axis.length!r} m)")
+        if self.damping is not None and not isinstance(self.damping, Damping):
+            raise InputError(f"Blade.damping must be a symblade.Damping or None, got "
+                             f"{type(self.damping).__name__}")
         object.__setattr__(self, "length", length)
         object.__setattr__(self, "hub_radius", hub)
 
@@ -435,7 +444,7 @@ class Blade:
             sections.append(with_pitch(section, section.pitch_deg + float(t)))
         table = SectionTable(tuple(float(s) for s in stations), tuple(sections))
         return Blade(self.length, table, self.hub_radius, self.tip_mass, self.precone_deg,
-                     self.root)
+                     self.root, damping=self.damping)
 
     @property
     def tip_section(self):

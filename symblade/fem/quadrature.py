@@ -98,9 +98,12 @@ def twist_rate(stations, values, x) -> np.ndarray:
     return (np.diff(values["pitch"]) / np.diff(stations))[segment]
 
 
-def element_matrices(stations, values, hub_radius, length, n_elements, order, tip=None) -> np.ndarray:
+def element_matrices(stations, values, hub_radius, length, n_elements, order, tip=None,
+                     transform=None) -> np.ndarray:
     """(n_elements, outputs, n, n) element matrices of a span-varying blade; ``values``: the
-    sections' values at the stations, by name (symblade.fem.sections.table_values)."""
+    sections' values at the stations, by name (symblade.fem.sections.table_values);
+    ``transform``: a function of the kernel constants at the quadrature points (by name)
+    returning the ones to integrate (the damping's scaled stiffness, symblade.fem.damping)."""
     module = kernels.station_module()
     shape_kernel = getattr(module, f"shape_functions_order{order}")
     n_dofs = kernels.element_module(order).N_DOFS
@@ -113,6 +116,8 @@ def element_matrices(stations, values, hub_radius, length, n_elements, order, ti
     points = interpolate_sections(stations, values, x)
     points.update(radius=hub_radius + x, twist_rate=twist_rate(stations, values, x),
                   **dict(zip(RESULTANTS, forces.T)))
+    if transform is not None:
+        points = transform(points)
     columns = kernels.declarations().STATION_PARAMETERS
     parameters = kernels.table(columns, points, x.size).reshape(n_elements, POINTS.size, -1)
     out = np.empty((n_elements, len(kernels.declarations().OUTPUTS), n_dofs, n_dofs))

@@ -37,6 +37,7 @@ class Eigenpairs:
     omega: np.ndarray  # circular frequencies [rad/s], ascending, >= 0
     vectors: np.ndarray  # (n, n_modes) complex q, normalised q^H M q = 1
     method: str
+    eigenvalues: np.ndarray | None = None  # lambda [1/s] where the solver gives them (general)
 
 
 @dataclass(frozen=True)
@@ -78,14 +79,15 @@ def _band_cholesky(upper: np.ndarray, what: str) -> np.ndarray:
     return factor
 
 
-def _finish(omega, q, M, method):
+def _finish(omega, q, M, method, eigenvalues=None):
     order = np.argsort(omega)
     omega, q = omega[order], q[:, order].astype(complex, copy=False)  # a copy: scaled in place
+    eigenvalues = None if eigenvalues is None else eigenvalues[order]
     norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q)))
     # phase: the largest component real and positive
     largest = q[np.argmax(q.real**2 + q.imag**2, axis=0), np.arange(q.shape[1])]
     q *= np.abs(largest) / largest / norms
-    return Eigenpairs(omega, q, method)
+    return Eigenpairs(omega, q, method, eigenvalues)
 
 
 def solve_dense(M, G, K, n_modes: int) -> Eigenpairs:
@@ -247,7 +249,7 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
                       f"(largest growth rate Re(lambda) = {worst.real:.4g} 1/s at "
                       f"|lambda| = {abs(worst):.4g} rad/s); frequencies_hz report |lambda| / 2 pi",
                       SymbladeWarning, stacklevel=3)
-    return _finish(omega[order], vectors[:n, keep[order]], M, "general-dense")
+    return _finish(omega[order], vectors[:n, keep[order]], M, "general-dense", chosen)
 
 
 def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solver=None,

@@ -1,0 +1,200 @@
+"""Eigen-solver for the general problem ``M q'' + D q' + K q = 0`` (knows nothing of blades).
+
+D is any velocity matrix (a skew gyroscopic part plus damping, symmetric or not), K any
+non-singular stiffness (symmetric or not: the aerodynamic stiffness is not); M is symmetric
+positive definite.  The companion (state-space) form with ``x = (q, lambda q)``,
+
+    [[0, I], [-K, -D]] x = lambda [[I, 0], [0, M]] x,
+
+is solved by shift-invert about zero: ``T = A^-1 B`` maps ``(x1, x2)`` to
+``(-K^-1 (M x2 + D x1), x1)`` and has the eigenvalues ``mu = 1 / lambda``, so its largest |mu|
+are the modes of smallest |lambda|.  T needs one solve with K and products with M and D: K is
+factorised once (for a blade, the solves in deformation coordinates of symblade.fem.deformation,
+which keep their digits on fine meshes; else a band Cholesky factor where K is symmetric
+positive definite, else a sparse LU), and the products keep the band structure, so a step costs
+O(n b).  An Arnoldi process in real arithmetic (``arnoldi``) finds both members of each conjugate
+pair; one of each (Im lambda >= 0) is kept.  The dense reference is
+symblade.linalg.gyroscopic.solve_general.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
+
+from ..errors import NotConverged, NotPositiveDefinite
+from .banded import BandMatrix
+from .gyroscopic import StiffnessSolver, band_stiffness_solver
+from .options import SolverOptions, resolve
+
+
+@dataclass(frozen=True)
+class ComplexEigenpairs:
+    eigenvalues: np.ndarray  # lambda [1/s], Im >= 0, ascending |lambda|
+    vectors: np.ndarray  # (n, n_modes) complex q, normalised q^H M q = 1
+    method: str
+
+
+@numba.njit(cache=True, nogil=True)
+def band_product(upper, lower, x, out):
+    """out = A x for the band matrix A with ``A[i, i + d] = upper[i, d]`` (d >= 0) and
+    ``A[i + d, i] = lower[i, d]`` (d >= 1)."""
+    n, width = upper.shape
+    for i in range(n):
+        total = 0.0
+        for d in range(min(width, n - i)):
+            total += upper[i, d] * x[i + d]
+        for d in range(1, min(width, i + 1)):
+            total += lower[i - d, d] * x[i - d]
+        out[i] = total
+
+
+class BandOperator:
+    """A sum of symmetric and skew BandMatrix terms as one general band: ``@`` a real vector
+    by a compiled loop, other operands by the terms' own products."""
+
+    def __init__(self, terms):
+        self.terms = list(terms)
+        n = self.terms[0].shape[0]
+        width = max(t.upper.shape[1] for t in self.terms)
+        self.upper, self.lower = np.zeros((n, width)), np.zeros((n, width))
+        for term in self.terms:
+            w = term.upper.shape[1]
+            self.upper[:, :w] += term.upper
+            self.lower[:, :w] += term.sign * term.upper
+        self.shape = (n, n)
+
+    def __matmul__(self, x):
+        x = np.asarray(x)
+        if x.ndim == 1 and x.dtype == np.float64:
+            out = np.empty_like(x)
+            band_product(self.upper, self.lower, x, out)
+            return out
+        return sum(term @ x for term in self.terms)
+
+    def toarray(self) -> np.ndarray:
+        return sum(term.toarray() for term in self.terms)
+
+
+def _product(matrix):
+    """x -> matrix @ x for a BandMatrix, scipy.sparse or dense matrix, or an object with @."""
+    if isinstance(matrix, np.ndarray) or sps.issparse(matrix):
+        return lambda x: matrix @ x
+    return matrix.__matmul__
+
+
+def general_stiffness_solver(K) -> tuple:
+    """(StiffnessSolver, name): a band Cholesky factor where K is a symmetric positive definite
+    BandMatrix, else a sparse LU factorisation of K (any non-singular K)."""
+    if isinstance(K, BandMatrix) and not K.skew:
+        try:
+            return band_stiffness_solver(K), "cholesky"
+        except NotPositiveDefinite:
+            pass
+    matrix = K.to_sparse() if isinstance(K, BandMatrix) else sps.csc_matrix(K)
+    try:
+        factor = spla.splu(sps.csc_matrix(matrix))
+    except RuntimeError as error:  # "Factor is exactly singular"
+        raise NotPositiveDefinite(f"stiffness matrix is singular ({error})") from None
+
+    def vector(load, out):
+        out[:] = factor.solve(load)
+
+    def columns(load, out):
+        out[:] = factor.solve(load)
+
+    return StiffnessSolver(vector, columns), "lu"
+
+
+def normalised(q: np.ndarray, M) -> np.ndarray:
+    """Columns scaled to q^H M q = 1, the largest component real and positive."""
+    q = np.array(q, dtype=complex)
+    norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), _product(M)(q))))
+    largest = q[np.argmax(q.real**2 + q.imag**2, axis=0), np.arange(q.shape[1])]
+    return q * (np.abs(largest) / largest / norms)
+
+
+def select(mu: np.ndarray, vectors: np.ndarray, n_modes: int):
+    """One of each conjugate pair of mu = 1 / lambda (Im lambda >= 0, i.e. Im mu <= 0; real
+    eigenvalues, overdamped motions, each count), the n_modes of largest |mu|: (mu, vectors)."""
+    keep = np.where(mu.imag <= 1e-9 * np.abs(mu))[0]
+    keep = keep[np.argsort(-np.abs(mu[keep]), kind="stable")][:n_modes]
+    return mu[keep], vectors[:, keep]
+
+
+def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver | None = None,
+                      options: SolverOptions | None = None) -> ComplexEigenpairs:
+    """The n_modes eigenvalues of smallest |lambda| of M q'' + D q' + K q = 0 and their modes
+    (module docstring).  ``D``, ``M``: matrices or objects with ``@`` (vectors); ``K``: the
+    stiffness, factorised unless ``stiffness_solver`` (solves with K) is given; ``options.tol``:
+    ARPACK's relative accuracy of the eigenvalues is tol^2, as the gyroscopic sparse path's."""
+    options = resolve(options)
+    n = K.shape[0]
+    if stiffness_solver is None:
+        stiffness_solver, kind = general_stiffness_solver(K)
+        method = f"sparse-state-space-{kind}"
+    else:
+        method = "sparse-state-space"
+    mass = _product(BandOperator([M]) if isinstance(M, BandMatrix) else M)
+    velocity = _product(D)
+    solution = np.empty(n)
+
+    def step(x):
+        x = np.asarray(x, dtype=float).ravel()
+        load = mass(x[n:]) + velocity(x[:n])
+        stiffness_solver.vector(np.ascontiguousarray(load), solution)
+        return np.concatenate([-solution, x[:n]])
+
+    values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options), n_modes)
+    values = 1.0 / values
+    order = np.argsort(np.abs(values), kind="stable")
+    values, q = values[order], q[:n, order]
+    if values.size < n_modes:
+        raise NotConverged(f"the sparse state-space eigen-solver found {values.size} modes, "
+                           f"{n_modes} were asked for")
+    return ComplexEigenpairs(values, normalised(q, M), method)
+
+
+def arnoldi(operator, size: int, wanted: int, options: SolverOptions):
+    """(mu, x): the ``wanted`` eigenvalues of largest |mu| of the linear ``operator`` (a function
+    of a vector of ``size``) and their eigenvectors, by an Arnoldi process with classical
+    Gram-Schmidt, repeated where it cancels (Daniel, Gragg, Kaufman and Stewart's criterion), extended until every wanted Ritz pair's residual is at most tol^2
+    |mu| (``options.tol``).  Written out rather than ARPACK's: its eigenvector extraction
+    (dneupd) spends most of a small solve in multi-threaded BLAS calls on tiny matrices."""
+    tolerance = options.tol**2
+    limit = min(size, max(4 * wanted + 40, 200))
+    basis = np.empty((limit + 1, size))  # the Krylov vectors as rows
+    hessenberg = np.zeros((limit + 1, limit))
+    start = np.random.default_rng(0).standard_normal(size)
+    basis[0] = start / np.linalg.norm(start)
+    steps, target = 0, min(limit, 2 * wanted + 20)
+    while True:
+        for j in range(steps, target):
+            w = operator(basis[j])
+            norm = np.linalg.norm(w)
+            for _ in range(2):  # again only where the first pass cancelled most of w (DGKS)
+                coefficients = basis[:j + 1] @ w
+                w -= coefficients @ basis[:j + 1]
+                hessenberg[:j + 1, j] += coefficients
+                norm, previous = np.linalg.norm(w), norm
+                if norm > 0.7071 * previous:
+                    break
+            hessenberg[j + 1, j] = norm
+            if norm == 0.0:  # an invariant subspace: its Ritz pairs are exact
+                target = j + 1
+                break
+            basis[j + 1] = w / norm
+        steps = target
+        theta, y = np.linalg.eig(hessenberg[:steps, :steps])
+        best = np.argsort(-np.abs(theta), kind="stable")[:wanted]
+        residual = np.abs(hessenberg[steps, steps - 1] * y[steps - 1, best])
+        if np.all(residual <= tolerance * np.abs(theta[best])) or steps == size:
+            return theta[best], basis[:steps].T @ y[:, best]
+        if steps >= limit:
+            raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
+                               f"{steps} Arnoldi steps (largest relative residual "
+                               f"{np.max(residual / np.abs(theta[best])):.3g})")
+        target = min(limit, steps + max(10, steps // 4))
