@@ -4,7 +4,9 @@ The htc syntax: blocks ``begin NAME; ... end NAME;``, one command per line termi
 everything after the ``;`` (and every line starting with one) a comment.  Read here:
 
 * ``main_body`` with ``name BODY``: its ``timoschenko_input`` (``filename``, ``set main sub``,
-  ``fpm``) and its ``c2_def`` (``nsec n`` and n lines ``sec i x y z twist``); a body that is
+  ``fpm``), its structural damping ``damping_posdef Mx My Mz Kx Ky Kz`` or ``damping_aniso``
+  (the same six numbers, HAWC2's form for fully populated sections; symblade.Damping.hawc2
+  says what they mean) and its ``c2_def`` (``nsec n`` and n lines ``sec i x y z twist``); a body that is
   ``copy_main_body OTHER`` is OTHER's;
 * ``orientation``: the ``relative`` block whose ``body2`` (or ``mbdy2``, the later HAWC2
   spelling, as in the IEA 15 MW model) is the blade names the hub body (``body1 HUB last``); the
@@ -56,9 +58,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputFileError, SymbladeWarning
+from ..errors import InputError, InputFileError, SymbladeWarning
 from ..fem.axis import ReferenceAxis
 from ..fem.blade import Blade, SectionTable
+from ..fem.damping import Damping
 from ..fem.matrix_section import MatrixSection
 from .hawc2 import read_hawc2_sections
 from .text import read_text_lines
@@ -255,7 +258,8 @@ class HAWC2Axis:
     ``hub_radius`` [m] and ``cone_deg`` (HAWC2's sign: positive moves the tip upwind) or None
     where the file has no orientation; ``st_file``: the st file found (None if not found),
     ``st_filename`` as written, ``st_set`` (main set, sub-set), ``fpm`` (fully populated 6x6
-    st file).
+    st file); ``damping``: the body's ``damping_posdef`` or ``damping_aniso`` as a
+    symblade.Damping (None where it has neither).
     """
 
     htc_path: Path
@@ -270,6 +274,7 @@ class HAWC2Axis:
     st_filename: str
     st_set: tuple
     fpm: bool
+    damping: Damping | None = None
 
     @property
     def length(self) -> float:
@@ -320,7 +325,7 @@ class HAWC2Axis:
         return Blade(length=axis.length,
                      section=SectionTable(tuple(float(s) for s in stations), tuple(sections)),
                      hub_radius=self.hub_radius or 0.0,
-                     precone_deg=-(self.cone_deg or 0.0), axis=axis)
+                     precone_deg=-(self.cone_deg or 0.0), axis=axis, damping=self.damping)
 
     def _check_layout(self, path: Path, table) -> None:
         """The st set's layout (classic: 19 columns, FPM: 30) must be the one ``fpm`` names."""
@@ -451,6 +456,7 @@ def read_hawc2_htc(htc_path, body: str = "blade1", st_file=None) -> HAWC2Axis:
     if ignored:
         warnings.warn(f"{path}: rotations of {body} relative to its hub not read as cone: "
                       f"{'; '.join(ignored)}", SymbladeWarning, stacklevel=2)
+    damping = _damping(path, block, body)
     origin = c2[0, :3]
     positions = np.column_stack([c2[:, 2] - origin[2], c2[:, 0] - origin[0],
                                  c2[:, 1] - origin[1]])
@@ -458,4 +464,25 @@ def read_hawc2_htc(htc_path, body: str = "blade1", st_file=None) -> HAWC2Axis:
                      arc_length=ReferenceAxis(positions).arc_length, twist_deg=c2[:, 3].copy(),
                      hub_radius=hub_radius, cone_deg=cone, st_file=st_path,
                      st_filename=filename[1][0], st_set=(int(numbers[0]), int(numbers[1])),
-                     fpm=fpm)
+                     fpm=fpm, damping=damping)
+
+
+DAMPING_COMMANDS = ("damping_posdef", "damping_aniso")
+
+
+def _damping(path: Path, body: _Block, body_name: str) -> Damping | None:
+    """The body's ``damping_posdef`` or ``damping_aniso`` (Mx My Mz Kx Ky Kz), None without;
+    both, or coefficients symblade.Damping refuses, are errors naming the line."""
+    commands = [c for c in body.commands if c[0] in DAMPING_COMMANDS]
+    if not commands:
+        return None
+    label = f"main_body {body_name}"
+    if len(commands) > 1:
+        raise HTCFileError(f"{path}:{commands[1][2]} ({label}): {commands[1][0]} after "
+                           f"{commands[0][0]} at line {commands[0][2]}: give one damping")
+    values = _numbers(path, commands[0], 6, "Mx My Mz Kx Ky Kz", label)
+    try:
+        return Damping.hawc2(mass=tuple(values[:3]), stiffness=tuple(values[3:]))
+    except InputError as error:  # negative, or unequal mass coefficients
+        raise HTCFileError(f"{path}:{commands[0][2]} ({label}): {commands[0][0]}: "
+                           f"{error}") from None
