@@ -6,6 +6,13 @@ symblade.theory.statics under the centrifugal field); about it the small motion 
 K_T the Hessian of the total potential, M and G the mass and Coriolis matrices of the deformed
 configuration.  The modes come from symblade.linalg.gyroscopic.solve_gyroscopic.
 
+A blade with damping (Blade.damping, symblade.fem.damping) adds ``C q'`` with C = alpha M +
+the Hessian, at the deformed state and without loads, of the strain energy at the damping's
+scaled strains (the same section constants as the linear element's, symblade.fem.damping_matrix
+.damped_constants, in the statics' stations); about the undeformed reference it is that
+element's C, about a deformed one it also holds the scaled static strains' geometric term, small
+with them.  It is solved by the sparse state-space solver (symblade.linalg.state_space).
+
 Labels: a mode's nodal increments are turned into the straight element's components in the
 axes of the deformed section (without pitch, symblade.fem.deformed.local_transformations): the
 axial displacement of the tension centre (elongation), the lag and flap displacements of the
@@ -16,14 +23,17 @@ shares are the diagonal blocks of K_T in those coordinates (symblade.analysis.mo
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from . import guards, modes
 from .statics import StaticEquilibrium, equilibrium_nodes, equilibrium_of
 from ..fem import deformed as fem_deformed
+from ..fem import kernels, sections
 from ..fem import statics as fem_statics
+from ..fem.damping import blade_damping
+from ..fem.damping_matrix import damped_constants
 from ..fem.dofs import COMPONENTS
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
@@ -87,6 +97,28 @@ def system_matrices(blade, rotor_speed_hz: float, n_elements: int, coriolis: boo
     return mass, coriolis_matrix, stiffness, equilibrium, model, nodes
 
 
+def damping_matrices(blade, model: ModalModel, nodes: np.ndarray, mass: BandMatrix):
+    """The blade's damping about the state ``nodes`` (module docstring) as BandMatrix terms
+    (alpha M, the strain part), None without damping."""
+    damping = blade_damping(blade)
+    if damping is None:
+        return None
+    parts = [mass * damping.mass_coefficient] if damping.mass_coefficient else []
+    if any(damping.stiffness):
+        statics = model.statics
+        values = fem_statics.gauss_point_sections(blade, statics.gauss_span, MODAL_SHEAR_PENALTY)
+        stiffness = np.ascontiguousarray(sections.stiffness_of(
+            damped_constants(values, damping.strain_coefficients())))
+        table = statics.table.copy()
+        index = {name: k for k, name in enumerate(kernels.statics_module().STATION_PARAMETERS)}
+        for i in range(6):
+            for j in range(i, 6):
+                table[..., index[f"C_{i + 1}{j + 1}"]] = stiffness[..., i, j]
+        damped = replace(statics, table=table, stiffness=stiffness)
+        parts.append(fem_deformed.tangent_stiffness(damped, nodes, fem_statics.StaticLoads()))
+    return parts
+
+
 def solve_deformed(blade, rotor_speed_hz: float, n_elements: int, n_modes: int, method: str,
                    coriolis: bool, options=None, memory_limit=None,
                    initial: StaticEquilibrium | None = None, model: ModalModel | None = None):
@@ -103,13 +135,20 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
     """The ModalResult of the system_matrices ``system``: eigen-solve, shapes and labels."""
     from .modal import ModalResult
 
+    from .modal import damped_pairs, frequencies_of
+
     options = resolve(options)
     M, G, K, equilibrium, model, nodes = system
     n_elements = model.statics.n_elements
     guards.check_system(M, G, K, rotor_speed_hz)
+    damping = damping_matrices(blade, model, nodes, M)
     with threads.budget(options.threads):
-        pairs = gyroscopic.solve_gyroscopic(M, G, K, n_modes, method, options=options,
-                                            memory_limit=memory_limit)
+        if damping is None:
+            pairs = gyroscopic.solve_gyroscopic(M, G, K, n_modes, method, options=options,
+                                                memory_limit=memory_limit)
+        else:
+            pairs = damped_pairs(M, [G, *damping], K, n_modes, method, None, options,
+                                 memory_limit)
     guards.check_frequencies(pairs.omega, f"{n_elements} elements about the deformed state at "
                              f"rotor_speed_hz={rotor_speed_hz!r}")
     transformation = fem_deformed.local_transformations(model.statics, nodes,
@@ -128,8 +167,12 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
     # section rotations: theta_z for lag, -theta_y for flap)
     shapes[:, 1:] = per_node[:, :, [0, 1, 5, 2, 4, 3]] * np.array([1, 1, 1, 1, -1, 1])
     labels, sources = modes.label_modes(shares, shapes, model.statics.span)
+    frequencies, natural, ratios = pairs.omega / (2.0 * math.pi), None, None
+    if pairs.eigenvalues is not None:
+        frequencies, natural, ratios = frequencies_of(pairs.eigenvalues)
     return ModalResult(blade=blade, rotor_speed_hz=rotor_speed_hz, n_elements=n_elements,
-                       order=ELEMENT_ORDER, frequencies_hz=pairs.omega / (2.0 * math.pi),
+                       order=ELEMENT_ORDER, frequencies_hz=frequencies,
+                       natural_frequencies_hz=natural, damping_ratios=ratios,
                        mode_shapes=shapes, node_positions=model.statics.span.copy(),
                        method=pairs.method, vectors=pairs.vectors, participation=shares,
                        labels=tuple(labels), label_sources=tuple(sources),

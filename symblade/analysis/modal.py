@@ -254,11 +254,6 @@ def check_deformed_arguments(blade, n_elements, n_modes) -> None:
     modes than free values."""
     from ..fem import statics as fem_statics
 
-    if blade_damping(blade) is not None:
-        raise InputError("Blade.damping is not carried by the modes about the deformed state "
-                         "(equilibrium='deformed', the geometrically exact element): solve the "
-                         "damped blade about the undeformed state, for a blade with a reference "
-                         "axis its blade.straightened()")
     fem_statics.check_blade(blade)
     free_values = 12 * int(n_elements)  # two free nodes of six values per element
     if n_modes > free_values:
@@ -401,25 +396,34 @@ def _damping(matrices: BladeMatrices, blade: Blade, omega: float):
 
 
 def _solve_damped(matrices, M, G, damping, K, n_modes, method, omega, options, memory_limit):
-    """Eigen-pairs (omega = |lambda|, eigenvalues lambda) of M q'' + (G + C) q' + K q = 0:
-    the sparse state-space solver, or the dense companion form for method "general" and for
-    systems too small for a Krylov method."""
+    """damped_pairs with the solves by K in deformation coordinates (a sparse LU of K where K
+    is not positive definite, past a divergence)."""
+    try:
+        solver = deformation_solver(matrices, omega)
+    except NotPositiveDefinite:
+        solver = None
+    return damped_pairs(M, [G, *damping], K, n_modes, method, solver, options, memory_limit)
+
+
+def damped_pairs(M, velocity_parts, K, n_modes, method, stiffness_solver=None, options=None,
+                 memory_limit=None) -> gyroscopic.Eigenpairs:
+    """Eigen-pairs (omega = |lambda|, with the eigenvalues lambda) of M q'' + D q' + K q = 0,
+    D the sum of ``velocity_parts`` (BandMatrix terms and DampingMatrix): the sparse
+    state-space solver (``stiffness_solver``: its solves by K, else K factorised), or the dense
+    companion form for method "general" and, with "auto", systems too small for a Krylov
+    method; "dense" (the undamped Hermitian reduction) is refused."""
     from ..linalg import state_space
 
     if method == "dense":
         raise InputError("method='dense' is the Hermitian reduction of the undamped gyroscopic "
                          "problem and cannot carry damping: solve a damped blade with "
                          "method='auto', 'sparse' or 'general'")
-    velocity = _VelocityMatrix([G, *damping])
+    velocity = _VelocityMatrix(velocity_parts)
     n = K.shape[0]
-    if method == "general" or 2 * n <= 4 * n_modes + 20:
+    if method == "general" or (method == "auto" and 2 * n <= 4 * n_modes + 20):
         return gyroscopic.solve_general(M, velocity.toarray(), K, n_modes, options,
                                         reason="the damped blade is solved by the general dense "
                                                "eigen-solver", memory_limit=memory_limit)
-    try:
-        solver = deformation_solver(matrices, omega)
-    except NotPositiveDefinite:
-        solver = None  # K indefinite (past a divergence): a sparse LU of K instead
-    pairs = state_space.solve_state_space(M, velocity, K, n_modes, solver, options)
+    pairs = state_space.solve_state_space(M, velocity, K, n_modes, stiffness_solver, options)
     return gyroscopic.Eigenpairs(np.abs(pairs.eigenvalues), pairs.vectors, pairs.method,
                                  pairs.eigenvalues)
