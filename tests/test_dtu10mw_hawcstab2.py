@@ -1,6 +1,8 @@
 """The curved DTU 10 MW blade (symblade.read_hawc2_htc) against HAWCStab2's standstill modes:
 frequencies (reference_blade_frequencies.csv) and mode shapes (HAWCStab2_blade_standstill.amp)
 by their MAC (symblade.analysis.compare); the MAC itself on shapes with known answers."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -27,7 +29,9 @@ def test_the_mac_ignores_the_complex_factor_and_sees_orthogonality():
 
 @pytest.fixture(scope="module")
 def comparison():
-    blade = symblade.read_hawc2_htc(HTC).blade()
+    # the undamped structure (the htc's damping_posdef and HAWCStab2's damping ratios:
+    # tests/test_damping.py)
+    blade = dataclasses.replace(symblade.read_hawc2_htc(HTC).blade(), damping=None)
     result = symblade.solve(blade, 0.0, 64, 12)
     modes = symblade.read_hawc2_amp(AMP)
     return result, compare_modes(result, modes.radii, modes.shapes)

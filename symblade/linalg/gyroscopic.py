@@ -18,6 +18,7 @@ complement of the converged modes on large ones.
 """
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -234,9 +235,19 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
             f", more than the memory limit of {resources.format_bytes(resources.memory_limit(memory_limit))}: "
             "solve this case on a coarser mesh")
     M, G, K = (_dense(m) for m in (M, G, K))
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -G]])
-    b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
+    # scaled, as the Hermitian reduction: q = s y with s = diag(K)^-1/2 (where positive), and
+    # lambda = omega0 mu with omega0^2 the mean of diag(K) / diag(M) after it, so that the
+    # companion form's blocks are of order one (unscaled, a blade's eigenvalues lose 1e-7)
+    diagonal = np.abs(np.diag(K))
+    scale = 1.0 / np.sqrt(np.where(diagonal > 0, diagonal, 1.0))
+    Ms, Gs, Ks = (scale[:, None] * m * scale[None, :] for m in (M, G, K))
+    mass_diagonal = np.abs(np.diag(Ms))
+    omega0 = 1.0 / math.sqrt(np.mean(mass_diagonal)) if np.mean(mass_diagonal) > 0 else 1.0
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-Ks, -Gs * omega0]])
+    b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Ms * omega0**2]])
     values, vectors = sla.eig(a, b)
+    values = values * omega0
+    vectors = scale[:, None] * vectors[:n]
     # keep one of each conjugate pair: Im(lambda) >= 0; report |lambda| as omega
     keep = np.where(values.imag >= -1e-9 * np.abs(values))[0]
     omega = np.abs(values[keep])
@@ -249,7 +260,7 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
                       f"(largest growth rate Re(lambda) = {worst.real:.4g} 1/s at "
                       f"|lambda| = {abs(worst):.4g} rad/s); frequencies_hz report |lambda| / 2 pi",
                       SymbladeWarning, stacklevel=3)
-    return _finish(omega[order], vectors[:n, keep[order]], M, "general-dense", chosen)
+    return _finish(omega[order], vectors[:, keep[order]], M, "general-dense", chosen)
 
 
 def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solver=None,

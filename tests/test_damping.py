@@ -1,0 +1,216 @@
+"""Structural damping (symblade.Damping) and the sparse state-space eigen-solver against closed
+forms: C = alpha M + beta K on an undamped M, K system gives every mode
+zeta = alpha / (2 omega) + beta omega / 2 with omega its undamped natural frequency and |lambda|
+= omega; the per-direction coefficients on a section whose directions decouple; the sparse solver
+against the dense companion form; zero damping changes nothing."""
+import dataclasses
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import symblade
+from symblade.analysis.modal import log_decrements
+from symblade.fem.assembly import assemble
+from symblade.fem.damping_matrix import damping_matrix
+
+HTC = symblade.data_path("DTU_10MW_RWT.htc")
+
+
+def damped(blade, damping):
+    return dataclasses.replace(blade, damping=damping)
+
+
+@pytest.fixture(scope="module")
+def offsets_blade():
+    return symblade.princeton_blade("IV")  # offsets of M, N, S and 15 deg pitch: all coupled
+
+
+@pytest.fixture(scope="module")
+def undamped_at_rest(offsets_blade):
+    return symblade.solve(offsets_blade, 0.0, 24, 10)
+
+
+def test_stiffness_proportional_damping_gives_beta_omega_over_two(offsets_blade,
+                                                                   undamped_at_rest):
+    beta = 2e-4
+    result = symblade.solve(damped(offsets_blade, symblade.Damping.rayleigh(stiffness=beta)),
+                            0.0, 24, 10)
+    assert result.method.startswith("sparse-state-space")
+    omega = 2 * math.pi * undamped_at_rest.frequencies_hz
+    np.testing.assert_allclose(result.natural_frequencies_hz, undamped_at_rest.frequencies_hz,
+                               rtol=1e-9)
+    np.testing.assert_allclose(result.damping_ratios, beta * omega / 2, rtol=1e-6)
+    zeta = result.damping_ratios
+    np.testing.assert_allclose(result.frequencies_hz,
+                               undamped_at_rest.frequencies_hz * np.sqrt(1 - zeta**2), rtol=1e-9)
+
+
+def test_rayleigh_damping_gives_alpha_over_two_omega_plus_beta_omega_over_two(
+        offsets_blade, undamped_at_rest):
+    alpha, beta = 0.8, 5e-5
+    result = symblade.solve(damped(offsets_blade, symblade.Damping.rayleigh(alpha, beta)),
+                            0.0, 24, 10)
+    omega = 2 * math.pi * undamped_at_rest.frequencies_hz
+    np.testing.assert_allclose(result.damping_ratios, alpha / (2 * omega) + beta * omega / 2,
+                               rtol=1e-6)
+    np.testing.assert_allclose(result.natural_frequencies_hz, undamped_at_rest.frequencies_hz,
+                               rtol=1e-9)
+
+
+def test_hawc2_coefficients_damp_the_chordwise_flapwise_and_torsional_motion_apart():
+    # the paper's blade I: no offsets, no pitch, so flap, lag, torsion and extension decouple and
+    # each mode is damped by its own direction's coefficient alone (Kx lag, Ky flap, Kz torsion)
+    blade = symblade.princeton_blade("I")
+    undamped = symblade.solve(blade, 0.0, 24, 10)
+    coefficients = {"Lag": 3e-4, "Flap": 1e-4, "Tors": 5e-5}
+    damping = symblade.Damping.hawc2(stiffness=(coefficients["Lag"], coefficients["Flap"],
+                                                coefficients["Tors"]))
+    result = symblade.solve(damped(blade, damping), 0.0, 24, 10)
+    assert result.labels == undamped.labels
+    kinds = [label.split()[1] for label in result.labels]
+    assert {"Lag", "Flap", "Tors"} <= set(kinds)
+    beta = np.array([coefficients[k] for k in kinds])
+    omega = 2 * math.pi * undamped.frequencies_hz
+    np.testing.assert_allclose(result.damping_ratios, beta * omega / 2, rtol=1e-6)
+
+
+def test_the_sparse_damped_solve_equals_the_dense_general_solver(offsets_blade):
+    blade = damped(offsets_blade, symblade.Damping.hawc2(mass=(0.3, 0.3, 0.3),
+                                                         stiffness=(4e-4, 1e-4, 2e-5)))
+    sparse = symblade.solve(blade, 6.0, 16, 10, method="sparse")
+    dense = symblade.solve(blade, 6.0, 16, 10, method="general")
+    assert sparse.method.startswith("sparse-state-space") and dense.method == "general-dense"
+
+    def eigenvalues(result):
+        omega = 2 * math.pi * result.natural_frequencies_hz
+        return -result.damping_ratios * omega + 2j * math.pi * result.frequencies_hz
+
+    scale = np.abs(eigenvalues(dense))
+    assert np.max(np.abs(eigenvalues(sparse) - eigenvalues(dense)) / scale) < 1e-8
+    assert np.all(sparse.damping_ratios > 0)
+    shapes_agree = np.abs(np.einsum("mnc,mnc->m", sparse.mode_shapes.conj(), dense.mode_shapes))
+    norms = np.linalg.norm(sparse.mode_shapes.reshape(10, -1), axis=1) * \
+        np.linalg.norm(dense.mode_shapes.reshape(10, -1), axis=1)
+    np.testing.assert_allclose(shapes_agree / norms, 1.0, atol=1e-7)
+
+
+@pytest.mark.parametrize("zero", [symblade.Damping.rayleigh(),
+                                  symblade.Damping.hawc2((0, 0, 0), (0, 0, 0))])
+def test_zero_damping_is_no_damping_bit_for_bit(offsets_blade, zero):
+    plain = symblade.solve(offsets_blade, 6.0, 64, 12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with_zero = symblade.solve(damped(offsets_blade, zero), 6.0, 64, 12)
+    assert with_zero.method == plain.method
+    assert np.array_equal(with_zero.frequencies_hz, plain.frequencies_hz)
+    assert np.array_equal(with_zero.vectors, plain.vectors)
+    assert np.array_equal(with_zero.natural_frequencies_hz, plain.frequencies_hz)
+    assert not with_zero.damping_ratios.any() and not with_zero.damped
+
+
+def test_a_damped_solve_on_4096_elements():
+    beta = 1e-4
+    blade = damped(symblade.princeton_blade("I"), symblade.Damping.rayleigh(stiffness=beta))
+    result = symblade.solve(blade, 0.0, 4096, 4)
+    assert result.method.startswith("sparse-state-space")
+    omega = 2 * math.pi * result.natural_frequencies_hz
+    # zeta = -Re(lambda) / |lambda|: its error is that of lambda relative to |lambda|, measured
+    # 4e-10 on the first mode (zeta 2e-4), 1e-11 on the others
+    np.testing.assert_allclose(result.damping_ratios, beta * omega / 2, rtol=0, atol=1e-9)
+    coarse = symblade.solve(blade, 0.0, 256, 4)
+    np.testing.assert_allclose(result.natural_frequencies_hz, coarse.natural_frequencies_hz,
+                               rtol=1e-6)
+
+
+def test_the_strain_damping_product_in_deformation_coordinates_is_the_band_product():
+    section = dataclasses.replace(symblade.princeton_blade("IV").section,
+                                  GA_flap=2e8, GA_lag=3e8)  # shear strains as internal values
+    blade = symblade.Blade(8.0, section, damping=symblade.Damping.hawc2(stiffness=(3e-4, 1e-4,
+                                                                                   2e-5)),
+                           root=symblade.Root(flap_rotation=5e6))
+    matrices = assemble(blade, 8, 3)
+    damping = damping_matrix(blade, matrices)
+    rng = np.random.default_rng(1)
+    q = rng.standard_normal(matrices.n_dofs)
+    band = damping.strain @ q
+    scale = np.abs(band).max()
+    assert np.abs(damping.strain_times(q) - band).max() < 1e-12 * scale
+    block = rng.standard_normal((matrices.n_dofs, 3)) + 1j * rng.standard_normal((matrices.n_dofs, 3))
+    assert np.abs(damping.strain_times(block) - damping.strain.toarray() @ block).max() < \
+        1e-12 * np.abs(damping.strain.toarray() @ block).max()
+
+
+def test_the_modes_about_the_deformed_state_carry_the_damping():
+    # at rest the deformed state is the reference, where the scaled strain energy's Hessian is
+    # beta K_T: zeta = beta |lambda| / 2 exactly on the geometrically exact element too
+    beta = 2e-4
+    blade = damped(symblade.princeton_blade("III"), symblade.Damping.rayleigh(0.5, beta))
+    result = symblade.solve(blade, 0.0, 16, 6, equilibrium="deformed")
+    assert result.equilibrium_kind == "deformed"
+    omega = 2 * math.pi * result.natural_frequencies_hz
+    np.testing.assert_allclose(result.damping_ratios, 0.5 / (2 * omega) + beta * omega / 2,
+                               rtol=1e-6)
+
+
+def test_the_logarithmic_decrement_is_the_decay_over_one_damped_period():
+    zeta = np.array([0.0, 0.01, 0.3, 1.0])
+    # x(t + T_d) / x(t) = exp(-zeta omega_n T_d), T_d = 2 pi / (omega_n sqrt(1 - zeta^2))
+    expected = [zeta[i] * 2 * math.pi / math.sqrt(1 - zeta[i]**2) for i in range(3)]
+    np.testing.assert_allclose(log_decrements(zeta)[:3], expected, rtol=1e-15)
+    assert log_decrements(zeta)[3] == math.inf
+
+
+def test_the_htc_damping_reaches_the_blade():
+    axis = symblade.read_hawc2_htc(HTC)
+    expected = symblade.Damping.hawc2(mass=(0.0, 0.0, 0.0), stiffness=(1.53e-3, 2.55e-3, 3.3e-4))
+    assert axis.damping == expected and axis.blade().damping == expected
+    assert axis.blade().straightened().damping == expected
+
+
+def _edited(tmp_path, old, new):
+    text = HTC.read_text()
+    assert old in text
+    path = tmp_path / "model.htc"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+POSDEF = "damping_posdef   0.0 0.0 0.0 1.53e-3 2.55e-3 3.3e-4 ;"
+
+
+@pytest.mark.parametrize("new, expected", [
+    ("damping_posdef 0.0 0.0 0.0 1.53e-3 2.55e-3 ;", "needs 6 values"),
+    ("damping_posdef 0.0 0.0 0.0 -1.53e-3 2.55e-3 3.3e-4 ;", "non-negative"),
+    ("damping_posdef 0.1 0.2 0.0 1.53e-3 2.55e-3 3.3e-4 ;", "differ"),
+    (POSDEF + "\n damping_aniso 0 0 0 1e-3 1e-3 1e-3 ;", "give one damping"),
+])
+def test_bad_htc_damping_is_named_with_its_line(tmp_path, new, expected):
+    path = _edited(tmp_path, POSDEF, new)
+    with pytest.raises(symblade.InputFileError, match=expected) as error:
+        symblade.read_hawc2_htc(path)
+    assert "model.htc:" in str(error.value)
+
+
+def test_damping_arguments_are_checked():
+    with pytest.raises(symblade.InputError, match="stiffness"):
+        symblade.Damping.hawc2(stiffness=(1e-3, 1e-3))
+    with pytest.raises(symblade.InputError, match="rayleigh mass"):
+        symblade.Damping.rayleigh(mass=-1.0)
+    with pytest.raises(symblade.InputError, match="Blade.damping"):
+        symblade.Blade(8.0, symblade.princeton_blade("I").section, damping=1e-3)
+    blade = damped(symblade.princeton_blade("I"), symblade.Damping.rayleigh(stiffness=1e-4))
+    with pytest.raises(symblade.InputError, match="method='dense'"):
+        symblade.solve(blade, 0.0, 16, 4, method="dense")
+
+
+def test_the_dtu_blade_at_rest_is_damped_as_hawcstab2_damps_it():
+    # HAWCStab2's standstill damping ratios of the DTU 10 MW blade from the same htc
+    # (CASEToolBox, casestab/tests/DTU10MW/HAWCStab2_results/blade.cmb, row 0 rad/s): first
+    # flap 0.485120 %, first edge 0.472599 %, second flap 1.35813 %; modes dominated by one
+    # bending direction, whose ratio is that direction's coefficient times omega / 2
+    result = symblade.solve(symblade.read_hawc2_htc(HTC).blade(), 0.0, 64, 4)
+    assert list(result.labels[:3]) == ["1. Flap", "1. Lag", "2. Flap"]
+    np.testing.assert_allclose(result.damping_ratios[:3], [0.00485120, 0.00472599, 0.0135813],
+                               rtol=0.01)
