@@ -214,3 +214,65 @@ def test_the_dtu_blade_at_rest_is_damped_as_hawcstab2_damps_it():
     assert list(result.labels[:3]) == ["1. Flap", "1. Lag", "2. Flap"]
     np.testing.assert_allclose(result.damping_ratios[:3], [0.00485120, 0.00472599, 0.0135813],
                                rtol=0.01)
+
+
+@pytest.fixture(scope="module")
+def damped_fan():
+    blade = damped(symblade.princeton_blade("I"), symblade.Damping.rayleigh(0.5, 1e-4))
+    return symblade.fan_diagram(blade, [0.0, 3.0, 6.0], n_elements=12, n_modes=4, progress=False)
+
+
+def test_a_fan_carries_the_damping_ratio_of_each_branch(damped_fan):
+    fan = damped_fan
+    assert fan.damped and fan.damping_ratios.shape == fan.frequencies_hz.shape
+    alone = symblade.solve(fan.blade, 6.0, 12, 4 + 4)  # the fan's spare modes
+    for j in range(4):
+        k = int(np.argmin(np.abs(alone.frequencies_hz - fan.frequencies_hz[-1, j])))
+        assert fan.damping_ratios[-1, j] == pytest.approx(alone.damping_ratios[k], rel=1e-9)
+    undamped = symblade.fan_diagram(symblade.princeton_blade("I"), [0.0, 6.0], n_elements=12,
+                                    n_modes=4, progress=False)
+    assert not undamped.damped and not undamped.damping_ratios.any()
+
+
+def test_the_campbell_plot_shows_the_damping_beside_the_frequencies(damped_fan):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from symblade.reports.campbell_plot import plot_campbell
+
+    figure = plot_campbell(damped_fan, unit="hz")
+    assert len(figure.axes) == 2 and figure.axes[1].get_ylabel() == "damping ratio [%]"
+    plotted = figure.axes[1].lines[0].get_ydata()
+    np.testing.assert_allclose(plotted, 100 * damped_fan.damping_ratios[:, 0])
+    undamped = dataclasses.replace(damped_fan, damping_ratios=np.zeros_like(
+        damped_fan.frequencies_hz))
+    assert len(plot_campbell(undamped, unit="hz").axes) == 1
+
+
+def test_results_files_keep_the_damping(tmp_path, damped_fan):
+    from symblade import results
+
+    result = damped_fan.results[-1]
+    results.write_modes_csv(result, tmp_path / "modes.csv")
+    back = results.read_modes_csv(tmp_path / "modes.csv")
+    np.testing.assert_array_equal(back["damping_ratio"], result.damping_ratios)
+    np.testing.assert_array_equal(back["natural_frequency_hz"], result.natural_frequencies_hz)
+    np.testing.assert_array_equal(back["frequency_hz"], result.frequencies_hz)
+    # a file of the layout without the damping columns reads as undamped
+    lines = (tmp_path / "modes.csv").read_text().splitlines()
+    old = [lines[0]] + [",".join(row.split(",")[:2] + row.split(",")[4:]) for row in lines[1:]]
+    (tmp_path / "old.csv").write_text("\n".join(old) + "\n")
+    before = results.read_modes_csv(tmp_path / "old.csv")
+    np.testing.assert_array_equal(before["natural_frequency_hz"], result.frequencies_hz)
+    assert not before["damping_ratio"].any()
+    results.write_netcdf(results.modes_dataset(result), tmp_path / "modes.nc")
+    dataset = results.read_netcdf(tmp_path / "modes.nc")
+    np.testing.assert_array_equal(dataset["damping_ratio"].values, result.damping_ratios)
+    results.write_netcdf(results.fan_dataset(damped_fan), tmp_path / "fan.nc")
+    np.testing.assert_array_equal(results.read_netcdf(tmp_path / "fan.nc")["damping_ratio"].values,
+                                  damped_fan.damping_ratios)
+    results.write_fan_csv(damped_fan, tmp_path / "fan.csv")
+    rows = (tmp_path / "fan.csv").read_text().splitlines()
+    assert rows[0].split(",")[3] == "damping_ratio"
+    assert float(rows[1].split(",")[3]) == pytest.approx(damped_fan.damping_ratios[0, 0],
+                                                         rel=1e-7)

@@ -80,6 +80,18 @@ class FanDiagram:
     results: list = field(repr=False, default_factory=list)
     label_sources: list = field(default_factory=list)
     equilibrium_kind: str = "undeformed"
+    # (speeds, branches): each branch's damping ratio (a fraction; symblade.ModalResult), zeros
+    # for an undamped blade; frequencies_hz are then the damped frequencies
+    damping_ratios: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.damping_ratios is None:
+            self.damping_ratios = np.zeros_like(np.asarray(self.frequencies_hz, dtype=float))
+
+    @property
+    def damped(self) -> bool:
+        """Whether any branch has a damping ratio that is not zero."""
+        return bool(np.any(self.damping_ratios != 0.0))
 
     @property
     def label_speed_hz(self) -> float:
@@ -91,17 +103,18 @@ class FanDiagram:
         return float(self.mac.min()) if self.mac.size else 1.0
 
     def to_csv(self, path) -> None:
-        """One row per (speed, branch): speed, branch, frequency, MAC to the next speed, shares,
-        the equilibrium kind."""
+        """One row per (speed, branch): speed, branch, frequency, damping ratio, MAC to the next
+        speed, shares, the equilibrium kind."""
         with open(path, "w", newline="") as handle:
             writer = csv.writer(handle)
-            writer.writerow(["rotor_speed_hz", "branch", "frequency_hz", "mac_to_next", "requested",
+            writer.writerow(["rotor_speed_hz", "branch", "frequency_hz", "damping_ratio",
+                             "mac_to_next", "requested",
                              *(f"share_{c}" for c in COMPONENTS), "equilibrium_kind"])
             for k, speed in enumerate(self.rotor_speeds_hz):
                 for j, label in enumerate(self.labels):
                     mac = self.mac[k, j] if k < len(self.mac) else ""
                     writer.writerow([f"{speed:.6g}", label, f"{self.frequencies_hz[k, j]:.8g}",
-                                     mac if mac == "" else f"{mac:.6f}", bool(self.requested[k]),
+                                     f"{self.damping_ratios[k, j]:.8g}", mac if mac == "" else f"{mac:.6f}", bool(self.requested[k]),
                                      *(f"{s:.5f}" for s in self.participation[k, j]),
                                      self.equilibrium_kind])
 
@@ -306,7 +319,9 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
     rotor_speeds = np.array([h[0] for h in history])
     frequencies = np.array([h[1].frequencies_hz[h[2]] for h in history])
     shares = np.array([h[1].participation[h[2]] for h in history])
+    ratios = np.array([h[1].damping_ratios[h[2]] for h in history])
     return FanDiagram(blade=blade, rotor_speeds_hz=rotor_speeds, frequencies_hz=frequencies,
+                      damping_ratios=ratios,
                       labels=list(first.labels[:n_modes]), mac=np.array(macs),
                       requested=np.array([h[3] for h in history]), participation=shares,
                       mac_threshold=mac_threshold, results=[h[1] for h in history],

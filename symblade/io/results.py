@@ -52,8 +52,11 @@ def modes_dataset(result):
     shapes = np.asarray(result.mode_shapes)
     kind = _result_kind(shapes)
     mode = np.arange(1, len(result.frequencies_hz) + 1)
+    natural, ratios = _damping_of(result)
     return xr.Dataset(
         {"frequency_hz": ("mode", np.asarray(result.frequencies_hz)),
+         "natural_frequency_hz": ("mode", natural),
+         "damping_ratio": ("mode", ratios),
          "label": ("mode", np.array(result.labels, dtype=str)),
          "participation": (("mode", "share"), np.asarray(result.participation)),
          "shape_real": (("mode", "station", "component"), shapes.real),
@@ -72,6 +75,7 @@ def fan_dataset(fan):
 
     return xr.Dataset(
         {"frequency_hz": (("speed", "branch"), fan.frequencies_hz),
+         "damping_ratio": (("speed", "branch"), fan.damping_ratios),
          "mac_to_next": (("step", "branch"), fan.mac),
          "requested": ("speed", fan.requested.astype(np.int8)),
          "participation": (("speed", "branch", "share"), fan.participation)},
@@ -173,8 +177,23 @@ def _equilibrium_kind(result) -> str:
     return getattr(result, "equilibrium_kind", "undeformed")
 
 
-def _modes_header(kind: str) -> list:
-    return ["mode", "frequency_hz", "label", "station_m",
+def _damping_of(result) -> tuple:
+    """(natural frequencies [Hz], damping ratios) of a result: its own where it has them (a
+    symblade.ModalResult), else those of an undamped one (the frequencies, zeros)."""
+    frequencies = np.asarray(result.frequencies_hz, dtype=float)
+    natural = getattr(result, "natural_frequencies_hz", None)
+    ratios = getattr(result, "damping_ratios", None)
+    return (frequencies if natural is None else np.asarray(natural, dtype=float),
+            np.zeros_like(frequencies) if ratios is None else np.asarray(ratios, dtype=float))
+
+
+DAMPING_COLUMNS = ("natural_frequency_hz", "damping_ratio")
+
+
+def _modes_header(kind: str, damping: bool = True) -> list:
+    """The modes CSV's header; without ``damping`` the one of files written before the damped
+    frequencies (read as undamped)."""
+    return ["mode", "frequency_hz", *(DAMPING_COLUMNS if damping else ()), "label", "station_m",
             *(f"{c}_{part}" for c in KIND_COMPONENTS[kind] for part in ("real", "imag"))]
 
 
@@ -188,14 +207,17 @@ def _modes_csv_rows(result, kind):
                 "method": result.method, "equilibrium_kind": _equilibrium_kind(result)}
     yield [f"# {MODES_CSV_MAGIC}; " + "; ".join(f"{k}={v}" for k, v in metadata.items())]
     yield _modes_header(kind)
+    natural, ratios = _damping_of(result)
     for k, (f, label) in enumerate(zip(result.frequencies_hz, result.labels)):
         for j, x in enumerate(_stations(result)):
             values = [v for z in shapes[k, j] for v in (z.real, z.imag)]
-            yield [k + 1, repr(float(f)), label, repr(float(x)), *(repr(float(v)) for v in values)]
+            yield [k + 1, repr(float(f)), repr(float(natural[k])), repr(float(ratios[k])), label,
+                   repr(float(x)), *(repr(float(v)) for v in values)]
 
 
 def write_modes_csv(result, path, overwrite: bool = False) -> None:
-    """One row per (mode, station): mode, frequency, label, station, the complex components.
+    """One row per (mode, station): mode, frequency (damped), natural frequency, damping ratio,
+    label, station, the complex components.
 
     Finite-element results (symblade.solve) have the six NODAL_COMPONENTS per node, multibody
     results (symblade.mbs.solve) the four JOINT_COMPONENTS per joint; each kind has its own
@@ -239,7 +261,9 @@ def _read_metadata(path, line: str) -> dict:
 
 def read_modes_csv(path) -> dict:
     """What write_modes_csv wrote: {'kind' ("fem" or "multibody"), 'components',
-    'frequency_hz', 'label', 'station', 'mode_shapes'} and 'metadata' (the first line's fields).
+    'frequency_hz', 'natural_frequency_hz', 'damping_ratio', 'label', 'station',
+    'mode_shapes'} and 'metadata' (the first line's fields); a file without the damping
+    columns (written before them) gives the frequencies as natural ones and zero ratios.
 
     Raises InputFileError naming the file (and the line) for anything but a complete file: an
     unknown header, a row with too few or too many fields or a value that is not a number, a
@@ -268,6 +292,9 @@ def read_modes_csv(path) -> dict:
     if len(lines) <= first:
         raise InputFileError(f"{path}: no header line")
     found = next(csv.reader([lines[first]]), [])
+    if found == _modes_header(kind, damping=False):
+        header = found
+    damping = len(header) == len(_modes_header(kind))
     if found != header:
         other = [k for k in KIND_COMPONENTS if k != kind and _modes_header(k) == found]
         hint = f" (the header of a {other[0]} result)" if other else ""
@@ -281,20 +308,24 @@ def read_modes_csv(path) -> dict:
         if len(row) != len(header):
             raise InputFileError(f"{path}: line {number}: {len(row)} fields, expected "
                                  f"{len(header)} (an incomplete row?)")
+        if not damping:  # an undamped file: the natural frequency is the frequency
+            row = [row[0], row[1], row[1], "0.0", *row[2:]]
         try:
             mode = int(row[0])
-            frequency, station = float(row[1]), float(row[3])
-            values = [float(v) for v in row[4:]]
+            frequency, station = float(row[1]), float(row[5])
+            modal = (float(row[2]), float(row[3]))
+            values = [float(v) for v in row[6:]]
         except ValueError as error:
             raise InputFileError(f"{path}: line {number}: {error}") from None
         if mode < 1 or ("n_modes" in metadata and mode > metadata["n_modes"]):
             limit = f" (the file declares {metadata['n_modes']} modes)" if metadata else ""
             raise InputFileError(f"{path}: line {number}: mode {mode} out of range{limit}")
-        entry = per_mode.setdefault(mode, (frequency, row[2], {}))
-        if entry[:2] != (frequency, row[2]):
+        entry = per_mode.setdefault(mode, (frequency, row[4], {}, modal))
+        if entry[:2] != (frequency, row[4]) or entry[3] != modal:
             raise InputFileError(f"{path}: line {number}: mode {mode} has frequency "
-                                 f"{frequency!r} and label {row[2]!r}, its first row "
-                                 f"{entry[0]!r} and {entry[1]!r}")
+                                 f"{frequency!r}, label {row[4]!r} and (natural frequency, "
+                                 f"damping ratio) {modal!r}, its first row {entry[0]!r}, "
+                                 f"{entry[1]!r} and {entry[3]!r}")
         if station in entry[2]:
             raise InputFileError(f"{path}: line {number}: mode {mode} at station {station!r} "
                                  "a second time")
@@ -321,12 +352,15 @@ def read_modes_csv(path) -> dict:
                                  f"stations (no row at station {absent!r}; a deleted row?)")
     shapes = np.zeros((n_modes, n_stations, len(components)), dtype=complex)
     frequencies, labels = np.zeros(n_modes), [""] * n_modes
-    for mode, (frequency, label, held) in per_mode.items():
+    natural, ratios = np.zeros(n_modes), np.zeros(n_modes)
+    for mode, (frequency, label, held, modal) in per_mode.items():
         frequencies[mode - 1], labels[mode - 1] = frequency, label
+        natural[mode - 1], ratios[mode - 1] = modal
         for j, x in enumerate(stations):
             values = held[x]
             shapes[mode - 1, j] = np.array(values[0::2]) + 1j * np.array(values[1::2])
-    return {"kind": kind, "components": components, "frequency_hz": frequencies, "label": labels,
+    return {"kind": kind, "components": components, "frequency_hz": frequencies,
+            "natural_frequency_hz": natural, "damping_ratio": ratios, "label": labels,
             "station": np.array(stations), "mode_shapes": shapes, "metadata": metadata}
 
 

@@ -71,13 +71,20 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
     against the rotor speed, n / rated when ``rated`` is given).  ``orders``: the excitation
     orders k of the lines f = k n.  ``rated``: the rated rotor speed in the unit of the axis
     (rpm for "rpm", Hz otherwise), drawn as a vertical line.  ``crossings``: mark the crossings
-    of the branches with the orders (analysis.campbell).  Returns the figure.
+    of the branches with the orders (analysis.campbell).  A damped fan (any damping ratio not
+    zero, FanDiagram.damped) drawn on a figure of its own gets a second panel below the
+    frequencies, the branches' damping ratios [%] against the same speed axis, as HAWCStab2's
+    users plot them (the frequencies are then the damped ones).  Returns the figure.
     """
     import matplotlib.pyplot as plt
 
     if unit not in UNITS:
         raise ValueError(f"unit must be one of {', '.join(UNITS)}, got {unit!r}")
-    if ax is None:
+    damping_ax = None
+    if ax is None and getattr(fan, "damped", False):
+        figure, (ax, damping_ax) = plt.subplots(2, 1, figsize=(9.0, 8.4), sharex=True,
+                                                gridspec_kw={"height_ratios": (2.0, 1.0)})
+    elif ax is None:
         figure, ax = plt.subplots(figsize=(9.0, 5.6))
     else:
         figure = ax.figure
@@ -116,8 +123,29 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.06, 1.0),
               title=f"branch: its mode\nat {_speed_text(fan, unit)}", title_fontsize=8,
               frameon=False)
+    if damping_ax is not None:
+        _damping_panel(damping_ax, fan, speeds, styles, unit, rated)
+        ax.set_xlabel("")
     figure.tight_layout()
     return figure
+
+
+def _damping_panel(ax, fan, speeds, styles, unit, rated):
+    """The branches' damping ratios [%] against the speed axis of the frequency panel."""
+    ratios = 100.0 * np.asarray(fan.damping_ratios, dtype=float)
+    if unit == "per-rev":
+        moving = speeds > 0
+        x, ratios = (speeds[moving] / rated if rated else speeds[moving]), ratios[moving]
+        ax.set_xlabel("rotor speed / rated" if rated else "rotor speed [Hz]")
+    else:
+        x = speeds * (60.0 if unit == "rpm" else 1.0)
+        ax.set_xlabel(f"rotor speed [{'rpm' if unit == 'rpm' else 'Hz'}]")
+    for j, (colour, style, marker) in enumerate(styles):
+        ax.plot(x, ratios[:, j], color=colour, linestyle=style, marker=marker,
+                markevery=max(1, len(x) // 8), markersize=4, linewidth=1.7)
+    ax.set_ylabel("damping ratio [%]")
+    ax.set_ylim(bottom=min(0.0, float(ratios.min()) * 1.1))
+    ax.grid(True, linewidth=0.3, color="0.85")
 
 
 def _per_rev(ax, fan, speeds, frequencies, styles, orders, rated):
