@@ -850,9 +850,51 @@ def bench_deformed_fan(run: Run):
     say_profile(profile_rows(fan_of("deformed", threads=1), DEFORMED_PARTS, 1))
 
 
+DAMPING = symblade.Damping.hawc2(mass=(0.5, 0.5, 0.5), stiffness=(4e-4, 1e-4, 2e-5))
+
+
+def bench_damping_zero(run: Run):
+    """(j) a blade with damping whose coefficients are all zero against the same blade without
+    damping: the same gyroscopic path, bit-identical."""
+    say(f"\n(j) zero damping vs none, {N_ELEMENTS} elements, {N_MODES} modes")
+    zero = dataclasses.replace(run.blade, damping=symblade.Damping.rayleigh())
+    (t_none, _, plain), (t_zero, _, zeroed) = timed_interleaved(
+        lambda: symblade.solve(run.blade, SPEED_HZ, N_ELEMENTS, N_MODES),
+        lambda: symblade.solve(zero, SPEED_HZ, N_ELEMENTS, N_MODES), run.repeats)
+    identical = np.array_equal(plain.frequencies_hz, zeroed.frequencies_hz)
+    say(f"    none {fmt_time(t_none)}, zero {fmt_time(t_zero)}: {t_zero / t_none:.2f}x; "
+        f"bit-identical frequencies: {identical}")
+    run.rows.append((f"(j) zero damping, {N_ELEMENTS} el., {N_MODES} modes", fmt_time(t_zero),
+                     "the same blade without damping", fmt_time(t_none),
+                     f"zero / none = {t_zero / t_none:.2f}, bit-identical: {identical}",
+                     "<= 1.1", t_zero / t_none <= 1.1 and identical))
+
+
+def bench_damping(run: Run):
+    """(k) a damped solve (sparse state-space solver) against the undamped one (Lanczos), and a
+    damped 4096-element solve."""
+    say(f"\n(k) damped vs undamped, {N_ELEMENTS} elements, {N_MODES} modes")
+    damped = dataclasses.replace(run.blade, damping=DAMPING)
+    (t_undamped, _, _), (t_damped, _, result) = timed_interleaved(
+        lambda: symblade.solve(run.blade, SPEED_HZ, N_ELEMENTS, N_MODES),
+        lambda: symblade.solve(damped, SPEED_HZ, N_ELEMENTS, N_MODES), run.repeats)
+    say(f"    undamped {fmt_time(t_undamped)}, damped {fmt_time(t_damped)} ({result.method}): "
+        f"{t_damped / t_undamped:.2f}x; damping ratios {100 * result.damping_ratios.min():.3f} "
+        f"... {100 * result.damping_ratios.max():.3f} %")
+    run.rows.append((f"(k) damped solve, {N_ELEMENTS} el., {N_MODES} modes", fmt_time(t_damped),
+                     "the same blade undamped", fmt_time(t_undamped),
+                     f"damped / undamped = {t_damped / t_undamped:.2f}", "<= 3",
+                     t_damped / t_undamped <= 3.0))
+    t_fine, _, fine = timed(lambda: symblade.solve(damped, SPEED_HZ, 4096, 6), 1)
+    say(f"    4096 elements, 6 modes, damped: {fmt_time(t_fine)} ({fine.method})")
+    run.rows.append(("(k') damped solve, 4096 el., 6 modes", fmt_time(t_fine), "-", "-",
+                     fine.method, "-", None))
+
+
 # every item by name, in the order of a full run (bench_profile closes it)
 ITEMS = ("one_solve", "blas_threads", "fan", "sparse_vs_dense", "scaling", "cold_start",
-         "generate_check", "peak_memory", "sweep", "shear", "deformed_solve", "deformed_fan")
+         "generate_check", "peak_memory", "sweep", "shear", "deformed_solve", "deformed_fan",
+         "damping_zero", "damping")
 
 
 def main(argv=None) -> int:

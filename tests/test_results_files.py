@@ -32,7 +32,8 @@ def test_each_result_kind_has_its_own_columns_and_reads_back(tmp_path, fem, mult
         lines = path.read_text().splitlines()
         assert lines[0].startswith("# symblade modes; kind=" + kind)
         header = lines[1].split(",")
-        assert header[4:] == [f"{c}_{p}" for c in components for p in ("real", "imag")]
+        assert header[6:] == [f"{c}_{p}" for c in components for p in ("real", "imag")]
+        assert header[1:4] == ["frequency_hz", "natural_frequency_hz", "damping_ratio"]
         assert all(len(line.split(",")) == len(header) for line in lines[2:])
         back = results.read_modes_csv(path)
         assert back["kind"] == kind and back["components"] == components
@@ -138,7 +139,7 @@ N_STATIONS = 9  # 8 elements
     (lambda lines: lines[:-4], r"mode 4 has 5 of the 9 stations"),
     (lambda lines: lines[:7] + lines[8:], r"mode 1 has 8 of the 9 stations .*a deleted row"),
     (lambda lines: lines[:-1] + [lines[-1][:-12]], r"incomplete last line"),
-    (lambda lines: lines[:-1] + [lines[-1].rsplit(",", 3)[0] + "\n"], r"13 fields, expected 16"),
+    (lambda lines: lines[:-1] + [lines[-1].rsplit(",", 3)[0] + "\n"], r"15 fields, expected 18"),
     (lambda lines: lines[:5] + [lines[5].replace(",", ",x", 1)] + lines[6:], r"line 6: .*x"),
     (lambda lines: lines[:5] + [lines[4]] + lines[6:], r"line 6: mode 1 at station .* second"),
     (lambda lines: [lines[0].replace("n_modes=4", "n_modes=three")] + lines[1:],
@@ -161,7 +162,7 @@ def test_multibody_rows_under_the_finite_element_header_are_rejected(tmp_path, m
     lines = path.read_text().splitlines(keepends=True)
     fem_header = ",".join(results._modes_header("fem")) + "\r\n"
     path.write_text("".join([fem_header] + lines[2:]))  # the old writer's layout
-    with pytest.raises(InputFileError, match=r"line 2: 12 fields, expected 16"):
+    with pytest.raises(InputFileError, match=r"line 2: 14 fields, expected 18"):
         results.read_modes_csv(path)
 
 

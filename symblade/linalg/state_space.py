@@ -170,7 +170,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions):
     hessenberg = np.zeros((limit + 1, limit))
     start = np.random.default_rng(0).standard_normal(size)
     basis[0] = start / np.linalg.norm(start)
-    steps, target = 0, min(limit, 2 * wanted + 20)
+    steps, target = 0, min(limit, 2 * wanted + 28)
     while True:
         for j in range(steps, target):
             w = operator(basis[j])
@@ -197,4 +197,4 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions):
             raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
                                f"{steps} Arnoldi steps (largest relative residual "
                                f"{np.max(residual / np.abs(theta[best])):.3g})")
-        target = min(limit, steps + max(10, steps // 4))
+        target = min(limit, steps + 8)
