@@ -92,7 +92,7 @@ def experiments(reference_n_elements: int = 64) -> list:
     """The curved blade on 32, 64, 128 elements and the experiments' blades (module docstring)."""
     modes = read_hawc2_amp(data_path(AMP))
     axis = read_hawc2_htc(data_path(HTC))
-    blade = axis.blade()
+    blade = replace(axis.blade(), damping=None)  # the structure alone (its damping: below)
     edges = axis.arc_length.copy()
     runs = [_run(f"curved, {n} elements", blade, n, modes) for n in (32, 128)]
     runs.insert(1, _run(f"curved, {reference_n_elements} elements", blade, reference_n_elements,
@@ -225,4 +225,48 @@ def dtu_markdown(reference: np.ndarray) -> list:
               "of gravity) and its smooth axis through the half-chord points, where HAWC2's "
               "elements run straight between nodes at the elastic centres; the torsion and the "
               "pre-bend's coupling are the most sensitive to both. Not tested here.", ""]
+    return lines + damping_markdown()
+
+
+# HAWCStab2's standstill damping ratios [%] of the same model's blade, in the order of
+# HAWCSTAB2_NAMES: profhansen/CASEToolBox casetoolbox/casestab/tests/DTU10MW/HAWCStab2_results/
+# blade.cmb, the row of rotor speed 0 (its last ten columns)
+HAWCSTAB2_STANDSTILL_DAMPING_PERCENT = (0.485120, 0.472599, 1.35813, 1.39908, 2.76924, 3.31124,
+                                        4.25579, 0.926866, 6.97389, 4.96726)
+
+
+def damping_markdown(n_elements: int = 64) -> list:
+    """The DTU blade's damping ratios at rest from its htc's damping_posdef against
+    HAWCStab2's (docs/validation-blades.md)."""
+    axis = read_hawc2_htc(data_path(HTC))
+    result = solve(axis.blade(), 0.0, n_elements, len(HAWCSTAB2_NAMES))
+    stiffness = axis.damping.stiffness
+    lines = ["### Structural damping at rest", "",
+             f"The htc's `damping_posdef {' '.join(f'{m:g}' for m in axis.damping.mass)} "
+             f"{' '.join(f'{k:g}' for k in stiffness)}` (symblade.Damping.hawc2: Kx chordwise, "
+             "Ky flapwise, Kz torsion), the same blade and element as above, solved with the "
+             "damping by the sparse state-space solver; HAWCStab2: the damping ratios of its "
+             "`blade.cmb` at rest. *beta_eff* = 2 zeta / omega_n, the stiffness-proportional "
+             f"coefficient the mode sees (Kx = {stiffness[0]:g}, Ky = {stiffness[1]:g}, "
+             f"Kz = {stiffness[2]:g} s).", "",
+             "| mode | HAWCStab2 | symblade label | HAWCStab2 zeta [%] | symblade zeta [%] | "
+             "diff % | beta_eff [s] | damped [Hz] | natural [Hz] |",
+             "|---:|---|---|---:|---:|---:|---:|---:|---:|"]
+    for k, name in enumerate(HAWCSTAB2_NAMES):
+        zeta = 100 * result.damping_ratios[k]
+        reference = HAWCSTAB2_STANDSTILL_DAMPING_PERCENT[k]
+        beta = 2 * result.damping_ratios[k] / (2 * np.pi * result.natural_frequencies_hz[k])
+        lines.append(f"| {k + 1} | {name} | {result.labels[k]} | {reference:.3f} | {zeta:.3f} | "
+                     f"{pct(zeta, reference)} | {beta:.3e} | {result.frequencies_hz[k]:.4f} | "
+                     f"{result.natural_frequencies_hz[k]:.4f} |")
+    worst = max(range(len(HAWCSTAB2_NAMES)), key=lambda k: abs(
+        100 * result.damping_ratios[k] / HAWCSTAB2_STANDSTILL_DAMPING_PERCENT[k] - 1))
+    beta = 2 * result.damping_ratios[worst] / (2 * np.pi * result.natural_frequencies_hz[worst])
+    lines += ["", "The flap modes see Ky, the edge modes Kx: the coefficients belong to the "
+              "bending that deflects the section along the named axis (symblade.fem.damping). "
+              "The ratios follow the frequencies' own differences (zeta = beta omega / 2) and "
+              f"the couplings of the higher modes. The largest difference is the "
+              f"{result.labels[worst]}'s ({pct(100 * result.damping_ratios[worst], HAWCSTAB2_STANDSTILL_DAMPING_PERCENT[worst])} %): "
+              f"its beta_eff {beta:.2e} s is Kz's {stiffness[2]:g} s plus what its bending "
+              "coupling adds, which HAWCStab2 finds larger; not investigated further.", ""]
     return lines

@@ -10,8 +10,12 @@ each term ``factor * Omega^speed_power * matrix``.  Today's set gives equation (
 ``(Ms + Mr) q'' + 2 Omega Dg q' + (Ks - Omega^2 Kf + Omega^2 Kg) q = 0`` (Mr: the
 rotary inertia of the bending rotations, which the paper's Ms contains).  Adding a matrix (a damping
 matrix, an aerodynamic stiffness) is one more entry here: code generation, assembly and the
-solvers take the set as declared, and a role the gyroscopic solvers cannot carry (``damping``)
-sends the solve to the general eigen-solver with a warning.
+solvers take the set as declared; a ``damping`` matrix that is not zero for a blade sends its
+solve to the sparse state-space solver (symblade.linalg.state_space), one that is zero leaves it on
+the gyroscopic path.  A blade's structural damping (symblade.Damping) is not a matrix of its own
+here: it is made of the declared energies, alpha times the kinetic energies' mass matrices (Ms +
+Mr) plus the strain energy's Ks at scaled strains (symblade.fem.damping), built from the
+generated kernels.
 """
 from __future__ import annotations
 
