@@ -276,3 +276,14 @@ def test_results_files_keep_the_damping(tmp_path, damped_fan):
     assert rows[0].split(",")[3] == "damping_ratio"
     assert float(rows[1].split(",")[3]) == pytest.approx(damped_fan.damping_ratios[0, 0],
                                                          rel=1e-7)
+
+
+def test_a_sweep_reports_the_damped_modes_decay_rates():
+    blade = damped(symblade.princeton_blade("I"), symblade.Damping.rayleigh(0.5, 1e-4))
+    table = symblade.sweep(blade, [3.0], n_elements=12, n_modes=4, progress=False)
+    alone = symblade.solve(blade, 3.0, 12, 4)
+    assert list(table["status"]) == ["ok"] * 4
+    np.testing.assert_allclose(table["growth_rate_per_s"],
+                               -alone.damping_ratios * 2 * math.pi * alone.natural_frequencies_hz,
+                               rtol=1e-12)
+    np.testing.assert_allclose(table["frequency_hz"], alone.frequencies_hz, rtol=1e-12)

@@ -78,9 +78,14 @@ def _solve_point(blade, rotor_speed_hz, options):
         frequencies = np.asarray(result.frequencies_hz, dtype=float)
         growth = np.zeros(len(frequencies))
         status = "ok"
-        if result.method == "general-dense":  # only the general solver finds non-neutral modes
+        values = None
+        if result.damped:  # a damped solve's eigenvalues are in the result
+            values = (-result.damping_ratios * 2.0 * math.pi * result.natural_frequencies_hz
+                      + 2j * math.pi * result.frequencies_hz)
+        elif result.method == "general-dense":  # the undamped solver of non-neutral modes
             values = _eigenvalues(result, options.get("coriolis", True),
                                   options.get("rotary_inertia", True))
+        if values is not None:
             moving = np.abs(values.real) > GROWTH_THRESHOLD * np.abs(values)
             growth = np.where(moving, values.real, 0.0)
             frequencies = np.where(moving, np.abs(values.imag) / (2.0 * math.pi), frequencies)
