@@ -1,6 +1,7 @@
 """The solver takes the matrix set as the theory declares it: roles, powers of Omega, factors."""
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -26,16 +27,27 @@ def test_the_declared_set_is_equation_three():
     assert np.array_equal(m.gyroscopic(omega).toarray(), 2 * omega * m.Dg.toarray())
 
 
-def test_a_damping_matrix_is_carried_by_the_general_solver():
+def test_a_damping_matrix_of_the_theory_is_carried_by_the_state_space_solver():
     """Mass-proportional damping C = a M keeps |lambda| = the undamped omega (lambda^2 + a lambda
-    + omega^2 = 0): the general solver must see it and say so."""
+    + omega^2 = 0) and gives zeta = a / (2 omega); the same term zero for the blade leaves the
+    solve on the gyroscopic path, bit for bit and without a warning."""
     blade = symblade.princeton_blade("III")
     matrices = assemble(blade, 8)
-    undamped = solve_matrices(matrices, blade, 0.0, 6).frequencies_hz
+    undamped = solve_matrices(matrices, blade, 0.0, 6)
     term = dict(name="Cm", role="damping", speed_power=0, factor=0.3, description="test")
-    damped = dataclasses.replace(matrices, terms=(*matrices.terms, term),
-                                 matrices={**matrices.matrices, "Cm": BandMatrix(matrices.mass().upper)})
-    with pytest.warns(symblade.SymbladeWarning, match="damping"):
-        result = solve_matrices(damped, blade, 0.0, 6)
-    assert result.method == "general-dense"
-    assert np.allclose(result.frequencies_hz, undamped, rtol=1e-9)
+
+    def with_damping(band):
+        return dataclasses.replace(matrices, terms=(*matrices.terms, term),
+                                   matrices={**matrices.matrices, "Cm": BandMatrix(band)})
+
+    result = solve_matrices(with_damping(matrices.mass().upper), blade, 0.0, 6)
+    assert result.method.startswith("sparse-state-space")
+    np.testing.assert_allclose(result.natural_frequencies_hz, undamped.frequencies_hz, rtol=1e-9)
+    omega = 2 * math.pi * undamped.frequencies_hz
+    np.testing.assert_allclose(result.damping_ratios, 0.3 / (2 * omega), rtol=1e-6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        zero = solve_matrices(with_damping(np.zeros_like(matrices.mass().upper)), blade, 0.0, 6)
+    assert zero.method == undamped.method
+    assert np.array_equal(zero.frequencies_hz, undamped.frequencies_hz)
+    assert np.array_equal(zero.vectors, undamped.vectors)
