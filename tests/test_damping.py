@@ -287,3 +287,17 @@ def test_a_sweep_reports_the_damped_modes_decay_rates():
                                -alone.damping_ratios * 2 * math.pi * alone.natural_frequencies_hz,
                                rtol=1e-12)
     np.testing.assert_allclose(table["frequency_hz"], alone.frequencies_hz, rtol=1e-12)
+
+
+def test_a_span_varying_blade_takes_the_damping_through_its_quadrature():
+    # Rayleigh damping on a tapered, twisted blade with offsets: C = alpha M + beta Ks exactly
+    root = symblade.princeton_blade("IV").section
+    tip = dataclasses.replace(root, EI_flap=0.5 * root.EI_flap, EI_lag=0.6 * root.EI_lag,
+                              mass_per_length=0.7 * root.mass_per_length, pitch_deg=5.0)
+    blade = symblade.Blade(8.0, symblade.SectionTable((0.0, 8.0), (root, tip)))
+    undamped = symblade.solve(blade, 0.0, 16, 8)
+    alpha, beta = 0.4, 1e-4
+    result = symblade.solve(damped(blade, symblade.Damping.rayleigh(alpha, beta)), 0.0, 16, 8)
+    omega = 2 * math.pi * undamped.frequencies_hz
+    np.testing.assert_allclose(result.damping_ratios, alpha / (2 * omega) + beta * omega / 2,
+                               rtol=1e-6)
