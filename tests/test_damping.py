@@ -301,3 +301,11 @@ def test_a_span_varying_blade_takes_the_damping_through_its_quadrature():
     omega = 2 * math.pi * undamped.frequencies_hz
     np.testing.assert_allclose(result.damping_ratios, alpha / (2 * omega) + beta * omega / 2,
                                rtol=1e-6)
+
+
+def test_the_multibody_chain_refuses_a_damped_blade_by_name():
+    blade = damped(symblade.princeton_blade("I"), symblade.Damping.rayleigh(stiffness=1e-4))
+    with pytest.raises(symblade.InputError, match="Blade.damping"):
+        symblade.mbs.solve(blade, 0.0, 8, 4)
+    zero = damped(symblade.princeton_blade("I"), symblade.Damping.rayleigh())
+    assert symblade.mbs.solve(zero, 0.0, 8, 4).frequencies_hz.size == 4

@@ -321,6 +321,9 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_bodies: int = 64, n_modes
         raise ValueError(f"blade must be a symblade.Blade, got {type(blade).__name__}")
     if not math.isfinite(float(rotor_speed_hz)):
         raise ValueError(f"rotor_speed_hz must be finite, got {rotor_speed_hz!r}")
+    if blade.damping is not None and not blade.damping.zero:
+        raise InputError(f"symblade.mbs.solve does not carry Blade.damping ({blade.damping!r}): "
+                         "solve a damped blade with symblade.solve")
     chain = build_chain(blade, n_bodies)
     omega = 2.0 * math.pi * float(rotor_speed_hz)
     state = equilibrium(chain, omega, blade.hub_radius, reference)
