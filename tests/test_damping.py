@@ -309,3 +309,16 @@ def test_the_multibody_chain_refuses_a_damped_blade_by_name():
         symblade.mbs.solve(blade, 0.0, 8, 4)
     zero = damped(symblade.princeton_blade("I"), symblade.Damping.rayleigh())
     assert symblade.mbs.solve(zero, 0.0, 8, 4).frequencies_hz.size == 4
+
+
+def test_a_blade_file_holds_the_damping(tmp_path):
+    from symblade.io.blade_toml import blade_toml, read_blade
+
+    blade = damped(symblade.princeton_blade("IV"), symblade.Damping.hawc2(
+        mass=(0.1, 0.1, 0.1), stiffness=(1.53e-3, 2.55e-3, 3.3e-4)))
+    path = tmp_path / "damped.toml"
+    path.write_text(blade_toml(blade))
+    assert read_blade(path) == blade
+    path.write_text(blade_toml(blade).replace("mass = [0.1, 0.1, 0.1]", "mass = [0.1, 0.2, 0.1]"))
+    with pytest.raises(symblade.InputFileError, match="damped.toml: .*differ"):
+        read_blade(path)

@@ -34,6 +34,10 @@ flap = true           # hinge: flap, lag (booleans), flap_spring, lag_spring [N 
 flap_spring = 0.0     # springs: axial, lag, flap [N/m], torsion, lag_rotation, flap_rotation
                       # [N m/rad]; a direction left out is clamped
 
+[damping]             # optional: structural damping (symblade.Damping, HAWC2's order)
+mass = [0.0, 0.0, 0.0]                # Mx My Mz [1/s] (equal: alpha M)
+stiffness = [1.53e-3, 2.55e-3, 3.3e-4]  # Kx Ky Kz [s]: chordwise, flapwise bending, torsion
+
 [tip_mass]            # optional: symblade.TipMass
 mass = 5.0            # kg
 center = [0.0, 0.05, 0.0]             # (axial, eta, zeta) from the tip's pitch axis, m
@@ -103,6 +107,7 @@ from ..fem import kernels
 from dataclasses import fields
 
 from ..fem.axis import ReferenceAxis
+from ..fem.damping import Damping
 from ..fem.blade import RECTANGLE_FIELDS, Blade, Root, Section, SectionTable, TipMass
 
 RECTANGLE = ("chord", "thickness", "young", "shear", "density", "torsion_coefficient")
@@ -236,7 +241,7 @@ def _root(table: dict, path) -> Root:
 
 
 def blade_from_mapping(data: dict, path="<blade>") -> Blade:
-    _unknown(data, ("blade", "section", "root", "tip_mass"), "", path)
+    _unknown(data, ("blade", "section", "root", "tip_mass", "damping"), "", path)
     geometry = _table(data, "blade", path)
     _unknown(geometry, ("length", "hub_radius", "precone_deg", "axis"), "blade", path)
     if "length" not in geometry and "axis" not in geometry:
@@ -259,10 +264,15 @@ def blade_from_mapping(data: dict, path="<blade>") -> Blade:
             tip_table = _table(data, "tip_mass", path)
             _unknown(tip_table, ("mass", "center", "inertia", "physical"), "tip_mass", path)
             tip = TipMass(**tip_table)
+        damping = None
+        if "damping" in data:
+            damping_table = _table(data, "damping", path)
+            _unknown(damping_table, ("mass", "stiffness"), "damping", path)
+            damping = Damping.hawc2(**damping_table)
         return Blade(length=length, section=section,
                      hub_radius=geometry.get("hub_radius", 0.0),
                      precone_deg=geometry.get("precone_deg", 0.0), root=root, tip_mass=tip,
-                     axis=axis)
+                     axis=axis, damping=damping)
     except InputFileError:
         raise
     except (InputError, ValueError, TypeError) as error:  # the validation names the field
@@ -330,6 +340,9 @@ def blade_toml(blade: Blade) -> str:
         lines += ["[tip_mass]", f"mass = {_toml_value(tip.mass)}",
                   f"center = {_toml_value(tip.center)}", f"inertia = {_toml_value(tip.inertia)}",
                   f"physical = {_toml_value(tip.physical)}", ""]
+    if blade.damping is not None:
+        lines += ["[damping]", f"mass = {_toml_value(blade.damping.mass)}",
+                  f"stiffness = {_toml_value(blade.damping.stiffness)}", ""]
     return "\n".join(lines)
 
 
