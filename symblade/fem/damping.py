@@ -33,8 +33,8 @@ belongs to the bending that deflects the section along its axis and to the shear
 (Kx: chordwise, the curvature about zeta and the shear along eta; Ky: flapwise, the curvature
 about eta and the shear along zeta), Kz to the torsion and the extension, as in M. H. Hansen,
 "Anisotropic damping of Timoshenko beam elements", Risoe-R-1267(EN), 2001, whose per-direction
-coefficients Project Chrono's ChDampingCoefficients document ("damping coefficient along y axis
-(shear) and about z axis (bending)").  HAWCStab2's own standstill results for the DTU 10 MW blade
+coefficients Project Chrono's ``chrono::fea::DampingCoefficients`` takes over and documents
+(its x the beam axis: "damping coefficient along y axis (shear) and about z axis (bending)").  HAWCStab2's own standstill results for the DTU 10 MW blade
 (CASEToolBox, casestab/tests/DTU10MW/HAWCStab2_results/blade.cmb, from its htc's
 ``damping_posdef 0 0 0 1.53e-3 2.55e-3 3.3e-4``) confirm the assignment: the first flap mode has
 beta_effective = 2 zeta / omega = 2.53e-3 (Ky), the first edge mode 1.62e-3 (Kx), the first

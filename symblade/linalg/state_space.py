@@ -130,7 +130,8 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
     """The n_modes eigenvalues of smallest |lambda| of M q'' + D q' + K q = 0 and their modes
     (module docstring).  ``D``, ``M``: matrices or objects with ``@`` (vectors); ``K``: the
     stiffness, factorised unless ``stiffness_solver`` (solves with K) is given; ``options.tol``:
-    ARPACK's relative accuracy of the eigenvalues is tol^2, as the gyroscopic sparse path's."""
+    the Ritz pairs' residuals are at most tol^2 relative (``arnoldi``), the eigenvalues then
+    agree with the dense companion form to about 1e-10 relative on a blade."""
     options = resolve(options)
     n = K.shape[0]
     if stiffness_solver is None:
@@ -161,8 +162,9 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
 def arnoldi(operator, size: int, wanted: int, options: SolverOptions):
     """(mu, x): the ``wanted`` eigenvalues of largest |mu| of the linear ``operator`` (a function
     of a vector of ``size``) and their eigenvectors, by an Arnoldi process with classical
-    Gram-Schmidt, repeated where it cancels (Daniel, Gragg, Kaufman and Stewart's criterion), extended until every wanted Ritz pair's residual is at most tol^2
-    |mu| (``options.tol``).  Written out rather than ARPACK's: its eigenvector extraction
+    Gram-Schmidt, repeated where it cancels (Daniel, Gragg, Kaufman and Stewart's criterion),
+    extended until every wanted Ritz pair's residual is at most tol^2 |mu| (``options.tol``);
+    deterministic (a fixed start vector).  Written out rather than ARPACK's: its eigenvector extraction
     (dneupd) spends most of a small solve in multi-threaded BLAS calls on tiny matrices."""
     tolerance = options.tol**2
     limit = min(size, max(4 * wanted + 40, 200))
