@@ -322,3 +322,31 @@ def test_a_blade_file_holds_the_damping(tmp_path):
     path.write_text(blade_toml(blade).replace("mass = [0.1, 0.1, 0.1]", "mass = [0.1, 0.2, 0.1]"))
     with pytest.raises(symblade.InputFileError, match="damped.toml: .*differ"):
         read_blade(path)
+
+
+def test_the_state_space_solver_takes_a_non_symmetric_stiffness():
+    # a chain of masses with springs, a non-symmetric (circulatory) coupling in K and a
+    # non-symmetric D, against the dense eigenvalues of the companion matrix
+    import scipy.sparse as sps
+
+    from symblade.linalg.state_space import solve_state_space
+
+    n = 60
+    rng = np.random.default_rng(3)
+    spring = sps.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1]) * 1e4
+    circulatory = sps.diags([0.3e3 * np.ones(n - 1), -0.3e3 * np.ones(n - 1)], [-1, 1])
+    K = (spring + circulatory).tocsc()
+    M = sps.diags(1.0 + rng.random(n)).tocsc()
+    D = (sps.diags(0.2 * np.ones(n)) + sps.diags([0.05 * np.ones(n - 1)], [1])).tocsr()
+    pairs = solve_state_space(M, D, K, 6)
+    assert pairs.method == "sparse-state-space-lu"
+    Md, Dd, Kd = M.toarray(), D.toarray(), K.toarray()
+    companion = np.block([[np.zeros((n, n)), np.eye(n)],
+                          [-np.linalg.solve(Md, Kd), -np.linalg.solve(Md, Dd)]])
+    dense = np.linalg.eigvals(companion)
+    dense = dense[dense.imag >= 0]
+    dense = dense[np.argsort(np.abs(dense))][:6]
+    np.testing.assert_allclose(pairs.eigenvalues, dense, rtol=1e-9)
+    for value, q in zip(pairs.eigenvalues, pairs.vectors.T):
+        residual = (value**2 * Md + value * Dd + Kd) @ q
+        assert np.linalg.norm(residual) < 1e-8 * np.linalg.norm(Kd @ q)
