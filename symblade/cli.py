@@ -76,12 +76,15 @@ def _modes(args) -> int:
     # the results first: a file that cannot be written must not cost the user the answer
     print(f"{args.blade}: n = {args.rotor_speed:g} Hz, {args.elements} elements, solver "
           f"{result.method}, {EQUILIBRIUM_TEXT[result.equilibrium_kind]}")
+    damping = f" {'zeta [%]':>9}" if result.damped else ""  # damped: Im(lambda) / 2 pi
     print(f"{'mode':>4} {'frequency [Hz]':>15}  {'label':<9} {'k from':<6} {'flap':>6} {'lag':>6} "
-          f"{'tors':>6} {'long':>6}")
+          f"{'tors':>6} {'long':>6}{damping}")
     for k, (f, label, source, shares) in enumerate(zip(result.frequencies_hz, result.labels,
                                                        result.label_sources,
                                                        result.participation), 1):
-        print(f"{k:>4} {f:15.4f}  {label:<9} {source:<6} " + " ".join(f"{s:6.3f}" for s in shares))
+        ratio = f" {100 * result.damping_ratios[k - 1]:9.4f}" if result.damped else ""
+        print(f"{k:>4} {f:15.4f}  {label:<9} {source:<6} " + " ".join(f"{s:6.3f}" for s in shares)
+              + ratio)
     print("label 'k. Kind': the kind by the largest energy share; k from the mode's shape (zero "
           "crossings + 1) or, where that is ambiguous for the kind, its rank in frequency (order)")
     from .io import results
