@@ -168,7 +168,7 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
     shapes[:, 1:] = per_node[:, :, [0, 1, 5, 2, 4, 3]] * np.array([1, 1, 1, 1, -1, 1])
     labels, sources = modes.label_modes(shares, shapes, model.statics.span)
     frequencies, natural, ratios = pairs.omega / (2.0 * math.pi), None, None
-    if pairs.eigenvalues is not None:
+    if damping is not None:
         frequencies, natural, ratios = frequencies_of(pairs.eigenvalues)
     return ModalResult(blade=blade, rotor_speed_hz=rotor_speed_hz, n_elements=n_elements,
                        order=ELEMENT_ORDER, frequencies_hz=frequencies,
