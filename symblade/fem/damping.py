@@ -26,8 +26,10 @@ the tension centre lies on the shear centre or the coefficients are equal.  The 
 and the tip body's stiffness carry no stiffness-proportional damping; the tip body's mass is in
 M.
 
-HAWC2's ``damping_posdef Mx My Mz Kx Ky Kz`` (and ``damping_aniso``, the same six numbers for a
-body with fully populated 6x6 sections) names the coefficients by HAWC2's section axes (x
+HAWC2's ``damping_posdef Mx My Mz Kx Ky Kz`` (``damping_aniso``, which model converters write
+for bodies with fully populated 6x6 sections, as welib's OpenFAST-to-HAWC2 converter does, is
+read as the same six numbers; its own definition was not found in a public copy) names the
+coefficients by HAWC2's section axes (x
 chordwise, y flapwise, z along the span; symblade's eta, zeta and x).  A stiffness coefficient
 belongs to the bending that deflects the section along its axis and to the shear strain along it
 (Kx: chordwise, the curvature about zeta and the shear along eta; Ky: flapwise, the curvature
