@@ -246,7 +246,8 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
     a = np.block([[np.zeros((n, n)), np.eye(n)], [-Ks, -Gs * omega0]])
     b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Ms * omega0**2]])
     values, vectors = sla.eig(a, b)
-    values = values * omega0
+    with np.errstate(invalid="ignore"):  # infinite eigenvalues of a singular mass stay so
+        values = values * omega0
     vectors = scale[:, None] * vectors[:n]
     # keep one of each conjugate pair: Im(lambda) >= 0; report |lambda| as omega
     keep = np.where(values.imag >= -1e-9 * np.abs(values))[0]
