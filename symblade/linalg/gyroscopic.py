@@ -18,6 +18,7 @@ complement of the converged modes on large ones.
 """
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -37,6 +38,7 @@ class Eigenpairs:
     omega: np.ndarray  # circular frequencies [rad/s], ascending, >= 0
     vectors: np.ndarray  # (n, n_modes) complex q, normalised q^H M q = 1
     method: str
+    eigenvalues: np.ndarray | None = None  # lambda [1/s] where the solver gives them (general)
 
 
 @dataclass(frozen=True)
@@ -78,14 +80,15 @@ def _band_cholesky(upper: np.ndarray, what: str) -> np.ndarray:
     return factor
 
 
-def _finish(omega, q, M, method):
+def _finish(omega, q, M, method, eigenvalues=None):
     order = np.argsort(omega)
     omega, q = omega[order], q[:, order].astype(complex, copy=False)  # a copy: scaled in place
+    eigenvalues = None if eigenvalues is None else eigenvalues[order]
     norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q)))
     # phase: the largest component real and positive
     largest = q[np.argmax(q.real**2 + q.imag**2, axis=0), np.arange(q.shape[1])]
     q *= np.abs(largest) / largest / norms
-    return Eigenpairs(omega, q, method)
+    return Eigenpairs(omega, q, method, eigenvalues)
 
 
 def solve_dense(M, G, K, n_modes: int) -> Eigenpairs:
@@ -232,9 +235,20 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
             f", more than the memory limit of {resources.format_bytes(resources.memory_limit(memory_limit))}: "
             "solve this case on a coarser mesh")
     M, G, K = (_dense(m) for m in (M, G, K))
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -G]])
-    b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
+    # scaled, as the Hermitian reduction: q = s y with s = diag(K)^-1/2 (where positive), and
+    # lambda = omega0 mu with omega0^2 the mean of diag(K) / diag(M) after it, so that the
+    # companion form's blocks are of order one (unscaled, a blade's eigenvalues lose 1e-7)
+    diagonal = np.abs(np.diag(K))
+    scale = 1.0 / np.sqrt(np.where(diagonal > 0, diagonal, 1.0))
+    Ms, Gs, Ks = (scale[:, None] * m * scale[None, :] for m in (M, G, K))
+    mass_diagonal = np.abs(np.diag(Ms))
+    omega0 = 1.0 / math.sqrt(np.mean(mass_diagonal)) if np.mean(mass_diagonal) > 0 else 1.0
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-Ks, -Gs * omega0]])
+    b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Ms * omega0**2]])
     values, vectors = sla.eig(a, b)
+    with np.errstate(invalid="ignore"):  # infinite eigenvalues of a singular mass stay so
+        values = values * omega0
+    vectors = scale[:, None] * vectors[:n]
     # keep one of each conjugate pair: Im(lambda) >= 0; report |lambda| as omega
     keep = np.where(values.imag >= -1e-9 * np.abs(values))[0]
     omega = np.abs(values[keep])
@@ -247,7 +261,7 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
                       f"(largest growth rate Re(lambda) = {worst.real:.4g} 1/s at "
                       f"|lambda| = {abs(worst):.4g} rad/s); frequencies_hz report |lambda| / 2 pi",
                       SymbladeWarning, stacklevel=3)
-    return _finish(omega[order], vectors[:n, keep[order]], M, "general-dense")
+    return _finish(omega[order], vectors[:, keep[order]], M, "general-dense", chosen)
 
 
 def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solver=None,
