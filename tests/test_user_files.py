@@ -1,6 +1,7 @@
 """A user's own files end to end: main ElastoDyn decks and BeamDyn primary files read for their
 blades, ``--primary``, ``symblade examples``, ``symblade report``, and a ModalResult drawn and
 saved (plot_mode, to_json, save, symblade.results.read_modes_json)."""
+import dataclasses
 import json
 import math
 import shutil
@@ -142,11 +143,17 @@ def test01_result():
 
 
 def test_json_round_trip(test01_result, tmp_path):
-    result = test01_result
+    # damped: the damped and natural frequencies and the ratios differ from mode to mode
+    result = symblade.solve(dataclasses.replace(test01_result.blade,
+                                                damping=symblade.Damping.rayleigh(stiffness=1e-3)),
+                            test01_result.rotor_speed_hz, 12, 5)
+    assert result.damping_ratios.min() > 0
     path = tmp_path / "modes.json"
     result.save(path)
     read = symblade.results.read_modes_json(path)
     assert np.array_equal(read["frequency_hz"], result.frequencies_hz)
+    assert np.array_equal(read["natural_frequency_hz"], result.natural_frequencies_hz)
+    assert np.array_equal(read["damping_ratio"], result.damping_ratios)
     assert np.array_equal(read["mode_shapes"], result.mode_shapes)
     assert np.array_equal(read["station"], result.node_positions)
     assert np.array_equal(read["participation"], result.participation)

@@ -115,9 +115,9 @@ class ModalResult:
         raise InputError(f"style must be 'components' or 'deformed', got {style!r}")
 
     def to_json(self) -> str:
-        """The result as a JSON document (MODES_JSON_FORMAT): frequencies [Hz], labels and their
-        sources, energy shares, the complex mode shapes (real and imaginary parts, components
-        NODAL_COMPONENTS) at the nodes [m along the span], the rotor speed [Hz], the mesh, the
+        """The result as a JSON document (MODES_JSON_FORMAT): frequencies [Hz] (damped and
+        natural) and damping ratios, labels and their sources, energy shares, the complex mode
+        shapes (real and imaginary parts, components NODAL_COMPONENTS) at the nodes [m along the span], the rotor speed [Hz], the mesh, the
         solver and the equilibrium kind; the blade by its length, hub radius [m] and precone
         [deg] only.  Floats are written to the last digit; symblade.results.read_modes_json
         reads it back."""
@@ -136,11 +136,13 @@ class ModalResult:
                       "precone_deg": float(self.blade.precone_deg)},
             "components": list(NODAL_COMPONENTS), "shares": list(COMPONENTS),
             "node_positions_m": [float(x) for x in self.node_positions],
-            "modes": [{"frequency_hz": float(f), "label": label, "label_source": source,
+            "modes": [{"frequency_hz": float(f), "natural_frequency_hz": float(natural),
+                       "damping_ratio": float(ratio), "label": label, "label_source": source,
                        "participation": [float(v) for v in shares],
                        "shape_real": shape.real.tolist(), "shape_imag": shape.imag.tolist()}
-                      for f, label, source, shares, shape in
-                      zip(self.frequencies_hz, self.labels, sources, self.participation, shapes)]}
+                      for f, natural, ratio, label, source, shares, shape in
+                      zip(self.frequencies_hz, self.natural_frequencies_hz, self.damping_ratios,
+                          self.labels, sources, self.participation, shapes)]}
         return json.dumps(document, indent=1)
 
     def save(self, path, overwrite: bool = False) -> None:

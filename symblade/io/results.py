@@ -372,7 +372,8 @@ def write_fan_csv(fan, path, overwrite: bool = False) -> None:
 
 def read_modes_json(path) -> dict:
     """What ModalResult.save (ModalResult.to_json) wrote, with the keys of read_modes_csv --
-    'kind' ("fem"), 'components', 'frequency_hz', 'label', 'station', 'mode_shapes',
+    'kind' ("fem"), 'components', 'frequency_hz', 'natural_frequency_hz', 'damping_ratio',
+    'label', 'station', 'mode_shapes',
     'metadata' (rotor speed, mesh, solver, equilibrium kind, the blade's length, hub radius
     and precone) -- and 'label_source', 'participation'.
 
@@ -400,6 +401,8 @@ def read_modes_json(path) -> dict:
         shapes = np.array([np.array(m["shape_real"], dtype=float)
                            + 1j * np.array(m["shape_imag"], dtype=float) for m in modes])
         frequencies = np.array([m["frequency_hz"] for m in modes], dtype=float)
+        natural = np.array([m["natural_frequency_hz"] for m in modes], dtype=float)
+        ratios = np.array([m["damping_ratio"] for m in modes], dtype=float)
         participation = np.array([m["participation"] for m in modes], dtype=float)
         labels = [str(m["label"]) for m in modes]
         sources = [str(m["label_source"]) for m in modes]
@@ -416,5 +419,6 @@ def read_modes_json(path) -> dict:
                              f"{participation.shape}; expected {expected} and "
                              f"({len(modes)}, {len(COMPONENTS)})")
     return {"kind": "fem", "components": NODAL_COMPONENTS, "frequency_hz": frequencies,
+            "natural_frequency_hz": natural, "damping_ratio": ratios,
             "label": labels, "label_source": sources, "station": stations,
             "mode_shapes": shapes, "participation": participation, "metadata": metadata}
