@@ -133,4 +133,5 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
                        mode_shapes=shapes, node_positions=model.statics.span.copy(),
                        method=pairs.method, vectors=pairs.vectors, participation=shares,
                        labels=tuple(labels), label_sources=tuple(sources),
-                       equilibrium=equilibrium, equilibrium_kind="deformed")
+                       equilibrium=equilibrium, equilibrium_kind="deformed",
+                       eigenvalues=pairs.eigenvalues)

@@ -21,6 +21,17 @@ from ..linalg.banded import BandMatrix
 DIAGONAL_SPAN = 1e30
 # Above this rotor speed [Hz], (2 pi Omega)^2 times a blade's values leaves double precision.
 SPEED_LIMIT = 1e150
+# Peak memory of the geometrically exact statics per element [bytes] (station table, element
+# gradients and Hessians, strains and their Jacobians, the tangent's band and its LU factor):
+# measured 28.4 kB at 2000 and 29.1 kB at 8000 elements (ru_maxrss of a fresh process, the
+# paper's blade I at 6 Hz), rounded up.
+STATICS_BYTES_PER_ELEMENT = 32768.0
+# Time of one Newton iteration per element [s] (element kernels, band solve), an order of
+# magnitude on one core of a shared machine (reported only): 3.3 s for 8000 elements and
+# 3 iterations with the load's scale and the resultants, about 6 evaluations.
+STATICS_SECONDS_PER_ELEMENT = 7e-5
+# free values per element of the statics mesh (two free nodes of six values)
+STATICS_VALUES_PER_ELEMENT = 12
 
 
 def n_dofs(blade: Blade, n_elements: int, order: int) -> int:
@@ -50,6 +61,56 @@ def check_resources(blade: Blade, n_elements: int, n_modes: int, order: int, met
         cost = resources.Estimate(path, n, cost.bytes + coarse.bytes, cost.seconds + coarse.seconds)
     resources.refuse_above(cost, memory_limit, what)
     return cost
+
+
+def statics_estimate(n_elements: int) -> resources.Estimate:
+    """The estimated peak memory and the time of one Newton iteration of the statics on
+    ``n_elements`` elements (before anything is allocated)."""
+    return resources.Estimate("statics", STATICS_VALUES_PER_ELEMENT * int(n_elements),
+                              STATICS_BYTES_PER_ELEMENT * n_elements,
+                              STATICS_SECONDS_PER_ELEMENT * n_elements)
+
+
+def _limit_text(budget: float) -> str:
+    return (f"the memory limit of {resources.format_bytes(budget)} (argument memory_limit, "
+            f"environment variable {resources.ENVIRONMENT}, default "
+            f"{resources.MEMORY_FRACTION:g} of the physical memory)")
+
+
+def check_statics_resources(n_elements: int, memory_limit=None) -> resources.Estimate:
+    """The estimated cost of static_equilibrium on ``n_elements`` elements, or an InputError
+    stating it and the memory limit when it exceeds it."""
+    cost = statics_estimate(n_elements)
+    budget = resources.memory_limit(memory_limit)
+    if cost.bytes > budget:
+        raise InputError(
+            f"static_equilibrium with n_elements={n_elements}: the geometrically exact statics of "
+            f"{cost.n_dofs} values need about {resources.format_bytes(cost.bytes)} of memory and "
+            f"{resources.format_seconds(cost.seconds)} per Newton iteration, more than "
+            f"{_limit_text(budget)}; use fewer elements")
+    return cost
+
+
+def check_deformed_resources(n_elements: int, n_modes: int, method: str,
+                             memory_limit=None) -> resources.Estimate:
+    """The estimated cost of the modes about the deformed state (the steady state's statics
+    and the eigen-solve of its 12 n_elements free values, held at once), or an InputError
+    stating it and the memory limit when it exceeds it."""
+    statics = statics_estimate(n_elements)
+    n = statics.n_dofs
+    eigen = resources.estimate(n, n_modes, solver_path(n, n_modes, method))
+    total = resources.Estimate(eigen.method, n, eigen.bytes + statics.bytes,
+                               eigen.seconds + statics.seconds)
+    budget = resources.memory_limit(memory_limit)
+    if total.bytes > budget:
+        raise InputError(
+            f"equilibrium='deformed' with n_elements={n_elements}, n_modes={n_modes}, "
+            f"method={method!r}: the steady state's statics (about "
+            f"{resources.format_bytes(statics.bytes)}, "
+            f"{resources.format_seconds(statics.seconds)} per Newton iteration) and {eigen.describe()}"
+            f", together about {resources.format_bytes(total.bytes)}, more than "
+            f"{_limit_text(budget)}; use fewer elements or modes")
+    return total
 
 
 @contextlib.contextmanager

@@ -62,6 +62,11 @@ class ModalResult:
     # or "deformed" (the geometrically exact steady state, then ``equilibrium`` holds it)
     equilibrium: object = None  # symblade.StaticEquilibrium for "deformed", else None
     equilibrium_kind: str = "undeformed"
+    # lambda [1/s] of each mode (motion q exp(lambda t)) where the general solver found them:
+    # Re the growth rate, rounding removed (symblade.linalg.gyroscopic.classify_eigenvalues:
+    # i omega for a neutral mode, 0 for a rigid one); None from the Hermitian solvers (all
+    # neutral, lambda = i omega)
+    eigenvalues: np.ndarray | None = None
 
 
 def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bool = True):
@@ -189,15 +194,16 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
         # the geometrically exact section carries its rotary inertia by construction
         raise InputError("rotary_inertia=False is not available with equilibrium='deformed' "
                          "(the geometrically exact element has no switch for the rotary inertia)")
-    check_deformed_arguments(blade, n_elements, n_modes)
+    check_deformed_arguments(blade, n_elements, n_modes, method, memory_limit)
     guards.check_speed(speed)
     return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes), method,
                                          coriolis, options, memory_limit)
 
 
-def check_deformed_arguments(blade, n_elements, n_modes) -> None:
-    """What the modes about the deformed state need: a blade the statics carry, and no more
-    modes than free values."""
+def check_deformed_arguments(blade, n_elements, n_modes, method="auto",
+                             memory_limit=None) -> None:
+    """What the modes about the deformed state need: a blade the statics carry, no more
+    modes than free values, and memory for them (guards.check_deformed_resources)."""
     from ..fem import statics as fem_statics
 
     fem_statics.check_blade(blade)
@@ -205,6 +211,7 @@ def check_deformed_arguments(blade, n_elements, n_modes) -> None:
     if n_modes > free_values:
         raise InputError(f"n_modes={n_modes!r} is more than the {free_values} free values of "
                          f"n_elements={n_elements!r} about the deformed state")
+    guards.check_deformed_resources(int(n_elements), int(n_modes), method, memory_limit)
 
 
 def _warn_inaccurate(n_elements, method, accurate_elements):
@@ -294,4 +301,5 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
                        order=matrices.order, frequencies_hz=pairs.omega / (2.0 * math.pi),
                        mode_shapes=shapes, node_positions=matrices.node_positions,
                        method=pairs.method, vectors=pairs.vectors, participation=shares,
-                       labels=tuple(labels), label_sources=tuple(sources))
+                       labels=tuple(labels), label_sources=tuple(sources),
+                       eigenvalues=pairs.eigenvalues)

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import guards
 from ..errors import InputError
 from ..fem import statics as fem_statics
 from ..fem.blade import Blade
@@ -129,7 +130,8 @@ def _distributed(value, model) -> np.ndarray | None:
 
 def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64,
                        tip_force=(0.0, 0.0, 0.0), tip_moment=(0.0, 0.0, 0.0),
-                       distributed_load=None, gravity=None) -> StaticEquilibrium:
+                       distributed_load=None, gravity=None,
+                       memory_limit=None) -> StaticEquilibrium:
     """The static equilibrium of the clamped blade under dead loads and the centrifugal field.
 
     Loads, all in the (rotating) blade frame: ``tip_force`` [N] at the tip's pitch axis and
@@ -138,6 +140,10 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
     array (2 n_elements + 1, 3) of nodal values; ``gravity`` [m/s^2] acting on the mass (at the
     centre of gravity); the centrifugal field of ``rotor_speed_hz`` about the rotor axis (+z,
     tilted by the blade's precone) at the deformed positions of the mass, hub radius included.
+
+    ``memory_limit`` [bytes]: the budget, refused at once with an InputError stating the
+    estimate beyond it (default: the environment variable SYMBLADE_MEMORY_LIMIT, else half the
+    physical memory; symblade.analysis.guards.check_statics_resources).
 
     Raises symblade.StaticsNotConverged (a NotConverged) when Newton's method fails with the load
     step halved down to symblade.fem.statics.MIN_LOAD_STEP, e.g. when a section would turn by
@@ -155,6 +161,7 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
             not math.isfinite(rotor_speed_hz):
         raise InputError(f"static_equilibrium: rotor_speed_hz must be a finite number, got "
                          f"{rotor_speed_hz!r}")
+    guards.check_statics_resources(int(n_elements), memory_limit)
     model = fem_statics.build_model(blade, int(n_elements))
     loads = fem_statics.StaticLoads(
         rotor_speed_squared=(2.0 * math.pi * float(rotor_speed_hz)) ** 2,

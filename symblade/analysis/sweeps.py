@@ -37,51 +37,27 @@ _SOLVE_KEYWORDS = tuple(name for name in inspect.signature(solve).parameters
                         if name not in ("blade", "rotor_speed_hz"))
 _EXTRA_OPTIONS = tuple(name for name in _SOLVE_KEYWORDS
                        if name not in ("n_elements", "n_modes", "equilibrium"))
-# A mode grows (or decays) when |Re(lambda)| exceeds this fraction of |lambda|: the threshold
-# symblade.linalg.gyroscopic.solve_general warns by; below it Re(lambda) is rounding of a neutral mode.
-GROWTH_THRESHOLD = 1e-8
 # Partial results are rewritten at most this often [s] while a sweep runs (each rewrite writes
 # the whole file: more often would make a long sweep's writing grow quadratically).
 PARTIAL_WRITE_INTERVAL_S = 1.0
-
-
-def _eigenvalues(result, coriolis, rotary_inertia=True) -> np.ndarray:
-    """lambda of each mode of a general-solver result (its motion q exp(lambda t)).
-
-    An eigenvector q of ``(lambda^2 M + lambda G + K) q = 0`` makes the scalar quadratic
-    ``lambda^2 q^H M q + lambda q^H G q + q^H K q`` vanish; of its two roots the one whose
-    residual is smaller is the mode's (the other need not be an eigenvalue).  The result keeps
-    only |lambda| as its frequency, so lambda is recovered from the system matrices."""
-    from ..fem.assembly import assemble
-    from ..linalg.gyroscopic import _dense
-    from .modal import system_matrices
-
-    matrices = assemble(result.blade, result.n_elements, result.order).switched(
-        rotary_inertia=rotary_inertia)
-    M, G, K = (_dense(m) for m in system_matrices(matrices, result.rotor_speed_hz, coriolis))
-    values = np.empty(result.vectors.shape[1], dtype=complex)
-    for k, q in enumerate(result.vectors.T):
-        roots = np.roots([np.vdot(q, M @ q), np.vdot(q, G @ q), np.vdot(q, K @ q)])
-        residuals = [np.linalg.norm((root * root * M + root * G + K) @ q) for root in roots]
-        values[k] = roots[int(np.argmin(residuals))]
-    return values
 
 
 def _solve_point(blade, rotor_speed_hz, options):
     """Worker: one symblade.solve; returns a small picklable dict, never raises for bad input.
 
     status "ok": every mode neutral, growth rates 0.  status "unstable": some mode grows; for
-    each mode whose |Re(lambda)| is above GROWTH_THRESHOLD the growth rate is Re(lambda) [1/s]
-    (negative: the decaying partner) and the frequency Im(lambda) / 2 pi, 0 for a divergence."""
+    each mode whose eigenvalue lambda has a real part beyond the solve's rounding (the general
+    solver's, symblade.linalg.gyroscopic.classify_eigenvalues) the growth rate is Re(lambda)
+    [1/s] (negative: the decaying partner) and the frequency Im(lambda) / 2 pi, 0 for a
+    divergence."""
     try:
         result = solve(blade, rotor_speed_hz, **options)
         frequencies = np.asarray(result.frequencies_hz, dtype=float)
         growth = np.zeros(len(frequencies))
         status = "ok"
-        if result.method == "general-dense":  # only the general solver finds non-neutral modes
-            values = _eigenvalues(result, options.get("coriolis", True),
-                                  options.get("rotary_inertia", True))
-            moving = np.abs(values.real) > GROWTH_THRESHOLD * np.abs(values)
+        if result.eigenvalues is not None:  # only the general solver finds non-neutral modes
+            values = np.asarray(result.eigenvalues)
+            moving = values.real != 0.0
             growth = np.where(moving, values.real, 0.0)
             frequencies = np.where(moving, np.abs(values.imag) / (2.0 * math.pi), frequencies)
             if np.any(growth > 0):

@@ -37,6 +37,9 @@ class Eigenpairs:
     omega: np.ndarray  # circular frequencies [rad/s], ascending, >= 0
     vectors: np.ndarray  # (n, n_modes) complex q, normalised q^H M q = 1
     method: str
+    # lambda [1/s] of each mode (motion q exp(lambda t)) from the general solver, rounding
+    # removed (classify_eigenvalues: i omega neutral, 0 rigid); None: all neutral, i omega
+    eigenvalues: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -78,14 +81,14 @@ def _band_cholesky(upper: np.ndarray, what: str) -> np.ndarray:
     return factor
 
 
-def _finish(omega, q, M, method):
-    order = np.argsort(omega)
+def _finish(omega, q, M, method, eigenvalues=None):
+    order = np.argsort(omega, kind="stable")
     omega, q = omega[order], q[:, order].astype(complex, copy=False)  # a copy: scaled in place
     norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q)))
     # phase: the largest component real and positive
     largest = q[np.argmax(q.real**2 + q.imag**2, axis=0), np.arange(q.shape[1])]
     q *= np.abs(largest) / largest / norms
-    return Eigenpairs(omega, q, method)
+    return Eigenpairs(omega, q, method, None if eigenvalues is None else eigenvalues[order])
 
 
 def solve_dense(M, G, K, n_modes: int) -> Eigenpairs:
@@ -232,22 +235,62 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
             f", more than the memory limit of {resources.format_bytes(resources.memory_limit(memory_limit))}: "
             "solve this case on a coarser mesh")
     M, G, K = (_dense(m) for m in (M, G, K))
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -G]])
-    b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
-    values, vectors = sla.eig(a, b)
-    # keep one of each conjugate pair: Im(lambda) >= 0; report |lambda| as omega
-    keep = np.where(values.imag >= -1e-9 * np.abs(values))[0]
-    omega = np.abs(values[keep])
-    order = np.argsort(omega)[:n_modes]
-    chosen = values[keep[order]]
-    growing = chosen.real > 1e-8 * np.abs(chosen)
+    # the symmetric scaling of solve_dense (q = D p): the pencil's entries, and with them the
+    # eigenvalues' rounding, shrink from omega_max^2 (nodal coordinates) to order one
+    diagonal = np.abs(np.diag(K))
+    scale = 1.0 / np.sqrt(np.where(diagonal > 0.0, diagonal, 1.0))
+    Ms, Gs, Ks = (scale[:, None] * m * scale[None, :] for m in (M, G, K))
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-Ks, -Gs]])
+    b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Ms]])
+    del Ms, Gs, Ks
+    values, left, right = sla.eig(a, b, left=True, right=True)
+    nearest = np.argsort(np.abs(values))[:4 * n_modes + 4]  # both of each conjugate pair
+    cleaned = classify_eigenvalues(values[nearest], left[:, nearest], right[:, nearest], a, b)
+    raw = values[nearest]
+    # keep one of each conjugate pair: Im(lambda) >= 0, both of a real pair (growing and
+    # decaying); a rigid mode is a double zero (q = p, q = p t), its two roundings one mode
+    rigid = np.flatnonzero(cleaned == 0.0)
+    moving = np.flatnonzero((cleaned != 0.0) & (raw.imag >= -1e-9 * np.abs(raw)))
+    chosen = np.concatenate([rigid[:(rigid.size + 1) // 2], moving])
+    chosen = chosen[np.argsort(np.abs(cleaned[chosen]), kind="stable")][:n_modes]
+    lambdas = cleaned[chosen]
+    growing = lambdas.real > 0.0
     if np.any(growing):  # |lambda| alone would hide that the motion grows
-        worst = chosen[growing][np.argmax(chosen[growing].real)]
-        warnings.warn(f"unstable: {int(growing.sum())} of the {len(chosen)} lowest modes grow "
+        worst = lambdas[growing][np.argmax(lambdas[growing].real)]
+        warnings.warn(f"unstable: {int(growing.sum())} of the {len(lambdas)} lowest modes grow "
                       f"(largest growth rate Re(lambda) = {worst.real:.4g} 1/s at "
                       f"|lambda| = {abs(worst):.4g} rad/s); frequencies_hz report |lambda| / 2 pi",
                       SymbladeWarning, stacklevel=3)
-    return _finish(omega[order], vectors[:n, keep[order]], M, "general-dense")
+    q = right[:n, nearest[chosen]] * scale[:, None]
+    return _finish(np.abs(lambdas), q, M, "general-dense", lambdas)
+
+
+# A real part (or a modulus) below this many times the eigenvalue's rounding bound is rounding.
+ROUNDING_SAFETY = 10.0
+
+
+def classify_eigenvalues(values, left, right, a, b) -> np.ndarray:
+    """The eigenvalues of the pencil ``lambda b x = a x`` with their rounding removed: 0 where
+    |lambda| is within ROUNDING_SAFETY times its rounding bound (a rigid, neutral mode),
+    i Im(lambda) where |Re(lambda)| is (a neutral oscillation), else lambda (growing or decaying).
+
+    The bound is the first-order perturbation of a simple eigenvalue under a backward error of
+    eps times the pencil's (Frobenius) norms: ``eps (|a| + |lambda| |b|) |x| |y| / |y^H b x|``
+    with the right and left eigenvectors x, y (Higham and Higham 1998); it is relative to the
+    problem's scale, not to |lambda|, so near zero (a hinge's rigid mode) it does not shrink with
+    lambda, and a double zero (|y^H b x| -> 0) is recognised by its unbounded condition."""
+    eps = np.finfo(float).eps
+    size_a, size_b = np.linalg.norm(a), np.linalg.norm(b)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        product = np.abs(np.einsum("ij,ij->j", left.conj(), b @ right))
+        condition = np.linalg.norm(left, axis=0) * np.linalg.norm(right, axis=0) / product
+        bound = ROUNDING_SAFETY * eps * (size_a + np.abs(values) * size_b) * condition
+    bound = np.where(np.isfinite(bound), bound, np.inf)
+    out = values.astype(complex)
+    neutral = np.abs(out.real) <= np.maximum(bound, 1e-8 * np.abs(out))
+    out[neutral] = 1j * np.abs(out[neutral].imag)
+    out[np.isfinite(values) & (np.abs(values) <= bound)] = 0.0
+    return out
 
 
 def solve_gyroscopic(M, G, K, n_modes: int, method: str = "auto", stiffness_solver=None,
