@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import guards
-from ..errors import InputError
+from ..errors import InputError, SymbladeWarning
 from ..fem import statics as fem_statics
 from ..fem.blade import Blade
 
@@ -50,6 +51,15 @@ class StaticEquilibrium:
     ``initial``, e.g. a neighbouring rotor speed's equilibrium); when it did not converge
     (``converged_steps[0]`` False) the load stepping followed (symblade.fem.statics.solve).
     ``loads``: the symblade.fem.statics.StaticLoads of this equilibrium.
+
+    ``stable``: whether the tangent (the Hessian of the potential, its symmetric part with a
+    dead tip moment) is positive definite at the equilibrium; ``negative_tangent_eigenvalues``
+    counts the directions in which the energy falls, ``smallest_tangent_eigenvalue`` is the
+    smallest eigenvalue, in the mixed units of the nodal values (N/m, N m per rotation
+    parameter squared): its sign, not its size, is independent of the parametrisation.  An
+    unstable equilibrium (a buckled state, e.g. axial compression above the buckling load,
+    found on the straight path) is returned with a SymbladeWarning naming the loads; a
+    neighbouring equilibrium of lower energy exists.
     """
 
     span: np.ndarray
@@ -69,6 +79,11 @@ class StaticEquilibrium:
     # the tangent (Hessian of the potential, with the dead tip loads' Jacobian) at the
     # equilibrium, general band storage of symblade.fem.statics; None where not kept
     tangent: np.ndarray | None = field(default=None, repr=False)
+    # the tangent's inertia (symblade.fem.statics.tangent_inertia): stable when it is positive
+    # definite; its smallest eigenvalue (mixed units of the nodal values) and how many are negative
+    stable: bool = True
+    smallest_tangent_eigenvalue: float = math.nan
+    negative_tangent_eigenvalues: int = 0
 
     @property
     def tip_position(self) -> np.ndarray:
@@ -203,6 +218,14 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
     with np.errstate(invalid="ignore", divide="ignore"):
         axis_scale = np.where(size > 0.0, angle / np.where(size > 0.0, size, 1.0), 1.0)
     positions = nodes[:, :3].copy()
+    negative, smallest = fem_statics.tangent_inertia(state.band)
+    if negative:
+        warnings.warn(f"unstable equilibrium: {describe_loads(loads)} on {model.n_elements} "
+                      f"elements: the tangent has {negative} negative eigenvalue"
+                      f"{'s' if negative > 1 else ''} (smallest {smallest:.4g}), the energy falls "
+                      "away from this state (buckled: e.g. axial compression above the buckling "
+                      "load, the straight path followed); StaticEquilibrium.stable is False and "
+                      "modes about it include growing ones", SymbladeWarning, stacklevel=3)
     return StaticEquilibrium(
         span=model.span.copy(), node_positions=positions,
         displacements=positions - model.reference_positions,
@@ -211,4 +234,19 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
         load_factors=tuple(s.load_factor for s in history),
         residual_norms=tuple(tuple(s.residual_norms) for s in history),
         converged_steps=tuple(s.converged for s in history), n_elements=int(model.n_elements),
-        warm_start=bool(history) and history[0].warm_start, loads=loads, tangent=state.band)
+        warm_start=bool(history) and history[0].warm_start, loads=loads, tangent=state.band,
+        stable=not negative, smallest_tangent_eigenvalue=smallest,
+        negative_tangent_eigenvalues=int(negative))
+
+
+def describe_loads(loads: fem_statics.StaticLoads) -> str:
+    """The loads by the names of static_equilibrium's arguments, those that are not zero."""
+    speed = math.sqrt(loads.rotor_speed_squared) / (2.0 * math.pi)
+    parts = [f"rotor_speed_hz={speed:.6g}"]
+    for name in ("gravity", "tip_force", "tip_moment"):
+        value = getattr(loads, name)
+        if np.any(value):
+            parts.append(f"{name}=({', '.join(f'{v:.6g}' for v in value)})")
+    if loads.distributed is not None and np.any(loads.distributed):
+        parts.append("a distributed_load")
+    return ", ".join(parts)

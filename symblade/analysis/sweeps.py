@@ -49,7 +49,8 @@ def _solve_point(blade, rotor_speed_hz, options):
     each mode whose eigenvalue lambda has a real part beyond the solve's rounding (the general
     solver's, symblade.linalg.gyroscopic.classify_eigenvalues) the growth rate is Re(lambda)
     [1/s] (negative: the decaying partner) and the frequency Im(lambda) / 2 pi, 0 for a
-    divergence."""
+    divergence; "unstable" too about a steady state that is not stable (StaticEquilibrium
+    .stable)."""
     try:
         result = solve(blade, rotor_speed_hz, **options)
         frequencies = np.asarray(result.frequencies_hz, dtype=float)
@@ -62,6 +63,8 @@ def _solve_point(blade, rotor_speed_hz, options):
             frequencies = np.where(moving, np.abs(values.imag) / (2.0 * math.pi), frequencies)
             if np.any(growth > 0):
                 status = "unstable"
+        if result.equilibrium is not None and not result.equilibrium.stable:
+            status = "unstable"  # about a buckled steady state, whichever modes were asked for
     except Exception as error:  # noqa: BLE001 - every failure of a point becomes a "failed" row
         return _failure(error)
     return {"status": status, "error": "", "frequencies_hz": frequencies,
@@ -392,9 +395,12 @@ def sweep(blades, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 18, exec
     ``equilibrium_kind`` (the point's ``equilibrium``), ``status`` and ``error`` (``"ExceptionType: message"``, empty unless failed).  Status:
 
     - "ok": every mode neutral; growth rates 0.
-    - "unstable": some mode grows.  A mode whose eigenvalue lambda has a real part (beyond
-      rounding) has ``growth_rate_per_s`` = Re(lambda) (> 0 growing, < 0 its decaying partner)
-      and ``frequency_hz`` = |Im(lambda)| / 2 pi (0 for a divergence); the others as for "ok".
+    - "unstable": some mode grows, or the steady state of ``equilibrium="deformed"`` is not
+      stable.  A mode whose eigenvalue lambda has a real part beyond the rounding of the solve
+      (relative to the problem's scale: symblade.linalg.gyroscopic.classify_eigenvalues; a
+      rigid mode, such as a hinge's at rest, is neutral) has ``growth_rate_per_s`` = Re(lambda)
+      (> 0 growing, < 0 its decaying partner) and ``frequency_hz`` = |Im(lambda)| / 2 pi (0 for
+      a divergence); the others as for "ok".
     - "failed": the point raised or its worker died; one row with NaN frequency, growth rate
       and shares, no mode and an empty label.  A failure never stops the other points.
 

@@ -316,6 +316,41 @@ def linearise(model: StaticModel, nodes: np.ndarray, table: np.ndarray, loads: S
     return Linearisation(residual, band, total, root)
 
 
+def symmetric_upper_band(band: np.ndarray) -> np.ndarray:
+    """The symmetric part (A + A^T) / 2 of a general band (rows HALF_BAND + i - j) in the upper
+    band form of scipy.linalg.eig_banded (rows HALF_BAND + i - j, i <= j)."""
+    u, n = HALF_BAND, band.shape[1]
+    out = band[:u + 1].copy()
+    for d in range(1, u + 1):
+        out[u - d, d:] = 0.5 * (band[u - d, d:] + band[u + d, :n - d])
+    return out
+
+
+def tangent_inertia(band: np.ndarray) -> tuple[int, float]:
+    """(the number of negative eigenvalues, the smallest eigenvalue) of the symmetric part of
+    the tangent (general band storage), in the solver's mixed units (N/m, N per rotation
+    parameter, N m per rotation parameter squared).
+
+    At an equilibrium the tangent is the Hessian of the potential (with a dead tip moment's
+    load stiffness, whose antisymmetric part is left out): the equilibrium is stable when it is
+    positive definite, and by Sylvester's law its inertia does not depend on the parametrisation
+    of the rotations (the gradient vanishes, so another parametrisation's Hessian is J^T K J).
+    Positive definite is decided by a band Cholesky factorisation (as the modes' eigen-solvers
+    decide it); the smallest eigenvalue comes from a banded eigen-solve (tridiagonal reduction,
+    O(n HALF_BAND^2)), to about eps times the largest diagonal entry, and the count of negative
+    eigenvalues, when there are any, from a second one."""
+    upper = symmetric_upper_band(band)
+    smallest = float(scipy.linalg.eig_banded(upper, eigvals_only=True, select="i",
+                                             select_range=(0, 0), check_finite=False)[0])
+    try:
+        scipy.linalg.cholesky_banded(upper, check_finite=False)
+        return 0, smallest
+    except np.linalg.LinAlgError:
+        negative = scipy.linalg.eig_banded(upper, eigvals_only=True, select="v",
+                                           select_range=(-np.inf, 0.0), check_finite=False)
+        return max(int(negative.size), 1), min(smallest, 0.0)
+
+
 def band_to_dense(band: np.ndarray) -> np.ndarray:
     """The full matrix of a general band (tests and diagnostics)."""
     n = band.shape[1]
