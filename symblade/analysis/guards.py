@@ -4,10 +4,11 @@ it happens."""
 from __future__ import annotations
 
 import contextlib
+import warnings
 
 import numpy as np
 
-from ..errors import InputError, SymbladeError
+from ..errors import InputError, SymbladeError, SymbladeWarning
 from ..fem.assembly import BladeMatrices, assemble, dofs_per_element_block, root_free_values
 from ..fem.sections import blade_shear_flexible
 from ..fem.blade import Blade
@@ -61,6 +62,33 @@ def check_resources(blade: Blade, n_elements: int, n_modes: int, order: int, met
         cost = resources.Estimate(path, n, cost.bytes + coarse.bytes, cost.seconds + coarse.seconds)
     resources.refuse_above(cost, memory_limit, what)
     return cost
+
+
+# The finest meshes of the modes about the deformed state: their tangent is factorised in nodal
+# coordinates (positions and rotation parameters, not the straight element's deformation
+# coordinates), whose condition number grows with the number of elements, and the frequencies
+# lose digits to round-off.  Measured on the paper's blade IV at 6 Hz (first three frequencies
+# against 256 elements, where the quadratic element has converged to 1e-6): 1024 elements
+# within 6e-6; 4096 within 6e-5; 8192 3e-4; 16384 1.2e-3; 100000 12 % (docs/statics.md).
+DEFORMED_ACCURATE_ELEMENTS = 1024  # above: a warning
+DEFORMED_MAX_ELEMENTS = 4096  # above: refused
+
+
+def check_deformed_mesh(n_elements: int) -> None:
+    """Refuse the modes about the deformed state beyond DEFORMED_MAX_ELEMENTS, warn beyond
+    DEFORMED_ACCURATE_ELEMENTS, saying why (round-off of the nodal tangent)."""
+    why = (f"the tangent about the deformed state is factorised in nodal coordinates, whose "
+           f"round-off grows with the mesh (blade IV at 6 Hz against 256 elements: within 6e-6 "
+           f"up to {DEFORMED_ACCURATE_ELEMENTS} elements, 6e-5 at {DEFORMED_MAX_ELEMENTS}, "
+           "3e-4 at 8192, 1.2e-3 at 16384, 12 % at 100000); the quadratic element has "
+           "converged to about 1e-6 at 256 elements")
+    if n_elements > DEFORMED_MAX_ELEMENTS:
+        raise InputError(f"equilibrium='deformed' with n_elements={n_elements}: at most "
+                         f"{DEFORMED_MAX_ELEMENTS} elements, as {why}; use fewer elements")
+    if n_elements > DEFORMED_ACCURATE_ELEMENTS:
+        warnings.warn(f"equilibrium='deformed' with n_elements={n_elements}: above "
+                      f"{DEFORMED_ACCURATE_ELEMENTS} elements the frequencies lose digits, as "
+                      f"{why}", SymbladeWarning, stacklevel=4)
 
 
 def statics_estimate(n_elements: int) -> resources.Estimate:

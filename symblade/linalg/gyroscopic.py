@@ -272,7 +272,8 @@ ROUNDING_SAFETY = 10.0
 def classify_eigenvalues(values, left, right, a, b) -> np.ndarray:
     """The eigenvalues of the pencil ``lambda b x = a x`` with their rounding removed: 0 where
     |lambda| is within ROUNDING_SAFETY times its rounding bound (a rigid, neutral mode),
-    i Im(lambda) where |Re(lambda)| is (a neutral oscillation), else lambda (growing or decaying).
+    i |Im(lambda)| where |Re(lambda)| is, or is below 1e-8 |lambda| (a neutral oscillation), else
+    lambda (growing or decaying).
 
     The bound is the first-order perturbation of a simple eigenvalue under a backward error of
     eps times the pencil's (Frobenius) norms: ``eps (|a| + |lambda| |b|) |x| |y| / |y^H b x|``
