@@ -187,3 +187,65 @@ def test_hawc2_tokens(data):
         path = Path(directory) / st_file.name
         path.write_text(_mutated(st_file.read_text(), data))
         _check_reader(lambda: (read_hawc2_st(path), 0.1))
+
+
+# --- the statics and the modes about the deformed state (tiny meshes, few examples) ------------
+
+STATICS_FUZZ = settings(max_examples=15, deadline=20000, derandomize=True,
+                        suppress_health_check=[HealthCheck.too_slow])
+LOADS = st.one_of(st.just(0.0), st.floats(-1e5, 1e5), st.sampled_from([-1e4, 1e4, 5e-324]))
+VECTORS = st.one_of(st.tuples(LOADS, LOADS, LOADS), ANYTHING)
+CASES = st.sampled_from(["I", "II", "III", "IV"])
+
+
+def _statics_outcome(call):
+    """The equilibrium or None for a SymbladeError; only SymbladeWarnings on the way, and an
+    equilibrium that is finite, its stability stated (warned of when unstable)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            state = call()
+        except SymbladeError:
+            return None
+    assert all(issubclass(w.category, symblade.SymbladeWarning) for w in caught), \
+        [str(w.message) for w in caught]
+    assert np.all(np.isfinite(state.node_positions)) and np.all(np.isfinite(state.cutting_forces))
+    assert math.isfinite(state.smallest_tangent_eigenvalue)
+    assert state.stable is (state.negative_tangent_eigenvalues == 0)
+    assert state.stable or any("unstable equilibrium" in str(w.message) for w in caught)
+    return state
+
+
+@STATICS_FUZZ
+@given(case=CASES, speed=st.one_of(st.floats(-8.0, 8.0), NUMBERS), tip_force=VECTORS,
+       tip_moment=VECTORS, gravity=st.one_of(st.none(), VECTORS),
+       n_elements=st.one_of(st.integers(1, 4), ANYTHING))
+def test_static_equilibrium_inputs(case, speed, tip_force, tip_moment, gravity, n_elements):
+    blade = symblade.princeton_blade(case)
+    _statics_outcome(lambda: symblade.static_equilibrium(
+        blade, speed, n_elements, tip_force=tip_force, tip_moment=tip_moment, gravity=gravity))
+
+
+@STATICS_FUZZ
+@given(case=CASES, speed=st.one_of(st.floats(-8.0, 8.0), NUMBERS),
+       n_modes=st.one_of(st.integers(1, 30), ANYTHING),
+       method=st.sampled_from(["auto", "sparse", "dense", "general", "other"]),
+       tip=st.one_of(st.none(), st.floats(0.0, 1e6)))
+def test_deformed_solve_inputs(case, speed, n_modes, method, tip):
+    """Every outcome is a result with finite frequencies (growth judged: an unstable steady
+    state has a growing mode among its lowest) or a SymbladeError."""
+    blade = symblade.princeton_blade(case)
+    if tip is not None:
+        blade = replace(blade, tip_mass=symblade.TipMass(tip))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            result = symblade.solve(blade, speed, 3, n_modes, method=method,
+                                    equilibrium="deformed")
+        except SymbladeError:
+            return
+    assert all(issubclass(w.category, symblade.SymbladeWarning) for w in caught), \
+        [str(w.message) for w in caught]
+    assert np.all(np.isfinite(result.frequencies_hz)) and result.equilibrium_kind == "deformed"
+    if result.eigenvalues is not None:
+        assert np.all(np.isfinite(result.eigenvalues))

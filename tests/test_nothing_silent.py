@@ -66,6 +66,66 @@ def test_the_memory_model_bounds_the_measured_peaks():
         assert peak < estimate < 4 * peak, (method, n, estimate, peak)
 
 
+def test_statics_of_ten_million_elements_are_refused_at_once_with_the_estimate():
+    start = time.perf_counter()
+    with pytest.raises(InputError, match=r"static_equilibrium with n_elements=10000000: the "
+                                         r"geometrically exact statics of 120000000 values need "
+                                         r"about [\d.]+ GiB.*more than the memory limit"):
+        symblade.static_equilibrium(symblade.princeton_blade("IV"), 6.0, 10**7)
+    assert time.perf_counter() - start < 5.0
+    with pytest.raises(InputError, match="memory limit of 1 MiB"):
+        symblade.static_equilibrium(symblade.princeton_blade("IV"), 6.0, 64, memory_limit=2**20)
+    with pytest.raises(InputError, match="memory_limit must be a positive number"):
+        symblade.static_equilibrium(symblade.princeton_blade("IV"), 6.0, 8, memory_limit=0)
+
+
+@pytest.mark.parametrize("call", [
+    lambda b: symblade.solve(b, 6.0, n_elements=10**6, equilibrium="deformed"),
+    lambda b: symblade.fan_diagram(b, [0.0, 6.0], n_elements=10**6, equilibrium="deformed"),
+    lambda b: symblade.solve(b, 6.0, n_elements=64, equilibrium="deformed", memory_limit=2**20)])
+def test_the_deformed_solve_is_refused_at_once_with_the_estimate(call):
+    start = time.perf_counter()
+    with pytest.raises(InputError, match=r"equilibrium='deformed' with n_elements=\d+.*the steady "
+                                         r"state's statics \(about [\d.]+ [kMGT]iB.*sparse "
+                                         r"eigen-solve of \d+ degrees of freedom.*more than the "
+                                         r"memory limit"):
+        call(symblade.princeton_blade("IV"))
+    assert time.perf_counter() - start < 5.0
+
+
+def test_the_statics_memory_model_bounds_the_measured_peaks():
+    # peaks measured above the baseline (ru_maxrss of a fresh process, blade I at 6 Hz)
+    from symblade.analysis import guards
+
+    for n_elements, peak in ((2000, 55.4e6), (8000, 227.0e6)):
+        estimate = guards.statics_estimate(n_elements).bytes
+        assert peak < estimate < 2 * peak, (n_elements, estimate, peak)
+    for n_elements, n_modes, peak in ((2000, 18, 242.5e6), (8000, 18, 696.2e6)):
+        estimate = guards.check_deformed_resources(n_elements, n_modes, "auto", math.inf).bytes
+        assert peak < estimate < 4 * peak, (n_elements, estimate, peak)
+
+
+def test_modes_about_the_deformed_state_beyond_their_accurate_meshes():
+    """Round-off of the nodal tangent: refused above 4096 elements, a warning above 1024."""
+    from symblade.analysis import guards
+
+    blade = symblade.princeton_blade("IV")
+    start = time.perf_counter()
+    with pytest.raises(InputError, match=r"n_elements=4097: at most 4096 elements, as the tangent "
+                                         r"about the deformed state is factorised in nodal "
+                                         r"coordinates.*12 % at 100000"):
+        symblade.solve(blade, 6.0, 4097, 4, equilibrium="deformed")
+    with pytest.raises(InputError, match="at most 4096 elements"):
+        symblade.fan_diagram(blade, [0.0, 6.0], n_elements=5000, equilibrium="deformed")
+    assert time.perf_counter() - start < 5.0
+    with pytest.warns(SymbladeWarning, match=r"n_elements=1025: above 1024 elements the "
+                                             r"frequencies lose digits"):
+        guards.check_deformed_mesh(1025)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        guards.check_deformed_mesh(1024)
+
+
 # --- the fallback chain ----------------------------------------------------------------------
 
 @pytest.mark.parametrize("case", ["I", "IV"])

@@ -176,6 +176,7 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
             not math.isfinite(rotor_speed_hz):
         raise InputError(f"static_equilibrium: rotor_speed_hz must be a finite number, got "
                          f"{rotor_speed_hz!r}")
+    guards.check_speed(float(rotor_speed_hz))
     guards.check_statics_resources(int(n_elements), memory_limit)
     model = fem_statics.build_model(blade, int(n_elements))
     loads = fem_statics.StaticLoads(

@@ -321,9 +321,9 @@ def symmetric_upper_band(band: np.ndarray) -> np.ndarray:
     band form of scipy.linalg.eig_banded (rows HALF_BAND + i - j, i <= j)."""
     u, n = HALF_BAND, band.shape[1]
     out = band[:u + 1].copy()
-    for d in range(1, u + 1):
+    for d in range(1, min(u, n - 1) + 1):
         out[u - d, d:] = 0.5 * (band[u - d, d:] + band[u + d, :n - d])
-    return out
+    return out[max(0, u - n + 1):]  # fewer values than the band is wide: its rows that exist
 
 
 def tangent_inertia(band: np.ndarray) -> tuple[int, float]:
