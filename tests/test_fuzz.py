@@ -211,8 +211,11 @@ def _statics_outcome(call):
         [str(w.message) for w in caught]
     assert np.all(np.isfinite(state.node_positions)) and np.all(np.isfinite(state.cutting_forces))
     assert math.isfinite(state.smallest_tangent_eigenvalue)
-    assert state.stable is (state.negative_tangent_eigenvalues == 0)
-    assert state.stable or any("unstable equilibrium" in str(w.message) for w in caught)
+    if np.any(state.loads.tip_moment):  # not conservative: the energy does not decide
+        assert state.stable is None
+    else:
+        assert state.stable is (state.negative_tangent_eigenvalues == 0)
+        assert state.stable or any("unstable equilibrium" in str(w.message) for w in caught)
     return state
 
 

@@ -79,6 +79,24 @@ def test_buckled_equilibria_are_reported(loads, name):
                for m in messages), messages
 
 
+def test_under_a_dead_tip_moment_the_energy_does_not_decide():
+    """A fixed-axis moment turning the tip by 135 deg: the tangent is not symmetric (the load is
+    not conservative in three dimensions), its symmetric part indefinite while every eigenvalue
+    of the tangent itself has a positive real part; no verdict, no warning."""
+    bending, length = 3.0, 2.0  # the slender round bar of test_statics
+    section = symblade.Section(mass_per_length=1.5, EA=1e8 * bending / length**2,
+                               EI_flap=bending, EI_lag=bending, GJ=2.0, mass_inertia_flap=0.0,
+                               mass_inertia_lag=0.0)
+    blade = symblade.Blade(length=length, section=section)
+    state, messages = _caught(lambda: symblade.static_equilibrium(
+        blade, 0.0, 64, tip_moment=(0.0, -0.75 * math.pi * bending / length, 0.0)))
+    assert state.stable is None and not [m for m in messages if "unstable" in m]
+    dense = band_to_dense(state.tangent)
+    assert np.linalg.eigvalsh(0.5 * (dense + dense.T))[0] < 0  # the energy test would alarm
+    assert state.negative_tangent_eigenvalues >= 1
+    assert np.linalg.eigvals(dense).real.min() > 0  # no divergence
+
+
 def test_a_spinning_blade_is_stable_without_a_warning():
     state, messages = _caught(lambda: symblade.static_equilibrium(symblade.princeton_blade("IV"),
                                                                  6.0, 8))

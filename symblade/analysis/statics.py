@@ -59,7 +59,10 @@ class StaticEquilibrium:
     parameter squared): its sign, not its size, is independent of the parametrisation.  An
     unstable equilibrium (a buckled state, e.g. axial compression above the buckling load,
     found on the straight path) is returned with a SymbladeWarning naming the loads; a
-    neighbouring equilibrium of lower energy exists.
+    neighbouring equilibrium of lower energy exists.  Under a dead tip moment, which is not
+    conservative in three dimensions (the tangent is not symmetric), the energy does not decide
+    the stability: ``stable`` is None, the count and the smallest eigenvalue are those of the
+    tangent's symmetric part.
     """
 
     span: np.ndarray
@@ -80,8 +83,9 @@ class StaticEquilibrium:
     # equilibrium, general band storage of symblade.fem.statics; None where not kept
     tangent: np.ndarray | None = field(default=None, repr=False)
     # the tangent's inertia (symblade.fem.statics.tangent_inertia): stable when it is positive
-    # definite; its smallest eigenvalue (mixed units of the nodal values) and how many are negative
-    stable: bool = True
+    # definite (None: a dead tip moment, not conservative); its smallest eigenvalue (mixed units
+    # of the nodal values) and how many are negative
+    stable: bool | None = True
     smallest_tangent_eigenvalue: float = math.nan
     negative_tangent_eigenvalues: int = 0
 
@@ -220,7 +224,10 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
         axis_scale = np.where(size > 0.0, angle / np.where(size > 0.0, size, 1.0), 1.0)
     positions = nodes[:, :3].copy()
     negative, smallest = fem_statics.tangent_inertia(state.band)
-    if negative:
+    # a dead moment is not conservative in three dimensions (its load stiffness is not
+    # symmetric): the energy criterion does not decide the stability then
+    conservative = not np.any(loads.tip_moment)
+    if negative and conservative:
         warnings.warn(f"unstable equilibrium: {describe_loads(loads)} on {model.n_elements} "
                       f"elements: the tangent has {negative} negative eigenvalue"
                       f"{'s' if negative > 1 else ''} (smallest {smallest:.4g}), the energy falls "
@@ -236,7 +243,7 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
         residual_norms=tuple(tuple(s.residual_norms) for s in history),
         converged_steps=tuple(s.converged for s in history), n_elements=int(model.n_elements),
         warm_start=bool(history) and history[0].warm_start, loads=loads, tangent=state.band,
-        stable=not negative, smallest_tangent_eigenvalue=smallest,
+        stable=(not negative) if conservative else None, smallest_tangent_eigenvalue=smallest,
         negative_tangent_eigenvalues=int(negative))
 
 

@@ -63,7 +63,7 @@ def _solve_point(blade, rotor_speed_hz, options):
             frequencies = np.where(moving, np.abs(values.imag) / (2.0 * math.pi), frequencies)
             if np.any(growth > 0):
                 status = "unstable"
-        if result.equilibrium is not None and not result.equilibrium.stable:
+        if result.equilibrium is not None and result.equilibrium.stable is False:
             status = "unstable"  # about a buckled steady state, whichever modes were asked for
     except Exception as error:  # noqa: BLE001 - every failure of a point becomes a "failed" row
         return _failure(error)
