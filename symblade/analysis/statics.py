@@ -83,15 +83,21 @@ class StaticEquilibrium:
     # equilibrium, general band storage of symblade.fem.statics; None where not kept
     tangent: np.ndarray | None = field(default=None, repr=False)
     # the tangent's inertia (symblade.fem.statics.tangent_inertia): stable when it is positive
-    # definite (None: a dead tip moment, not conservative); its smallest eigenvalue (mixed units
-    # of the nodal values) and how many are negative
+    # definite (None: a dead tip moment, not conservative), how many eigenvalues are negative
     stable: bool | None = True
-    smallest_tangent_eigenvalue: float = math.nan
     negative_tangent_eigenvalues: int = 0
 
     @property
     def tip_position(self) -> np.ndarray:
         return self.node_positions[-1]
+
+    @property
+    def smallest_tangent_eigenvalue(self) -> float:
+        """The smallest eigenvalue of the tangent's symmetric part (symblade.fem.statics
+        .smallest_eigenvalue, computed on each call; NaN without the tangent)."""
+        if self.tangent is None:
+            return math.nan
+        return fem_statics.smallest_eigenvalue(self.tangent)
 
     @property
     def iterations(self) -> int:
@@ -223,14 +229,15 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
     with np.errstate(invalid="ignore", divide="ignore"):
         axis_scale = np.where(size > 0.0, angle / np.where(size > 0.0, size, 1.0), 1.0)
     positions = nodes[:, :3].copy()
-    negative, smallest = fem_statics.tangent_inertia(state.band)
+    negative = fem_statics.tangent_inertia(state.band)
     # a dead moment is not conservative in three dimensions (its load stiffness is not
     # symmetric): the energy criterion does not decide the stability then
     conservative = not np.any(loads.tip_moment)
     if negative and conservative:
         warnings.warn(f"unstable equilibrium: {describe_loads(loads)} on {model.n_elements} "
                       f"elements: the tangent has {negative} negative eigenvalue"
-                      f"{'s' if negative > 1 else ''} (smallest {smallest:.4g}), the energy falls "
+                      f"{'s' if negative > 1 else ''} (smallest "
+                      f"{fem_statics.smallest_eigenvalue(state.band):.4g}), the energy falls "
                       "away from this state (buckled: e.g. axial compression above the buckling "
                       "load, the straight path followed); StaticEquilibrium.stable is False and "
                       "modes about it include growing ones", SymbladeWarning, stacklevel=3)
@@ -243,8 +250,7 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
         residual_norms=tuple(tuple(s.residual_norms) for s in history),
         converged_steps=tuple(s.converged for s in history), n_elements=int(model.n_elements),
         warm_start=bool(history) and history[0].warm_start, loads=loads, tangent=state.band,
-        stable=(not negative) if conservative else None, smallest_tangent_eigenvalue=smallest,
-        negative_tangent_eigenvalues=int(negative))
+        stable=(not negative) if conservative else None, negative_tangent_eigenvalues=negative)
 
 
 def describe_loads(loads: fem_statics.StaticLoads) -> str:

@@ -317,38 +317,75 @@ def linearise(model: StaticModel, nodes: np.ndarray, table: np.ndarray, loads: S
 
 
 def symmetric_upper_band(band: np.ndarray) -> np.ndarray:
-    """The symmetric part (A + A^T) / 2 of a general band (rows HALF_BAND + i - j) in the upper
-    band form of scipy.linalg.eig_banded (rows HALF_BAND + i - j, i <= j)."""
+    """The symmetric part (A + A^T) / 2 of a general band (rows HALF_BAND + i - j) as its upper
+    band upper[i, d] = A[i, i + d] (symblade.linalg.banded.BandMatrix's layout)."""
     u, n = HALF_BAND, band.shape[1]
-    out = band[:u + 1].copy()
+    upper = np.zeros((n, u + 1))
+    upper[:, 0] = band[u]
     for d in range(1, min(u, n - 1) + 1):
-        out[u - d, d:] = 0.5 * (band[u - d, d:] + band[u + d, :n - d])
-    return out[max(0, u - n + 1):]  # fewer values than the band is wide: its rows that exist
+        upper[:n - d, d] = 0.5 * (band[u - d, d:] + band[u + d, :n - d])
+    return upper
 
 
-def tangent_inertia(band: np.ndarray) -> tuple[int, float]:
-    """(the number of negative eigenvalues, the smallest eigenvalue) of the symmetric part of
-    the tangent (general band storage), in the solver's mixed units (N/m, N per rotation
-    parameter, N m per rotation parameter squared).
+@njit(cache=True)
+def _eigenvalues_below(upper, shift):
+    """The number of eigenvalues of the symmetric band ``upper`` below ``shift``: the negative
+    pivots of L D L^T = A - shift I (no pivoting; Sylvester's law of inertia, the Sturm count of
+    band eigen-solvers).  A zero pivot is taken as a tiny positive one."""
+    n, width = upper.shape
+    work = upper.copy()
+    for i in range(n):
+        work[i, 0] -= shift
+    tiny = 1e-300
+    count = 0
+    for i in range(n):
+        pivot = work[i, 0]
+        if pivot == 0.0:
+            pivot = tiny
+        if pivot < 0.0:
+            count += 1
+        last = min(width, n - i)
+        for d1 in range(1, last):
+            factor = work[i, d1] / pivot
+            if factor != 0.0:
+                row = work[i + d1]
+                for d2 in range(d1, last):
+                    row[d2 - d1] -= factor * work[i, d2]
+    return count
 
-    At an equilibrium the tangent is the Hessian of the potential (with a dead tip moment's
-    load stiffness, whose antisymmetric part is left out): the equilibrium is stable when it is
-    positive definite, and by Sylvester's law its inertia does not depend on the parametrisation
-    of the rotations (the gradient vanishes, so another parametrisation's Hessian is J^T K J).
-    Positive definite is decided by a band Cholesky factorisation (as the modes' eigen-solvers
-    decide it); the smallest eigenvalue comes from a banded eigen-solve (tridiagonal reduction,
-    O(n HALF_BAND^2)), to about eps times the largest diagonal entry, and the count of negative
-    eigenvalues, when there are any, from a second one."""
+
+def tangent_inertia(band: np.ndarray) -> int:
+    """The number of negative eigenvalues of the symmetric part of the tangent (general band
+    storage): the negative pivots of its L D L^T factorisation (O(n HALF_BAND^2)).
+
+    At an equilibrium under conservative loads the tangent is the Hessian of the potential: the
+    equilibrium is stable when it is positive definite, and by Sylvester's law its inertia does
+    not depend on the parametrisation of the rotations (the gradient vanishes, so another
+    parametrisation's Hessian is J^T K J)."""
+    return int(_eigenvalues_below(symmetric_upper_band(band), 0.0))
+
+
+def smallest_eigenvalue(band: np.ndarray) -> float:
+    """The smallest eigenvalue of the symmetric part of the tangent (general band storage), in
+    the solver's mixed units (N/m, N per rotation parameter, N m per rotation parameter
+    squared): bisected between Gershgorin's lower bound and the smallest diagonal entry by the
+    count of eigenvalues below a shift (tangent_inertia's factorisation), to about eps times the
+    largest diagonal entry (its rounding); some 50 factorisations."""
     upper = symmetric_upper_band(band)
-    smallest = float(scipy.linalg.eig_banded(upper, eigvals_only=True, select="i",
-                                             select_range=(0, 0), check_finite=False)[0])
-    try:
-        scipy.linalg.cholesky_banded(upper, check_finite=False)
-        return 0, smallest
-    except np.linalg.LinAlgError:
-        negative = scipy.linalg.eig_banded(upper, eigvals_only=True, select="v",
-                                           select_range=(-np.inf, 0.0), check_finite=False)
-        return max(int(negative.size), 1), min(smallest, 0.0)
+    diagonal = upper[:, 0]
+    off = np.abs(upper[:, 1:]).sum(axis=1)  # Gershgorin's radii: the row right of the diagonal
+    for d in range(1, upper.shape[1]):  # and left of it, A[i, i - d] = upper[i - d, d]
+        off[d:] += np.abs(upper[:upper.shape[0] - d, d])
+    low = float((diagonal - off).min())
+    resolution = 4.0 * np.finfo(float).eps * float(np.abs(diagonal).max())
+    high = float(diagonal.min()) + resolution  # at most the smallest diagonal entry
+    while high - low > resolution:
+        middle = 0.5 * (low + high)
+        if _eigenvalues_below(upper, middle) > 0:
+            high = middle
+        else:
+            low = middle
+    return 0.5 * (low + high)
 
 
 def band_to_dense(band: np.ndarray) -> np.ndarray:
