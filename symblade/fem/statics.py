@@ -374,8 +374,9 @@ def smallest_eigenvalue(band: np.ndarray) -> float:
     upper = symmetric_upper_band(band)
     diagonal = upper[:, 0]
     off = np.abs(upper[:, 1:]).sum(axis=1)  # Gershgorin's radii: the row right of the diagonal
-    for d in range(1, upper.shape[1]):  # and left of it, A[i, i - d] = upper[i - d, d]
-        off[d:] += np.abs(upper[:upper.shape[0] - d, d])
+    n = upper.shape[0]
+    for d in range(1, min(upper.shape[1], n)):  # and left of it, A[i, i - d] = upper[i - d, d]
+        off[d:] += np.abs(upper[:n - d, d])
     low = float((diagonal - off).min())
     resolution = 4.0 * np.finfo(float).eps * float(np.abs(diagonal).max())
     high = float(diagonal.min()) + resolution  # at most the smallest diagonal entry
