@@ -72,6 +72,11 @@ class ModalResult:
     equilibrium_kind: str = "undeformed"
     natural_frequencies_hz: np.ndarray = None  # |lambda| / 2 pi; None: frequencies_hz (undamped)
     damping_ratios: np.ndarray = None  # -Re(lambda) / |lambda|; None: zeros (undamped)
+    # lambda [1/s] of each mode (motion q exp(lambda t)) where the general or the damped solver
+    # found them: Re the growth rate; the general solver's with their rounding removed
+    # (symblade.linalg.gyroscopic.classify_eigenvalues: i omega neutral, 0 rigid); None from
+    # the Hermitian solvers (all neutral, lambda = i omega)
+    eigenvalues: np.ndarray | None = None
 
     def __post_init__(self):
         frequencies = np.asarray(self.frequencies_hz, dtype=float)
@@ -317,15 +322,17 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
         # the geometrically exact section carries its rotary inertia by construction
         raise InputError("rotary_inertia=False is not available with equilibrium='deformed' "
                          "(the geometrically exact element has no switch for the rotary inertia)")
-    check_deformed_arguments(blade, n_elements, n_modes)
+    check_deformed_arguments(blade, n_elements, n_modes, method, memory_limit)
     guards.check_speed(speed)
     return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes), method,
                                          coriolis, options, memory_limit)
 
 
-def check_deformed_arguments(blade, n_elements, n_modes) -> int:
-    """What the modes about the deformed state need: a blade the statics carry, and no more
-    modes than free values; returns the count of free values."""
+def check_deformed_arguments(blade, n_elements, n_modes, method="auto",
+                             memory_limit=None) -> int:
+    """What the modes about the deformed state need: a blade the statics carry, no more
+    modes than free values, and memory for them (guards.check_deformed_resources); returns the
+    count of free values."""
     from ..fem import statics as fem_statics
 
     fem_statics.check_blade(blade)
@@ -333,6 +340,8 @@ def check_deformed_arguments(blade, n_elements, n_modes) -> int:
     if n_modes > free_values:
         raise InputError(f"n_modes={n_modes!r} is more than the {free_values} free values of "
                          f"n_elements={n_elements!r} about the deformed state")
+    guards.check_deformed_resources(int(n_elements), int(n_modes), method, memory_limit)
+    guards.check_deformed_mesh(int(n_elements))
     return free_values
 
 
@@ -438,7 +447,8 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
                        mode_shapes=shapes, node_positions=matrices.node_positions,
                        method=pairs.method, vectors=pairs.vectors, participation=shares,
                        labels=tuple(labels), label_sources=tuple(sources),
-                       natural_frequencies_hz=natural, damping_ratios=ratios)
+                       natural_frequencies_hz=natural, damping_ratios=ratios,
+                       eigenvalues=pairs.eigenvalues)
 
 
 class _VelocityMatrix:

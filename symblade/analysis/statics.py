@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
+from . import guards
+from ..errors import InputError, SymbladeWarning
 from ..fem import statics as fem_statics
 from ..fem.blade import Blade
 from . import guards
@@ -50,6 +52,18 @@ class StaticEquilibrium:
     ``initial``, e.g. a neighbouring rotor speed's equilibrium); when it did not converge
     (``converged_steps[0]`` False) the load stepping followed (symblade.fem.statics.solve).
     ``loads``: the symblade.fem.statics.StaticLoads of this equilibrium.
+
+    ``stable``: whether the tangent (the Hessian of the potential, its symmetric part with a
+    dead tip moment) is positive definite at the equilibrium; ``negative_tangent_eigenvalues``
+    counts the directions in which the energy falls, ``smallest_tangent_eigenvalue`` is the
+    smallest eigenvalue, in the mixed units of the nodal values (N/m, N m per rotation
+    parameter squared): its sign, not its size, is independent of the parametrisation.  An
+    unstable equilibrium (a buckled state, e.g. axial compression above the buckling load,
+    found on the straight path) is returned with a SymbladeWarning naming the loads; a
+    neighbouring equilibrium of lower energy exists.  Under a dead tip moment, which is not
+    conservative in three dimensions (the tangent is not symmetric), the energy does not decide
+    the stability: ``stable`` is None, the count and the smallest eigenvalue are those of the
+    tangent's symmetric part.
     """
 
     span: np.ndarray
@@ -69,10 +83,22 @@ class StaticEquilibrium:
     # the tangent (Hessian of the potential, with the dead tip loads' Jacobian) at the
     # equilibrium, general band storage of symblade.fem.statics; None where not kept
     tangent: np.ndarray | None = field(default=None, repr=False)
+    # the tangent's inertia (symblade.fem.statics.tangent_inertia): stable when it is positive
+    # definite (None: a dead tip moment, not conservative), how many eigenvalues are negative
+    stable: bool | None = True
+    negative_tangent_eigenvalues: int = 0
 
     @property
     def tip_position(self) -> np.ndarray:
         return self.node_positions[-1]
+
+    @property
+    def smallest_tangent_eigenvalue(self) -> float:
+        """The smallest eigenvalue of the tangent's symmetric part (symblade.fem.statics
+        .smallest_eigenvalue, computed on each call; NaN without the tangent)."""
+        if self.tangent is None:
+            return math.nan
+        return fem_statics.smallest_eigenvalue(self.tangent)
 
     @property
     def iterations(self) -> int:
@@ -135,7 +161,8 @@ def _distributed(value, model) -> np.ndarray | None:
 
 def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64,
                        tip_force=(0.0, 0.0, 0.0), tip_moment=(0.0, 0.0, 0.0),
-                       distributed_load=None, gravity=None) -> StaticEquilibrium:
+                       distributed_load=None, gravity=None,
+                       memory_limit=None) -> StaticEquilibrium:
     """The static equilibrium of the clamped blade under dead loads and the centrifugal field.
 
     Loads, all in the (rotating) blade frame: ``tip_force`` [N] at the tip's pitch axis and
@@ -144,6 +171,10 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
     array (2 n_elements + 1, 3) of nodal values; ``gravity`` [m/s^2] acting on the mass (at the
     centre of gravity); the centrifugal field of ``rotor_speed_hz`` about the rotor axis (+z,
     tilted by the blade's precone) at the deformed positions of the mass, hub radius included.
+
+    ``memory_limit`` [bytes]: the budget, refused at once with an InputError stating the
+    estimate beyond it (default: the environment variable SYMBLADE_MEMORY_LIMIT, else half the
+    physical memory; symblade.analysis.guards.check_statics_resources).
 
     Raises symblade.StaticsNotConverged (a NotConverged) when Newton's method fails with the load
     step halved down to symblade.fem.statics.MIN_LOAD_STEP, e.g. when a section would turn by
@@ -166,6 +197,7 @@ def static_equilibrium(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: in
         raise InputError(f"static_equilibrium: rotor_speed_hz must be a finite number, got "
                          f"{rotor_speed_hz!r}")
     guards.check_speed(float(rotor_speed_hz))  # (2 pi Omega)^2 within double precision
+    guards.check_statics_resources(int(n_elements), memory_limit)
     model = fem_statics.build_model(blade, int(n_elements))
     loads = fem_statics.StaticLoads(
         rotor_speed_squared=(2.0 * math.pi * float(rotor_speed_hz)) ** 2,
@@ -207,6 +239,18 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
     with np.errstate(invalid="ignore", divide="ignore"):
         axis_scale = np.where(size > 0.0, angle / np.where(size > 0.0, size, 1.0), 1.0)
     positions = nodes[:, :3].copy()
+    negative = fem_statics.tangent_inertia(state.band)
+    # a dead moment is not conservative in three dimensions (its load stiffness is not
+    # symmetric): the energy criterion does not decide the stability then
+    conservative = not np.any(loads.tip_moment)
+    if negative and conservative:
+        warnings.warn(f"unstable equilibrium: {describe_loads(loads)} on {model.n_elements} "
+                      f"elements: the tangent has {negative} negative eigenvalue"
+                      f"{'s' if negative > 1 else ''} (smallest "
+                      f"{fem_statics.smallest_eigenvalue(state.band):.4g}), the energy falls "
+                      "away from this state (buckled: e.g. axial compression above the buckling "
+                      "load, the straight path followed); StaticEquilibrium.stable is False and "
+                      "modes about it include growing ones", SymbladeWarning, stacklevel=3)
     return StaticEquilibrium(
         span=model.span.copy(), node_positions=positions,
         displacements=positions - model.reference_positions,
@@ -215,4 +259,18 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> St
         load_factors=tuple(s.load_factor for s in history),
         residual_norms=tuple(tuple(s.residual_norms) for s in history),
         converged_steps=tuple(s.converged for s in history), n_elements=int(model.n_elements),
-        warm_start=bool(history) and history[0].warm_start, loads=loads, tangent=state.band)
+        warm_start=bool(history) and history[0].warm_start, loads=loads, tangent=state.band,
+        stable=(not negative) if conservative else None, negative_tangent_eigenvalues=negative)
+
+
+def describe_loads(loads: fem_statics.StaticLoads) -> str:
+    """The loads by the names of static_equilibrium's arguments, those that are not zero."""
+    speed = math.sqrt(loads.rotor_speed_squared) / (2.0 * math.pi)
+    parts = [f"rotor_speed_hz={speed:.6g}"]
+    for name in ("gravity", "tip_force", "tip_moment"):
+        value = getattr(loads, name)
+        if np.any(value):
+            parts.append(f"{name}=({', '.join(f'{v:.6g}' for v in value)})")
+    if loads.distributed is not None and np.any(loads.distributed):
+        parts.append("a distributed_load")
+    return ", ".join(parts)

@@ -346,6 +346,77 @@ def _dead_moments(kernel, gibbs, moments, loaded, residual, band):
             residual[first + i] -= load[i]
             for j in range(3):
                 band[HALF_BAND + i - j, first + j] -= jacobian[i, j]
+def symmetric_upper_band(band: np.ndarray) -> np.ndarray:
+    """The symmetric part (A + A^T) / 2 of a general band (rows HALF_BAND + i - j) as its upper
+    band upper[i, d] = A[i, i + d] (symblade.linalg.banded.BandMatrix's layout)."""
+    u, n = HALF_BAND, band.shape[1]
+    upper = np.zeros((n, u + 1))
+    upper[:, 0] = band[u]
+    for d in range(1, min(u, n - 1) + 1):
+        upper[:n - d, d] = 0.5 * (band[u - d, d:] + band[u + d, :n - d])
+    return upper
+
+
+@njit(cache=True)
+def _eigenvalues_below(upper, shift):
+    """The number of eigenvalues of the symmetric band ``upper`` below ``shift``: the negative
+    pivots of L D L^T = A - shift I (no pivoting; Sylvester's law of inertia, the Sturm count of
+    band eigen-solvers).  A zero pivot is taken as a tiny positive one."""
+    n, width = upper.shape
+    work = upper.copy()
+    for i in range(n):
+        work[i, 0] -= shift
+    tiny = 1e-300
+    count = 0
+    for i in range(n):
+        pivot = work[i, 0]
+        if pivot == 0.0:
+            pivot = tiny
+        if pivot < 0.0:
+            count += 1
+        last = min(width, n - i)
+        for d1 in range(1, last):
+            factor = work[i, d1] / pivot
+            if factor != 0.0:
+                row = work[i + d1]
+                for d2 in range(d1, last):
+                    row[d2 - d1] -= factor * work[i, d2]
+    return count
+
+
+def tangent_inertia(band: np.ndarray) -> int:
+    """The number of negative eigenvalues of the symmetric part of the tangent (general band
+    storage): the negative pivots of its L D L^T factorisation (O(n HALF_BAND^2)).
+
+    At an equilibrium under conservative loads the tangent is the Hessian of the potential: the
+    equilibrium is stable when it is positive definite, and by Sylvester's law its inertia does
+    not depend on the parametrisation of the rotations (the gradient vanishes, so another
+    parametrisation's Hessian is J^T K J)."""
+    return int(_eigenvalues_below(symmetric_upper_band(band), 0.0))
+
+
+def smallest_eigenvalue(band: np.ndarray) -> float:
+    """The smallest eigenvalue of the symmetric part of the tangent (general band storage), in
+    the solver's mixed units (N/m, N per rotation parameter, N m per rotation parameter
+    squared): bisected between Gershgorin's lower bound and the smallest diagonal entry by the
+    count of eigenvalues below a shift (tangent_inertia's factorisation), to about eps times the
+    largest diagonal entry (its rounding); some 50 factorisations."""
+    upper = symmetric_upper_band(band)
+    diagonal = upper[:, 0]
+    off = np.abs(upper[:, 1:]).sum(axis=1)  # Gershgorin's radii: the row right of the diagonal
+    n = upper.shape[0]
+    for d in range(1, min(upper.shape[1], n)):  # and left of it, A[i, i - d] = upper[i - d, d]
+        off[d:] += np.abs(upper[:n - d, d])
+    low = float((diagonal - off).min())
+    resolution = 4.0 * np.finfo(float).eps * float(np.abs(diagonal).max())
+    high = float(diagonal.min()) + resolution  # at most the smallest diagonal entry
+    while high - low > resolution:
+        middle = 0.5 * (low + high)
+        if _eigenvalues_below(upper, middle) > 0:
+            high = middle
+        else:
+            low = middle
+    return 0.5 * (low + high)
 
 
 def band_to_dense(band: np.ndarray) -> np.ndarray:
