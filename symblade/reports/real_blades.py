@@ -27,9 +27,14 @@ from .dtu_hawcstab2 import dtu_markdown, pct as _pct
 N_ELEMENTS = 64
 
 
-def reference_frequencies(blade: str) -> np.ndarray:
+def reference_frequencies(blade: str, rotor_speed_hz: float | None = None) -> np.ndarray:
+    """The reference frequencies [Hz] of ``blade`` by mode, at ``rotor_speed_hz`` [Hz] (None:
+    the first speed the file lists for it)."""
     text = data_path("reference_blade_frequencies.csv").read_text()
     rows = [r for r in csv.DictReader(io.StringIO(text)) if r["blade"] == blade]
+    if rows:
+        speed = float(rows[0]["rotor_speed_hz"]) if rotor_speed_hz is None else rotor_speed_hz
+        rows = [r for r in rows if abs(float(r["rotor_speed_hz"]) - speed) <= 1e-6 * max(speed, 1.0)]
     return np.array([float(r["frequency_hz"]) for r in sorted(rows, key=lambda r: int(r["mode"]))])
 
 

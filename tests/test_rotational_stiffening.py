@@ -1,0 +1,172 @@
+"""The rotation's stiffening, (f^2(Omega) - f^2(0)) / (Omega / 2 pi)^2 per mode, of symblade's
+linear element against an independent rotating Euler-Bernoulli beam (tests/rotating_beam_oracle.py)
+and that oracle against the Rayleigh quotient of the exact cantilever modes; the DTU 10 MW
+blade's coefficients with each coupling switched off (docs/validation-blades.md)."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.optimize import brentq
+
+import symblade
+from symblade.fem.blade import SectionTable
+
+import rotating_beam_oracle as oracle
+
+SPEED_HZ = 10.0 / 60.0
+
+
+def cantilever_mode(n):
+    """The n-th (1-based) clamped-free mode shape of the uniform unit beam and its slope."""
+    beta = brentq(lambda b: np.cos(b) * np.cosh(b) + 1.0, (n - 0.5) * np.pi - 0.4,
+                  (n - 0.5) * np.pi + 0.4)
+    sigma = (np.sinh(beta) - np.sin(beta)) / (np.cosh(beta) + np.cos(beta))
+
+    def shape(x):
+        return np.cosh(beta * x) - np.cos(beta * x) - sigma * (np.sinh(beta * x)
+                                                               - np.sin(beta * x))
+
+    def slope(x):
+        return beta * (np.sinh(beta * x) + np.sin(beta * x) - sigma * (np.cosh(beta * x)
+                                                                       - np.cos(beta * x)))
+    return shape, slope
+
+
+def southwell_first_order(n, hub_ratio):
+    """Southwell's coefficient of the n-th flap mode of the uniform cantilever (m = EI = L = 1)
+    with hub radius ``hub_ratio`` L, to first order in Omega^2: the Rayleigh quotient of the
+    tension N / (m Omega^2 L^2) = (1 - x^2) / 2 + h (1 - x) on the exact mode at rest."""
+    shape, slope = cantilever_mode(n)
+    tension = quad(lambda x: ((1 - x**2) / 2 + hub_ratio * (1 - x)) * slope(x)**2, 0, 1,
+                   limit=200)[0]
+    return tension / quad(lambda x: shape(x)**2, 0, 1, limit=200)[0]
+
+
+@pytest.mark.parametrize("hub_ratio", [0.0, 0.3])
+def test_the_oracle_reproduces_southwells_coefficients_of_the_uniform_cantilever(hub_ratio):
+    computed = oracle.first_order_coefficients([0.0, 1.0], [1.0, 1.0], [1.0, 1.0], n_modes=4,
+                                               hub_radius=hub_ratio, n_elements=80)
+    expected = [southwell_first_order(n, hub_ratio) for n in range(1, 5)]
+    assert computed == pytest.approx(expected, rel=1e-7)
+    if hub_ratio == 0.0:  # the classic value of the first flap mode
+        assert computed[0] == pytest.approx(1.1933, abs=1e-4)
+
+
+def uniform_blade(hub_radius, cone_deg, torsion_stiffness=2e10):
+    """A uniform 40 m blade; its torsion stiff by default, which the uncoupled oracle assumes
+    (the cone's flap moment couples lag and torsion: see the test of that below)."""
+    section = symblade.Section(mass_per_length=300.0, EA=1e11, EI_flap=4e8, EI_lag=1.6e9,
+                               GJ=torsion_stiffness, mass_inertia_flap=1e-6,
+                               mass_inertia_lag=1e-6)
+    return symblade.Blade(40.0, section, hub_radius=hub_radius, precone_deg=cone_deg)
+
+
+def symblade_coefficients(blade, n_elements, kind, count, speed_hz=SPEED_HZ):
+    """The coefficients of the first ``count`` modes labelled ``kind`` (Coriolis and rotary
+    inertia dropped, as in the oracle)."""
+    results = [symblade.solve(blade, speed, n_elements, 14, coriolis=False,
+                              rotary_inertia=False) for speed in (0.0, speed_hz)]
+    picked = [k for k, label in enumerate(results[0].labels) if label.endswith(kind)][:count]
+    assert [results[1].labels[k] for k in picked] == [results[0].labels[k] for k in picked]
+    at_rest, rotating = (r.frequencies_hz[picked] for r in results)
+    return (rotating**2 - at_rest**2) / speed_hz**2
+
+
+@pytest.mark.parametrize("hub_radius, cone_deg", [(0.0, 0.0), (4.0, 0.0), (4.0, -6.0)])
+def test_linear_element_stiffens_flap_and_lag_as_the_oracle(hub_radius, cone_deg):
+    blade = uniform_blade(hub_radius, cone_deg)
+    section = blade.section
+    for kind, stiffness in (("Flap", section.EI_flap), ("Lag", section.EI_lag)):
+        expected = oracle.stiffening_coefficients(
+            [0.0, blade.length], [section.mass_per_length] * 2, [stiffness] * 2, SPEED_HZ,
+            hub_radius=hub_radius, cone_deg=cone_deg, direction=kind.lower(), n_modes=4)
+        computed = symblade_coefficients(blade, 24, kind, 4)
+        assert computed == pytest.approx(expected, rel=2e-3), kind
+
+
+def test_the_cones_flap_moment_couples_lag_with_a_soft_torsion():
+    # the steady flap shear and moment of the coned blade (lag-torsion coupling by the flap
+    # bending moment and shear in U_prestress, docs/theory.md) lower the lag modes' stiffening
+    # below the uncoupled beam's by a second-order coupling: measured -0.59 % on the first lag
+    # mode at GJ = 2e8 N m^2, -0.05 % at 2e9, none without cone
+    expected = oracle.stiffening_coefficients([0.0, 40.0], [300.0] * 2, [1.6e9] * 2, SPEED_HZ,
+                                              hub_radius=4.0, cone_deg=-6.0, direction="lag",
+                                              n_modes=4)
+    soft, stiffer = (symblade_coefficients(uniform_blade(4.0, -6.0, gj), 24, "Lag", 4)
+                     for gj in (2e8, 2e9))
+    assert np.all(soft < stiffer) and np.all(stiffer < expected)
+    assert soft[0] / expected[0] - 1 == pytest.approx(-5.9e-3, abs=1e-3)
+    uncone = symblade_coefficients(uniform_blade(4.0, 0.0, 2e8), 24, "Lag", 4)
+    assert uncone == pytest.approx(oracle.stiffening_coefficients(
+        [0.0, 40.0], [300.0] * 2, [1.6e9] * 2, SPEED_HZ, hub_radius=4.0, direction="lag",
+        n_modes=4), rel=2e-3)
+
+
+def test_the_trapeze_quotient_of_a_uniform_bar_is_the_rayleigh_quotient_of_its_sine_mode():
+    from symblade.reports.dtu_stiffening import tension_twist_quotient
+    section = symblade.Section(mass_per_length=300.0, EA=1e11, EI_flap=4e8, EI_lag=1.6e9,
+                               GJ=2e8, mass_inertia_flap=30.0, mass_inertia_lag=120.0)
+    blade = symblade.Blade(40.0, section)
+    result = symblade.solve(blade, 0.0, 48, 8)
+    mode = result.labels.index("1. Tors")
+    # phi = sin(pi x / 2 L) (the bar's first torsion mode), N = m (L^2 - x^2) / 2 per Omega^2,
+    # k_A^2 = (EI_flap + EI_lag) / EA, torsional inertia I_m,flap + I_m,lag
+    length, m = blade.length, section.mass_per_length
+    gyration2 = (section.EI_flap + section.EI_lag) / section.EA
+    k = np.pi / (2 * length)
+    tension = quad(lambda x: m * (length**2 - x**2) / 2 * gyration2 * (k * np.cos(k * x))**2,
+                   0, length)[0]
+    inertia = (section.mass_inertia_flap + section.mass_inertia_lag) * length / 2
+    assert tension_twist_quotient(result, mode) == pytest.approx(tension / inertia, rel=2e-3)
+
+
+def _dtu_straightened():
+    return symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc")).blade().straightened()
+
+
+def _coefficients(blade, n_elements, **options):
+    at_rest, rotating = (symblade.solve(blade, speed, n_elements, 12, **options)
+                         for speed in (0.0, SPEED_HZ))
+    return at_rest, (rotating.frequencies_hz**2 - at_rest.frequencies_hz**2) / SPEED_HZ**2
+
+
+@pytest.fixture(scope="module")
+def dtu_uncoupled():
+    from symblade.reports.dtu_stiffening import uncoupled
+    return _coefficients(uncoupled(_dtu_straightened()), 32, rotary_inertia=False,
+                         coriolis=False)
+
+
+def test_uncoupled_dtu_blade_stiffens_its_flap_modes_as_the_oracle(dtu_uncoupled):
+    at_rest, computed = dtu_uncoupled
+    blade = at_rest.blade
+    table = blade.section
+    stations = np.asarray(table.stations)
+    mass = [s.mass_per_length for s in table.sections]
+    expected = oracle.stiffening_coefficients(
+        stations, mass, [s.EI_flap for s in table.sections], SPEED_HZ,
+        hub_radius=blade.hub_radius, cone_deg=blade.precone_deg, n_modes=5)
+    flaps = [at_rest.labels.index(f"{n}. Flap") for n in range(1, 6)]
+    # measured: 1.87 / 5.55 / 11.30 / 19.13 / 29.22 (oracle 1.87 / 5.56 / 11.31 / 19.14 / 29.23);
+    # the oracle's and symblade's meshes sample the 50 linear st pieces differently
+    assert computed[flaps] == pytest.approx(expected, rel=3e-3)
+    lags = [at_rest.labels.index(f"{n}. Lag") for n in range(1, 4)]
+    expected = oracle.stiffening_coefficients(
+        stations, mass, [s.EI_lag for s in table.sections], SPEED_HZ,
+        hub_radius=blade.hub_radius, cone_deg=blade.precone_deg, direction="lag", n_modes=3)
+    assert computed[lags] == pytest.approx(expected, rel=1e-2)
+
+
+def test_straight_dtu_torsion_with_the_trapeze_term_lands_on_hawcstab2s():
+    from symblade.reports.dtu_stiffening import (stiffening_coefficients,
+                                                 tension_twist_quotient)
+    from symblade.reports.real_blades import reference_frequencies
+    at_rest, computed = _coefficients(_dtu_straightened(), 32)
+    torsion = at_rest.labels.index("1. Tors")
+    hawcstab2 = stiffening_coefficients(reference_frequencies("dtu10mw"),
+                                        reference_frequencies("dtu10mw", SPEED_HZ), SPEED_HZ)[7]
+    # measured at 32 elements: symblade 0.07, the omitted term's quotient 2.75, HAWCStab2 2.99
+    assert abs(computed[torsion]) < 0.3
+    assert computed[torsion] + tension_twist_quotient(at_rest, torsion) == pytest.approx(
+        hawcstab2, abs=0.3)
