@@ -47,15 +47,22 @@ def tension_per_omega2(s, stations, mass, hub_radius, cone_rad):
 
 
 def matrices(stations, mass, stiffness, *, hub_radius=0.0, cone_deg=0.0, direction="flap",
-             n_elements=80):
+             n_elements=80, constant_tension_between=None):
     """(K_0, K_Omega, M) of the clamped-free beam whose mass per length ``mass`` [kg/m] and
     bending stiffness ``stiffness`` [N m^2] are linear between the span ``stations`` [m]: the
     stiffness at rest, its rotating part per Omega^2 [rad^2/s^2] (tension and softening) and
-    the mass (module docstring); ``cone_deg`` [deg], ``direction`` "flap" or "lag"."""
+    the mass (module docstring); ``cone_deg`` [deg], ``direction`` "flap" or "lag".
+    ``constant_tension_between``: span positions [m] (root to tip) between which N is held at
+    its mean, as a two-node element with a linear axial field carries it (the mesh gets nodes
+    there too); None: N exact."""
     stations = np.asarray(stations, dtype=float)
     cone = np.radians(cone_deg)
     softening = np.sin(cone)**2 if direction == "flap" else 1.0
     nodes = np.linspace(0.0, stations[-1], n_elements + 1)
+    if constant_tension_between is not None:
+        edges = np.asarray(constant_tension_between, dtype=float)
+        nodes = np.union1d(nodes, edges)
+        n_elements = len(nodes) - 1
     size = 2 * (n_elements + 1)
     K, K_omega, M = (np.zeros((size, size)) for _ in range(3))
     for e in range(n_elements):
@@ -68,6 +75,11 @@ def matrices(stations, mass, stiffness, *, hub_radius=0.0, cone_deg=0.0, directi
         m = np.interp(s, stations, mass)
         ei = np.interp(s, stations, stiffness)
         tension = tension_per_omega2(s, stations, mass, hub_radius, cone)
+        if constant_tension_between is not None:
+            j = np.searchsorted(edges, 0.5 * (a + b)) - 1
+            inside = np.linspace(edges[j], edges[j + 1], 201)
+            tension = np.full_like(s, tension_per_omega2(inside, stations, mass, hub_radius,
+                                                         cone).mean())
         dofs = slice(2 * e, 2 * e + 4)
         K[dofs, dofs] += (d2 * (w * ei)) @ d2.T
         K_omega[dofs, dofs] += (d1 * (w * tension)) @ d1.T - softening * (n * (w * m)) @ n.T

@@ -170,3 +170,53 @@ def test_straight_dtu_torsion_with_the_trapeze_term_lands_on_hawcstab2s():
     assert abs(computed[torsion]) < 0.3
     assert computed[torsion] + tension_twist_quotient(at_rest, torsion) == pytest.approx(
         hawcstab2, abs=0.3)
+
+
+def test_hawc2s_element_constant_tension_raises_the_coefficients():
+    # HAWC2's two-node elements between the c2_def points carry a constant axial force, the
+    # element mean of the tension: on the uncoupled DTU beam that lowers the 1st flap
+    # coefficient and raises the 2nd to 5th (measured -3.5 / +5.3 / +4.8 / +4.1 / +2.0 %), the
+    # direction of HAWCStab2's differences from the uncoupled beam, and part of their size
+    axis = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc"))
+    blade = axis.blade().straightened()
+    table = blade.section
+    data = (np.asarray(table.stations), [s.mass_per_length for s in table.sections],
+            [s.EI_flap for s in table.sections])
+    options = dict(hub_radius=blade.hub_radius, cone_deg=blade.precone_deg, n_modes=5)
+    exact = oracle.first_order_coefficients(*data, **options)
+    held = oracle.first_order_coefficients(*data, constant_tension_between=axis.arc_length,
+                                           **options)
+    rise = held / exact - 1
+    assert -0.05 < rise[0] < -0.02
+    assert np.all(rise[1:] > 0.015) and np.all(rise[1:] < 0.06)
+
+
+@pytest.fixture(scope="module")
+def curved_torsion():
+    """The first torsion's coefficient of the curved DTU blade with its pre-bend times 1 and
+    1/2, with and without cone (32 elements), and of the straightened blade on the linear
+    element and on the geometrically exact path."""
+    from symblade.reports.dtu_stiffening import prebend_scaled
+    blade = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc")).blade()
+    coefficients = {}
+    for factor in (1.0, 0.5):
+        for cone in (True, False):
+            case = prebend_scaled(blade, factor)
+            case = case if cone else replace(case, precone_deg=0.0)
+            at_rest, computed = _coefficients(case, 32)
+            coefficients[factor, cone] = computed[at_rest.labels.index("1. Tors")]
+    straight = [_coefficients(blade.straightened(), 32, equilibrium=kind)
+                for kind in ("undeformed", "deformed")]
+    return coefficients, [computed[at_rest.labels.index("1. Tors")]
+                          for at_rest, computed in straight]
+
+
+def test_the_curved_blades_torsion_falls_with_moment_times_curvature(curved_torsion):
+    # measured at 48 elements: no cone -6.38 / -1.58 (full / half pre-bend), the cone's part
+    # -3.63 / -1.89, the straightened blade +0.07 (linear element), +0.12 (deformed path)
+    coefficients, (straight, straight_deformed) = curved_torsion
+    assert abs(straight) < 0.3 and abs(straight_deformed) < 0.3
+    flat = {f: coefficients[f, False] - straight for f in (1.0, 0.5)}
+    coned = {f: coefficients[f, True] - coefficients[f, False] for f in (1.0, 0.5)}
+    assert flat[1.0] < -4.0 and 3.0 < flat[1.0] / flat[0.5] < 5.0  # pre-bend squared
+    assert coned[1.0] < -2.0 and 1.5 < coned[1.0] / coned[0.5] < 2.5  # cone times pre-bend

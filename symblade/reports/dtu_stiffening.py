@@ -4,7 +4,7 @@ the couplings of the blade switched off one at a time (docs/validation-blades.md
 
 The blades of the experiments, each from the htc file's blade (``read_hawc2_htc(...).blade()``):
 the curved blade (geometrically exact element, linearised about the steady state), the same
-without its cone, the straightened blade (linear element, twist in the pitch), and from it
+without its cone and with half its pre-bend (``prebend_scaled``), the straightened blade (linear element, twist in the pitch), and from it
 ``uncoupled(...)``: the sections rigid in shear, without offsets, without pitch; the last row
 drops the rotary inertia and Coriolis as well, the uncoupled Euler-Bernoulli beam that
 tests/rotating_beam_oracle.py computes independently.
@@ -17,6 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..analysis.modal import solve
+from ..fem.axis import ReferenceAxis
 from ..fem.blade import SectionTable, interpolated_section
 from ..io.hawc2_htc import read_hawc2_htc
 from ..io.shipped import data_path
@@ -48,6 +49,19 @@ def uncoupled(blade, shear: bool = False, offsets: bool = False, pitch: bool = F
     table = blade.section
     sections = tuple(replace(s, **changes) for s in table.sections)
     return replace(blade, section=SectionTable(table.stations, sections))
+
+
+def prebend_scaled(blade, factor: float):
+    """The curved ``blade`` with its axis' lag and flap coordinates (pre-bend, sweep) times
+    ``factor``, the sections at the same fractions of the new arc length."""
+    points = np.array(blade.axis.points, dtype=float)
+    points[:, 1:] *= factor
+    axis = ReferenceAxis(points, blade.axis.twist_deg)
+    scale = axis.length / blade.length
+    table = blade.section
+    stations = tuple(float(s) * scale for s in table.stations)
+    return replace(blade, axis=axis, length=axis.length,
+                   section=SectionTable(stations, table.sections))
 
 
 def tension_twist_quotient(result, mode: int) -> float:
@@ -98,8 +112,11 @@ def experiments(n_elements: int = N_ELEMENTS) -> list:
     """[(name, result at rest, result at ROTOR_SPEED_HZ)] of the module docstring's blades."""
     blade = read_hawc2_htc(data_path(HTC)).blade()
     straight = blade.straightened()
-    cases = [("curved (the htc blade)", blade, {}),
+    cases = [("curved", blade, {}),
              ("curved, no cone", replace(blade, precone_deg=0.0), {}),
+             ("curved, half the pre-bend", prebend_scaled(blade, 0.5), {}),
+             ("curved, half the pre-bend, no cone",
+              replace(prebend_scaled(blade, 0.5), precone_deg=0.0), {}),
              ("straightened", straight, {}),
              ("straightened, rigid in shear", uncoupled(straight, offsets=True, pitch=True), {}),
              ("... and no offsets", uncoupled(straight, pitch=True), {}),
@@ -125,8 +142,9 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
              "The coefficient (f^2(10 rpm) - f^2(0)) / (10 rpm in Hz)^2 per mode, HAWCStab2's "
              "from its blade-only `blade.cmb` at 0 and 1.0472 rad/s, symblade's from "
              f"`symblade.solve` at 0 and 10 rpm on {N_ELEMENTS} elements, modes matched by "
-             "label (`symblade.reports.dtu_stiffening`: the rows switch one coupling off after "
-             "the other; the last row is the uncoupled Euler-Bernoulli beam, which "
+             "label (`symblade.reports.dtu_stiffening`: the curved rows vary the cone and the "
+             "pre-bend, the straightened rows switch one coupling off after the other; the "
+             "last row is the uncoupled Euler-Bernoulli beam, which "
              "tests/rotating_beam_oracle.py reproduces independently). Last column: the first "
              "torsion's change of frequency from 0 to 10 rpm [%].", "",
              f"| blade | {header} | 1T change % |", "|---|" + "---:|" * (len(HAWCSTAB2_NAMES) + 1),
@@ -140,32 +158,78 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
         change = (f"{100 * (rotating.frequencies_hz[k] / at_rest.frequencies_hz[k] - 1):+.2f}"
                   if k is not None else "-")
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {change} |")
-    straight = runs[2][1]
+    by_name = {name: (at_rest, rotating) for name, at_rest, rotating in runs}
+    straight = by_name["straightened"][0]
     trapeze = tension_twist_quotient(straight, _by_name(straight)[torsion])
-    lines += ["", f"- **The tension's work on the fibres' helices (trapeze term), about "
-                  f"+{trapeze:.1f} on the first torsion.** A twist rate phi' stretches a fibre "
-                  "at distance |p| from the twist axis by |p|^2 phi'^2 / 2; the centrifugal "
-                  "tension working on it stiffens the torsion by N k_A^2 phi'^2 / 2 (k_A the "
-                  "E-weighted polar radius of gyration about the shear centre; Hodges and "
-                  "Dowell's T k_A^2 phi'). symblade's energies leave it out "
-                  "(symblade.theory.energies.strain_energy); its Rayleigh quotient on the "
-                  "straightened blade's torsion mode "
-                  "(`dtu_stiffening.tension_twist_quotient`, an upper estimate) is "
+
+    def torsion_of(name):
+        return _coefficient(by_name[name], torsion)
+
+    straight_torsion = torsion_of("straightened")
+    flat = torsion_of("curved, no cone") - straight_torsion
+    flat_half = torsion_of("curved, half the pre-bend, no cone") - straight_torsion
+    coned = torsion_of("curved") - torsion_of("curved, no cone")
+    coned_half = (torsion_of("curved, half the pre-bend")
+                  - torsion_of("curved, half the pre-bend, no cone"))
+    pitched = [_coefficient(by_name["... and no offsets"], k) for k in (5, 6)]
+    unpitched = [_coefficient(by_name["... and no pitch"], k) for k in (5, 6)]
+    coupled_hz = [by_name["... and no offsets"][0].frequencies_hz[k]
+                  for k in _by_name(by_name["... and no offsets"][0])[5:7]]
+    lines += ["", f"- **First torsion, straight: the tension's work on the fibres' helices "
+                  f"(trapeze term) is missing, about {trapeze:+.1f}.** A twist rate phi' "
+                  "stretches a fibre at distance |p| from the twist axis by |p|^2 phi'^2 / 2; "
+                  "the centrifugal tension working on it stiffens the torsion by "
+                  "N k_A^2 phi'^2 / 2 (k_A the E-weighted polar radius of gyration about the "
+                  "shear centre; Hodges and Dowell's T k_A^2 phi'). symblade's energies leave "
+                  "it out (symblade.theory.energies.strain_energy says so); its Rayleigh "
+                  "quotient on the straightened blade's torsion mode "
+                  f"(`dtu_stiffening.tension_twist_quotient`, an upper estimate) is "
                   f"{trapeze:+.2f}, HAWCStab2's coefficient less symblade's straightened one "
-                  f"{reference[torsion] - _coefficient(runs[2], torsion):+.2f}.",
-              "- **Not the cause of the flap modes' gap:** the mesh, the hub radius and cone "
-              "(in the oracle and in symblade alike), and the curved axis (curved and "
-              "straightened rows within a few percent). The uncoupled row is the oracle's "
-              "beam: symblade's linear element reproduces it. From it, the pitch couples the "
-              "3rd lag and 4th flap (6.1 and 5.7 Hz) and moves stiffening from one to the "
-              "other; transverse shear lowers the higher modes' coefficients. HAWCStab2's "
-              "coefficients lie above the uncoupled beam's from the 2nd flap on; that excess "
-              "is not explained here.", ""]
+                  f"{reference[torsion] - straight_torsion:+.2f}: HAWCStab2 models the term, "
+                  "symblade does not (+0.09 % of the torsion frequency at 10 rpm). The paper's "
+                  "cases (GYRBLAD, SIMPACK) are reproduced without it.",
+              "- **First torsion, curved: a fall with the pre-bend.** The straight blade on "
+              "either path (linear element, or `equilibrium=\"deformed\"`) keeps its torsion "
+              "within 0.01 % from 0 to 10 rpm; the curved blade loses "
+              f"{flat:+.2f} (no cone) and {flat_half:+.2f} with half the pre-bend "
+              f"(about a quarter: the pre-bend's own centrifugal moment times the axis' "
+              f"curvature), and the cone adds {coned:+.2f}, with half the pre-bend "
+              f"{coned_half:+.2f} (about half: the cone's "
+              "flap moment times the curvature). HAWCStab2 shows no such fall beyond the "
+              "trapeze term. Whether the fall is physical (the steady deflection straightens "
+              "the axis, which removes part of the curvature's torsional stiffening at rest; "
+              "the steady moment works on the twisted section's rotated curvature) and "
+              "HAWC2's straight elements between the c2_def points miss it, or the curved "
+              "element overstates it, is not settled here: it needs an independent rotating "
+              "curved-beam answer. The 2nd and 3rd lag modes carry the same pre-bend-dependent "
+              f"part the other way: 2nd lag {_coefficient(by_name['curved'], 3):.2f} on the "
+              f"curved blade, {_coefficient(by_name['curved, half the pre-bend, no cone'], 3):.2f}"
+              f" with half its pre-bend and no cone, {_coefficient(by_name['straightened'], 3):.2f}"
+              f" straightened, HAWCStab2 {reference[3]:.2f}.",
+              "- **The flap modes' gap is not the cause of a symblade error:** the uncoupled "
+              "row is the beam of tests/rotating_beam_oracle.py, which symblade's linear "
+              "element reproduces (tests/test_rotational_stiffening.py, also on a uniform "
+              "blade with hub radius and cone against Southwell's quotient); the mesh, hub "
+              "radius and cone enter both alike. From the uncoupled row up: the pitch couples "
+              f"the 3rd lag and the 4th flap ({coupled_hz[0]:.2f} and {coupled_hz[1]:.2f} Hz) "
+              f"and moves stiffening from the flap to the lag mode ({unpitched[1]:.2f} -> "
+              f"{pitched[1]:.2f} and {unpitched[0]:.2f} -> {pitched[0]:.2f}); the offsets "
+              "change little; transverse shear lowers the higher modes' coefficients (5th "
+              "flap by a few percent); the curved axis moves the flap modes' by a few percent "
+              "either way. HAWCStab2's coefficients lie above the uncoupled beam's from the 2nd "
+              "flap on. Part of that is HAWC2's discretisation: its two-node elements carry "
+              "a constant axial force, the element mean of the tension; in the oracle "
+              "(test_hawc2s_element_constant_tension_raises_the_coefficients) that lowers "
+              "the 1st flap's coefficient by 3.5 % (HAWCStab2's lies below the uncoupled "
+              "beam's too) and raises the 2nd to 5th by 2 to 5 %; the rest (about 3 % on the "
+              "2nd flap, 20 % on the 5th) is not explained here.", ""]
     return lines
 
 
 def _coefficient(run, mode_name_index):
-    _, at_rest, rotating = run
+    """The stiffening coefficient of HAWCStab2's mode ``mode_name_index`` in the run ``run``
+    ((at rest, rotating) or (name, at rest, rotating))."""
+    at_rest, rotating = run[-2:]
     k = _by_name(at_rest)[mode_name_index]
     return float(stiffening_coefficients(at_rest.frequencies_hz[k], rotating.frequencies_hz[k],
                                          ROTOR_SPEED_HZ))

@@ -23,6 +23,7 @@ from ..errors import SymbladeWarning
 from ..fem.blade import TipMass
 from ..fem.prestress import cutting_forces
 from .dtu_hawcstab2 import dtu_markdown, pct as _pct
+from .dtu_stiffening import ROTOR_SPEED_HZ as STIFFENING_SPEED_HZ, stiffening_markdown
 
 N_ELEMENTS = 64
 
@@ -122,6 +123,8 @@ def blades_markdown() -> str:
                   "blade gets the turning principal axes only.", ""]
     lines += _tip_mass_part(reference, emulated)
     lines += dtu_markdown(reference_frequencies("dtu10mw"))
+    lines += stiffening_markdown(reference_frequencies("dtu10mw"),
+                                 reference_frequencies("dtu10mw", STIFFENING_SPEED_HZ))
     lines += _iea15_formats_part()
     return "\n".join(lines) + "\n"
 
