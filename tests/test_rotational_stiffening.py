@@ -220,3 +220,38 @@ def test_the_curved_blades_torsion_falls_with_moment_times_curvature(curved_tors
     coned = {f: coefficients[f, True] - coefficients[f, False] for f in (1.0, 0.5)}
     assert flat[1.0] < -4.0 and 3.0 < flat[1.0] / flat[0.5] < 5.0  # pre-bend squared
     assert coned[1.0] < -2.0 and 1.5 < coned[1.0] / coned[0.5] < 2.5  # cone times pre-bend
+
+
+def test_the_curved_blades_torsion_fall_is_mostly_its_straightening():
+    from symblade.reports.dtu_stiffening import straightening
+    blade = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc")).blade()
+    unbent = straightening(blade, n_elements=32)
+    # measured at 32 and 64 elements alike: 24 % of the tip's pre-bend straightened at 10 rpm;
+    # the torsion falls by 20.9 mHz, the at-rest blade with 24 % less pre-bend by 16.4 mHz
+    assert 0.15 < unbent["share"] < 0.35
+    assert unbent["rotating"] < 0 and unbent["straightened"] < 0
+    assert 0.5 < unbent["straightened"] / unbent["rotating"] < 1.0
+
+
+def test_the_propeller_moment_of_a_twisted_bar_follows_each_sections_pitch():
+    # the tennis-racket term: a section turned by theta from the rotor plane resists a twist by
+    # Omega^2 (I_m,lag - I_m,flap) cos(2 theta) phi^2 / 2; with the pitch linear from 0 to 60 deg
+    # along a bar stiff in bending, first order in Omega^2, on the sine mode of the bar's twist
+    length, inertia_flap, inertia_lag, twist_deg = 30.0, 30.0, 120.0, 60.0
+
+    def section(pitch):
+        return symblade.Section(mass_per_length=300.0, EA=1e12, EI_flap=1e12, EI_lag=1e12,
+                                GJ=4e7, mass_inertia_flap=inertia_flap,
+                                mass_inertia_lag=inertia_lag, pitch_deg=pitch)
+    blade = symblade.Blade(length, SectionTable((0.0, length), (section(0.0), section(twist_deg))))
+    at_rest, computed = _coefficients(blade, 32)
+    torsion = at_rest.labels.index("1. Tors")
+    k = np.pi / (2 * length)
+
+    def pitch(x):
+        return np.radians(twist_deg) * x / length
+    stiffening = quad(lambda x: (inertia_lag - inertia_flap) * np.cos(2 * pitch(x))
+                      * np.sin(k * x)**2, 0, length)[0]
+    inertia = (inertia_lag + inertia_flap) * length / 2
+    # measured 0.04956 against 0.04962 (the sine is the mode of the untwisted bar only)
+    assert computed[torsion] == pytest.approx(stiffening / inertia, rel=5e-3)

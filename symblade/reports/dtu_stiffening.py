@@ -17,6 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..analysis.modal import solve
+from ..analysis.statics import static_equilibrium
 from ..fem.axis import ReferenceAxis
 from ..fem.blade import SectionTable, interpolated_section
 from ..io.hawc2_htc import read_hawc2_htc
@@ -62,6 +63,26 @@ def prebend_scaled(blade, factor: float):
     stations = tuple(float(s) * scale for s in table.stations)
     return replace(blade, axis=axis, length=axis.length,
                    section=SectionTable(stations, table.sections))
+
+
+def straightening(blade, rotor_speed_hz: float = ROTOR_SPEED_HZ,
+                  n_elements: int = N_ELEMENTS) -> dict:
+    """How much of the curved ``blade``'s first-torsion change with rotation the steady
+    deflection's straightening of its pre-bend explains: ``share`` the tip's flap deflection at
+    ``rotor_speed_hz`` [Hz] over the axis' tip pre-bend (flap coordinate), ``rotating`` the
+    torsion's change [Hz] from 0 to that speed, ``straightened`` the change [Hz] at rest from
+    the blade to the blade with its pre-bend times (1 - share)."""
+    tip_prebend = float(blade.axis.points[-1, 2] - blade.axis.points[0, 2])
+    deflection = static_equilibrium(blade, rotor_speed_hz, n_elements).displacements[-1, 2]
+    share = float(-deflection / tip_prebend)
+
+    def torsion_hz(case, speed):
+        result = solve(case, speed, n_elements, 12)
+        return float(result.frequencies_hz[list(result.labels).index("1. Tors")])
+
+    at_rest = torsion_hz(blade, 0.0)
+    return dict(share=share, rotating=torsion_hz(blade, rotor_speed_hz) - at_rest,
+                straightened=torsion_hz(prebend_scaled(blade, 1.0 - share), 0.0) - at_rest)
 
 
 def tension_twist_quotient(result, mode: int) -> float:
@@ -175,7 +196,32 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
     unpitched = [_coefficient(by_name["... and no pitch"], k) for k in (5, 6)]
     coupled_hz = [by_name["... and no offsets"][0].frequencies_hz[k]
                   for k in _by_name(by_name["... and no offsets"][0])[5:7]]
-    lines += ["", f"- **First torsion, straight: the tension's work on the fibres' helices "
+    blade = by_name["curved"][0].blade
+    unbent = {name: straightening(case) for name, case in
+              (("cone", blade), ("no cone", replace(blade, precone_deg=0.0)))}
+    lines += ["", "The centrifugal terms of symblade's energies (docs/theory.md, T_cf and U_pre) "
+              "and where each is checked against an independent answer "
+              "(tests/test_rotational_stiffening.py unless named):", "",
+              "| term | density / Omega^2 (T_cf kinetic, U_pre potential) | check |", "|---|---|---|",
+              "| tension on the bending slopes | U_pre: N_x theta (theta / 2 + gamma) per direction | "
+              "uniform blade with hub radius and cone against the oracle and Southwell's "
+              "quotient; the uncoupled DTU beam against the oracle |",
+              "| spin softening (lag; flap through the cone) | T_cf: m v^2 / 2, m w^2 "
+              "sin^2(beta) / 2 | the same tests (in the oracle's K_Omega) |",
+              "| the steady flap shear and moment of the coned blade on lag and twist (the "
+              "tension's moment arm about the deflected axis) | U_pre: -Q_z phi (theta_z / 2 + "
+              "gamma_y) + M_y (theta_z' phi - phi' theta_z) / 2 | lag below the uncoupled "
+              "beam with a soft torsion, not without cone "
+              "(test_the_cones_flap_moment_couples_lag_with_a_soft_torsion); cutting forces: "
+              "test_cutting_forces.py |",
+              "| propeller moment, of each section at its own pitch (the twisted blade's "
+              "tennis-racket term) | T_cf: (I_m,flap - I_m,lag) cos(2 theta) cos^2(beta) "
+              "phi^2 / 2 + offset terms | twisted bar against the Rayleigh quotient of its pitch distribution; "
+              "test_symmetries.py::test_propeller_moment_follows_the_pitch |",
+              "| the tension's work on the fibres' helices (trapeze term) | U_pre: N k_A^2 "
+              "phi'^2 / 2, "
+              "**not in symblade** | its Rayleigh quotient (below) against HAWCStab2 |", "",
+              f"- **First torsion, straight: the tension's work on the fibres' helices "
                   f"(trapeze term) is missing, about {trapeze:+.1f}.** A twist rate phi' "
                   "stretches a fibre at distance |p| from the twist axis by |p|^2 phi'^2 / 2; "
                   "the centrifugal tension working on it stiffens the torsion by "
@@ -196,12 +242,20 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
               f"curvature), and the cone adds {coned:+.2f}, with half the pre-bend "
               f"{coned_half:+.2f} (about half: the cone's "
               "flap moment times the curvature). HAWCStab2 shows no such fall beyond the "
-              "trapeze term. Whether the fall is physical (the steady deflection straightens "
-              "the axis, which removes part of the curvature's torsional stiffening at rest; "
-              "the steady moment works on the twisted section's rotated curvature) and "
-              "HAWC2's straight elements between the c2_def points miss it, or the curved "
-              "element overstates it, is not settled here: it needs an independent rotating "
-              "curved-beam answer. The 2nd and 3rd lag modes carry the same pre-bend-dependent "
+              "trapeze term. Most of the fall is the steady deflection straightening the axis: "
+              "at rest the pre-bend stiffens the torsion (the curvature couples twist and "
+              "bending), and at 10 rpm the centrifugal load takes "
+              f"{100 * unbent['cone']['share']:.0f} % of the tip's pre-bend away "
+              f"({100 * unbent['no cone']['share']:.0f} % without cone); the blade at rest "
+              "with its pre-bend scaled down by as much has its torsion "
+              f"{unbent['cone']['straightened'] * 1000:+.1f} mHz "
+              f"({unbent['no cone']['straightened'] * 1000:+.1f}) from the curved blade's, "
+              f"against {unbent['cone']['rotating'] * 1000:+.1f} mHz "
+              f"({unbent['no cone']['rotating'] * 1000:+.1f}) with rotation. HAWCStab2, "
+              "linearised about its deflected blade as well and with the curved blade's "
+              "torsion at rest (+0.07 %), would lose as much unless it straightens less or "
+              "stiffens the torsion by a term symblade lacks beyond the trapeze term; which of the two "
+              "is not settled here. The 2nd and 3rd lag modes carry the same pre-bend-dependent "
               f"part the other way: 2nd lag {_coefficient(by_name['curved'], 3):.2f} on the "
               f"curved blade, {_coefficient(by_name['curved, half the pre-bend, no cone'], 3):.2f}"
               f" with half its pre-bend and no cone, {_coefficient(by_name['straightened'], 3):.2f}"
