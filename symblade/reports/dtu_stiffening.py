@@ -4,10 +4,11 @@ the couplings of the blade switched off one at a time (docs/validation-blades.md
 
 The blades of the experiments, each from the htc file's blade (``read_hawc2_htc(...).blade()``):
 the curved blade (geometrically exact element, linearised about the steady state), the same
-without its cone and with half its pre-bend (``prebend_scaled``), the straightened blade (linear element, twist in the pitch), and from it
-``uncoupled(...)``: the sections rigid in shear, without offsets, without pitch; the last row
-drops the rotary inertia and Coriolis as well, the uncoupled Euler-Bernoulli beam that
-tests/rotating_beam_oracle.py computes independently.
+without its cone and with half its pre-bend (``prebend_scaled``), the straightened blade
+(linear element, twist in the pitch), and from it ``uncoupled(...)``: the sections rigid in
+shear, without offsets, without pitch; the last row drops the rotary inertia and Coriolis as
+well, the uncoupled Euler-Bernoulli beam that tests/rotating_beam_oracle.py computes
+independently.
 """
 from __future__ import annotations
 
@@ -169,7 +170,7 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
              "tests/rotating_beam_oracle.py reproduces independently). Last column: the first "
              "torsion's change of frequency from 0 to 10 rpm [%].", "",
              f"| blade | {header} | 1T change % |", "|---|" + "---:|" * (len(HAWCSTAB2_NAMES) + 1),
-             f"| HAWCStab2 | " + " | ".join(f"{c:.2f}" for c in reference) + " | "
+             "| HAWCStab2 | " + " | ".join(f"{c:.2f}" for c in reference) + " | "
              f"{100 * (rotating_reference[torsion] / at_rest_reference[torsion] - 1):+.2f} |"]
     for name, at_rest, rotating in runs:
         coefficients = stiffening_coefficients(at_rest.frequencies_hz, rotating.frequencies_hz,
@@ -202,8 +203,10 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
     lines += ["", "The centrifugal terms of symblade's energies (docs/theory.md, T_cf and U_pre) "
               "and where each is checked against an independent answer "
               "(tests/test_rotational_stiffening.py unless named):", "",
-              "| term | density / Omega^2 (T_cf kinetic, U_pre potential) | check |", "|---|---|---|",
-              "| tension on the bending slopes | U_pre: N_x theta (theta / 2 + gamma) per direction | "
+              "| term | density / Omega^2 (T_cf kinetic, U_pre potential) | check |",
+              "|---|---|---|",
+              "| tension on the bending slopes | U_pre: N_x theta (theta / 2 + gamma) per "
+              "direction | "
               "uniform blade with hub radius and cone against the oracle and Southwell's "
               "quotient; the uncoupled DTU beam against the oracle |",
               "| spin softening (lag; flap through the cone) | T_cf: m v^2 / 2, m w^2 "
@@ -216,7 +219,8 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
               "test_cutting_forces.py |",
               "| propeller moment, of each section at its own pitch (the twisted blade's "
               "tennis-racket term) | T_cf: (I_m,flap - I_m,lag) cos(2 theta) cos^2(beta) "
-              "phi^2 / 2 + offset terms | twisted bar against the Rayleigh quotient of its pitch distribution; "
+              "phi^2 / 2 + offset terms | twisted bar against the Rayleigh quotient of its "
+              "pitch distribution; "
               "test_symmetries.py::test_propeller_moment_follows_the_pitch |",
               "| the tension's work on the fibres' helices (trapeze term) | U_pre: N k_A^2 "
               "phi'^2 / 2, "
@@ -254,7 +258,8 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
               f"({unbent['no cone']['rotating'] * 1000:+.1f}) with rotation. HAWCStab2, "
               "linearised about its deflected blade as well and with the curved blade's "
               "torsion at rest (+0.07 %), would lose as much unless it straightens less or "
-              "stiffens the torsion by a term symblade lacks beyond the trapeze term; which of the two "
+              "stiffens the torsion by a term symblade lacks beyond the trapeze term; which "
+              "of the two "
               "is not settled here. The 2nd and 3rd lag modes carry the same pre-bend-dependent "
               f"part the other way: 2nd lag {_coefficient(by_name['curved'], 3):.2f} on the "
               f"curved blade, {_coefficient(by_name['curved, half the pre-bend, no cone'], 3):.2f}"
