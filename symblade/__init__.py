@@ -31,6 +31,7 @@ _PUBLIC = {
     "read_beamdyn": "io.beamdyn", "read_windio": "io.windio",
     "static_equilibrium": "analysis.statics", "StaticEquilibrium": "analysis.statics",
     "read_hawc2_htc": "io.hawc2_htc", "HAWC2Axis": "io.hawc2_htc",
+    "hawc2_discretisation": "io.hawc2_elements",
     "read_hawc2_amp": "io.hawc2_amp", "ModeAmplitudes": "io.hawc2_amp",
     "Aerodynamics": "aero.sections", "rotor_steady_state": "analysis.rotor",
     "RotorSteadyState": "analysis.rotor", "write_steady_state_csv": "io.rotor_results",
