@@ -10,8 +10,9 @@ Labels: a mode's nodal increments are turned into the straight element's compone
 axes of the deformed section (without pitch, symblade.fem.deformed.local_transformations): the
 axial displacement of the tension centre (elongation), the lag and flap displacements of the
 shear centre with the rotations about z (lag) and y (flap), the rotation about x (torsion); the
-shares are the diagonal blocks of K_T in those coordinates (symblade.analysis.modes
-.participation), the shapes those components, the slopes taken as the rotations.
+shapes are those components, the slopes taken as the rotations.  The shares are the strain
+energy per centred strain (``kind_energies``) and the rest of K_T's energy, where positive,
+split by the diagonal blocks of K_T in those coordinates (symblade.analysis.modes).
 """
 from __future__ import annotations
 
@@ -23,8 +24,10 @@ import numpy as np
 from . import guards, modes
 from .statics import StaticEquilibrium, equilibrium_nodes, equilibrium_of
 from ..fem import deformed as fem_deformed
+from ..fem import kernels
 from ..fem import statics as fem_statics
 from ..fem.dofs import COMPONENTS
+from ..fem.sections import kind_stiffness
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
 from ..linalg.options import resolve
@@ -98,6 +101,36 @@ def solve_deformed(blade, rotor_speed_hz: float, n_elements: int, n_modes: int, 
     return modal_result(blade, rotor_speed_hz, n_modes, method, system, options, memory_limit)
 
 
+def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """(n_modes, 4) twice the strain energy of each kind (flap, lag, torsion, elongation) of
+    the mode columns ``vectors`` (free values) about the state ``nodes``: the increments'
+    strains at the Gauss points, de = J dq with J the theory's strain Jacobian there
+    (symblade.theory.statics, generated element_strains), in the kind's part of the
+    stiffness (symblade.fem.sections.kind_stiffness): the Gauss rule's sum of
+    Re de^H (S^T D S) de.  The stress of the steady state on the second-order strains (the
+    centrifugal stiffening) is no strain energy of the motion and stays out."""
+    statics = model.statics
+    shape = statics.gauss_span.shape
+    strains, jacobians = np.empty(shape + (6,)), np.empty(shape + (6, fem_statics.ELEMENT_VALUES))
+    kernels.statics_module().element_strains(np.ascontiguousarray(nodes), statics.lengths,
+                                             statics.table, strains, jacobians)
+    full = np.zeros((statics.n_nodes, 6, vectors.shape[1]), dtype=complex)
+    full[1:] = vectors.reshape(-1, 6, vectors.shape[1])
+    index = 2 * np.arange(statics.n_elements)[:, None] + np.arange(3)[None, :]
+    element_values = full[index].reshape(statics.n_elements, fem_statics.ELEMENT_VALUES, -1)
+    increments = np.einsum("eqij,ejm->eqim", jacobians, element_values)
+    values = fem_statics.gauss_point_sections(statics.blade, statics.gauss_span,
+                                              MODAL_SHEAR_PENALTY)
+    centres = ((values["eta_N"], values["zeta_N"]), (values["eta_S"], values["zeta_S"]))
+    weights = statics.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
+    energies = np.empty((vectors.shape[1], len(COMPONENTS)))
+    for k, kind in enumerate(COMPONENTS):
+        part = kind_stiffness(statics.stiffness, *centres, kind)
+        energies[:, k] = np.einsum("eq,eqim,eqij,eqjm->m", weights, increments.conj(), part,
+                                   increments).real
+    return energies
+
+
 def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system, options=None,
                  memory_limit=None):
     """The ModalResult of the system_matrices ``system``: eigen-solve, shapes and labels."""
@@ -121,7 +154,9 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
     stiffness_local = BandMatrix(fem_deformed.transformed_upper(K.upper,
                                                                 np.linalg.inv(transformation)))
     components = np.tile(np.array(_LOCAL_COMPONENTS), n_free // 6)
-    shares = modes.participation(local, stiffness_local, components)
+    shares = modes.combined_shares(kind_energies(model, nodes, pairs.vectors),
+                                   modes.quadratic_form(K, pairs.vectors),
+                                   modes.participation(local, stiffness_local, components))
     per_node = local.T.reshape(local.shape[1], -1, 6)
     shapes = np.zeros((local.shape[1], model.statics.n_nodes, 6), dtype=complex)
     # NODAL_COMPONENTS: axial, lag, lag slope, flap, flap slope, twist (the slopes as the

@@ -180,3 +180,27 @@ def to_kernel(values: dict) -> dict:
     mapped = kernel_values_of_classic(values)
     return {**mapped, **{name: values[name] for name in values if name not in mapped and
                          name not in kernels.declarations().SECTION_PARAMETERS}}
+
+
+# The kind (symblade.fem.dofs.COMPONENTS) of each centred strain (centring: the axial strain of
+# N, the lag and flap shear strains of S, the twist rate, the flap and lag curvatures).
+CENTRED_STRAIN_KINDS = ("elongation", "lag", "flap", "torsion", "flap", "lag")
+
+
+def strain_energy_part(centred: np.ndarray, kind: str) -> np.ndarray:
+    """D = (E C_c + C_c E) / 2, E the diagonal indicator of the centred strains of ``kind``:
+    1/2 e_c^T D e_c is the kind's part of the strain energy 1/2 e_c^T C_c e_c (its diagonal
+    block and half of each cross term with another kind).  ``centred``: (..., 6, 6)."""
+    indicator = np.array([float(k == kind) for k in CENTRED_STRAIN_KINDS])
+    return 0.5 * (indicator[:, None] * centred + centred * indicator)
+
+
+def kind_stiffness(stiffness: np.ndarray, tension_center, shear_center, kind: str) -> np.ndarray:
+    """The kind's part of stiffness matrices at the pitch axis (..., 6, 6): S^T D S, D the
+    strain_energy_part of the centred S^-T C S^-1 (S the centring of the tension and shear
+    centres, arrays over the points), so that 1/2 e^T (S^T D S) e is the kind's strain energy
+    for the strains e of the pitch axis."""
+    s = centring(tension_center, shear_center)
+    inverse = np.linalg.inv(s)
+    centred = np.swapaxes(inverse, -1, -2) @ stiffness @ inverse
+    return np.swapaxes(s, -1, -2) @ strain_energy_part(centred, kind) @ s

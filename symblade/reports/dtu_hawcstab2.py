@@ -9,24 +9,24 @@ The blades of the experiments, each one change of the htc file's blade
   manual calls r the curved length) instead of the c2_def z;
 * ``Blade.straightened``: the axis dropped (no pre-bend, no sweep), the twist moved into the
   sections' pitch, as the straight reading of the st file with the htc's twist;
-* ``hawc2_elements``: the properties held constant over each of HAWC2's elements (one between
-  consecutive c2_def sections: 26 on this blade, ``node_distribution c2_def``), each element's
-  section the mean of symblade's linear sections over it.
+* ``hawc2_discretisation``: HAWC2's discretisation (symblade.io.hawc2_elements): one element
+  between consecutive c2_def sections (26 on this blade, ``node_distribution c2_def``), each
+  with the means of the st file's columns over it, the st radii stretched over the c2_def
+  polyline, as HAWC2 12.8's own element properties of this model are.
 """
 from __future__ import annotations
 
 import dataclasses
 import warnings
-from dataclasses import replace
 
 import numpy as np
 
 from ..analysis.compare import compare_modes
 from ..errors import SymbladeWarning
 from ..analysis.modal import solve
-from ..fem.blade import SectionTable, interpolated_section
 from ..io.hawc2 import read_hawc2_st
 from ..io.hawc2_amp import read_hawc2_amp
+from ..io.hawc2_elements import hawc2_discretisation
 from ..io.hawc2_htc import read_hawc2_htc
 from ..io.shipped import data_path
 
@@ -37,40 +37,6 @@ N_MODES = 10
 # symblade's uniform mesh does not put nodes on the HAWC2 elements' property jumps: a fine mesh
 # keeps the error of the jumps inside symblade's elements small
 HAWC2_ELEMENTS_MESH = 512
-
-
-def _mean_section(table, a, b, samples=41):
-    """The section whose every field is the mean of the table's linear sections over [a, b]."""
-    weights = np.full(samples, 1.0)
-    weights[[0, -1]] = 0.5
-    weights /= weights.sum()
-    sections = [interpolated_section(table, float(x)) for x in np.linspace(a, b, samples)]
-    values = {}
-    for field in dataclasses.fields(sections[0]):
-        first = getattr(sections[0], field.name)
-        if first is None:
-            values[field.name] = None
-        elif isinstance(first, tuple):
-            values[field.name] = tuple(float(sum(w * getattr(s, field.name)[j]
-                                                 for w, s in zip(weights, sections)))
-                                       for j in range(len(first)))
-        else:
-            values[field.name] = float(sum(w * getattr(s, field.name)
-                                           for w, s in zip(weights, sections)))
-    return type(sections[0])(**values)
-
-
-def hawc2_elements(blade, edges):
-    """The blade with its properties constant over each element between the arc lengths
-    ``edges`` (HAWC2's nodes): the element's mean section, the jumps 1 micrometre wide."""
-    gap = 1e-6
-    stations, sections = [], []
-    for k in range(len(edges) - 1):
-        section = _mean_section(blade.section, edges[k], edges[k + 1])
-        stations += [edges[k] + (gap if k else 0.0), edges[k + 1]]
-        sections += [section, section]
-    stations[-1] = blade.length
-    return replace(blade, section=SectionTable(tuple(stations), tuple(sections)))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -93,7 +59,6 @@ def experiments(reference_n_elements: int = 64) -> list:
     modes = read_hawc2_amp(data_path(AMP))
     axis = read_hawc2_htc(data_path(HTC))
     blade = axis.blade()
-    edges = axis.arc_length.copy()
     runs = [_run(f"curved, {n} elements", blade, n, modes) for n in (32, 128)]
     runs.insert(1, _run(f"curved, {reference_n_elements} elements", blade, reference_n_elements,
                         modes))
@@ -105,7 +70,7 @@ def experiments(reference_n_elements: int = 64) -> list:
                   modes),
              _run("straight st file alone, no twist", read_hawc2_st(data_path(ST)),
                   reference_n_elements, modes),
-             _run("HAWC2's 26 elements, mean properties", hawc2_elements(blade, edges),
+             _run("HAWC2's 26 elements (hawc2_discretisation)", hawc2_discretisation(axis),
                   HAWC2_ELEMENTS_MESH, modes)]
     return runs
 
@@ -114,14 +79,20 @@ def experiments(reference_n_elements: int = 64) -> list:
 HAWCSTAB2_NAMES = ("1F", "1E", "2F", "2E", "3F", "3E", "4F", "1T", "5F", "4E")
 
 
+def pct_range(values, reference) -> str:
+    """The range of the differences of ``values`` from ``reference`` [%], "-0.25 to +0.10"."""
+    differences = 100 * (np.asarray(values) / np.asarray(reference) - 1)
+    return f"{differences.min():+.2f} to {differences.max():+.2f}"
+
+
 def pct(a, b) -> str:
     """The difference of a from b [%], signed, two decimals."""
     return f"{100 * (a / b - 1):+.2f}"
 
 
-def dtu_markdown(reference: np.ndarray) -> list:
+def dtu_markdown(reference: np.ndarray, rotating_reference: np.ndarray | None = None) -> list:
     """The DTU 10 MW part of docs/validation-blades.md (``reference``: HAWCStab2's frequencies
-    [Hz], reference_blade_frequencies.csv)."""
+    [Hz] at rest, ``rotating_reference`` at ROTATING_RPM, reference_blade_frequencies.csv)."""
     runs = experiments()
     main = runs[1]
     result, compared = main.result, main.comparison
@@ -179,6 +150,9 @@ def dtu_markdown(reference: np.ndarray) -> list:
     by_means = 100 * (means.result.frequencies_hz[:N_MODES] / result.frequencies_hz[:N_MODES] - 1)
     by_arc = 100 * (arc.result.frequencies_hz[:N_MODES] / result.frequencies_hz[:N_MODES] - 1)
     curved_shares, straight_shares = (run.result.participation[8] for run in (main, straight_axis))
+    radii = np.asarray(read_hawc2_st(data_path(ST)).section.stations)
+    stretched_gap = np.abs(np.asarray(blade.section.stations)
+                           - radii * axis.length / radii[-1]).max()
     lines += ["", f"- **Mesh.** symblade is converged: 32 to 128 elements move no frequency by "
                   f"more than {mesh:.2f} %.",
               f"- **The first four modes, {first_four.min():+.1f} to {first_four.max():+.1f} %: "
@@ -187,22 +161,26 @@ def dtu_markdown(reference: np.ndarray) -> list:
               f"{len(axis.arc_length) - 1} here (up to "
               f"{np.diff(axis.arc_length).max():.1f} m long), each with constant properties; "
               f"symblade's properties are linear between the {len(blade.section.stations)} st "
-              "stations. Holding symblade's properties at their mean over each HAWC2 element "
-              f"moves the first four modes by {by_means[:4].min():+.1f} to "
-              f"{by_means[:4].max():+.1f} %, more than their gap. HAWC2's own element properties (its beam output of this model, "
-              "HAWC2 12.8, HAWC2_beam_dtu10mw.dat in the CASEToolBox test folder, not shipped) "
-              "are not those means: their E I_flap lie 1.8 % below to 1.0 % above the st file's "
-              "mean over the element, E I_lag -1.5 to +0.9 %, G J -0.8 to +0.9 %, the mass "
-              "-0.25 to +0.26 %, the flap and lag mass inertias up to 4.5 % and 3.3 % below. "
-              "Held over HAWC2's elements they bring the first five modes within 0.12 % of "
-              "HAWCStab2 (a one-time measurement with that file, docs/reference-axis.md): the "
-              "systematic gap of the first four modes is HAWC2's sampling of the st file, not "
-              "a difference of the beam models.",
-              "- **The st file's r.** HAWC2's element properties agree with the st file sampled "
-              "at the c2_def z (the element means of the mass within 0.26 %), not at the arc "
-              "length (up to 4.5 % off near the root, where the axis bends most): HAWC2 12.8 "
-              "reads r as z, as symblade does. Read as arc lengths the frequencies move by "
-              f"{by_arc.min():+.2f} to {by_arc.max():+.2f} % (the properties move up to "
+              "stations. HAWC2's own element properties (its beam output of this model, HAWC2 "
+              "12.8, HAWC2_beam_dtu10mw.dat in the CASEToolBox test folder, not shipped; "
+              "tests/test_hawc2_elements.py holds five of its elements) are each st column's "
+              "mean over the element, the element's ends at the st radii "
+              "r_k = r_last s_k / s_n (s_k along the straight lines through the c2_def points, "
+              "s_n their total: the st file's radius range stretched over the body), each "
+              "column averaged on its own (E I is mean(E) mean(I)): the stiffnesses agree to "
+              "HAWC2's six printed digits, the mass within 0.4 % "
+              "(symblade.io.hawc2_elements). `hawc2_discretisation(read_hawc2_htc(path))` is "
+              f"that blade (row *{means.name}*): it moves the first four modes by "
+              f"{by_means[:4].min():+.2f} to {by_means[:4].max():+.2f} %, to "
+              f"{pct_range(means.result.frequencies_hz[:4], reference[:4])} % of HAWCStab2, "
+              "and the ten modes to "
+              f"{pct_range(means.result.frequencies_hz[:N_MODES], reference)} %.",
+              "- **The st file's r.** HAWC2 places r at the fraction r / r_last of the body's "
+              "length (above), neither at the c2_def z nor at the arc length; symblade reads r "
+              "as the c2_def z (where the set's last r is the tip's z, as here), within "
+              f"{100 * stretched_gap:.0f} cm of HAWC2's places along this blade. Read as arc "
+              f"lengths the frequencies move by {by_arc.min():+.2f} to {by_arc.max():+.2f} % "
+              f"(the properties move up to "
               f"{100 * (blade.length - axis.sections[-1, 2] + axis.sections[0, 2]):.0f} cm "
               "outboard).",
               f"- **The 5th flap, {pct(result.frequencies_hz[8], reference[8])} %.** Its shape "
@@ -212,17 +190,67 @@ def dtu_markdown(reference: np.ndarray) -> list:
               "(the straightened blade) "
               f"{pct(straight_axis.result.frequencies_hz[8], reference[8])} %, the pre-bend "
               "does the rest: on the curved blade the mode stores "
-              f"{100 * curved_shares[3]:.0f} % of its strain energy in elongation and "
-              f"{100 * curved_shares[1]:.0f} % in lag (straightened: "
-              f"{100 * straight_shares[3]:.0f} % and {100 * straight_shares[1]:.0f} %): the "
-              "pre-bend couples it with the axial stretching, as it does the 4th edge mode "
-              f"({100 * result.participation[9, 3]:.0f} % elongation). HAWC2's own element "
-              "properties take half of the gap.",
-              "- **Left open: the torsion mode and the 5th flap, still -0.7 and -0.5 % with "
-              "HAWC2's own element properties** (the torsion "
-              f"{pct(result.frequencies_hz[7], reference[7])} % with symblade's linear ones). "
-              "That emulation keeps symblade's offsets (elastic and shear centre, centre "
-              "of gravity) and its smooth axis through the half-chord points, where HAWC2's "
-              "elements run straight between nodes at the elastic centres; the torsion and the "
-              "pre-bend's coupling are the most sensitive to both. Not tested here.", ""]
+              f"{100 * curved_shares[1]:.0f} % of its strain energy in lag bending and "
+              f"{100 * curved_shares[2]:.0f} % in torsion (straightened: "
+              f"{100 * straight_shares[1]:.0f} % and {100 * straight_shares[2]:.0f} %; "
+              "elongation below 1 % in both).",
+              "- **Left open: the torsion mode and the 5th flap, "
+              f"{pct(means.result.frequencies_hz[7], reference[7])} and "
+              f"{pct(means.result.frequencies_hz[8], reference[8])} % with HAWC2's "
+              "discretisation** (the torsion "
+              f"{pct(result.frequencies_hz[7], reference[7])} % with symblade's linear "
+              "properties). That emulation keeps symblade's offsets (elastic and shear centre, "
+              "centre of gravity) and its smooth axis through the half-chord points, where "
+              "HAWC2's elements run straight between nodes at the elastic centres; the torsion "
+              "and the pre-bend's coupling are the most sensitive to both. Not tested here.", ""]
+    if rotating_reference is not None:
+        lines += discretisation_markdown(runs[1], runs[-1], reference, rotating_reference)
+    return lines
+
+
+ROTATING_RPM = 10.0
+# the coarser mesh of HAWC2's discretisation, for the error of its jumps inside elements
+HAWC2_ELEMENTS_COARSE = 256
+
+
+def discretisation_markdown(file_run: Run, hawc2_run: Run, reference, rotating_reference) -> list:
+    """The blade as the files describe it and HAWC2's discretisation of it against HAWCStab2
+    at rest and at ROTATING_RPM (``file_run``, ``hawc2_run``: their solves at rest)."""
+    speed = ROTATING_RPM / 60.0
+    file_blade, hawc2_blade = file_run.result.blade, hawc2_run.result.blade
+    rotating_file = solve(file_blade, speed, file_run.n_elements, N_MODES + 2)
+    rotating_hawc2 = solve(hawc2_blade, speed, hawc2_run.n_elements, N_MODES + 2)
+    coarse = [solve(hawc2_blade, hz, HAWC2_ELEMENTS_COARSE, N_MODES + 2).frequencies_hz[:N_MODES]
+              for hz in (0.0, speed)]
+    fine = (hawc2_run.result.frequencies_hz[:N_MODES], rotating_hawc2.frequencies_hz[:N_MODES])
+    mesh = max(100 * np.abs(c / f - 1).max() for c, f in zip(coarse, fine))
+    columns = [(file_run.result, reference), (hawc2_run.result, reference),
+               (rotating_file, rotating_reference), (rotating_hawc2, rotating_reference)]
+    lines = [f"### HAWC2's discretisation, at rest and at {ROTATING_RPM:g} rpm", "",
+             "`hawc2_discretisation(read_hawc2_htc(path))` against HAWCStab2's blade-only "
+             f"frequencies (`blade.cmb`, rows 0 and {2 * np.pi * speed:.5f} rad/s), beside the "
+             f"blade as the files describe it ({file_run.n_elements} elements); HAWC2's "
+             f"discretisation on {hawc2_run.n_elements} uniform elements, whose nodes do not "
+             "fall on HAWC2's property jumps (from "
+             f"{HAWC2_ELEMENTS_COARSE} elements the frequencies move by up to {mesh:.2f} %). "
+             "Both about the deformed steady state (the default for a curved blade). "
+             "Differences to HAWCStab2 [%]:", "",
+             f"| mode | HAWCStab2 | HAWCStab2 0 rpm [Hz] | files | HAWC2 elements | "
+             f"HAWCStab2 {ROTATING_RPM:g} rpm [Hz] | files | HAWC2 elements |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|"]
+    for k in range(N_MODES):
+        cells = [pct(result.frequencies_hz[k], ref[k]) for result, ref in columns]
+        lines.append(f"| {k + 1} | {HAWCSTAB2_NAMES[k]} | {reference[k]:.4f} | {cells[0]} | "
+                     f"{cells[1]} | {rotating_reference[k]:.4f} | {cells[2]} | {cells[3]} |")
+    differences = [np.abs(100 * (result.frequencies_hz[:N_MODES] / ref - 1))
+                   for result, ref in columns]
+    worst = [d.max() for d in differences]
+    within = [int(np.sum(d <= 0.25)) for d in differences]
+    lines += ["", f"As the files describe it the ten modes lie within {worst[0]:.2f} % (at rest) "
+                  f"and {worst[2]:.2f} % ({ROTATING_RPM:g} rpm) of HAWCStab2; with HAWC2's "
+                  f"discretisation within {worst[1]:.2f} % and {worst[3]:.2f} %, "
+                  f"{within[1]} and {within[3]} of the ten within 0.25 % (files: {within[0]} and "
+                  f"{within[2]}). The discretisation closes the first four modes' systematic gap "
+                  "at rest; the modes it leaves beyond 0.25 % differ by more than HAWC2's "
+                  "sampling of the st file.", ""]
     return lines

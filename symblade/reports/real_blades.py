@@ -22,14 +22,19 @@ from ..analysis.modal import solve
 from ..errors import SymbladeWarning
 from ..fem.blade import TipMass
 from ..fem.prestress import cutting_forces
-from .dtu_hawcstab2 import dtu_markdown, pct as _pct
+from .dtu_hawcstab2 import ROTATING_RPM, dtu_markdown, pct as _pct
 
 N_ELEMENTS = 64
 
 
-def reference_frequencies(blade: str) -> np.ndarray:
+def reference_frequencies(blade: str, rotor_speed_hz: float = 0.0) -> np.ndarray:
+    """The reference frequencies [Hz] of ``blade`` at the rotor speed [Hz] (the BModes cases:
+    their own speed, the only one they list), by mode."""
     text = data_path("reference_blade_frequencies.csv").read_text()
     rows = [r for r in csv.DictReader(io.StringIO(text)) if r["blade"] == blade]
+    speeds = sorted({float(r["rotor_speed_hz"]) for r in rows})
+    if len(speeds) > 1:
+        rows = [r for r in rows if abs(float(r["rotor_speed_hz"]) - rotor_speed_hz) < 1e-6]
     return np.array([float(r["frequency_hz"]) for r in sorted(rows, key=lambda r: int(r["mode"]))])
 
 
@@ -116,7 +121,8 @@ def blades_markdown() -> str:
                   "E-weighted third and fourth moments, which BModes files do not carry, so this "
                   "blade gets the turning principal axes only.", ""]
     lines += _tip_mass_part(reference, emulated)
-    lines += dtu_markdown(reference_frequencies("dtu10mw"))
+    lines += dtu_markdown(reference_frequencies("dtu10mw"),
+                          reference_frequencies("dtu10mw", ROTATING_RPM / 60.0))
     lines += _iea15_formats_part()
     return "\n".join(lines) + "\n"
 
