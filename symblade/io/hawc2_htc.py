@@ -43,9 +43,11 @@ The st file's radius r: HAWC2 defines it as the "curved length distance from mai
 transcribes it), the arc length along the c2_def curve (``st_radius="arc_length"``).  Files
 differ: the IEA 15 MW st files end at r = 117.179 m, the arc length of their c2_def (117.181 m;
 its tip z is 117.0 m), while the DTU 10 MW st file ends at r = 86.366 m, the c2_def tip's z
-(86.3655 m; arc length 86.498 m), and HAWC2 12.8's element properties of that model follow the
-file sampled at z (docs/reference-axis.md): ``st_radius="z"`` takes r as the c2_def z, each
-station at the arc length where the axis reaches it (as CASEToolBox interpolates it).  The
+(86.3655 m; arc length 86.498 m); HAWC2 12.8 itself stretches the set's radius range over the
+body's length (its element properties of that model, symblade.io.hawc2_elements), within 5 cm
+of the c2_def z on that blade (docs/reference-axis.md).  ``st_radius="z"`` takes r as the
+c2_def z, each station at the arc length where the axis reaches it (as CASEToolBox
+interpolates it).  The
 default ``st_radius="auto"`` takes the one of the two that the set's last r reaches (the arc
 length if neither).  An st set that ends short of the axis' arc length has its last
 section held to the tip, with a warning that names the gap.  A body with ``fpm 1`` reads its
