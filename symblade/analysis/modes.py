@@ -1,42 +1,45 @@
 """Mode participation and labels ("1. Flap", "2. Lag", "1. Tors", "1. Long").
 
-The share of a kind (flap, lag, torsion, elongation) in a mode is its part of the mode's potential
-energy ``q^H K(Omega) q`` (equal to omega^2 times its kinetic energy).
+The share of a kind (flap, lag, torsion, elongation) in a mode is its part of the mode's
+potential energy ``q^H K(Omega) q`` (equal to omega^2 times its kinetic energy).
 
-On the straight element (``participation``) it is the diagonal block of K(Omega) = Ks + Omega^2 (Kg
-- Kf) over the kind's degrees of freedom: axial (u at N), lag (v, its rotation dv and shear strain
-gamma_y of S), flap (w, dw, gamma_z of S) and torsion (phi about S). These sit at the section's own
-centres, so that moving the reference axis across the sections (every offset shifted) leaves them,
-and the shares, as they are; for a classic section at rest the blocks split the strain energy into
-EA u'^2, lag and flap bending and shear, and GJ phi'^2. The coupling blocks (the flap-lag product
-stiffness of a pitched section, the couplings of a general 6x6 section, the offset terms of the
-pre-stress) are left out, and the shares normalised to sum to one.
+On the straight element (``participation``) it is the diagonal block of K(Omega) = Ks + Omega^2
+(Kg - Kf) over the kind's degrees of freedom: axial (u at N), lag (v, its rotation dv and shear
+strain gamma_y of S), flap (w, dw, gamma_z of S) and torsion (phi about S). These sit at the
+section's own centres, so that moving the reference axis across the sections (every offset
+shifted) leaves them, and the shares, as they are; for a classic section at rest the blocks
+split the strain energy into EA u'^2, lag and flap bending and shear, and GJ phi'^2. The
+coupling blocks (the flap-lag product stiffness of a pitched section, the couplings of a general
+6x6 section, the offset terms of the pre-stress) are left out, and the shares normalised to sum
+to one.
 
-On the geometrically exact element (symblade.analysis.deformed_modes) the degrees of freedom sit at
-the reference axis, and along a curved axis its K couples the axial displacement strongly with
-bending, so diagonal blocks would count a bending mode's energy as elongation. There the strain
-energy is split per strain measure at the section's own centres (``kind_energies``): the axial
-strain of the tension centre N (elongation), the flap and lag curvatures with the shear strains of
-the shear centre S in the same planes (flap, lag), the twist rate about S (torsion), the "centred
-strains" e_c of symblade.fem.matrix_section.centring. The strain energy per unit length is 1/2
-e_c^T C_c e_c with C_c the centred stiffness; a kind's part is 1/2 e_c^T D e_c, D = (E C_c + C_c E)
-/ 2 with E the indicator of its strains (symblade.fem.sections.strain_energy_part): its diagonal
-block and half of every cross term with another kind. A classic section's C_c is diag(EA, GA_lag,
-GA_flap, GJ, EI_flap, EI_lag). The rest of the potential energy (the centrifugal terms and the
-stress of the steady state on the second-order strains) is no strain energy; where it is positive
-it is split as the diagonal blocks split it (``combined_shares``). At rest there is no such rest.
+On the geometrically exact element (symblade.analysis.deformed_modes) the degrees of freedom sit
+at the reference axis, and along a curved axis its K couples the axial displacement strongly
+with bending, so diagonal blocks would count a bending mode's energy as elongation. There the
+strain energy is split per strain measure at the section's own centres (``kind_energies``): the
+axial strain of the tension centre N (elongation), the flap and lag curvatures with the shear
+strains of the shear centre S in the same planes (flap, lag), the twist rate about S (torsion),
+the "centred strains" e_c of symblade.fem.matrix_section.centring. The strain energy per unit
+length is 1/2 e_c^T C_c e_c with C_c the centred stiffness; a kind's part is 1/2 e_c^T D e_c, D
+= (E C_c + C_c E) / 2 with E the indicator of its strains
+(symblade.fem.sections.strain_energy_part): its diagonal block and half of every cross term with
+another kind. A classic section's C_c is diag(EA, GA_lag, GA_flap, GJ, EI_flap, EI_lag). The
+rest of the potential energy (the centrifugal terms and the stress of the steady state on the
+second-order strains) is no strain energy; where it is positive it is split as the diagonal
+blocks split it (``combined_shares``). At rest there is no such rest.
 
-Labels "k. Kind": the kind is the dominant share. The ordinal k is counted from the shape as
+Labels "k. Kind": the kind is the dominant share.  The ordinal k is counted from the shape as
 engineers count it: one plus the number of zero crossings along the span of the kind's own
-displacement -- flap w, lag v, twist phi, axial u -- so the first flap mode, without a crossing, is
-"1. Flap", the second, with one, "2. Flap". This holds where it is unambiguous: the shape ordinals
-of all solved modes of one kind must come out distinct and ascending with frequency, starting at 1
-(the kind's lowest mode without a crossing; the solved modes are the lowest ones, so none of a kind
-lies below its lowest solved one). Otherwise (a crossing hidden by strong coupling, a kind's lowest
-mode counted under another kind, a mesh too coarse for the shape) the modes of that kind are
-numbered in ascending frequency instead. Both ways count within the solved modes, so a label can
-change with their number where modes are strongly coupled. Which of the two numbered a mode is its
-label source, "shape" or "order" (``ModalResult.label_sources``).
+displacement -- flap w, lag v, twist phi, axial u -- so the first flap mode, without a crossing,
+is "1. Flap", the second, with one, "2. Flap".  This holds where it is unambiguous: the shape
+ordinals of all solved modes of one kind must come out distinct and ascending with frequency,
+starting at 1 (the kind's lowest mode without a crossing; the solved modes are the lowest ones,
+so none of a kind lies below its lowest solved one).  Otherwise (a crossing hidden by strong
+coupling, a kind's lowest mode counted under another kind, a mesh too coarse for the shape)
+the modes of that kind are numbered in ascending frequency instead.  Both ways count within
+the solved modes, so a label can change with their number where modes are strongly coupled.
+Which of the two numbered a mode is its label source, "shape" or "order"
+(``ModalResult.label_sources``).
 """
 from __future__ import annotations
 
