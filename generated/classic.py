@@ -7,7 +7,12 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': 'c8f1de64a1af',
+ 'theory/classic.py': 'adbad6579c06',
+ 'theory/kinematics.py': '358909f532ab',
+ 'theory/parameters.py': 'f4ab7edb5784'}
 BODY_HASH = "2afb88c761c63e3b"
 # ---- generated body ----
 @njit(cache=True)

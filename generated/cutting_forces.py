@@ -7,7 +7,14 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': '8ab368470945',
+ 'theory/element.py': 'd170fa111056',
+ 'theory/energies.py': '649140ad9f15',
+ 'theory/interpolation.py': 'b95d5627cc26',
+ 'theory/kinematics.py': 'cf8ba387442f',
+ 'theory/parameters.py': '81dc83ed25f3'}
 BODY_HASH = "d66e561ab02f8653"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')

@@ -7,7 +7,13 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': 'f5e71f8ee31e',
+ 'theory/deformed_inertia.py': '42276c04f834',
+ 'theory/kinematics.py': 'c74ca4208343',
+ 'theory/parameters.py': '81dc83ed25f3',
+ 'theory/statics.py': 'f152ce1af9b0'}
 BODY_HASH = "798e9aae629996e5"
 # ---- generated body ----
 CONFIGURATION = ('x_B', 'y_B', 'z_B', 'c_x', 'c_y', 'c_z')

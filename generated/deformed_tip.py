@@ -7,7 +7,15 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': '544cf14445ec',
+ 'theory/deformed_inertia.py': 'e04a20f6ddf4',
+ 'theory/deformed_tip.py': 'e6a2071aad3d',
+ 'theory/kinematics.py': '82bb207a174e',
+ 'theory/parameters.py': '81dc83ed25f3',
+ 'theory/statics.py': '6426df577c81',
+ 'theory/tip.py': '42395c0ac12a'}
 BODY_HASH = "0022d96b1b2e6a05"
 # ---- generated body ----
 CONFIGURATION = ('x_B', 'y_B', 'z_B', 'c_x', 'c_y', 'c_z')

@@ -7,7 +7,15 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '(1,)',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': '7b61c8ee1a2d',
+ 'theory/element.py': 'bf16d6afc412',
+ 'theory/energies.py': 'faf055b0ba4c',
+ 'theory/equation.py': 'f3963adc968b',
+ 'theory/interpolation.py': '264afb395574',
+ 'theory/kinematics.py': 'f36e3eeaccd7',
+ 'theory/parameters.py': 'd2c0d2d8cc0f'}
 BODY_HASH = "f2820f054e00324e"
 # ---- generated body ----
 ORDER = 1

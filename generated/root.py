@@ -7,7 +7,11 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': 'cc532d7301d9',
+ 'theory/parameters.py': '81dc83ed25f3',
+ 'theory/root.py': '3a3ef8091b78'}
 BODY_HASH = "9944999a67ebc243"
 # ---- generated body ----
 MATRIX_NAMES = ('Ks',)

@@ -7,7 +7,12 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': '73830b70d1cc',
+ 'theory/kinematics.py': '73c8a8fcff6e',
+ 'theory/parameters.py': '81dc83ed25f3',
+ 'theory/statics.py': '5f23e5b2f04e'}
 BODY_HASH = "80338aaf9955d4a3"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')

@@ -7,7 +7,15 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': '133789a55b04',
+ 'theory/element.py': 'b751756bf8d2',
+ 'theory/energies.py': 'faf055b0ba4c',
+ 'theory/equation.py': 'a92b187acc1a',
+ 'theory/interpolation.py': 'b53fa2e8a69e',
+ 'theory/kinematics.py': 'f36e3eeaccd7',
+ 'theory/parameters.py': 'd2c0d2d8cc0f'}
 BODY_HASH = "9e6b881629471c6c"
 # ---- generated body ----
 N_FIELDS = 14

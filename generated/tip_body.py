@@ -7,7 +7,13 @@ import math
 import numpy as np
 from numba import njit
 
-THEORY_SOURCE_HASH = "4938f72c25ba2163"
+INPUTS = {'arguments': '()',
+ 'sympy': '1.14.0',
+ 'codegen/__init__.py': 'd26e2acee9a3',
+ 'theory/energies.py': '309cd8556bbd',
+ 'theory/kinematics.py': 'dbdd6cddc02c',
+ 'theory/parameters.py': '81dc83ed25f3',
+ 'theory/tip.py': '969ca1964da0'}
 BODY_HASH = "c53b6e8d58d8162c"
 # ---- generated body ----
 MATRIX_NAMES = ('Ms', 'Dg', 'Kf')

@@ -23,14 +23,14 @@ def _generate(args) -> int:
     if args.check:
         if stale:
             print("generated files differ from what the theory produces now:")
-            for path in stale:
-                print(f"  {path}")
+            for path, why in stale.items():
+                print(f"  {path}: {why}")
             print("run `symblade generate` and commit the result")
             return 1
         print(f"generated/ is up to date (theory hash {theory_source_hash()})")
         return 0
-    for path in stale:
-        print(f"wrote {path}")
+    for path, why in stale.items():
+        print(f"wrote {path} ({why})")
     if not stale:
         print(f"nothing to do: generated/ is up to date (theory hash {theory_source_hash()})")
     return 0
@@ -331,8 +331,8 @@ def build_parser() -> argparse.ArgumentParser:
                                "from a source tree)")
     generate.add_argument("--no-docs", action="store_true", help="do not write or check theory.md")
     generate.add_argument("--full", action="store_true",
-                          help="with --check: regenerate and compare every file even when the "
-                          "recorded hashes say nothing changed")
+                          help="derive every module, even those whose recorded inputs say "
+                          "nothing changed (with --check: derive and compare, write nothing)")
     generate.set_defaults(run=_generate)
 
     modes = commands.add_parser("modes", help="eigenfrequencies and labels of one blade",

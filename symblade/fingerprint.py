@@ -23,13 +23,19 @@ def generated_directory() -> Path:
     return PACKAGE.parent / "generated"
 
 
-def _without_docstrings(tree: ast.AST) -> ast.AST:
+def without_docstrings(tree: ast.AST) -> ast.AST:
     for node in ast.walk(tree):
         body = getattr(node, "body", None)
         if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and \
                 isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
             node.body = body[1:] or [ast.Pass()]
     return tree
+
+
+def recorded_inputs(header: str) -> dict | None:
+    """The INPUTS a generated module's header records (symblade.codegen.inputs), None if none."""
+    found = re.search(r"^INPUTS = (\{.*?\})$", header, re.M | re.S)
+    return ast.literal_eval(found.group(1)) if found else None
 
 
 def theory_source_hash(sources=None) -> str | None:
@@ -39,7 +45,7 @@ def theory_source_hash(sources=None) -> str | None:
     digest = hashlib.sha256()
     for path in sources or THEORY_SOURCES:
         try:
-            tree = _without_docstrings(ast.parse(Path(path).read_text(), filename=str(path)))
+            tree = without_docstrings(ast.parse(Path(path).read_text(), filename=str(path)))
         except (OSError, SyntaxError):
             return None
         digest.update(Path(path).name.encode())

@@ -1,8 +1,14 @@
 """generated/ is reproducible from the theory, carries its birth certificate, and each kernel
 equals its SymPy matrix."""
+import json
+import os
+import re
 import shutil
+import subprocess
+import sys
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,9 +18,12 @@ from symblade import codegen, fingerprint
 from symblade.fem import kernels
 from symblade.cli import main
 from symblade.errors import SymbladeWarning, TheoryError
+from symblade.theory import equation
 from symblade.theory import kinematics as kin
 from symblade.theory.element import (ELEMENT_PARAMETERS, element_theory, output_names,
                                      stiffness_parts, strain_fields)
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_generated_is_up_to_date_by_its_hashes_in_seconds():
@@ -24,19 +33,100 @@ def test_generated_is_up_to_date_by_its_hashes_in_seconds():
 
 
 def test_generated_is_what_the_theory_produces():
+    """Every module and theory document derived afresh (in other processes than the ones that
+    wrote them) equals the committed file byte for byte: the derivation is deterministic."""
     assert main(["generate", "--check", "--full"]) == 0
 
 
-def test_generation_is_deterministic():
-    assert codegen.generated_sources() == codegen.generated_sources()
-
-
 def test_every_generated_file_carries_its_birth_certificate():
-    source_hash = fingerprint.theory_source_hash()
-    for name, text in codegen.generated_sources().items():
+    """Each module records what it is derived from, the package the theory's hash (the files
+    on disk: the test above shows they are what the theory produces)."""
+    inputs = codegen.module_inputs()
+    directory = kernels.generated_directory()
+    for name in (*codegen.generators(), "__init__.py"):
+        text = (directory / name).read_text()
         header, _ = fingerprint.split_module(text)
-        assert fingerprint.recorded_hashes(header)["THEORY_SOURCE_HASH"] == source_hash, name
         assert fingerprint.body_matches(text), name
+        if name == "__init__.py":
+            assert fingerprint.recorded_hashes(header)["THEORY_SOURCE_HASH"] == \
+                fingerprint.theory_source_hash()
+        else:
+            assert fingerprint.recorded_inputs(header) == inputs[name], name
+
+
+def _copy_with(tmp_path, edits):
+    """A copy of the package with text edits; the module inputs it computes."""
+    shutil.copytree(ROOT / "symblade", tmp_path / "symblade")
+    shutil.copy2(ROOT / "pyproject.toml", tmp_path)
+    for relative, old, new in edits:
+        path = tmp_path / "symblade" / relative
+        text = path.read_text()
+        assert text.count(old) == 1, (relative, old)
+        path.write_text(text.replace(old, new))
+    done = subprocess.run([sys.executable, "-c", "import json, warnings; "
+                           "warnings.simplefilter('ignore'); from symblade import codegen; "
+                           "print(json.dumps(codegen.module_inputs()))"],
+                          cwd=tmp_path, env=dict(os.environ, PYTHONPATH=str(tmp_path)),
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return json.loads(done.stdout)
+
+
+def _touched(inputs):
+    current = codegen.module_inputs()
+    return {name for name, recorded in inputs.items() if recorded != current.get(name)}
+
+
+def test_a_change_is_an_input_of_the_modules_it_reaches(tmp_path):
+    """A term in the strain energy is an input of the kernels built from the strain energy and
+    of no others; a new section constant of the element kernels and the classic mapping, not of
+    the statics or the tip body (they read the symbols they use, not the list)."""
+    energy = _copy_with(tmp_path / "energy", [(
+        "theory/energies.py",
+        "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist)",
+        "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist"
+        " + kin.w**2)")])
+    elements = {f"element_order{order}.py" for order in kernels.orders()}
+    assert _touched(energy) == {"parameters.py", "station.py", *elements}
+    constant = _copy_with(tmp_path / "constant", [(
+        "theory/parameters.py", '    Constant("mass_inertia_flap",',
+        '    Constant("k_f", ("k_f",), "N/m^2", "nonnegative", "a foundation", (0.0,)),\n'
+        '    Constant("mass_inertia_flap",')])
+    assert _touched(constant) == {"parameters.py", "station.py", "cutting_forces.py",
+                                  "classic.py", *elements}
+    unchanged = _copy_with(tmp_path / "comment", [(
+        "theory/statics.py", "from . import kinematics as kin",
+        "from . import kinematics as kin  # a comment")])
+    assert _touched(unchanged) == set()
+
+
+def test_check_says_which_files_are_stale_and_why(tmp_path):
+    copy = tmp_path / "generated"
+    shutil.copytree(kernels.generated_directory(), copy)
+    assert codegen.stale_files(copy) == {}
+    edited = copy / "element_order2.py"
+    edited.write_text(edited.read_text().replace("out[0, 0, 0] = ", "out[0, 0, 0] = 2.0*", 1))
+    text = (copy / "statics.py").read_text()
+    (copy / "statics.py").write_text(re.sub(r"'theory/statics.py': '[0-9a-f]+'",
+                                            "'theory/statics.py': '000000000000'", text))
+    (copy / "root.py").unlink()
+    stale = codegen.stale_files(copy)
+    assert "edited" in stale[edited]
+    assert stale[copy / "statics.py"] == "inputs changed: theory/statics.py"
+    assert stale[copy / "root.py"] == "missing"
+    assert set(stale) == {edited, copy / "statics.py", copy / "root.py", copy / "__init__.py"}
+
+
+def test_a_declared_constant_written_as_a_plain_symbol_is_the_declared_one():
+    """sp.Symbol("EA") has no assumptions, the declared EA is positive: in an energy it is
+    taken as the declared constant; where it is not, the message says what differs."""
+    plain = sp.Symbol("mass_per_length")
+    assert plain != kin.mass_per_length
+    density = equation._stiffness(lambda: plain * kin.w**2 / 2)()
+    assert density.free_symbols == {kin.mass_per_length}
+    with pytest.raises(TheoryError, match="mass_per_length is declared as positive, used "
+                                          "without assumptions"):
+        codegen.check_symbols([plain * kin.w**2], ELEMENT_PARAMETERS + kin.FIELDS, "strain energy")
 
 
 def test_comments_and_docstrings_are_no_theory_change(tmp_path):

@@ -1,12 +1,15 @@
 """A theory change is one edit plus `symblade generate`: performed on a copy of the package, as
-docs/extending.md tells a user to do it, and checked against independent answers."""
+docs/extending.md tells a user to do it (its examples taken from the document as written), and
+checked against independent answers."""
 import difflib
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -39,9 +42,13 @@ class Copy:
         return subprocess.run(command, cwd=self.path, env=env, capture_output=True, text=True,
                               timeout=900)
 
-    def generate(self) -> None:
-        done = self.run("symblade", "generate", "--no-docs")
+    def generate(self) -> set:
+        """The documented command (it also writes the copy's docs/theory*.md); the names of the
+        files it wrote."""
+        done = self.run("symblade", "generate")
         assert done.returncode == 0, done.stderr[-3000:]
+        return {Path(line.split()[1]).name for line in done.stdout.splitlines()
+                if line.startswith("wrote ")}
 
     def results(self, script: str) -> dict:
         done = self.run(code=PRELUDE.format(root=str(self.path)) + script)
@@ -80,46 +87,69 @@ print(json.dumps(out))
 """
 
 
+def extending_example(heading: str) -> str:
+    """The first Python block under a heading of docs/extending.md, as the reader sees it."""
+    text = (ROOT / "docs" / "extending.md").read_text()
+    section = text[text.index(f"## {heading}\n"):]
+    return textwrap.dedent(re.search(r"```python\n(.*?)```", section, re.S).group(1))
+
+
+def write_energy_example(copy: "Copy", example: str) -> None:
+    """Step 1 of "Add an energy term": the example replaces the return line it extends."""
+    path = copy.path / "symblade" / "theory" / "energies.py"
+    first = example.splitlines()[0].rstrip()
+    lines = path.read_text().splitlines(keepends=True)
+    found = [i for i, line in enumerate(lines) if line.strip() == first + ")"]
+    assert len(found) == 1, f"energies.py has no line {first + ')'!r}"
+    indent = lines[found[0]][:len(lines[found[0]]) - len(lines[found[0]].lstrip())]
+    lines[found[0]] = textwrap.indent(example, indent)
+    path.write_text("".join(lines))
+
+
 @pytest.fixture(scope="module")
 def foundation_copy(tmp_path_factory):
-    """A Winkler foundation 1/2 k_f w^2 in the strain energy, k_f declared after GJ."""
+    """A Winkler foundation 1/2 k_f w^2 in the strain energy, written as docs/extending.md's
+    example but with an undeclared sp.Symbol."""
     copy = Copy(tmp_path_factory.mktemp("foundation"))
-    copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (3,)")  # test speed
-    copy.edit("theory/energies.py",
-              "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist)",
-              "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist\n"
-              "                     + sp.Symbol('foundation_stiffness') * kin.w**2 / 2)")
+    example = extending_example("Add an energy term")
+    assert 'parameters.symbol("foundation_stiffness")' in example
+    write_energy_example(copy, example.replace('parameters.symbol("foundation_stiffness")',
+                                               'sp.Symbol("foundation_stiffness")'))
     return copy
 
 
 def test_an_undeclared_constant_is_refused_and_an_edited_theory_warns(foundation_copy):
     warned = foundation_copy.run(code="import symblade")
     assert "symblade generate" in warned.stderr and "SymbladeWarning" in warned.stderr
-    done = foundation_copy.run("symblade", "generate", "--no-docs")
+    stale = foundation_copy.run("symblade", "generate", "--check")
+    assert stale.returncode == 1 and "energies.py" in stale.stdout  # why: its input changed
+    done = foundation_copy.run("symblade", "generate")
     assert done.returncode == 2
     assert "foundation_stiffness" in done.stderr and "not declared" in done.stderr
 
 
 @pytest.fixture(scope="module")
 def foundation_results(foundation_copy):
+    """docs/extending.md's two steps exactly as written (the energy term, the declaration),
+    `symblade generate`, then the same constant declared last instead."""
     copy = foundation_copy
-    copy.edit("theory/energies.py", "sp.Symbol('foundation_stiffness')",
-              "parameters.symbol('foundation_stiffness')")
+    write_energy_example(copy, extending_example("Add an energy term"))  # over the plain symbol
     copy.edit("theory/energies.py", "from . import kinematics as kin",
               "from . import kinematics as kin\nfrom . import parameters")
-    declaration = ('    Constant("foundation_stiffness", ("foundation_stiffness",), "N/m^2", '
-                   '"nonnegative",\n             "Winkler foundation under the flap '
-                   'displacement", (0.0,)),\n')
+    declaration = textwrap.indent(extending_example("Add a section constant"), "    ")
     anchor = '    Constant("mass_inertia_flap",'
     copy.edit("theory/parameters.py", anchor, declaration + anchor)
-    copy.generate()
+    written = copy.generate()
+    check = copy.run("symblade", "generate", "--check")
+    theory = (copy.path / "docs" / "theory.md").read_text()
     before = (ROOT / "generated" / "element_order3.py").read_text().splitlines()
     after = (copy.path / "generated" / "element_order3.py").read_text().splitlines()
     changed = [line for line in difflib.unified_diff(before, after, lineterm="", n=0)
                if line[:1] in "+-" and line[:3] not in ("+++", "---")]
     first = {"existing": copy.results(EXISTING_BLADES), "foundation": copy.results(FOUNDATION),
-             "changed_lines": changed}
-    # the same constant declared last instead
+             "changed_lines": changed, "written": written, "check": check, "theory": theory}
+    # the same constant declared last instead (and the order-3 kernels only, to save time)
+    copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (3,)")
     copy.edit("theory/parameters.py", declaration, "")
     copy.edit("theory/parameters.py", "# Constants of the blade rather than of a section.",
               "SECTION = (*SECTION, Constant('foundation_stiffness', ('foundation_stiffness',), "
@@ -128,6 +158,21 @@ def foundation_results(foundation_copy):
     copy.generate()
     last = {"existing": copy.results(EXISTING_BLADES)}
     return first, last
+
+
+def test_the_documented_example_generates_and_checks(foundation_results):
+    """`symblade generate` writes the kernels and the theory documents, the foundation term
+    printed in the flap energy under its declaration; only what the change touches is derived
+    again (the statics and the tip body are not); `generate --check` then passes."""
+    first = foundation_results[0]
+    written = first["written"]
+    assert "element_order3.py" in written and "theory.md" in written
+    for untouched in ("statics.py", "deformed_inertia.py", "deformed_tip.py", "tip_body.py",
+                      "root.py"):
+        assert untouched not in written, written
+    assert first["check"].returncode == 0, first["check"].stdout
+    flap = first["theory"].split("**flap**")[1].split("**")[0]
+    assert "Winkler foundation under the flap displacement" in flap
 
 
 def test_the_foundation_shifts_every_flap_mode_by_k_over_m_on_the_default_path(foundation_results):
@@ -198,7 +243,8 @@ def rayleigh_free_copy(tmp_path_factory):
               '    MatrixTerm("Mr", "mass", 0, 1.0, "rotary inertia of the bending rotations",\n'
               '               _mass(energies.kinetic_energy_rotary), switch="rotary_inertia"),\n',
               "")
-    copy.generate()
+    written = copy.generate()
+    assert "statics.py" not in written and "tip_body.py" not in written, written
     return {"euler_bernoulli": copy.results(EULER_BERNOULLI),
             "convergence": copy.results(CONVERGENCE)}
 

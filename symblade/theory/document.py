@@ -176,6 +176,42 @@ CONSTANT_FAMILIES = {
     "bending moments": (M_y, M_z),
 }
 _FAMILY_OF_CONSTANT = {c: name for name, cs in CONSTANT_FAMILIES.items() for c in cs}
+# A monomial whose constants are of more than one family, or of none: printed under this name.
+OTHER_TERMS = "other terms"
+# What a monomial carries besides its section constants: the offsets, the radius, the twist rate.
+_NOT_CONSTANTS = frozenset((*OFFSET_SYMBOLS, kin.twist_rate, *_ANGLES))
+
+
+def declared_families() -> dict:
+    """{family: its declaration} of every declared section or blade constant that is in none of
+    the named CONSTANT_FAMILIES (a constant added to symblade/theory/parameters.py): each is a
+    family of its own, named by the constant, printed after the named families."""
+    from . import parameters
+
+    known = {s.name for s in (*_FAMILY_OF_CONSTANT, *_NOT_CONSTANTS, *kin.FIELDS)}
+    families = {}
+    for constant in (*parameters.SECTION, *parameters.KERNEL, *parameters.BLADE):
+        if not {s.name for s in constant.symbols} & known:
+            families.setdefault(constant.name, constant)
+    return families
+
+
+def constant_family(symbol) -> str:
+    """The family of a section constant's symbol: its named family, else its declaration's
+    name (matched by name: a constant written as a plain sp.Symbol is the declared one), else
+    the symbol's own name."""
+    if symbol in _FAMILY_OF_CONSTANT:
+        return _FAMILY_OF_CONSTANT[symbol]
+    for name, constant in declared_families().items():
+        if symbol.name in constant.components:
+            return name
+    return symbol.name
+
+
+def family_order() -> list:
+    """The print order of the constant families: the named ones, the declared ones in their
+    order of declaration, OTHER_TERMS last."""
+    return [*CONSTANT_FAMILIES, *declared_families(), OTHER_TERMS]
 OFFSET_NAMES = {"e_NS": "the neutral-axis offset e_NS", "e_MS": "the centre-of-gravity offset e_MS",
                 "r_S": "the shear-centre position r_S", "radius": "the radius x"}
 
@@ -305,8 +341,10 @@ class Term:
         key = (self.energy, self.coupling, self.constants, self.offset_class, self.pretwist)
         if key in TERM_NAMES:
             return TERM_NAMES[key]
+        declared = declared_families().get(self.constants)
         parts = [f"{COUPLING_NAMES[self.coupling]} coupling" if self.coupling[0] != self.coupling[1]
-                 else COUPLING_NAMES[self.coupling], self.constants]
+                 else COUPLING_NAMES[self.coupling],
+                 declared.description if declared else self.constants]
         if self.offsets:
             parts.append("through " + " and ".join(OFFSET_NAMES[o] for o in self.offsets))
         if self.pretwist:
@@ -327,11 +365,10 @@ def _field_key(monomial):
 def _term_key(rest):
     """(constant family, offset groups, pre-twist) of a monomial free of fields and trig."""
     symbols = rest.free_symbols
-    families = {_FAMILY_OF_CONSTANT[s] for s in symbols if s in _FAMILY_OF_CONSTANT}
-    if len(families) != 1:
-        raise ValueError(f"energy monomial {rest} carries section constants of {families or 'no'} family")
+    families = {constant_family(s) for s in symbols - _NOT_CONSTANTS}
+    family = families.pop() if len(families) == 1 else OTHER_TERMS
     offsets = tuple(name for name, group in OFFSET_GROUPS.items() if symbols & set(group))
-    return families.pop(), offsets, kin.twist_rate in symbols
+    return family, offsets, kin.twist_rate in symbols
 
 
 def _offset_class(groups) -> str:
@@ -364,7 +401,7 @@ def energy_terms(energy: str) -> tuple:
         key = (pair, family, _offset_class(offsets), pretwist)
         collected[key][monomial] += coefficient
         groups[key].update(offsets)
-    order = list(CONSTANT_FAMILIES)
+    order = family_order()
     classes = ["", "e", "r_S", "radius"]
     terms = []
     for key in sorted(collected, key=lambda k: (FAMILY_ORDER.index(k[0][0]), FAMILY_ORDER.index(k[0][1]),

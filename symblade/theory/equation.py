@@ -22,6 +22,7 @@ import sympy as sp
 
 from . import energies
 from . import kinematics as kin
+from . import parameters
 
 ROLES = ("stiffness", "gyroscopic", "damping", "mass")
 
@@ -42,17 +43,17 @@ class MatrixTerm:
 
 
 def _stiffness(energy):
-    return lambda: energies.quadratic_form(energy(), kin.FIELDS)
+    return lambda: energies.quadratic_form(parameters.declared_as(energy()), kin.FIELDS)
 
 
 def _gyroscopic():
-    coupling = energies.quadratic_form(energies.kinetic_energy_gyroscopic(), kin.FIELD_RATES,
-                                       kin.FIELDS)
+    coupling = energies.quadratic_form(
+        parameters.declared_as(energies.kinetic_energy_gyroscopic()), kin.FIELD_RATES, kin.FIELDS)
     return (coupling - coupling.T) / 2
 
 
 def _mass(energy):
-    return lambda: energies.quadratic_form(energy(), kin.FIELD_RATES)
+    return lambda: energies.quadratic_form(parameters.declared_as(energy()), kin.FIELD_RATES)
 
 
 MATRICES = (

@@ -152,6 +152,26 @@ def symbol(name: str):
     return symbols[0] if len(symbols) == 1 else symbols
 
 
+def declared_symbols() -> dict:
+    """{name: SymPy symbol} of every component of every declared constant."""
+    return {s.name: s for constant in (*SECTION, *KERNEL, *BLADE) for s in constant.symbols}
+
+
+def assumptions(symbol: sp.Symbol) -> str:
+    """The assumptions a symbol was made with, as words ("real positive"; "" for none)."""
+    return " ".join(sorted(k for k, v in getattr(symbol, "_assumptions_orig", {}).items() if v))
+
+
+def declared_as(expr):
+    """``expr`` with every symbol named like a declared constant's component replaced by the
+    declared symbol: ``sp.Symbol("name")`` in an energy (no assumptions, or others than the
+    declaration's rule) is the declared constant, not a second symbol of the same name."""
+    declared = declared_symbols()
+    replace = {s: declared[s.name] for s in sp.sympify(expr).free_symbols
+               if isinstance(s, sp.Symbol) and s.name in declared and s != declared[s.name]}
+    return expr.xreplace(replace) if replace else expr
+
+
 def section_symbols() -> tuple:
     """Every component symbol of the classic section constants, in declaration order."""
     return tuple(s for constant in SECTION for s in constant.symbols)
