@@ -44,6 +44,7 @@ import math
 import pathlib
 import platform
 import pstats
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -649,18 +650,67 @@ def bench_cold_start(run: Run):
                  f"{fmt_time(import_only)}", "< 3 s", t_cold < 3.0 and second.returncode == 0))
 
 
+# the example of docs/extending.md: a Winkler foundation in the strain energy, declared
+GENERATE_EDITS = (
+    ("theory/energies.py",
+     "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist)",
+     "return sp.expand((strains.T * kin.stiffness_matrix * strains)[0, 0] / 2 + pretwist\n"
+     "                     + parameters.symbol('foundation_stiffness') * kin.w**2 / 2)"),
+    ("theory/energies.py", "from . import kinematics as kin",
+     "from . import kinematics as kin\nfrom . import parameters"),
+    ("theory/parameters.py", '    Constant("mass_inertia_flap",',
+     '    Constant("foundation_stiffness", ("foundation_stiffness",), "N/m^2", "nonnegative",\n'
+     '             "Winkler foundation under the flap displacement", (0.0,)),\n'
+     '    Constant("mass_inertia_flap",'),
+)
+
+
 def bench_generate_check(run: Run):
-    """(f) symblade generate --check --no-docs."""
+    """(f) symblade generate: --check on the repository (clean), then on a copy of the package
+    with docs/extending.md's foundation example (stale), `generate` there (only what the change
+    reaches), and `generate --full` (everything)."""
     rows = run.rows
-    say("\n(f) symblade generate --check --no-docs (full SymPy derivation, compares bytes)")
-    start = time.perf_counter()
-    gen = subprocess.run([sys.executable, "-m", "symblade", "generate", "--check", "--no-docs"],
-                         capture_output=True, text=True, cwd=ROOT)
-    t_gen = time.perf_counter() - start
-    gen_status = "up to date" if gen.returncode == 0 else f"exit {gen.returncode}"
-    say(f"    {fmt_time(t_gen)} ({gen_status}): {gen.stdout.strip()[-200:]}")
-    rows.append(("(f) symblade generate --check --no-docs", fmt_time(t_gen), "-", "-", gen_status,
-                 "< 2 min", t_gen < 120.0))
+
+    def timed(arguments, cwd):
+        start = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "symblade", "generate", *arguments],
+                              capture_output=True, text=True, cwd=cwd,
+                              env=dict(os.environ, PYTHONPATH=str(cwd)))
+        return time.perf_counter() - start, done
+
+    say("\n(f) symblade generate: --check clean and stale, after a change, everything")
+    t_clean, clean = timed(["--check"], ROOT)
+    say(f"    --check, clean: {fmt_time(t_clean)} (exit {clean.returncode})")
+    rows.append(("(f) symblade generate --check, up to date", fmt_time(t_clean), "-", "-",
+                 f"exit {clean.returncode}", "< 5 s", t_clean < 5.0 and clean.returncode == 0))
+    with tempfile.TemporaryDirectory() as folder:
+        copy = pathlib.Path(folder)
+        for name in ("symblade", "generated", "docs"):
+            shutil.copytree(ROOT / name, copy / name)
+        shutil.copy2(ROOT / "pyproject.toml", copy / "pyproject.toml")
+        for relative, old, new in GENERATE_EDITS:
+            path = copy / "symblade" / relative
+            path.write_text(path.read_text().replace(old, new, 1))
+        t_stale, stale = timed(["--check"], copy)
+        n_stale = sum(line.startswith("  ") for line in stale.stdout.splitlines())
+        say(f"    --check, stale: {fmt_time(t_stale)} (exit {stale.returncode}, {n_stale} files)")
+        rows.append(("(f) symblade generate --check, after docs/extending.md's foundation edit",
+                     fmt_time(t_stale), "-", "-",
+                     f"exit {stale.returncode}: {n_stale} stale files named with the reason",
+                     "< 5 s", t_stale < 5.0 and stale.returncode == 1))
+        t_some, some = timed([], copy)
+        n_written = sum(line.startswith("wrote ") for line in some.stdout.splitlines())
+        say(f"    generate after the edit: {fmt_time(t_some)} (exit {some.returncode}, "
+            f"{n_written} files written)")
+        rows.append(("(f) symblade generate after that edit (the modules it reaches, the docs)",
+                     fmt_time(t_some), "-", "-",
+                     f"exit {some.returncode}: {n_written} of {len(list((copy / 'generated').glob('*.py'))) + 2} "
+                     "files written", "-", None))
+        t_full, full = timed(["--full"], copy)
+        say(f"    generate --full: {fmt_time(t_full)} (exit {full.returncode})")
+        rows.append(("(f) symblade generate --full (every module and the docs)", fmt_time(t_full),
+                     "-", "-", f"exit {full.returncode}; {os.cpu_count()} cores, two processes",
+                     "-", None))
 
 
 def bench_peak_memory(run: Run):

@@ -21,7 +21,6 @@ decides from the hashes alone which files are stale and why.
 """
 from __future__ import annotations
 
-import concurrent.futures
 import hashlib
 import multiprocessing
 import os
@@ -717,13 +716,16 @@ def _derive(names: tuple, inputs: dict, docs: Path | None) -> dict:
     """{file name: text} of the modules ``names`` (and {path: text} of the theory documents in
     ``docs``), derived in this process."""
     modules = generators()
-    derived = {name: modules[name][0](*modules[name][1], inputs[name]) for name in names}
+    # the station kernels first: they check every matrix's density for undeclared symbols, so
+    # that a refusal comes before the longer element integrals
+    names = sorted(names, key=lambda name: name != "station.py")
+    texts = {name: modules[name][0](*modules[name][1], inputs[name]) for name in names}
     if docs is not None:
         from ..theory import document
 
-        derived.update({docs / name: text for name, text in
-                        document.theory_documents(theory_source_hash()).items()})
-    return derived
+        texts.update({docs / name: text for name, text in
+                      document.theory_documents(theory_source_hash()).items()})
+    return texts
 
 
 def derived(names, docs: Path | None = None, jobs: int | None = None) -> dict:
@@ -740,13 +742,16 @@ def derived(names, docs: Path | None = None, jobs: int | None = None) -> dict:
     jobs = min(2, os.cpu_count() or 1) if jobs is None else jobs
     if jobs < 2 or len(groups) < 2 or "fork" not in multiprocessing.get_all_start_methods():
         return _derive(names, inputs, docs)
-    context = multiprocessing.get_context("fork")  # the theory as imported, no re-import
-    with concurrent.futures.ProcessPoolExecutor(len(groups), mp_context=context) as pool:
-        futures = [pool.submit(_derive, modules, inputs, documents)
+    # forked: the theory as imported; a refusal in one process ends the other at once
+    with multiprocessing.get_context("fork").Pool(len(groups)) as pool:
+        pending = [pool.apply_async(_derive, (modules, inputs, documents))
                    for modules, documents in groups]
         results = {}
-        for future in futures:
-            results.update(future.result())
+        while pending:  # in the order they finish: a TheoryError is raised at once
+            pending[0].wait(0.2)
+            for job in [job for job in pending if job.ready()]:
+                results.update(job.get())
+                pending.remove(job)
     return results
 
 

@@ -42,7 +42,9 @@ def _printed(value) -> str:
         return repr(value)
     if isinstance(value, (tuple, list, frozenset, set)):
         items = [_printed(v) for v in value]
-        return f"{type(value).__name__}({', '.join(sorted(items) if isinstance(value, (set, frozenset)) else items)})"
+        if isinstance(value, (set, frozenset)):
+            items.sort()
+        return f"{type(value).__name__}({', '.join(items)})"
     if isinstance(value, dict):
         return "dict(" + ", ".join(f"{_printed(k)}: {_printed(v)}" for k, v in value.items()) + ")"
     if dataclasses.is_dataclass(value) and not isinstance(value, type):

@@ -199,13 +199,13 @@ def declared_families() -> dict:
 def constant_family(symbol) -> str:
     """The family of a section constant's symbol: its named family, else its declaration's
     name (matched by name: a constant written as a plain sp.Symbol is the declared one), else
-    the symbol's own name."""
+    (a symbol declared nowhere) OTHER_TERMS."""
     if symbol in _FAMILY_OF_CONSTANT:
         return _FAMILY_OF_CONSTANT[symbol]
     for name, constant in declared_families().items():
         if symbol.name in constant.components:
             return name
-    return symbol.name
+    return OTHER_TERMS
 
 
 def family_order() -> list:

@@ -32,3 +32,28 @@ def test_main_document_size_and_expression_length():
     for heading in ("## Conventions", "## Kinematics", "## Energy densities",
                     "## Correspondence with Hodges and Dowell", "## Element integration"):
         assert heading in text
+
+
+def test_a_constant_of_no_named_family_is_a_family_of_its_own(monkeypatch):
+    """A declared constant in none of CONSTANT_FAMILIES is its own family, named by its
+    declaration and printed under its description; constants of several families, or a symbol
+    declared nowhere, are printed under "other terms"; none of them is an error."""
+    import sympy as sp
+
+    from symblade.theory import classic, parameters
+    from symblade.theory import kinematics as kin
+
+    foundation = parameters.Constant("foundation_stiffness", ("k_f",), "N/m^2", "nonnegative",
+                                     "Winkler foundation under the flap displacement", (0.0,))
+    monkeypatch.setattr(parameters, "SECTION", (*parameters.SECTION, foundation))
+    assert document._term_key(kin.mass_per_length)[0] == "mass"
+    assert document._term_key(foundation.symbols[0] / 2)[0] == "foundation_stiffness"
+    assert document._term_key(sp.Symbol("k_f") / 2)[0] == "foundation_stiffness"  # by name
+    assert document._term_key(classic.EA * kin.mass_per_length)[0] == document.OTHER_TERMS
+    assert document._term_key(sp.Symbol("undeclared"))[0] == document.OTHER_TERMS
+    order = document.family_order()
+    assert order.index("foundation_stiffness") > order.index("bending moments")
+    assert order[-1] == document.OTHER_TERMS
+    term = document.Term("strain", ("flap", "flap"), "foundation_stiffness", "", (), False,
+                         foundation.symbols[0] * kin.w**2 / 2)
+    assert term.name == "flap, Winkler foundation under the flap displacement"
