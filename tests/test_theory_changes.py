@@ -133,7 +133,9 @@ def foundation_results(foundation_copy):
     """docs/extending.md's two steps exactly as written (the energy term, the declaration),
     `symblade generate`, then the same constant declared last instead."""
     copy = foundation_copy
-    write_energy_example(copy, extending_example("Add an energy term"))  # over the plain symbol
+    # the plain symbol back to the example's: energies.py now holds it exactly as written
+    copy.edit("theory/energies.py", 'sp.Symbol("foundation_stiffness")',
+              'parameters.symbol("foundation_stiffness")')
     copy.edit("theory/energies.py", "from . import kinematics as kin",
               "from . import kinematics as kin\nfrom . import parameters")
     declaration = textwrap.indent(extending_example("Add a section constant"), "    ")
@@ -191,12 +193,13 @@ def test_a_one_term_change_rewrites_only_the_lines_it_touches(foundation_results
     """The foundation term enters the w-w coefficients and the entries between the element
     DOFs that carry w (w, dw and the flap shear strain at both ends: 6 DOFs, 36 entries with
     the mirrored ones, each line removed and added); content-named common subexpressions keep
-    every other line of the kernel as it was.  The rest: the header's hashes, the signatures
-    and calls with the new argument, and the new coefficients."""
+    every other line of the kernel as it was.  The rest: the header's record of the changed
+    inputs (a line per changed source file) and body hash, the signatures and calls with the
+    new argument, and the new coefficients."""
     changed = foundation_results[0]["changed_lines"]
     w_dofs = [n for n in kernels.element_module(3).DOF_NAMES if n[:2] in ("w_", "dw") or n.startswith("gamma_z")]
     assert len(w_dofs) == 6
-    assert 0 < len(changed) <= 2 * len(w_dofs) ** 2 + 16, "\n".join(changed)
+    assert 0 < len(changed) <= 2 * len(w_dofs) ** 2 + 20, "\n".join(changed)
     assert sum("foundation_stiffness" in line for line in changed) >= 2
 
 

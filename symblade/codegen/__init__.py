@@ -807,10 +807,13 @@ def stale_files(directory: Path | None = None, docs: Path | None = None) -> dict
         if not init.exists():
             stale[init] = "missing"
         elif init.read_text() != expected:
-            recorded = recorded_hashes(split_module(init.read_text())[0] or "")
-            stale[init] = (f"theory hash {recorded.get('THEORY_SOURCE_HASH')} -> "
-                           f"{theory_source_hash()}" if body_matches(init.read_text())
-                           else "edited after generation")
+            text = init.read_text()
+            recorded = recorded_hashes(split_module(text)[0]).get("THEORY_SOURCE_HASH") \
+                if split_module(text) else None
+            stale[init] = ("edited after generation" if not body_matches(text) else
+                           f"theory hash {recorded} -> {theory_source_hash()}"
+                           if recorded != theory_source_hash() else
+                           "lists other modules or bodies than those on disk")
     else:
         stale[init] = "lists modules that are stale"
     for old in sorted(directory.glob("*.py")):
