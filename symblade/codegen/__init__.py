@@ -94,7 +94,8 @@ def check_symbols(expressions, allowed, where: str) -> None:
         extra = sp.sympify(expression).free_symbols - allowed
         mismatched = sorted((s for s in extra if str(s) in by_name), key=str)
         if mismatched:
-            uses = "; ".join(f"{s} is declared as {parameters.assumptions(by_name[str(s)]) or 'a plain symbol'}, "
+            uses = "; ".join(f"{s} is declared as "
+                             f"{parameters.assumptions(by_name[str(s)]) or 'a plain symbol'}, "
                              f"used {_as_used(s)}" for s in mismatched)
             raise TheoryError(f"{where}: {uses}: write parameters.symbol({str(mismatched[0])!r})"
                               " (symblade.theory.parameters) rather than sp.Symbol")
