@@ -6,7 +6,6 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 import warnings
 from pathlib import Path
 
@@ -26,10 +25,15 @@ from symblade.theory.element import (ELEMENT_PARAMETERS, element_theory, output_
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_generated_is_up_to_date_by_its_hashes_in_seconds():
-    start = time.perf_counter()
+def test_generated_is_up_to_date_by_its_hashes_alone(monkeypatch):
+    """`generate --check` decides from the recorded hashes: nothing is derived (its time is a
+    benchmark item, docs/performance.md (f))."""
+    def no_derivation(*args, **kwargs):
+        raise AssertionError("generate --check derived a module")
+
+    monkeypatch.setattr(codegen, "derived", no_derivation)
+    monkeypatch.setattr(codegen, "generated_sources", no_derivation)
     assert main(["generate", "--check"]) == 0
-    assert time.perf_counter() - start < 5.0
 
 
 def test_generated_is_what_the_theory_produces():
