@@ -238,16 +238,24 @@ class StationAerodynamics:
 
     def coefficients(self, angle_of_attack_rad: np.ndarray):
         """(lift, drag, moment) coefficients at one angle of attack [rad] per station, linear
-        in the angle between the table's angles; angles are wrapped into -pi .. pi."""
-        alpha = np.mod(np.asarray(angle_of_attack_rad) + math.pi, 2.0 * math.pi) - math.pi
+        in the angle between the table's angles; angles are wrapped into -pi .. pi.  A complex
+        angle (a complex-step derivative, symblade.fem.load_stiffness) gives complex
+        coefficients: the value at its real part plus i times the segment's slope times its
+        imaginary part."""
+        angle = np.asarray(angle_of_attack_rad)
+        alpha = np.mod(angle.real + math.pi, 2.0 * math.pi) - math.pi
         grid = self.angle_rad
         upper = np.clip(np.searchsorted(grid, alpha), 1, grid.size - 1)
-        weight = ((alpha - grid[upper - 1]) / (grid[upper] - grid[upper - 1]))[:, None]
-        rows = np.arange(alpha.size)[:, None]
-        columns = np.column_stack([upper - 1, upper])
+        width = grid[upper] - grid[upper - 1]
+        weight = (alpha - grid[upper - 1]) / width
+        rows = np.arange(alpha.size)
+        complex_step = np.iscomplexobj(angle)
 
         def value(table):
-            pair = table[rows, columns]
-            return (1.0 - weight[:, 0]) * pair[:, 0] + weight[:, 0] * pair[:, 1]
+            low, high = table[rows, upper - 1], table[rows, upper]
+            result = (1.0 - weight) * low + weight * high
+            if complex_step:
+                result = result + 1j * (high - low) / width * angle.imag
+            return result
 
         return value(self.lift), value(self.drag), value(self.moment)

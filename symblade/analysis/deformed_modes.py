@@ -131,8 +131,12 @@ def solve_deformed(blade, rotor_speed_hz: float, n_elements: int, n_modes: int, 
 
 
 def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system, options=None,
-                 memory_limit=None):
-    """The ModalResult of the system_matrices ``system``: eigen-solve, shapes and labels."""
+                 memory_limit=None, stiffness=None):
+    """The ModalResult of the system_matrices ``system``: eigen-solve, shapes and labels.
+    ``stiffness``: the whole stiffness of the eigen-solve where it is not the system's
+    symmetric K (a non-symmetric load stiffness, symblade.analysis.aeroelastic_modes; the
+    system's K then only weighs the labels' energy shares); it goes to the state-space
+    solver."""
     from .modal import ModalResult
 
     from .modal import damped_pairs, frequencies_of
@@ -143,12 +147,12 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
     guards.check_system(M, G, K, rotor_speed_hz)
     damping = damping_matrices(blade, model, nodes, M)
     with threads.budget(options.threads):
-        if damping is None:
+        if damping is None and stiffness is None:
             pairs = gyroscopic.solve_gyroscopic(M, G, K, n_modes, method, options=options,
                                                 memory_limit=memory_limit)
         else:
-            pairs = damped_pairs(M, [G, *damping], K, n_modes, method, None, options,
-                                 memory_limit)
+            pairs = damped_pairs(M, [G, *(damping or [])], K if stiffness is None else
+                                 stiffness, n_modes, method, None, options, memory_limit)
     guards.check_frequencies(pairs.omega, f"{n_elements} elements about the deformed state at "
                              f"rotor_speed_hz={rotor_speed_hz!r}")
     transformation = fem_deformed.local_transformations(model.statics, nodes,
@@ -168,7 +172,7 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
     shapes[:, 1:] = per_node[:, :, [0, 1, 5, 2, 4, 3]] * np.array([1, 1, 1, 1, -1, 1])
     labels, sources = modes.label_modes(shares, shapes, model.statics.span)
     frequencies, natural, ratios = pairs.omega / (2.0 * math.pi), None, None
-    if damping is not None:
+    if damping is not None or stiffness is not None:
         frequencies, natural, ratios = frequencies_of(pairs.eigenvalues)
     return ModalResult(blade=blade, rotor_speed_hz=rotor_speed_hz, n_elements=n_elements,
                        order=ELEMENT_ORDER, frequencies_hz=frequencies,

@@ -253,8 +253,16 @@ def check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, c
 def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_modes: int = 18,
           order: int = DEFAULT_ORDER, method: str = "auto", coriolis: bool = True,
           options: SolverOptions | None = None, memory_limit=None,
-          rotary_inertia: bool = True, equilibrium: str | None = None) -> ModalResult:
+          rotary_inertia: bool = True, equilibrium: str | None = None,
+          steady_state=None) -> ModalResult:
     """Lowest ``n_modes`` of the blade at ``rotor_speed_hz`` [Hz] with ``n_elements`` elements.
+
+    ``steady_state``: a symblade RotorSteadyState (symblade.rotor_steady_state): the modes
+    about that aeroelastic steady state, its pitched blade on its mesh (``n_elements`` must be
+    the state's, ``rotor_speed_hz`` its rotor speed; ``blade`` the blade it was solved for),
+    the tangent with the load stiffness of the steady aerodynamic loads, structural damping
+    carried; no aerodynamic damping or unsteady aerodynamics (symblade.analysis
+    .aeroelastic_modes).  Implies equilibrium "deformed".
 
     ``equilibrium``: the state the motion is linearised about.  "undeformed": the straight
     blade, pre-stressed by the centrifugal field (the linear element of symblade.theory).
@@ -282,6 +290,10 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     """
     speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis,
                             rotary_inertia)
+    if steady_state is not None:
+        return _solve_about_steady_state(blade, speed, n_elements, n_modes, method, coriolis,
+                                         options, memory_limit, rotary_inertia, equilibrium,
+                                         steady_state)
     if resolve_equilibrium(blade, equilibrium) == "deformed":
         return _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis,
                                      options, memory_limit, rotary_inertia)
@@ -319,6 +331,28 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
     guards.check_speed(speed)
     return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes), method,
                                          coriolis, options, memory_limit)
+
+
+def _solve_about_steady_state(blade, speed, n_elements, n_modes, method, coriolis, options,
+                              memory_limit, rotary_inertia, equilibrium, steady_state):
+    from . import aeroelastic_modes
+
+    if equilibrium not in (None, "deformed"):
+        raise InputError(f"steady_state= gives the modes about the deformed aeroelastic steady "
+                         f"state; equilibrium={equilibrium!r} contradicts it (give None or "
+                         f"'deformed')")
+    if not rotary_inertia:
+        raise InputError("rotary_inertia=False is not available about a steady state (the "
+                         "geometrically exact element has no switch for the rotary inertia)")
+    aeroelastic_modes.check_state(steady_state, speed, n_elements)
+    if not math.isclose(blade.length, steady_state.blade.length, rel_tol=1e-6):
+        raise InputError(f"steady_state was solved for a blade of length "
+                         f"{steady_state.blade.length:g} m, blade has {blade.length:g} m")
+    check_deformed_arguments(steady_state.blade, n_elements, n_modes)
+    guards.check_speed(speed)
+    return aeroelastic_modes.solve_about_steady_state(steady_state, speed, int(n_elements),
+                                                      int(n_modes), method, coriolis, options,
+                                                      memory_limit)
 
 
 def check_deformed_arguments(blade, n_elements, n_modes) -> int:

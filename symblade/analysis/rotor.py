@@ -60,7 +60,9 @@ class RotorSteadyState:
     the blade under the converged loads and the centrifugal field; ``bem``: the
     symblade.aero.bem.BEMSolution at the nodes.  ``coupling_changes``: per coupling iteration
     the largest change of the deformed state (relative: positions over the blade length,
-    rotation parameters); ``blade``: the pitched blade solved."""
+    rotation parameters); ``blade``: the pitched blade solved; ``aerodynamics`` and
+    ``air_density`` [kg/m^3] as given (the modes about the state evaluate its loads again,
+    symblade.analysis.aeroelastic_modes)."""
 
     power_w: float
     thrust_n: float
@@ -75,6 +77,8 @@ class RotorSteadyState:
     n_blades: int
     coupling_changes: tuple
     blade: Blade
+    aerodynamics: Aerodynamics | None = None
+    air_density: float = 1.225
 
     @property
     def coupling_iterations(self) -> int:
@@ -271,4 +275,5 @@ def rotor_steady_state(blade: Blade, aerodynamics: Aerodynamics, rotor_speed_hz:
         power_w=float(torque * omega), thrust_n=float(thrust), torque_nm=float(torque),
         tip_displacement=equilibrium.displacements[-1].copy(), stations=stations,
         equilibrium=equilibrium, bem=bem, rotor_speed_hz=speed_hz, wind_speed=wind,
-        pitch_deg=pitch, n_blades=int(blades), coupling_changes=tuple(changes), blade=solved)
+        pitch_deg=pitch, n_blades=int(blades), coupling_changes=tuple(changes), blade=solved,
+        aerodynamics=aerodynamics, air_density=density)

@@ -1,0 +1,141 @@
+"""Modes of the blade linearised about its aeroelastic steady state (symblade.rotor_steady_state).
+
+About the steady state the small motion obeys
+
+    M q'' + (Omega G + C) q' + (K_T + K_load) q = 0:
+
+M, G, C the mass, Coriolis and structural damping matrices of the deformed configuration and
+K_T the tangent of the statics under the centrifugal field and the converged aerodynamic loads
+as dead loads (symblade.analysis.deformed_modes; K_T holds the Jacobian of the dead nodal
+moments, so it is not symmetric), re-solved on the modes' mesh with their shear penalty.
+K_load is the load stiffness (symblade.fem.load_stiffness, (L1)), the complex-step derivative
+of a load function of the deformed state, one of LOAD_MODELS:
+
+* "follower" (the default): the steady loads follow the sections, f_b = R_b R0_b^T f0_b and
+  m_b = R_b R0_b^T m0_b at each node (R the section's rotation, R0 its steady value, f0, m0
+  the steady force and moment about B per unit span): the lift and drag turn with the
+  deformed section frame, the pitching moment and the lever of A about B with the section;
+* "quasi-steady": the sections' loads (symblade.aero.section_loads) as functions of the
+  deformed state with the steady induced velocities held: besides the turning, the angle of
+  attack changes with the section's rotation (the lift slope) and the relative velocity with
+  its position.  Without the aerodynamic damping that belongs with it this is half of the
+  quasi-steady aeroelastic model; it is here for that model's next step.
+
+K_load is not symmetric (a follower load is not conservative), and the modes come from the
+sparse state-space solver (symblade.linalg.state_space), structural damping carried.
+
+Not in it (the next step, a velocity matrix beside C and terms of K_load, see
+``system_about``): the aerodynamic damping (the loads' dependence on the sections'
+velocities), unsteady airfoil aerodynamics and the induced velocities' response (dynamic
+inflow).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import deformed_modes
+from .rotor import RotorSteadyState, chord_frames
+from .statics import _distributed, equilibrium_nodes, equilibrium_of
+from ..aero.section_loads import HeldInflow
+from ..errors import InputError
+from ..fem import deformed as fem_deformed
+from ..fem import statics as fem_statics
+from ..fem.load_stiffness import band_to_sparse, load_stiffness
+from ..linalg.banded import BandMatrix
+
+LOAD_MODELS = ("follower", "quasi-steady")
+
+
+def held_inflow(state: RotorSteadyState, span: np.ndarray) -> HeldInflow:
+    """The load function's data of the steady state at its stations ``span`` [m]."""
+    blade, aerodynamics = state.blade, state.aerodynamics
+    precone = math.radians(blade.precone_deg)
+    bem = state.bem
+    return HeldInflow(
+        sections=aerodynamics.at(span),
+        chord_frames=chord_frames(blade, aerodynamics, span, state.pitch_deg),
+        axial_induced=bem.axial_induced, tangential_induced=bem.tangential_induced,
+        unloaded=(bem.loss_factor == 0.0) | (bem.radius == 0.0),
+        rotor_axis=np.array([math.sin(precone), 0.0, math.cos(precone)]),
+        rotor_speed=2.0 * math.pi * state.rotor_speed_hz, wind_speed=state.wind_speed,
+        density=state.air_density, hub=blade.hub_radius * np.array([1.0, 0.0, 0.0]))
+
+
+def check_state(state, rotor_speed_hz: float, n_elements: int) -> None:
+    if not isinstance(state, RotorSteadyState):
+        raise InputError(f"steady_state must be a symblade RotorSteadyState "
+                         f"(symblade.rotor_steady_state), got {type(state).__name__}")
+    if state.aerodynamics is None:
+        raise InputError("steady_state: the state does not hold its aerodynamics (made by "
+                         "symblade.rotor_steady_state, it does)")
+    if not math.isclose(rotor_speed_hz, state.rotor_speed_hz, rel_tol=1e-12, abs_tol=0.0):
+        raise InputError(f"rotor_speed_hz={rotor_speed_hz!r} differs from the steady state's "
+                         f"rotor speed {state.rotor_speed_hz!r} Hz")
+    if n_elements != state.equilibrium.n_elements:
+        raise InputError(f"n_elements={n_elements!r}: the modes about a steady state use its "
+                         f"mesh, {state.equilibrium.n_elements} elements")
+
+
+def follower_loads(rotations0: np.ndarray, force: np.ndarray, moment: np.ndarray):
+    """The load function of the "follower" model (module docstring): the steady ``force`` and
+    ``moment`` (n, 3) per unit span at the sections turned by ``rotations0`` (n, 3, 3), turned
+    on with the sections."""
+    def loads(positions_B, rotations):
+        turn = np.einsum("nij,nkj->nik", rotations, rotations0)
+        return np.einsum("nij,nj->ni", turn, force), np.einsum("nij,nj->ni", turn, moment)
+
+    return loads
+
+
+def system_about(state: RotorSteadyState, coriolis: bool = True, load_model: str = "follower"):
+    """((M, G, K_T, equilibrium, model, nodes), K) about the steady state: the system of
+    deformed_modes.system_matrices (K_T's symmetric upper band, for the labels' energy shares)
+    and K = K_T + K_load (``load_model``, one of LOAD_MODELS), the whole stiffness
+    (scipy.sparse) of the eigen-solve.  The aerodynamic damping, when it comes, is a velocity
+    matrix returned beside them."""
+    if load_model not in LOAD_MODELS:
+        raise InputError(f"load_model must be one of {', '.join(LOAD_MODELS)}, got "
+                         f"{load_model!r}")
+    blade = state.blade
+    model = deformed_modes.modal_model(blade, state.equilibrium.n_elements)
+    statics = model.statics
+    omega = 2.0 * math.pi * state.rotor_speed_hz
+    stations = state.stations
+    force = stations[["force_x", "force_y", "force_z"]].to_numpy()
+    moment = stations[["moment_x", "moment_y", "moment_z"]].to_numpy()
+    loads = fem_statics.StaticLoads(
+        rotor_speed_squared=omega**2, distributed=_distributed(force, statics),
+        nodal_moments=fem_statics.consistent_nodal_moments(statics.lengths, moment))
+    equilibrium = equilibrium_of(statics, loads, initial=state.equilibrium)
+    nodes = equilibrium_nodes(equilibrium)
+    tangent = fem_statics.linearise(statics, nodes, statics.loaded_table(loads, 1.0), loads,
+                                    1.0).band
+    if load_model == "follower":
+        load_function = follower_loads(equilibrium.rotation_matrices(), force, moment)
+    else:
+        load_function = held_inflow(state, statics.span).loads
+    stiffness = band_to_sparse(tangent) + load_stiffness(statics, nodes, load_function)
+    mass, per_speed = fem_deformed.inertia_matrices(statics, nodes, model.inertia)
+    coriolis_matrix = BandMatrix(per_speed.upper * (omega if coriolis else 0.0), skew=True)
+    system = (mass, coriolis_matrix, BandMatrix(fem_deformed.general_to_upper(tangent)),
+              equilibrium, model, nodes)
+    return system, stiffness.tocsc()
+
+
+def solve_about_steady_state(state: RotorSteadyState, rotor_speed_hz: float, n_elements: int,
+                             n_modes: int, method: str, coriolis: bool, options=None,
+                             memory_limit=None, load_model: str = "follower"):
+    """The ModalResult about the steady state (module docstring): ``equilibrium_kind``
+    "deformed", ``equilibrium`` the StaticEquilibrium on the modes' mesh, ``blade`` the
+    pitched blade of the state; damped frequencies, natural frequencies and damping ratios
+    (structural damping only) from the eigenvalues."""
+    check_state(state, rotor_speed_hz, n_elements)
+    if method == "dense":
+        raise InputError("method='dense' is the Hermitian reduction of a symmetric problem; "
+                         "the modes about an aeroelastic steady state (a non-symmetric load "
+                         "stiffness) need method='auto', 'sparse' or 'general'")
+    system, stiffness = system_about(state, coriolis, load_model)
+    return deformed_modes.modal_result(state.blade, rotor_speed_hz, n_modes, method, system,
+                                       options, memory_limit, stiffness=stiffness)
