@@ -1,5 +1,5 @@
-"""Command line: ``symblade generate | modes | fan | elastodyn | paper | blades | report |
-examples | warm-up`` (``python -m symblade ...`` too)."""
+"""Command line: ``symblade generate | modes | fan | operating | elastodyn | paper | blades |
+report | examples | warm-up`` (``python -m symblade ...`` too)."""
 from __future__ import annotations
 
 import argparse
@@ -464,6 +464,74 @@ def _user_commands(commands) -> None:
     examples.set_defaults(run=_examples)
 
 
+def _operating(args) -> int:
+    from .analysis import operating
+    from .analysis.progress import progress_bar
+    from .io.hawc2_htc import read_hawc2_htc
+
+    try:
+        for name, value in (("--rpm", args.rpm), ("--pitch", args.pitch)):
+            if value is not None and not math.isfinite(value):
+                raise InputError(f"{name} must be finite, got {value!r}")
+        htc = read_hawc2_htc(args.htc)
+        blade, aerodynamics = htc.blade(), htc.aerodynamics()
+        table = None
+        if args.wind is None or args.rpm is None or args.pitch is None:
+            try:
+                table = htc.operation()
+            except SymbladeError:
+                if args.wind is None:
+                    raise
+        winds = table[:, 0] if args.wind is None else operating.parse_wind_speeds(args.wind)
+        schedule = operating.operating_schedule(winds, table, args.rpm, args.pitch)
+        progress = progress_bar(len(schedule), "symblade operating", enabled=True,
+                                unit="wind speed")
+        points = operating.operating_sweep(blade, aerodynamics, schedule, args.elements,
+                                           args.modes, progress)
+    except (ValueError, SymbladeError) as error:
+        return _error("operating", error)
+    result = operating.operating_table(points)
+    print(f"{args.htc}: {len(points)} operating points, {args.elements} elements, the modes "
+          f"about each aeroelastic steady state (follower loads, structural damping; no "
+          f"aerodynamic damping)")
+    print(f"{'wind':>6} {'pitch':>6} {'rpm':>6} {'power [kW]':>11} {'thrust [kN]':>11} "
+          f"{'tip flap [m]':>12}  frequencies [Hz] (damping ratio [%])")
+    for row in result.itertuples():
+        modes = "  ".join(f"{getattr(row, f'f_{k}'):.3f} ({100 * getattr(row, f'zeta_{k}'):.2f})"
+                          for k in range(1, args.modes + 1))
+        print(f"{row.wind_speed:6.2f} {row.pitch_deg:6.2f} {row.rotor_speed_rpm:6.2f} "
+              f"{row.power_w / 1e3:11.0f} {row.thrust_n / 1e3:11.1f} {row.tip_z:12.3f}  {modes}")
+    out = Path(args.out if args.out else Path(args.htc).stem + "-operating")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        print(_output_error("operating", out, error), file=sys.stderr)
+        return 2
+    from .files import atomic_output
+
+    def csv():
+        with atomic_output(out / "operating.csv", args.force) as temporary:
+            result.to_csv(temporary, index=False, float_format="%.10g")
+
+    def figure(name, plot):
+        def write():
+            import matplotlib
+
+            matplotlib.use("Agg")
+            from .reports.plots import save
+
+            drawn = plot(result, title=f"{Path(args.htc).name}: {name.replace('_', ' ')}")
+            with atomic_output(out / f"{name}.png", args.force) as temporary:
+                save(drawn, temporary)
+        return out / f"{name}.png", write
+
+    from .reports.operating_figures import plot_modes, plot_rotor
+
+    return _write_outputs("operating", [(out / "operating.csv", csv),
+                                        figure("modes_against_wind_speed", plot_modes),
+                                        figure("rotor_against_wind_speed", plot_rotor)])
+
+
 def _warm_up(args) -> int:
     from .warm_up import warm_up
 
@@ -586,6 +654,36 @@ def build_parser() -> argparse.ArgumentParser:
                                              "IEA 15 MW blade from its four formats.")
     blades.add_argument("--out", default="validation-blades.md", help="markdown file to write")
     blades.set_defaults(run=_blades)
+
+    operating_parser = commands.add_parser(
+        "operating", help="steady state and damped modes of a HAWC2 blade over wind speeds",
+        description="Per wind speed: the aeroelastic steady state (BEM coupled to the "
+                    "geometrically exact statics) and the modes about it with their structural "
+                    "damping; a table (operating.csv) and figures (frequencies and damping "
+                    "ratios, power, thrust and tip deflection against wind speed) in --out. "
+                    "Progress on standard error, a line per wind speed.")
+    operating_parser.add_argument("htc", help="HAWC2 htc file (its blade body, aero block and "
+                                              "the operation.dat beside it)")
+    operating_parser.add_argument(
+        "--wind", default=None, help="wind speeds [m/s]: start:stop[:step] (stop included, "
+                                     "step 1 by default) or a list 5,8,11 (default: the "
+                                     "operation file's points)")
+    operating_parser.add_argument("--rpm", type=float, default=None,
+                                  help="rotor speed [rpm] at every point (default: the "
+                                       "operation file's, linear between its points)")
+    operating_parser.add_argument("--pitch", type=float, default=None,
+                                  help="pitch [deg], toward feather positive, at every point "
+                                       "(default: the operation file's)")
+    operating_parser.add_argument("--elements", type=int, default=64,
+                                  help="number of elements (default 64)")
+    operating_parser.add_argument("--modes", type=int, default=10,
+                                  help="number of modes (default 10)")
+    operating_parser.add_argument("--out", default=None,
+                                  help="output directory (default: the htc's name + "
+                                       "'-operating')")
+    operating_parser.add_argument("--force", action="store_true",
+                                  help="replace existing output files")
+    operating_parser.set_defaults(run=_operating)
 
     warm = commands.add_parser(
         "warm-up", help="compile and cache every kernel now (else each compiles on first use)",
