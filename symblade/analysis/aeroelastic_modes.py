@@ -19,7 +19,9 @@ of a load function of the deformed state, one of LOAD_MODELS:
   deformed state with the steady induced velocities held: besides the turning, the angle of
   attack changes with the section's rotation (the lift slope) and the relative velocity with
   its position.  Without the aerodynamic damping that belongs with it this is half of the
-  quasi-steady aeroelastic model; it is here for that model's next step.
+  quasi-steady aeroelastic model; it is here for that model's next step;
+* "dead": no K_load, the loads fixed in the blade frame as the statics take them (for
+  comparison: what the modes about the loaded blade give without the follower terms).
 
 K_load is not symmetric (a follower load is not conservative), and the modes come from the
 sparse state-space solver (symblade.linalg.state_space), structural damping carried.
@@ -45,7 +47,7 @@ from ..fem import statics as fem_statics
 from ..fem.load_stiffness import band_to_sparse, load_stiffness
 from ..linalg.banded import BandMatrix
 
-LOAD_MODELS = ("follower", "quasi-steady")
+LOAD_MODELS = ("follower", "quasi-steady", "dead")
 
 
 def held_inflow(state: RotorSteadyState, span: np.ndarray) -> HeldInflow:
@@ -112,11 +114,12 @@ def system_about(state: RotorSteadyState, coriolis: bool = True, load_model: str
     nodes = equilibrium_nodes(equilibrium)
     tangent = fem_statics.linearise(statics, nodes, statics.loaded_table(loads, 1.0), loads,
                                     1.0).band
+    stiffness = band_to_sparse(tangent)
     if load_model == "follower":
-        load_function = follower_loads(equilibrium.rotation_matrices(), force, moment)
-    else:
-        load_function = held_inflow(state, statics.span).loads
-    stiffness = band_to_sparse(tangent) + load_stiffness(statics, nodes, load_function)
+        stiffness += load_stiffness(statics, nodes, follower_loads(
+            equilibrium.rotation_matrices(), force, moment))
+    elif load_model == "quasi-steady":
+        stiffness += load_stiffness(statics, nodes, held_inflow(state, statics.span).loads)
     mass, per_speed = fem_deformed.inertia_matrices(statics, nodes, model.inertia)
     coriolis_matrix = BandMatrix(per_speed.upper * (omega if coriolis else 0.0), skew=True)
     system = (mass, coriolis_matrix, BandMatrix(fem_deformed.general_to_upper(tangent)),

@@ -10,7 +10,8 @@ import numpy as np
 
 from . import guards, modes
 from ..errors import InputError, NotPositiveDefinite, SymbladeWarning
-from ..fem import kernels, prolongation, steady_state
+from ..fem import kernels, prolongation
+from ..fem import steady_state as steady_blades
 from ..fem.assembly import BladeMatrices
 from ..fem.blade import Blade
 from ..fem.damping import blade_damping
@@ -311,7 +312,7 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
         _warn_inaccurate(n_elements, method, options.accurate_elements)
     if not _nested(n_elements, n_modes, order, method, options) or \
             blade_damping(blade) is not None:
-        matrices = guards.checked_assemble(steady_state.steady_blade(blade, speed), n_elements,
+        matrices = guards.checked_assemble(steady_blades.steady_blade(blade, speed), n_elements,
                                            order)
         return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade, speed,
                               n_modes, method, coriolis, options=options, memory_limit=memory_limit)
@@ -398,7 +399,7 @@ def _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, op
         coarse_solve = background.submit(solve, blade, speed, options.nested_coarse,
                                          n_modes + options.nested_guard, order, method, coriolis,
                                          options, memory_limit, rotary_inertia)
-        matrices = guards.checked_assemble(steady_state.steady_blade(blade, speed), n_elements,
+        matrices = guards.checked_assemble(steady_blades.steady_blade(blade, speed), n_elements,
                                            order).switched(rotary_inertia=rotary_inertia)
 
         def start():

@@ -1,10 +1,10 @@
 """The DTU 10 MW rotor's aeroelastic steady state at the operating points of its operation file
-against HAWCStab2's (hs2.pwr), and the paper's blade in hover, the tables of
-docs/aerodynamics.md.
+against HAWCStab2's (hs2.pwr), the paper's blade in hover, and the modes about those steady
+states: the tables of docs/aerodynamics.md.
 
 ``python -m symblade.reports.operating [docs/aerodynamics.md]`` rewrites the tables between the
-markers OPERATING_BEGIN and OPERATING_END, HOVER_BEGIN and HOVER_END of that file (prints them
-without an argument).
+markers OPERATING_BEGIN and OPERATING_END, HOVER_BEGIN and HOVER_END, MODES_BEGIN and MODES_END,
+HOVER_MODES_BEGIN and HOVER_MODES_END of that file (prints them without an argument).
 """
 from __future__ import annotations
 
@@ -24,6 +24,11 @@ OPERATING_BEGIN = "<!-- operating table: python -m symblade.reports.operating --
 OPERATING_END = "<!-- end of the operating table -->"
 HOVER_BEGIN = "<!-- hover table: python -m symblade.reports.operating -->"
 HOVER_END = "<!-- end of the hover table -->"
+MODES_BEGIN = "<!-- operating modes table: python -m symblade.reports.operating -->"
+MODES_END = "<!-- end of the operating modes table -->"
+HOVER_MODES_BEGIN = "<!-- hover modes table: python -m symblade.reports.operating -->"
+HOVER_MODES_END = "<!-- end of the hover modes table -->"
+RATED_WIND = 11.0  # the operating point of the modes table [m/s]
 # the paper's blade in hover: 4 blades at 3 Hz (150 m/s at the tip), every section at 8 deg
 # collective (its own pitch plus the blade's: cases II and IV are then I and III), a thin
 # airfoil of the blade's chord with A a quarter chord ahead of B
@@ -122,6 +127,80 @@ def hover_markdown(n_elements: int = 64) -> list:
     return lines
 
 
+def _pct(a, b) -> str:
+    return f"{100.0 * (a - b) / b:+.2f} %"
+
+
+def rated_modes_markdown(n_elements: int = 64, n_modes: int = 10) -> list:
+    """The DTU 10 MW blade's modes at RATED_WIND: at standstill (0 rpm, no loads), in vacuum
+    at the rotor speed, and about the aeroelastic steady state with the loads dead, following
+    the sections (symblade.solve's) and quasi-steady (symblade.analysis.aeroelastic_modes
+    .LOAD_MODELS); the changes of the follower model against standstill and vacuum; the
+    damping ratios at standstill and in operation.  Labels: the vacuum solve's."""
+    from ..analysis import aeroelastic_modes, deformed_modes
+    from ..analysis.modal import solve
+
+    axis = read_hawc2_htc(data_path(HTC))
+    blade, aerodynamics = axis.blade(), axis.aerodynamics()
+    wind, pitch, rpm = next(row for row in axis.operation() if row[0] == RATED_WIND)
+    state = rotor_steady_state(blade, aerodynamics, rpm / 60.0, wind_speed=wind,
+                               pitch_deg=pitch, n_elements=n_elements)
+    standstill = solve(blade, 0.0, n_elements, n_modes, equilibrium="deformed")
+    vacuum = solve(state.blade, rpm / 60.0, n_elements, n_modes, equilibrium="deformed")
+    loaded = {}
+    for model in aeroelastic_modes.LOAD_MODELS:
+        system, stiffness = aeroelastic_modes.system_about(state, load_model=model)
+        loaded[model] = deformed_modes.modal_result(state.blade, rpm / 60.0, n_modes, "auto",
+                                                    system, stiffness=stiffness)
+    lines = ["| mode | standstill [Hz] | vacuum [Hz] | dead loads [Hz] | follower [Hz] | "
+             "quasi-steady [Hz] | follower vs standstill | follower vs vacuum | "
+             "zeta standstill | zeta operating |", "|" + "---|" * 10]
+    for k in range(n_modes):
+        follower = loaded["follower"].frequencies_hz[k]
+        lines.append(
+            f"| {vacuum.labels[k]} | {standstill.frequencies_hz[k]:.4f} | "
+            f"{vacuum.frequencies_hz[k]:.4f} | {loaded['dead'].frequencies_hz[k]:.4f} | "
+            f"{follower:.4f} | {loaded['quasi-steady'].frequencies_hz[k]:.4f} | "
+            f"{_pct(follower, standstill.frequencies_hz[k])} | "
+            f"{_pct(follower, vacuum.frequencies_hz[k])} | "
+            f"{100 * standstill.damping_ratios[k]:.3f} % | "
+            f"{100 * loaded['follower'].damping_ratios[k]:.3f} % |")
+    return lines
+
+
+def hover_modes_markdown(n_elements: int = 64, n_modes: int = 18) -> list:
+    """The paper's blades I and III: the 18 frequencies about the hover steady state (HOVER_*,
+    symblade.solve(..., steady_state=)) against the same pitched blade in vacuum at the same
+    speed."""
+    from ..aero.sections import Aerodynamics
+    from ..analysis.modal import solve
+    from ..fem.blade import PRINCETON, princeton_blade
+
+    chord = PRINCETON["chord"]
+    aerodynamics = Aerodynamics.thin_airfoil(chord, aerodynamic_center=(chord / 4.0, 0.0),
+                                             n_blades=HOVER_BLADES)
+    results = {}
+    for case in ("I", "III"):
+        blade = princeton_blade(case)
+        pitch = blade.section.pitch_deg - HOVER_COLLECTIVE_DEG
+        hover = rotor_steady_state(blade, aerodynamics, HOVER_SPEED_HZ, pitch_deg=pitch,
+                                   n_elements=n_elements)
+        results[case] = (
+            solve(hover.blade, HOVER_SPEED_HZ, n_elements, n_modes, equilibrium="deformed"),
+            solve(blade, HOVER_SPEED_HZ, n_elements, n_modes, steady_state=hover))
+    lines = ["| mode | I: vacuum [Hz] | I: hover [Hz] | change | III: vacuum [Hz] | "
+             "III: hover [Hz] | change |", "|" + "---|" * 7]
+    for k in range(n_modes):
+        cells = []
+        for case in ("I", "III"):
+            vacuum, hover = results[case]
+            cells += [f"{vacuum.frequencies_hz[k]:.3f} ({vacuum.labels[k]})",
+                      f"{hover.frequencies_hz[k]:.3f}",
+                      _pct(hover.frequencies_hz[k], vacuum.frequencies_hz[k])]
+        lines.append(f"| {k + 1} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def rewrite(path: Path, begin: str, end: str, lines: list) -> None:
     """Replace the text between the markers ``begin`` and ``end`` of ``path`` by ``lines``."""
     text = path.read_text()
@@ -132,7 +211,9 @@ def rewrite(path: Path, begin: str, end: str, lines: list) -> None:
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     tables = ((OPERATING_BEGIN, OPERATING_END, operating_markdown(operating_points())),
-              (HOVER_BEGIN, HOVER_END, hover_markdown()))
+              (HOVER_BEGIN, HOVER_END, hover_markdown()),
+              (MODES_BEGIN, MODES_END, rated_modes_markdown()),
+              (HOVER_MODES_BEGIN, HOVER_MODES_END, hover_modes_markdown()))
     for begin, end, lines in tables:
         if argv:
             rewrite(Path(argv[0]), begin, end, lines)
