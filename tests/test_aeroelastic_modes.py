@@ -208,3 +208,10 @@ def test_dtu_modes_about_the_rated_steady_state(dtu_rated):
         symblade.solve(blade, speed, n_elements=12, steady_state=state)
     with pytest.raises(symblade.InputError, match="rotor speed"):
         symblade.solve(blade, 2 * speed, n_elements=16, steady_state=state)
+    with pytest.raises(symblade.InputError, match="RotorSteadyState"):
+        symblade.solve(blade, speed, n_elements=16, steady_state=state.equilibrium)
+    with pytest.raises(symblade.InputError, match="method='dense'"):
+        symblade.solve(blade, speed, n_elements=16, method="dense", steady_state=state)
+    with pytest.raises(symblade.InputError, match="contradicts"):
+        symblade.solve(blade, speed, n_elements=16, equilibrium="undeformed",
+                       steady_state=state)

@@ -261,9 +261,10 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     ``steady_state``: a symblade RotorSteadyState (symblade.rotor_steady_state): the modes
     about that aeroelastic steady state, its pitched blade on its mesh (``n_elements`` must be
     the state's, ``rotor_speed_hz`` its rotor speed; ``blade`` the blade it was solved for),
-    the tangent with the load stiffness of the steady aerodynamic loads, structural damping
-    carried; no aerodynamic damping or unsteady aerodynamics (symblade.analysis
-    .aeroelastic_modes).  Implies equilibrium "deformed".
+    the tangent with the follower-load stiffness of the steady aerodynamic loads (they turn
+    with the sections; not symmetric, so the state-space solver), structural damping carried;
+    no aerodynamic damping or unsteady aerodynamics (symblade.analysis.aeroelastic_modes).
+    Implies equilibrium "deformed".
 
     ``equilibrium``: the state the motion is linearised about.  "undeformed": the straight
     blade, pre-stressed by the centrifugal field (the linear element of symblade.theory).
