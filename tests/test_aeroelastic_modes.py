@@ -215,3 +215,15 @@ def test_dtu_modes_about_the_rated_steady_state(dtu_rated):
     with pytest.raises(symblade.InputError, match="contradicts"):
         symblade.solve(blade, speed, n_elements=16, equilibrium="undeformed",
                        steady_state=state)
+
+
+def test_a_pitched_blade_keeps_its_last_station_at_the_tip(dtu_rated):
+    """The pitched curved blade's stations follow its new arc length, the tip's exactly: a
+    mesh node at the tip (the modes' section offsets there) must not fall past it."""
+    from symblade.analysis.rotor import pitched_blade
+
+    blade, _ = dtu_rated
+    for pitch in (1.52, 4.1, 22.05):
+        pitched = pitched_blade(blade, pitch)
+        assert pitched.section.stations[-1] == pitched.length
+        assert pitched.section.stations[0] == 0.0

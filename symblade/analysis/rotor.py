@@ -116,12 +116,13 @@ def pitched_blade(blade: Blade, pitch_deg: float) -> Blade:
         rotation = pitch_rotations(math.radians(turn))[0]
         axis = ReferenceAxis(blade.axis.points @ rotation.T, blade.axis.twist_deg + turn)
         # the splines of the turned coordinates differ from the turned spline by round-off
-        # (arc length 3e-9 relative on the DTU 10 MW axis): the stations follow the new length
+        # (arc length 3e-9 relative on the DTU 10 MW axis): the stations follow the new length,
+        # a station at the tip exactly (a mesh node there must not fall past it by round-off)
         stretch = axis.length / blade.length
         section = blade.section
         if isinstance(section, SectionTable):
-            section = SectionTable(tuple(s * stretch for s in section.stations),
-                                   section.sections)
+            section = SectionTable(tuple(axis.length if s == blade.length else s * stretch
+                                         for s in section.stations), section.sections)
         return replace(blade, axis=axis, length=axis.length, section=section)
     if isinstance(blade.section, SectionTable):
         section = SectionTable(blade.section.stations,
