@@ -511,7 +511,7 @@ def _operating(args) -> int:
 
     def csv():
         with atomic_output(out / "operating.csv", args.force) as temporary:
-            result.to_csv(temporary, index=False, float_format="%.10g")
+            result.to_csv(temporary, index=False)
 
     def figure(name, plot):
         def write():
