@@ -7,8 +7,9 @@ Jacobian in the tangent).  Loads that follow the deformation, f(x_b, c_b) and m(
 node b as functions of that node's position of B and Gibbs parameters, add to the tangent of
 the residual R = grad(Pi) - Q the derivative of Q through the loads,
 
-    K_load[x_a, q_b] = -P_ab  df_b/dq_b,        P_ab = h sum_g w_g N_a(g) N_b(g),
-    K_load[c_a, q_b] = -T(c_a)^T W_ab  dm_b/dq_b,  W = h/30 [[4, 2, -1], [2, 16, 2], [-1, 2, 4]],  (L1)
+    K_load[x_a, q_b] = -P_ab df_b/dq_b,            P_ab = h sum_g w_g N_a(g) N_b(g),
+    K_load[c_a, q_b] = -T(c_a)^T W_ab dm_b/dq_b,   W = h/30 [[4, 2, -1], [2, 16, 2], [-1, 2, 4]],
+                                                                                          (L1)
 
 per element of length h (P: the statics' two-point Gauss rule of the quadratic shape functions,
 W: consistent_nodal_moments), or with P = W = I for concentrated nodal loads.  The derivatives
