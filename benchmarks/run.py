@@ -879,6 +879,32 @@ def bench_rotor_steady_state(run: Run):
                      "< 10 s", t_sweep < 10.0))
 
 
+def bench_operating(run: Run):
+    """(j'') the operating analysis of the DTU 10 MW blade (symblade operating's work): per
+    point the steady state and the 10 damped modes about it, at 11 m/s warm and across the 21
+    points of its operation file."""
+    from symblade.analysis.operating import operating_sweep
+    from symblade.reports.operating import HTC
+
+    say("\n(j'') operating_sweep of the DTU 10 MW blade (64 elements, 10 modes about each "
+        "steady state), 11 m/s and the 21 operating points of operation.dat")
+    axis = symblade.read_hawc2_htc(symblade.data_path(HTC))
+    blade, aerodynamics, points = axis.blade(), axis.aerodynamics(), axis.operation()
+    rated = points[points[:, 0] == 11.0]
+    t_one, _, _ = timed(lambda: operating_sweep(blade, aerodynamics, rated, 64, 10),
+                        max(3, run.repeats // 3))
+    t_sweep, _, _ = timed(lambda: operating_sweep(blade, aerodynamics, points, 64, 10), 1,
+                          warmup=0)
+    say(f"    one operating point with its modes {fmt_time(t_one)}, 21 points "
+        f"{fmt_time(t_sweep)}")
+    run.rows.append(("(j'') DTU 10 MW steady state + 10 damped modes at 11 m/s, 64 el., warm",
+                     fmt_time(t_one), "-", "-", "follower-load stiffness, state-space solver",
+                     "-", None))
+    run.rows.append(("(j'') the same across the 21 operating points (symblade operating)",
+                     fmt_time(t_sweep), "-", "-", "each point from the undeformed blade",
+                     "< 10 s", t_sweep < 10.0))
+
+
 DAMPING = symblade.Damping.hawc2(mass=(0.5, 0.5, 0.5), stiffness=(4e-4, 1e-4, 2e-5))
 
 
@@ -923,7 +949,7 @@ def bench_damping(run: Run):
 # every item by name, in the order of a full run (bench_profile closes it)
 ITEMS = ("one_solve", "blas_threads", "fan", "sparse_vs_dense", "scaling", "cold_start",
          "generate_check", "peak_memory", "sweep", "shear", "deformed_solve", "deformed_fan",
-         "rotor_steady_state", "damping_zero", "damping")
+         "rotor_steady_state", "operating", "damping_zero", "damping")
 
 
 def main(argv=None) -> int:
