@@ -143,6 +143,9 @@ def test_a_small_follower_force_shifts_the_first_frequency_as_the_perturbation_f
     assert expected > 0.0  # Beck's column: the first frequency rises with the follower load
 
 
+# the straight state under the compression is judged as a dead load would be (buckled above
+# Euler's load); a follower load has no potential, the flutter below decides its stability
+@pytest.mark.filterwarnings("ignore:unstable equilibrium:symblade.errors.SymbladeWarning")
 def test_becks_column_flutters_at_20_05_ei_over_l2(beck):
     """Beck's column (Beck 1952): the first two bending frequencies meet and flutter sets in at
     P = 20.05 EI/L^2; below it the motion is undamped, above it one mode grows."""
