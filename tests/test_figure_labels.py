@@ -114,7 +114,7 @@ def test_every_paper_figure_has_a_caption():
 
 
 def test_printed_fan_table_ends_at_the_last_speed(capsys):
-    assert main(["fan", str(symblade.data_path("princeton_I.toml")), "--steps", "71",
+    assert main(["fan", str(symblade.data_path("princeton_I.toml")), "--to", "7", "--steps", "71",
                  "--modes", "2", "--elements", "8", "--threads", "1"]) == 0
     header = capsys.readouterr().out.splitlines()[1].split()
     assert header[1:] == ["0", "1", "2", "3", "4", "5", "6", "7", "[Hz]"]

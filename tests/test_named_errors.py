@@ -174,8 +174,12 @@ def test_the_elastodyn_reader_reads_latin_1_and_names_binary_files(tmp_path):
     latin.write_bytes(text.replace("IEA 15 MW Offshore Reference Turbine",
                                    "IEA 15 MW, twist in \u00b0, r\u00e9f\u00e9rence")
                       .encode("latin-1"))
+    # against the same file in UTF-8 beside it (the shipped one sits beside its main file,
+    # which gives the hub radius and precone)
+    utf8 = tmp_path / "utf8.dat"
+    utf8.write_text(text)
     assert symblade.read_elastodyn(latin, length=117.0) == \
-        symblade.read_elastodyn(ELASTODYN, length=117.0)
+        symblade.read_elastodyn(utf8, length=117.0)
     binary = tmp_path / "binary.dat"
     binary.write_bytes(text.encode() + b"\0\x01\x02")
     with pytest.raises(ElastoDynFileError, match=r"binary.dat: not a text file \(it holds binary "

@@ -53,7 +53,7 @@ class ElastoDynFileError(InputFileError):
 
 def _read_lines(path: Path) -> list:
     # UTF-8, else Latin-1 (the degree signs and accents of older files); binary data refused
-    return read_text_lines(path, ElastoDynFileError, "ElastoDyn input file")
+    return read_text_lines(path, ElastoDynFileError, "blade file (ElastoDyn)")
 
 
 def _number(path, line, name, token) -> float:

@@ -58,7 +58,7 @@ def experiments(reference_n_elements: int = 64) -> list:
     """The curved blade on 32, 64, 128 elements and the experiments' blades (module docstring)."""
     modes = read_hawc2_amp(data_path(AMP))
     axis = read_hawc2_htc(data_path(HTC))
-    blade = replace(axis.blade(), damping=None)  # the structure alone (its damping: below)
+    blade = dataclasses.replace(axis.blade(), damping=None)  # the structure alone (damping: below)
     runs = [_run(f"curved, {n} elements", blade, n, modes) for n in (32, 128)]
     runs.insert(1, _run(f"curved, {reference_n_elements} elements", blade, reference_n_elements,
                         modes))
