@@ -64,13 +64,14 @@ def experiments(reference_n_elements: int = 64) -> list:
                         modes))
     with warnings.catch_warnings():  # the set ends short of the arc length: held, as it says
         warnings.simplefilter("ignore", SymbladeWarning)
-        along = axis.blade(st_radius="arc_length")
+        along = dataclasses.replace(axis.blade(st_radius="arc_length"), damping=None)
     runs += [_run("st r as arc length", along, reference_n_elements, modes),
              _run("straightened, twist in the pitch", blade.straightened(), reference_n_elements,
                   modes),
              _run("straight st file alone, no twist", read_hawc2_st(data_path(ST)),
                   reference_n_elements, modes),
-             _run("HAWC2's 26 elements (hawc2_discretisation)", hawc2_discretisation(axis),
+             _run("HAWC2's 26 elements (hawc2_discretisation)",
+                  dataclasses.replace(hawc2_discretisation(axis), damping=None),
                   HAWC2_ELEMENTS_MESH, modes)]
     return runs
 

@@ -146,7 +146,8 @@ def iea15_formats() -> dict:
     from ..io.hawc2_htc import read_hawc2_htc
     from ..io.windio import read_windio
 
-    htc = read_hawc2_htc(data_path(IEA15_HTC))
+    # the structure alone, as the other formats give it (the htc's damping_posdef left out)
+    htc = replace(read_hawc2_htc(data_path(IEA15_HTC)), damping=None)
     windio = read_windio(data_path(IEA15_FILES["WindIO"]), hub_radius=0.0, precone_deg=0.0)
     return {"HAWC2 classic st": htc.blade(),
             "HAWC2 FPM st": replace(htc, fpm=True).blade(
