@@ -29,6 +29,7 @@ _PUBLIC = {
     "elastodyn_coefficients": "analysis.elastodyn_shapes",
     "campbell_crossings": "analysis.campbell", "read_blade_file": "io.formats",
     "read_beamdyn": "io.beamdyn", "read_windio": "io.windio",
+    "read_windio_aerodynamics": "io.windio_aero",
     "static_equilibrium": "analysis.statics", "StaticEquilibrium": "analysis.statics",
     "read_hawc2_htc": "io.hawc2_htc", "HAWC2Axis": "io.hawc2_htc",
     "hawc2_discretisation": "io.hawc2_elements",

@@ -91,13 +91,23 @@ class WindIOBlade:
     (symblade.io.section_matrices.StationSections: in their twisted frames, pitch_deg = -twist),
     the ``reference_axis`` as written at the stations (n x 3 array of x, y, z [m], WindIO's blade
     root frame) and the ``twist_deg`` at the stations; ``version`` "1" or "2" (the layout
-    read)."""
+    read); ``path`` the file."""
 
     blade: object
     sections: StationSections
     reference_axis: np.ndarray
     twist_deg: tuple
     version: str
+    path: str | None = None
+
+    def aerodynamics(self):
+        """The blade's symblade.Aerodynamics from the same file
+        (symblade.io.windio_aero.read_windio_aerodynamics)."""
+        from .windio_aero import read_windio_aerodynamics
+
+        if self.path is None:
+            raise InputError("WindIOBlade.aerodynamics: the blade was not read from a file")
+        return read_windio_aerodynamics(self.path)
 
 
 def _dotted(keys) -> str:
@@ -358,4 +368,4 @@ def read_windio(path, hub_radius: float | None = None,
     curved = table.on_axis(axis)
     blade = curved.blade(WindIOFileError, str(doc.path), axis=axis, hub_radius=hub,
                          precone_deg=cone)
-    return WindIOBlade(blade, table, at_grid, twist, version)
+    return WindIOBlade(blade, table, at_grid, twist, version, str(doc.path))
