@@ -137,3 +137,14 @@ def test_the_iea_15mw_rotor_at_10_m_s(document, aero):
     assert 0.85 * 0.489 < power_coefficient < 0.489
     assert 0.65 < thrust_coefficient < 0.85
     assert state.n_blades == 3
+
+
+def test_an_outer_shape_twist_unlike_the_structures_is_warned_about(tmp_path, document):
+    def turned(data):
+        outer = data["components"]["blade"]["outer_shape_bem"]
+        # a new mapping: the file's outer shape and elastic properties share one (a YAML alias)
+        outer["twist"] = {"grid": list(outer["twist"]["grid"]),
+                          "values": [value + 0.01 for value in outer["twist"]["values"]]}
+
+    with pytest.warns(symblade.SymbladeWarning, match="differs from the elastic properties"):
+        symblade.read_windio_aerodynamics(written(tmp_path, document, turned))

@@ -153,7 +153,7 @@ def read_windio_aerodynamics(path):
             used[label] = {
                 "thickness": 100.0 * _positive_fraction(doc, (*base, "relative_thickness")),
                 "center": _fraction(doc, (*base, "aerodynamic_center")),
-                "polar": [_coefficient(doc, (*base, "polars", 0, name, ))
+                "polar": [_coefficient(doc, (*base, "polars", 0, name))
                           for name in COEFFICIENTS],
                 "keys": base,
             }
