@@ -28,6 +28,8 @@ MODES_BEGIN = "<!-- operating modes table: python -m symblade.reports.operating 
 MODES_END = "<!-- end of the operating modes table -->"
 HOVER_MODES_BEGIN = "<!-- hover modes table: python -m symblade.reports.operating -->"
 HOVER_MODES_END = "<!-- end of the hover modes table -->"
+SWEEP_MODES_BEGIN = "<!-- modes across operation.dat: python -m symblade.reports.operating -->"
+SWEEP_MODES_END = "<!-- end of the modes across operation.dat -->"
 RATED_WIND = 11.0  # the operating point of the modes table [m/s]
 # the paper's blade in hover: 4 blades at 3 Hz (150 m/s at the tip), every section at 8 deg
 # collective (its own pitch plus the blade's: cases II and IV are then I and III), a thin
@@ -201,6 +203,25 @@ def hover_modes_markdown(n_elements: int = 64, n_modes: int = 18) -> list:
     return lines
 
 
+def operating_modes_markdown(n_elements: int = 64, n_modes: int = 10) -> list:
+    """The DTU 10 MW blade's modes about the aeroelastic steady state at every point of
+    operation.dat (symblade.analysis.operating.operating_sweep): per wind speed each mode's
+    damped frequency [Hz] and damping ratio [%] (structural damping from the htc's
+    damping_posdef; no aerodynamic damping yet), the label that of the first point."""
+    from ..analysis.operating import operating_sweep
+
+    axis = read_hawc2_htc(data_path(HTC))
+    points = operating_sweep(axis.blade(), axis.aerodynamics(), axis.operation(),
+                             n_elements, n_modes)
+    labels = points[0].modes.labels
+    lines = ["| wind [m/s] | " + " | ".join(labels) + " |", "|" + "---|" * (n_modes + 1)]
+    for point in points:
+        cells = [f"{f:.4f} ({100 * zeta:.2f})" for f, zeta in
+                 zip(point.modes.frequencies_hz, point.modes.damping_ratios)]
+        lines.append(f"| {point.wind_speed:g} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def rewrite(path: Path, begin: str, end: str, lines: list) -> None:
     """Replace the text between the markers ``begin`` and ``end`` of ``path`` by ``lines``."""
     text = path.read_text()
@@ -213,7 +234,8 @@ def main(argv=None) -> None:
     tables = ((OPERATING_BEGIN, OPERATING_END, operating_markdown(operating_points())),
               (HOVER_BEGIN, HOVER_END, hover_markdown()),
               (MODES_BEGIN, MODES_END, rated_modes_markdown()),
-              (HOVER_MODES_BEGIN, HOVER_MODES_END, hover_modes_markdown()))
+              (HOVER_MODES_BEGIN, HOVER_MODES_END, hover_modes_markdown()),
+              (SWEEP_MODES_BEGIN, SWEEP_MODES_END, operating_modes_markdown()))
     for begin, end, lines in tables:
         if argv:
             rewrite(Path(argv[0]), begin, end, lines)
