@@ -219,9 +219,10 @@ TABLE_NOTES = {
     "offsets_rotating": (
         "Offsets under rotation: the first lag mode is weak (omega^2 << Omega^2) under a large static "
         "lag deflection from the in-plane centrifugal load on the offset mass. symblade, like GYRBLAD, "
-        "linearises about the pre-stressed undeformed state; SIMPACK linearises about the deformed "
-        "equilibrium and its bodies converge slowly there (Tables 5-6: -5.4 % to -0.8 % from 32 bodies "
-        "to its extrapolation). The remaining differences to GYRBLAD-64 are of the size of GYRBLAD's own "
+        "linearises about the pre-stressed undeformed state, and so does SIMPACK: its joints carry "
+        "nominal forces, preloads that hold the undeformed chain in equilibrium (symblade.mbs with "
+        "nominal forces reproduces its 32/64/128-body columns), and its bodies converge slowly there "
+        "(Tables 5-6: -5.4 % to -0.8 % from 32 bodies to its extrapolation). The remaining differences to GYRBLAD-64 are of the size of GYRBLAD's own "
         "discretisation error in the offset cases (its 32 -> 64 change) plus its per-element constant "
         "cutting forces; symblade-64 is within 0.02 % of symblade-256."),
 }
@@ -255,8 +256,12 @@ MBS_NOTES = {
         "reverse order -- towards the FEM value. The homogeneous extrapolation of eqs. (4)-(5) "
         "assumes a common error ratio and removes most of it. Linearising instead about the "
         "deformed equilibrium (symblade.mbs.solve(..., reference='deformed')) is a different, "
-        "geometrically nonlinear answer: the offset mass swings the 8 m blade back by about 1.9 m "
-        "at the tip at 6 Hz, far outside linear beam theory."),
+        "geometrically nonlinear answer: without the preloads the offset mass swings the 8 m blade "
+        "back by 1.91 m at the tip at 6 Hz (case III), swept back 29 deg and twisted 30 deg there; "
+        "about that state the first lag is 3.29 Hz and a torsion-dominated flap-torsion mode lies "
+        "at 9.06 Hz, which no column of the paper has. The geometrically exact elements about "
+        "the same state (symblade.solve(..., equilibrium='deformed')) agree with this chain's "
+        "extrapolation to 2e-4 (docs/statics.md)."),
 }
 
 
