@@ -30,6 +30,10 @@ round-off); the gradient of T0 from them in closed form (``d(1/2 e3 . R I0 R^T e
 (I e3 x e3)``); K and dg/dq by central differences of those.  The chain converges to the beam
 as the bodies shrink (the rotation order inside a joint errs by O(l)); the FEM is compared with
 the Richardson extrapolation of two chains.
+
+beam_kinetic_energies: the kinetic energy of the rigid section on the quadratic element of the
+geometrically exact beam (positions and Gibbs parameters interpolated), at any configuration,
+for checking the elements' mass and gyroscopic matrices about a deformed state.
 """
 from __future__ import annotations
 
@@ -67,8 +71,8 @@ class OffsetChain:
         self.lengths = np.full(n_bodies, l)
         self.lengths[-1] = 0.5 * l
         self.masses = section["mass_per_length"] * self.lengths
-        lift = lambda offset: np.array([0.0, *offset])  # noqa: E731
-        self.r_m, self.r_n, self.r_s = lift(section["r_M"]), lift(section["r_N"]), lift(section["r_S"])
+        self.r_m, self.r_n, self.r_s = (np.array([0.0, *section[name]])
+                                        for name in ("r_M", "r_N", "r_S"))
         self.body_inertias = np.zeros((n_bodies, 3, 3))
         j_lag, j_flap = section["j_lag"], section["j_flap"]
         self.body_inertias[:, 0, 0] = (j_lag + j_flap) * self.lengths
@@ -190,3 +194,53 @@ def gyroscopic_frequencies_hz(mass, gyroscopic, stiffness, n_modes: int) -> np.n
     eigenvalues = scipy.linalg.eigvals(np.block([[zero, unit], [-stiffness, -gyroscopic]]),
                                        np.block([[unit, zero], [zero, mass]]))
     return np.sort(eigenvalues.imag[eigenvalues.imag > 0])[:n_modes] / (2 * np.pi)
+
+
+# -- the kinetic energy of the quadratic beam element, at any configuration -------------------
+def _skew(a):
+    zero = np.zeros_like(a[..., 0])
+    return np.stack([np.stack([zero, -a[..., 2], a[..., 1]], -1),
+                     np.stack([a[..., 2], zero, -a[..., 0]], -1),
+                     np.stack([-a[..., 1], a[..., 0], zero], -1)], -2)
+
+
+def gibbs_rotation(c):
+    """R(c) = I + 4 / (4 + c.c) (skew c + skew(c)^2 / 2), Gibbs parameters c (..., 3)."""
+    skew = _skew(c)
+    factor = 4.0 / (4.0 + np.sum(c * c, axis=-1))[..., None, None]
+    return np.eye(3) + factor * (skew + 0.5 * skew @ skew)
+
+
+def beam_kinetic_energies(nodes, rates, section: dict, lengths, omega: float, points, weights,
+                          step: float = 1e-30):
+    """(T2, T1) of the geometrically exact beam in the rotating frame, hub radius 0, at nodal
+    values ``nodes`` (n_nodes, 6: position of the pitch axis B and Gibbs parameters; three
+    nodes per element at xi = 0, 1/2, 1, quadratic Lagrange interpolation) moving at ``rates``
+    (same shape): ``T = 1/2 int rho |X' + Omega e3 x X|^2 dA``, ``X = x + R r`` over the rigid
+    section (unpitched), split into T2 (quadratic in the rates) and T1 (linear), integrated by
+    the rule (points, weights) on [0, 1].  R' by a complex step along the rates."""
+    shape = np.stack([2 * (points - 0.5) * (points - 1), -4 * points * (points - 1),
+                      2 * points * (points - 0.5)], axis=1)  # (n_points, 3)
+    m = section["mass_per_length"]
+    r_m = np.array([0.0, *section["r_M"]])
+    second = m * np.outer(r_m, r_m) + np.diag([0.0, section["j_lag"], section["j_flap"]])
+    spin = _skew(omega * E3)
+    t2 = t1 = 0.0
+    for e, length in enumerate(lengths):
+        values = shape @ nodes[2 * e:2 * e + 3]
+        velocities = shape @ rates[2 * e:2 * e + 3]
+        x, c, x_t, c_t = values[:, :3], values[:, 3:], velocities[:, :3], velocities[:, 3:]
+        rotation = gibbs_rotation(c)
+        rotation_t = gibbs_rotation(c + 1j * step * c_t).imag / step
+        density2 = 0.5 * (m * np.sum(x_t * x_t, 1)
+                          + 2 * m * np.einsum("pi,pij,j->p", x_t, rotation_t, r_m)
+                          + np.einsum("pij,jk,pik->p", rotation_t, second, rotation_t))
+        carried_x = x @ spin.T  # Omega e3 x x
+        density1 = (m * np.sum(x_t * carried_x, 1)
+                    + m * np.einsum("pi,ij,pjk,k->p", x_t, spin, rotation, r_m)
+                    + m * np.einsum("pij,j,pi->p", rotation_t, r_m, carried_x)
+                    + np.einsum("pij,jk,pik->p", rotation_t, second,
+                                np.einsum("ij,pjk->pik", spin, rotation)))
+        t2 = t2 + length * weights @ density2
+        t1 = t1 + length * weights @ density1
+    return t2, t1

@@ -6,7 +6,9 @@ inertia evaluated at the deformed configuration, every derivative numerical).
 The oracle is the paper's multibody discretisation, so it equals symblade.mbs's chain (whose
 Jacobians and Hessians are hand-derived screw calculus) body for body; the long chains that
 converge to the beam are solved with symblade.mbs, and their extrapolation is compared with
-the geometrically exact finite elements (symblade.solve(..., equilibrium="deformed")).
+the geometrically exact finite elements (symblade.solve(..., equilibrium="deformed")).  The
+elements' mass and gyroscopic matrices at the deformed state are checked against the kinetic
+energy of the section written out in the oracle (same interpolation and three-point rule).
 """
 import math
 
@@ -14,9 +16,10 @@ import numpy as np
 import pytest
 
 import symblade
+from symblade.analysis import deformed_modes
 from symblade.mbs import chain as mbs_chain
 
-from deformed_chain_oracle import OffsetChain, gyroscopic_frequencies_hz
+from deformed_chain_oracle import OffsetChain, beam_kinetic_energies, gyroscopic_frequencies_hz
 
 ROTOR_SPEED_HZ = 6.0
 OMEGA = 2 * math.pi * ROTOR_SPEED_HZ
@@ -30,7 +33,8 @@ def case_iii_section() -> dict:
     return dict(mass_per_length=density * chord * thickness, EA=young * chord * thickness,
                 EI_flap=young * chord * thickness**3 / 12, EI_lag=young * thickness * chord**3 / 12,
                 GJ=shear * prandtl * chord * thickness**3 / 3,
-                j_lag=density * thickness * chord**3 / 12, j_flap=density * chord * thickness**3 / 12,
+                j_lag=density * thickness * chord**3 / 12,
+                j_flap=density * chord * thickness**3 / 12,
                 r_M=(0.2, 0.1), r_N=(-0.2, -0.1), r_S=(0.1, -0.2))
 
 
@@ -52,7 +56,8 @@ def long_chains(blade):
     for n_bodies in (32, 64):
         chain = mbs_chain.build_chain(blade, n_bodies)
         state, linear = mbs_chain._steady_state(chain, OMEGA, 0.0, "deformed")
-        tip = OffsetChain(case_iii_section(), blade.length, n_bodies).kinematics(state.q[None])[2][0]
+        oracle = OffsetChain(case_iii_section(), blade.length, n_bodies)
+        tip = oracle.kinematics(state.q[None])[2][0]
         out[n_bodies] = (gyroscopic_frequencies_hz(linear.M, linear.G, linear.K, N_MODES),
                          tip - [blade.length, 0.0, 0.0])
     return out
@@ -102,3 +107,39 @@ def test_simpack_is_not_the_deformed_chain(paper_rows, long_chains):
     deformed = long_chains[32][0]
     assert deformed[0] / simpack[0] - 1 > 0.3
     assert np.abs(simpack / deformed[2] - 1).min() > 0.25
+
+
+@pytest.fixture(scope="module")
+def deformed_system(blade):
+    """(M, G, nodes, element lengths) of 8 elements about the steady state at 6 Hz."""
+    mass, gyroscopic, _, _, model, nodes = deformed_modes.system_matrices(blade, ROTOR_SPEED_HZ, 8)
+    return mass.toarray(), gyroscopic.toarray(), nodes, model.statics.lengths
+
+
+def test_inertia_about_the_deformed_state(deformed_system):
+    """a^T M a = 2 T2(a) and a^T G b = b . grad(g . a) - a . grad(g . b) (T1 = g(q) . q') for
+    random rates of the free nodal values, at the equilibrium of the swept and twisted blade:
+    M to round-off, G to the central differences' 1e-7."""
+    mass, gyroscopic, nodes, lengths = deformed_system
+    rule = (np.array([0.5 - math.sqrt(0.15), 0.5, 0.5 + math.sqrt(0.15)]), np.array([5, 8, 5]) / 18)
+    section = case_iii_section()
+
+    def values(free):  # free values -> all nodal values, the clamped root node at rest
+        out = np.zeros_like(nodes)
+        out[1:] = free.reshape(-1, 6)
+        return out
+
+    def energies(state, rates):
+        return beam_kinetic_energies(state, values(rates), section, lengths, OMEGA, *rule)
+
+    step = 1e-6
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        a, b = rng.standard_normal((2, mass.shape[0]))
+        assert 2 * energies(nodes, a)[0] == pytest.approx(a @ mass @ a, rel=1e-12)
+        along_b = (energies(nodes + step * values(b), a)[1]
+                   - energies(nodes - step * values(b), a)[1]) / (2 * step)
+        along_a = (energies(nodes + step * values(a), b)[1]
+                   - energies(nodes - step * values(a), b)[1]) / (2 * step)
+        scale = max(abs(along_a), abs(along_b))
+        assert abs(along_b - along_a - a @ gyroscopic @ b) < 1e-7 * scale
