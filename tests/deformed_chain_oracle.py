@@ -164,7 +164,7 @@ class OffsetChain:
         return dg - dg.T
 
     # -- steady state and modes ---------------------------------------------------------------
-    def equilibrium(self, omega: float, steps: int = 4, tolerance: float = 1e-10,
+    def equilibrium(self, omega: float, steps: int = 2, tolerance: float = 1e-10,
                     max_iterations: int = 40) -> np.ndarray:
         """grad(V - T0) = 0 by Newton's method, Omega^2 raised in ``steps`` equal steps."""
         q = np.zeros(4 * self.n)

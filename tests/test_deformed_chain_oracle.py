@@ -55,7 +55,8 @@ def long_chains(blade):
     out = {}
     for n_bodies in (32, 64):
         chain = mbs_chain.build_chain(blade, n_bodies)
-        state, linear = mbs_chain._steady_state(chain, OMEGA, 0.0, "deformed")
+        state = mbs_chain.equilibrium(chain, OMEGA, reference="deformed")
+        linear = mbs_chain.linearise(chain, state.q, OMEGA)
         oracle = OffsetChain(case_iii_section(), blade.length, n_bodies)
         tip = oracle.kinematics(state.q[None])[2][0]
         out[n_bodies] = (gyroscopic_frequencies_hz(linear.M, linear.G, linear.K, N_MODES),

@@ -222,9 +222,10 @@ TABLE_NOTES = {
         "linearises about the pre-stressed undeformed state, and so does SIMPACK: its joints carry "
         "nominal forces, preloads that hold the undeformed chain in equilibrium (symblade.mbs with "
         "nominal forces reproduces its 32/64/128-body columns), and its bodies converge slowly there "
-        "(Tables 5-6: -5.4 % to -0.8 % from 32 bodies to its extrapolation). The remaining differences to GYRBLAD-64 are of the size of GYRBLAD's own "
-        "discretisation error in the offset cases (its 32 -> 64 change) plus its per-element constant "
-        "cutting forces; symblade-64 is within 0.02 % of symblade-256."),
+        "(Tables 5-6: -5.4 % to -0.8 % from 32 bodies to its extrapolation). The remaining "
+        "differences to GYRBLAD-64 are of the size of GYRBLAD's own discretisation error in the "
+        "offset cases (its 32 -> 64 change) plus its per-element constant cutting forces; "
+        "symblade-64 is within 0.02 % of symblade-256."),
 }
 
 
