@@ -90,8 +90,8 @@ def test_deformed_modes_against_the_chain(blade, finite_elements, long_chains):
     """The 10 lowest frequencies about the deformed state, the 9.06 Hz torsion-dominated mode
     among them, within 3e-3 of the chain's 32/64 extrapolation (the 1/n extrapolation's own
     error: it differs by up to 2e-3 from the 128/256 one, which agrees with the elements to
-    2e-4).  The straight pre-stressed linearisation is 23 % off the first mode: it is not the
-    linearisation about this equilibrium."""
+    2e-4).  The straight pre-stressed linearisation (2.52 Hz) is 23 % below on the first mode:
+    it is not the linearisation about this equilibrium."""
     extrapolated = 2 * long_chains[64][0] - long_chains[32][0]
     ours = finite_elements.frequencies_hz
     assert np.abs(ours / extrapolated - 1).max() < 3e-3
