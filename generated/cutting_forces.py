@@ -10,10 +10,11 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '8ab368470945',
+ 'theory/beam_energies.py': '1006b8dc314f',
  'theory/element.py': 'd170fa111056',
- 'theory/energies.py': '649140ad9f15',
+ 'theory/energies.py': 'd67fc62160a8',
  'theory/interpolation.py': 'b95d5627cc26',
- 'theory/kinematics.py': 'cf8ba387442f',
+ 'theory/kinematics.py': '2d06cb79cfa5',
  'theory/parameters.py': '81dc83ed25f3'}
 BODY_HASH = "d66e561ab02f8653"
 # ---- generated body ----

@@ -10,11 +10,11 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': 'f5e71f8ee31e',
- 'theory/beam_energies.py': '51597f5cbf8a',
- 'theory/deformed_inertia.py': '2ba3599db349',
- 'theory/kinematics.py': '143bf32df83a',
+ 'theory/beam_energies.py': '72127244cfed',
+ 'theory/deformed_inertia.py': 'd71ca93744fc',
+ 'theory/kinematics.py': '73c8a8fcff6e',
  'theory/parameters.py': 'd2c0d2d8cc0f',
- 'theory/statics.py': 'e7f4411a04fa'}
+ 'theory/statics.py': 'abd237607513'}
 BODY_HASH = "8ea5f75ab3db44da"
 # ---- generated body ----
 CONFIGURATION = ('x_B', 'y_B', 'z_B', 'c_x', 'c_y', 'c_z')

@@ -10,12 +10,12 @@ from numba import njit
 INPUTS = {'arguments': '(3,)',
  'sympy': '1.14.0',
  'codegen/__init__.py': '7b61c8ee1a2d',
- 'theory/beam_energies.py': 'c105c24b83cf',
+ 'theory/beam_energies.py': 'c3d15c77b8ca',
  'theory/element.py': 'bf16d6afc412',
- 'theory/energies.py': '8d38ed1fd3ef',
+ 'theory/energies.py': 'e20fb70161b4',
  'theory/equation.py': 'f3963adc968b',
  'theory/interpolation.py': '264afb395574',
- 'theory/kinematics.py': '8a245605c036',
+ 'theory/kinematics.py': '9b8eb1ea4f8c',
  'theory/parameters.py': 'b73c135ce6bc'}
 BODY_HASH = "a507eb7405d7d261"
 # ---- generated body ----

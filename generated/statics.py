@@ -10,10 +10,10 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '7d26e98ecd6d',
- 'theory/beam_energies.py': '9a9ec1269c4e',
+ 'theory/beam_energies.py': '1ac81a47a036',
  'theory/kinematics.py': '030286e28da6',
  'theory/parameters.py': 'b73c135ce6bc',
- 'theory/statics.py': '5dcd1f54322e'}
+ 'theory/statics.py': '748d28702f00'}
 BODY_HASH = "cb0be0da1b52484d"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')

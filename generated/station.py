@@ -10,12 +10,12 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '6952a054827a',
- 'theory/beam_energies.py': 'c105c24b83cf',
+ 'theory/beam_energies.py': 'c3d15c77b8ca',
  'theory/element.py': 'b751756bf8d2',
- 'theory/energies.py': '8d38ed1fd3ef',
+ 'theory/energies.py': '2a7b195f8363',
  'theory/equation.py': 'a92b187acc1a',
  'theory/interpolation.py': 'b53fa2e8a69e',
- 'theory/kinematics.py': '8a245605c036',
+ 'theory/kinematics.py': '9b8eb1ea4f8c',
  'theory/parameters.py': 'b73c135ce6bc'}
 BODY_HASH = "d92e8a1f625f1eba"
 # ---- generated body ----

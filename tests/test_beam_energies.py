@@ -7,11 +7,12 @@ reference written in the linear element's fields: ``x = x0 + U_S + (R - I)(r_B -
 ``theta + O(theta^3)``, so this is exact to second order).  The part quadratic in the fields (and
 rates) of each exact density is compared, coefficient by coefficient, with the linear element's
 density (symblade.theory.energies) at random station constants: strain, pre-stress,
-centrifugal, kinetic (mass and rotary inertia) and Coriolis.  The strain and kinetic energies
-are declared once (symblade.theory.beam_energies) and evaluated on the two beams' own
-kinematics: the comparison checks the linear element's Beam (rotation to second order, B carried
-from S, rates) against the Gibbs rotation of the exact one; the pre-stress energy and the
-statics' centrifugal potential (S4) are written apart and checked as independent forms.
+centrifugal, kinetic (mass and rotary inertia) and Coriolis.  The strain, kinetic and
+centrifugal energies are declared once (symblade.theory.beam_energies) and evaluated on the two
+beams' own kinematics: the comparison checks the linear element's Beam (rotation to second
+order, B carried from S, rates) against the Gibbs rotation of the exact one.  The linear
+element's pre-stress work and centrifugal load, derived from the declarations, are compared
+exactly with the forms written out in the linear element's fields (the oracles here).
 """
 import dataclasses
 import math
@@ -200,9 +201,44 @@ def test_prestress_energy(seed):
     assert_same_quadratic_form(exact, energies.prestress_energy().xreplace(constants))
 
 
+def _prestress_work_as_written():
+    """The oracle: the steady cutting force F and moment M_S about S (blade frame) times the
+    second-order strains of the rigid section at S, ``F . Gamma_2 + M_S . kappa_2`` with
+    ``Gamma_2 = 1/2 th x (th x e1) - th x U_S'`` and ``kappa_2 = -1/2 th x th'``
+    (kinematics.beam_strains)."""
+    _, gamma2, _, kappa2 = kin.beam_strains()
+    return energies.cutting_force.dot(gamma2) + energies.cutting_moment.dot(kappa2)
+
+
+def test_prestress_energy_is_the_work_on_the_second_order_strains():
+    """sigma0 . e_2 of the declared strains at B (section frame) is F . Gamma_2 + M_S . kappa_2
+    at S (blade frame), identically: the kernels' Kg does not change."""
+    assert sp.expand(energies.prestress_energy() - _prestress_work_as_written()) == 0
+
+
+def _centrifugal_load_as_written():
+    """The oracle: ``f = int rho P X dA`` and ``m_S = int rho (r - r_S) x P X dA`` of the straight
+    reference, X = radius e1 + r, integrated over the section with its mass moments about M."""
+    point = kin.MASS_POINT.position
+    field = kin.normal_to_rotor_axis(energies.radius * kin.e1 + point)
+    moment = (point - kin.shear_center_position()).cross(field)
+    integral = lambda v: v.applyfunc(lambda e: sp.expand(kin.section_integral(e, kin.MASS_MOMENTS)))
+    return integral(field), integral(moment)
+
+
+def test_centrifugal_load_is_the_first_variation_of_the_potential():
+    """The load derived from the declared centrifugal potential (B3) is int rho P X and
+    int rho (r - r_S) x P X, identically (precone and pitch symbolic)."""
+    force, moment = energies.centrifugal_load()
+    written_force, written_moment = _centrifugal_load_as_written()
+    assert (force - written_force).applyfunc(sp.expand) == sp.zeros(3, 1)
+    assert (moment - written_moment).applyfunc(sp.expand) == sp.zeros(3, 1)
+
+
 @pytest.mark.parametrize("seed", SEEDS)
 def test_centrifugal_energy(seed):
-    """-1/2 int rho |P X|^2 of the deformed section (S4), per Omega^2 -> -T_centrifugal."""
+    """The declared centrifugal potential (B3) on the exact beam (S4), per Omega^2 -> its
+    second-order part on the linear Beam, -T_centrifugal."""
     constants = {**_constants(seed), statics.rotor_speed_squared: sp.Float(1)}
     exact = _second_order(-statics.centrifugal_potential_density(), constants)
     assert_same_quadratic_form(exact, energies.centrifugal_energy().xreplace(constants))

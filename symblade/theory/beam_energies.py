@@ -20,9 +20,11 @@ station's motion: the position X_B of B from the rotor centre, the section axes 
 element's mass, rotary-inertia, Coriolis and centrifugal densities are its second-order parts
 (symblade.theory.energies), the deformed modes' inertia is its Hessian in the rates
 (symblade.theory.deformed_inertia).  A term written here once therefore reaches the linear
-element, the statics and the deformed modes (docs/extending.md).  The linear element's
-pre-stress energy is written in its own fields; tests/test_beam_energies.py shows it, and the
-statics' centrifugal potential (S4), equal to the second-order expansion of the exact beam's.
+element, the statics and the deformed modes (docs/extending.md).  The centrifugal potential (B3)
+is one declaration too: the statics' (S4) on the exact beam; on the linear one its second-order
+part (spin softening, propeller moments), its first variation (the centrifugal load) and,
+through the steady cutting forces in equilibrium with that load, the pre-stress work on the
+strains' second-order part (symblade.theory.energies).
 """
 from __future__ import annotations
 
@@ -167,10 +169,23 @@ def kinetic_energy(beam: Beam) -> sp.Expr:
 
 
 def centrifugal_potential(beam: Beam) -> sp.Expr:
-    """-1/2 Omega^2 int rho |P X|^2 dA: the centrifugal field's potential (statics (S4))."""
-    in_plane = (kin.normal_to_rotor_axis(beam.position),
-                sp.Matrix.hstack(*(kin.normal_to_rotor_axis(beam.axes[:, k]) for k in (1, 2))))
-    return -rotor_speed**2 * _section_integral(in_plane, in_plane, beam.mass) / 2
+    """V = -1/2 Omega^2 int rho |P X|^2 dA: the centrifugal field's potential per unit span, X
+    the section point ``X_B + A (0, eta, zeta)`` from the rotor centre, P the projection normal to
+    the rotor axis n (kinematics.rotor_axis).  About the centre of gravity M (parallel axes):
+
+        V = -1/2 Omega^2 (m |P X_M|^2 + trace(P A J A^T P)),  X_M = X_B + A (0, r_M),   (B3)
+
+    J the second mass moments about M (section frame, ``SectionMass.inertia``).  The statics
+    take it on the exact beam (statics (S4)), the linear element its second-order part
+    (energies.centrifugal_energy, the spin softening and the propeller moments), its first
+    variation at the reference (``centrifugal_load``) and, through the steady cutting forces
+    in equilibrium with that load, the pre-stress work (energies.prestress_energy)."""
+    n = kin.rotor_axis()
+    projection = sp.eye(3) - n * n.T
+    mass = beam.mass
+    center = projection * (beam.position + beam.axes * sp.Matrix([0, *mass.center_of_gravity]))
+    spread = (projection * beam.axes * sp.diag(0, mass.inertia) * beam.axes.T * projection).trace()
+    return -rotor_speed**2 / 2 * (mass.per_length * center.dot(center) + spread)
 
 
 def bending_rotary_inertia(beam: Beam) -> sp.Expr:
@@ -245,6 +260,12 @@ def second_order(expr: sp.Expr) -> sp.Expr:
     (kinematics.FIELDS, FIELD_RATES)."""
     scaled = sp.sympify(expr).xreplace({f: _order * f for f in (*kin.FIELDS, *kin.FIELD_RATES)})
     return sp.expand(scaled.diff(_order, 2).xreplace({_order: 0}) / 2)
+
+
+def first_order(expr: sp.Expr) -> sp.Expr:
+    """The part of ``expr`` linear in the linear element's fields and their rates."""
+    scaled = sp.sympify(expr).xreplace({f: _order * f for f in (*kin.FIELDS, *kin.FIELD_RATES)})
+    return sp.expand(scaled.diff(_order).xreplace({_order: 0}))
 
 
 def linear_density(density, beam: Beam | None = None) -> sp.Expr:

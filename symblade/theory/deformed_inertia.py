@@ -14,8 +14,8 @@ the station's values, ``X_t = x_t + (sum_k dR/dc_k c_t,k) Lambda0 r``.  V is lin
     T = 1/2 int rho |V|^2 dA = 1/2 (m |a|^2 + 2 m a . B r_M + trace(B S B^T)),           (D2)
 
 with the section's mass moments about B: ``S = int rho r r^T dA = m r_M r_M^T + J``, J the
-second moments about the centre of gravity M (symblade.theory.statics.section_second_moments:
-the lag and flap inertias and their product).  T is the declared kinetic energy
+second moments about the centre of gravity M (symblade.theory.beam_energies.SectionMass: the
+lag and flap inertias and their product).  T is the declared kinetic energy
 (symblade.theory.beam_energies.kinetic_energy, (B2)) evaluated on this station's motion
 (``moving_beam``): the term a model adds to it reaches these kernels as it reaches the linear
 element.  T = T_2 + Omega T_1 + Omega^2 T_0 in powers of the rates:
@@ -37,6 +37,7 @@ statics' reduced two-point rule would integrate the mass inexactly.
 """
 from __future__ import annotations
 
+import dataclasses
 from functools import lru_cache
 
 import sympy as sp
@@ -96,12 +97,8 @@ def moving_beam() -> beam_energies.Beam:
     rotation = statics.gibbs_rotation()
     rate_of_rotation = sum((rotation.diff(statics.gibbs[k]) * gibbs_rate[k] for k in range(3)),
                            sp.zeros(3, 3))
-    beam = statics.exact_beam()
-    return beam_energies.Beam(
-        beam.displacement, beam.rotation, beam.strains, beam.stiffness,
-        statics.hub_radius * kin.e1 + statics.position, rotation * statics.reference_frame,
-        position_rate, rate_of_rotation * statics.reference_frame,
-        beam_energies.declared_section_mass())
+    return dataclasses.replace(statics.exact_beam(), velocity=position_rate,
+                               axes_rate=rate_of_rotation * statics.reference_frame)
 
 
 @lru_cache(maxsize=None)

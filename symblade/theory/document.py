@@ -779,9 +779,12 @@ def _main_document(theory_hash: str) -> str:
         _energy_section("gyroscopic", "Coriolis term T_gyro / Omega"),
         _energy_section("centrifugal", "Centrifugal term T_cf / Omega^2"),
         "T_cf = 1/2 int rho (|P d_1|^2 + 2 P X . P d_2) dA, P the projection normal to the rotor "
-        "axis and X = x e_1 + r the position of the section point.\n",
+        "axis and X = x e_1 + r the position of the section point: the second-order part of the "
+        "declared centrifugal potential -1/2 Omega^2 int rho |P X|^2 dA (beam_energies (B3)).\n",
         _energy_section("prestress", "Pre-stress work U_pre / Omega^2"),
-        "U_pre = F . Gamma_2 + M_S . kappa_2, the work of the steady cutting forces.\n",
+        "U_pre = F . Gamma_2 + M_S . kappa_2: the work sigma_0 . e_2 of the steady cutting forces "
+        "on the second-order part of the declared strains, the cutting forces in equilibrium "
+        "with the first variation of the same potential (the load f, m_S).\n",
         _integrated_section(),
         "The centrifugal load, the steady cutting forces it gives, the tip body's energies and "
         "the geometrically exact beam (curved axes, deformed states): "
@@ -842,9 +845,9 @@ def _geometrically_exact_beam() -> str:
         "$c = \\theta + O(\\theta^3)$). The kinetic energy "
         "$\\tfrac12\\int\\rho|X_t+\\Omega n\\times X|^2$ is declared there too: the linear "
         "element's Ms, Mr, Dg, Kf are its second-order parts, the deformed modes' inertia its "
-        "rate derivatives. Still apart, equal to the exact beam's to 1e-12 "
-        "(tests/test_beam_energies.py): the linear pre-stress energy, the statics' centrifugal "
-        "potential (S4). The helical fibres' energy is declared there too "
+        "rate derivatives. The centrifugal potential (B3) is one declaration: the statics' (S4), "
+        "the linear element's T_cf (second order), its load f, m_S (first variation) and, "
+        "through the cutting forces, U_pre. The helical fibres' energy is declared there too "
         "(B2): its second-order part is $U_{pretwist}$, its cubic trapeze term reaches the "
         "deformed-state paths only (limitations.md).\n",
     ]
@@ -974,7 +977,9 @@ def _matrices_document(theory_hash: str) -> str:
         f"(theory hash `{theory_hash}`); do not edit by hand. Companion of "
         "[theory.md](theory.md).\n",
         "## Centrifugal load and cutting forces (per Omega^2)\n",
-        "Distributed force f = int rho P X dA and moment about S m_S = int rho (r - r_S) x P X dA:\n",
+        "Distributed force f = int rho P X dA and moment about S m_S = int rho (r - r_S) x P X dA, "
+        "the first variation of the centrifugal potential (beam_energies (B3)) under a rigid "
+        "motion of the section at the straight reference:\n",
         _vector_eq("f", force),
         *(f"$$ m_{{S,{axis}}} = {_latex(in_offsets(component, 'pitched'))} $$\n"
           for axis, component in zip("xyz", moment)),

@@ -11,6 +11,7 @@ Ms u'' = 0`` (docs/theory.md).  Terms linear in the motion cancel at the referen
 """
 from __future__ import annotations
 
+import dataclasses
 from functools import lru_cache
 
 import sympy as sp
@@ -24,16 +25,6 @@ radius = beam_energies.radius
 # (normal force, lag shear, flap shear) and moment about the shear centre (torsion, flap, lag).
 cutting_force = sp.Matrix(sp.symbols("N_x Q_y Q_z", real=True))
 cutting_moment = sp.Matrix(sp.symbols("M_x M_y M_z", real=True))
-
-
-def _mass_position() -> sp.Matrix:
-    return kin.MASS_POINT.position
-
-
-def _in_plane(a: sp.Matrix) -> sp.Matrix:
-    """P: projection normal to the rotor axis, the direction of the centrifugal field (without
-    precone: the rotor plane, dropping z)."""
-    return kin.normal_to_rotor_axis(a)
 
 
 def strain_energy() -> sp.Expr:
@@ -102,11 +93,6 @@ def kinetic_energy_gyroscopic() -> sp.Expr:
                      - beam_energies.linear_density(coriolis, beam_energies.reference_beam(beam)))
 
 
-def reference_position(point: sp.Matrix) -> sp.Matrix:
-    """X = radius e1 + r: position of a section point in the undeformed rotating blade."""
-    return radius * kin.e1 + point
-
-
 @lru_cache(maxsize=None)
 def centrifugal_energy() -> sp.Expr:
     """T_centrifugal / Omega^2 = 1/2 int rho (|P d1|^2 + 2 P X . P d2) dA.
@@ -119,38 +105,102 @@ def centrifugal_energy() -> sp.Expr:
         lambda beam: -_per_rotor_speed(beam_energies.centrifugal_potential(beam), 2))
 
 
+def steady_resultants() -> sp.Matrix:
+    """sigma0 = (F, M_B) per Omega^2 at the pitch axis B, section frame: the steady cutting force
+    and its moment about B, ``M_B = M_S + r_S x F`` (the kernels' moment is about S), turned by
+    the pitch as the strains of the linear Beam are (beam_energies.linear_beam)."""
+    moment = cutting_moment + kin.shear_center_position().cross(cutting_force)
+    return sp.Matrix([*kin.to_section_frame(cutting_force), *kin.to_section_frame(moment)])
+
+
+@lru_cache(maxsize=None)
 def prestress_energy() -> sp.Expr:
-    """U_prestress / Omega^2 = F . Gamma2 + M_S . kappa2: work of the steady cutting forces."""
-    _, gamma2, _, kappa2 = kin.beam_strains()
-    return sp.expand(cutting_force.dot(gamma2) + cutting_moment.dot(kappa2))
+    """U_prestress / Omega^2 = sigma0 . e_2: the work of the steady stress resultants
+    (``steady_resultants``, in equilibrium with the declared centrifugal load) on the
+    second-order part of the strains of the linear Beam (beam_energies.linear_beam, the exact
+    strains to second order).  Expanding the strain energy of the pre-stressed reference,
+    ``1/2 (e0 + e)^T C (e0 + e)`` with ``C e0 = sigma0``, gives ``1/2 e_1^T C e_1 + sigma0 . e_2``
+    at second order: the first is U_strain, the second this.  With the section frame turned back
+    to the blade frame it is ``F . Gamma_2 + M_S . kappa_2`` at the shear centre S."""
+    work = (steady_resultants().T * beam_energies.linear_beam().strains)[0, 0]
+    return _turned_back_by_the_pitch(beam_energies.second_order(work))
+
+
+def _turned_back_by_the_pitch(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with ``cos(pitch)^2 = 1 - sin(pitch)^2`` used until it is at most linear in the
+    cosine: the pitch rotation's orthogonality, which the product of two vectors turned into the
+    section frame leaves as ``cos^2 + sin^2`` (the remainder of the division by
+    ``cos^2 + sin^2 - 1`` in the cosine, unique)."""
+    cosine, sine = sp.Dummy("cosine"), sp.Dummy("sine")
+    trigonometric = {sp.cos(kin.pitch): cosine, sp.sin(kin.pitch): sine}
+    remainder = sp.rem(sp.expand(expr.xreplace(trigonometric)), cosine**2 + sine**2 - 1, cosine)
+    return sp.expand(remainder.xreplace({v: k for k, v in trigonometric.items()}))
+
+
+def _rigid_section_motion(translation: sp.Matrix, rotation: sp.Matrix) -> beam_energies.Beam:
+    """The straight reference's section moved rigidly, to first order: S translated by
+    ``translation`` and the section turned by the small rotation vector ``rotation`` about S."""
+    reference = beam_energies.reference_beam(beam_energies.linear_beam())
+    turn = kin.skew(rotation)
+    arm = -kin.shear_center_position()  # r_B - r_S, B the origin
+    return dataclasses.replace(reference, position=reference.position + translation + turn * arm,
+                               axes=(sp.eye(3) + turn) * reference.axes)
 
 
 def centrifugal_load():
-    """Distributed force per Omega^2 and moment about S per Omega^2 of the centrifugal field.
+    """(f, m_S): the centrifugal load per Omega^2, ``_centrifugal_load`` as two 3-vectors."""
+    load = _centrifugal_load()
+    return sp.Matrix(load[:3]), sp.Matrix(load[3:])
 
-    ``f = int rho P X dA`` and ``m = int rho (r - r_S) x P X dA``.
+
+@lru_cache(maxsize=None)
+def _centrifugal_load() -> tuple:
+    """Distributed force per Omega^2 and moment about S per Omega^2 of the centrifugal field:
+    the first variation of the declared centrifugal potential (beam_energies (B3)) at the
+    straight reference under a rigid motion of the section, ``delta V = -Omega^2 (f . delta t +
+    m_S . delta theta)``, which is ``f = int rho P X dA`` and ``m_S = int rho (r - r_S) x P X dA``.
     """
-    point = _mass_position()
-    field = _in_plane(reference_position(point))
-    force = field.applyfunc(lambda e: kin.section_integral(e, kin.MASS_MOMENTS))
-    arm = point - kin.shear_center_position()
-    moment = arm.cross(field).applyfunc(lambda e: kin.section_integral(e, kin.MASS_MOMENTS))
-    return force.applyfunc(sp.expand), moment.applyfunc(sp.expand)
+    translation, rotation = (sp.Matrix(sp.symbols(f"{name}1:4", real=True))
+                             for name in ("virtual_translation", "virtual_rotation"))
+    potential = _per_rotor_speed(beam_energies.centrifugal_potential(
+        _rigid_section_motion(translation, rotation)), 2)
+    at_reference = {s: 0 for s in (*translation, *rotation)}
+    return tuple(_unit_rotor_axis(-sp.diff(potential, s).xreplace(at_reference))
+                 for s in (*translation, *rotation))
+
+
+def _unit_rotor_axis(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with the rotor axis' unit length ``sin(precone)^2 + cos(precone)^2 = 1`` used: a
+    differentiation through the projection ``P = I - n n^T`` leaves ``P^T P`` for ``P``, and so
+    terms ``|n|^2 h`` with h homogeneous in (sin, cos) of the precone; each homogeneous part
+    of degree d that is such a multiple, from the highest down, is replaced by h (degree d - 2)."""
+    sine, cosine = sp.Dummy("sine"), sp.Dummy("cosine")
+    trigonometric = {sp.sin(kin.precone): sine, sp.cos(kin.precone): cosine}
+    poly = sp.Poly(sp.expand(expr.xreplace(trigonometric)), sine, cosine)
+    unit = sp.Poly(sine**2 + cosine**2, sine, cosine)
+    for degree in range(poly.total_degree(), 1, -1):
+        part = sp.Poly.from_dict({m: c for m, c in poly.terms() if sum(m) == degree}, sine, cosine)
+        if part.is_zero:
+            continue
+        quotient, remainder = sp.div(part, unit)
+        if remainder.is_zero:
+            poly = poly - part + quotient
+    return sp.expand(poly.as_expr().xreplace({v: k for k, v in trigonometric.items()}))
 
 
 def first_order_residual():
-    """Linear terms of the total potential density, before integration by parts.
-
-    ``F . Gamma1 + M . kappa1 - int rho P X . P d1 dA`` (per Omega^2).  With the cutting forces in
-    equilibrium (F' + f = 0, M' + e1 x F + m = 0) its span integral vanishes for every admissible
-    motion: the reference state is an equilibrium.  Tests integrate it by parts.
+    """Linear terms of the total potential density per Omega^2, before integration by parts:
+    the first-order part of ``sigma0 . e + V / Omega^2`` on the linear Beam, the steady stress's
+    work on the strains and the declared centrifugal potential (B3), which is
+    ``F . Gamma1 + M_S . kappa1 - int rho P X . P d1 dA``.  With the cutting forces in
+    equilibrium (F' + f = 0, M' + e1 x F + m = 0) its span integral vanishes for every
+    admissible motion: the reference state is an equilibrium.  Tests integrate it by parts.
     """
-    gamma1, _, kappa1, _ = kin.beam_strains()
-    point = _mass_position()
-    d1 = _in_plane(kin.displacement_first_order(point))
-    x = _in_plane(reference_position(point))
-    work = kin.section_integral(x.dot(d1), kin.MASS_MOMENTS)
-    return sp.expand(cutting_force.dot(gamma1) + cutting_moment.dot(kappa1) - work)
+    beam = beam_energies.linear_beam()
+    work = (steady_resultants().T * beam.strains)[0, 0]
+    potential = _per_rotor_speed(beam_energies.centrifugal_potential(beam), 2)
+    return sp.expand(_turned_back_by_the_pitch(beam_energies.first_order(work))
+                     + beam_energies.first_order(potential))
 
 
 def quadratic_form(energy: sp.Expr, left, right=None) -> sp.Matrix:

@@ -34,9 +34,10 @@ Loads (potential energies per unit span, all with the deformed configuration):
 
 * centrifugal: ``-1/2 Omega^2 int rho |P X|^2 dA``, X the position of a section point from the
   rotor centre, ``X = hub_radius e1 + x + R Lambda0 r`` (r over the section), P the projection normal
-  to the rotor axis (tilted by the precone, symblade.theory.kinematics.rotor_axis).  The section
-  integral gives ``m |P X_M|^2 + trace(P R Lambda0 J Lambda0^T R^T P)`` with M the centre of
-  gravity and J the section's second mass moments about M (``section_second_moments``);                                                    (S4)
+  to the rotor axis (tilted by the precone, symblade.theory.kinematics.rotor_axis): the declared
+  centrifugal potential (symblade.theory.beam_energies (B3)) of the exact beam, whose
+  second-order part is the linear element's centrifugal energy and whose first variation its
+  centrifugal load;                                                                        (S4)
 * gravity: ``-m g . (x + R Lambda0 r_M)``;                                                      (S5)
 * a distributed dead force f per unit span at the pitch axis: ``-f . x``.                   (S6)
 
@@ -181,9 +182,12 @@ def section_strains() -> sp.Matrix:
 # ---- energies per unit span ------------------------------------------------------------------
 def exact_beam() -> beam_energies.Beam:
     """The station as symblade.theory.beam_energies declares its energies: displacement
-    ``x - x0`` of B, rotation (S3), strains (S1), section stiffness C."""
-    return beam_energies.Beam(position - reference_position, gibbs_rotation(), section_strains(),
-                              section_stiffness)
+    ``x - x0`` of B, rotation (S3), strains (S1), section stiffness C, and the static part of its
+    motion: B from the rotor centre ``hub_radius e1 + x``, section axes ``R Lambda0``, mass."""
+    rotation = gibbs_rotation()
+    return beam_energies.Beam(position - reference_position, rotation, section_strains(),
+                              section_stiffness, hub_radius * kin.e1 + position,
+                              rotation * reference_frame, mass=beam_energies.declared_section_mass())
 
 
 def strain_energy_density() -> sp.Expr:
@@ -196,22 +200,10 @@ def _center_of_gravity_offset() -> sp.Matrix:
     return gibbs_rotation() * reference_frame * sp.Matrix([0, *kin.center_of_gravity])
 
 
-def section_second_moments() -> sp.Matrix:
-    """int rho r r^T about the centre of gravity M, section frame (x, eta, zeta): the lag and
-    flap mass inertias and the product int rho eta zeta."""
-    return sp.Matrix([[0, 0, 0], [0, kin.mass_inertia_lag, kin.mass_product_of_inertia],
-                      [0, kin.mass_product_of_inertia, kin.mass_inertia_flap]])
-
-
 def centrifugal_potential_density() -> sp.Expr:
-    """(S4): -1/2 Omega^2 int rho |P X|^2 dA of the deformed section."""
-    n = kin.rotor_axis()
-    projection = sp.eye(3) - n * n.T
-    center = hub_radius * kin.e1 + position + _center_of_gravity_offset()
-    in_plane = projection * center
-    rotation = gibbs_rotation() * reference_frame
-    spread = (projection * rotation * section_second_moments() * rotation.T * projection).trace()
-    return -rotor_speed_squared / 2 * (kin.mass_per_length * in_plane.dot(in_plane) + spread)
+    """(S4): the declared centrifugal potential (beam_energies (B3)) of the exact beam."""
+    potential = beam_energies.centrifugal_potential(exact_beam())
+    return potential.xreplace({beam_energies.rotor_speed**2: rotor_speed_squared})
 
 
 def gravity_potential_density() -> sp.Expr:
