@@ -55,6 +55,13 @@ ROUND_OFF_TOLERANCE = 1e-6
 ROUND_OFF_FLOOR = 10.0
 INCREMENT_TOLERANCE = 1e-12
 MIN_LOAD_STEP = 1.0 / 1024  # load stepping halves the step down to this before giving up
+# Newton's iteration is taken as diverging (the step is halved at once) when its increment of
+# the rotation parameters grows from one iteration to the next beyond DIVERGING_TURN (|dc| = 1:
+# a section turned by 53 deg in one iteration).  Within Newton's basin the increments contract;
+# on the paper's blades III and IV at 3, 6 and 7 Hz every step whose increments grew beyond it
+# went on to the 180 deg end of the parameters' range (2 to 8 more iterations), and every step
+# that converged kept its increments below 0.91.
+DIVERGING_TURN = 1.0
 # |c| of a rotation by 179 deg: beyond it an iterate is taken as leaving the parametrisation's
 # range (rotations below 180 deg)
 GIBBS_LIMIT = 2.0 * math.tan(math.radians(179.0) / 2.0)
@@ -529,6 +536,7 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     strains = np.empty(shape + (6,))
     jacobians = np.empty(shape + (6, ELEMENT_VALUES))
     resultants = None
+    previous_turn = math.inf  # the first increment is not compared
     shear = float(np.abs(model.stiffness[..., 1:3, 1:3]).max())
     for _ in range(MAX_ITERATIONS + 1):
         # the residual's round-off: the shear strains R^T x' - e1 of sections turned by theta
@@ -586,6 +594,12 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         size = max(float(np.abs(increment[:, :3]).max()) / length,
                    float(np.abs(increment[:, 3:]).max()))
         step.increment_norms.append(size)
+        turn = float(np.abs(increment[:, 3:]).max())
+        if turn > DIVERGING_TURN and turn > previous_turn:
+            step.reason = (f"Newton's method diverged (the rotation parameters' increment grew "
+                           f"to {turn:.3g})")
+            return nodes, step
+        previous_turn = turn
         nodes = _with_free(nodes, _free(nodes) + increment.reshape(-1))
         if float(np.linalg.norm(nodes[:, 3:], axis=1).max()) > GIBBS_LIMIT:
             step.reason = "a rotation reached 180 deg, the end of the rotation parameters' range"

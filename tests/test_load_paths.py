@@ -1,0 +1,77 @@
+"""The steady state's Newton path: a diverging load step is halved at once without changing the
+path that converges, and on a real blade two load paths give the same modes.
+
+Oracles: Newton's method without the early halving (``DIVERGING_TURN`` infinite: every step
+iterated until it converges or reaches a failure of its own) and the modes about an equilibrium
+reached along another path (a warm start from another rotor speed's equilibrium, below and
+above the speed).
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import symblade
+from symblade.analysis import deformed_modes
+from symblade.analysis.statics import equilibrium_of
+from symblade.fem import statics as fem_statics
+
+
+def _centrifugal(speed_hz):
+    return fem_statics.StaticLoads(rotor_speed_squared=(2.0 * math.pi * speed_hz) ** 2)
+
+
+def _cold(model, loads):
+    fem_statics.EQUILIBRIA.clear()  # Newton's method itself, not a kept state
+    return fem_statics.solve(model, loads)
+
+
+def test_a_diverging_step_is_halved_at_once_on_the_same_load_path(monkeypatch):
+    """Blade IV at 6 Hz from the straight blade: the steps whose rotation increments grow past
+    DIVERGING_TURN fail (and are halved) after fewer iterations; the steps that converge are
+    those of the unabridged iteration, so the equilibrium is the same bit for bit."""
+    model = deformed_modes.modal_model(symblade.princeton_blade("IV"), 32).statics
+    loads = _centrifugal(6.0)
+    nodes, history = _cold(model, loads)
+    limit = fem_statics.DIVERGING_TURN
+    monkeypatch.setattr(fem_statics, "DIVERGING_TURN", math.inf)
+    full_nodes, full_history = _cold(model, loads)
+    fem_statics.EQUILIBRIA.clear()
+
+    halved = [s for s in history if s.reason.startswith("Newton's method diverged (the rotation")]
+    assert halved, "no step was halved early: the test says nothing"
+    assert np.array_equal(nodes, full_nodes)
+    converged = [(s.load_factor, s.residual_norms) for s in history if s.converged]
+    assert converged == [(s.load_factor, s.residual_norms) for s in full_history if s.converged]
+    assert [s.load_factor for s in history] == [s.load_factor for s in full_history]
+    iterations = sum(len(s.residual_norms) - 1 for s in history)
+    assert iterations < sum(len(s.residual_norms) - 1 for s in full_history)
+    for step in halved:  # the grown increment is the last one recorded
+        assert step.increment_norms[-1] > limit
+
+
+@pytest.fixture(scope="module")
+def dtu():
+    blade = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc")).blade()
+    return dataclasses.replace(blade, damping=None)
+
+
+def test_two_load_paths_give_the_same_frequencies_on_a_real_blade(dtu):
+    """DTU 10 MW (htc, curved axis) at 10 rpm, 64 elements: the modes about the equilibrium
+    found from the straight blade and about those found from the 7 rpm and the 13 rpm
+    equilibria (other Newton paths, the same equilibrium) agree to 1e-10 (measured 2.5e-12:
+    with its stiff sections the blade's frequencies move by some 1e-12 under a round-off change
+    of the state, where the paper's blades move by 1e-7, test_deformed_fan)."""
+    model = deformed_modes.modal_model(dtu, 64)
+    speed = 10.0 / 60.0
+    cold = deformed_modes.solve_deformed(dtu, speed, 64, 10, "auto", True, model=model)
+    for other_rpm in (7.0, 13.0):
+        start = equilibrium_of(model.statics, _centrifugal(other_rpm / 60.0))
+        warm = deformed_modes.solve_deformed(dtu, speed, 64, 10, "auto", True, initial=start,
+                                             model=model)
+        assert warm.equilibrium.warm_start and warm.equilibrium.converged_steps == (True,)
+        assert not np.array_equal(warm.equilibrium.residual_norms,
+                                  cold.equilibrium.residual_norms)  # another path
+        assert np.allclose(warm.frequencies_hz, cold.frequencies_hz, rtol=1e-10, atol=0.0), \
+            other_rpm
