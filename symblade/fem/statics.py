@@ -526,7 +526,8 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     place of ``C e`` of the new iterate.  For stiff constraints (the shear penalty, EA >> EI/L^2)
     this keeps the spurious resultants of a large step (C times an O(theta^2) strain error) out
     of the tangent; the right-hand side is the residual itself, so the equilibrium found is the
-    same, and the iteration stays quadratic."""
+    same, and the iteration stays quadratic.  An iteration whose rotation increments grow past
+    DIVERGING_TURN ends the step as failed (the load stepping halves it)."""
     statics = _statics()
     table = model.loaded_table(loads, factor)
     length = model.blade.length
@@ -587,20 +588,18 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         if not np.all(np.isfinite(increment)):
             step.reason = "the tangent is singular"
             return nodes, step
-        linearised = strains + np.einsum("eqia,ea->eqi", jacobians,
-                                         _element_values(model, increment))
-        resultants = np.einsum("eqij,eqj->eqi", model.stiffness, linearised)
-        increment = increment.reshape(-1, 6)
-        size = max(float(np.abs(increment[:, :3]).max()) / length,
-                   float(np.abs(increment[:, 3:]).max()))
-        step.increment_norms.append(size)
-        turn = float(np.abs(increment[:, 3:]).max())
+        per_node = increment.reshape(-1, 6)
+        turn = float(np.abs(per_node[:, 3:]).max())
+        step.increment_norms.append(max(float(np.abs(per_node[:, :3]).max()) / length, turn))
         if turn > DIVERGING_TURN and turn > previous_turn:
             step.reason = (f"Newton's method diverged (the rotation parameters' increment grew "
                            f"to {turn:.3g})")
             return nodes, step
         previous_turn = turn
-        nodes = _with_free(nodes, _free(nodes) + increment.reshape(-1))
+        linearised = strains + np.einsum("eqia,ea->eqi", jacobians,
+                                         _element_values(model, increment))
+        resultants = np.einsum("eqij,eqj->eqi", model.stiffness, linearised)
+        nodes = _with_free(nodes, _free(nodes) + increment)
         if float(np.linalg.norm(nodes[:, 3:], axis=1).max()) > GIBBS_LIMIT:
             step.reason = "a rotation reached 180 deg, the end of the rotation parameters' range"
             return nodes, step
