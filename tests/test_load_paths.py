@@ -31,7 +31,8 @@ def test_a_diverging_step_is_halved_at_once_on_the_same_load_path(monkeypatch):
     """Blade IV at 6 Hz from the straight blade: the steps whose rotation increments grow past
     DIVERGING_TURN fail (and are halved) after fewer iterations; the steps that converge are
     those of the unabridged iteration, so the equilibrium is the same bit for bit."""
-    model = deformed_modes.modal_model(symblade.princeton_blade("IV"), 32).statics
+    model = fem_statics.build_model(symblade.princeton_blade("IV"), 32,
+                                    deformed_modes.MODAL_SHEAR_PENALTY)
     loads = _centrifugal(6.0)
     nodes, history = _cold(model, loads)
     limit = fem_statics.DIVERGING_TURN
@@ -60,9 +61,9 @@ def dtu():
 def test_two_load_paths_give_the_same_frequencies_on_a_real_blade(dtu):
     """DTU 10 MW (htc, curved axis) at 10 rpm, 64 elements: the modes about the equilibrium
     found from the straight blade and about those found from the 7 rpm and the 13 rpm
-    equilibria (other Newton paths, the same equilibrium) agree to 1e-10 (measured 2.5e-12:
-    with its stiff sections the blade's frequencies move by some 1e-12 under a round-off change
-    of the state, where the paper's blades move by 1e-7, test_deformed_fan)."""
+    equilibria (other Newton paths, the same equilibrium) agree to 1e-10 (measured 5.2e-12 for
+    both: the blade's frequencies move by some 1e-12 under a round-off change of the state,
+    where the paper's blades move by 1e-7, test_deformed_fan)."""
     model = deformed_modes.modal_model(dtu, 64)
     speed = 10.0 / 60.0
     cold = deformed_modes.solve_deformed(dtu, speed, 64, 10, "auto", True, model=model)
