@@ -57,7 +57,7 @@ INCREMENT_TOLERANCE = 1e-12
 MIN_LOAD_STEP = 1.0 / 1024  # load stepping halves the step down to this before giving up
 # Newton's iteration is taken as diverging (the step is halved at once) when its increment of
 # the rotation parameters grows from one iteration to the next beyond DIVERGING_TURN (|dc| = 1:
-# a section turned by 53 deg in one iteration).  Within Newton's basin the increments contract;
+# from no rotation, a section turned by 53 deg in one iteration).  Within Newton's basin the increments contract;
 # on the paper's blades III and IV at 3, 6 and 7 Hz every step whose increments grew beyond it
 # went on to the 180 deg end of the parameters' range (2 to 8 more iterations), and every step
 # that converged kept its increments below 0.91.
