@@ -54,7 +54,7 @@ def matrices(stations, mass, stiffness, *, hub_radius=0.0, cone_deg=0.0, directi
     the mass (module docstring); ``cone_deg`` [deg], ``direction`` "flap" or "lag".
     ``constant_tension_between``: span positions [m] (root to tip) between which N is held at
     its mean, as a two-node element with a linear axial field carries it (the mesh gets nodes
-    there too); None: N exact.  ``nodes``: the mesh's nodes [m] from the root (0) to the tip
+    there too, a mesh node near an edge replaced by the edge); None: N exact.  ``nodes``: the mesh's nodes [m] from the root (0) to the tip
     instead of ``n_elements`` equal elements."""
     stations = np.asarray(stations, dtype=float)
     cone = np.radians(cone_deg)
@@ -66,7 +66,11 @@ def matrices(stations, mass, stiffness, *, hub_radius=0.0, cone_deg=0.0, directi
         n_elements = len(nodes) - 1
     if constant_tension_between is not None:
         edges = np.asarray(constant_tension_between, dtype=float)
-        nodes = np.union1d(nodes, edges)
+        # a mesh node within a third of an element of an edge would leave a sliver element
+        # whose stiffness (h^-3) swamps the pencil's conditioning; the edge takes its place
+        spacing = np.min(np.diff(nodes))
+        far = np.min(np.abs(nodes[:, None] - edges[None, :]), axis=1) > spacing / 3
+        nodes = np.union1d(nodes[far], edges)
         n_elements = len(nodes) - 1
     size = 2 * (n_elements + 1)
     K, K_omega, M = (np.zeros((size, size)) for _ in range(3))

@@ -181,21 +181,25 @@ def test_straight_dtu_torsion_with_the_trapeze_term_lands_on_hawcstab2s():
 
 def test_hawc2s_element_constant_tension_raises_the_coefficients():
     # HAWC2's two-node elements between the c2_def points carry a constant axial force, the
-    # element mean of the tension: on the uncoupled DTU beam that lowers the 1st flap
-    # coefficient and raises the 2nd to 5th (measured -3.5 / +5.3 / +4.8 / +4.1 / +2.0 %), the
-    # direction of HAWCStab2's differences from the uncoupled beam, and part of their size
+    # element mean of the tension: on the uncoupled DTU beam that raises the 1st to 5th flap
+    # coefficients (measured +1.3 / +3.6 / +4.8 / +4.1 / +2.0 %, the same to 1e-6 on 80 and
+    # 160 elements), the direction of HAWCStab2's differences from the uncoupled beam, and a
+    # small part of their size
     axis = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc"))
     blade = _dtu_straightened()
     table = blade.section
     data = (np.asarray(table.stations), [s.mass_per_length for s in table.sections],
             [s.EI_flap for s in table.sections])
     options = dict(hub_radius=blade.hub_radius, cone_deg=blade.precone_deg, n_modes=5)
-    exact = oracle.first_order_coefficients(*data, **options)
-    held = oracle.first_order_coefficients(*data, constant_tension_between=axis.arc_length,
-                                           **options)
-    rise = held / exact - 1
-    assert -0.05 < rise[0] < -0.02
-    assert np.all(rise[1:] > 0.015) and np.all(rise[1:] < 0.06)
+    rises = []
+    for n_elements in (80, 160):
+        exact = oracle.first_order_coefficients(*data, n_elements=n_elements, **options)
+        held = oracle.first_order_coefficients(*data, constant_tension_between=axis.arc_length,
+                                               n_elements=n_elements, **options)
+        rises.append(held / exact - 1)
+    assert np.allclose(rises[0], rises[1], rtol=0, atol=1e-5)
+    assert 0.005 < rises[0][0] < 0.02
+    assert np.all(rises[0][1:] > 0.015) and np.all(rises[0][1:] < 0.06)
 
 
 def _element_means(stations, values, edges):

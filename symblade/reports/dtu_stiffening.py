@@ -291,7 +291,7 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
               "its 26 elements with constant properties, one two-node element each and the "
               "element-mean axial force such an element carries, raise the 1st to 5th flap "
               "coefficients by +1.5 / +4.2 / +5.8 / +5.7 / +3.1 % (the element-mean tension "
-              "alone -3.5 % on the 1st, +2 to +5 % on the others), against HAWCStab2's "
+              "alone +1.3 % on the 1st, +2 to +5 % on the others), against HAWCStab2's "
               f"{excess.min():+.0f} to {excess.max():+.0f} % over symblade's curved blade on "
               "the 2nd to 5th.",
               "- **An independent computation stiffens as symblade does.** CASEStab on HAWC2's "
