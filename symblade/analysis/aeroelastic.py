@@ -57,6 +57,7 @@ FINITE_STATE_LIMIT = 6000  # states of the dense finite-state eigen-solve
 NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproblem (R1)
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
+SEED_TOLERANCE = 1e-3  # the quasi-steady starts' Ritz pairs: residuals at most its square
 
 
 def _number(name: str, value, minimum=None) -> float:
@@ -78,17 +79,10 @@ def aerodynamic_matrices(blade, aerodynamics, matrices, rotor_speed_hz, flow_spe
                          air_density, apparent_mass=True) -> dict:
     """role ("stiffness", "damping", "mass") -> scipy.sparse sum of the aerodynamic matrices of
     that role on the structure's degrees of freedom (``matrices``: its BladeMatrices)."""
-    axial, freestream = flows(rotor_speed_hz, flow_speed)
-    parts = fem_aerodynamics.global_matrices(
+    return fem_aerodynamics.role_matrices(
         blade, aerodynamics, matrices.n_elements, matrices.order, matrices.root_free,
-        matrices.shear_flexible, 2.0 * math.pi * rotor_speed_hz, axial, freestream, air_density)
-    total = {}
-    for term in fem_aerodynamics.terms():
-        if term["part"] == "non-circulatory" and not apparent_mass:
-            continue
-        matrix = parts[term["name"]]
-        total[term["role"]] = matrix if term["role"] not in total else total[term["role"]] + matrix
-    return total
+        matrices.shear_flexible, 2.0 * math.pi * rotor_speed_hz, *flows(rotor_speed_hz, flow_speed),
+        air_density, apparent_mass)
 
 
 def aeroelastic_solve(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_speed: float = 0.0,
@@ -641,61 +635,53 @@ class RationalProblem:
         # on the coordinates q = S u, S = diag(K)^-1/2: the displacements' and the rotations'
         # stiffnesses (orders of magnitude apart on a fine mesh) brought to one, so that the
         # LU solves and the residuals keep their digits
-        self.scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
-        S = sps.diags(self.scaling)
-        self.mass, self.velocity, self.stiffness = (sps.csc_matrix(S @ X @ S)
-                                                    for X in (M, D, K))
-        self.forces = sps.csc_matrix(S @ forces)
-        self.angles = sps.csr_matrix(angles @ S)
-        self.angle_rates = sps.csr_matrix(angle_rates @ S)
-        self.structure_rows = sps.vstack([self.mass, self.velocity, self.stiffness],
-                                         format="csr")
+        self.scaling = scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
+        structure = [_scaled(X, scaling, scaling) for X in (M, D, K)]
+        self.forces = _scaled(forces, scaling, np.ones(self.rates.size)).tocsc()
+        self.angles, self.angle_rates = (
+            _scaled(X, np.ones(self.rates.size), scaling).tocsr() for X in (angles, angle_rates))
+        self.structure_rows = sps.vstack([X.tocsr() for X in structure], format="csr")
         self.angle_rows = sps.vstack([self.angles, self.angle_rates], format="csr")
-        # the outer products H[:, p] A[p, :] of every point: each entry of H's column p
-        # with each entry of A_g's and A_r's row p (the two as one list, duplicates summed)
-        angle_entries = [sps.coo_matrix(X) for X in (self.angles, self.angle_rates)]
-        entry_points = np.concatenate([X.row for X in angle_entries])
-        entry_columns = np.concatenate([X.col for X in angle_entries])
-        entry_g = np.concatenate([angle_entries[0].data, np.zeros(angle_entries[1].nnz)])
-        entry_r = np.concatenate([np.zeros(angle_entries[0].nnz), angle_entries[1].data])
-        by_point = np.argsort(entry_points, kind="stable")
-        entry_columns, entry_g, entry_r = (v[by_point] for v in (entry_columns, entry_g,
-                                                                  entry_r))
-        counts = np.bincount(entry_points, minlength=self.rates.size)
-        first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        force_points = np.repeat(np.arange(self.rates.size), np.diff(self.forces.indptr))
+        # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
+        # each entry of A_g's and A_r's row p
+        points = self.rates.size
+        force_points = np.repeat(np.arange(points), np.diff(self.forces.indptr))
+        counts = np.diff(self.angles.indptr)
+        if np.any(np.diff(self.angle_rates.indptr) != counts) or \
+                np.any(self.angle_rates.indices != self.angles.indices):
+            # the two angle matrices on one pattern (A_g's and A_r's entries as one list)
+            union = (abs(self.angles) + abs(self.angle_rates)).tocsr()
+            union.sort_indices()
+            self.angles, self.angle_rates = (_on_pattern(X, union)
+                                             for X in (self.angles, self.angle_rates))
+            counts = np.diff(self.angles.indptr)
         repeats = counts[force_points]
         force_entry = np.repeat(np.arange(self.forces.nnz), repeats)
         within = np.arange(force_entry.size) - np.repeat(np.cumsum(repeats) - repeats, repeats)
-        angle_entry = first[force_points[force_entry]] + within
-        wake_keys = entry_columns[angle_entry].astype(np.int64) * n + \
-            self.forces.indices[force_entry]
+        angle_entry = self.angles.indptr[force_points[force_entry]] + within
+        wake_rows, wake_columns = self.forces.indices[force_entry], self.angles.indices[angle_entry]
+        # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill), its
+        # entry (i, j) at row kl + ku + i - j, column j
+        entries = [X.tocoo() for X in structure]
+        offsets = np.concatenate([*(X.row - X.col for X in entries), wake_rows - wake_columns])
+        self.lower = int(np.max(offsets, initial=0))
+        self.upper = int(np.max(-offsets, initial=0))
+        height = 2 * self.lower + self.upper + 1
+        self.band_shape = (height, n)
+
+        def flat(rows, columns):
+            return (self.lower + self.upper + rows - columns) * n + columns
+
+        self.structure = [np.bincount(flat(X.row, X.col), weights=X.data, minlength=height * n)
+                          for X in entries]
+        # T's band values of H diag(phi) A_g and H diag(phi) A_r: (band, points) matrices
+        # times phi (duplicate entries summed by the products)
+        positions, at = flat(wake_rows, wake_columns), force_points[force_entry]
         force_values = self.forces.data[force_entry]
-        structure = [sps.coo_matrix(X) for X in (self.mass, self.velocity, self.stiffness)]
-        structure_keys = [X.col.astype(np.int64) * n + X.row for X in structure]
-        # column-major keys: sorted, they are the CSC order
-        pattern, inverse = np.unique(np.concatenate([*structure_keys, wake_keys]),
-                                     return_inverse=True)
-        self.indices = (pattern % n).astype(np.int32)
-        self.indptr = np.searchsorted(pattern // n, np.arange(n + 1)).astype(np.int32)
-        sizes = np.cumsum([0] + [k.size for k in structure_keys])
-        self.structure = []
-        for k, X in enumerate(structure):
-            self.structure.append(np.bincount(inverse[sizes[k]:sizes[k + 1]], weights=X.data,
-                                              minlength=pattern.size))
-        # T's values of H diag(phi) A_g and H diag(phi) A_r: (pattern, points) matrices times
-        # phi
-        positions, points = inverse[sizes[-1]:], force_points[force_entry]
         self.wake_angles, self.wake_angle_rates = (
-            sps.csr_matrix((force_values * entries[angle_entry], (positions, points)),
-                           shape=(pattern.size, self.rates.size))
-            for entries in (entry_g, entry_r))
-        # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill)
-        columns = pattern // n
-        self.lower = int(np.max(self.indices - columns, initial=0))
-        self.upper = int(np.max(columns - self.indices, initial=0))
-        self.band_rows = self.lower + self.upper + self.indices - columns
-        self.band_columns = columns
+            sps.csr_matrix((force_values * X.data[angle_entry], (positions, at)),
+                           shape=(height * n, points))
+            for X in (self.angles, self.angle_rates))
 
     def factor(self, value):
         """A solver of T(lambda) X = B (a function of B, by columns): the band LU factor of T
@@ -703,8 +689,7 @@ class RationalProblem:
         exactly singular."""
         factor, solve = scipy.linalg.lapack.get_lapack_funcs(("gbtrf", "gbtrs"),
                                                              dtype=complex)
-        band = np.zeros((2 * self.lower + self.upper + 1, self.n), dtype=complex)
-        band[self.band_rows, self.band_columns] = self._data(value)
+        band = self._data(value).reshape(self.band_shape)
         lu, pivots, info = factor(band, self.lower, self.upper, overwrite_ab=True)
         if info > 0:
             raise NotPositiveDefinite(f"T(lambda) of the rational eigenproblem is singular at "
@@ -771,9 +756,14 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     first-order vectors) in ascending |lambda|."""
     options = resolve(options)
     extra = 1  # one more: a mode that the wake's lag moves past the last wanted one
+    # the starts need not be at the solve's tolerance (Newton's method refines them and every
+    # pair is certified on the full T): a looser one and a shorter first Krylov space
+    seed_options = dataclasses.replace(options, tol=max(options.tol, SEED_TOLERANCE))
     try:
         seeds = state_space.solve_state_space(sps.csr_matrix(M), sps.csr_matrix(D),
-                                              sps.csc_matrix(K), n_modes + extra, None, options)
+                                              sps.csc_matrix(K), n_modes + extra, None,
+                                              seed_options,
+                                              first_steps=2 * (n_modes + extra) + 12)
     except (NotConverged, NotPositiveDefinite):
         return None
     problem = RationalProblem(M, D, K, wake)
@@ -822,6 +812,26 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
         return None
     order = np.argsort(np.abs(values), kind="stable")[:n_modes]
     return values[order], q[:, order], x[:, order]
+
+
+def _scaled(X, rows, columns):
+    """diag(rows) X diag(columns) as scipy.sparse COO."""
+    X = sps.coo_matrix(X)
+    return sps.coo_matrix((X.data * rows[X.row] * columns[X.col], (X.row, X.col)),
+                          shape=X.shape)
+
+
+def _on_pattern(X, pattern):
+    """X's values on the (sorted CSR) ``pattern``, which holds every entry of X."""
+    X = sps.csr_matrix(X)
+    X.sum_duplicates()
+    values = np.zeros(pattern.nnz)
+    rows = np.repeat(np.arange(X.shape[0]), np.diff(X.indptr))
+    keys = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr)) * \
+        np.int64(X.shape[1]) + pattern.indices
+    values[np.searchsorted(keys, rows * np.int64(X.shape[1]) + X.indices)] = X.data
+    return sps.csr_matrix((values, pattern.indices.copy(), pattern.indptr.copy()),
+                          shape=pattern.shape)
 
 
 def krylov_start(vectors) -> np.ndarray:

@@ -93,18 +93,49 @@ def point_parameters(blade: Blade, aerodynamics, x: np.ndarray, rotor_speed: flo
     return values
 
 
+def _shape_values(order: int, points: np.ndarray, h: float) -> np.ndarray:
+    """(points, fields, element dofs): the element's field vector g = B q at local points."""
+    station = kernels.station_module()
+    shape_kernel = getattr(station, f"shape_functions_order{order}")
+    values = np.zeros((points.size, station.N_FIELDS, kernels.element_module(order).N_DOFS))
+    for q, xi in enumerate(points):
+        shape_kernel(xi, h, values[q])
+    return values
+
+
+def _densities(module, table: np.ndarray) -> np.ndarray:
+    """(points, OUTPUTS, fields, fields): the generated densities D at each row of ``table``."""
+    out = np.empty((table.shape[0], len(module.OUTPUTS), module.N_FIELDS, module.N_FIELDS))
+    for p, row in enumerate(table):
+        module.density_matrices(*row, out[p])
+    return out
+
+
+def _projected(densities: np.ndarray, shape_values: np.ndarray, scales: np.ndarray) -> np.ndarray:
+    """(elements, outputs, n, n): sum_q scales_q B_q^T D_eq B_q for densities (elements, points,
+    outputs, fields, fields).  Only the field pairs (a, c) where some D is not zero and only
+    the degrees of freedom a field holds enter: the products B_q[a, i] B_q[c, j] of those pairs
+    form one sparse matrix ((point, pair) -> (i, j)), so that every element and output is one
+    sparse product (the same sums as the dense B^T D B, the zeros left out)."""
+    n_elements, n_points, n_outputs = densities.shape[:3]
+    n = shape_values.shape[2]
+    first, second = np.nonzero(np.any(densities != 0.0, axis=(0, 1, 2)))
+    # (point, pair, i, j) -> B_q[a, i] B_q[c, j] scales_q
+    products = scales[:, None, None, None] * shape_values[:, first, :, None] * \
+        shape_values[:, second, None, :]
+    pairs = sps.csr_matrix(products.reshape(n_points * first.size, n * n))
+    values = densities[:, :, :, first, second]  # (elements, points, outputs, pairs)
+    values = values.transpose(0, 2, 1, 3).reshape(n_elements * n_outputs, -1)
+    return np.asarray(pairs.T @ values.T).T.reshape(n_elements, n_outputs, n, n)
+
+
 def element_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, rotor_speed: float,
                      axial_flow: float, freestream: float, air_density: float,
                      shear_flexible: bool) -> dict:
     """name (the kernels' OUTPUTS) -> (n_elements, n, n) element matrices."""
-    module, station = _module(), kernels.station_module()
-    shape_kernel = getattr(station, f"shape_functions_order{order}")
-    n_dofs = kernels.element_module(order).N_DOFS
+    module = _module()
     h = blade.length / n_elements
     points = quadrature.POINTS
-    shape_values = np.zeros((points.size, station.N_FIELDS, n_dofs))
-    for q, xi in enumerate(points):
-        shape_kernel(xi, h, shape_values[q])
     x = ((np.arange(n_elements)[:, None] + points[None, :]) * h).ravel()
     # In still air (no rotor speed, no flow) (A3) has no direction: every matrix but the
     # apparent mass is a positive power of the speed and vanishes, so the kernels are
@@ -113,12 +144,28 @@ def element_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, ro
     values = point_parameters(blade, aerodynamics, x, rotor_speed, axial_flow,
                               1.0 if still else freestream, air_density)
     table = kernels.table(module.AERO_PARAMETERS, values, x.size)
-    table = table.reshape(n_elements, points.size, -1)
-    out = np.empty((n_elements, len(module.OUTPUTS), n_dofs, n_dofs))
-    module.element_quadrature(table, quadrature.WEIGHTS, shape_values, h, out)
+    densities = _densities(module, table).reshape(n_elements, points.size,
+                                                  len(module.OUTPUTS), module.N_FIELDS,
+                                                  module.N_FIELDS)
     n = len(element_dof_names(order, shear_flexible))
-    return {name: out[:, k, :n, :n] * (0.0 if still and name != "Mn" else 1.0)
+    out = _projected(densities, _shape_values(order, points, h)[:, :, :n],
+                     quadrature.WEIGHTS * h)
+    return {name: out[:, k] * (0.0 if still and name != "Mn" else 1.0)
             for k, name in enumerate(module.OUTPUTS)}
+
+
+def _global(element: dict, n_elements: int, order: int, root_free: tuple,
+            shear_flexible: bool) -> dict:
+    """key -> scipy.sparse (n_dofs, n_dofs) of element matrices (n_elements, n, n) by key,
+    assembled on the global degrees of freedom (the clamped root values left out)."""
+    dof_map = element_dof_map(n_elements, order, root_free, shear_flexible)
+    n_global = int(dof_map.max()) + 1
+    rows = np.broadcast_to(dof_map[:, :, None], (n_elements, *[dof_map.shape[1]] * 2))
+    columns = np.broadcast_to(dof_map[:, None, :], rows.shape)
+    kept = (rows >= 0) & (columns >= 0)
+    return {key: sps.csr_matrix((matrices[kept], (rows[kept], columns[kept])),
+                                shape=(n_global, n_global))
+            for key, matrices in element.items()}
 
 
 def global_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, root_free: tuple,
@@ -128,14 +175,24 @@ def global_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, roo
     symblade.fem.assembly (the clamped root values left out)."""
     element = element_matrices(blade, aerodynamics, n_elements, order, rotor_speed, axial_flow,
                                freestream, air_density, shear_flexible)
-    dof_map = element_dof_map(n_elements, order, root_free, shear_flexible)
-    n_global = int(dof_map.max()) + 1
-    rows = np.broadcast_to(dof_map[:, :, None], (n_elements, *[dof_map.shape[1]] * 2))
-    columns = np.broadcast_to(dof_map[:, None, :], rows.shape)
-    kept = (rows >= 0) & (columns >= 0)
-    return {name: sps.csr_matrix((matrices[kept], (rows[kept], columns[kept])),
-                                 shape=(n_global, n_global))
-            for name, matrices in element.items()}
+    return _global(element, n_elements, order, root_free, shear_flexible)
+
+
+def role_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, root_free: tuple,
+                  shear_flexible: bool, rotor_speed: float, axial_flow: float,
+                  freestream: float, air_density: float, apparent_mass: bool = True) -> dict:
+    """role ("stiffness", "damping", "mass") -> scipy.sparse: the sum of the global matrices
+    (``global_matrices``) of that role, the non-circulatory ones only with ``apparent_mass``;
+    summed element by element, so that each role is assembled once."""
+    element = element_matrices(blade, aerodynamics, n_elements, order, rotor_speed, axial_flow,
+                               freestream, air_density, shear_flexible)
+    by_role = {}
+    for term in terms():
+        if term["part"] == "non-circulatory" and not apparent_mass:
+            continue
+        matrices, role = element[term["name"]], term["role"]
+        by_role[role] = matrices if role not in by_role else by_role[role] + matrices
+    return _global(by_role, n_elements, order, root_free, shear_flexible)
 
 
 def terms() -> tuple:
@@ -153,32 +210,25 @@ def wake_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, root_
     are ``wake_points`` per element (Gauss, ``wake_rule``): the states' correction of the
     quasi-steady lift, -(A_1 + A_2) alpha + (2 U / c) sum A_k beta_k z_k, vanishes point by
     point in a steady motion, so the rule need not be the structure's."""
-    module, station = _module(), kernels.station_module()
-    shape_kernel = getattr(station, f"shape_functions_order{order}")
-    n_dofs = kernels.element_module(order).N_DOFS
+    module = _module()
     n = len(element_dof_names(order, shear_flexible))
     h = blade.length / n_elements
     points, weights = wake_rule(wake_points)
-    shape_values = np.zeros((points.size, station.N_FIELDS, n_dofs))
-    for q, xi in enumerate(points):
-        shape_kernel(xi, h, shape_values[q])
-    shape_values = shape_values[:, :, :n]
+    shape_values = _shape_values(order, points, h)[:, :, :n]
     x = ((np.arange(n_elements)[:, None] + points[None, :]) * h).ravel()
     values = point_parameters(blade, aerodynamics, x, rotor_speed, axial_flow, freestream,
                               air_density)
     table = kernels.table(module.AERO_PARAMETERS, values, x.size)
     dof_map = element_dof_map(n_elements, order, root_free, shear_flexible)
     n_global = int(dof_map.max()) + 1
-    vectors = np.zeros((len(module.WAKE_VECTORS), module.N_FIELDS))
-    rates = np.empty(x.size)
-    forces = np.zeros((x.size, n))
-    angles = np.zeros((x.size, n))
-    angle_rates = np.zeros((x.size, n))
-    for p in range(x.size):
-        rates[p] = module.wake_coupling(*table[p], vectors)
-        b = shape_values[p % points.size]
-        forces[p] = weights[p % points.size] * h * (b.T @ vectors[0])
-        angles[p], angle_rates[p] = vectors[1] @ b, vectors[2] @ b
+    vectors = np.zeros((x.size, len(module.WAKE_VECTORS), module.N_FIELDS))
+    rates = np.array([module.wake_coupling(*row, vectors[p]) for p, row in enumerate(table)])
+    # the field vectors over g = B q at each point: (points per element, fields, dofs) by
+    # element
+    vectors = vectors.reshape(n_elements, points.size, len(module.WAKE_VECTORS), -1)
+    by_dofs = np.einsum("epkf,pfd->epkd", vectors, shape_values).reshape(x.size, -1, n)
+    forces = (np.tile(weights, n_elements) * h)[:, None] * by_dofs[:, 0]
+    angles, angle_rates = by_dofs[:, 1], by_dofs[:, 2]
     rows = np.repeat(np.arange(x.size), n)
     columns = np.repeat(dof_map, points.size, axis=0).ravel()
     kept = columns >= 0

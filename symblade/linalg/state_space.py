@@ -131,7 +131,8 @@ def select(mu: np.ndarray, vectors: np.ndarray, n_modes: int):
 
 
 def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver | None = None,
-                      options: SolverOptions | None = None) -> ComplexEigenpairs:
+                      options: SolverOptions | None = None,
+                      first_steps: int | None = None) -> ComplexEigenpairs:
     """The n_modes eigenvalues of smallest |lambda| of M q'' + D q' + K q = 0 and their modes
     (module docstring).  ``D``, ``M``: matrices or objects with ``@`` (vectors); ``K``: the
     stiffness, factorised unless ``stiffness_solver`` (solves with K) is given; ``options.tol``:
@@ -154,7 +155,8 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         stiffness_solver.vector(np.ascontiguousarray(load), solution)
         return np.concatenate([-solution, x[:n]])
 
-    values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options), n_modes)
+    values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options,
+                                first_steps=first_steps), n_modes)
     values = 1.0 / values
     order = np.argsort(np.abs(values), kind="stable")
     values, q = values[order], q[:n, order]
@@ -165,7 +167,7 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
 
 
 def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=None,
-            limit: int | None = None, start=None):
+            limit: int | None = None, start=None, first_steps: int | None = None):
     """(mu, x): the ``wanted`` eigenvalues of largest |mu| of the linear ``operator`` (a function
     of a vector of ``size``) and their eigenvectors, by an Arnoldi process with classical
     Gram-Schmidt, repeated where it cancels (Daniel, Gragg, Kaufman and Stewart's criterion),
@@ -185,7 +187,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     if start is None:
         start = np.random.default_rng(0).standard_normal(size)
     basis[0] = start / np.linalg.norm(start)
-    steps, target = 0, min(limit, 2 * wanted + 28)
+    steps, target = 0, min(limit, first_steps or 2 * wanted + 28)
     while True:
         for j in range(steps, target):
             w = operator(basis[j])
