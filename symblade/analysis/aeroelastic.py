@@ -58,6 +58,7 @@ NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproble
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
 SEED_TOLERANCE = 1e-3  # the quasi-steady starts' Ritz pairs: residuals at most its square
+LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
 
 
 def _number(name: str, value, minimum=None) -> float:
@@ -631,6 +632,7 @@ class RationalProblem:
         forces, angles, angle_rates, rates = wake
         (self.a1, self.b1), (self.a2, self.b2) = fem_aerodynamics.wagner_jones()
         self.rates = np.asarray(rates, dtype=float)
+        self.lag = 1.0
         self.n = n = K.shape[0]
         # on the coordinates q = S u, S = diag(K)^-1/2: the displacements' and the rotations'
         # stiffnesses (orders of magnitude apart on a fine mesh) brought to one, so that the
@@ -640,7 +642,7 @@ class RationalProblem:
         self.forces = _scaled(forces, scaling, np.ones(self.rates.size)).tocsc()
         self.angles, self.angle_rates = (
             _scaled(X, np.ones(self.rates.size), scaling).tocsr() for X in (angles, angle_rates))
-        self.structure_rows = sps.vstack([X.tocsr() for X in structure], format="csr")
+        self.structure_rows = sps.vstack(structure, format="csr")
         self.angle_rows = sps.vstack([self.angles, self.angle_rates], format="csr")
         # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
         # each entry of A_g's and A_r's row p
@@ -697,12 +699,13 @@ class RationalProblem:
         return lambda loads: solve(lu, self.lower, self.upper, loads, pivots)[0]
 
     def weights(self, value):
-        """(phi, phi') of (R1) at the points."""
+        """(phi, phi') of (R1) at the points, times ``lag`` (1: the finite-state model; 0 the
+        quasi-steady one, whose modes start ``rational_modes``)."""
         poles = (self.b1 * self.rates, self.b2 * self.rates)
         phi = self.a1 * value / (value + poles[0]) + self.a2 * value / (value + poles[1])
         slope = self.a1 * poles[0] / (value + poles[0])**2 + \
             self.a2 * poles[1] / (value + poles[1])**2
-        return phi, slope
+        return self.lag * phi, self.lag * slope
 
     def _data(self, value):
         phi, _ = self.weights(value)
@@ -770,37 +773,17 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     values, vectors = [], []
     for seed, start in zip(seeds.eigenvalues, seeds.vectors.T):
         start = start / problem.scaling
-        value, q, c = complex(seed), start.copy(), start.conj() / np.vdot(start, start)
-        residual, previous_step, solve = np.inf, np.inf, None
-        terms, derivative = problem.evaluate(value, q)
-        for _ in range(NEWTON_STEPS):
-            try:
-                if solve is None:
-                    solve = problem.factor(value)
-                u, r = solve(np.column_stack([derivative, sum(terms)])).T
-            except NotPositiveDefinite:  # no step to certify the pair by
-                return None
-            # Newton's step on (T(lambda) q = 0, c^H q = 1) with T's factor at an earlier
-            # lambda: r = T^-1 T(lambda) q, u = T^-1 T'(lambda) q
-            step = -(c @ r) / (c @ u)
-            q = q - r - step * u
-            value += step
-            # a step that did not shrink tenfold: the factor is renewed at the new lambda
-            if abs(step) > 0.1 * previous_step:
-                solve = None
-            previous_step = abs(step)
-            # once the steps are below tol |lambda|, on until the residual is at rounding or
-            # stops falling (the rounding of the solves)
-            terms, derivative = problem.evaluate(value, q)
-            residual, previous = problem.residual(value, q, terms), residual
-            if abs(step) <= options.tol * abs(value) and (
-                    residual <= 1e-3 * ROUNDING_BOUND or residual > 0.1 * previous):
-                break
-        else:
+        c = start.conj() / np.vdot(start, start)
+        pair = _newton(problem, complex(seed), start, c, options.tol)
+        if pair is not None and abs(pair[0] - seed) > SEED_DISTANCE * abs(seed):
+            # the wake's lag moved the mode far from its quasi-steady start: followed from it
+            # as the lag grows, each step's mode near the one before
+            pair = _continued(problem, complex(seed), start, c, options.tol)
+        if pair is None:
             return None
-        if residual > ROUNDING_BOUND or \
-                abs(value - seed) > SEED_DISTANCE * abs(seed) or value.imag < -1e-9 * abs(value):
-            return None  # not converged, another mode's, or the other of a pair
+        value, q, residual = pair
+        if residual > ROUNDING_BOUND or value.imag < -1e-9 * abs(value):
+            return None  # not converged, or the other of a pair
         values.append(value)
         vectors.append(q)
     values, q = np.array(values), np.array(vectors).T * problem.scaling[:, None]
@@ -814,10 +797,60 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     return values[order], q[:, order], x[:, order]
 
 
+def _newton(problem, value, q, c, tol):
+    """(lambda, q, relative residual) of (R1) by Newton's method from (``value``, ``q``) with
+    the normalisation c^H q = 1 (``rational_modes``), or None where T(lambda) was singular or
+    NEWTON_STEPS did not reach tol |lambda|."""
+    residual, previous_step, solve = np.inf, np.inf, None
+    terms, derivative = problem.evaluate(value, q)
+    for _ in range(NEWTON_STEPS):
+        try:
+            if solve is None:
+                solve = problem.factor(value)
+            u, r = solve(np.column_stack([derivative, sum(terms)])).T
+        except NotPositiveDefinite:  # no step to certify the pair by
+            return None
+        # Newton's step on (T(lambda) q = 0, c^H q = 1) with T's factor at an earlier
+        # lambda: r = T^-1 T(lambda) q, u = T^-1 T'(lambda) q
+        step = -(c @ r) / (c @ u)
+        q = q - r - step * u
+        value += step
+        # a step that did not shrink tenfold: the factor is renewed at the new lambda
+        if abs(step) > 0.1 * previous_step:
+            solve = None
+        previous_step = abs(step)
+        # once the steps are below tol |lambda|, on until the residual is at rounding or
+        # stops falling (the rounding of the solves)
+        terms, derivative = problem.evaluate(value, q)
+        residual, previous = problem.residual(value, q, terms), residual
+        if abs(step) <= tol * abs(value) and (
+                residual <= 1e-3 * ROUNDING_BOUND or residual > 0.1 * previous):
+            return value, q, residual
+    return None
+
+
+def _continued(problem, value, q, c, tol):
+    """(lambda, q, relative residual) of (R1) followed from the quasi-steady mode (``value``,
+    ``q``; the lag phi of (R1) at 0) as the lag grows to phi in LAG_STEPS (phi scaled by
+    each), every step's mode within SEED_DISTANCE |lambda| of the step's start; None where a
+    step fails or jumps."""
+    try:
+        for lag in LAG_STEPS:
+            problem.lag = lag
+            pair = _newton(problem, value, q, c, tol)
+            if pair is None or abs(pair[0] - value) > SEED_DISTANCE * abs(value):
+                return None
+            value, q = pair[0], pair[1]
+    finally:
+        problem.lag = 1.0
+    return pair
+
+
 def _scaled(X, rows, columns):
-    """diag(rows) X diag(columns) as scipy.sparse COO."""
-    X = sps.coo_matrix(X)
-    return sps.coo_matrix((X.data * rows[X.row] * columns[X.col], (X.row, X.col)),
+    """diag(rows) X diag(columns) as scipy.sparse CSR."""
+    X = sps.csr_matrix(X)
+    row = np.repeat(np.arange(X.shape[0]), np.diff(X.indptr))
+    return sps.csr_matrix((X.data * rows[row] * columns[X.indices], X.indices, X.indptr),
                           shape=X.shape)
 
 

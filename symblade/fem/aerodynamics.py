@@ -66,8 +66,9 @@ def steady_angle_of_attack(pitch, precone, radius, eta_A, zeta_A, chord, rotor_s
 def point_parameters(blade: Blade, aerodynamics, x: np.ndarray, rotor_speed: float,
                      axial_flow: float, freestream: float, air_density: float) -> dict:
     """The aerodynamic kernels' arguments (AERO_PARAMETERS) by name at span positions x [m]."""
+    wanted = _module().AERO_PARAMETERS
     values = {name: np.broadcast_to(np.asarray(value, dtype=float), x.shape)
-              for name, value in _section_values(blade, x).items()}
+              for name, value in _section_values(blade, x).items() if name in wanted}
     airfoil = aerodynamics.at(x)
     if airfoil.twist_deg is not None:
         raise InputError(f"{aerodynamics.source}: sections with their own twist (twist_deg, a "

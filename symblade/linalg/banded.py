@@ -243,13 +243,15 @@ class BandMatrix:
 
     def to_sparse(self) -> sps.csr_matrix:
         n, width = self.upper.shape
-        offsets = np.arange(width)
-        data = np.zeros((width, n))
-        for d in offsets:  # dia_matrix wants data[d, j] = A[j - d, j]
-            data[d, d:] = self.upper[:n - d, d]
-        upper = sps.dia_matrix((data, offsets), shape=(n, n))
-        strict = sps.triu(upper, 1)
-        return (sps.diags(self.upper[:, 0]) + strict + self.sign * strict.T).tocsr()
+        # upper[i, d] = A[i, i + d]; the strict part mirrored (times sign) below the diagonal
+        rows = np.broadcast_to(np.arange(n)[:, None], (n, width))
+        columns = rows + np.arange(width)[None, :]
+        kept = (columns < n) & (self.upper != 0.0)
+        rows, columns, values = rows[kept], columns[kept], self.upper[kept]
+        strict = rows != columns
+        return sps.csr_matrix((np.concatenate([values, self.sign * values[strict]]),
+                               (np.concatenate([rows, columns[strict]]),
+                                np.concatenate([columns, rows[strict]]))), shape=(n, n))
 
     def toarray(self) -> np.ndarray:
         return self.to_sparse().toarray()
