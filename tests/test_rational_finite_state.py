@@ -114,3 +114,34 @@ def test_an_uncertified_mode_hands_the_solve_to_the_arnoldi_process(monkeypatch)
     assert aeroelastic.rational_modes(*_operands(system), 4) is None
     result = system.modes(4)
     assert result.method == "sparse-finite-state"
+
+
+@pytest.fixture(scope="module")
+def past_flutter():
+    """The Goland wing at 170 m/s, past its flutter speed: there the wake's lag moves the
+    flutter mode more than SEED_DISTANCE |lambda| from its quasi-steady start."""
+    arguments = dict(_goland(), flow_speed=170.0)
+    system = aeroelastic.aeroelastic_system(**arguments, n_modes=4)
+    dense = aeroelastic.finite_state_modes(*_operands(system), 4, dense=True)
+    return arguments, system, dense
+
+
+def test_a_mode_far_from_its_start_is_followed_as_the_lag_grows(past_flutter, monkeypatch):
+    """The mode is followed from its quasi-steady start as the lag grows (``_continued``, each
+    step near the one before): the rational solve vouches for the modes, which are the dense
+    ones; one jump to the whole lag (LAG_STEPS = (1,)) is refused, and the solve is then the
+    Arnoldi process's, with the same modes."""
+    arguments, system, dense = past_flutter
+    calls = []
+    continued = aeroelastic._continued
+    monkeypatch.setattr(aeroelastic, "_continued",
+                        lambda *a: calls.append(a[1]) or continued(*a))
+    result = system.modes(4)
+    assert result.method == "rational-finite-state" and calls
+    assert np.max(np.abs(result.eigenvalues / dense[0] - 1.0)) < 1e-8
+    assert np.any(result.damping_ratios < 0.0)  # past flutter indeed
+    monkeypatch.setattr(aeroelastic, "LAG_STEPS", (1.0,))
+    assert aeroelastic.rational_modes(*_operands(system), 4) is None
+    fallback = system.modes(4)
+    assert fallback.method == "sparse-finite-state"
+    assert np.max(np.abs(fallback.eigenvalues / dense[0] - 1.0)) < 1e-8
