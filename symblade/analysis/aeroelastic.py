@@ -642,8 +642,11 @@ class RationalProblem:
         self.forces = _scaled(forces, scaling, np.ones(self.rates.size)).tocsc()
         self.angles, self.angle_rates = (
             _scaled(X, np.ones(self.rates.size), scaling).tocsr() for X in (angles, angle_rates))
-        self.structure_rows = sps.vstack(structure, format="csr")
-        self.angle_rows = sps.vstack([self.angles, self.angle_rates], format="csr")
+        # the rows of M, D, K, A_g, A_r as one complex matrix and H's as another: one
+        # product each per evaluation, no real-to-complex conversion of their values in it
+        self.rows = sps.vstack([*structure, self.angles, self.angle_rates], format="csr",
+                               dtype=complex)
+        self.force_rows = sps.csr_matrix(self.forces, dtype=complex)
         # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
         # each entry of A_g's and A_r's row p
         points = self.rates.size
@@ -715,14 +718,16 @@ class RationalProblem:
 
     def evaluate(self, value, q) -> tuple:
         """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q, T'(lambda) q)
-        of (R1), alpha = A_g q + lambda A_r q (two sparse products for the structure's and
+        of (R1), alpha = A_g q + lambda A_r q (one sparse product for the structure's and
         the angles' rows, one for the forces)."""
         n, p = self.n, self.rates.size
-        structure, angles = self.structure_rows @ q, self.angle_rows @ q
-        mass, velocity, stiffness = structure[:n], structure[n:2 * n], structure[2 * n:]
-        alpha = angles[:p] + value * angles[p:]
+        products = self.rows @ q
+        mass, velocity, stiffness = products[:n], products[n:2 * n], products[2 * n:3 * n]
+        angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
+        alpha = angles + value * angle_rates
         phi, slope = self.weights(value)
-        forces = self.forces @ np.column_stack([phi * alpha, slope * alpha + phi * angles[p:]])
+        forces = self.force_rows @ np.column_stack([phi * alpha,
+                                                    slope * alpha + phi * angle_rates])
         terms = (value**2 * mass, value * velocity, stiffness, forces[:, 0])
         return terms, 2.0 * value * mass + velocity + forces[:, 1]
 
