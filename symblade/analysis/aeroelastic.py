@@ -677,16 +677,18 @@ class RationalProblem:
         def flat(rows, columns):
             return (self.lower + self.upper + rows - columns) * n + columns
 
-        self.structure = [np.bincount(flat(X.row, X.col), weights=X.data, minlength=height * n)
-                          for X in entries]
-        # T's band values of H diag(phi) A_g and H diag(phi) A_r: (band, points) matrices
-        # times phi (duplicate entries summed by the products)
+        # T's band values of M, D, K as rows, and of H diag(phi) A_g and H diag(phi) A_r as one
+        # complex (band, 2 points) matrix times (phi, lambda phi) (duplicate entries summed by
+        # the product)
+        self.structure = np.array([np.bincount(flat(X.row, X.col), weights=X.data,
+                                               minlength=height * n) for X in entries])
         positions, at = flat(wake_rows, wake_columns), force_points[force_entry]
         force_values = self.forces.data[force_entry]
-        self.wake_angles, self.wake_angle_rates = (
-            sps.csr_matrix((force_values * X.data[angle_entry], (positions, at)),
-                           shape=(height * n, points))
-            for X in (self.angles, self.angle_rates))
+        self.wake_band = sps.csr_matrix(
+            (np.concatenate([force_values * X.data[angle_entry]
+                             for X in (self.angles, self.angle_rates)]).astype(complex),
+             (np.concatenate([positions, positions]), np.concatenate([at, at + points]))),
+            shape=(height * n, 2 * points))
 
     def factor(self, value):
         """A solver of T(lambda) X = B (a function of B, by columns): the band LU factor of T
@@ -712,9 +714,9 @@ class RationalProblem:
 
     def _data(self, value):
         phi, _ = self.weights(value)
-        mass, velocity, stiffness = self.structure
-        return value**2 * mass + value * velocity + stiffness + self.wake_angles @ phi + \
-            value * (self.wake_angle_rates @ phi)
+        powers = np.array([value**2, value, 1.0])
+        structure = powers.real @ self.structure + 1j * (powers.imag @ self.structure)
+        return structure + self.wake_band @ np.concatenate([phi, value * phi])
 
     def evaluate(self, value, q) -> tuple:
         """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q, T'(lambda) q)
