@@ -719,9 +719,9 @@ class RationalProblem:
         return structure + self.wake_band @ np.concatenate([phi, value * phi])
 
     def evaluate(self, value, q) -> tuple:
-        """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q, T'(lambda) q)
-        of (R1), alpha = A_g q + lambda A_r q (one sparse product for the structure's and
-        the angles' rows, one for the forces)."""
+        """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q as the rows of
+        an array, T'(lambda) q) of (R1), alpha = A_g q + lambda A_r q (one sparse product for
+        the structure's and the angles' rows, one for the forces)."""
         n, p = self.n, self.rates.size
         products = self.rows @ q
         mass, velocity, stiffness = products[:n], products[n:2 * n], products[2 * n:3 * n]
@@ -730,7 +730,7 @@ class RationalProblem:
         phi, slope = self.weights(value)
         forces = self.force_rows @ np.column_stack([phi * alpha,
                                                     slope * alpha + phi * angle_rates])
-        terms = (value**2 * mass, value * velocity, stiffness, forces[:, 0])
+        terms = np.array([value**2 * mass, value * velocity, stiffness, forces[:, 0]])
         return terms, 2.0 * value * mass + velocity + forces[:, 1]
 
     def residual(self, value, q, terms=None) -> float:
@@ -738,7 +738,8 @@ class RationalProblem:
         residual against the size of its terms (their balance, K q ~ -lambda^2 M q, makes
         the ratio the pair's relative error at the eigenvalue's conditioning)."""
         terms = self.evaluate(value, q)[0] if terms is None else terms
-        return float(np.linalg.norm(sum(terms)) / sum(np.linalg.norm(t) for t in terms))
+        return float(np.linalg.norm(terms.sum(axis=0)) /
+                     np.linalg.norm(terms, axis=1).sum())
 
     def states(self, value, q) -> np.ndarray:
         """The first-order vector x = (q, lambda q, z_1, z_2) of ``finite_state_system`` for the
@@ -753,16 +754,18 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     """The ``n_modes`` structural modes of smallest |lambda| of the finite-state system as the
     rational eigenproblem (R1) (``RationalProblem``), or None where it cannot vouch for them
     (``finite_state_modes`` then runs its Arnoldi process).  From the quasi-steady modes (the
-    same M, D, K without the wake's lag, symblade.linalg.state_space, one more than wanted),
-    each mode by Newton's method on T(lambda) q = 0 with the normalisation c^H q = 1 (c the
-    quasi-steady mode): with F a band LU factor of T at an earlier eigenvalue estimate,
+    same M, D, K without the wake's lag, symblade.linalg.state_space to SEED_TOLERANCE, one
+    more than wanted), each mode by Newton's method on T(lambda) q = 0 (``_newton``) with the
+    normalisation c^H q = 1 (c the quasi-steady mode): with F a band LU factor of T at an
+    earlier eigenvalue estimate,
     r = F^-1 T(lambda) q, u = F^-1 T'(lambda) q, delta = -c^H r / c^H u, q <- q - r - delta u,
     lambda <- lambda + delta (with F at lambda itself Ruhe's nonlinear inverse iteration,
     quadratic); F is renewed wherever a step did not shrink tenfold, until the step is below
     tol |lambda| and the residual at rounding.  Each pair is certified by its relative residual
     on the full T (``RationalProblem.residual``, at most ROUNDING_BOUND), within
-    SEED_DISTANCE |lambda| of its start and in the upper half plane; the modes must be distinct
-    and none of them a wake root (_wake_roots): else None.  Returns (eigenvalues, q vectors,
+    SEED_DISTANCE |lambda| of its start (else followed from the start as the lag grows,
+    ``_continued``) and in the upper half plane; the modes must be distinct and none of them a
+    wake root (_wake_roots): else None.  Returns (eigenvalues, q vectors,
     first-order vectors) in ascending |lambda|."""
     options = resolve(options)
     extra = 1  # one more: a mode that the wake's lag moves past the last wanted one
@@ -814,7 +817,7 @@ def _newton(problem, value, q, c, tol):
         try:
             if solve is None:
                 solve = problem.factor(value)
-            u, r = solve(np.column_stack([derivative, sum(terms)])).T
+            u, r = solve(np.column_stack([derivative, terms.sum(axis=0)])).T
         except NotPositiveDefinite:  # no step to certify the pair by
             return None
         # Newton's step on (T(lambda) q = 0, c^H q = 1) with T's factor at an earlier
