@@ -11,6 +11,7 @@ import scipy.sparse as sps
 import symblade
 from symblade.analysis import aeroelastic
 from symblade.fem.blade import PRINCETON
+from symblade.linalg import state_space
 from symblade.reports import flutter as report
 
 
@@ -145,3 +146,29 @@ def test_a_mode_far_from_its_start_is_followed_as_the_lag_grows(past_flutter, mo
     fallback = system.modes(4)
     assert fallback.method == "sparse-finite-state"
     assert np.max(np.abs(fallback.eigenvalues / dense[0] - 1.0)) < 1e-8
+
+
+def test_the_rayleigh_start_lies_nearer_a_mode_the_lag_moves(case):
+    """The scalar root of c^H T(lambda) q (``RationalProblem.rayleigh_start``) from each
+    quasi-steady pair, against the dense reference's mode: where the wake's lag moves the mode
+    by more than 1 % of its |lambda| (the Goland wing's first two, the hinged blade's flap) the
+    start is at least 1.5 times nearer than the quasi-steady eigenvalue; elsewhere it stays
+    within 1 % (it is a one-sided estimate, not always nearer)."""
+    name, arguments, n_modes, system, dense = case
+    M, D, K, wake = _operands(system)
+    seeds = state_space.solve_state_space(sps.csr_matrix(M), sps.csr_matrix(D),
+                                          sps.csc_matrix(K), n_modes, None, None)
+    problem = aeroelastic.RationalProblem(M, D, K, wake)
+    moved = 0
+    for seed, vector in zip(seeds.eigenvalues, seeds.vectors.T):
+        start = vector / problem.scaling
+        mode = dense[0][np.argmin(np.abs(dense[0] - seed))]
+        rayleigh = problem.rayleigh_start(complex(seed), start,
+                                          start.conj() / np.vdot(start, start))
+        before, after = abs(seed - mode) / abs(mode), abs(rayleigh - mode) / abs(mode)
+        if before > 0.01:
+            moved += 1
+            assert after < before / 1.5
+        else:
+            assert after < 0.01
+    assert moved >= {"goland": 2, "hinged": 1, "hover": 0}[name]

@@ -741,6 +741,33 @@ class RationalProblem:
         return float(np.linalg.norm(terms.sum(axis=0)) /
                      np.linalg.norm(terms, axis=1).sum())
 
+    def rayleigh_start(self, value, q, c) -> complex:
+        """A start for Newton's method on (R1) from the quasi-steady pair (``value``, ``q``):
+        the root near ``value`` of the scalar c^H T(lambda) q = lambda^2 c^H M q + lambda
+        c^H D q + c^H K q + sum_p (c^H H)_p phi_p(lambda) (A_g q + lambda A_r q)_p (zero at
+        the quasi-steady eigenvalue but for the lag), by Newton's method on it (products with
+        q once; each step a sum over the points); ``value`` itself where that root is not
+        found within SEED_DISTANCE |value|."""
+        n, p = self.n, self.rates.size
+        products = self.rows @ q
+        mass, velocity, stiffness = (c @ products[k * n:(k + 1) * n] for k in range(3))
+        angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
+        forces = self.force_rows.T @ c
+        root = value
+        for _ in range(NEWTON_STEPS):
+            phi, slope = self.weights(root)
+            alpha = angles + root * angle_rates
+            function = root**2 * mass + root * velocity + stiffness + forces @ (phi * alpha)
+            derivative = 2.0 * root * mass + velocity + \
+                forces @ (slope * alpha + phi * angle_rates)
+            step = -function / derivative
+            root += step
+            if not np.isfinite(root) or abs(root - value) > SEED_DISTANCE * abs(value):
+                return value
+            if abs(step) <= 1e-10 * abs(root):
+                return root
+        return value
+
     def states(self, value, q) -> np.ndarray:
         """The first-order vector x = (q, lambda q, z_1, z_2) of ``finite_state_system`` for the
         pair (lambda, q): z_k = alpha / (lambda + beta_k S)."""
@@ -756,7 +783,8 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     (``finite_state_modes`` then runs its Arnoldi process).  From the quasi-steady modes (the
     same M, D, K without the wake's lag, symblade.linalg.state_space to SEED_TOLERANCE, one
     more than wanted), each mode by Newton's method on T(lambda) q = 0 (``_newton``) with the
-    normalisation c^H q = 1 (c the quasi-steady mode): with F a band LU factor of T at an
+    normalisation c^H q = 1 (c the quasi-steady mode), from the root of the scalar
+    c^H T(lambda) q (``RationalProblem.rayleigh_start``): with F a band LU factor of T at an
     earlier eigenvalue estimate,
     r = F^-1 T(lambda) q, u = F^-1 T'(lambda) q, delta = -c^H r / c^H u, q <- q - r - delta u,
     lambda <- lambda + delta (with F at lambda itself Ruhe's nonlinear inverse iteration,
@@ -784,7 +812,8 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     for seed, start in zip(seeds.eigenvalues, seeds.vectors.T):
         start = start / problem.scaling
         c = start.conj() / np.vdot(start, start)
-        pair = _newton(problem, complex(seed), start, c, options.tol)
+        pair = _newton(problem, problem.rayleigh_start(complex(seed), start, c), start, c,
+                       options.tol)
         if pair is not None and abs(pair[0] - seed) > SEED_DISTANCE * abs(seed):
             # the wake's lag moved the mode far from its quasi-steady start: followed from it
             # as the lag grows, each step's mode near the one before
