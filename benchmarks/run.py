@@ -964,6 +964,12 @@ def bench_flutter_sweep(run: Run):
                      "the same search assembling each speed afresh", fmt_time(t_cold),
                      f"{solves} solves; afresh / once = {t_cold / t_warm:.2f}", "< 2 s",
                      t_warm < 2.0))
+    run.rows.append((f"(e'') Goland flutter sweep, {FLUTTER_SPEEDS.size} speeds, "
+                     f"{FLUTTER_ELEMENTS} el., finite-state, each speed afresh "
+                     "(symblade.aeroelastic_solve)", fmt_time(t_cold),
+                     "the sweep assembled once", fmt_time(t_warm),
+                     f"{solves} solves, {fmt_time(t_cold / solves)} each", "< 2 s",
+                     t_cold < 2.0))
 
 
 DEFORMED_PARTS = (
