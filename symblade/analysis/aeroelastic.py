@@ -82,8 +82,8 @@ def aerodynamic_matrices(blade, aerodynamics, matrices, rotor_speed_hz, flow_spe
     that role on the structure's degrees of freedom (``matrices``: its BladeMatrices)."""
     return fem_aerodynamics.role_matrices(
         blade, aerodynamics, matrices.n_elements, matrices.order, matrices.root_free,
-        matrices.shear_flexible, 2.0 * math.pi * rotor_speed_hz, *flows(rotor_speed_hz, flow_speed),
-        air_density, apparent_mass)
+        matrices.shear_flexible, 2.0 * math.pi * rotor_speed_hz,
+        *flows(rotor_speed_hz, flow_speed), air_density, apparent_mass)
 
 
 def aeroelastic_solve(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_speed: float = 0.0,
@@ -640,8 +640,12 @@ class RationalProblem:
         self.scaling = scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
         structure = [_scaled(X, scaling, scaling) for X in (M, D, K)]
         self.forces = _scaled(forces, scaling, np.ones(self.rates.size)).tocsc()
+        # A_g and A_r on one pattern (the real and imaginary parts of A_g + i A_r)
+        angles = _scaled(angles + 1j * angle_rates, np.ones(self.rates.size), scaling)
+        angles.sum_duplicates()
         self.angles, self.angle_rates = (
-            _scaled(X, np.ones(self.rates.size), scaling).tocsr() for X in (angles, angle_rates))
+            sps.csr_matrix((part, angles.indices, angles.indptr), shape=angles.shape)
+            for part in (angles.data.real, angles.data.imag))
         # the rows of M, D, K, A_g, A_r as one complex matrix and H's as another: one
         # product each per evaluation, no real-to-complex conversion of their values in it
         self.rows = sps.vstack([*structure, self.angles, self.angle_rates], format="csr",
@@ -651,16 +655,7 @@ class RationalProblem:
         # each entry of A_g's and A_r's row p
         points = self.rates.size
         force_points = np.repeat(np.arange(points), np.diff(self.forces.indptr))
-        counts = np.diff(self.angles.indptr)
-        if np.any(np.diff(self.angle_rates.indptr) != counts) or \
-                np.any(self.angle_rates.indices != self.angles.indices):
-            # the two angle matrices on one pattern (A_g's and A_r's entries as one list)
-            union = (abs(self.angles) + abs(self.angle_rates)).tocsr()
-            union.sort_indices()
-            self.angles, self.angle_rates = (_on_pattern(X, union)
-                                             for X in (self.angles, self.angle_rates))
-            counts = np.diff(self.angles.indptr)
-        repeats = counts[force_points]
+        repeats = np.diff(self.angles.indptr)[force_points]
         force_entry = np.repeat(np.arange(self.forces.nnz), repeats)
         within = np.arange(force_entry.size) - np.repeat(np.cumsum(repeats) - repeats, repeats)
         angle_entry = self.angles.indptr[force_points[force_entry]] + within
@@ -891,19 +886,6 @@ def _scaled(X, rows, columns):
     row = np.repeat(np.arange(X.shape[0]), np.diff(X.indptr))
     return sps.csr_matrix((X.data * rows[row] * columns[X.indices], X.indices, X.indptr),
                           shape=X.shape)
-
-
-def _on_pattern(X, pattern):
-    """X's values on the (sorted CSR) ``pattern``, which holds every entry of X."""
-    X = sps.csr_matrix(X)
-    X.sum_duplicates()
-    values = np.zeros(pattern.nnz)
-    rows = np.repeat(np.arange(X.shape[0]), np.diff(X.indptr))
-    keys = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr)) * \
-        np.int64(X.shape[1]) + pattern.indices
-    values[np.searchsorted(keys, rows * np.int64(X.shape[1]) + X.indices)] = X.data
-    return sps.csr_matrix((values, pattern.indices.copy(), pattern.indptr.copy()),
-                          shape=pattern.shape)
 
 
 def krylov_start(vectors) -> np.ndarray:
