@@ -137,7 +137,8 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
     (module docstring).  ``D``, ``M``: matrices or objects with ``@`` (vectors); ``K``: the
     stiffness, factorised unless ``stiffness_solver`` (solves with K) is given; ``options.tol``:
     the Ritz pairs' residuals are at most tol^2 relative (``arnoldi``), the eigenvalues then
-    agree with the dense companion form to about 1e-10 relative on a blade."""
+    agree with the dense companion form to about 1e-10 relative on a blade; ``first_steps``:
+    the Arnoldi process's first size (``arnoldi``)."""
     options = resolve(options)
     n = K.shape[0]
     if stiffness_solver is None:
@@ -177,7 +178,8 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     values theta (``ritz(indices)`` gives their vectors, ``residual`` every pair's residual
     norm), ``wanted`` of them once they are all there, each converged at a residual of at most
     tol^2 |mu| or ROUNDING_FLOOR times the largest |mu|; ``limit``: the most Arnoldi steps
-    (default max(4 wanted + 40, 200)).  Written out rather than ARPACK's: its eigenvector
+    (default max(4 wanted + 40, 200)); ``first_steps``: the steps before the first check
+    (default 2 wanted + 28; then 8 more a check).  Written out rather than ARPACK's: its eigenvector
     extraction (dneupd) spends most of a small solve in multi-threaded BLAS calls on tiny
     matrices."""
     tolerance = options.tol**2
