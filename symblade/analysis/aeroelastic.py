@@ -57,6 +57,8 @@ FINITE_STATE_LIMIT = 6000  # states of the dense finite-state eigen-solve
 NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproblem (R1)
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
+SEED_TOLERANCE = 1e-3  # the quasi-steady starts' Ritz pairs: residuals at most its square
+LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
 
 
 def _number(name: str, value, minimum=None) -> float:
@@ -78,17 +80,10 @@ def aerodynamic_matrices(blade, aerodynamics, matrices, rotor_speed_hz, flow_spe
                          air_density, apparent_mass=True) -> dict:
     """role ("stiffness", "damping", "mass") -> scipy.sparse sum of the aerodynamic matrices of
     that role on the structure's degrees of freedom (``matrices``: its BladeMatrices)."""
-    axial, freestream = flows(rotor_speed_hz, flow_speed)
-    parts = fem_aerodynamics.global_matrices(
+    return fem_aerodynamics.role_matrices(
         blade, aerodynamics, matrices.n_elements, matrices.order, matrices.root_free,
-        matrices.shear_flexible, 2.0 * math.pi * rotor_speed_hz, axial, freestream, air_density)
-    total = {}
-    for term in fem_aerodynamics.terms():
-        if term["part"] == "non-circulatory" and not apparent_mass:
-            continue
-        matrix = parts[term["name"]]
-        total[term["role"]] = matrix if term["role"] not in total else total[term["role"]] + matrix
-    return total
+        matrices.shear_flexible, 2.0 * math.pi * rotor_speed_hz,
+        *flows(rotor_speed_hz, flow_speed), air_density, apparent_mass)
 
 
 def aeroelastic_solve(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_speed: float = 0.0,
@@ -637,65 +632,58 @@ class RationalProblem:
         forces, angles, angle_rates, rates = wake
         (self.a1, self.b1), (self.a2, self.b2) = fem_aerodynamics.wagner_jones()
         self.rates = np.asarray(rates, dtype=float)
+        self.lag = 1.0
         self.n = n = K.shape[0]
         # on the coordinates q = S u, S = diag(K)^-1/2: the displacements' and the rotations'
         # stiffnesses (orders of magnitude apart on a fine mesh) brought to one, so that the
         # LU solves and the residuals keep their digits
-        self.scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
-        S = sps.diags(self.scaling)
-        self.mass, self.velocity, self.stiffness = (sps.csc_matrix(S @ X @ S)
-                                                    for X in (M, D, K))
-        self.forces = sps.csc_matrix(S @ forces)
-        self.angles = sps.csr_matrix(angles @ S)
-        self.angle_rates = sps.csr_matrix(angle_rates @ S)
-        self.structure_rows = sps.vstack([self.mass, self.velocity, self.stiffness],
-                                         format="csr")
-        self.angle_rows = sps.vstack([self.angles, self.angle_rates], format="csr")
-        # the outer products H[:, p] A[p, :] of every point: each entry of H's column p
-        # with each entry of A_g's and A_r's row p (the two as one list, duplicates summed)
-        angle_entries = [sps.coo_matrix(X) for X in (self.angles, self.angle_rates)]
-        entry_points = np.concatenate([X.row for X in angle_entries])
-        entry_columns = np.concatenate([X.col for X in angle_entries])
-        entry_g = np.concatenate([angle_entries[0].data, np.zeros(angle_entries[1].nnz)])
-        entry_r = np.concatenate([np.zeros(angle_entries[0].nnz), angle_entries[1].data])
-        by_point = np.argsort(entry_points, kind="stable")
-        entry_columns, entry_g, entry_r = (v[by_point] for v in (entry_columns, entry_g,
-                                                                  entry_r))
-        counts = np.bincount(entry_points, minlength=self.rates.size)
-        first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        force_points = np.repeat(np.arange(self.rates.size), np.diff(self.forces.indptr))
-        repeats = counts[force_points]
+        self.scaling = scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
+        structure = [_scaled(X, scaling, scaling) for X in (M, D, K)]
+        self.forces = _scaled(forces, scaling, np.ones(self.rates.size)).tocsc()
+        # A_g and A_r on one pattern (the real and imaginary parts of A_g + i A_r)
+        angles = _scaled(angles + 1j * angle_rates, np.ones(self.rates.size), scaling)
+        angles.sum_duplicates()
+        self.angles, self.angle_rates = (
+            sps.csr_matrix((part, angles.indices, angles.indptr), shape=angles.shape)
+            for part in (angles.data.real, angles.data.imag))
+        # the rows of M, D, K, A_g, A_r as one complex matrix and H's as another: one
+        # product each per evaluation, no real-to-complex conversion of their values in it
+        self.rows = sps.vstack([*structure, self.angles, self.angle_rates], format="csr",
+                               dtype=complex)
+        self.force_rows = sps.csr_matrix(self.forces, dtype=complex)
+        # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
+        # each entry of A_g's and A_r's row p
+        points = self.rates.size
+        force_points = np.repeat(np.arange(points), np.diff(self.forces.indptr))
+        repeats = np.diff(self.angles.indptr)[force_points]
         force_entry = np.repeat(np.arange(self.forces.nnz), repeats)
         within = np.arange(force_entry.size) - np.repeat(np.cumsum(repeats) - repeats, repeats)
-        angle_entry = first[force_points[force_entry]] + within
-        wake_keys = entry_columns[angle_entry].astype(np.int64) * n + \
-            self.forces.indices[force_entry]
+        angle_entry = self.angles.indptr[force_points[force_entry]] + within
+        wake_rows, wake_columns = self.forces.indices[force_entry], self.angles.indices[angle_entry]
+        # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill), its
+        # entry (i, j) at row kl + ku + i - j, column j
+        entries = [X.tocoo() for X in structure]
+        offsets = np.concatenate([*(X.row - X.col for X in entries), wake_rows - wake_columns])
+        self.lower = int(np.max(offsets, initial=0))
+        self.upper = int(np.max(-offsets, initial=0))
+        height = 2 * self.lower + self.upper + 1
+        self.band_shape = (height, n)
+
+        def flat(rows, columns):
+            return (self.lower + self.upper + rows - columns) * n + columns
+
+        # T's band values of M, D, K as rows, and of H diag(phi) A_g and H diag(phi) A_r as one
+        # complex (band, 2 points) matrix times (phi, lambda phi) (duplicate entries summed by
+        # the product)
+        self.structure = np.array([np.bincount(flat(X.row, X.col), weights=X.data,
+                                               minlength=height * n) for X in entries])
+        positions, at = flat(wake_rows, wake_columns), force_points[force_entry]
         force_values = self.forces.data[force_entry]
-        structure = [sps.coo_matrix(X) for X in (self.mass, self.velocity, self.stiffness)]
-        structure_keys = [X.col.astype(np.int64) * n + X.row for X in structure]
-        # column-major keys: sorted, they are the CSC order
-        pattern, inverse = np.unique(np.concatenate([*structure_keys, wake_keys]),
-                                     return_inverse=True)
-        self.indices = (pattern % n).astype(np.int32)
-        self.indptr = np.searchsorted(pattern // n, np.arange(n + 1)).astype(np.int32)
-        sizes = np.cumsum([0] + [k.size for k in structure_keys])
-        self.structure = []
-        for k, X in enumerate(structure):
-            self.structure.append(np.bincount(inverse[sizes[k]:sizes[k + 1]], weights=X.data,
-                                              minlength=pattern.size))
-        # T's values of H diag(phi) A_g and H diag(phi) A_r: (pattern, points) matrices times
-        # phi
-        positions, points = inverse[sizes[-1]:], force_points[force_entry]
-        self.wake_angles, self.wake_angle_rates = (
-            sps.csr_matrix((force_values * entries[angle_entry], (positions, points)),
-                           shape=(pattern.size, self.rates.size))
-            for entries in (entry_g, entry_r))
-        # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill)
-        columns = pattern // n
-        self.lower = int(np.max(self.indices - columns, initial=0))
-        self.upper = int(np.max(columns - self.indices, initial=0))
-        self.band_rows = self.lower + self.upper + self.indices - columns
-        self.band_columns = columns
+        self.wake_band = sps.csr_matrix(
+            (np.concatenate([force_values * X.data[angle_entry]
+                             for X in (self.angles, self.angle_rates)]).astype(complex),
+             (np.concatenate([positions, positions]), np.concatenate([at, at + points]))),
+            shape=(height * n, 2 * points))
 
     def factor(self, value):
         """A solver of T(lambda) X = B (a function of B, by columns): the band LU factor of T
@@ -703,8 +691,7 @@ class RationalProblem:
         exactly singular."""
         factor, solve = scipy.linalg.lapack.get_lapack_funcs(("gbtrf", "gbtrs"),
                                                              dtype=complex)
-        band = np.zeros((2 * self.lower + self.upper + 1, self.n), dtype=complex)
-        band[self.band_rows, self.band_columns] = self._data(value)
+        band = self._data(value).reshape(self.band_shape)
         lu, pivots, info = factor(band, self.lower, self.upper, overwrite_ab=True)
         if info > 0:
             raise NotPositiveDefinite(f"T(lambda) of the rational eigenproblem is singular at "
@@ -712,30 +699,33 @@ class RationalProblem:
         return lambda loads: solve(lu, self.lower, self.upper, loads, pivots)[0]
 
     def weights(self, value):
-        """(phi, phi') of (R1) at the points."""
+        """(phi, phi') of (R1) at the points, times ``lag`` (1: the finite-state model; 0 the
+        quasi-steady one, whose modes start ``rational_modes``)."""
         poles = (self.b1 * self.rates, self.b2 * self.rates)
         phi = self.a1 * value / (value + poles[0]) + self.a2 * value / (value + poles[1])
         slope = self.a1 * poles[0] / (value + poles[0])**2 + \
             self.a2 * poles[1] / (value + poles[1])**2
-        return phi, slope
+        return self.lag * phi, self.lag * slope
 
     def _data(self, value):
         phi, _ = self.weights(value)
-        mass, velocity, stiffness = self.structure
-        return value**2 * mass + value * velocity + stiffness + self.wake_angles @ phi + \
-            value * (self.wake_angle_rates @ phi)
+        powers = np.array([value**2, value, 1.0])
+        structure = powers.real @ self.structure + 1j * (powers.imag @ self.structure)
+        return structure + self.wake_band @ np.concatenate([phi, value * phi])
 
     def evaluate(self, value, q) -> tuple:
-        """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q, T'(lambda) q)
-        of (R1), alpha = A_g q + lambda A_r q (two sparse products for the structure's and
-        the angles' rows, one for the forces)."""
+        """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q as the rows of
+        an array, T'(lambda) q) of (R1), alpha = A_g q + lambda A_r q (one sparse product for
+        the structure's and the angles' rows, one for the forces)."""
         n, p = self.n, self.rates.size
-        structure, angles = self.structure_rows @ q, self.angle_rows @ q
-        mass, velocity, stiffness = structure[:n], structure[n:2 * n], structure[2 * n:]
-        alpha = angles[:p] + value * angles[p:]
+        products = self.rows @ q
+        mass, velocity, stiffness = products[:n], products[n:2 * n], products[2 * n:3 * n]
+        angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
+        alpha = angles + value * angle_rates
         phi, slope = self.weights(value)
-        forces = self.forces @ np.column_stack([phi * alpha, slope * alpha + phi * angles[p:]])
-        terms = (value**2 * mass, value * velocity, stiffness, forces[:, 0])
+        forces = self.force_rows @ np.column_stack([phi * alpha,
+                                                    slope * alpha + phi * angle_rates])
+        terms = np.array([value**2 * mass, value * velocity, stiffness, forces[:, 0]])
         return terms, 2.0 * value * mass + velocity + forces[:, 1]
 
     def residual(self, value, q, terms=None) -> float:
@@ -743,7 +733,35 @@ class RationalProblem:
         residual against the size of its terms (their balance, K q ~ -lambda^2 M q, makes
         the ratio the pair's relative error at the eigenvalue's conditioning)."""
         terms = self.evaluate(value, q)[0] if terms is None else terms
-        return float(np.linalg.norm(sum(terms)) / sum(np.linalg.norm(t) for t in terms))
+        return float(np.linalg.norm(terms.sum(axis=0)) /
+                     np.linalg.norm(terms, axis=1).sum())
+
+    def rayleigh_start(self, value, q, c) -> complex:
+        """A start for Newton's method on (R1) from the quasi-steady pair (``value``, ``q``):
+        the root near ``value`` of the scalar c^H T(lambda) q = lambda^2 c^H M q + lambda
+        c^H D q + c^H K q + sum_p (c^H H)_p phi_p(lambda) (A_g q + lambda A_r q)_p (zero at
+        the quasi-steady eigenvalue but for the lag), by Newton's method on it (products with
+        q once; each step a sum over the points); ``value`` itself where that root is not
+        found within SEED_DISTANCE |value|."""
+        n, p = self.n, self.rates.size
+        products = self.rows @ q
+        mass, velocity, stiffness = (c @ products[k * n:(k + 1) * n] for k in range(3))
+        angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
+        forces = self.force_rows.T @ c
+        root = value
+        for _ in range(NEWTON_STEPS):
+            phi, slope = self.weights(root)
+            alpha = angles + root * angle_rates
+            function = root**2 * mass + root * velocity + stiffness + forces @ (phi * alpha)
+            derivative = 2.0 * root * mass + velocity + \
+                forces @ (slope * alpha + phi * angle_rates)
+            step = -function / derivative
+            root += step
+            if not np.isfinite(root) or abs(root - value) > SEED_DISTANCE * abs(value):
+                return value
+            if abs(step) <= 1e-10 * abs(root):
+                return root
+        return value
 
     def states(self, value, q) -> np.ndarray:
         """The first-order vector x = (q, lambda q, z_1, z_2) of ``finite_state_system`` for the
@@ -758,59 +776,48 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     """The ``n_modes`` structural modes of smallest |lambda| of the finite-state system as the
     rational eigenproblem (R1) (``RationalProblem``), or None where it cannot vouch for them
     (``finite_state_modes`` then runs its Arnoldi process).  From the quasi-steady modes (the
-    same M, D, K without the wake's lag, symblade.linalg.state_space, one more than wanted),
-    each mode by Newton's method on T(lambda) q = 0 with the normalisation c^H q = 1 (c the
-    quasi-steady mode): with F a band LU factor of T at an earlier eigenvalue estimate,
+    same M, D, K without the wake's lag, symblade.linalg.state_space to SEED_TOLERANCE, one
+    more than wanted), each mode by Newton's method on T(lambda) q = 0 (``_newton``) with the
+    normalisation c^H q = 1 (c the quasi-steady mode), from the root of the scalar
+    c^H T(lambda) q (``RationalProblem.rayleigh_start``): with F a band LU factor of T at an
+    earlier eigenvalue estimate,
     r = F^-1 T(lambda) q, u = F^-1 T'(lambda) q, delta = -c^H r / c^H u, q <- q - r - delta u,
     lambda <- lambda + delta (with F at lambda itself Ruhe's nonlinear inverse iteration,
     quadratic); F is renewed wherever a step did not shrink tenfold, until the step is below
     tol |lambda| and the residual at rounding.  Each pair is certified by its relative residual
     on the full T (``RationalProblem.residual``, at most ROUNDING_BOUND), within
-    SEED_DISTANCE |lambda| of its start and in the upper half plane; the modes must be distinct
-    and none of them a wake root (_wake_roots): else None.  Returns (eigenvalues, q vectors,
+    SEED_DISTANCE |lambda| of its start (else followed from the start as the lag grows,
+    ``_continued``) and in the upper half plane; the modes must be distinct and none of them a
+    wake root (_wake_roots): else None.  Returns (eigenvalues, q vectors,
     first-order vectors) in ascending |lambda|."""
     options = resolve(options)
     extra = 1  # one more: a mode that the wake's lag moves past the last wanted one
+    # the starts need not be at the solve's tolerance (Newton's method refines them and every
+    # pair is certified on the full T): a looser one and a shorter first Krylov space
+    seed_options = dataclasses.replace(options, tol=max(options.tol, SEED_TOLERANCE))
     try:
         seeds = state_space.solve_state_space(sps.csr_matrix(M), sps.csr_matrix(D),
-                                              sps.csc_matrix(K), n_modes + extra, None, options)
+                                              sps.csc_matrix(K), n_modes + extra, None,
+                                              seed_options,
+                                              first_steps=2 * (n_modes + extra) + 12)
     except (NotConverged, NotPositiveDefinite):
         return None
     problem = RationalProblem(M, D, K, wake)
     values, vectors = [], []
     for seed, start in zip(seeds.eigenvalues, seeds.vectors.T):
         start = start / problem.scaling
-        value, q, c = complex(seed), start.copy(), start.conj() / np.vdot(start, start)
-        residual, previous_step, solve = np.inf, np.inf, None
-        terms, derivative = problem.evaluate(value, q)
-        for _ in range(NEWTON_STEPS):
-            try:
-                if solve is None:
-                    solve = problem.factor(value)
-                u, r = solve(np.column_stack([derivative, sum(terms)])).T
-            except NotPositiveDefinite:  # no step to certify the pair by
-                return None
-            # Newton's step on (T(lambda) q = 0, c^H q = 1) with T's factor at an earlier
-            # lambda: r = T^-1 T(lambda) q, u = T^-1 T'(lambda) q
-            step = -(c @ r) / (c @ u)
-            q = q - r - step * u
-            value += step
-            # a step that did not shrink tenfold: the factor is renewed at the new lambda
-            if abs(step) > 0.1 * previous_step:
-                solve = None
-            previous_step = abs(step)
-            # once the steps are below tol |lambda|, on until the residual is at rounding or
-            # stops falling (the rounding of the solves)
-            terms, derivative = problem.evaluate(value, q)
-            residual, previous = problem.residual(value, q, terms), residual
-            if abs(step) <= options.tol * abs(value) and (
-                    residual <= 1e-3 * ROUNDING_BOUND or residual > 0.1 * previous):
-                break
-        else:
+        c = start.conj() / np.vdot(start, start)
+        pair = _newton(problem, problem.rayleigh_start(complex(seed), start, c), start, c,
+                       options.tol)
+        if pair is not None and abs(pair[0] - seed) > SEED_DISTANCE * abs(seed):
+            # the wake's lag moved the mode far from its quasi-steady start: followed from it
+            # as the lag grows, each step's mode near the one before
+            pair = _continued(problem, complex(seed), start, c, options.tol)
+        if pair is None:
             return None
-        if residual > ROUNDING_BOUND or \
-                abs(value - seed) > SEED_DISTANCE * abs(seed) or value.imag < -1e-9 * abs(value):
-            return None  # not converged, another mode's, or the other of a pair
+        value, q, residual = pair
+        if residual > ROUNDING_BOUND or value.imag < -1e-9 * abs(value):
+            return None  # not converged, or the other of a pair
         values.append(value)
         vectors.append(q)
     values, q = np.array(values), np.array(vectors).T * problem.scaling[:, None]
@@ -822,6 +829,63 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
         return None
     order = np.argsort(np.abs(values), kind="stable")[:n_modes]
     return values[order], q[:, order], x[:, order]
+
+
+def _newton(problem, value, q, c, tol):
+    """(lambda, q, relative residual) of (R1) by Newton's method from (``value``, ``q``) with
+    the normalisation c^H q = 1 (``rational_modes``), or None where T(lambda) was singular or
+    NEWTON_STEPS did not reach tol |lambda|."""
+    residual, previous_step, solve = np.inf, np.inf, None
+    terms, derivative = problem.evaluate(value, q)
+    for _ in range(NEWTON_STEPS):
+        try:
+            if solve is None:
+                solve = problem.factor(value)
+            u, r = solve(np.column_stack([derivative, terms.sum(axis=0)])).T
+        except NotPositiveDefinite:  # no step to certify the pair by
+            return None
+        # Newton's step on (T(lambda) q = 0, c^H q = 1) with T's factor at an earlier
+        # lambda: r = T^-1 T(lambda) q, u = T^-1 T'(lambda) q
+        step = -(c @ r) / (c @ u)
+        q = q - r - step * u
+        value += step
+        # a step that did not shrink tenfold: the factor is renewed at the new lambda
+        if abs(step) > 0.1 * previous_step:
+            solve = None
+        previous_step = abs(step)
+        # once the steps are below tol |lambda|, on until the residual is at rounding or
+        # stops falling (the rounding of the solves)
+        terms, derivative = problem.evaluate(value, q)
+        residual, previous = problem.residual(value, q, terms), residual
+        if abs(step) <= tol * abs(value) and (
+                residual <= 1e-3 * ROUNDING_BOUND or residual > 0.1 * previous):
+            return value, q, residual
+    return None
+
+
+def _continued(problem, value, q, c, tol):
+    """(lambda, q, relative residual) of (R1) followed from the quasi-steady mode (``value``,
+    ``q``; the lag phi of (R1) at 0) as the lag grows to phi in LAG_STEPS (phi scaled by
+    each), every step's mode within SEED_DISTANCE |lambda| of the step's start; None where a
+    step fails or jumps."""
+    try:
+        for lag in LAG_STEPS:
+            problem.lag = lag
+            pair = _newton(problem, value, q, c, tol)
+            if pair is None or abs(pair[0] - value) > SEED_DISTANCE * abs(value):
+                return None
+            value, q = pair[0], pair[1]
+    finally:
+        problem.lag = 1.0
+    return pair
+
+
+def _scaled(X, rows, columns):
+    """diag(rows) X diag(columns) as scipy.sparse CSR."""
+    X = sps.csr_matrix(X)
+    row = np.repeat(np.arange(X.shape[0]), np.diff(X.indptr))
+    return sps.csr_matrix((X.data * rows[row] * columns[X.indices], X.indices, X.indptr),
+                          shape=X.shape)
 
 
 def krylov_start(vectors) -> np.ndarray:

@@ -131,12 +131,14 @@ def select(mu: np.ndarray, vectors: np.ndarray, n_modes: int):
 
 
 def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver | None = None,
-                      options: SolverOptions | None = None) -> ComplexEigenpairs:
+                      options: SolverOptions | None = None,
+                      first_steps: int | None = None) -> ComplexEigenpairs:
     """The n_modes eigenvalues of smallest |lambda| of M q'' + D q' + K q = 0 and their modes
     (module docstring).  ``D``, ``M``: matrices or objects with ``@`` (vectors); ``K``: the
     stiffness, factorised unless ``stiffness_solver`` (solves with K) is given; ``options.tol``:
     the Ritz pairs' residuals are at most tol^2 relative (``arnoldi``), the eigenvalues then
-    agree with the dense companion form to about 1e-10 relative on a blade."""
+    agree with the dense companion form to about 1e-10 relative on a blade; ``first_steps``:
+    the Arnoldi process's first size (``arnoldi``)."""
     options = resolve(options)
     n = K.shape[0]
     if stiffness_solver is None:
@@ -154,7 +156,8 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         stiffness_solver.vector(np.ascontiguousarray(load), solution)
         return np.concatenate([-solution, x[:n]])
 
-    values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options), n_modes)
+    values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options,
+                                first_steps=first_steps), n_modes)
     values = 1.0 / values
     order = np.argsort(np.abs(values), kind="stable")
     values, q = values[order], q[:n, order]
@@ -165,7 +168,7 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
 
 
 def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=None,
-            limit: int | None = None, start=None):
+            limit: int | None = None, start=None, first_steps: int | None = None):
     """(mu, x): the ``wanted`` eigenvalues of largest |mu| of the linear ``operator`` (a function
     of a vector of ``size``) and their eigenvectors, by an Arnoldi process with classical
     Gram-Schmidt, repeated where it cancels (Daniel, Gragg, Kaufman and Stewart's criterion),
@@ -175,7 +178,8 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     values theta (``ritz(indices)`` gives their vectors, ``residual`` every pair's residual
     norm), ``wanted`` of them once they are all there, each converged at a residual of at most
     tol^2 |mu| or ROUNDING_FLOOR times the largest |mu|; ``limit``: the most Arnoldi steps
-    (default max(4 wanted + 40, 200)).  Written out rather than ARPACK's: its eigenvector
+    (default max(4 wanted + 40, 200)); ``first_steps``: the steps before the first check
+    (default 2 wanted + 28; then 8 more a check).  Written out rather than ARPACK's: its eigenvector
     extraction (dneupd) spends most of a small solve in multi-threaded BLAS calls on tiny
     matrices."""
     tolerance = options.tol**2
@@ -185,7 +189,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     if start is None:
         start = np.random.default_rng(0).standard_normal(size)
     basis[0] = start / np.linalg.norm(start)
-    steps, target = 0, min(limit, 2 * wanted + 28)
+    steps, target = 0, min(limit, first_steps or 2 * wanted + 28)
     while True:
         for j in range(steps, target):
             w = operator(basis[j])
