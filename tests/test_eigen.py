@@ -97,15 +97,23 @@ def test_fast_path_matches_the_dense_reference_on_the_paper_cases(case):
 def test_a_double_eigenvalue_is_found_twice():
     """Equal flap and lag properties at rest: every bending frequency is double.  One Krylov
     sequence sees a single vector of each pair; the count of frequencies (at 32 elements) finds
-    more than were found, and the probe in the complement finds the others."""
+    more than were found, and the probe in the complement finds the others.  The reference: at
+    rest G = 0 and the problem is the real symmetric pencil K q = omega^2 M q, solved densely as
+    M q = mu K q for its largest mu = 1 / omega^2 (accurate relative to the lowest frequencies,
+    where K q = lambda M q is accurate only relative to the highest)."""
     base = symblade.princeton_blade("I")
     section = dataclasses.replace(base.section, EI_lag=base.section.EI_flap,
                                   mass_inertia_lag=base.section.mass_inertia_flap)
     blade = dataclasses.replace(base, section=section)
     for n_elements, n_modes in ((128, 6), (32, 10)):
         fast = symblade.solve(blade, 0.0, n_elements, n_modes)
-        dense = symblade.solve(blade, 0.0, n_elements, n_modes, method="dense")
-        assert np.allclose(fast.frequencies_hz, dense.frequencies_hz, rtol=1e-7)
+        matrices = assemble(blade, n_elements)
+        assert matrices.gyroscopic(0.0) is None or not np.any(matrices.gyroscopic(0.0).upper)
+        n = matrices.n_dofs
+        inverse_squares = sla.eigh(matrices.mass().toarray(), matrices.stiffness(0.0).toarray(),
+                                   eigvals_only=True, subset_by_index=[n - n_modes, n - 1])
+        reference_hz = np.sort(inverse_squares**-0.5) / (2 * np.pi)
+        assert np.allclose(fast.frequencies_hz, reference_hz, rtol=1e-7)
         assert np.allclose(fast.frequencies_hz[0::2], fast.frequencies_hz[1::2], rtol=1e-7)
 
 
