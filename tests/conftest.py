@@ -9,8 +9,15 @@ from pathlib import Path
 
 import pytest
 
-import symblade
-from symblade.reports.paper import seed_tables
+# One BLAS thread unless the environment says otherwise, set before numpy loads (the processes
+# the suite starts inherit it): the second core runs PRECOMPILE and the background jobs, and on
+# busy cores OpenBLAS's threads spin waiting for each other (measured on a shared 2-core machine,
+# test_eigen.py and test_fan.py: 110 s of CPU and 1089 s wall with the default two threads, 15 s
+# and 131 s with one; each dense reference of the paper cases 15-28 s against 1 s).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import symblade  # noqa: E402
+from symblade.reports.paper import seed_tables  # noqa: E402
 
 TESTS = Path(__file__).resolve().parent
 
