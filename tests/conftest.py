@@ -13,7 +13,7 @@ import pytest
 # the suite starts inherit it): the second core runs PRECOMPILE and the background jobs, and on
 # busy cores OpenBLAS's threads spin waiting for each other (measured on a shared 2-core machine,
 # test_eigen.py and test_fan.py: 110 s of CPU and 1089 s wall with the default two threads, 15 s
-# and 131 s with one; each dense reference of the paper cases 15-28 s against 1 s).
+# and 131 s with one; each of its paper cases against the dense reference 15-28 s against 1 s).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import symblade  # noqa: E402
