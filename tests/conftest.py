@@ -84,7 +84,10 @@ def precompile() -> None:
     """PRECOMPILE's processes, with this copy of symblade (a failure is a warning: the tests
     compile what they need anyway, and report the failure themselves)."""
     package = str(Path(symblade.__file__).resolve().parents[1])
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([package, os.environ.get("PYTHONPATH", "")]))
+    # each process compiles in itself: a first solve's compile helper (parallel_compile) in
+    # both would compile the same solver kernels twice, on the cores the two processes use
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([package, os.environ.get("PYTHONPATH", "")]),
+               SYMBLADE_PARALLEL_COMPILE="0")
     runs = [subprocess.Popen([sys.executable, "-W", "ignore", "-c", code], cwd=package, env=env,
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             for code in PRECOMPILE]
