@@ -10,14 +10,14 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '6952a054827a',
- 'theory/beam_energies.py': 'c105c24b83cf',
+ 'theory/beam_energies.py': '2e932754a010',
  'theory/element.py': 'b751756bf8d2',
- 'theory/energies.py': '8d38ed1fd3ef',
- 'theory/equation.py': 'a92b187acc1a',
+ 'theory/energies.py': '795977c85b96',
+ 'theory/equation.py': 'd1295a2c0986',
  'theory/interpolation.py': 'b53fa2e8a69e',
  'theory/kinematics.py': '8a245605c036',
  'theory/parameters.py': 'b73c135ce6bc'}
-BODY_HASH = "d92e8a1f625f1eba"
+BODY_HASH = "dde47096276fe852"
 # ---- generated body ----
 N_FIELDS = 14
 
@@ -530,6 +530,7 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[2, 8, 12] = Q_y
     out[2, 9, 3] = d_Kg_30325c5c6b
     out[2, 9, 6] = d_Kg_3aba073cc4
+    out[2, 9, 9] = Ep2*N_x/C11
     out[2, 10, 3] = N_x
     out[2, 10, 8] = d_Kg_2dfca7291e
     out[2, 12, 6] = N_x
@@ -655,6 +656,59 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[5, 3, 6] = d_Mr_1a18fdd733
     out[5, 6, 3] = d_Mr_1a18fdd733
     out[5, 6, 6] = d_Mr_1521f7167b*mass_inertia_flap + d_Mr_4e8696c47e*mass_inertia_lag + d_Mr_9621cd8901
+    d_Kg_nodal_623ccfb5d1 = -Q_y
+    d_Kg_nodal_2dfca7291e = -Q_z
+    d_Kg_nodal_ffbb894657 = math.cos(pitch)
+    d_Kg_nodal_435d7dfb8f = Q_y*d_Kg_nodal_ffbb894657
+    d_Kg_nodal_3aaf5b0835 = math.sin(pitch)
+    d_Kg_nodal_348da07fed = Q_y*d_Kg_nodal_3aaf5b0835
+    d_Kg_nodal_024ca33aa4 = Q_y*d_Kg_nodal_3aaf5b0835*zeta_N + Q_y*d_Kg_nodal_ffbb894657*eta_S - d_Kg_nodal_348da07fed*zeta_S - d_Kg_nodal_435d7dfb8f*eta_N
+    d_Kg_nodal_3ae60f875e = (0.5)*M_x
+    d_Kg_nodal_4ddb69c762 = Q_y*d_Kg_nodal_3aaf5b0835*eta_S + Q_y*d_Kg_nodal_ffbb894657*zeta_S - d_Kg_nodal_348da07fed*eta_N - d_Kg_nodal_3ae60f875e - d_Kg_nodal_435d7dfb8f*zeta_N
+    d_Kg_nodal_057c7e5230 = -0.5*Q_z
+    d_Kg_nodal_59425f3190 = (0.5)*M_y
+    d_Kg_nodal_cab2e725f7 = -d_Kg_nodal_59425f3190
+    d_Kg_nodal_c31edc638d = Q_z*d_Kg_nodal_ffbb894657
+    d_Kg_nodal_c34fbeb987 = Q_z*d_Kg_nodal_3aaf5b0835
+    d_Kg_nodal_1fe16987d7 = d_Kg_nodal_3ae60f875e - d_Kg_nodal_c31edc638d*eta_N + d_Kg_nodal_c31edc638d*eta_S + d_Kg_nodal_c34fbeb987*zeta_N - d_Kg_nodal_c34fbeb987*zeta_S
+    d_Kg_nodal_1ceb026cba = Q_z*d_Kg_nodal_3aaf5b0835*eta_S + Q_z*d_Kg_nodal_ffbb894657*zeta_S - d_Kg_nodal_c31edc638d*zeta_N - d_Kg_nodal_c34fbeb987*eta_N
+    d_Kg_nodal_7af05e0222 = (0.5)*Q_y
+    d_Kg_nodal_3d6b756f1c = (0.5)*M_z
+    d_Kg_nodal_08b766a54b = -d_Kg_nodal_3d6b756f1c
+    out[6, 1, 3] = d_Kg_nodal_623ccfb5d1
+    out[6, 1, 6] = d_Kg_nodal_2dfca7291e
+    out[6, 3, 1] = d_Kg_nodal_623ccfb5d1
+    out[6, 3, 3] = N_x
+    out[6, 3, 4] = d_Kg_nodal_024ca33aa4
+    out[6, 3, 7] = d_Kg_nodal_4ddb69c762
+    out[6, 3, 8] = d_Kg_nodal_057c7e5230
+    out[6, 3, 9] = d_Kg_nodal_cab2e725f7
+    out[6, 3, 10] = N_x
+    out[6, 4, 3] = d_Kg_nodal_024ca33aa4
+    out[6, 4, 6] = d_Kg_nodal_1fe16987d7
+    out[6, 4, 8] = d_Kg_nodal_59425f3190
+    out[6, 6, 1] = d_Kg_nodal_2dfca7291e
+    out[6, 6, 4] = d_Kg_nodal_1fe16987d7
+    out[6, 6, 6] = N_x
+    out[6, 6, 7] = d_Kg_nodal_1ceb026cba
+    out[6, 6, 8] = d_Kg_nodal_7af05e0222
+    out[6, 6, 9] = d_Kg_nodal_08b766a54b
+    out[6, 6, 12] = N_x
+    out[6, 7, 3] = d_Kg_nodal_4ddb69c762
+    out[6, 7, 6] = d_Kg_nodal_1ceb026cba
+    out[6, 7, 8] = d_Kg_nodal_3d6b756f1c
+    out[6, 8, 3] = d_Kg_nodal_057c7e5230
+    out[6, 8, 4] = d_Kg_nodal_59425f3190
+    out[6, 8, 6] = d_Kg_nodal_7af05e0222
+    out[6, 8, 7] = d_Kg_nodal_3d6b756f1c
+    out[6, 8, 10] = d_Kg_nodal_2dfca7291e
+    out[6, 8, 12] = Q_y
+    out[6, 9, 3] = d_Kg_nodal_cab2e725f7
+    out[6, 9, 6] = d_Kg_nodal_08b766a54b
+    out[6, 10, 3] = N_x
+    out[6, 10, 8] = d_Kg_nodal_2dfca7291e
+    out[6, 12, 6] = N_x
+    out[6, 12, 8] = Q_y
 
 
 @njit(cache=True)
@@ -662,7 +716,7 @@ def element_quadrature(parameters, weights, shape_values, length, out):
     """out[e, k] = L sum_q w_q B_q^T D_k B_q, the Gauss rule for element e's matrices with
     D = density_matrices at row parameters[e, q] (columns STATION_PARAMETERS) and
     B_q = shape_values[q] (shape_functions_order{p} at the points)."""
-    densities = np.empty((6, 14, 14))
+    densities = np.empty((7, 14, 14))
     n_dofs = shape_values.shape[2]
     product = np.empty((14, n_dofs))  # D_k B_q
     out[:] = 0.0
@@ -672,7 +726,7 @@ def element_quadrature(parameters, weights, shape_values, length, out):
             density_matrices(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], densities)
             b = shape_values[q]
             scale = weights[q] * length
-            for k in range(6):
+            for k in range(7):
                 for a in range(14):
                     for j in range(n_dofs):
                         total = 0.0

@@ -31,8 +31,10 @@ HOVER_HZ, N_HOVER = 6.0, 8
 
 def without_stiffness_moments(blade):
     """The blade with its rectangle's E-weighted fourth moments left out: the helical fibres'
-    trapeze term (B2) is carried by the deformed-state paths only (docs/limitations.md), which
-    would raise the state's torsion (1.3 % at 6 Hz on 8 elements) beside the undeformed one."""
+    trapeze term (B2) is taken by the operating state about its whole steady strain (tension
+    and the thrust's curvatures and twist), by the undeformed linearisation about the
+    centrifugal tension's strain only (docs/limitations.md); left out, the two compare on the
+    rest."""
     return dataclasses.replace(blade, section=dataclasses.replace(
         blade.section, stiffness_fourth_moments=(0.0,) * 5))
 

@@ -61,12 +61,11 @@ def test_uniform_rotating_blade_without_offsets_agrees_with_the_straight_lineari
     root), which the straight linearisation leaves out: the two differ by O(strain), measured
     8.6e-4 over the first 10 modes.  With EA a hundred times larger the stretch, and the
     difference, shrink a hundredfold (measured 1.1e-5): what is left is the discretisation.
-    Without the stiffness moments: with them the steady tension also works on the helical
-    fibres on the deformed path (the trapeze term, 1.0 % on the 7th mode here), which the
-    straight linearisation leaves out (docs/limitations.md)."""
+    With the rectangle's stiffness moments: both paths carry the steady tension's work on the
+    helical fibres (the trapeze term, 1.0 % on the 7th mode here), the deformed one in its
+    Hessian about the steady state, the straight one in its pre-stress (beam_energies (B3))."""
     blade = symblade.princeton_blade("I")
-    blade = dataclasses.replace(blade, section=dataclasses.replace(
-        blade.section, stiffness_third_moments=(0.0,) * 4, stiffness_fourth_moments=(0.0,) * 5))
+    assert blade.section.stiffness_fourth_moments[0] > 0.0
     straight = symblade.solve(blade, 6.0, n_elements=64, n_modes=10)
     deformed = symblade.solve(blade, 6.0, n_elements=64, n_modes=10, equilibrium="deformed")
     assert _relative(deformed, straight).max() < 1e-3

@@ -104,14 +104,11 @@ def test_a_rotating_bar_with_a_tip_mass_stretches_as_the_closed_form():
 def test_a_tip_body_on_the_axis_keeps_the_deformed_and_undeformed_linearisations_together():
     """Blade I with a body on its axis (no lateral offset: the steady state is the stretch), 6 Hz:
     the deformed linearisation within 0.15 % of the undeformed one (measured 1.0e-3, without a
-    body 8.6e-4: the stretch the undeformed one leaves out).  Without the stiffness moments,
-    whose trapeze term the deformed linearisation carries and the undeformed one does not
-    (tests/test_deformed_modes.py)."""
+    body 8.6e-4: the stretch the undeformed one leaves out).  With the rectangle's stiffness
+    moments, whose trapeze term both linearisations carry (tests/test_deformed_modes.py), the
+    body's centrifugal force included in the tension."""
     body = TipMass(25.0, center=(0.05, 0.0, 0.0), inertia=(0.6, 0.4, 0.5, 0.0, 0.0, 0.0))
-    blade = symblade.princeton_blade("I")
-    section = dataclasses.replace(blade.section, stiffness_third_moments=(0.0,) * 4,
-                                  stiffness_fourth_moments=(0.0,) * 5)
-    blade = dataclasses.replace(blade, section=section, tip_mass=body)
+    blade = dataclasses.replace(symblade.princeton_blade("I"), tip_mass=body)
     undeformed = symblade.solve(blade, 6.0, 64, 8)
     deformed = symblade.solve(blade, 6.0, 64, 8, equilibrium="deformed")
     np.testing.assert_allclose(deformed.frequencies_hz, undeformed.frequencies_hz, rtol=1.5e-3)

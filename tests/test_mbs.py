@@ -167,9 +167,14 @@ def test_rotating_offset_tables_reproduce_simpacks_first_lag_convergence(table, 
 
 @pytest.mark.parametrize("case,speed", [("I", 0.0), ("I", 6.0), ("II", 6.0)])
 def test_mbs_and_fem_converge_to_the_same_limit(case, speed, mbs_results):
+    """The chain carries no trapeze term (the tension's work on the helical fibres, like
+    SIMPACK; it warns under rotation): the FEM without the sections' stiffness moments."""
     from symblade.reports.paper import same_mode
 
-    fem = symblade.solve(symblade.princeton_blade(case), speed, 256, 18)
+    blade = symblade.princeton_blade(case)
+    blade = dataclasses.replace(blade, section=dataclasses.replace(
+        blade.section, stiffness_third_moments=(0.0,) * 4, stiffness_fourth_moments=(0.0,) * 5))
+    fem = symblade.solve(blade, speed, 256, 18)
     chains = [mbs_results(case, speed, n) for n in (32, 64, 128)]
     for index, label in enumerate(chains[-1].labels):
         limit = symblade.extrapolate(*same_mode(chains, index))

@@ -13,6 +13,7 @@ import pytest
 
 import symblade
 from symblade.fem import kernels
+from trapeze_oracle import torsion_with_trapeze
 from symblade.fem.sections import kernel_values
 
 CHORD, THICKNESS, LENGTH = 0.1, 0.01, 1.0
@@ -144,36 +145,8 @@ HUB_RADIUS, ROTOR_SPEED = 0.5, 100.0  # m, rad/s
 
 
 def trapeze_oracle(section, n_modes=1, n_terms=48):
-    """Torsion of a rotating clamped-free uniform bar with the trapeze term, by Rayleigh-Ritz.
-
-    Tension of the centrifugal field (closed form, linear in the load: the steady stretch, strain 4e-5, neglected)
-    ``T(x) = m Omega^2 int_x^L (R + s) ds = m Omega^2 (R (L - x) + (L^2 - x^2) / 2)``; the
-    twist's energy per span ``1/2 (GJ + T k_A^2) phi'^2 + 1/2 Omega^2 (I_lag - I_flap) phi^2``
-    (the fibres at |p| from the axis, slope phi' |p|, lengthened by |p|^2 phi'^2 / 2 under the
-    fibre stress T E / EA: T int E |p|^2 dA / EA = T k_A^2 with int E |p|^2 dA = EI_flap +
-    EI_lag about the centre; the propeller moment of a section turned by phi in the rotor
-    plane's field), kinetic ``1/2 I_p phi_t^2``.  Basis sin((2j - 1) pi x / 2L), which meets
-    phi(0) = 0 and the free end's phi'(L) = 0; 48 terms converge to far below the tolerance.
-    Returns the angular frequencies with and without the trapeze term."""
-    nodes, weights = np.polynomial.legendre.leggauss(200)
-    x = (nodes + 1) * LENGTH / 2
-    w = weights * LENGTH / 2
-    tension = section.mass_per_length * ROTOR_SPEED**2 * (
-        HUB_RADIUS * (LENGTH - x) + (LENGTH**2 - x**2) / 2)
-    radius_of_gyration = (section.EI_flap + section.EI_lag) / section.EA
-    waves = (2 * np.arange(1, n_terms + 1) - 1) * math.pi / (2 * LENGTH)
-    shapes, slopes = np.sin(np.outer(x, waves)), waves * np.cos(np.outer(x, waves))
-    polar = section.mass_inertia_flap + section.mass_inertia_lag
-    propeller = ROTOR_SPEED**2 * (section.mass_inertia_lag - section.mass_inertia_flap)
-    mass = polar * shapes.T @ (w[:, None] * shapes)
-    results = []
-    for factor in (1.0, 0.0):
-        twist = section.GJ + factor * tension * radius_of_gyration
-        stiffness = slopes.T @ ((w * twist)[:, None] * slopes) + propeller * shapes.T @ (
-            w[:, None] * shapes)
-        eigenvalues = np.sort(np.linalg.eigvalsh(np.linalg.solve(mass, stiffness)).real)
-        results.append(np.sqrt(eigenvalues[:n_modes]))
-    return results
+    """The rotating strip's torsion with and without the trapeze term (tests/trapeze_oracle.py)."""
+    return torsion_with_trapeze(section, LENGTH, HUB_RADIUS, ROTOR_SPEED, n_modes, n_terms)
 
 
 def rotating_strip_blade():
@@ -196,6 +169,26 @@ def test_tension_stiffens_the_torsion_through_the_fibres_helices_on_the_deformed
     with_trapeze, without = trapeze_oracle(section)
     result = symblade.solve(rotating_strip_blade(), ROTOR_SPEED / (2 * math.pi), 32, 8,
                             equilibrium="deformed")
+    found = 2 * math.pi * _frequencies_of(result, "Tors")
+    assert found[0] == pytest.approx(with_trapeze[0], rel=5e-6)
+    assert with_trapeze[0] / without[0] - 1 > 0.009
+
+
+@pytest.mark.parametrize("n_elements", [8, 32])
+def test_tension_stiffens_the_torsion_through_the_fibres_helices_on_the_linear_element(n_elements):
+    """The linear element about the straight, pre-stressed reference takes the same term from
+    the declaration (beam_energies.prestressed_density (B3), the steady strain N / EA): the
+    rotating strip's first torsion frequency is that of GJ + T(x) k_A^2, not GJ's.  The
+    oracle's 0.95 % between the two is 2000 times the tolerance, so an element without the
+    term fails here; uniform blades take the closed-form kernels (8 elements) and span tables
+    the quadrature of the station kernels (32 elements, a table of two equal sections)."""
+    section = strip()
+    with_trapeze, without = trapeze_oracle(section)
+    blade = rotating_strip_blade() if n_elements == 8 else symblade.Blade(
+        length=LENGTH, section=symblade.SectionTable((0.0, LENGTH), (section, section)),
+        hub_radius=HUB_RADIUS)
+    result = symblade.solve(blade, ROTOR_SPEED / (2 * math.pi), n_elements, 8)
+    assert result.equilibrium_kind != "deformed"
     found = 2 * math.pi * _frequencies_of(result, "Tors")
     assert found[0] == pytest.approx(with_trapeze[0], rel=5e-6)
     assert with_trapeze[0] / without[0] - 1 > 0.009

@@ -24,12 +24,13 @@ downstream point p by w x (p - a); two rotations compose to second order with th
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis import modes
-from ..errors import InputError
+from ..errors import InputError, SymbladeWarning
 from ..fem.blade import Blade, Section
 from ..fem.sections import uncarried_constants
 from ..linalg import gyroscopic
@@ -56,9 +57,10 @@ def _rotation(axis: int, angle: float) -> np.ndarray:
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 
 
-# The section constants the chain's bodies and springs are made of; the stiffness moments of
-# pre-twisted sections act only where the pitch varies along the span, never on the uniform
-# blades the chain takes, and the shear stiffnesses are refused on their own.  Any other
+# The section constants the chain's bodies and springs are made of; the stiffness moments'
+# pre-twist couplings act only where the pitch varies along the span, never on the uniform
+# blades the chain takes, their trapeze term under rotation is not carried (solve warns), and
+# the shear stiffnesses are refused on their own.  Any other
 # declared constant (one an energy uses directly) is refused when not at its default.
 CARRIED_CONSTANTS = ("mass_per_length", "EA", "EI_flap", "EI_lag", "GJ", "mass_inertia_flap",
                      "mass_inertia_lag", "center_of_gravity", "neutral_axis", "shear_center",
@@ -341,6 +343,11 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_bodies: int = 64, n_modes
                          "solve a damped blade with symblade.solve")
     chain = build_chain(blade, n_bodies)
     omega = 2.0 * math.pi * float(rotor_speed_hz)
+    if omega != 0.0 and any(blade.section.stiffness_fourth_moments):
+        warnings.warn("symblade.mbs.solve does not carry the helical fibres' trapeze term "
+                      "(the tension's work N k_A^2 phi'^2 / 2 on a section with "
+                      "stiffness_fourth_moments): the chain's torsion under rotation lacks it, as "
+                      "SIMPACK's does; symblade.solve carries it", SymbladeWarning, stacklevel=2)
     state = equilibrium(chain, omega, blade.hub_radius, reference)
     lin = linearise(chain, state.q, omega, blade.hub_radius)
     pairs = gyroscopic.solve_gyroscopic(lin.M, lin.G, lin.K, n_modes, method)

@@ -247,6 +247,32 @@ def second_order(expr: sp.Expr) -> sp.Expr:
     return sp.expand(scaled.diff(_order, 2).xreplace({_order: 0}) / 2)
 
 
+def prestressed_density(density, steady_strains: sp.Matrix, beam: Beam | None = None) -> sp.Expr:
+    """The part of a Beam density's quadratic form about a steady state of strains e0 (at B,
+    section frame) that is linear in e0 and that the reference's pre-stress does not hold.
+
+    About e0 the density of strains ``e0 + e1 + e2`` (e1, e2 the first- and second-order
+    strains of the motion, ``linear_beam``) is, to second order in the motion,
+
+        U(e0) + dU(e0) . (e1 + e2) + 1/2 e1^T d2U(e0) e1:                                  (B3)
+
+    ``dU(e0)`` is the steady stress resultant sigma0, whose work on e2 is the linear element's
+    pre-stress energy (energies.prestress_energy), ``d2U(0)`` its elastic stiffness, and the
+    part of ``d2U(e0) - d2U(0)`` linear in e0 is this: ``1/2 e1^T (d3U e0) e1``, zero for a
+    density quadratic in the strains (1/2 e^T C e), for the helical fibres' (B2) the trapeze
+    term ``Gamma_x0(S) Ep2 kappa_x^2 / 2`` and its bending analogues.  ``steady_strains``
+    may carry a load's symbols (the cutting forces per Omega^2)."""
+    beam = linear_beam() if beam is None else beam
+    load = sp.Symbol("steady_state_bookkeeping")
+    fields = {f: _order * f for f in (*kin.FIELDS, *kin.FIELD_RATES)}
+    first_order = beam.strains.xreplace(fields).diff(_order).xreplace({_order: 0})
+    about_steady = Beam(beam.displacement, beam.rotation, first_order + load * steady_strains,
+                        beam.stiffness, beam.position, beam.axes, beam.velocity, beam.axes_rate,
+                        beam.mass)
+    quadratic = second_order(parameters.declared_as(sp.sympify(density(about_steady))))
+    return sp.expand(quadratic.diff(load).xreplace({load: 0}))
+
+
 def linear_density(density, beam: Beam | None = None) -> sp.Expr:
     """The linear element's quadratic density of a Beam density: its second-order part on
     ``linear_beam()`` (B1), or on the Beam given."""

@@ -19,7 +19,7 @@ from functools import lru_cache
 import sympy as sp
 from sympy.simplify.fu import TR8
 
-from . import classic, energies
+from . import classic, energies, parameters
 from . import kinematics as kin
 from . import interpolation as interp
 from .element import (MATRIX_NAMES, density_matrices, element_cutting_forces, element_theory,
@@ -215,6 +215,19 @@ def family_order() -> list:
 OFFSET_NAMES = {"e_NS": "the neutral-axis offset e_NS", "e_MS": "the centre-of-gravity offset e_MS",
                 "r_S": "the shear-centre position r_S", "radius": "the radius x"}
 
+# k_A^2 = Ep2 / EA: the E-weighted polar radius of gyration about S, squared, in which the
+# trapeze term of U_pre is printed (its Ep2 / C11 is a ratio of kernel constants).
+POLAR_RADIUS_SQUARED = sp.Symbol("k_A2", positive=True)
+
+
+def prestress_energy() -> sp.Expr:
+    """U_pre / Omega^2 as Kg takes it: the cutting forces' work and the trapeze term, printed
+    with ``POLAR_RADIUS_SQUARED``."""
+    ep2, axial_stiffness = kin.pretwist_moments[0], parameters.symbol("stiffness_matrix")[0]
+    trapeze = energies.trapeze_energy().xreplace({ep2: POLAR_RADIUS_SQUARED * axial_stiffness})
+    return sp.expand(energies.prestress_energy() + trapeze)
+
+
 # The energy densities, their symbols and the frame of the offsets they are printed in: the
 # stiffness moments are section-frame integrals, the inertial terms act along the blade axes.
 ENERGIES = {
@@ -223,7 +236,7 @@ ENERGIES = {
     "rotary": (energies.kinetic_energy_rotary, "T_{rot}", "pitched"),
     "gyroscopic": (energies.kinetic_energy_gyroscopic, "T_{gyro}", "pitched"),
     "centrifugal": (energies.centrifugal_energy, "T_{cf}", "pitched"),
-    "prestress": (energies.prestress_energy, "U_{pre}", "pitched"),
+    "prestress": (prestress_energy, "U_{pre}", "pitched"),
 }
 
 # Physical names of the terms, by (energy, coupling, constant family, offset class, pre-twist);
@@ -323,6 +336,8 @@ TERM_NAMES = {
     ("prestress", (F, F), "shear forces", "e", False): "work of the flap shear through the neutral-axis offset",
     ("prestress", (F, T), "shear forces", "", False): "flap-torsion coupling by the lag shear",
     ("prestress", (F, T), "bending moments", "", False): "flap-torsion coupling by the lag bending moment",
+    ("prestress", (T, T), OTHER_TERMS, "", False):
+        "trapeze term: the tension's work on the helical fibres, k_A^2 = Ep2 / EA",
 }
 
 
@@ -459,6 +474,8 @@ def integrated_potential() -> tuple:
          + m * (z_MS * (y_MS + y_S) / 2 - (y_MS - y_NS) * (z_MS - z_NS)) * dv * dw),
         ("centrifugal terms of the rotary inertia of the slopes", -(inertia_w * dw**2 + inertia_vw * dv * dw) / 2),
         ("propeller moment", phi**2 * (inertia_v - inertia_w + m * (y_MS * (y_MS + y_S) - z_MS**2)) / 2),
+        ("trapeze term: the tension's work on the helical fibres",
+         N_x * POLAR_RADIUS_SQUARED * kin.dphi**2 / 2),
     )
 
 
@@ -535,6 +552,7 @@ _LATEX_NAMES = {kin.pitch: r"\theta", kin.precone: r"\beta", kin.twist_rate: "k"
                 kin.mass_inertia_lag: r"I_{m,lag}", kin.mass_inertia_flap: r"I_{m,flap}",
                 kin.mass_product_of_inertia: r"I_{m,\eta\zeta}",
                 classic.EI_lag: r"EI_{lag}", classic.EI_flap: r"EI_{flap}", N_x: "N_x",
+                POLAR_RADIUS_SQUARED: "k_A^2",
                 interp.length: "L", radius_start: "x_0", interp.xi: r"\xi",
                 **{f: f"{f.name.split('_', 1)[1][0]}_{{b,{f.name.split('_', 2)[2]}}}"
                    for f in (*outboard_force, *outboard_moment)}}
@@ -670,12 +688,14 @@ What the energies above take as given, and where another model would differ:
   strain of the rotated rigid section, Gamma_2. Formulations that put the tension on the slope
   of the axis (N_x v'^2/2) or on the section rotation (N_x vartheta^2/2) differ from it by terms
   in N_x gamma^2, which vanish in the Euler-Bernoulli limit.
-- **Helical fibres, trapeze term on the exact path only.** A fibre at p from S of the
-  pre-twisted section is stretched by k phi' |p|^2 + |p|^2 phi'^2/2 (beam_energies (B2), first
-  order in the helix's inclination k |p|; the helical shape of offset S and N lines is left
-  out). Its quadratic part is U_pretwist; its cubic part, about a steady axial strain
-  Gamma_x0, is the trapeze term Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2, in the statics and
-  the deformed modes but not in U_pre (which works on Gamma_2, kappa_2 of the reference line).
+- **Helical fibres and the trapeze term.** A fibre at p from S of the pre-twisted section is
+  stretched by k phi' |p|^2 + |p|^2 phi'^2/2 (beam_energies (B2), first order in the helix's
+  inclination k |p|; the helical shape of offset S and N lines is left out). Its quadratic
+  part is U_pretwist; its cubic part, about a steady axial strain Gamma_x0, is the trapeze
+  term Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2 (k_A^2 = Ep2/EA). The statics and the deformed
+  modes take it about the steady state's strains; U_pre takes the strain energy's Hessian
+  about the steady tension's strain N/EA (beam_energies (B3)), a modelling choice: the steady
+  twist and curvatures of the cutting moments enter the cubic part on the deformed path only.
 - **Rigid section in its plane, St Venant torsion.** No in-plane deformation of the section,
   no warping stiffness (no E C_w phi''^2/2 term, C_w the warping constant).
 - **Linearised about the pre-stressed undeformed blade.** The cutting forces are those of the
@@ -782,7 +802,9 @@ def _main_document(theory_hash: str) -> str:
         "T_cf = 1/2 int rho (|P d_1|^2 + 2 P X . P d_2) dA, P the projection normal to the rotor "
         "axis and X = x e_1 + r the position of the section point.\n",
         _energy_section("prestress", "Pre-stress work U_pre / Omega^2"),
-        "U_pre = F . Gamma_2 + M_S . kappa_2, the work of the steady cutting forces.\n",
+        "U_pre = F . Gamma_2 + M_S . kappa_2 + U_trapeze: the work of the steady cutting forces on "
+        "the second-order strains, and the strain energy's Hessian about the steady tension's "
+        "strain N/EA (beam_energies.prestressed_density (B3)): the trapeze term.\n",
         _integrated_section(),
         "## Centrifugal load and cutting forces (per Omega^2)\n",
         "Distributed force f = int rho P X dA and moment about S m_S = int rho (r - r_S) x P X dA:\n",
@@ -862,8 +884,9 @@ def _geometrically_exact_beam() -> str:
         "rate derivatives. Still apart, equal to the exact beam's to 1e-12 "
         "(tests/test_beam_energies.py): the linear pre-stress energy, the statics' centrifugal "
         "potential (S4). The helical fibres' energy is declared there too "
-        "(B2): its second-order part is $U_{pretwist}$, its cubic trapeze term reaches the "
-        "deformed-state paths only (limitations.md).\n",
+        "(B2): its second-order part is $U_{pretwist}$; its cubic trapeze term reaches the "
+        "deformed-state paths about their steady state and $U_{pre}$ about the steady "
+        "tension's strain N/EA (B3).\n",
     ]
     return "\n".join(lines) + "\n"
 

@@ -17,6 +17,7 @@ import sympy as sp
 
 from . import beam_energies
 from . import kinematics as kin
+from . import parameters
 
 # Radius of the span station (distance of B from the rotor centre), m.
 radius = beam_energies.radius
@@ -50,8 +51,8 @@ def strain_energy() -> sp.Expr:
     GJ + k^2 (int E p^4 - (int E p^2)^2 / EA); for a thin strip of width b and thickness t,
     int p^4 dA = t b^5 / 80 and (int p^2 dA)^2 / A = t b^5 / 144, so GJ + E t b^5 k^2 / 180,
     the classical thin-strip result.  Rigid motions have phi' = 0, so the term adds no
-    stiffness to them.  The trapeze term of (B2) is cubic: it reaches the linear element only
-    about a pre-stressed state, not here.
+    stiffness to them.  The trapeze term of (B2) is cubic: it reaches the linear element about
+    the pre-stressed state, in prestress_energy.
     """
     return sp.expand(beam_energies.linear_density(beam_energies.strain_energy))
 
@@ -119,10 +120,30 @@ def centrifugal_energy() -> sp.Expr:
         lambda beam: -_per_rotor_speed(beam_energies.centrifugal_potential(beam), 2))
 
 
+def steady_strain() -> sp.Matrix:
+    """The steady strains e0 per Omega^2 of the reference line at B (section frame, the order of
+    parameters.STRAINS) that the pre-stress's helical-fibre term takes: the tension's,
+    ``Gamma_x0 = N_x / EA`` with ``EA = C11`` (the tension acts at the neutral axis N: uniform
+    over the section, no curvature), the same at B and S.  The steady twist and curvatures of
+    the cutting moments are not taken (docs/limitations.md)."""
+    axial_stiffness = parameters.symbol("stiffness_matrix")[0]
+    return sp.Matrix([cutting_force[0] / axial_stiffness, 0, 0, 0, 0, 0])
+
+
 def prestress_energy() -> sp.Expr:
     """U_prestress / Omega^2 = F . Gamma2 + M_S . kappa2: work of the steady cutting forces."""
     _, gamma2, _, kappa2 = kin.beam_strains()
     return sp.expand(cutting_force.dot(gamma2) + cutting_moment.dot(kappa2))
+
+
+def trapeze_energy() -> sp.Expr:
+    """U_trapeze / Omega^2: the strain energy's Hessian about the steady strains
+    (beam_energies.prestressed_density (B3)) with ``steady_strain``'s e0, the part of the
+    pre-stressed reference's quadratic form that the work on the second-order strains
+    (prestress_energy) does not hold.  For the declared energy it is the helical fibres'
+    trapeze term ``Gamma_x0 Ep2 phi'^2 / 2 = N k_A^2 phi'^2 / 2`` (k_A^2 = Ep2 / EA): the
+    tension's work on the fibres that a twist rate inclines."""
+    return beam_energies.prestressed_density(beam_energies.strain_energy, steady_strain())
 
 
 def centrifugal_load():

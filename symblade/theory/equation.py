@@ -66,7 +66,8 @@ MATRICES = (
     MatrixTerm("Kf", "stiffness", 2, -1.0, "centrifugal stiffness per Omega^2 (spin softening, "
                "propeller moment)", _stiffness(energies.centrifugal_energy)),
     MatrixTerm("Kg", "stiffness", 2, 1.0, "geometric stiffness per Omega^2 (work of the "
-               "centrifugal pre-stress)", _stiffness(energies.prestress_energy)),
+               "centrifugal pre-stress, and the strain energy's Hessian about its steady strain)",
+               _stiffness(lambda: energies.prestress_energy() + energies.trapeze_energy())),
     MatrixTerm("Dg", "gyroscopic", 1, 2.0, "Coriolis matrix per Omega (skew)", _gyroscopic),
     MatrixTerm("Ms", "mass", 0, 1.0, "mass matrix (translational and torsional inertia)",
                _mass(energies.kinetic_energy_mass)),
