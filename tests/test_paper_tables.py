@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import symblade
+from trapeze_oracle import torsion_with_trapeze
 
 TABLE_CASES = {7: ("I", 0.0), 8: ("I", 6.0), 9: ("II", 6.0), 10: ("III", 0.0), 11: ("III", 6.0),
                12: ("IV", 6.0)}
@@ -29,16 +30,32 @@ def results():
     return get
 
 
+def trapeze_ratio(case, speed, n_modes):
+    """f(GJ + T k_A^2) / f(GJ) of the blade's first torsion modes (tests/trapeze_oracle.py)."""
+    blade = symblade.princeton_blade(case)
+    with_term, without = torsion_with_trapeze(blade.section, blade.length, blade.hub_radius,
+                                              2 * np.pi * speed, n_modes)
+    return with_term / without
+
+
 @pytest.mark.parametrize("table", [7, 8, 9])
 def test_symmetric_tables_match_gyrblad_64(table, paper_rows, results):
-    result = results(*TABLE_CASES[table])
-    gyrblad = column(paper_rows, table, "gyrblad_64")
-    difference = result.frequencies_hz / gyrblad - 1
+    """Every row within 3e-4 of GYRBLAD-64, the torsion rows under rotation after the trapeze
+    term: symblade carries the tension's work on the rectangle's helical fibres,
+    N k_A^2 phi'^2 / 2, which GYRBLAD and SIMPACK leave out.  The independent torsion of the bar
+    (tests/trapeze_oracle.py) without it is SIMPACK's extrapolated 43.5359 and 129.6311 Hz
+    (Table 2) to the printed digits, with it 1.013 % and 0.815 % higher (15 deg pitch: 1.015 %,
+    0.815 %); the torsion rows are compared with the paper's value times that ratio."""
+    case, speed = TABLE_CASES[table]
+    result = results(case, speed)
+    reference = column(paper_rows, table, "gyrblad_64")
     torsion = np.array(["Tors" in label for label in labels(paper_rows, table)])
     if table == 9:  # GYRBLAD prints the 0-deg torsion at 15 deg; SIMPACK's limit (Table 3) is right
-        extrapolated = column(paper_rows, 3, "simpack_extrap")
-        assert np.all(np.abs(result.frequencies_hz[torsion] / extrapolated[torsion] - 1) < 1e-4)
-        difference = difference[~torsion]
+        reference[torsion] = column(paper_rows, 3, "simpack_extrap")[torsion]
+    reference[torsion] *= trapeze_ratio(case, speed, torsion.sum())
+    difference = result.frequencies_hz / reference - 1
+    if table == 9:
+        assert np.all(np.abs(difference[torsion]) < 1e-4), np.round(100 * difference, 4)
     assert np.all(np.abs(difference) < 3e-4), np.round(100 * difference, 4)
 
 

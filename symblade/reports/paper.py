@@ -197,6 +197,22 @@ def _max_abs(rows, column, exclude=lambda r: False):
     return max(values) if values else None
 
 
+# The rotating torsion rows: the tension's work on the helical fibres, which GYRBLAD and SIMPACK
+# leave out (numbers: tests/trapeze_oracle.py on the paper's bar, checked in
+# tests/test_paper_tables.py).
+TRAPEZE_NOTE = (
+    "Under rotation the torsion rows lie above GYRBLAD's and SIMPACK's by the trapeze term: a "
+    "twist rate phi' inclines the fibres at |p| from the shear centre by phi' |p| and lengthens "
+    "them by |p|^2 phi'^2 / 2, so the centrifugal tension N, acting on them, stiffens the torsion "
+    "by N k_A^2 (k_A^2 = int E |p|^2 dA / EA = 3.5e-3 m^2 for the paper's rectangle; the term "
+    "N k_A^2 phi'' of the classical torsion equation of rotating blades, e.g. Hodges and Dowell "
+    "1974). symblade derives it from the helical fibres' energy (docs/theory.md); GYRBLAD and "
+    "SIMPACK do not carry it: an independent Rayleigh-Ritz solution of the bar's torsion "
+    "(GJ + N(x) k_A^2, propeller moment) without the term gives SIMPACK's extrapolated 43.5359 "
+    "and 129.6311 Hz at 6 Hz to the printed digits, with it 1.013 % and 0.815 % more, which is "
+    "where symblade's 1st and 2nd torsion lie. Without the section's stiffness moments symblade "
+    "reproduces GYRBLAD's rows as at rest.")
+
 TABLE_NOTES = {
     "symmetric": (
         "Symmetric blade: GYRBLAD-64 is converged to a few 1e-4; symblade-64 agrees with it to the "
@@ -205,11 +221,12 @@ TABLE_NOTES = {
         "own linear element (column `linear-64`) sits where symblade-64 and -256 do, on SIMPACK's "
         "extrapolated values. symblade integrates the cutting forces exactly inside each element; "
         "GYRBLAD holds them constant per element, which "
-        "moves the rotating symmetric results by up to 2e-4."),
+        "moves the rotating symmetric results by up to 2e-4. " + TRAPEZE_NOTE),
     "pitched": (
         "15 deg pitch: GYRBLAD prints the 0-deg torsion frequencies (43.5370 Hz in Tables 8 and 9). "
         "The propeller moment depends on pitch, f_T^2 = f_0^2 + n^2 (b^2 - h^2)/(b^2 + h^2) cos(2 theta) "
-        "(tested in tests/test_symmetries.py); SIMPACK's extrapolated values follow it, and so does symblade."),
+        "(tested in tests/test_symmetries.py); SIMPACK's extrapolated values follow it, and so does symblade "
+        "after the trapeze term (Table 8's note: +1.015 % and +0.815 % at 15 deg)."),
     "offsets_rest": (
         "Offsets at rest: symblade agrees with SIMPACK's extrapolated values (Table 4) to about 1e-4 "
         "for all 18 modes, while GYRBLAD-64 differs from both by up to 0.7 % on lag- and "
@@ -223,7 +240,8 @@ TABLE_NOTES = {
         "equilibrium and its bodies converge slowly there (Tables 5-6: -5.4 % to -0.8 % from 32 bodies "
         "to its extrapolation). The remaining differences to GYRBLAD-64 are of the size of GYRBLAD's own "
         "discretisation error in the offset cases (its 32 -> 64 change) plus its per-element constant "
-        "cutting forces; symblade-64 is within 0.02 % of symblade-256."),
+        "cutting forces; symblade-64 is within 0.02 % of symblade-256. The torsion-dominated rows "
+        "also carry the trapeze term that GYRBLAD leaves out (Table 8's note)."),
 }
 
 
@@ -237,10 +255,12 @@ MBS_NOTES = {
         "bodies, which is why SIMPACK's own extrapolation of mode 16 in Tables 2-3 is 0.22 % off. "
         "Near 129.5 Hz (9. Flap / 2. Tors at rest) the two modes cross between 64 and 128 bodies "
         "and the labels of the coarse chains cannot separate them: there the extrapolation mixes "
-        "them by 0.02 %."),
+        "them by 0.02 %. Under rotation the chain, like SIMPACK's, carries no trapeze term "
+        "(symblade.mbs.solve warns): its torsion lies 1.0 % and 0.8 % below the FEM's (Table 8's "
+        "note)."),
     "pitched": (
         "As for the unpitched blade: the multibody chain with nominal forces reproduces SIMPACK's "
-        "columns, including the pitch-dependent torsion."),
+        "columns, including the pitch-dependent torsion, and as there without the trapeze term."),
     "offsets_rest": (
         "Offsets at rest: the chain with its pseudo bodies (elongation and bending at N, torsion at "
         "S, mass at M) reproduces SIMPACK's columns to the printed digits and converges to the FEM "
