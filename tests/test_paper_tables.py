@@ -1,4 +1,6 @@
 """The paper's Tables 7-12 (and the SIMPACK limits of Tables 1-6) reproduced."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -70,9 +72,21 @@ def test_offsets_at_rest_match_simpack_limit(paper_rows, results):
     assert np.all(np.abs(result.frequencies_hz / extrapolated - 1) < 5e-4)
 
 
+def without_stiffness_moments(case):
+    blade = symblade.princeton_blade(case)
+    return dataclasses.replace(blade, section=dataclasses.replace(
+        blade.section, stiffness_third_moments=(0.0,) * 4, stiffness_fourth_moments=(0.0,) * 5))
+
+
 @pytest.mark.parametrize("table", [11, 12])
-def test_offsets_rotating_against_gyrblad_64(table, paper_rows, results):
-    result = results(*TABLE_CASES[table])
+def test_offsets_rotating_against_gyrblad_64(table, paper_rows):
+    """GYRBLAD's model: the blade without the trapeze term (its sections' stiffness moments).
+    With the offsets the term is large: the tension acts at N, 0.32 m from the twist axis S,
+    and a twist turns N's line into a helix about S, so k_A^2 = Ep2 / EA holds |N - S|^2 =
+    0.10 m^2 besides the rectangle's own 3.5e-3 m^2; with it the rotating modes lie up to 22 %
+    above GYRBLAD's (measured, 64 elements; median 8 %), without it within 0.72 %."""
+    result = symblade.solve(without_stiffness_moments(TABLE_CASES[table][0]),
+                            TABLE_CASES[table][1], 64, 18)
     difference = np.abs(result.frequencies_hz / column(paper_rows, table, "gyrblad_64") - 1)
     assert difference.max() < 7.5e-3
     assert np.median(difference) < 2e-3
