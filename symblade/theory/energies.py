@@ -52,7 +52,7 @@ def strain_energy() -> sp.Expr:
     int p^4 dA = t b^5 / 80 and (int p^2 dA)^2 / A = t b^5 / 144, so GJ + E t b^5 k^2 / 180,
     the classical thin-strip result.  Rigid motions have phi' = 0, so the term adds no
     stiffness to them.  The trapeze term of (B2) is cubic: it reaches the linear element about
-    the pre-stressed state, in prestress_energy.
+    the pre-stressed state, in trapeze_energy (Kg).
     """
     return sp.expand(beam_energies.linear_density(beam_energies.strain_energy))
 
