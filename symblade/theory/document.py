@@ -337,7 +337,7 @@ TERM_NAMES = {
     ("prestress", (F, T), "shear forces", "", False): "flap-torsion coupling by the lag shear",
     ("prestress", (F, T), "bending moments", "", False): "flap-torsion coupling by the lag bending moment",
     ("prestress", (T, T), OTHER_TERMS, "", False):
-        "trapeze term: the tension's work on the helical fibres, k_A^2 = Ep2 / EA",
+        "trapeze term, k_A^2 = Ep2/EA",
 }
 
 
@@ -474,8 +474,7 @@ def integrated_potential() -> tuple:
          + m * (z_MS * (y_MS + y_S) / 2 - (y_MS - y_NS) * (z_MS - z_NS)) * dv * dw),
         ("centrifugal terms of the rotary inertia of the slopes", -(inertia_w * dw**2 + inertia_vw * dv * dw) / 2),
         ("propeller moment", phi**2 * (inertia_v - inertia_w + m * (y_MS * (y_MS + y_S) - z_MS**2)) / 2),
-        ("trapeze term: the tension's work on the helical fibres",
-         N_x * POLAR_RADIUS_SQUARED * kin.dphi**2 / 2),
+        ("trapeze term", N_x * POLAR_RADIUS_SQUARED * kin.dphi**2 / 2),
     )
 
 
@@ -691,11 +690,9 @@ What the energies above take as given, and where another model would differ:
 - **Helical fibres and the trapeze term.** A fibre at p from S of the pre-twisted section is
   stretched by k phi' |p|^2 + |p|^2 phi'^2/2 (beam_energies (B2), first order in the helix's
   inclination k |p|; the helical shape of offset S and N lines is left out). Its quadratic
-  part is U_pretwist; its cubic part, about a steady axial strain Gamma_x0, is the trapeze
-  term Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2 (k_A^2 = Ep2/EA). The statics and the deformed
-  modes take it about the steady state's strains; U_pre takes the strain energy's Hessian
-  about the steady tension's strain N/EA (beam_energies (B3)), a modelling choice: the steady
-  twist and curvatures of the cutting moments enter the cubic part on the deformed path only.
+  part is U_pretwist, its cubic part about a steady axial strain Gamma_x0 the trapeze term
+  Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2: the deformed-state paths take it about their
+  steady strains, U_pre about the tension's N/EA only (B3), a modelling choice.
 - **Rigid section in its plane, St Venant torsion.** No in-plane deformation of the section,
   no warping stiffness (no E C_w phi''^2/2 term, C_w the warping constant).
 - **Linearised about the pre-stressed undeformed blade.** The cutting forces are those of the
@@ -802,9 +799,8 @@ def _main_document(theory_hash: str) -> str:
         "T_cf = 1/2 int rho (|P d_1|^2 + 2 P X . P d_2) dA, P the projection normal to the rotor "
         "axis and X = x e_1 + r the position of the section point.\n",
         _energy_section("prestress", "Pre-stress work U_pre / Omega^2"),
-        "U_pre = F . Gamma_2 + M_S . kappa_2 + U_trapeze: the work of the steady cutting forces on "
-        "the second-order strains, and the strain energy's Hessian about the steady tension's "
-        "strain N/EA (beam_energies.prestressed_density (B3)): the trapeze term.\n",
+        "U_pre = F . Gamma_2 + M_S . kappa_2, the work of the steady cutting forces, plus the "
+        "trapeze term (B3).\n",
         _integrated_section(),
         "## Centrifugal load and cutting forces (per Omega^2)\n",
         "Distributed force f = int rho P X dA and moment about S m_S = int rho (r - r_S) x P X dA:\n",
@@ -884,9 +880,8 @@ def _geometrically_exact_beam() -> str:
         "rate derivatives. Still apart, equal to the exact beam's to 1e-12 "
         "(tests/test_beam_energies.py): the linear pre-stress energy, the statics' centrifugal "
         "potential (S4). The helical fibres' energy is declared there too "
-        "(B2): its second-order part is $U_{pretwist}$; its cubic trapeze term reaches the "
-        "deformed-state paths about their steady state and $U_{pre}$ about the steady "
-        "tension's strain N/EA (B3).\n",
+        "(B2): its second-order part is $U_{pretwist}$, its cubic trapeze term is in the "
+        "deformed-state paths and $U_{pre}$ (B3).\n",
     ]
     return "\n".join(lines) + "\n"
 
