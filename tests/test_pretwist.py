@@ -13,8 +13,8 @@ import pytest
 
 import symblade
 from symblade.fem import kernels
-from trapeze_oracle import torsion_with_trapeze
 from symblade.fem.sections import kernel_values
+from trapeze_oracle import torsion_with_trapeze
 
 CHORD, THICKNESS, LENGTH = 0.1, 0.01, 1.0
 YOUNG, SHEAR, DENSITY = 2.1e11, 8.1e10, 7850.0
