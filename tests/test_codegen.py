@@ -189,7 +189,7 @@ def test_an_undeclared_symbol_is_refused():
 def test_the_strain_fields_are_those_no_rigid_motion_loads():
     assert strain_fields() == (kin.du, kin.ddv, kin.ddw, kin.dphi, kin.gamma_y, kin.dgamma_y,
                                kin.gamma_z, kin.dgamma_z)
-    assert stiffness_parts() == {"Ks": "deformation", "Kf": "nodal", "Kg": "nodal"}
+    assert stiffness_parts() == {"Ks": "deformation", "Kf": "nodal", "Kg": "split"}
 
 
 def _random_parameters(rng):

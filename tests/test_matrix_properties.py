@@ -92,9 +92,14 @@ def test_each_offset_alone_makes_the_couplings_the_theory_predicts():
 
 
 def test_zero_offsets_give_the_symmetric_matrices_exactly():
-    symmetric = assemble(symblade.princeton_blade("II"), 8)
+    """Blade IV with its offsets zeroed is blade II: with them its rectangle has no stiffness
+    moments (Section.rectangle: N and S apart), zeroed it is the homogeneous rectangle again and
+    takes II's (they carry the trapeze term of Kg)."""
+    symmetric_blade = symblade.princeton_blade("II")
+    symmetric = assemble(symmetric_blade, 8)
     zeroed = assemble(dataclasses.replace(symblade.princeton_blade("IV"), section=dataclasses.replace(
         symblade.princeton_blade("IV").section, center_of_gravity=(0, 0), neutral_axis=(0, 0),
-        shear_center=(0, 0))), 8)
+        shear_center=(0, 0),
+        stiffness_fourth_moments=symmetric_blade.section.stiffness_fourth_moments)), 8)
     for name in ("Ks", "Kf", "Kg", "Dg", "Ms"):
         assert np.array_equal(getattr(symmetric, name).upper, getattr(zeroed, name).upper), name

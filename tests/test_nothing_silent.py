@@ -20,8 +20,14 @@ SECTIONS = symblade.data_path("blades/blade_sec_props.dat")
 
 
 def _soft_torsion(case):
+    """The paper's blade with a near-zero GJ and no stiffness moments: under rotation nothing
+    but the propeller moment stiffens its twist, so its torsion modes cluster at the propeller
+    frequency (with the rectangle's moments the tension's trapeze term N k_A^2 would stiffen
+    and spread them)."""
     blade = symblade.princeton_blade(case)
-    return dataclasses.replace(blade, section=dataclasses.replace(blade.section, GJ=1e-3))
+    return dataclasses.replace(blade, section=dataclasses.replace(
+        blade.section, GJ=1e-3, stiffness_third_moments=(0.0,) * 4,
+        stiffness_fourth_moments=(0.0,) * 5))
 
 
 # --- resource guards -------------------------------------------------------------------------

@@ -133,15 +133,21 @@ def test_bound_holds_against_dense_reference():
 
 
 def test_projection_in_deformation_coordinates():
-    """The elastic stiffness's products from element deformations equal the band products."""
+    """The stiffness's products from element deformations (beside the nodal parts' bands)
+    equal the band products, per power of the speed: the elastic stiffness at Omega^0 and, on
+    a section with stiffness moments, the split Kg at Omega^2 (its deformation part the
+    trapeze term) with Kf."""
     matrices = guards.checked_assemble(symblade.princeton_blade("II"), 5, 3)
     stiffness, _, _ = reduced_fan.matrices_by_power(matrices)
     basis = np.random.default_rng(3).standard_normal((matrices.n_dofs, 4))
-    product, projected = reduced_fan.deformation_products(matrices)[0](basis)
-    exact = stiffness[0] @ basis
-    np.testing.assert_allclose(product, exact, rtol=0, atol=1e-12 * np.abs(exact).max())
-    np.testing.assert_allclose(projected, basis.T @ exact, rtol=1e-12,
-                               atol=1e-12 * np.abs(projected).max())
+    accurate = reduced_fan.deformation_products(matrices)
+    assert set(accurate) == set(stiffness) == {0, 2}
+    for power, products in accurate.items():
+        product, projected = products(basis)
+        exact = stiffness[power] @ basis
+        np.testing.assert_allclose(product, exact, rtol=0, atol=1e-12 * np.abs(exact).max())
+        np.testing.assert_allclose(projected, basis.T @ exact, rtol=1e-12,
+                                   atol=1e-12 * np.abs(projected).max())
 
 
 def test_mass_orthonormal_deflates():

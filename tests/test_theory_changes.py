@@ -460,6 +460,21 @@ def test_an_added_mass_in_the_kinetic_energy_reaches_the_linear_and_deformed_pat
                 (kind, family, bare, loaded)
 
 
+def renumbered_away(changed: list, moved: int) -> list:
+    """The changed kernel lines less the removed/added pairs that differ only in the output
+    index of ``out[k, i, j]``, moved from ``moved`` to ``moved + 1``."""
+    index = re.compile(rf"out\[{moved + 1}, ")
+    added = {}
+    for position, line in enumerate(changed):
+        if line.startswith("+") and index.search(line):
+            added.setdefault(index.sub(f"out[{moved}, ", line[1:]), []).append(position)
+    dropped = set()
+    for position, line in enumerate(changed):
+        if line.startswith("-") and added.get(line[1:]):
+            dropped.update((position, added[line[1:]].pop()))
+    return [line for position, line in enumerate(changed) if position not in dropped]
+
+
 def test_a_one_term_change_rewrites_only_the_lines_it_touches(foundation_results):
     """The foundation sits under the flap displacement of the pitch axis B, ``w_B = w - y_S phi``
     to first order (the kernel's shear centre offset is symbolic): it enters the entries between
@@ -469,8 +484,12 @@ def test_a_one_term_change_rewrites_only_the_lines_it_touches(foundation_results
     part (a foundation loads rigid motions); content-named common subexpressions keep every
     other line of the kernel as it was.  The rest: the header's record of the changed inputs (a
     line per changed source file) and body hash, the signatures and calls with the new
-    argument, and the new coefficients."""
-    changed = foundation_results[0]["changed_lines"]
+    argument, and the new coefficients.  The foundation's nodal output Ks_nodal comes before
+    Kg_nodal (the nodal part of Kg beside its trapeze term), so Kg_nodal's lines move to the
+    next output index and change in that index only: those pairs are the renumbering, not a
+    change of content."""
+    changed = renumbered_away(foundation_results[0]["changed_lines"],
+                              kernels.declarations().OUTPUTS.index("Kg_nodal"))
     dofs = [n for n in kernels.element_module(3).DOF_NAMES
             if n[:2] in ("w_", "dw") or n.startswith(("gamma_z", "phi"))]
     assert len(dofs) == 10

@@ -11,7 +11,7 @@ from ..errors import NotPositiveDefinite
 from ..fem.assembly import BladeMatrices, NODE_DOFS, element_dof_map
 from ..fem.deformation import transport
 from ..fem.stiffness import deformation_solver
-from ..linalg.banded import BandMatrix
+from ..linalg.banded import BandMatrix, scatter_elements
 from ..linalg.reduced_basis import ProjectedSystem, certify, mass_orthonormal, projected_modes
 from . import modes
 from .modal import ModalResult
@@ -26,20 +26,51 @@ def matrices_by_power(matrices: BladeMatrices) -> tuple:
     return stiffness, gyroscopic, mass
 
 
+def nodal_bands(matrices: BladeMatrices) -> dict:
+    """{power: the upper band of the stiffness's nodal part} for each power of Omega that has a
+    deformation part: the nodal parts of the elements (split matrices, e.g. Kg beside the
+    strain energy's Hessian about the steady strain), of the tip body and of the root,
+    assembled (None where the power's stiffness is all deformation)."""
+    dof_map = element_dof_map(matrices.n_elements, matrices.order, matrices.root_free,
+                              matrices.shear_flexible)
+    nodes = matrices.nodal_indices
+    width = next(iter(matrices.matrices.values())).upper.shape[1]
+    bands = {}
+    for power in matrices.deformation_stiffness:
+        band, parts = np.zeros((matrices.n_dofs, width)), 0
+        if power in matrices.nodal_stiffness:
+            parts += 1
+            scatter_elements(np.ascontiguousarray(matrices.nodal_stiffness[power]), dof_map,
+                             1.0, band)
+        for points, index in ((matrices.tip_stiffness, nodes[-1]),
+                              (matrices.root_stiffness, nodes[0])):
+            if power in points:
+                parts += 1
+                scatter_elements(np.ascontiguousarray(points[power][None]), index[None, :],
+                                 1.0, band)
+        bands[power] = BandMatrix(band) if parts else None
+    return bands
+
+
 def deformation_products(matrices: BladeMatrices) -> dict:
-    """{power: callable(V) -> (K_k V, V^T K_k V)} for the transport-invariant (elastic)
-    stiffness, from each element's deformation x_e = (q_outboard - P q_inboard, bubbles) and its
-    clamped stiffness D_e (symblade.fem.deformation): V^T K_k V = sum_e X_e^T D_e X_e without
-    the cancellation of the nodal entries, K_k V the element forces D_e X_e assembled (the
-    outboard node and bubbles get them, the inboard node -P^T times them)."""
+    """{power: callable(V) -> (K_k V, V^T K_k V)} for each power of Omega whose stiffness has a
+    deformation part: that part from each element's deformation x_e = (q_outboard - P
+    q_inboard, bubbles) and its clamped stiffness D_e (symblade.fem.deformation), V^T D V =
+    sum_e X_e^T D_e X_e without the cancellation of the nodal entries, D V the element forces
+    D_e X_e assembled (the outboard node and bubbles get them, the inboard node -P^T times
+    them), plus the power's nodal part by its band (``nodal_bands``).  Each power is projected
+    with its own speed dependence: the elastic stiffness at Omega^0, the strain energy's
+    Hessian about the steady strain (the trapeze term, deformation part of Kg) at Omega^2
+    beside Kg's and Kf's nodal parts."""
     dof_map = element_dof_map(matrices.n_elements, matrices.order, matrices.root_free,
                               matrices.shear_flexible)
     lengths = np.diff(matrices.node_positions)
     transports = np.array([transport(h) for h in lengths])  # (e, 6, 6)
     inboard, outboard = dof_map[:, :NODE_DOFS], dof_map[:, NODE_DOFS:]
     n = matrices.n_dofs
+    nodal = nodal_bands(matrices)
 
-    def products_of(clamped):
+    def products_of(clamped, nodal_band):
         def products(basis):
             m = basis.shape[1]
             padded = np.vstack([basis, np.zeros((1, m))])  # index -1: the clamped root
@@ -50,10 +81,15 @@ def deformation_products(matrices: BladeMatrices) -> dict:
             out = np.zeros((n + 1, m))
             np.add.at(out, outboard, forces)
             np.add.at(out, inboard, -(transports.transpose(0, 2, 1) @ forces[:, :NODE_DOFS]))
-            return out[:n], 0.5 * (projected + projected.T)
+            product = out[:n]
+            if nodal_band is not None:
+                nodal_product = nodal_band @ basis
+                product = product + nodal_product
+                projected = projected + basis.T @ nodal_product
+            return product, 0.5 * (projected + projected.T)
         return products
 
-    return {k: products_of(v) for k, v in matrices.deformation_stiffness.items()}
+    return {k: products_of(v, nodal[k]) for k, v in matrices.deformation_stiffness.items()}
 
 
 def reduced_reason(blade, matrices: BladeMatrices, damped: bool) -> str | None:
@@ -64,8 +100,6 @@ def reduced_reason(blade, matrices: BladeMatrices, damped: bool) -> str | None:
     if blade.root.free:
         return ("the root has springs or hinges (their steady state depends on the speed and a "
                 "hinge's rigid mode is not certified)")
-    if set(matrices.deformation_stiffness) - {0}:
-        return "the elastic stiffness depends on the speed"
     return None
 
 

@@ -240,13 +240,10 @@ TABLE_NOTES = {
         "equilibrium and its bodies converge slowly there (Tables 5-6: -5.4 % to -0.8 % from 32 bodies "
         "to its extrapolation). The remaining differences to GYRBLAD-64 are of the size of GYRBLAD's own "
         "discretisation error in the offset cases (its 32 -> 64 change) plus its per-element constant "
-        "cutting forces; symblade-64 is within 0.02 % of symblade-256. Here the trapeze term that "
-        "GYRBLAD and SIMPACK leave out (Table 8's note) is large: the tension acts at N, 0.32 m "
-        "from the twist axis S, and a twist turns N's line into a helix about S, so "
-        "k_A^2 = Ep2 / EA holds |N - S|^2 = 0.10 m^2 besides the rectangle's own 3.5e-3 m^2. "
-        "With it the rotating modes, all coupled to the torsion, lie 0.4 % to 22 % above "
-        "GYRBLAD-64 (median 8 %, 64 elements); without the sections' stiffness moments symblade "
-        "is within 0.72 % of GYRBLAD-64 (median 0.06 % and 0.09 %, Tables 11 and 12)."),
+        "cutting forces; symblade-64 is within 0.02 % of symblade-256. The offset sections carry no "
+        "stiffness moments (Section.rectangle with N and S apart is no homogeneous rectangle), so "
+        "neither the pre-twist couplings nor the trapeze term of Table 8's note act here, as in "
+        "GYRBLAD's model."),
 }
 
 
