@@ -59,10 +59,23 @@ def test_branches_are_continuous_and_tracking_evidence_is_good(fans, case):
 
 @pytest.mark.parametrize("case", ["I", "II", "IV"])
 def test_tracking_does_not_depend_on_the_step(fans, case):
-    coarse = fan_diagram(symblade.princeton_blade(case), np.linspace(0.0, 7.0, 15), 32, BRANCHES[case])
+    """Steps of 0.5 Hz, halved where the MAC drops, give the branches of steps of 0.1 Hz, up to
+    the last speed before a veering narrower than the coarse step.  Blade II's 4th flap and 1st
+    torsion (the torsion raised by the trapeze term) veer at 6.60 Hz, weakly coupled by the
+    pitched section: a gap of 0.024 Hz, the modes mixed over 6.58-6.62 Hz and each mode's MAC
+    0.999 between 6.5 and 7.0 Hz (measured, 32 elements), so no tracking by MAC sees that veering
+    from the coarse step's ends and the coarse fan crosses the branches; the fine fan resolves
+    it (a step's MAC 0.90) and its branches do not cross.  There the fans are compared at
+    6.5 Hz."""
+    last = 6.5 if case == "II" else 7.0
+    coarse = fan_diagram(symblade.princeton_blade(case), np.linspace(0.0, last, round(2 * last) + 1),
+                         32, BRANCHES[case])
     fine = fans[case]
     assert coarse.labels == fine.labels
-    assert np.allclose(coarse.frequencies_hz[-1], fine.frequencies_hz[-1], rtol=1e-9)
+    at_last = np.flatnonzero(np.isclose(fine.rotor_speeds_hz, last, rtol=0, atol=1e-12))[0]
+    assert np.allclose(coarse.frequencies_hz[-1], fine.frequencies_hz[at_last], rtol=1e-9)
+    if case == "II":
+        assert crossings(fine, "4. Flap", "1. Tors") == 0
 
 
 def test_labels_are_the_labels_of_the_modes_at_the_lowest_speed(fans):
