@@ -1,6 +1,7 @@
 """The multibody chain: hand-derived oracles, a SymPy two-body chain, SIMPACK's Tables 1-6."""
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -181,10 +182,25 @@ def mbs_results():
     def get(case, speed, n_bodies):
         key = case, speed, n_bodies
         if key not in cache:
-            cache[key] = mbs.solve(symblade.princeton_blade(case), speed, n_bodies, 18)
+            blade = symblade.princeton_blade(case)
+            # the trapeze term's warning: test_the_chain_says_it_lacks_the_trapeze_term_...
+            with warnings.catch_warnings():
+                warnings.filterwarnings("ignore", "symblade.mbs.solve does not carry the "
+                                        "helical fibres", symblade.SymbladeWarning)
+                cache[key] = mbs.solve(blade, speed, n_bodies, 18)
         return cache[key]
 
     return get
+
+
+def test_the_chain_says_it_lacks_the_trapeze_term_under_rotation():
+    """Only where the term acts: a section with stiffness moments (blade I), rotating."""
+    with pytest.warns(symblade.SymbladeWarning, match="trapeze term"):
+        mbs.solve(symblade.princeton_blade("I"), 6.0, 8, 4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mbs.solve(symblade.princeton_blade("I"), 0.0, 8, 4)
+        mbs.solve(symblade.princeton_blade("III"), 6.0, 8, 4)
 
 
 @pytest.fixture(scope="module")
