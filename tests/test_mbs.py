@@ -1,6 +1,7 @@
 """The multibody chain: hand-derived oracles, a SymPy two-body chain, SIMPACK's Tables 1-6."""
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -181,10 +182,25 @@ def mbs_results():
     def get(case, speed, n_bodies):
         key = case, speed, n_bodies
         if key not in cache:
-            cache[key] = mbs.solve(symblade.princeton_blade(case), speed, n_bodies, 18)
+            blade = symblade.princeton_blade(case)
+            # the trapeze term's warning: test_the_chain_says_it_lacks_the_trapeze_term_...
+            with warnings.catch_warnings():
+                warnings.filterwarnings("ignore", "symblade.mbs.solve does not carry the "
+                                        "helical fibres", symblade.SymbladeWarning)
+                cache[key] = mbs.solve(blade, speed, n_bodies, 18)
         return cache[key]
 
     return get
+
+
+def test_the_chain_says_it_lacks_the_trapeze_term_under_rotation():
+    """Only where the term acts: a section with stiffness moments (blade I), rotating."""
+    with pytest.warns(symblade.SymbladeWarning, match="trapeze term"):
+        mbs.solve(symblade.princeton_blade("I"), 6.0, 8, 4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mbs.solve(symblade.princeton_blade("I"), 0.0, 8, 4)
+        mbs.solve(symblade.princeton_blade("III"), 6.0, 8, 4)
 
 
 @pytest.fixture(scope="module")
@@ -215,9 +231,14 @@ def test_rotating_offset_tables_reproduce_simpacks_first_lag_convergence(table, 
 
 @pytest.mark.parametrize("case,speed", [("I", 0.0), ("I", 6.0), ("II", 6.0)])
 def test_mbs_and_fem_converge_to_the_same_limit(case, speed, mbs_results):
+    """The chain carries no trapeze term (the tension's work on the helical fibres, like
+    SIMPACK; it warns under rotation): the FEM without the sections' stiffness moments."""
     from symblade.reports.paper import same_mode
 
-    fem = symblade.solve(symblade.princeton_blade(case), speed, 256, 18)
+    blade = symblade.princeton_blade(case)
+    blade = dataclasses.replace(blade, section=dataclasses.replace(
+        blade.section, stiffness_third_moments=(0.0,) * 4, stiffness_fourth_moments=(0.0,) * 5))
+    fem = symblade.solve(blade, speed, 256, 18)
     chains = [mbs_results(case, speed, n) for n in (32, 64, 128)]
     for index, label in enumerate(chains[-1].labels):
         limit = symblade.extrapolate(*same_mode(chains, index))
