@@ -82,13 +82,15 @@ def _band_cholesky(upper: np.ndarray, what: str) -> np.ndarray:
     return factor
 
 
-def normalised_eigenpairs(omega, q, M, method, eigenvalues=None) -> Eigenpairs:
+def normalised_eigenpairs(omega, q, M, method, eigenvalues=None, mass_norms=None) -> Eigenpairs:
     """The pairs in ascending omega, each vector of unit M-norm with its largest component real
-    and positive (so that modes compare across solvers and speeds)."""
+    and positive (so that modes compare across solvers and speeds); ``mass_norms``: the vectors'
+    M-norms where the caller has them (else from M @ q)."""
     order = np.argsort(omega, kind="stable")
     omega, q = omega[order], q[:, order].astype(complex, copy=False)  # a copy: scaled in place
     eigenvalues = None if eigenvalues is None else eigenvalues[order]
-    norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q)))
+    norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q))) if mass_norms is None \
+        else np.asarray(mass_norms)[order]
     # phase: the largest component real and positive
     largest = q[np.argmax(q.real**2 + q.imag**2, axis=0), np.arange(q.shape[1])]
     q *= np.abs(largest) / largest / norms

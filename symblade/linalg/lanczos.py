@@ -180,6 +180,23 @@ def _largest_eigenpairs(beta, count):
     return sigma[:count], vectors
 
 
+def _next_check(steps):
+    """The basis size of the convergence check after one at ``steps`` (even)."""
+    return steps + 2 * max(2, steps // 16)
+
+
+# No run for n_modes wanted modes has converged before about 3 n_modes + 14 vectors (measured
+# on the paper's blades and BModes Test01, 1 to 18 modes, 12 to 256 elements: 3.6 to 5 vectors
+# per mode), so the first convergence check is the last of the sequence from 2 n_modes + 16 at
+# or below it: the checks skipped would not have stopped the run, and the checks that remain
+# fall where they always did (the same basis, the same result).
+def _first_check(n_modes):
+    steps = 2 * n_modes + 16
+    while _next_check(steps) <= 3 * n_modes + 14:
+        steps = _next_check(steps)
+    return steps
+
+
 def _empty_triple(rows, n):
     return tuple(np.zeros((rows, n)) for _ in range(3))
 
@@ -194,7 +211,7 @@ def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
     n = locked[0].shape[1]
     # capped: a basis of the whole space would not fit in memory on fine meshes
     available = min(2 * n - locked[0].shape[0], options.lanczos_steps(n_modes))
-    steps = min(available - available % 2, max_steps or 2 * n_modes + 16)  # even, see above
+    steps = min(available - available % 2, max_steps or _first_check(n_modes))  # even, see above
     basis = _empty_triple(min(available, max_steps or 4 * n_modes + 24) + 1, n)
     beta = np.zeros(available)
     start_p, start_z, start_a = rng.standard_normal(n), rng.standard_normal(n), np.empty(n)
@@ -216,13 +233,16 @@ def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
         converged = count == n_modes and values[-1] > 0 and np.all(residual <= tol * values)
         if converged or max_steps is not None or exhausted or steps >= available - 2:
             break
-        steps = min(available - available % 2, steps + 2 * max(2, steps // 16))
+        steps = min(available - available % 2, _next_check(steps))
     # Ritz vectors Q D s with D = diag(i^j): even rows real, odd rows imaginary
     signs = np.where(np.arange(m) % 4 < 2, 1.0, -1.0)[:, None] * vectors
 
     def ritz(part):
         rows = basis[part]
-        return rows[0:m:2].T @ signs[0::2] + 1j * (rows[1:m:2].T @ signs[1::2])
+        out = np.empty((n, count), dtype=complex)  # filled by parts: no complex temporaries
+        out.real = rows[0:m:2].T @ signs[0::2]
+        out.imag = rows[1:m:2].T @ signs[1::2]
+        return out
 
     return values, ritz, converged
 

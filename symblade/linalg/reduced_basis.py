@@ -104,6 +104,7 @@ class ProjectedSystem:
 
     def __post_init__(self):
         self.products, self.projected = {}, {}
+        self._products_at = self._bands_at = (None, None)  # the last parameter's
         accurate = self.stiffness_products or {}
         for role, parts in (("stiffness", self.stiffness), ("gyroscopic", self.gyroscopic),
                             ("mass", {0: self.mass})):
@@ -115,6 +116,19 @@ class ProjectedSystem:
                     product = part @ self.basis
                     projected = self.basis.T @ product
                 self.products[role][k], self.projected[role][k] = product, projected
+
+    def combined_products(self, parameter: float) -> np.ndarray:
+        """[K V, G V, M V] (n, 3m) at the parameter: each role's full products combined, n m
+        operations per term (the residuals' products with it then cost one matrix product)."""
+        kept, combined = self._products_at  # one read: the speeds of a pool share the system
+        if kept != parameter:
+            n, m = self.basis.shape
+            combined = np.zeros((n, 3 * m))
+            for slot, role in enumerate(("stiffness", "gyroscopic", "mass")):
+                for k, product in self.products[role].items():
+                    combined[:, slot * m:(slot + 1) * m] += parameter**k * product
+            self._products_at = (parameter, combined)
+        return combined
 
     @property
     def size(self) -> int:
@@ -133,7 +147,10 @@ class ProjectedSystem:
                 0.5 * (stiffness + stiffness.T))
 
     def band_matrices(self, parameter: float) -> tuple:
-        """The full (M, G, K) at the parameter as band matrices."""
+        """The full (M, G, K) at the parameter as band matrices (the last parameter's kept)."""
+        kept, matrices = self._bands_at  # one read: the speeds of a pool share the system
+        if kept == parameter:
+            return matrices
 
         def combined(parts, skew):
             return BandMatrix(sum(parameter**k * part.upper for k, part in parts.items()), skew)
@@ -141,7 +158,9 @@ class ProjectedSystem:
         n = self.basis.shape[0]
         gyroscopic = combined(self.gyroscopic, True) if self.gyroscopic else \
             BandMatrix(np.zeros((n, 1)), skew=True)
-        return self.mass, gyroscopic, combined(self.stiffness, False)
+        matrices = (self.mass, gyroscopic, combined(self.stiffness, False))
+        self._bands_at = (parameter, matrices)
+        return matrices
 
 
 @dataclass(frozen=True)
@@ -222,13 +241,12 @@ def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: 
         order = np.argsort(theta, kind="stable")
         theta, y = theta[order], y[:, order]
         stiffness_energy, mass_energy = stiffness_energy[order], mass_energy[order]
-    products = system.products
+    # r_j = P(i theta_j) q_j = (K V) y_j + i theta_j (G V) y_j - theta_j^2 (M V) y_j: the three
+    # terms of all k modes as one real product, real parts then imaginary parts
     lam = 1j * theta
-    residual = _times(products["stiffness"], parameter, y) - \
-        theta**2 * _times(products["mass"], 1.0, y)
-    if system.gyroscopic:
-        residual += lam * _times(products["gyroscopic"], parameter, y)
-    stacked = np.ascontiguousarray(np.hstack([residual.real, residual.imag]))
+    coefficients = np.vstack([y, lam * y, -theta**2 * y])
+    stacked = system.combined_products(parameter) @ np.hstack([coefficients.real,
+                                                               coefficients.imag])
     solved = np.empty_like(stacked)
     stiffness_solver.columns(stacked, solved)
     residual_energy = np.einsum("ij,ij->j", stacked, solved)
@@ -256,7 +274,9 @@ def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: 
         bounds = theta * delta / (nu - delta)
     else:
         bounds = np.full(k, math.inf)
-    finished = normalised_eigenpairs(theta, _times({0: system.basis}, 1.0, y), system.mass, "reduced-basis")
+    # q = V y, its mass norm y^H (V^T M V) y from the projected mass
+    finished = normalised_eigenpairs(theta, _times({0: system.basis}, 1.0, y), system.mass,
+                                     "reduced-basis", mass_norms=np.sqrt(mass_energy))
     return RitzModes(omega=finished.omega, vectors=finished.vectors, residuals=rho,
                      bounds=bounds, complete=complete,
                      certified=complete & (bounds <= tolerance * theta))
