@@ -56,10 +56,13 @@ def figure_label(label: str) -> str:
     return f"{label.split('. ')[0]}.{FIGURE_LETTERS[kind_of(label)]}"
 
 
-def modal_assurance(a: np.ndarray, b: np.ndarray, weight=None) -> np.ndarray:
+def modal_assurance(a: np.ndarray, b: np.ndarray, weight=None, weighted_a=None,
+                    weighted_b=None) -> np.ndarray:
     """MAC_ij = |a_i^H W b_j|^2 / (a_i^H W a_i  b_j^H W b_j) for complex mode columns (W the
-    identity if ``weight`` is None)."""
-    wa, wb = (a, b) if weight is None else (weight @ a, weight @ b)
+    identity if ``weight`` is None); ``weighted_a``, ``weighted_b``: W a, W b where the caller
+    has them."""
+    wa = a if weight is None else weighted_a if weighted_a is not None else weight @ a
+    wb = b if weight is None else weighted_b if weighted_b is not None else weight @ b
     cross = np.abs(a.conj().T @ wb) ** 2
     norm_a = np.real(np.einsum("ij,ij->j", a.conj(), wa))
     norm_b = np.real(np.einsum("ij,ij->j", b.conj(), wb))
@@ -360,8 +363,23 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
     """Follow the branches from speed to speed, halving a step where the MAC is too low; the
     MAC between two results weights with ``weight_of`` the lower speed's."""
 
+    weighted = {}  # id of a result -> (the result, its weight, W times its vectors)
+
+    def weighted_vectors(result, weight):
+        kept = weighted.get(id(result))
+        if kept is None or kept[0] is not result or kept[1] is not weight:
+            kept = weighted[id(result)] = (result, weight, weight @ result.vectors)
+            if len(weighted) > 3:  # the tracking goes on from the latest results
+                del weighted[next(iter(weighted))]
+        return kept[2]
+
     def match(previous: ModalResult, current: ModalResult, tracked: np.ndarray):
-        mac = modal_assurance(previous.vectors[:, tracked], current.vectors, weight_of(previous))
+        # the current vectors weighted with the MAC's weight of the previous speed are the next
+        # step's previous ones where the weight is the same (undeformed: the one mass matrix)
+        weight = weight_of(previous)
+        mac = modal_assurance(previous.vectors[:, tracked], current.vectors, weight,
+                              weighted_vectors(previous, weight)[:, tracked],
+                              weighted_vectors(current, weight))
         rows, cols = linear_sum_assignment(-mac)
         order_ = np.argsort(rows)
         return cols[order_], mac[rows[order_], cols[order_]]

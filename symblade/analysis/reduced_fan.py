@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.sparse as sps
 
 from ..errors import NotPositiveDefinite
 from ..fem.assembly import BladeMatrices, NODE_DOFS, element_dof_map
@@ -38,6 +39,13 @@ def deformation_products(matrices: BladeMatrices) -> dict:
     transports = np.array([transport(h) for h in lengths])  # (e, 6, 6)
     inboard, outboard = dof_map[:, :NODE_DOFS], dof_map[:, NODE_DOFS:]
     n = matrices.n_dofs
+    # the assembly of the element forces as one sparse product (rows: the DOFs, the clamped
+    # root's index -1 dropped; columns: each element's outboard entries, then its inboard ones)
+    rows = np.concatenate([outboard.ravel(), inboard.ravel()])
+    rows = np.where(rows < 0, n, rows)
+    columns = np.arange(rows.size)
+    scatter = sps.csr_matrix((np.ones(rows.size), (rows, columns)),
+                             shape=(n + 1, rows.size))[:n]
 
     def products_of(clamped):
         def products(basis):
@@ -47,10 +55,9 @@ def deformation_products(matrices: BladeMatrices) -> dict:
             x[:, :NODE_DOFS] -= transports @ padded[inboard]
             forces = clamped @ x
             projected = x.reshape(-1, m).T @ forces.reshape(-1, m)
-            out = np.zeros((n + 1, m))
-            np.add.at(out, outboard, forces)
-            np.add.at(out, inboard, -(transports.transpose(0, 2, 1) @ forces[:, :NODE_DOFS]))
-            return out[:n], 0.5 * (projected + projected.T)
+            inboard_forces = -(transports.transpose(0, 2, 1) @ forces[:, :NODE_DOFS])
+            out = scatter @ np.vstack([forces.reshape(-1, m), inboard_forces.reshape(-1, m)])
+            return out, 0.5 * (projected + projected.T)
         return products
 
     return {k: products_of(v) for k, v in matrices.deformation_stiffness.items()}

@@ -75,7 +75,7 @@ def mass_orthonormal(mass: BandMatrix, candidates: np.ndarray) -> np.ndarray:
         raise NotPositiveDefinite(f"mass matrix is not positive definite (pivot {failed})")
     weighted = np.empty_like(candidates)
     banded.upper_product_columns(factor, candidates, weighted)
-    _, triangle, pivots = sla.qr(weighted, mode="economic", pivoting=True)
+    triangle, pivots = sla.qr(weighted, mode="r", pivoting=True)  # R alone: Q is not needed
     diagonal = np.abs(np.diag(triangle))
     rank = int(np.count_nonzero(diagonal > DEFLATION * diagonal[0]))
     basis = sla.solve_triangular(triangle[:rank, :rank], candidates[:, pivots[:rank]].T,
