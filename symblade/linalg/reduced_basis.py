@@ -91,7 +91,8 @@ class ProjectedSystem:
     """The band matrices of each role per power of the parameter (``stiffness``,
     ``gyroscopic``: {power: BandMatrix}; ``mass``: a BandMatrix), projected on the
     mass-orthonormal ``basis`` V: ``products[role][k] = A_k V`` (n, m) for the residuals and
-    ``projected[role][k] = V^T A_k V`` (m, m).  ``stiffness_products``: {power: callable(V) ->
+    ``projected[role][k] = V^T A_k V`` (m, m); ``stacked_products`` holds the A_k V of all
+    ``terms`` (role, k) side by side.  ``stiffness_products``: {power: callable(V) ->
     (A_k V, V^T A_k V)} for stiffness parts whose band products lose digits (the transport-
     invariant elastic stiffness, whose nodal entries are n^4 times its lowest eigenvalue: the
     caller computes them in deformation coordinates)."""
@@ -104,7 +105,7 @@ class ProjectedSystem:
 
     def __post_init__(self):
         self.products, self.projected = {}, {}
-        self._products_at = self._bands_at = (None, None)  # the last parameter's
+        self._bands_at = self._projected_at = (None, None)  # the last parameter's matrices
         accurate = self.stiffness_products or {}
         for role, parts in (("stiffness", self.stiffness), ("gyroscopic", self.gyroscopic),
                             ("mass", {0: self.mass})):
@@ -116,19 +117,22 @@ class ProjectedSystem:
                     product = part @ self.basis
                     projected = self.basis.T @ product
                 self.products[role][k], self.projected[role][k] = product, projected
+        # every term's full product side by side: the residuals of all Ritz pairs at any
+        # parameter are one product with it (a new term of K(p) is one more block)
+        self.terms = [(role, k) for role in ("stiffness", "gyroscopic", "mass")
+                      for k in self.products[role]]
+        self.stacked_products = np.hstack([self.products[role][k] for role, k in self.terms])
+        m = self.basis.shape[1]
+        for slot, (role, k) in enumerate(self.terms):  # views of it, not copies
+            self.products[role][k] = self.stacked_products[:, slot * m:(slot + 1) * m]
 
-    def combined_products(self, parameter: float) -> np.ndarray:
-        """[K V, G V, M V] (n, 3m) at the parameter: each role's full products combined, n m
-        operations per term (the residuals' products with it then cost one matrix product)."""
-        kept, combined = self._products_at  # one read: the speeds of a pool share the system
-        if kept != parameter:
-            n, m = self.basis.shape
-            combined = np.zeros((n, 3 * m))
-            for slot, role in enumerate(("stiffness", "gyroscopic", "mass")):
-                for k, product in self.products[role].items():
-                    combined[:, slot * m:(slot + 1) * m] += parameter**k * product
-            self._products_at = (parameter, combined)
-        return combined
+    def term_coefficients(self, parameter: float, theta: np.ndarray) -> list:
+        """The factor of each term of ``stacked_products`` in P(i theta) = K + i theta G -
+        theta^2 M at the parameter: parameter^k times 1, i theta, -theta^2 by role ((k,) per
+        Ritz value theta)."""
+        factors = {"stiffness": np.ones_like(theta), "gyroscopic": 1j * theta,
+                   "mass": -theta**2}
+        return [parameter**k * factors[role] for role, k in self.terms]
 
     @property
     def size(self) -> int:
@@ -138,13 +142,19 @@ class ProjectedSystem:
         return sum(parameter**k * value for k, value in table[role].items())
 
     def projected_matrices(self, parameter: float) -> tuple:
-        """(Mr, Gr, Kr) at the parameter: symmetric Mr, Kr and skew Gr (m, m)."""
+        """(Mr, Gr, Kr) at the parameter: symmetric Mr, Kr and skew Gr (m, m) (the last
+        parameter's kept)."""
+        kept, matrices = self._projected_at  # one read: the speeds of a pool share the system
+        if kept == parameter:
+            return matrices
         stiffness = self._combined(self.projected, "stiffness", parameter)
         gyroscopic = self._combined(self.projected, "gyroscopic", parameter) \
             if self.gyroscopic else np.zeros((self.size, self.size))
         mass = self.projected["mass"][0]
-        return (0.5 * (mass + mass.T), 0.5 * (gyroscopic - gyroscopic.T),
-                0.5 * (stiffness + stiffness.T))
+        matrices = (0.5 * (mass + mass.T), 0.5 * (gyroscopic - gyroscopic.T),
+                    0.5 * (stiffness + stiffness.T))
+        self._projected_at = (parameter, matrices)
+        return matrices
 
     def band_matrices(self, parameter: float) -> tuple:
         """The full (M, G, K) at the parameter as band matrices (the last parameter's kept)."""
@@ -241,12 +251,11 @@ def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: 
         order = np.argsort(theta, kind="stable")
         theta, y = theta[order], y[:, order]
         stiffness_energy, mass_energy = stiffness_energy[order], mass_energy[order]
-    # r_j = P(i theta_j) q_j = (K V) y_j + i theta_j (G V) y_j - theta_j^2 (M V) y_j: the three
-    # terms of all k modes as one real product, real parts then imaginary parts
-    lam = 1j * theta
-    coefficients = np.vstack([y, lam * y, -theta**2 * y])
-    stacked = system.combined_products(parameter) @ np.hstack([coefficients.real,
-                                                               coefficients.imag])
+    # r_j = P(i theta_j) q_j = sum over the terms A_t of c_t(theta_j) (A_t V) y_j: all terms of
+    # all k modes as one real product, the real parts of r then the imaginary ones
+    coefficients = np.vstack([factor * y for factor in system.term_coefficients(parameter,
+                                                                                  theta)])
+    stacked = system.stacked_products @ np.hstack([coefficients.real, coefficients.imag])
     solved = np.empty_like(stacked)
     stiffness_solver.columns(stacked, solved)
     residual_energy = np.einsum("ij,ij->j", stacked, solved)
