@@ -189,7 +189,8 @@ def _next_check(steps):
 # on the paper's blades and BModes Test01, 1 to 18 modes, 12 to 256 elements: 3.6 to 5 vectors
 # per mode), so the first convergence check is the last of the sequence from 2 n_modes + 16 at
 # or below it: the checks skipped would not have stopped the run, and the checks that remain
-# fall where they always did (the same basis, the same result).
+# fall where they always did (the same basis, the same result; a run that would have converged
+# at a skipped check takes the few more steps to the next one, converged further).
 def _first_check(n_modes):
     steps = 2 * n_modes + 16
     while _next_check(steps) <= 3 * n_modes + 14:
