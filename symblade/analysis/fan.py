@@ -61,8 +61,11 @@ def modal_assurance(a: np.ndarray, b: np.ndarray, weight=None, weighted_a=None,
     """MAC_ij = |a_i^H W b_j|^2 / (a_i^H W a_i  b_j^H W b_j) for complex mode columns (W the
     identity if ``weight`` is None); ``weighted_a``, ``weighted_b``: W a, W b where the caller
     has them."""
-    wa = a if weight is None else weighted_a if weighted_a is not None else weight @ a
-    wb = b if weight is None else weighted_b if weighted_b is not None else weight @ b
+    if weight is None:
+        wa, wb = a, b
+    else:
+        wa = weight @ a if weighted_a is None else weighted_a
+        wb = weight @ b if weighted_b is None else weighted_b
     cross = np.abs(a.conj().T @ wb) ** 2
     norm_a = np.real(np.einsum("ij,ij->j", a.conj(), wa))
     norm_b = np.real(np.einsum("ij,ij->j", b.conj(), wb))
