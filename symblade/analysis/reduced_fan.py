@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.sparse as sps
 
 from ..errors import NotPositiveDefinite
 from ..fem.assembly import BladeMatrices, NODE_DOFS, element_dof_map
@@ -69,6 +70,13 @@ def deformation_products(matrices: BladeMatrices) -> dict:
     inboard, outboard = dof_map[:, :NODE_DOFS], dof_map[:, NODE_DOFS:]
     n = matrices.n_dofs
     nodal = nodal_bands(matrices)
+    # the assembly of the element forces as one sparse product (rows: the DOFs, the clamped
+    # root's index -1 dropped; columns: each element's outboard entries, then its inboard ones)
+    rows = np.concatenate([outboard.ravel(), inboard.ravel()])
+    rows = np.where(rows < 0, n, rows)
+    columns = np.arange(rows.size)
+    scatter = sps.csr_matrix((np.ones(rows.size), (rows, columns)),
+                             shape=(n + 1, rows.size))[:n]
 
     def products_of(clamped, nodal_band):
         def products(basis):
@@ -78,10 +86,8 @@ def deformation_products(matrices: BladeMatrices) -> dict:
             x[:, :NODE_DOFS] -= transports @ padded[inboard]
             forces = clamped @ x
             projected = x.reshape(-1, m).T @ forces.reshape(-1, m)
-            out = np.zeros((n + 1, m))
-            np.add.at(out, outboard, forces)
-            np.add.at(out, inboard, -(transports.transpose(0, 2, 1) @ forces[:, :NODE_DOFS]))
-            product = out[:n]
+            inboard_forces = -(transports.transpose(0, 2, 1) @ forces[:, :NODE_DOFS])
+            product = scatter @ np.vstack([forces.reshape(-1, m), inboard_forces.reshape(-1, m)])
             if nodal_band is not None:
                 nodal_product = nodal_band @ basis
                 product = product + nodal_product

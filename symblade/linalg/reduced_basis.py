@@ -75,7 +75,7 @@ def mass_orthonormal(mass: BandMatrix, candidates: np.ndarray) -> np.ndarray:
         raise NotPositiveDefinite(f"mass matrix is not positive definite (pivot {failed})")
     weighted = np.empty_like(candidates)
     banded.upper_product_columns(factor, candidates, weighted)
-    _, triangle, pivots = sla.qr(weighted, mode="economic", pivoting=True)
+    triangle, pivots = sla.qr(weighted, mode="r", pivoting=True)  # R alone: Q is not needed
     diagonal = np.abs(np.diag(triangle))
     rank = int(np.count_nonzero(diagonal > DEFLATION * diagonal[0]))
     basis = sla.solve_triangular(triangle[:rank, :rank], candidates[:, pivots[:rank]].T,
@@ -91,7 +91,8 @@ class ProjectedSystem:
     """The band matrices of each role per power of the parameter (``stiffness``,
     ``gyroscopic``: {power: BandMatrix}; ``mass``: a BandMatrix), projected on the
     mass-orthonormal ``basis`` V: ``products[role][k] = A_k V`` (n, m) for the residuals and
-    ``projected[role][k] = V^T A_k V`` (m, m).  ``stiffness_products``: {power: callable(V) ->
+    ``projected[role][k] = V^T A_k V`` (m, m); ``stacked_products`` holds the A_k V of all
+    ``terms`` (role, k) side by side.  ``stiffness_products``: {power: callable(V) ->
     (A_k V, V^T A_k V)} for stiffness parts whose band products lose digits (the transport-
     invariant elastic stiffness, whose nodal entries are n^4 times its lowest eigenvalue: the
     caller computes them in deformation coordinates)."""
@@ -104,6 +105,7 @@ class ProjectedSystem:
 
     def __post_init__(self):
         self.products, self.projected = {}, {}
+        self._bands_at = self._projected_at = (None, None)  # the last parameter's matrices
         accurate = self.stiffness_products or {}
         for role, parts in (("stiffness", self.stiffness), ("gyroscopic", self.gyroscopic),
                             ("mass", {0: self.mass})):
@@ -115,6 +117,22 @@ class ProjectedSystem:
                     product = part @ self.basis
                     projected = self.basis.T @ product
                 self.products[role][k], self.projected[role][k] = product, projected
+        # every term's full product side by side: the residuals of all Ritz pairs at any
+        # parameter are one product with it (a new term of K(p) is one more block)
+        self.terms = [(role, k) for role in ("stiffness", "gyroscopic", "mass")
+                      for k in self.products[role]]
+        self.stacked_products = np.hstack([self.products[role][k] for role, k in self.terms])
+        m = self.basis.shape[1]
+        for slot, (role, k) in enumerate(self.terms):  # views of it, not copies
+            self.products[role][k] = self.stacked_products[:, slot * m:(slot + 1) * m]
+
+    def term_coefficients(self, parameter: float, theta: np.ndarray) -> list:
+        """The factor of each term of ``stacked_products`` in P(i theta) = K + i theta G -
+        theta^2 M at the parameter: parameter^k times 1, i theta, -theta^2 by role ((k,) per
+        Ritz value theta)."""
+        factors = {"stiffness": np.ones_like(theta), "gyroscopic": 1j * theta,
+                   "mass": -theta**2}
+        return [parameter**k * factors[role] for role, k in self.terms]
 
     @property
     def size(self) -> int:
@@ -124,16 +142,25 @@ class ProjectedSystem:
         return sum(parameter**k * value for k, value in table[role].items())
 
     def projected_matrices(self, parameter: float) -> tuple:
-        """(Mr, Gr, Kr) at the parameter: symmetric Mr, Kr and skew Gr (m, m)."""
+        """(Mr, Gr, Kr) at the parameter: symmetric Mr, Kr and skew Gr (m, m) (the last
+        parameter's kept)."""
+        kept, matrices = self._projected_at  # one read: the speeds of a pool share the system
+        if kept == parameter:
+            return matrices
         stiffness = self._combined(self.projected, "stiffness", parameter)
         gyroscopic = self._combined(self.projected, "gyroscopic", parameter) \
             if self.gyroscopic else np.zeros((self.size, self.size))
         mass = self.projected["mass"][0]
-        return (0.5 * (mass + mass.T), 0.5 * (gyroscopic - gyroscopic.T),
-                0.5 * (stiffness + stiffness.T))
+        matrices = (0.5 * (mass + mass.T), 0.5 * (gyroscopic - gyroscopic.T),
+                    0.5 * (stiffness + stiffness.T))
+        self._projected_at = (parameter, matrices)
+        return matrices
 
     def band_matrices(self, parameter: float) -> tuple:
-        """The full (M, G, K) at the parameter as band matrices."""
+        """The full (M, G, K) at the parameter as band matrices (the last parameter's kept)."""
+        kept, matrices = self._bands_at  # one read: the speeds of a pool share the system
+        if kept == parameter:
+            return matrices
 
         def combined(parts, skew):
             return BandMatrix(sum(parameter**k * part.upper for k, part in parts.items()), skew)
@@ -141,7 +168,9 @@ class ProjectedSystem:
         n = self.basis.shape[0]
         gyroscopic = combined(self.gyroscopic, True) if self.gyroscopic else \
             BandMatrix(np.zeros((n, 1)), skew=True)
-        return self.mass, gyroscopic, combined(self.stiffness, False)
+        matrices = (self.mass, gyroscopic, combined(self.stiffness, False))
+        self._bands_at = (parameter, matrices)
+        return matrices
 
 
 @dataclass(frozen=True)
@@ -222,13 +251,11 @@ def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: 
         order = np.argsort(theta, kind="stable")
         theta, y = theta[order], y[:, order]
         stiffness_energy, mass_energy = stiffness_energy[order], mass_energy[order]
-    products = system.products
-    lam = 1j * theta
-    residual = _times(products["stiffness"], parameter, y) - \
-        theta**2 * _times(products["mass"], 1.0, y)
-    if system.gyroscopic:
-        residual += lam * _times(products["gyroscopic"], parameter, y)
-    stacked = np.ascontiguousarray(np.hstack([residual.real, residual.imag]))
+    # r_j = P(i theta_j) q_j = sum over the terms A_t of c_t(theta_j) (A_t V) y_j: all terms of
+    # all k modes as one real product, the real parts of r then the imaginary ones
+    coefficients = np.vstack([factor * y for factor in system.term_coefficients(parameter,
+                                                                                  theta)])
+    stacked = system.stacked_products @ np.hstack([coefficients.real, coefficients.imag])
     solved = np.empty_like(stacked)
     stiffness_solver.columns(stacked, solved)
     residual_energy = np.einsum("ij,ij->j", stacked, solved)
@@ -256,7 +283,9 @@ def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: 
         bounds = theta * delta / (nu - delta)
     else:
         bounds = np.full(k, math.inf)
-    finished = normalised_eigenpairs(theta, _times({0: system.basis}, 1.0, y), system.mass, "reduced-basis")
+    # q = V y, its mass norm y^H (V^T M V) y from the projected mass
+    finished = normalised_eigenpairs(theta, _times({0: system.basis}, 1.0, y), system.mass,
+                                     "reduced-basis", mass_norms=np.sqrt(mass_energy))
     return RitzModes(omega=finished.omega, vectors=finished.vectors, residuals=rho,
                      bounds=bounds, complete=complete,
                      certified=complete & (bounds <= tolerance * theta))
