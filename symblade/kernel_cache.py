@@ -22,7 +22,6 @@ the command line always, by the library when standard error is a terminal).
 """
 from __future__ import annotations
 
-import operator
 import os
 import sys
 import tempfile
@@ -239,25 +238,25 @@ def _compile_listener(base):
     return Listener()
 
 
-def _remembered_operator_typing(original):
-    """BaseFunction.get_call_type that remembers the signature of an operator (+, *, <, ...) on
-    plain scalar types (numbers, booleans; no literals, no keywords).
+def _remembered_scalar_typing(original):
+    """BaseFunction.get_call_type that remembers the signature of a function called on scalar
+    types only (numbers and booleans, literal constants among them: ``2 * a``, ``x ** 3``,
+    ``math.sin(a)``, ``min(a, b)``; no keywords).
 
-    Numba types every scalar operation afresh, trying each of the operator's templates --
-    NumPy's ufunc loop search among them -- in type inference and again in lowering; the
-    generated kernels are long runs of scalar products and sums, and this search was a third of
-    their compile time.  The answer depends only on the function type, the typing context and
-    the argument types, so it is looked up once per combination; anything else takes Numba's
-    own path."""
+    Numba types every scalar operation afresh, trying each of the function's templates --
+    NumPy's ufunc loop search among them for the operators -- in type inference and again in
+    lowering; the generated kernels are long runs of scalar products, sums and integer powers,
+    and this search was a third of their compile time.  The answer depends only on the function
+    type, the typing context and the argument types (a literal's type carries its value, so
+    ``x ** 2`` and ``x ** 3`` are different keys), so it is looked up once per combination;
+    anything else (arrays, tuples, keywords) takes Numba's own path."""
     from numba.core import types
 
-    operators = frozenset(f for f in vars(operator).values() if callable(f))
     scalar = (types.Number, types.Boolean)
     remembered = {}
 
     def get_call_type(self, context, args, kws):
-        if kws or self.typing_key not in operators or not all(
-                isinstance(a, scalar) and not isinstance(a, types.Literal) for a in args):
+        if kws or not all(isinstance(a, scalar) for a in args):
             return original(self, context, args, kws)
         key = (self, id(context), tuple(args))
         signature = remembered.get(key)
@@ -275,7 +274,7 @@ NOTE = _CompilationNote()
 
 def install() -> None:
     """Put the locator first in Numba's list, guard cache loads, listen for compilations,
-    remember the typing of scalar operators (once; before any of symblade's kernels is
+    remember the typing of functions on scalars (once; before any of symblade's kernels is
     defined)."""
     global _LOCATOR
     with _INSTALLING:
@@ -289,7 +288,7 @@ def install() -> None:
         implementation._locator_classes.insert(0, locator)
         caching.Cache.load_overload = _guarded_load(caching.Cache.load_overload)
         event.register("numba:compile", _compile_listener(event.Listener))
-        functions.BaseFunction.get_call_type = _remembered_operator_typing(
+        functions.BaseFunction.get_call_type = _remembered_scalar_typing(
             functions.BaseFunction.get_call_type)
         _LOCATOR = locator
 

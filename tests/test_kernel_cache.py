@@ -146,6 +146,29 @@ def test_warm_up_command_runs_its_steps_and_reports_each(monkeypatch, capsys):
     assert len(ran) == 1
 
 
+def test_remembered_scalar_typing_keeps_argument_types_apart():
+    """The typing remembered per argument types (kernel_cache._remembered_scalar_typing) gives
+    each combination its own signature: the same operator or function on floats and on
+    integers, and on literal constants of different values, in one kernel and in a second one
+    typed after it, returns what Python computes, of the same type (repr: 49 is not 49.0).
+    Numba's integer powers are products (x ** 3 = x (x x)), as written here."""
+    import math
+
+    @kernel_cache.njit
+    def first(x, n):
+        return (x ** 2, n ** 2, x ** 3, n ** 3, 2 * x, 2 * n, 3 * x, x ** 2,
+                math.sin(x), min(x, 2.0), min(n, 2), abs(-n), abs(-x), n < x, x < 2)
+
+    @kernel_cache.njit
+    def second(n, x):
+        return n ** 3, x ** 3, n ** 2, 3 * n, 3 * x
+
+    x, n = 1.1, 7
+    assert repr(first(x, n)) == repr((x * x, 49, x * (x * x), 343, 2 * x, 14, 3 * x, x * x,
+                                      math.sin(x), x, 2, 7, x, False, True))
+    assert repr(second(n, x)) == repr((343, x * (x * x), 49, 21, 3 * x))
+
+
 def test_a_plain_solve_compiles_only_the_kernels_it_uses():
     """A BModes blade solved about its straight state loads no generated module of another path
     (statics, deformed state, tip body, cutting forces) and compiles each kernel it calls for one
