@@ -68,8 +68,7 @@ def quadratic_inertia(stiffness, mass, gyroscopic, omega):
         if not smallest > 0.0:  # also catches NaN
             return negative, 0.0
         for d1 in range(1, min(width, n - i)):
-            # (the scalar method: np.conj compiles NumPy's ufunc machinery for the same negation)
-            scaled = factor[i, d1].conjugate() / pivot
+            scaled = np.conj(factor[i, d1]) / pivot
             if scaled != 0.0:
                 row = factor[i + d1]
                 for d2 in range(d1, min(width, n - i)):
