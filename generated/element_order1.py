@@ -10,13 +10,14 @@ from numba import njit
 INPUTS = {'arguments': '(1,)',
  'sympy': '1.14.0',
  'codegen/__init__.py': '7b61c8ee1a2d',
- 'theory/beam_energies.py': 'c105c24b83cf',
- 'theory/element.py': 'bf16d6afc412',
- 'theory/energies.py': '8d38ed1fd3ef',
+ 'theory/beam_energies.py': 'af06cf739158',
+ 'theory/element.py': '210fb5a578ac',
+ 'theory/energies.py': '3e9e795438d3',
  'theory/equation.py': 'f3963adc968b',
  'theory/interpolation.py': '264afb395574',
  'theory/kinematics.py': '8a245605c036',
- 'theory/parameters.py': 'b73c135ce6bc'}
+ 'theory/parameters.py': 'b73c135ce6bc',
+ 'theory/polynomial.py': '846ba8a6524a'}
 BODY_HASH = "f2820f054e00324e"
 # ---- generated body ----
 ORDER = 1

@@ -10,13 +10,14 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '6952a054827a',
- 'theory/beam_energies.py': 'c105c24b83cf',
+ 'theory/beam_energies.py': 'af06cf739158',
  'theory/element.py': 'b751756bf8d2',
- 'theory/energies.py': '8d38ed1fd3ef',
+ 'theory/energies.py': '3e9e795438d3',
  'theory/equation.py': 'a92b187acc1a',
  'theory/interpolation.py': 'b53fa2e8a69e',
  'theory/kinematics.py': '8a245605c036',
- 'theory/parameters.py': 'b73c135ce6bc'}
+ 'theory/parameters.py': 'b73c135ce6bc',
+ 'theory/polynomial.py': '846ba8a6524a'}
 BODY_HASH = "d92e8a1f625f1eba"
 # ---- generated body ----
 N_FIELDS = 14

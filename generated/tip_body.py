@@ -10,9 +10,10 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': 'd26e2acee9a3',
- 'theory/energies.py': '309cd8556bbd',
+ 'theory/energies.py': '9cccc26520ca',
  'theory/kinematics.py': 'dbdd6cddc02c',
  'theory/parameters.py': '81dc83ed25f3',
+ 'theory/polynomial.py': '5c357f1c7628',
  'theory/tip.py': '969ca1964da0'}
 BODY_HASH = "c53b6e8d58d8162c"
 # ---- generated body ----

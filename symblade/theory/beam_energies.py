@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from . import kinematics as kin
-from . import parameters
+from . import parameters, polynomial
 
 # The rotor speed Omega [rad/s] about the rotor axis (kinematics.rotor_axis, tilted by the
 # precone), and the linear element's station radius (distance of B from the rotor centre) [m].
@@ -242,8 +242,13 @@ def reference_beam(beam: Beam) -> Beam:
 
 def second_order(expr: sp.Expr) -> sp.Expr:
     """The part of ``expr`` quadratic in the linear element's fields and their rates
-    (kinematics.FIELDS, FIELD_RATES)."""
-    scaled = sp.sympify(expr).xreplace({f: _order * f for f in (*kin.FIELDS, *kin.FIELD_RATES)})
+    (kinematics.FIELDS, FIELD_RATES): carried by degree (polynomial.homogeneous_part), or
+    the second derivative in a bookkeeping factor of the motion where it is no polynomial."""
+    variables = (*kin.FIELDS, *kin.FIELD_RATES)
+    part = polynomial.homogeneous_part(expr, variables, 2)
+    if part is not None:
+        return part
+    scaled = sp.sympify(expr).xreplace({f: _order * f for f in variables})
     return sp.expand(scaled.diff(_order, 2).xreplace({_order: 0}) / 2)
 
 

@@ -164,32 +164,38 @@ def element_theory(order: int) -> ElementTheory:
     shape_terms = [[_xi_coefficients(shape[a, i]) if shape[a, i] != 0 else {}
                     for i in range(n_dofs)] for a in range(n_fields)]
 
+    @lru_cache(maxsize=None)
     def moment_integral(a, b, i, j, k):
-        """int_0^1 B_ai B_bj xi^k dxi."""
+        """int_0^1 B_ai B_bj xi^k dxi (shared by the matrices of the same fields and power)."""
         total = sp.S.Zero
         for n, cn in shape_terms[a][i].items():
             for m, cm in shape_terms[b][j].items():
                 total += cn * cm / (n + m + k + 1)
         return total
 
+    # the dofs that each field's shape functions reach: no integral elsewhere
+    reached = [[i for i in range(n_dofs) if shape_terms[a][i]] for a in range(n_fields)]
     coefficients, matrices = {}, {}
     for name, density in density_matrices().items():
         source = name.removesuffix("_nodal")  # a nodal part shares its matrix's coefficients
         symmetric = equation.matrix_term(source).role != "gyroscopic"
-        matrix = sp.zeros(n_dofs, n_dofs)
+        entries = {}  # (i, j) -> the terms of the entry, summed once
         for a in range(n_fields):
             for b in range(a if symmetric else 0, n_fields):
                 if density[a, b] == 0:
                     continue
+                pairs = {(i, j) for i in reached[a] for j in reached[b]}
+                if symmetric and a != b:
+                    pairs |= {(i, j) for i in reached[b] for j in reached[a]}
                 for k, value in sorted(_xi_coefficients(density[a, b]).items()):
                     c = sp.Symbol(f"{source}_{kin.FIELDS[a]}_{kin.FIELDS[b]}_{k}")
                     coefficients[c] = value
-                    for i in range(n_dofs):
-                        for j in range(n_dofs):
-                            integral = moment_integral(a, b, i, j, k)
-                            if symmetric and a != b:
-                                integral += moment_integral(b, a, i, j, k)
-                            if integral != 0:
-                                matrix[i, j] += c * integral
+                    for i, j in sorted(pairs):
+                        integral = moment_integral(a, b, i, j, k)
+                        if symmetric and a != b:
+                            integral += moment_integral(b, a, i, j, k)
+                        if integral != 0:
+                            entries.setdefault((i, j), []).append(c * integral)
+        matrix = sp.Matrix(n_dofs, n_dofs, lambda i, j: sp.Add(*entries.get((i, j), ())))
         matrices[name] = (interp.length * matrix).applyfunc(sp.expand)
     return ElementTheory(order, coefficients, matrices, element_cutting_forces())

@@ -15,7 +15,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from . import beam_energies
+from . import beam_energies, polynomial
 from . import kinematics as kin
 
 # Radius of the span station (distance of B from the rotor centre), m.
@@ -154,7 +154,11 @@ def first_order_residual():
 
 
 def quadratic_form(energy: sp.Expr, left, right=None) -> sp.Matrix:
-    """Matrix A with energy = 1/2 left^T A left (right None) or left^T A right."""
+    """Matrix A with energy = 1/2 left^T A left (right None) or left^T A right: read off the
+    monomials of a quadratic energy (polynomial.quadratic_coefficients), else differentiated."""
+    matrix = polynomial.quadratic_coefficients(energy, left, right)
+    if matrix is not None:
+        return matrix
     if right is None:
         return sp.hessian(energy, left).applyfunc(sp.expand)
     return sp.Matrix(len(left), len(right),
