@@ -217,10 +217,10 @@ def test_kernel_equals_the_sympy_matrices(order):
     kernel = kernels.element_matrices(order, row)[0]
     # the matrices in their coefficient symbols at the coefficients' values (30 digits): the
     # explicit matrices' values (theory.explicit_matrices), without expanding them symbolically
-    values = {c: e.xreplace(substitution).evalf(30) for c, e in theory.coefficients.items()}
-    values.update(substitution)
+    numeric = {c: e.xreplace(substitution).evalf(30) for c, e in theory.coefficients.items()}
+    numeric.update(substitution)
     for k, name in enumerate(output_names()):
-        exact = np.array(theory.matrices[name].xreplace(values).evalf(30), dtype=float)
+        exact = np.array(theory.matrices[name].xreplace(numeric).evalf(30), dtype=float)
         scale = np.abs(exact).max()
         assert np.abs(kernel[k] - exact).max() <= 1e-12 * scale, name
 
