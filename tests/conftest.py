@@ -84,13 +84,13 @@ class BackgroundJobs:
                 outcome, failed = error, True
             with self._lock:  # nobody waits for it now: before the helper takes another job
                 self._waiting = [waited for waited in self._waiting if waited != name]
-            (future.set_exception if failed else future.set_result)(outcome)
+                (future.set_exception if failed else future.set_result)(outcome)
 
     def result(self, name: str):
         future = self.futures[name]
-        if future.done():
-            return future.result()
         with self._lock:
+            if future.done():
+                return future.result()
             self._waiting.append(name)
             if self._helper is None and self._queue:
                 self._helper = self._start(helper=True)
