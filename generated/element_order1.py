@@ -10,13 +10,14 @@ from numba import njit
 INPUTS = {'arguments': '(1,)',
  'sympy': '1.14.0',
  'codegen/__init__.py': '7b61c8ee1a2d',
- 'theory/beam_energies.py': 'f44917285368',
- 'theory/element.py': 'bf16d6afc412',
- 'theory/energies.py': '007aa0afa82d',
+ 'theory/beam_energies.py': '05f67278bfd7',
+ 'theory/element.py': '210fb5a578ac',
+ 'theory/energies.py': '7ba75046e093',
  'theory/equation.py': '582a2f58bc4c',
  'theory/interpolation.py': '264afb395574',
  'theory/kinematics.py': '9b8eb1ea4f8c',
- 'theory/parameters.py': 'b73c135ce6bc'}
+ 'theory/parameters.py': 'b73c135ce6bc',
+ 'theory/polynomial.py': '846ba8a6524a'}
 BODY_HASH = "cfda3fac9184f1c9"
 # ---- generated body ----
 ORDER = 1

@@ -10,13 +10,14 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '6952a054827a',
- 'theory/beam_energies.py': 'f44917285368',
+ 'theory/beam_energies.py': '05f67278bfd7',
  'theory/element.py': 'b751756bf8d2',
- 'theory/energies.py': 'eb4c49f61922',
+ 'theory/energies.py': '329637b99b1c',
  'theory/equation.py': 'd1295a2c0986',
  'theory/interpolation.py': 'b53fa2e8a69e',
  'theory/kinematics.py': '9b8eb1ea4f8c',
- 'theory/parameters.py': 'b73c135ce6bc'}
+ 'theory/parameters.py': 'b73c135ce6bc',
+ 'theory/polynomial.py': '846ba8a6524a'}
 BODY_HASH = "dde47096276fe852"
 # ---- generated body ----
 N_FIELDS = 14
