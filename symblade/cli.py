@@ -57,11 +57,11 @@ def _error(command, error, names=None) -> int:
     return 2
 
 
-def _read(args):
-    """The blade file of ``args.blade`` in any format (symblade.io.formats)."""
+def _read(args, path=None):
+    """The blade file ``path`` (default ``args.blade``) in any format (symblade.io.formats)."""
     from .io.formats import read_blade_file
 
-    return read_blade_file(args.blade, hawc2_set=tuple(args.set), length=args.length,
+    return read_blade_file(args.blade if path is None else path, hawc2_set=tuple(args.set), length=args.length,
                            hub_radius=args.hub_radius, primary=args.primary)
 
 
@@ -144,22 +144,51 @@ def _default_top_speed(blade, args) -> float:
                        equilibrium=args.equilibrium).frequencies_hz[0])
 
 
+def _rated_rpm(text) -> float:
+    """fan's ``--rpm RATED``: a number; anything else (e.g. the blade file written after a bare
+    --rpm) named as what --rpm takes."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"takes an optional rated speed [rpm], got {text!r}: write the blade file first "
+            "(symblade fan FILE --rpm, or --rpm 9.6 for a rated speed)") from None
+
+
 def _fan(args) -> int:
     import numpy as np
 
     from .analysis.fan import fan_diagram
     from .analysis.campbell import campbell_crossings, write_crossings_csv
 
-    scale = 60.0 if args.rpm else 1.0  # speeds given in rpm or Hz
-    unit = "rpm" if args.rpm else "Hz"
+    from .reports.blade_report import TOP_OVER_OPERATING
+
+    in_rpm = args.rpm is not None  # `--rpm` alone, or `--rpm RATED`
+    scale = 60.0 if in_rpm else 1.0  # speeds given in rpm or Hz
+    unit = "rpm" if in_rpm else "Hz"
     try:
+        if args.rpm is not None and args.rpm is not True:
+            if not (math.isfinite(args.rpm) and args.rpm > 0):
+                raise ValueError(f"--rpm must be a finite rated speed > 0 [rpm] (or no value: "
+                                 f"the speeds in rpm), got {args.rpm!r}")
+            if args.rated is not None and args.rated != args.rpm:
+                raise ValueError(f"--rpm {args.rpm:g} and --rated {args.rated:g} are two rated "
+                                 "speeds: give one")
+            args.rated = args.rpm
+        if args.rated is not None and not (math.isfinite(args.rated) and args.rated >= 0):
+            raise ValueError(f"--rated must be a finite rotor speed >= 0 [{unit}], got "
+                             f"{args.rated!r}")
         if args.steps < 2 or (args.to is not None and not args.to > args.start):
             to = "(default)" if args.to is None else f"{args.to:g}"
             raise ValueError(f"--steps must be at least 2 and --to above --start, got --start "
                              f"{args.start:g} --to {to} --steps {args.steps}")
         tower = parse_frequencies(args.tower, "--tower")
         blade = _read(args).blade
-        if args.to is None:
+        if args.to is None and args.rated:
+            args.to = TOP_OVER_OPERATING * args.rated
+            print(f"--to not given: up to {args.to:.4g} {unit}, {TOP_OVER_OPERATING:g} x the "
+                  "rated speed")
+        elif args.to is None:
             args.to = _default_top_speed(blade, args) * scale
             print(f"--to not given: up to {args.to:.4g} {unit}, where 1P meets the blade's "
                   "lowest frequency at rest")
@@ -198,7 +227,7 @@ def _fan(args) -> int:
         from .reports.campbell_plot import plot_campbell
         from .reports.plots import save
 
-        figure = plot_campbell(fan, "per-rev" if args.per_rev else ("rpm" if args.rpm else "hz"),
+        figure = plot_campbell(fan, "per-rev" if args.per_rev else ("rpm" if in_rpm else "hz"),
                                args.orders, rated=args.rated / scale if args.per_rev and
                                args.rated else args.rated,
                                title=f"{Path(args.blade).name}: Campbell diagram",
@@ -253,18 +282,65 @@ def _table_speeds(fan) -> list:
 
 
 def _elastodyn(args) -> int:
+    """Fit the mode shapes of one blade file, or validate / patch the decks of several."""
+    decks = args.blade
+    checking = args.validate or args.patch
+    if len(decks) > 1 and not checking:
+        return _error("elastodyn", f"several files ({len(decks)}) need --validate or --patch")
+    if args.patch and not args.out:
+        return _error("elastodyn", "--patch needs --out: the patched blade file (a directory "
+                                   "for several decks); the deck itself is not overwritten")
+    if args.csv and not args.validate:
+        return _error("elastodyn", "--csv is the table of --validate: give --validate")
+    if args.tables and len(decks) > 1:
+        return _error("elastodyn", "--tables takes one blade file")
+    if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm >= 0):
+        return _error("elastodyn", f"--rpm must be a finite rotor speed >= 0 [rpm], got "
+                                   f"{args.rpm!r}")
+    if len(decks) == 1 and not checking:
+        return _elastodyn_fit(args, decks[0])
+    rows, summary, status, patched = [], [], 0, {}
+    for deck in decks:
+        deck_status, verdict = _elastodyn_deck(args, deck, rows, patched, several=len(decks) > 1)
+        status = max(status, deck_status)
+        summary.append((deck, verdict))
+    if len(decks) > 1:
+        print("summary:")
+        for deck, verdict in summary:
+            print(f"  {verdict:<12} {deck}")
+    if args.csv and rows:
+        from .io import results
+        from .reports import elastodyn_report
+
+        def write():
+            with results.atomic_output(args.csv, args.force) as temporary:
+                elastodyn_report.write_validation_csv(rows, temporary)
+
+        status = max(status, _write_outputs("elastodyn", [(args.csv, write)]))
+    differs = any(verdict == "differs" for _, verdict in summary)
+    return status or (1 if differs else 0)
+
+
+def _elastodyn_solve(args, blade_path):
+    """(the blade file read, its rotor speed [rpm], the fits) of one blade file or deck; the
+    speed ``--rpm``, else the file's (a BModes or main ElastoDyn file's), else 0."""
     from .analysis.elastodyn_shapes import elastodyn_fits
+
+    read = _read(args, blade_path)
+    rpm = args.rpm if args.rpm is not None else 60.0 * (read.rotor_speed_hz or 0.0)
+    return read, rpm, elastodyn_fits(read.blade, rpm / 60.0, args.elements, args.modes)
+
+
+def _elastodyn_fit(args, blade_path) -> int:
     from .io import results
     from .reports import elastodyn_report
 
     try:
-        if not math.isfinite(args.rpm):
-            raise InputError(f"--rpm must be finite, got {args.rpm:g}")
-        fits = elastodyn_fits(_read(args).blade, args.rpm / 60.0, args.elements, args.modes)
+        _, rpm, fits = _elastodyn_solve(args, blade_path)
     except (ValueError, SymbladeError) as error:
         return _error("elastodyn", error, {"rotor_speed_hz": "--rpm/60"})
     section = elastodyn_report.mode_shapes_section(fits)
-    print(f"{args.blade}: {args.rpm:g} rpm, {args.elements} elements")
+    print(f"{blade_path}: {rpm:g} rpm, {args.elements} elements")
     print("\n".join(elastodyn_report.quality_lines(fits)))
     outputs = []
     if args.out:
@@ -293,6 +369,56 @@ def _elastodyn(args) -> int:
 
                 outputs.append((path, write_table))
     return max(status, _write_outputs("elastodyn", outputs))
+
+
+def _elastodyn_deck(args, deck, rows, patched, several) -> tuple:
+    """Validate and/or patch one deck: (exit status, verdict or what stopped it)."""
+    from .analysis.elastodyn_validation import check_mode_shapes, overall_verdict
+    from .io import results
+    from .io.elastodyn import mode_shapes_file, patch_mode_shapes, read_mode_shapes
+    from .reports import elastodyn_report
+
+    try:
+        source = mode_shapes_file(deck)
+        deck_coefficients = read_mode_shapes(source) if args.validate else None
+        _, rpm, fits = _elastodyn_solve(args, deck)
+    except (ValueError, SymbladeError) as error:
+        return _error("elastodyn", error, {"rotor_speed_hz": "--rpm/60"}), "error"
+    shown = str(deck) if Path(source) == Path(deck) else f"{deck} (mode shapes in {source})"
+    print(f"{shown}: {rpm:g} rpm, {args.elements} elements")
+    verdict = "patched"
+    if args.validate:
+        checks = check_mode_shapes(deck_coefficients, fits)
+        verdict = overall_verdict(checks)
+        print("\n".join(elastodyn_report.validation_lines(checks)))
+        print(f"verdict: {verdict} (the RMS of the deck's polynomials against symblade's "
+              f"tip-normalised shapes: agrees below {_validation_limits()})")
+        rows.extend(elastodyn_report.validation_rows(deck, checks))
+    if not args.patch:
+        return 0, verdict
+    target = Path(args.out) / Path(source).name if several or Path(args.out).is_dir() \
+        else Path(args.out)
+    if target in patched:  # one deck's file, or two of the same name: never one over the other
+        return _error("elastodyn", f"--out {target} is already the patched blade file of "
+                                   f"{patched[target]}; patch {deck} on its own"), "error"
+    patched[target] = deck
+    coefficients = {name: fit.coefficients for name, fit in fits.items()}
+
+    def write():
+        if several:
+            target.parent.mkdir(parents=True, exist_ok=True)
+        text = patch_mode_shapes(source, coefficients)
+        with results.atomic_output(target, args.force) as temporary:
+            Path(temporary).write_bytes(text)
+
+    status = _write_outputs("elastodyn", [(target, write)])
+    return status, "error" if status else verdict
+
+
+def _validation_limits() -> str:
+    from .analysis.elastodyn_validation import AGREES_RMS, DIFFERS_RMS
+
+    return f"{AGREES_RMS:g}, differs from {DIFFERS_RMS:g} of the tip deflection"
 
 
 EQUILIBRIUM_TEXT = {"undeformed": "about the straight blade",
@@ -670,15 +796,19 @@ def build_parser() -> argparse.ArgumentParser:
                     "error: a bar on a terminal, a line per speed in a log.")
     fan.add_argument("blade", help=FILE_HELP)
     _file_options(fan)
-    fan.add_argument("--rpm", action="store_true",
-                     help="rotor speeds (--start, --to, --rated) and the plot's axis in rpm, not Hz")
+    fan.add_argument("--rpm", nargs="?", const=True, default=None, type=_rated_rpm,
+                     metavar="RATED",
+                     help="rotor speeds (--start, --to, --rated) and the plot's axis in rpm, not "
+                          "Hz; with a value, also the rated speed [rpm] (as --rated), the fan "
+                          "then running to 1.25 x it: `--rpm 9.6` is `--rpm --rated 9.6 --to 12`")
     fan.add_argument("--per-rev", action="store_true",
                      help="plot frequency per rev f/n against the speed (rotorcraft form)")
     fan.add_argument("--orders", type=int, nargs="+", default=[3, 6],
                      help="excitation orders nP drawn and crossed (default 3 6)")
     fan.add_argument("--rated", type=float, default=None,
                      help="rated rotor speed, drawn as a line (rpm with --rpm, else Hz); the "
-                          "plot's legend adds each branch's label there where it differs")
+                          "plot's legend adds each branch's label there where it differs; the "
+                          "default --to is 1.25 x it")
     fan.add_argument("--tower", default=None, metavar="F1,F2",
                      help="tower frequencies [Hz] drawn as horizontal lines, e.g. 0.2,1.5")
     fan.add_argument("--order-labels", choices=("edge", "inline"), default="edge",
@@ -688,9 +818,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="write the crossings of branches and orders to this CSV file")
     fan.add_argument("--start", type=float, default=0.0, help="lowest rotor speed [Hz; rpm with --rpm] (default 0)")
     fan.add_argument("--to", type=float, default=None,
-                     help="highest rotor speed [Hz; rpm with --rpm] (default: the blade's lowest "
-                          "frequency at rest, where 1P meets it; a divergence below it stops "
-                          "the fan)")
+                     help="highest rotor speed [Hz; rpm with --rpm] (default: 1.25 x the rated "
+                          "speed where one is given, else the blade's lowest frequency at rest, "
+                          "where 1P meets it; a divergence below it stops the fan)")
     fan.add_argument("--steps", type=int, default=71, help="number of requested speeds (default 71)")
     fan.add_argument("--modes", type=int, default=13, help="number of tracked branches (default 13)")
     fan.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")
@@ -719,16 +849,37 @@ def build_parser() -> argparse.ArgumentParser:
                        help="reproduce only these tables (default: all 12)")
     paper.set_defaults(run=_paper)
     elastodyn = commands.add_parser(
-        "elastodyn", help="ElastoDyn mode-shape coefficients of a blade",
+        "elastodyn", help="ElastoDyn mode-shape coefficients of a blade; validate or patch decks",
         description="Fit ElastoDyn's BldFl1Sh, BldFl2Sh and BldEdgSh polynomials (x^2..x^6, "
-                    "summing to 1) to the blade's first two flap modes and first edge mode.")
-    elastodyn.add_argument("blade", help=FILE_HELP)
+                    "summing to 1) to the blade's first two flap modes and first edge mode. "
+                    "With --validate, compare an ElastoDyn deck's own polynomials (main or "
+                    "blade file) with that fit: a table of the coefficients, their differences "
+                    "and a verdict per shape by the RMS of the deck's polynomial against "
+                    "symblade's tip-normalised shape (agrees below 0.01, differs from 0.1; exit "
+                    "code 1 when a deck differs). With --patch, write the deck's blade file "
+                    "with symblade's coefficients to --out, every other byte unchanged. "
+                    "Several decks (a batch) take --validate and/or --patch, --out then a "
+                    "directory, --csv one table of them all.")
+    elastodyn.add_argument("blade", nargs="+", metavar="blade",
+                           help=FILE_HELP + "; with --validate or --patch, one or more ElastoDyn "
+                                "decks (main or blade files)")
     _file_options(elastodyn)
-    elastodyn.add_argument("--rpm", type=float, default=0.0, help="rotor speed [rpm] (default 0)")
+    elastodyn.add_argument("--rpm", type=float, default=None,
+                           help="rotor speed [rpm] (default: a BModes or main ElastoDyn file's, "
+                                "else 0)")
+    elastodyn.add_argument("--validate", action="store_true",
+                           help="compare each deck's mode-shape coefficients with symblade's fit")
+    elastodyn.add_argument("--patch", action="store_true",
+                           help="write each deck's blade file with symblade's coefficients to "
+                                "--out (a file, or a directory for several decks)")
+    elastodyn.add_argument("--csv", default=None,
+                           help="with --validate: write every deck's coefficients, differences "
+                                "and verdicts to this CSV file")
     elastodyn.add_argument("--elements", type=int, default=96, help="number of elements (default 96)")
     elastodyn.add_argument("--modes", type=int, default=10, help="modes solved (default 10)")
     elastodyn.add_argument("--out", default=None,
-                           help="write the BLADE MODE SHAPES section here (default: print it)")
+                           help="write the BLADE MODE SHAPES section here (default: print it); "
+                                "with --patch: the patched blade file, or a directory")
     elastodyn.add_argument("--tables", default=None,
                            help="directory for the tip-normalised shape of each mode (CSV)")
     elastodyn.add_argument("--force", action="store_true", help="replace existing output files")

@@ -306,3 +306,39 @@ def format_mode_shapes(coefficients: dict) -> str:
             title = MODE_TITLES[name] + "," if power == 2 else " " * (len(MODE_TITLES[name]) + 1)
             lines.append(f"{value!r:<22} {name}({power}) - {title} coeff of x^{power}")
     return "\n".join(lines) + "\n"
+
+
+def mode_shapes_file(path) -> Path:
+    """The file holding a deck's blade mode shapes: the blade file a main ElastoDyn file names
+    (BldFile1), or ``path`` itself for a blade file."""
+    path = Path(path)
+    text = "\n".join(_read_lines(path))
+    return read_elastodyn_main(path).blade_file if looks_like_elastodyn_main(text) else path
+
+
+def patch_mode_shapes(path, coefficients: dict) -> bytes:
+    """The bytes of the ElastoDyn blade file ``path`` with the values of its BldFl1Sh(2..6),
+    BldFl2Sh(2..6) and BldEdgSh(2..6) lines replaced by ``coefficients`` ({name: (c2, ..., c6)},
+    written as Python's shortest exact repr), every other byte unchanged: the value token is
+    padded with blanks to its old width where the new one is shorter, so the labels stay in
+    their columns."""
+    path = Path(path)
+    _read_lines(path)  # refuses what is not a text file, with the reader's message
+    lines = path.read_bytes().splitlines(keepends=True)
+    wanted = {f"{name}({power})".encode(): repr(float(value)).encode()
+              for name in MODE_SHAPES for power, value in zip(range(2, 7), coefficients[name])}
+    for number, line in enumerate(lines):
+        tokens = line.split()
+        if len(tokens) < 2 or tokens[1] not in wanted:
+            continue
+        old = tokens[0]
+        start = line.index(old)
+        gap_end = line.index(tokens[1], start + len(old))
+        new = wanted.pop(tokens[1])
+        # the label where it was where the value fits, else one blank after the value
+        end = max(start + len(new) + 1, gap_end)
+        lines[number] = (line[:start] + new.ljust(end - start) + line[gap_end:])
+    if wanted:
+        raise ElastoDynFileError(f"{path}: no {next(iter(wanted)).decode()} line (the BLADE MODE "
+                                 "SHAPES section)")
+    return b"".join(lines)
