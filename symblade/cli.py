@@ -3,8 +3,10 @@ report | examples | warm-up`` (``python -m symblade ...`` too)."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
+import warnings
 from pathlib import Path
 
 from .errors import InputError, SymbladeError
@@ -586,7 +588,8 @@ def _report(args) -> int:
                                   top_speed_hz=None if args.to is None else args.to / 60.0,
                                   steps=args.steps, n_elements=args.elements, n_modes=args.modes,
                                   equilibrium=args.equilibrium,
-                                  tower_hz=tuple(parse_frequencies(args.tower, "--tower")))
+                                  tower_hz=tuple(parse_frequencies(args.tower, "--tower")),
+                                  formats=tuple(dict.fromkeys(args.format)))
         written = write_blade_report(read, Path(args.blade).name, out, settings, args.force)
     except ResultsFileExists as error:
         return _error("report", str(error).replace("; pass overwrite=True", " (use --force") + ")")
@@ -630,13 +633,16 @@ def _examples(args) -> int:
 
 def _user_commands(commands) -> None:
     """The commands for a user's own files: ``report`` and ``examples``."""
+    from .reports.blade_report import FORMATS
+
     report = commands.add_parser(
-        "report", help="markdown report with figures for one blade file",
-        description="Solve one blade file and write report.md with its figures into a "
-                    "directory: the frequencies, labels and energy shares at the operating "
-                    "speed, a Campbell diagram from rest to a top speed with its table and "
-                    "crossings, the lowest mode shapes, and ElastoDyn's mode-shape "
-                    "coefficients where the blade has the modes they need.")
+        "report", help="markdown/HTML report with figures and CSV tables for one blade file",
+        description="Solve one blade file and write report.md (and with --format, report.html "
+                    "and CSV tables) with its figures into a directory: the frequencies, labels "
+                    "and energy shares at the operating speed, a Campbell diagram from rest to "
+                    "a top speed with its table and crossings, the shape of every mode solved, "
+                    "and ElastoDyn's mode-shape coefficients where the blade has the modes they "
+                    "need.")
     report.add_argument("blade", help=FILE_HELP)
     _file_options(report)
     report.add_argument("--rpm", type=float, default=None,
@@ -655,6 +661,11 @@ def _user_commands(commands) -> None:
     report.add_argument("--modes", type=int, default=10,
                         help="modes solved and branches tracked (default 10)")
     _equilibrium_option(report)
+    report.add_argument("--format", nargs="+", choices=FORMATS, default=["md"],
+                        help="what is written besides the figures: md (report.md, the "
+                             "default), html (report.html, the same report as a plain page) "
+                             "and/or csv (frequencies.csv, campbell.csv and elastodyn.csv: the "
+                             "frequencies, every tracked speed and the ElastoDyn coefficients)")
     report.add_argument("--out", default=None,
                         help="output directory (default: the file's name + '-report')")
     report.add_argument("--force", action="store_true", help="replace existing output files")
@@ -984,13 +995,34 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@contextlib.contextmanager
+def plain_warnings(command):
+    """Warnings shown as one plain line each, ``symblade COMMAND: warning: ...``, and each text
+    once (a warning raised from two places is one piece of news); the Python source lines the
+    default format adds mean nothing to a user of the command line.  Only the display changes:
+    filters and recording (``warnings.catch_warnings(record=True)``) are untouched."""
+    shown = set()
+
+    def one_line(message, category, filename, lineno, line=None):
+        text = " ".join(str(message).split())
+        if text in shown:
+            return ""
+        shown.add(text)
+        return f"symblade {command}: warning: {text}\n"
+
+    previous = warnings.formatwarning
+    warnings.formatwarning = one_line
+    try:
+        yield
+    finally:
+        warnings.formatwarning = previous
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    from .kernel_cache import NOTE
-
-    NOTE.enabled = True  # say so while kernels compile, in a log too
     try:
-        return args.run(args)
+        with plain_warnings(args.command):
+            return args.run(args)
     except MemoryError as error:  # e.g. --steps past what fits; the guards catch most before
         print(f"symblade {args.command}: out of memory ({error or 'MemoryError'}); ask for "
               "fewer elements, modes or speeds", file=sys.stderr)

@@ -207,16 +207,16 @@ def _discard_entries(cache) -> int:
 
 class _CompilationNote:
     """Numba compile-event listener: the note on standard error, once per process, when one of
-    symblade's functions really compiles.  ``enabled``: True (the command line), False, or None
-    for 'standard error is a terminal' (the library's default, as its progress bars)."""
+    symblade's functions really compiles, on a terminal and in a log alike (one plain line, so
+    that a log says why the first call is slow).  ``enabled``: True (the default), or False to
+    keep standard error quiet."""
 
     def __init__(self):
         self.shown = False
-        self.enabled = None
+        self.enabled = True
 
     def on_start(self, event):
-        enabled = sys.stderr.isatty() if self.enabled is None else self.enabled
-        if self.shown or not enabled:
+        if self.shown or not self.enabled:
             return
         dispatcher = event.data.get("dispatcher") if isinstance(event.data, dict) else None
         code = getattr(getattr(dispatcher, "py_func", None), "__code__", None)

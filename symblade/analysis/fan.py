@@ -387,12 +387,14 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
         order_ = np.argsort(rows)
         return cols[order_], mac[rows[order_], cols[order_]]
 
-    bar = progress_bar(len(speeds) - 1, "fan diagram", progress, unit="speed")
+    bar = progress_bar(len(speeds), "fan diagram", progress, unit="speed")  # the requested ones
     try:
         first = solve_at(speeds[0])
     except NotPositiveDefinite as error:
+        bar.close()
         raise InputError(f"the blade is past a divergence at the lowest rotor speed, "
                          f"{speeds[0]:.6g} Hz: {not_positive_definite_reason(error)}") from None
+    bar.update(1)
     tracked = np.arange(n_modes)  # column of each branch in the current result
     history = [(speeds[0], first, tracked.copy(), True)]
     macs = []

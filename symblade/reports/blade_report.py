@@ -1,16 +1,21 @@
-"""A report on a user's blade (``symblade report FILE``): a markdown file and its figures.
+"""A report on a user's blade (``symblade report FILE``): markdown, HTML and CSV tables, and
+its figures.
 
 ``write_blade_report`` solves the blade at its operating speed (the frequencies, labels, their
 sources and energy shares), tracks its branches from rest to a top speed (a Campbell diagram,
-symblade.reports.campbell_plot, with its table and crossings), draws the lowest modes
+symblade.reports.campbell_plot, with its table and crossings), draws every mode solved
 (symblade.reports.plots.plot_mode_components) and fits ElastoDyn's mode-shape polynomials where
 the blade has the modes they need (symblade.analysis.elastodyn_shapes,
-symblade.reports.elastodyn_report).  Rotor speeds are Hz inside, rpm in the report's text.
+symblade.reports.elastodyn_report).  The report is written as markdown (report.md), as plain
+HTML (report.html, symblade.reports.html) and as CSV tables (frequencies.csv, campbell.csv,
+elastodyn.csv), as asked.  Rotor speeds are Hz inside, rpm in the report's text.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+
+import csv
 
 import numpy as np
 
@@ -24,12 +29,12 @@ from ..io.formats import FORMAT_NAMES
 # The fan's top speed, without one given: this many times the operating speed, or, for a blade
 # without one, the speed at which the 1P line meets the lowest frequency at rest.
 TOP_OVER_OPERATING = 1.25
-SHAPE_FIGURES = 6  # the lowest modes drawn
 CAMPBELL_MARGIN = 1.15  # the Campbell diagram's frequency axis above the highest order's end
 CAMPBELL_BRANCHES = 3  # the lowest branches the Campbell diagram shows whole
 LINEARISED_ABOUT = {"undeformed": "the straight, pre-stressed blade",
                     "deformed": "its deformed steady state at that speed"}
 ORDERS = (1, 3, 6, 9)  # the excitation orders drawn: 1P and the multiples of 3P
+FORMATS = ("md", "html", "csv")  # report.md, report.html, the CSV tables
 
 
 @dataclass(frozen=True)
@@ -38,7 +43,8 @@ class ReportSettings:
     fan's highest speed [Hz] (None: TOP_OVER_OPERATING x the operating speed, or the lowest
     frequency at rest for a blade at rest); ``steps`` requested fan speeds; the mesh and the
     number of modes (and fan branches); ``equilibrium`` as symblade.solve takes it;
-    ``tower_hz`` tower frequencies [Hz] the Campbell diagram draws as horizontal lines."""
+    ``tower_hz`` tower frequencies [Hz] the Campbell diagram draws as horizontal lines;
+    ``formats`` among FORMATS: what is written besides the figures."""
 
     rotor_speed_hz: float = 0.0
     top_speed_hz: float | None = None
@@ -47,6 +53,7 @@ class ReportSettings:
     n_modes: int = 10
     equilibrium: str | None = None
     tower_hz: tuple = ()
+    formats: tuple = ("md",)
 
 
 def top_speed_hz(settings: ReportSettings, operating) -> float:
@@ -120,6 +127,17 @@ def table_speed_indices(fan, columns: int = 8) -> list:
     return [int(requested[i]) for i in picked]
 
 
+def _speed_count(fan) -> str:
+    """'13 speeds', or '13 requested speeds, 2 more inserted where the MAC between steps
+    dropped'."""
+    requested = int(np.sum(fan.requested))
+    inserted = len(fan.rotor_speeds_hz) - requested
+    if not inserted:
+        return f"{requested} speeds"
+    return (f"{requested} requested speeds, {inserted} more inserted where the MAC between steps "
+            "dropped")
+
+
 def _fan_lines(fan, figure_name, settings) -> list:
     speeds = fan.rotor_speeds_hz
     towers = ", ".join(f"{f:.3g}" for f in sorted(settings.tower_hz))
@@ -131,7 +149,7 @@ def _fan_lines(fan, figure_name, settings) -> list:
     lines = ["## Campbell diagram", "",
              f"![Campbell diagram]({figure_name})", "",
              f"The lowest {len(fan.labels)} branches tracked from {_rpm(first)} to {_rpm(last)} "
-             f"({len(speeds)} speeds, MAC between steps at least {fan.minimum_mac:.3f}); grey: "
+             f"({_speed_count(fan)}, MAC between steps at least {fan.minimum_mac:.3f}); grey: "
              f"the excitation orders {', '.join(f'{k}P' for k in ORDERS)}; circles: the "
              f"crossings of branches and orders; {tower}dashed: the operating speed (if not "
              "at rest). "
@@ -148,7 +166,8 @@ def _fan_lines(fan, figure_name, settings) -> list:
     return lines + ["", f"Crossings: {crossings or 'none'}.", ""]
 
 
-def _elastodyn_lines(blade, result) -> list:
+def _elastodyn_lines(blade, result) -> tuple:
+    """(the report's ElastoDyn section, the fits or None where the blade has none)."""
     from ..analysis.elastodyn_shapes import elastodyn_fits
     from . import elastodyn_report
 
@@ -156,29 +175,68 @@ def _elastodyn_lines(blade, result) -> list:
     if blade.axis is not None:
         return lines + ["Not fitted: ElastoDyn's polynomial mode shapes are a straight blade's, "
                         "and this blade has a curved reference axis (`symblade elastodyn` fits "
-                        "its straightened blade).", ""]
+                        "its straightened blade).", ""], None
     try:
         fits = elastodyn_fits(blade, result=result)
     except (SymbladeError, ValueError) as error:
-        return lines + [f"Not fitted: {error}.", ""]
+        return lines + [f"Not fitted: {error}.", ""], None
     return lines + [f"BldFl1Sh, BldFl2Sh, BldEdgSh fitted to the modes at "
                     f"{_rpm(result.rotor_speed_hz)} (x^2 .. x^6, summing to 1), in ElastoDyn's "
                     "layout:", "", "```", elastodyn_report.mode_shapes_section(fits).rstrip(),
                     "```", "", "Fit quality:", "", "```",
-                    *elastodyn_report.quality_lines(fits), "```", ""]
+                    *elastodyn_report.quality_lines(fits), "```", ""], fits
+
+
+def write_frequencies_csv(result, path) -> None:
+    """The report's frequency table: mode, frequency [Hz], label, its source, the energy shares."""
+    sources = result.label_sources or ("",) * len(result.labels)
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["mode", "frequency_hz", "label", "label_source", "flap", "lag",
+                         "torsion", "elongation"])
+        for k, (f, label, source, shares) in enumerate(zip(result.frequencies_hz, result.labels,
+                                                           sources, result.participation), 1):
+            writer.writerow([k, repr(float(f)), label, source, *(repr(float(v)) for v in shares)])
+
+
+def write_elastodyn_csv(fits, path) -> None:
+    """The fitted coefficients: shape, mode label, frequency [Hz], power, coefficient, and the
+    fit's RMS residual and MAC."""
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["shape", "label", "frequency_hz", "power", "coefficient",
+                         "rms_residual", "mac"])
+        for name, fit in fits.items():
+            for power, value in zip(range(2, 7), fit.coefficients):
+                writer.writerow([name, fit.label, repr(fit.frequency_hz), power, repr(value),
+                                 repr(fit.rms_residual), repr(fit.mac)])
+
+
+def report_file_names(settings: ReportSettings, elastodyn: bool = True) -> list:
+    """The files write_blade_report writes (``elastodyn``: the blade has ElastoDyn fits)."""
+    unknown = sorted(set(settings.formats) - set(FORMATS))
+    if unknown or not settings.formats:
+        raise InputError(f"formats must be among {', '.join(FORMATS)}, got "
+                         f"{', '.join(settings.formats) or 'none'}")
+    names = ["campbell.png", *(f"mode{k:02d}.png" for k in range(1, settings.n_modes + 1))]
+    if "csv" in settings.formats:
+        names += ["frequencies.csv", "campbell.csv"] + (["elastodyn.csv"] if elastodyn else [])
+    return names + [f"report.{kind}" for kind in ("md", "html") if kind in settings.formats]
 
 
 def write_blade_report(blade_file, name: str, out, settings: ReportSettings = ReportSettings(),
                        overwrite: bool = False) -> list:
-    """Write ``report.md`` and its figures (campbell.png, mode01.png, ...) into the directory
-    ``out`` (created) for the blade of ``blade_file`` (a symblade.io.formats.BladeFile) named
-    ``name``; returns the paths written.  Every file is written atomically; one that exists is
-    replaced only with ``overwrite`` (symblade.files.ResultsFileExists), checked before any
-    solve."""
+    """Write the report on the blade of ``blade_file`` (a symblade.io.formats.BladeFile) named
+    ``name`` into the directory ``out`` (created): its figures (campbell.png, mode01.png, ...,
+    one per mode solved) and, by ``settings.formats``, report.md, report.html and the CSV
+    tables frequencies.csv, campbell.csv (FanDiagram.to_csv) and elastodyn.csv; returns the
+    paths written.  Every file is written atomically; one that exists is replaced only with
+    ``overwrite`` (symblade.files.ResultsFileExists), checked before any solve."""
     import matplotlib
 
     matplotlib.use("Agg")
     from .campbell_plot import plot_campbell
+    from .html import markdown_html
     from .plots import save
 
     if settings.steps < 2:
@@ -187,9 +245,7 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
         raise InputError(f"rotor_speed_hz must be zero or positive, got "
                          f"{settings.rotor_speed_hz!r}")
     out = Path(out)
-    n_figures = min(SHAPE_FIGURES, settings.n_modes)
-    names = ["report.md", "campbell.png", *(f"mode{k:02d}.png" for k in range(1, n_figures + 1))]
-    existing = [out / n for n in names if (out / n).exists()]
+    existing = [out / n for n in report_file_names(settings) if (out / n).exists()]
     if existing and not overwrite:
         raise ResultsFileExists(f"{existing[0]} exists; pass overwrite=True to replace it")
     out.mkdir(parents=True, exist_ok=True)
@@ -203,11 +259,14 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
     fan = fan_diagram(blade, np.linspace(0.0, top, settings.steps), **solves)
     written = []
 
-    def write_figure(figure, file_name):
+    def write(file_name, writer):
         path = out / file_name
         with atomic_output(path, overwrite) as temporary:
-            save(figure, temporary)
+            writer(temporary)
         written.append(path)
+
+    def write_figure(figure, file_name):
+        write(file_name, lambda temporary: save(figure, temporary))
 
     rated = 60.0 * settings.rotor_speed_hz if settings.rotor_speed_hz > 0 else None
     write_figure(plot_campbell(fan, "rpm", ORDERS, rated=rated, rated_name="operating",
@@ -220,14 +279,23 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
                                            "Real and imaginary parts of flap w, lag v, "
                                            "elongation u (divided by the mode's largest "
                                            "displacement) and twist phi along the span, at "
-                                           f"{_rpm(result.rotor_speed_hz)}.", ""]
-    for k in range(n_figures):
+                                           f"{_rpm(result.rotor_speed_hz)}, for each of the "
+                                           f"{len(result.labels)} modes solved.", ""]
+    for k in range(len(result.labels)):
         file_name = f"mode{k + 1:02d}.png"
         write_figure(result.plot_mode(k, title=name), file_name)
         lines += [f"![mode {k + 1}: {result.labels[k]}]({file_name})", ""]
-    lines += _elastodyn_lines(blade, result)
-    report = out / "report.md"
-    with atomic_output(report, overwrite) as temporary:
-        Path(temporary).write_text("\n".join(lines))
-    written.append(report)
+    elastodyn_lines, fits = _elastodyn_lines(blade, result)
+    lines += elastodyn_lines
+    if "csv" in settings.formats:
+        write("frequencies.csv", lambda temporary: write_frequencies_csv(result, temporary))
+        write("campbell.csv", fan.to_csv)
+        if fits is not None:
+            write("elastodyn.csv", lambda temporary: write_elastodyn_csv(fits, temporary))
+    markdown = "\n".join(lines)
+    if "md" in settings.formats:
+        write("report.md", lambda temporary: Path(temporary).write_text(markdown))
+    if "html" in settings.formats:
+        page = markdown_html(markdown, f"{name}: modes, Campbell diagram, mode shapes")
+        write("report.html", lambda temporary: Path(temporary).write_text(page))
     return written
