@@ -124,10 +124,18 @@ def test_the_compiling_note_is_written_only_when_compiling(private_cache, capsys
     assert capsys.readouterr().err == ""
 
 
-def test_the_library_is_quiet_off_a_terminal(private_cache, capsys, monkeypatch):
-    monkeypatch.setattr(kernel_cache.NOTE, "enabled", None)
+def test_the_library_notes_compiling_off_a_terminal_too(private_cache, capsys, monkeypatch):
+    """Standard error captured (no terminal, as a log): the library's first compile still says
+    so, in one plain line (no bar, no carriage return), and only once; ``enabled = False``
+    keeps it quiet."""
     monkeypatch.setattr(kernel_cache.NOTE, "shown", False)
+    assert kernel_cache.NOTE.enabled is True  # the default, not only the command line's
     kernel_cache.njit(cache=True)(deformation.transport.py_func)(0.5)  # compiles
+    kernel_cache.njit(cache=False)(deformation.transport.py_func)(0.5)  # again: no second note
+    assert capsys.readouterr().err == kernel_cache.COMPILING_NOTE + "\n"
+    monkeypatch.setattr(kernel_cache.NOTE, "shown", False)
+    monkeypatch.setattr(kernel_cache.NOTE, "enabled", False)
+    kernel_cache.njit(cache=False)(deformation.transport.py_func)(0.5)  # compiles, quietly
     assert capsys.readouterr().err == ""
 
 

@@ -128,8 +128,10 @@ def test_statics_not_converged_is_one_line_on_the_command_line(command):
                                                                 "--threads", "1"]
     code, _, err = _cli([command, IV_TOML, "--equilibrium", "deformed", "--elements", "8",
                          "--modes", "2", *extra])
-    assert code == 2 and err.count("\n") == 1
-    assert err.startswith(f"symblade {command}: static equilibrium not found: Newton failed")
+    # besides the progress lines of the speeds solved before (a log's: symblade.analysis.progress)
+    lines = [line for line in err.splitlines() if not re.match(r"^[\w ]+: \d+/\d+ \w+, ", line)]
+    assert code == 2 and len(lines) == 1
+    assert lines[0].startswith(f"symblade {command}: static equilibrium not found: Newton failed")
 
 
 def test_elastodyn_tables_that_cannot_be_a_directory(tmp_path):
@@ -149,7 +151,8 @@ def test_elastodyn_tables_that_cannot_be_a_directory(tmp_path):
 
 def test_elastodyn_rpm_is_named_as_rpm():
     code, _, err = _cli(["elastodyn", ELASTODYN, "--length", "117", "--rpm", "nan"])
-    assert code == 2 and err == "symblade elastodyn: --rpm must be finite, got nan\n"
+    assert code == 2 and err == ("symblade elastodyn: --rpm must be a finite rotor speed >= 0 "
+                                 "[rpm], got nan\n")
     code, _, err = _cli(["elastodyn", ELASTODYN, "--length", "117", "--rpm", "1e200"])
     assert code == 2 and "--rotor-speed" not in err and err.startswith(
         "symblade elastodyn: --rpm/60=1.6666666666666667e+198 is out of range")
