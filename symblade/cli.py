@@ -63,8 +63,8 @@ def _read(args, path=None):
     """The blade file ``path`` (default ``args.blade``) in any format (symblade.io.formats)."""
     from .io.formats import read_blade_file
 
-    return read_blade_file(args.blade if path is None else path, hawc2_set=tuple(args.set), length=args.length,
-                           hub_radius=args.hub_radius, primary=args.primary)
+    return read_blade_file(args.blade if path is None else path, hawc2_set=tuple(args.set),
+                           length=args.length, hub_radius=args.hub_radius, primary=args.primary)
 
 
 def _modes(args) -> int:

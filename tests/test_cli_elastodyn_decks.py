@@ -112,7 +112,8 @@ def test_a_batch_of_decks(tmp_path, capsys):
                if line.startswith("  ")]
     assert [line.split()[-1] for line in summary] == [str(MAIN), str(copy / "other_main.dat")]
     rows = list(csv.DictReader(table.open()))
-    assert len(rows) == 30 and {r["deck"] for r in rows} == {str(MAIN), str(copy / "other_main.dat")}
+    decks = {str(MAIN), str(copy / "other_main.dat")}
+    assert len(rows) == 30 and {r["deck"] for r in rows} == decks
     assert code in (0, 1)
     assert sorted(p.name for p in (tmp_path / "patched").iterdir()) == [
         "IEA-15-240-RWT_ElastoDyn_blade.dat", "other_blade.dat"]
