@@ -294,8 +294,12 @@ def _elastodyn(args) -> int:
                                    "for several decks); the deck itself is not overwritten")
     if args.csv and not args.validate:
         return _error("elastodyn", "--csv is the table of --validate: give --validate")
-    if args.tables and len(decks) > 1:
-        return _error("elastodyn", "--tables takes one blade file")
+    if args.validate and args.out and not args.patch:
+        return _error("elastodyn", "--out with --validate is the patched file's: give --patch "
+                                   "too (--csv writes the table)")
+    if args.tables and checking:
+        return _error("elastodyn", "--tables takes one blade file, without --validate or "
+                                   "--patch")
     if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm >= 0):
         return _error("elastodyn", f"--rpm must be a finite rotor speed >= 0 [rpm], got "
                                    f"{args.rpm!r}")

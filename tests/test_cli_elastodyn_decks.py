@@ -129,6 +129,8 @@ def test_the_same_blade_file_is_not_patched_twice(tmp_path, capsys):
     ([str(BLADE), str(MAIN)], "several files (2) need --validate or --patch"),
     ([str(BLADE), "--patch"], "--patch needs --out"),
     ([str(BLADE), "--csv", "x.csv"], "--csv is the table of --validate"),
+    ([str(BLADE), "--validate", "--out", "x.dat"], "--out with --validate is the patched file's"),
+    ([str(BLADE), "--validate", "--tables", "t"], "--tables takes one blade file, without"),
     ([str(BLADE), "--rpm", "-1"], "--rpm must be a finite rotor speed >= 0 [rpm], got -1.0"),
 ])
 def test_deck_options_refused_by_name(arguments, message, capsys):
