@@ -285,10 +285,15 @@ def _table_speeds(fan) -> list:
 
 def _elastodyn(args) -> int:
     """Fit the mode shapes of one blade file, or validate / patch the decks of several."""
-    decks = args.blade
     checking = args.validate or args.patch
-    if len(decks) > 1 and not checking:
-        return _error("elastodyn", f"several files ({len(decks)}) need --validate or --patch")
+    several = len(args.blade) > 1 or any(Path(p).is_dir() for p in args.blade)
+    try:
+        decks = _decks(args.blade) if checking else args.blade
+    except InputError as error:
+        return _error("elastodyn", error)
+    if several and not checking:
+        return _error("elastodyn", f"several files ({len(decks)}) or a directory need "
+                                   "--validate or --patch")
     if args.patch and not args.out:
         return _error("elastodyn", "--patch needs --out: the patched blade file (a directory "
                                    "for several decks); the deck itself is not overwritten")
@@ -303,14 +308,14 @@ def _elastodyn(args) -> int:
     if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm >= 0):
         return _error("elastodyn", f"--rpm must be a finite rotor speed >= 0 [rpm], got "
                                    f"{args.rpm!r}")
-    if len(decks) == 1 and not checking:
+    if not checking:
         return _elastodyn_fit(args, decks[0])
     rows, summary, status, patched = [], [], 0, {}
     for deck in decks:
-        deck_status, verdict = _elastodyn_deck(args, deck, rows, patched, several=len(decks) > 1)
+        deck_status, verdict = _elastodyn_deck(args, deck, rows, patched, several)
         status = max(status, deck_status)
         summary.append((deck, verdict))
-    if len(decks) > 1:
+    if several:
         print("summary:")
         for deck, verdict in summary:
             print(f"  {verdict:<12} {deck}")
@@ -325,6 +330,31 @@ def _elastodyn(args) -> int:
         status = max(status, _write_outputs("elastodyn", [(args.csv, write)]))
     differs = any(verdict == "differs" for _, verdict in summary)
     return status or (1 if differs else 0)
+
+
+def _decks(paths) -> list:
+    """The decks named: each file as given, a directory standing for the main ElastoDyn files
+    in it and below (by content: TipRad, HubRad and a BldFile line), in name order."""
+    from .io.elastodyn import looks_like_elastodyn_main
+
+    def is_main(path):
+        try:
+            with open(path, errors="replace") as handle:
+                return looks_like_elastodyn_main(handle.read(200000))
+        except OSError:
+            return False
+
+    decks = []
+    for path in paths:
+        if not Path(path).is_dir():
+            decks.append(path)
+            continue
+        found = [str(p) for p in sorted(Path(path).rglob("*.dat")) if is_main(p)]
+        if not found:
+            raise InputError(f"{path}: no main ElastoDyn file (a .dat with TipRad, HubRad and "
+                             "BldFile1) in this directory or below")
+        decks += found
+    return decks
 
 
 def _elastodyn_solve(args, blade_path):
@@ -873,11 +903,12 @@ def build_parser() -> argparse.ArgumentParser:
                     "symblade's tip-normalised shape (agrees below 0.01, differs from 0.1; exit "
                     "code 1 when a deck differs). With --patch, write the deck's blade file "
                     "with symblade's coefficients to --out, every other byte unchanged. "
-                    "Several decks (a batch) take --validate and/or --patch, --out then a "
-                    "directory, --csv one table of them all.")
+                    "Several decks or a directory of them (a batch) take --validate and/or "
+                    "--patch, --out then a directory, --csv one table of them all.")
     elastodyn.add_argument("blade", nargs="+", metavar="blade",
                            help=FILE_HELP + "; with --validate or --patch, one or more ElastoDyn "
-                                "decks (main or blade files)")
+                                "decks (main or blade files; a directory: the main ElastoDyn "
+                                "files in it and below)")
     _file_options(elastodyn)
     elastodyn.add_argument("--rpm", type=float, default=None,
                            help="rotor speed [rpm] (default: a BModes or main ElastoDyn file's, "

@@ -119,6 +119,19 @@ def test_a_batch_of_decks(tmp_path, capsys):
         "IEA-15-240-RWT_ElastoDyn_blade.dat", "other_blade.dat"]
 
 
+def test_a_directory_stands_for_its_main_decks(tmp_path, capsys):
+    """The shipped folder: its one main ElastoDyn file (the BeamDyn, HAWC2 and ElastoDyn blade
+    .dat files beside it are none), validated as a batch; a folder without one is named."""
+    code = main(["elastodyn", str(MAIN.parent), "--validate", *MESH])
+    out = capsys.readouterr().out
+    summary = [line.split()[-1] for line in out.split("summary:\n", 1)[1].splitlines()]
+    assert summary == [str(MAIN)] and code in (0, 1)
+    assert main(["elastodyn", str(tmp_path), "--validate"]) == 2
+    assert capsys.readouterr().err == (f"symblade elastodyn: {tmp_path}: no main ElastoDyn file "
+                                       "(a .dat with TipRad, HubRad and BldFile1) in this "
+                                       "directory or below\n")
+
+
 def test_the_same_blade_file_is_not_patched_twice(tmp_path, capsys):
     code = main(["elastodyn", str(MAIN), str(BLADE), "--patch", "--out", str(tmp_path), *MESH])
     assert code == 2
@@ -126,7 +139,7 @@ def test_the_same_blade_file_is_not_patched_twice(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("arguments, message", [
-    ([str(BLADE), str(MAIN)], "several files (2) need --validate or --patch"),
+    ([str(BLADE), str(MAIN)], "several files (2) or a directory need --validate or --patch"),
     ([str(BLADE), "--patch"], "--patch needs --out"),
     ([str(BLADE), "--csv", "x.csv"], "--csv is the table of --validate"),
     ([str(BLADE), "--validate", "--out", "x.dat"], "--out with --validate is the patched file's"),
