@@ -25,8 +25,9 @@ StrcTwst, BMassDen, FlpStff, EdgStff, optionally more) maps to a symblade Sectio
   checked but not used.
 
 The mode-shape section (BldFl1Sh(2..6), BldFl2Sh(2..6), BldEdgSh(2..6)) holds the coefficients of
-x^2 .. x^6 of the polynomial mode shapes; ``read_mode_shapes`` returns them and
-``format_mode_shapes`` writes new ones in the same layout.
+x^2 .. x^6 of the polynomial mode shapes; ``read_mode_shapes`` returns them,
+``format_mode_shapes`` writes new ones in the same layout and ``patch_mode_shapes`` puts new ones
+into the file's own lines, every other byte kept.
 """
 from __future__ import annotations
 
@@ -337,7 +338,7 @@ def patch_mode_shapes(path, coefficients: dict) -> bytes:
         new = wanted.pop(tokens[1])
         # the label where it was where the value fits, else one blank after the value
         end = max(start + len(new) + 1, gap_end)
-        lines[number] = (line[:start] + new.ljust(end - start) + line[gap_end:])
+        lines[number] = line[:start] + new.ljust(end - start) + line[gap_end:]
     if wanted:
         raise ElastoDynFileError(f"{path}: no {next(iter(wanted)).decode()} line (the BLADE MODE "
                                  "SHAPES section)")

@@ -12,10 +12,9 @@ elastodyn.csv), as asked.  Rotor speeds are Hz inside, rpm in the report's text.
 """
 from __future__ import annotations
 
+import csv
 from dataclasses import dataclass
 from pathlib import Path
-
-import csv
 
 import numpy as np
 
@@ -212,15 +211,15 @@ def write_elastodyn_csv(fits, path) -> None:
                                  repr(fit.rms_residual), repr(fit.mac)])
 
 
-def report_file_names(settings: ReportSettings, elastodyn: bool = True) -> list:
-    """The files write_blade_report writes (``elastodyn``: the blade has ElastoDyn fits)."""
+def report_file_names(settings: ReportSettings) -> list:
+    """The files write_blade_report writes (elastodyn.csv where the blade has ElastoDyn fits)."""
     unknown = sorted(set(settings.formats) - set(FORMATS))
     if unknown or not settings.formats:
         raise InputError(f"formats must be among {', '.join(FORMATS)}, got "
                          f"{', '.join(settings.formats) or 'none'}")
     names = ["campbell.png", *(f"mode{k:02d}.png" for k in range(1, settings.n_modes + 1))]
     if "csv" in settings.formats:
-        names += ["frequencies.csv", "campbell.csv"] + (["elastodyn.csv"] if elastodyn else [])
+        names += ["frequencies.csv", "campbell.csv", "elastodyn.csv"]
     return names + [f"report.{kind}" for kind in ("md", "html") if kind in settings.formats]
 
 
