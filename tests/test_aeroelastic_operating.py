@@ -327,3 +327,34 @@ def test_the_report_tracks_branches_through_reordering_and_spare_roots():
     columns = track([first, second], 3)
     np.testing.assert_array_equal(columns[0], [0, 1, 2])
     np.testing.assert_array_equal(columns[1], [2, 1, 3])
+
+
+def test_the_operating_state_solved_by_the_rational_problem_is_the_dense_solve():
+    """The DTU 10 MW blade at 11 m/s about its steady state, 16 elements: the finite-state
+    modes of aeroelastic_solve (the rational eigenproblem with the wake eliminated) are the
+    structural eigenvalues of the dense eigen-solve of the first-order system with the wake
+    states (finite_state_modes(..., dense=True)) and of its Arnoldi process, to 1e-8."""
+    import scipy.sparse as sps
+
+    from symblade.analysis import aeroelastic
+    from symblade.analysis.modal import _VelocityMatrix
+    from symblade.io.hawc2_htc import read_hawc2_htc
+    from symblade.io.shipped import data_path
+    from symblade.reports.operating import HTC
+
+    axis = read_hawc2_htc(data_path(HTC))
+    blade, aerodynamics = axis.blade(), axis.aerodynamics()
+    wind, pitch, rpm = next(point for point in axis.operation() if point[0] == 11.0)
+    state = symblade.rotor_steady_state(blade, aerodynamics, rpm / 60.0, wind_speed=wind,
+                                        pitch_deg=pitch, n_elements=16)
+    modes = symblade.aeroelastic_solve(state.blade, aerodynamics, rpm / 60.0, n_elements=16,
+                                       n_modes=8, steady_state=state)
+    assert modes.method == "rational-finite-state"
+    _, mass, velocity, damping, stiffness, wake = aeroelastic.system_about_state(state)
+    damping = sps.csr_matrix(_VelocityMatrix(velocity).toarray()) + damping
+    for dense in (True, False):
+        reference = aeroelastic.finite_state_modes(mass, damping, stiffness, wake, 8,
+                                                   dense=dense)[0]
+        reference = reference[np.argsort(np.abs(reference), kind="stable")]
+        assert np.max(np.abs(np.sort_complex(modes.eigenvalues) /
+                             np.sort_complex(reference) - 1.0)) < 1e-8

@@ -117,7 +117,8 @@ def aeroelastic_solve(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_spe
     eliminated (``rational_modes``; method "rational-finite-state", no wake roots); True
     solves the first-order system with the states by its Arnoldi process
     (``finite_state_modes``; "sparse-finite-state"), which also returns the wake's roots
-    nearer zero than the modes (about a steady state the Arnoldi process solves either way).
+    nearer zero than the modes (about a steady state either way the rational eigenproblem
+    where it vouches for its modes, else the Arnoldi process).
 
     Returns a symblade.ModalResult: ``eigenvalues`` lambda [1/s], ``frequencies_hz`` the damped
     frequencies Im(lambda) / 2 pi, ``natural_frequencies_hz`` |lambda| / 2 pi (the order),
@@ -374,7 +375,9 @@ class StateSystem:
 
 def solve_about_state(state, n_modes: int, unsteady: str, apparent_mass: bool,
                       options) -> ModalResult:
-    """The aeroelastic modes of (E2) about the steady state (aeroelastic_solve)."""
+    """The aeroelastic modes of (E2) about the steady state (aeroelastic_solve): with the
+    wake states the rational eigenproblem (``rational_modes``) where it vouches for its modes,
+    else the Arnoldi process of the first-order system (``finite_state_modes``)."""
     system, mass, velocity_parts, aero_damping, stiffness, wake = system_about_state(
         state, apparent_mass)
     velocity = _VelocityMatrix(velocity_parts)
@@ -382,9 +385,14 @@ def solve_about_state(state, n_modes: int, unsteady: str, apparent_mass: bool,
     state_eigenvalues = np.zeros(0, dtype=complex)
     with threads.budget(options.threads):
         if unsteady == "finite-state" and wake[3].size:
-            eigenvalues, vectors, state_eigenvalues, method, _ = finite_state_modes(
-                mass, sps.csr_matrix(velocity.toarray()) + aero_damping, stiffness, wake,
-                n_modes, options)
+            damping = sps.csr_matrix(velocity.toarray()) + aero_damping
+            rational = rational_modes(mass, damping, stiffness, wake, n_modes, options)
+            if rational is not None:
+                eigenvalues, vectors, _ = rational
+                vectors, method = state_space.normalised(vectors, mass), "rational-finite-state"
+            else:
+                eigenvalues, vectors, state_eigenvalues, method, _ = finite_state_modes(
+                    mass, damping, stiffness, wake, n_modes, options)
         elif 2 * n <= 4 * n_modes + 20:
             pairs = gyroscopic.solve_general(mass.toarray(), velocity.toarray()
                                              + aero_damping.toarray(), stiffness.toarray(),
@@ -551,9 +559,10 @@ def finite_state_modes(M, D, K, wake, n_modes: int, options=None, dense: bool = 
             raise InputError(f"the finite-state aeroelastic system has {size} states, the dense "
                              f"solver takes at most {FINITE_STATE_LIMIT}: use fewer n_elements")
         full = A.toarray()
-        # B = diag(I, M, I, I): the standard eigenproblem of B^-1 A (M positive definite)
-        full[n:2 * n] = scipy.linalg.cho_solve(scipy.linalg.cho_factor(mass.toarray()),
-                                               full[n:2 * n])
+        # B = diag(I, M, I, I): the standard eigenproblem of B^-1 A (M not singular; about a
+        # steady state the apparent mass M_a leaves it unsymmetric: an LU solve, not Cholesky's)
+        full[n:2 * n] = scipy.linalg.lu_solve(scipy.linalg.lu_factor(mass.toarray()),
+                                              full[n:2 * n])
         values, vectors = np.linalg.eig(full)
         finite = np.isfinite(values)
         values, vectors = values[finite], vectors[:, finite]
@@ -700,8 +709,10 @@ class RationalProblem:
 
     def weights(self, value):
         """(phi, phi') of (R1) at the points, times ``lag`` (1: the finite-state model; 0 the
-        quasi-steady one, whose modes start ``rational_modes``)."""
-        poles = (self.b1 * self.rates, self.b2 * self.rates)
+        quasi-steady one, whose modes start ``rational_modes``); for an array of m values
+        (points, m) arrays."""
+        rates = self.rates if np.ndim(value) == 0 else self.rates[:, None]
+        poles = (self.b1 * rates, self.b2 * rates)
         phi = self.a1 * value / (value + poles[0]) + self.a2 * value / (value + poles[1])
         slope = self.a1 * poles[0] / (value + poles[0])**2 + \
             self.a2 * poles[1] / (value + poles[1])**2
@@ -716,25 +727,29 @@ class RationalProblem:
     def evaluate(self, value, q) -> tuple:
         """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q as the rows of
         an array, T'(lambda) q) of (R1), alpha = A_g q + lambda A_r q (one sparse product for
-        the structure's and the angles' rows, one for the forces)."""
+        the structure's and the angles' rows, one for the forces).  For m pairs at once
+        (``value`` (m,), ``q`` (n, m)) the terms are (4, n, m), T' q (n, m): the same two
+        products, with m columns."""
         n, p = self.n, self.rates.size
         products = self.rows @ q
         mass, velocity, stiffness = products[:n], products[n:2 * n], products[2 * n:3 * n]
         angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
         alpha = angles + value * angle_rates
         phi, slope = self.weights(value)
-        forces = self.force_rows @ np.column_stack([phi * alpha,
-                                                    slope * alpha + phi * angle_rates])
-        terms = np.array([value**2 * mass, value * velocity, stiffness, forces[:, 0]])
-        return terms, 2.0 * value * mass + velocity + forces[:, 1]
+        loads = np.stack([phi * alpha, slope * alpha + phi * angle_rates], axis=-1)
+        forces = (self.force_rows @ loads.reshape(p, -1)).reshape((n,) + loads.shape[1:])
+        terms = np.array([value**2 * mass, value * velocity, stiffness, forces[..., 0]])
+        return terms, 2.0 * value * mass + velocity + forces[..., 1]
 
-    def residual(self, value, q, terms=None) -> float:
+    def residual(self, value, q, terms=None):
         """|T(lambda) q| / (|lambda^2 M q| + |lambda D q| + |K q| + |H phi alpha|): the pair's
         residual against the size of its terms (their balance, K q ~ -lambda^2 M q, makes
-        the ratio the pair's relative error at the eigenvalue's conditioning)."""
+        the ratio the pair's relative error at the eigenvalue's conditioning); for m pairs
+        (``evaluate``'s) an (m,) array."""
         terms = self.evaluate(value, q)[0] if terms is None else terms
-        return float(np.linalg.norm(terms.sum(axis=0)) /
-                     np.linalg.norm(terms, axis=1).sum())
+        ratio = np.linalg.norm(terms.sum(axis=0), axis=0) / \
+            np.linalg.norm(terms, axis=1).sum(axis=0)
+        return float(ratio) if np.ndim(ratio) == 0 else ratio
 
     def rayleigh_start(self, value, q, c) -> complex:
         """A start for Newton's method on (R1) from the quasi-steady pair (``value``, ``q``):
@@ -743,11 +758,20 @@ class RationalProblem:
         the quasi-steady eigenvalue but for the lag), by Newton's method on it (products with
         q once; each step a sum over the points); ``value`` itself where that root is not
         found within SEED_DISTANCE |value|."""
-        n, p = self.n, self.rates.size
+        return self.rayleigh_starts(np.array([value]), q[:, None], c[None, :])[0]
+
+    def rayleigh_starts(self, values, q, c) -> list:
+        """``rayleigh_start`` of m pairs at once (``values`` (m,), ``q`` (n, m), the rows of
+        ``c`` (m, n) their normalisations): the products with q as one of m columns."""
         products = self.rows @ q
+        forces = (self.force_rows.T @ c.T).T
+        return [self._scalar_root(complex(value), products[:, k], c[k], forces[k])
+                for k, value in enumerate(values)]
+
+    def _scalar_root(self, value, products, c, forces) -> complex:
+        n, p = self.n, self.rates.size
         mass, velocity, stiffness = (c @ products[k * n:(k + 1) * n] for k in range(3))
         angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
-        forces = self.force_rows.T @ c
         root = value
         for _ in range(NEWTON_STEPS):
             phi, slope = self.weights(root)
@@ -803,12 +827,14 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     except (NotConverged, NotPositiveDefinite):
         return None
     problem = RationalProblem(M, D, K, wake)
+    starts = seeds.vectors / problem.scaling[:, None]
+    normalisations = (starts / np.einsum("ij,ij->j", starts.conj(), starts)).conj().T
+    # every mode's Newton's method at once: its products with the other modes' (one sparse
+    # product of m columns per step), each with its own factor
+    pairs = _newton(problem, problem.rayleigh_starts(seeds.eigenvalues, starts, normalisations),
+                    starts, normalisations, options.tol)
     values, vectors = [], []
-    for seed, start in zip(seeds.eigenvalues, seeds.vectors.T):
-        start = start / problem.scaling
-        c = start.conj() / np.vdot(start, start)
-        pair = _newton(problem, problem.rayleigh_start(complex(seed), start, c), start, c,
-                       options.tol)
+    for seed, start, c, pair in zip(seeds.eigenvalues, starts.T, normalisations, pairs):
         if pair is not None and abs(pair[0] - seed) > SEED_DISTANCE * abs(seed):
             # the wake's lag moved the mode far from its quasi-steady start: followed from it
             # as the lag grows, each step's mode near the one before
@@ -831,36 +857,56 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     return values[order], q[:, order], x[:, order]
 
 
-def _newton(problem, value, q, c, tol):
-    """(lambda, q, relative residual) of (R1) by Newton's method from (``value``, ``q``) with
-    the normalisation c^H q = 1 (``rational_modes``), or None where T(lambda) was singular or
-    NEWTON_STEPS did not reach tol |lambda|."""
-    residual, previous_step, solve = np.inf, np.inf, None
-    terms, derivative = problem.evaluate(value, q)
+def _newton(problem, values, q, c, tol) -> list:
+    """Per pair (lambda, q, relative residual) of (R1) by Newton's method from (``values``
+    (m,), the columns of ``q`` (n, m)) with the normalisations c_k^H q_k = 1 (the rows of
+    ``c`` (m, n); ``rational_modes``), or None where T(lambda) was singular or NEWTON_STEPS
+    did not reach tol |lambda|.  The pairs are independent; their products with T and T'
+    are taken together (``RationalProblem.evaluate`` of m columns), their solves each with
+    its own factor."""
+    values, q = np.array(values, dtype=complex), np.array(q, dtype=complex)
+    m = values.size
+    residual, previous_step = np.full(m, np.inf), np.full(m, np.inf)
+    solves, pairs, active = [None] * m, [None] * m, np.arange(m)
+    terms, derivative = problem.evaluate(values, q)
+    functions = terms.sum(axis=0)
     for _ in range(NEWTON_STEPS):
-        try:
-            if solve is None:
-                solve = problem.factor(value)
-            u, r = solve(np.column_stack([derivative, terms.sum(axis=0)])).T
-        except NotPositiveDefinite:  # no step to certify the pair by
-            return None
-        # Newton's step on (T(lambda) q = 0, c^H q = 1) with T's factor at an earlier
-        # lambda: r = T^-1 T(lambda) q, u = T^-1 T'(lambda) q
-        step = -(c @ r) / (c @ u)
-        q = q - r - step * u
-        value += step
-        # a step that did not shrink tenfold: the factor is renewed at the new lambda
-        if abs(step) > 0.1 * previous_step:
-            solve = None
-        previous_step = abs(step)
+        steps, failed = np.zeros(active.size, dtype=complex), np.zeros(active.size, dtype=bool)
+        for j, k in enumerate(active):
+            try:
+                if solves[k] is None:
+                    solves[k] = problem.factor(values[k])
+                u, r = solves[k](np.column_stack([derivative[:, j], functions[:, j]])).T
+            except NotPositiveDefinite:  # no step to certify the pair by
+                failed[j] = True
+                continue
+            # Newton's step on (T(lambda) q = 0, c^H q = 1) with T's factor at an earlier
+            # lambda: r = T^-1 T(lambda) q, u = T^-1 T'(lambda) q
+            steps[j] = step = -(c[k] @ r) / (c[k] @ u)
+            q[:, k] -= r + step * u
+            values[k] += step
+            # a step that did not shrink tenfold: the factor is renewed at the new lambda
+            if abs(step) > 0.1 * previous_step[k]:
+                solves[k] = None
+            previous_step[k] = abs(step)
+        active, steps = active[~failed], steps[~failed]
+        if not active.size:
+            break
         # once the steps are below tol |lambda|, on until the residual is at rounding or
         # stops falling (the rounding of the solves)
-        terms, derivative = problem.evaluate(value, q)
-        residual, previous = problem.residual(value, q, terms), residual
-        if abs(step) <= tol * abs(value) and (
-                residual <= 1e-3 * ROUNDING_BOUND or residual > 0.1 * previous):
-            return value, q, residual
-    return None
+        terms, derivative = problem.evaluate(values[active], q[:, active])
+        functions = terms.sum(axis=0)
+        previous, residual[active] = residual[active], \
+            problem.residual(values[active], q[:, active], terms)
+        done = (np.abs(steps) <= tol * np.abs(values[active])) & (
+            (residual[active] <= 1e-3 * ROUNDING_BOUND) | (residual[active] > 0.1 * previous))
+        for j in np.flatnonzero(done):
+            k = active[j]
+            pairs[k] = values[k], q[:, k].copy(), float(residual[k])
+        active, derivative, functions = active[~done], derivative[:, ~done], functions[:, ~done]
+        if not active.size:
+            break
+    return pairs
 
 
 def _continued(problem, value, q, c, tol):
@@ -871,7 +917,7 @@ def _continued(problem, value, q, c, tol):
     try:
         for lag in LAG_STEPS:
             problem.lag = lag
-            pair = _newton(problem, value, q, c, tol)
+            pair = _newton(problem, [value], q[:, None], c[None, :], tol)[0]
             if pair is None or abs(pair[0] - value) > SEED_DISTANCE * abs(value):
                 return None
             value, q = pair[0], pair[1]
