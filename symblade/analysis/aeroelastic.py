@@ -769,6 +769,8 @@ class RationalProblem:
                 for k, value in enumerate(values)]
 
     def _scalar_root(self, value, products, c, forces) -> complex:
+        """``rayleigh_start``'s scalar Newton iteration from the products of T's rows with q
+        and c^H H (``forces``)."""
         n, p = self.n, self.rates.size
         mass, velocity, stiffness = (c @ products[k * n:(k + 1) * n] for k in range(3))
         angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]

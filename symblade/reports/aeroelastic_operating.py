@@ -26,7 +26,7 @@ BEGIN = "<!-- aeroelastic damping across operation.dat: " \
         "python -m symblade.reports.aeroelastic_operating -->"
 END = "<!-- end of the aeroelastic damping across operation.dat -->"
 MODELS = ("quasi-steady", "finite-state")
-N_ELEMENTS, N_MODES = 16, 10
+N_ELEMENTS, N_MODES = 64, 10
 SPARE_MODES = 2
 FIGURE = "docs/figures/aeroelastic_damping_dtu10mw.png"
 
