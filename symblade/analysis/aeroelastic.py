@@ -57,7 +57,7 @@ FINITE_STATE_LIMIT = 6000  # states of the dense finite-state eigen-solve
 NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproblem (R1)
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
-SEED_TOLERANCE = 1e-3  # the quasi-steady starts' Ritz pairs: residuals at most its square
+SEED_TOLERANCE = 1e-2  # the quasi-steady starts' Ritz pairs: residuals at most its square
 LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
 
 
