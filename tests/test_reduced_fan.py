@@ -132,6 +132,44 @@ def test_bound_holds_against_dense_reference():
     assert checked > 0  # the bound was tested where the error is above the dense rounding
 
 
+def test_certificate_measures_the_quotient_on_the_full_system():
+    """The projected stiffness carries rounding of about eps times its largest entry (the
+    energy of the basis's stiffest direction), which for the lowest modes can be far above
+    eps times their own energy: here a symmetric perturbation of 1e-6 of the lowest mode's
+    energy (in the spectral norm) stands for it.  It moves the projected problem's lowest
+    frequencies by more than the tolerance while their vectors stay close to the modes, so a
+    certificate that took the projected Rayleigh quotient as exact would certify a wrong
+    frequency; it measures the quotient on the full system (the defect q^H P(i theta) q) and
+    corrects it, so every frequency stays within its bound of the dense reference."""
+    blade = symblade.princeton_blade("IV")
+    elements, n_solve = 6, 10
+    matrices = guards.checked_assemble(steady_state.steady_blade(blade, 7.0), elements, 3)
+    stiffness, gyroscopic, mass = reduced_fan.matrices_by_power(matrices)
+    anchors = [symblade.analysis.modal.solve_matrices(matrices, blade, s, n_solve)
+               for s in (2.6, 3.4)]
+    vectors = np.hstack([a.vectors for a in anchors])
+    system = reduced_basis.ProjectedSystem(
+        reduced_basis.mass_orthonormal(mass, np.hstack([vectors.real, vectors.imag])),
+        stiffness, gyroscopic, mass, reduced_fan.deformation_products(matrices))
+    projected = system.projected["stiffness"][0]
+    noise = np.random.default_rng(7).standard_normal(projected.shape)
+    noise += noise.T
+    speed = 3.0
+    omega = 2.0 * math.pi * speed
+    lowest = symblade.analysis.modal.solve_matrices(matrices, blade, speed, 1).frequencies_hz[0]
+    projected += 1e-6 * (2.0 * math.pi * lowest)**2 * noise / np.linalg.norm(noise, 2)
+    theta, reduced = reduced_basis.projected_modes(system, omega, n_solve)
+    ritz = reduced_basis.certify(system, omega, theta, reduced, n_solve,
+                                 deformation_solver(matrices, omega), REDUCED_TOLERANCE, 1e-3)
+    M, G, K = system.band_matrices(omega)
+    dense = solve_dense(M, G, K, n_solve).omega
+    rounding = 64 * np.finfo(float).eps * dense[-1]
+    # the perturbation moves the projected problem's lowest frequency well beyond the bound
+    assert abs(theta[0] - dense[0]) > 10.0 * (REDUCED_TOLERANCE * dense[0] + rounding)
+    assert ritz.complete
+    assert np.all(np.abs(ritz.omega - dense) <= ritz.bounds + rounding)
+
+
 def test_projection_in_deformation_coordinates():
     """The stiffness's products from element deformations (beside the nodal parts' bands)
     equal the band products, per power of the speed: the elastic stiffness at Omega^0 and, on

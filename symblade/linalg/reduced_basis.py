@@ -28,14 +28,24 @@ inner product:
   and exactly one eigenvalue nu*, then nu - (rho nu)^2 / (beta - nu) <= nu* <= nu +
   (rho nu)^2 / (nu - alpha).
 
+The Rayleigh quotient is exact only in exact arithmetic: theta comes from the projected
+matrices, whose rounding is about eps times their largest entry (the energy of the basis's
+stiffest direction, up to 1e9 times the lowest mode's on the paper's fan), so for the lowest
+modes y^H P(i theta) y = 0 may hold only to far more than eps relative.  The defect is measured
+on the full system, d = q^H P(i theta) q (from the residual), and its distance from the
+quotient of C, s = |<v, C v + (i/theta) v>| / <v, v> = nu^3 |d| / (nu^2 q^H K q + q^H M q), is
+added to every radius; where s is not negligible against the tolerance, one Newton step on
+the quotient, theta + d / (g_y + 2 theta m_y), and the residual again.
+
 Sylvester's inertia of ``K - sigma^2 M + i sigma G`` (symblade.linalg.gyroscopic.
 frequencies_below) counts the frequencies below sigma; when it counts exactly the k Ritz
-values below sigma and their intervals [nu_j - rho_j nu_j, nu_j + rho_j nu_j] are disjoint and
-above 1/sigma, each interval holds exactly one eigenvalue and no mode is missing.  The
-neighbouring intervals then give alpha and beta, and the frequency bound of each mode is
+values below sigma and their intervals [nu_j - r_j, nu_j + r_j], r_j = rho_j nu_j + s_j, are
+disjoint and above 1/sigma, each interval holds exactly one eigenvalue and no mode is
+missing.  The neighbouring intervals then give alpha and beta, and the frequency bound of each
+mode is
 
     |omega* - theta| <= theta delta / (nu - delta),
-    delta = min(rho nu, max((rho nu)^2 / (beta - nu), (rho nu)^2 / (nu - alpha))),
+    delta = min(r, s + (rho nu)^2 / min(beta - nu - s, nu - s - alpha)),
 
 rigorous up to the rounding of the residual (about machine precision relative to ||K q||; the
 elastic stiffness's products come in deformation coordinates, symblade.analysis.reduced_fan,
@@ -55,6 +65,9 @@ from .banded import BandMatrix
 from ..errors import NotPositiveDefinite
 from .gyroscopic import StiffnessSolver, normalised_eigenpairs, frequencies_below
 
+# The Rayleigh quotient's defect measured on the full system is corrected by a Newton step
+# where its share of the certificate's tolerance is above this
+DEFECT_SHARE = 1e-3
 # A candidate direction is dropped when its part outside the others is below this fraction of
 # the largest candidate's mass norm: a mode is then represented to 1e-10 (its frequency to about
 # 1e-20), and a kept direction is orthonormalised to about eps / DEFLATION.
@@ -210,7 +223,11 @@ def projected_modes(system: ProjectedSystem, parameter: float, n_modes: int) -> 
     coupling = lower.T @ gyroscopic
     squared = np.block([[lower.T @ lower, coupling],
                         [coupling.T, lower @ lower.T + gyroscopic.T @ gyroscopic]])
-    _, subspace = sla.eigh(squared, subset_by_index=[0, 2 * wanted - 1], driver="evr")
+    # all of its eigenpairs by divide and conquer: cheaper than a subset by LAPACK's
+    # relatively robust representations or bisection and inverse iteration, which the
+    # doubled eigenvalues slow down
+    _, subspace = np.linalg.eigh(squared)
+    subspace = subspace[:, :2 * wanted]
     values, small = np.linalg.eigh(1j * (subspace.T @ skew @ subspace))
     # i S x = -omega x: the positive omega are the negative eigenvalues, nearest zero last
     omega, vectors = -values[:wanted][::-1], subspace @ small[:, :wanted][:, ::-1]
@@ -224,6 +241,16 @@ def _times(parts: dict, parameter: float, y: np.ndarray) -> np.ndarray:
     real = sum(parameter**k * (part @ y.real) for k, part in parts.items())
     imaginary = sum(parameter**k * (part @ y.imag) for k, part in parts.items())
     return real + 1j * imaginary
+
+
+def _residuals(system: ProjectedSystem, parameter: float, theta, y) -> np.ndarray:
+    """r_j = P(i theta_j) q_j = sum over the terms A_t of c_t(theta_j) (A_t V) y_j (n, k): all
+    terms of all modes as one real product, the real parts then the imaginary ones."""
+    coefficients = np.vstack([factor * y for factor in system.term_coefficients(parameter,
+                                                                                  theta)])
+    stacked = system.stacked_products @ np.hstack([coefficients.real, coefficients.imag])
+    k = y.shape[1]
+    return stacked[:, :k] + 1j * stacked[:, k:]
 
 
 def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: int,
@@ -251,19 +278,31 @@ def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: 
         order = np.argsort(theta, kind="stable")
         theta, y = theta[order], y[:, order]
         stiffness_energy, mass_energy = stiffness_energy[order], mass_energy[order]
-    # r_j = P(i theta_j) q_j = sum over the terms A_t of c_t(theta_j) (A_t V) y_j: all terms of
-    # all k modes as one real product, the real parts of r then the imaginary ones
-    coefficients = np.vstack([factor * y for factor in system.term_coefficients(parameter,
-                                                                                  theta)])
-    stacked = system.stacked_products @ np.hstack([coefficients.real, coefficients.imag])
+        coupling = coupling[order]
+    vectors = _times({0: system.basis}, 1.0, y)  # q = V y
+    coupling_slope = coupling + 2.0 * theta * mass_energy  # -d/dtheta of y^H P(i theta) y
+    for correction in range(2):
+        residuals = _residuals(system, parameter, theta, y)
+        # the Rayleigh quotient's defect on the full system, q^H P(i theta) q (zero at the
+        # quotient): the projected matrices' rounding, eps times their largest entry, may be
+        # far above it for the lowest modes
+        defect = np.real(np.einsum("ij,ij->j", vectors.conj(), residuals))
+        nu = 1.0 / theta
+        # its distance from the quotient of C, |<v, w>| / <v, v> = nu^3 |d| / (nu^2 k + m)
+        shift = nu**3 * np.abs(defect) / (nu**2 * stiffness_energy + mass_energy)
+        if correction or np.all(shift <= DEFECT_SHARE * tolerance * nu):
+            break
+        theta = theta + defect / coupling_slope  # a Newton step to the quotient
+    stacked = np.hstack([residuals.real, residuals.imag])
     solved = np.empty_like(stacked)
     stiffness_solver.columns(stacked, solved)
     residual_energy = np.einsum("ij,ij->j", stacked, solved)
     residual_energy = residual_energy[:k] + residual_energy[k:]  # r^H K^-1 r
-    nu = 1.0 / theta
     rho = nu * np.sqrt(np.maximum(residual_energy, 0.0)) / np.sqrt(
         nu**2 * stiffness_energy + mass_energy)  # |mu|^2 ||r|| / (nu ||v||)
-    radius = rho * nu  # Krylov-Bogoliubov: an eigenvalue 1/omega within this of nu
+    # Krylov-Bogoliubov: an eigenvalue 1/omega within rho nu of the quotient, so within this
+    # of nu
+    radius = rho * nu + shift
 
     # the count: below sigma exactly the k frequencies, their intervals disjoint and above
     # 1/sigma
@@ -277,15 +316,16 @@ def certify(system: ProjectedSystem, parameter: float, omega, reduced, n_modes: 
     if complete:
         beta = np.concatenate([[math.inf], lower_ends[:-1]])  # the next larger eigenvalue's floor
         alpha = np.concatenate([upper_ends[1:], [1.0 / sigma]])
+        # Kato-Temple about the quotient, which lies within ``shift`` of nu
         with np.errstate(divide="ignore"):
-            temple = np.maximum(radius**2 / (beta - nu), radius**2 / (nu - alpha))
-        delta = np.minimum(radius, temple)
+            temple = (rho * nu)**2 / np.minimum(beta - nu - shift, nu - shift - alpha)
+        delta = np.minimum(radius, temple + shift)
         bounds = theta * delta / (nu - delta)
     else:
         bounds = np.full(k, math.inf)
-    # q = V y, its mass norm y^H (V^T M V) y from the projected mass
-    finished = normalised_eigenpairs(theta, _times({0: system.basis}, 1.0, y), system.mass,
-                                     "reduced-basis", mass_norms=np.sqrt(mass_energy))
+    # their mass norm y^H (V^T M V) y from the projected mass
+    finished = normalised_eigenpairs(theta, vectors, system.mass, "reduced-basis",
+                                     mass_norms=np.sqrt(mass_energy))
     return RitzModes(omega=finished.omega, vectors=finished.vectors, residuals=rho,
                      bounds=bounds, complete=complete,
                      certified=complete & (bounds <= tolerance * theta))
