@@ -193,8 +193,8 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
     undamped, undeformed blade with a clamped root; damping, the deformed state and a root with
     springs or hinges are solved in full, with a SymbladeWarning saying why.  "full" stays the
     default because on the paper's fan (64 elements, 17 modes) a reduced speed, whose projected
-    problem has 86 to about 130 basis vectors, costs about as much as a full Lanczos solve
-    (docs/performance.md, items (n), (n')).
+    problem has 51 to 93 basis vectors (fewer do not certify 17 modes to REDUCED_TOLERANCE),
+    costs about 80 % of a full Lanczos solve (docs/performance.md, items (n), (n')).
     """
     options = resolve(options)
     if threads is None:
