@@ -12,6 +12,7 @@ from ..errors import InputError, SymbladeError, SymbladeWarning
 from ..fem.assembly import BladeMatrices, assemble, dofs_per_element_block, root_free_values
 from ..fem.sections import blade_shear_flexible
 from ..fem.blade import Blade
+from ..fem.value_cache import ValueCache
 from ..linalg import resources
 from ..linalg.banded import BandMatrix
 
@@ -171,8 +172,28 @@ def _all_finite(matrix) -> bool:
     return bool(np.all(np.isfinite(np.asarray(data))))
 
 
+def matrices_bytes(matrices: BladeMatrices) -> int:
+    """The memory of a blade's matrices: the bands and the deformation-coordinate parts."""
+    parts = (matrices.deformation_stiffness, matrices.nodal_stiffness, matrices.tip_stiffness,
+             matrices.root_stiffness)
+    return sum(m.upper.nbytes for m in matrices.matrices.values()) + \
+        sum(value.nbytes for part in parts for value in part.values())
+
+
+# A blade's matrices per power of the rotor speed, kept by value (symblade.fem.value_cache):
+# they do not depend on the speed, so the solves of one blade and mesh at any speed share them.
+# Consumers only read them (every matrix at a speed, BladeMatrices.switched, is a new array).
+ASSEMBLED = ValueCache(8, max_bytes=256 << 20, weight=matrices_bytes)
+
+
 def checked_assemble(blade: Blade, n_elements: int, order: int) -> BladeMatrices:
-    """symblade.fem.assembly.assemble, refusing a blade whose element matrices overflow."""
+    """symblade.fem.assembly.assemble, refusing a blade whose element matrices overflow; kept by
+    value (ASSEMBLED), so that solving an equal blade on the same mesh again assembles nothing."""
+    return ASSEMBLED.get((blade, n_elements, order),
+                         lambda: _checked_assemble(blade, n_elements, order))
+
+
+def _checked_assemble(blade: Blade, n_elements: int, order: int) -> BladeMatrices:
     what = (f"the element matrices of the blade (length {blade.length!r} m, {n_elements} "
             f"elements of {blade.length / n_elements!r} m)")
     with finite_arithmetic(what), np.errstate(over="ignore", divide="ignore", invalid="ignore"):

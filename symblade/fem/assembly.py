@@ -68,8 +68,17 @@ class BladeMatrices:
 
     def by_power(self, role: str) -> dict:
         """{power p: sum of factor * matrix} over the matrices of a role (upper bands for band
-        matrices): the role's matrix at Omega is sum over p of Omega^p of these (equation (3))."""
-        return _by_power(self.terms, role, self.matrices)
+        matrices): the role's matrix at Omega is sum over p of Omega^p of these (equation (3)).
+        Summed once per role (the matrices are fixed); the caller must not change the dict or
+        its arrays."""
+        groups = self._power_groups
+        if role not in groups:
+            groups[role] = _by_power(self.terms, role, self.matrices)
+        return groups[role]
+
+    @cached_property
+    def _power_groups(self) -> dict:
+        return {}
 
     def _combined(self, role: str, omega: float):
         """sum of factor Omega^p matrix over the matrices of a role, grouped by power (None if

@@ -40,27 +40,33 @@ def band_solver(band_factor):
     return partial(solve_factored, band_factor, np.empty(band_factor.shape[0]))
 
 
+def by_diagonals(upper: np.ndarray) -> np.ndarray:
+    """A band matrix's upper band ``upper[i, d]`` (symblade.linalg.banded) stored by diagonals,
+    ``diagonals[d, i] = upper[i, d]``: the layout _apply runs through, each diagonal contiguous."""
+    return np.ascontiguousarray(upper.T)
+
+
 @njit(cache=True, nogil=True)
-def _apply(mass_factor, gyroscopic, a, z, w_p, w_z):
-    """(w_p, w_z) = (-(G a + Um^T z), Um a) in one pass over the bands' rows (G skew, from its
-    strict upper band)."""
-    n, mass_width = mass_factor.shape
-    gyroscopic_width = gyroscopic.shape[1]
-    w_p[:] = 0.0
+def _apply(mass_diagonals, gyroscopic_diagonals, a, z, w_p, w_z):
+    """(w_p, w_z) = (-(G a + Um^T z), Um a), the bands by diagonals (by_diagonals; G skew, from
+    its strict upper band): one contiguous pass per diagonal and product, which the compiler
+    vectorises (a pass over the rows, scattering into w_p, does not: about twice as slow)."""
+    mass_width, n = mass_diagonals.shape
     for i in range(n):
-        z_i, a_i = z[i], a[i]
-        mass_part = 0.0
-        for d in range(min(mass_width, n - i)):
-            value = mass_factor[i, d]
-            mass_part += value * a[i + d]
-            w_p[i + d] -= value * z_i
-        gyroscopic_part = 0.0
-        for d in range(1, min(gyroscopic_width, n - i)):
-            value = gyroscopic[i, d]
-            gyroscopic_part += value * a[i + d]
-            w_p[i + d] += value * a_i
-        w_z[i] = mass_part
-        w_p[i] -= gyroscopic_part
+        w_p[i] = 0.0
+        w_z[i] = 0.0
+    for d in range(mass_width):
+        diagonal = mass_diagonals[d]
+        for i in range(n - d):
+            w_z[i] += diagonal[i] * a[i + d]
+        for i in range(n - d):
+            w_p[i + d] -= diagonal[i] * z[i]
+    for d in range(1, gyroscopic_diagonals.shape[0]):
+        diagonal = gyroscopic_diagonals[d]
+        for i in range(n - d):
+            w_p[i] -= diagonal[i] * a[i + d]
+        for i in range(n - d):
+            w_p[i + d] += diagonal[i] * a[i]
 
 
 @njit(cache=True, nogil=True)
@@ -99,7 +105,8 @@ def _orthogonalise(basis, locked, w_p, w_z, j):
 
 @njit(cache=True, nogil=True)
 def _expand(gyroscopic, mass_factor, basis, beta, w_p, w_z, j):
-    """w = C q_j + beta_{j-1} q_{j-1} (its orthogonalisation passes follow, _orthogonalise)."""
+    """w = C q_j + beta_{j-1} q_{j-1} (its orthogonalisation passes follow, _orthogonalise);
+    the bands by diagonals (by_diagonals)."""
     basis_p, basis_z, basis_a = basis
     _apply(mass_factor, gyroscopic, basis_a[j], basis_z[j], w_p, w_z)
     if j > 0:
@@ -134,7 +141,8 @@ def _after_solve(basis, beta, w_p, w_z, w_a, j, part, removed, passes):
 def lanczos_steps(solve, gyroscopic, mass_factor, locked, basis, beta, start, stop):
     """Extend the Lanczos basis from ``start`` to ``stop`` vectors.
 
-    ``solve(load, out)``: out = K^-1 load.  basis = (P, Z, A) row arrays: vector j is
+    ``solve(load, out)``: out = K^-1 load; ``gyroscopic``, ``mass_factor``: G's strict upper
+    band and Um's upper band, stored by diagonals (by_diagonals).  basis = (P, Z, A) row arrays: vector j is
     (P[j], Z[j]) with A[j] = K^-1 P[j]; row 0 must hold the normalised start vector, orthogonal
     to ``locked`` (the same triple for converged vectors spanning an invariant subspace, kept out
     of the new Krylov space).  beta[j] couples vectors j and j + 1.  The vectors are
@@ -279,7 +287,7 @@ def lowest_modes(solve, gyroscopic, mass_factor, n_modes: int,
     is left.  Raises NotConverged (a RuntimeError) if the Krylov space is exhausted first."""
     options = resolve(options)
     tol = options.tol
-    operator = (solve, gyroscopic, mass_factor)
+    operator = (solve, by_diagonals(gyroscopic), by_diagonals(mass_factor))
     rng = np.random.default_rng(20261212)  # deterministic results
     n = mass_factor.shape[0]
     values, ritz_of, converged = _krylov_run(operator, _empty_triple(0, n), n_modes, options, rng)
