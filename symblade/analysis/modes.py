@@ -160,6 +160,25 @@ def shape_ordinal(kind: str, shape: np.ndarray, positions, rotations_are_slopes=
     return int(shape_ordinals(kind, np.asarray(shape)[None], positions, rotations_are_slopes)[0])
 
 
+def _own_shape_ordinals(kinds, shapes, positions, rotations_are_slopes) -> np.ndarray:
+    """shape_ordinal of every mode for its own kind (``kinds[i]`` of mode i): the modes whose
+    displacement is interpolated between the nodes (bending, with slopes) in one pass, the
+    others in another, rather than one pass per kind (the counts are the same, row by row)."""
+    shapes = np.asarray(shapes, dtype=complex)
+    positions = None if positions is None else np.asarray(positions, dtype=float)
+    columns = np.array([DISPLACEMENT_COLUMNS[kind][0] for kind in kinds])
+    slopes = np.array([-1 if DISPLACEMENT_COLUMNS[kind][1] is None or not rotations_are_slopes
+                       else DISPLACEMENT_COLUMNS[kind][1] for kind in kinds])
+    ordinals = np.empty(len(kinds), dtype=np.int64)
+    for group in (slopes >= 0, slopes < 0):
+        modes = np.flatnonzero(group)
+        if modes.size:
+            values = shapes[modes, :, columns[modes]]  # (modes, n_nodes)
+            slope = shapes[modes, :, slopes[modes]] if slopes[modes[0]] >= 0 else None
+            ordinals[modes] = 1 + _sign_changes(_along_span(values, slope, positions))
+    return ordinals
+
+
 def label_modes(shares: np.ndarray, shapes=None, positions=None,
                 rotations_are_slopes=True) -> tuple:
     """(labels, sources) of modes in ascending frequency: 'k. Kind' and, per mode, "shape" if
@@ -169,13 +188,14 @@ def label_modes(shares: np.ndarray, shapes=None, positions=None,
     ``positions``; ``rotations_are_slopes``: see shape_ordinal."""
     kinds = [COMPONENTS[int(np.argmax(row))] for row in shares]
     ordinals, sources = [0] * len(kinds), ["order"] * len(kinds)
+    own = None if shapes is None else _own_shape_ordinals(kinds, shapes, positions,
+                                                          rotations_are_slopes)
     for kind in set(kinds):
         members = [i for i, k in enumerate(kinds) if k == kind]
         counted = list(range(1, len(members) + 1))
         source = "order"
-        if shapes is not None:
-            from_shape = shape_ordinals(kind, np.asarray(shapes)[members], positions,
-                                        rotations_are_slopes).tolist()
+        if own is not None:
+            from_shape = own[members].tolist()
             if from_shape[0] == 1 and all(b > a for a, b in zip(from_shape, from_shape[1:])):
                 counted, source = from_shape, "shape"
         for i, k in zip(members, counted):

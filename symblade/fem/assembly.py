@@ -104,7 +104,8 @@ class BladeMatrices:
         return None if upper is None else BandMatrix(upper)
 
     def deformation_factors(self, omega: float) -> tuple:
-        """symblade.fem.deformation factors of K(Omega) (solves accurate on any mesh); raises
+        """symblade.fem.deformation factors of K(Omega) (solves accurate on any mesh; the
+        Cholesky factors with their diagonals inverted, see deformation.factor); raises
         NotPositiveDefinite if K(Omega) is not positive definite."""
         lengths = np.diff(self.node_positions)
         clamped = _at_speed(self.deformation_stiffness, omega)
@@ -122,7 +123,9 @@ class BladeMatrices:
         except np.linalg.LinAlgError:
             raise NotPositiveDefinite("stiffness matrix is not positive definite (the root's "
                                       f"free directions {self.root_directions})") from None
-        return cholesky, coupling, lengths, free, np.ascontiguousarray(root_cholesky)
+        root_cholesky = np.array(root_cholesky)  # its diagonal inverted, as factor stores it
+        root_cholesky[np.diag_indices(free.size)] = 1.0 / np.diag(root_cholesky)
+        return cholesky, coupling, lengths, free, root_cholesky
 
     @property
     def nodal_shape(self) -> tuple:

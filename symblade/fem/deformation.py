@@ -43,7 +43,9 @@ def transport(length):
 
 @njit(cache=True, nogil=True)
 def factor(clamped, centrifugal, tip, lengths):
-    """Cholesky factors (lower) of H_xx and W = H_xx^-1 H_xq of every element, tip first.
+    """Cholesky factors (lower) of H_xx and W = H_xx^-1 H_xq of every element, tip first; the
+    factors' diagonals are stored inverted (1 / L_ii: the substitutions of a solve multiply,
+    which is several times faster than dividing on their chain of dependent rows).
 
     clamped (n, m, m): D_k; centrifugal (n, 6 + m, 6 + m): E of each element in its DOF order
     (inboard node, outboard node, bubbles); tip (6, 6): E of the tip body at the tip node.
@@ -86,9 +88,9 @@ def factor(clamped, centrifugal, tip, lengths):
                 if i == j:
                     if not total > 0.0:
                         return cholesky, coupling, condensed, k
-                    cholesky[k, i, i] = np.sqrt(total)
+                    cholesky[k, i, i] = 1.0 / np.sqrt(total)  # stored inverted
                 else:
-                    cholesky[k, i, j] = total / cholesky[k, j, j]
+                    cholesky[k, i, j] = total * cholesky[k, j, j]
         w = coupling[k]
         for i in range(m):
             for j in range(NODE):
@@ -144,18 +146,18 @@ def _times_transport(entry, v_entry, w_entry, column, length):
 
 @njit(cache=True, nogil=True)
 def _cholesky_solve(lower, b):
-    """b <- (L L^T)^-1 b in place."""
+    """b <- (L L^T)^-1 b in place; ``lower`` with its diagonal stored inverted (factor)."""
     m = lower.shape[0]
     for i in range(m):
         total = b[i]
         for r in range(i):
             total -= lower[i, r] * b[r]
-        b[i] = total / lower[i, i]
+        b[i] = total * lower[i, i]
     for i in range(m - 1, -1, -1):
         total = b[i]
         for r in range(i + 1, m):
             total -= lower[r, i] * b[r]
-        b[i] = total / lower[i, i]
+        b[i] = total * lower[i, i]
 
 
 @njit(cache=True, nogil=True)
@@ -220,14 +222,15 @@ def solve(cholesky, coupling, lengths, root_index, root_cholesky, load, out):
 
 @njit(cache=True, nogil=True)
 def _cholesky_solve_columns(lower, b):
-    """b <- (L L^T)^-1 b in place for a block of columns b (m, k)."""
+    """b <- (L L^T)^-1 b in place for a block of columns b (m, k); ``lower`` with its diagonal
+    stored inverted (factor)."""
     m, k_columns = b.shape
     for i in range(m):
         for r in range(i):
             factor = lower[i, r]
             for j in range(k_columns):
                 b[i, j] -= factor * b[r, j]
-        inverse = 1.0 / lower[i, i]
+        inverse = lower[i, i]
         for j in range(k_columns):
             b[i, j] *= inverse
     for i in range(m - 1, -1, -1):
@@ -235,7 +238,7 @@ def _cholesky_solve_columns(lower, b):
             factor = lower[r, i]
             for j in range(k_columns):
                 b[i, j] -= factor * b[r, j]
-        inverse = 1.0 / lower[i, i]
+        inverse = lower[i, i]
         for j in range(k_columns):
             b[i, j] *= inverse
 
