@@ -294,7 +294,10 @@ def profile_one_solve(blade, repeats: int) -> list:
               ("gyroscopic.py", "_band_cholesky", "  band Cholesky of M"),
               ("lanczos.py", "lanczos_steps",
                "  Lanczos steps (Numba: K solves, band products, reorthogonalisation)"),
+              ("lanczos.py", "_may_have_converged",
+               "  convergence screens (the highest wanted pair: bisection, inverse iteration)"),
               ("lanczos.py", "_largest_eigenpairs", "  projected problem (bidiagonal SVD)"),
+              ("modes.py", "label_modes", "modes.label_modes (labels from the shapes)"),
               ("gyroscopic.py", "frequencies_below",
                "  count of the frequencies below the highest found (Sylvester's inertia)"),
               ("modes.py", "participation", "modes.participation (energy shares)")]
@@ -338,7 +341,8 @@ def lanczos_floor(blade) -> dict:
         return (time.perf_counter() - start) / repeats
 
     solve_time = kernel_time(deformation.solve, *factors, x, out)
-    product_time = kernel_time(lanczos._apply, mass_factor, gyroscopic.upper, x, x.copy(), out,
+    product_time = kernel_time(lanczos._apply, lanczos.by_diagonals(mass_factor),
+                               lanczos.by_diagonals(gyroscopic.upper), x, x.copy(), out,
                                np.empty(n))
     # one classical Gram-Schmidt pass over the (p, z) pair: two inner products, two updates
     coefficients = basis @ x

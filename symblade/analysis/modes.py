@@ -46,6 +46,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..fem.dofs import COMPONENTS, component_of_dof  # noqa: F401  (part of this interface)
+from ..kernel_cache import njit
 from ..linalg.banded import BandMatrix, block_energies
 
 LABEL_NAMES = {"flap": "Flap", "lag": "Lag", "torsion": "Tors", "elongation": "Long"}
@@ -99,47 +100,85 @@ CROSSING_FLOOR = 0.01
 HERMITE_SAMPLES = 8
 
 
-def _along_span(values, slopes, positions) -> np.ndarray:
-    """The displacement at the nodes and, with slopes, between them (the element's own cubic
-    Hermite interpolation, so that a crossing between two nodes is seen); ``values`` and
-    ``slopes`` (..., n_nodes): the last axis along the span."""
+def _hermite_basis() -> np.ndarray:
+    """(HERMITE_SAMPLES, 4): the element's cubic Hermite functions of the inboard value and
+    slope (the latter times the element length) and of the outboard ones, at t = 0, 1/S, ..."""
+    t = np.linspace(0.0, 1.0, HERMITE_SAMPLES, endpoint=False)
+    return np.stack([1 - 3 * t**2 + 2 * t**3, t - 2 * t**2 + t**3, 3 * t**2 - 2 * t**3,
+                     t**3 - t**2], axis=1)
+
+
+HERMITE_BASIS = _hermite_basis()
+
+
+@njit(cache=True, nogil=True)
+def _sign_changes_along_span(values, slopes, lengths, basis, floor, out):
+    """out[r]: the sign changes along the span of row r of ``values`` (n_rows, n_nodes,
+    complex) -- at the nodes and, with ``slopes`` (the same shape; (0, 0) without), between them
+    by the Hermite functions ``basis`` over the element ``lengths`` -- the field turned so that
+    its largest value is real, its real part, the values below ``floor`` times its largest
+    passed over (see zero_crossings)."""
+    n_rows, n_nodes = values.shape
+    samples = basis.shape[0]
+    interpolated = slopes.shape[0] > 0
+    n_points = (n_nodes - 1) * samples + 1 if interpolated else n_nodes
+    field = np.empty(n_points, dtype=np.complex128)
+    for r in range(n_rows):
+        if interpolated:
+            for e in range(n_nodes - 1):
+                h = lengths[e]
+                for s in range(samples):
+                    field[e * samples + s] = (basis[s, 0] * values[r, e]
+                                              + h * basis[s, 1] * slopes[r, e]
+                                              + basis[s, 2] * values[r, e + 1]
+                                              + h * basis[s, 3] * slopes[r, e + 1])
+            field[n_points - 1] = values[r, n_nodes - 1]
+        else:
+            for i in range(n_nodes):
+                field[i] = values[r, i]
+        largest, turn = -1.0, 0j
+        for i in range(n_points):
+            magnitude = abs(field[i])
+            if magnitude > largest:
+                largest, turn = magnitude, field[i]
+        out[r] = 0
+        if turn == 0:
+            continue
+        rotation = abs(turn) / turn
+        peak = 0.0
+        for i in range(n_points):
+            peak = max(peak, abs((field[i] * rotation).real))
+        previous = 0.0
+        for i in range(n_points):
+            real = (field[i] * rotation).real
+            if abs(real) > floor * peak:
+                if previous != 0.0 and (real > 0.0) != (previous > 0.0):
+                    out[r] += 1
+                previous = real
+
+
+def _sign_changes(values, slopes=None, positions=None) -> np.ndarray:
+    """Sign changes along the span of each row of a (complex) displacement ``values``
+    (n_rows, n_nodes) given at the nodes, with ``slopes`` also between them (the element's own
+    cubic Hermite interpolation, so that a crossing between two nodes is seen); see
+    zero_crossings."""
+    values = np.ascontiguousarray(values, dtype=complex)
     if slopes is None:
-        return values
-    t = np.linspace(0.0, 1.0, HERMITE_SAMPLES, endpoint=False)[:, None]
-    h = np.diff(positions)[None, :]
-    first, last = values[..., None, :-1], values[..., None, 1:]
-    inner = ((1 - 3 * t**2 + 2 * t**3) * first + h * (t - 2 * t**2 + t**3) * slopes[..., None, :-1]
-             + (3 * t**2 - 2 * t**3) * last + h * (t**3 - t**2) * slopes[..., None, 1:])
-    inner = np.swapaxes(inner, -1, -2).reshape(values.shape[:-1] + (-1,))
-    return np.concatenate([inner, values[..., -1:]], axis=-1)
-
-
-def _sign_changes(field: np.ndarray) -> np.ndarray:
-    """Sign changes along the last axis of each row of a (complex) field (n_rows, n_points):
-    see zero_crossings."""
-    rows = np.arange(field.shape[0])
-    turn = field[rows, np.argmax(np.abs(field), axis=1)]
-    turned = turn != 0
-    rotation = np.abs(turn) / np.where(turned, turn, 1.0)
-    real = np.real(field * rotation[:, None])
-    magnitude = np.abs(real)
-    kept = magnitude > CROSSING_FLOOR * magnitude.max(axis=1, keepdims=True)
-    # the kept points of all rows one after the other: a change between neighbours of one row
-    row_of, _ = np.nonzero(kept)
-    signs = np.sign(real[kept])
-    changed = (signs[1:] != signs[:-1]) & (row_of[1:] == row_of[:-1])
-    changes = np.bincount(row_of[1:][changed], minlength=field.shape[0])
-    return np.where(turned, changes, 0)
+        slopes, lengths = np.zeros((0, 0), dtype=complex), np.zeros(0)
+    else:
+        slopes = np.ascontiguousarray(slopes, dtype=complex)
+        lengths = np.ascontiguousarray(np.diff(np.asarray(positions, dtype=float)))
+    out = np.empty(values.shape[0], dtype=np.int64)
+    _sign_changes_along_span(values, slopes, lengths, HERMITE_BASIS, CROSSING_FLOOR, out)
+    return out
 
 
 def zero_crossings(values, positions=None, slopes=None) -> int:
     """Sign changes along the span of a (complex) displacement given at the nodes (with its
     slopes: also between them): turned so that its largest value is real, its real part, values
     below CROSSING_FLOOR of the largest passed over."""
-    field = _along_span(np.asarray(values, dtype=complex),
-                        None if slopes is None else np.asarray(slopes, dtype=complex),
-                        None if positions is None else np.asarray(positions, dtype=float))
-    return int(_sign_changes(field[None, :])[0])
+    return int(_sign_changes(np.asarray(values)[None, :],
+                             None if slopes is None else np.asarray(slopes)[None, :], positions)[0])
 
 
 def shape_ordinals(kind: str, shapes: np.ndarray, positions,
@@ -148,9 +187,7 @@ def shape_ordinals(kind: str, shapes: np.ndarray, positions,
     column, slope = DISPLACEMENT_COLUMNS[kind]
     shapes = np.asarray(shapes, dtype=complex)
     slopes = None if slope is None or not rotations_are_slopes else shapes[:, :, slope]
-    field = _along_span(shapes[:, :, column], slopes,
-                        None if positions is None else np.asarray(positions, dtype=float))
-    return 1 + _sign_changes(field)
+    return 1 + _sign_changes(shapes[:, :, column], slopes, positions)
 
 
 def shape_ordinal(kind: str, shape: np.ndarray, positions, rotations_are_slopes=True) -> int:
@@ -162,8 +199,8 @@ def shape_ordinal(kind: str, shape: np.ndarray, positions, rotations_are_slopes=
 
 def _own_shape_ordinals(kinds, shapes, positions, rotations_are_slopes) -> np.ndarray:
     """shape_ordinal of every mode for its own kind (``kinds[i]`` of mode i): the modes whose
-    displacement is interpolated between the nodes (bending, with slopes) in one pass, the
-    others in another, rather than one pass per kind (the counts are the same, row by row)."""
+    displacement is interpolated between the nodes (bending, with slopes) in one call, the
+    others in another, rather than one call per kind (the counts are the same, row by row)."""
     shapes = np.asarray(shapes, dtype=complex)
     positions = None if positions is None else np.asarray(positions, dtype=float)
     columns = np.array([DISPLACEMENT_COLUMNS[kind][0] for kind in kinds])
@@ -175,7 +212,7 @@ def _own_shape_ordinals(kinds, shapes, positions, rotations_are_slopes) -> np.nd
         if modes.size:
             values = shapes[modes, :, columns[modes]]  # (modes, n_nodes)
             slope = shapes[modes, :, slopes[modes]] if slopes[modes[0]] >= 0 else None
-            ordinals[modes] = 1 + _sign_changes(_along_span(values, slope, positions))
+            ordinals[modes] = 1 + _sign_changes(values, slope, positions)
     return ordinals
 
 

@@ -85,19 +85,23 @@ def start_helper(solve_arguments: dict) -> bool:
 
 
 def compile_after_eigen_solve() -> None:
-    """Compile now the band kernels a solve reaches after its eigen-solve (the inertia count
-    that certifies it, the product M q of the normalisation, the modal energies), by calls on
+    """Compile now the kernels a solve reaches after its eigen-solve (the inertia count that
+    certifies it, the product M q of the normalisation, the modal energies, the labels' sign
+    changes), by calls on
     tiny arrays of the solve's own argument types (C-ordered float64 bands, int64 components,
     complex128 modes): this process would otherwise wait, idle, for the helper's Lanczos
     kernels and compile these after them."""
     import numpy as np
 
     from ..linalg import banded
+    from . import modes
 
     band = np.zeros((2, 2))
     banded.quadratic_inertia(band, band, band, 0.0)
     banded.BandMatrix(band) @ np.zeros((2, 1))
     banded.block_energies(band, np.zeros(2, dtype=np.int64), 1, np.zeros((2, 1), dtype=complex))
+    shape = np.zeros((1, 2), dtype=complex)
+    modes._sign_changes(shape, shape, np.arange(2.0))
 
 
 def _compiled_here(py_func) -> bool:
@@ -113,9 +117,10 @@ def _compiled_after_eigen_solve(py_func) -> bool:
     """One of the kernels compile_after_eigen_solve compiles in this process (the helper stops
     before them)."""
     from ..linalg import banded
+    from . import modes
 
     return py_func in (banded.quadratic_inertia.py_func, banded._add_band_product_rows.py_func,
-                       banded.block_energies.py_func)
+                       banded.block_energies.py_func, modes._sign_changes_along_span.py_func)
 
 
 def _helper_compiles(py_func) -> bool:

@@ -28,6 +28,7 @@ from functools import partial
 
 import numpy as np
 import scipy.linalg as sla
+from scipy.linalg import lapack
 
 from ..kernel_cache import njit
 from .banded import solve_factored
@@ -138,6 +139,28 @@ def _after_solve(basis, beta, w_p, w_z, w_a, j, part, removed, passes):
     return -1, removed
 
 
+@njit(cache=True, nogil=True)
+def _candidate(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, j):
+    """w = C q_j + beta_{j-1} q_{j-1} after its first orthogonalisation pass (_expand,
+    _orthogonalise); returns the squared norm the pass removed."""
+    _expand(gyroscopic, mass_factor, basis, beta, w_p, w_z, j)
+    return _orthogonalise(basis, locked, w_p, w_z, j)
+
+
+@njit(cache=True, nogil=True)
+def _advance(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, w_a, j, part, removed,
+             passes, stop):
+    """After the solve w_a = K^-1 w_p: _after_solve, then the next pass -- another over w (status
+    1) or, with q_{j+1} stored (status -1) and j + 2 < stop, the first over the next candidate
+    (_candidate); returns (status, removed, the squared norm the next pass removed)."""
+    status, removed = _after_solve(basis, beta, w_p, w_z, w_a, j, part, removed, passes)
+    if status > 0:
+        part = _orthogonalise(basis, locked, w_p, w_z, j)
+    elif status < 0 and j + 2 < stop:
+        part = _candidate(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, j + 1)
+    return status, removed, part
+
+
 def lanczos_steps(solve, gyroscopic, mass_factor, locked, basis, beta, start, stop):
     """Extend the Lanczos basis from ``start`` to ``stop`` vectors.
 
@@ -152,22 +175,27 @@ def lanczos_steps(solve, gyroscopic, mass_factor, locked, basis, beta, start, st
     an invariant subspace)."""
     n = basis[0].shape[1]
     w_p, w_z, w_a = np.empty(n), np.empty(n), np.empty(n)
-    for j in range(start - 1, stop - 1):
-        # the Gram-Schmidt pass is called from here, not from _expand and _after_solve: Numba
-        # compiles the code of every kernel a kernel calls into the caller again, and the pass
-        # (with its BLAS calls) would be compiled three times
-        _expand(gyroscopic, mass_factor, basis, beta, w_p, w_z, j)
-        part = _orthogonalise(basis, locked, w_p, w_z, j)
-        removed, passes, status = 0.0, 1, 1
-        while status > 0:
-            solve(w_p, w_a)
-            status, removed = _after_solve(basis, beta, w_p, w_z, w_a, j, part, removed, passes)
-            if status > 0:
-                part = _orthogonalise(basis, locked, w_p, w_z, j)
+    if start >= stop:
+        return stop
+    # two compiled calls per pass (the solve, and _advance: its vector stored and the next
+    # pass made): each call from Python costs microseconds of argument handling, as much as a
+    # tenth of a step on a 64-element blade
+    j = start - 1
+    part = _candidate(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, j)
+    removed, passes = 0.0, 1
+    while True:
+        solve(w_p, w_a)
+        status, removed, part = _advance(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z,
+                                         w_a, j, part, removed, passes, stop)
+        if status > 0:
             passes += 1
-        if status == 0:
+        elif status == 0:
             return j + 1
-    return stop
+        else:
+            j += 1
+            if j >= stop - 1:
+                return stop
+            removed, passes = 0.0, 1
 
 
 def _largest_eigenpairs(beta, count):
@@ -189,21 +217,43 @@ def _largest_eigenpairs(beta, count):
 
 
 def _next_check(steps):
-    """The basis size of the convergence check after one at ``steps`` (even)."""
+    """The basis size of the sequence of _first_check after ``steps`` (even)."""
     return steps + 2 * max(2, steps // 16)
 
 
 # No run for n_modes wanted modes has converged before about 3 n_modes + 14 vectors (measured
 # on the paper's blades and BModes Test01, 1 to 18 modes, 12 to 256 elements: 3.6 to 5 vectors
 # per mode), so the first convergence check is the last of the sequence from 2 n_modes + 16 at
-# or below it: the checks skipped would not have stopped the run, and the checks that remain
-# fall where they always did (the same basis, the same result; a run that would have converged
-# at a skipped check takes the few more steps to the next one, converged further).
+# or below it; from there the run is checked every second vector (CHECK_INTERVAL), each check
+# screened first by the pair that converges last (_may_have_converged).
 def _first_check(n_modes):
     steps = 2 * n_modes + 16
     while _next_check(steps) <= 3 * n_modes + 14:
         steps = _next_check(steps)
     return steps
+
+
+# Vectors between convergence checks (even: the bipartite J of an even basis, see
+# _largest_eigenpairs).  A check screened out costs a bisection and one inverse iteration,
+# less than a Lanczos step; a full check (the bidiagonal SVD) about four steps.
+CHECK_INTERVAL = 2
+
+
+def _may_have_converged(beta, count, tol):
+    """Whether the count-th largest Ritz pair of J (zero diagonal, off-diagonal ``beta[:-1]``,
+    the basis' coupling to the next vector ``beta[-1]``) meets the convergence test of
+    _krylov_run, by bisection for its value and inverse iteration for its vector (LAPACK
+    dstebz, dstein): the highest wanted frequency's pair is the last to converge in the runs
+    measured, so a run whose pair fails is not converged and the full check (every pair's
+    vector by the SVD) is skipped; when it passes, the full check decides."""
+    m = beta.size
+    diagonal = np.zeros(m)
+    found, values, block, split, info = lapack.dstebz(diagonal, beta[:-1], 3, 0.0, 0.0,
+                                                      m - count + 1, m - count + 1, 0.0, "E")
+    if info != 0 or found != 1 or not values[0] > 0.0:
+        return True  # (let the full check decide)
+    vector, info = lapack.dstein(diagonal, beta[:-1], values[:1], block, split)
+    return info != 0 or abs(beta[-1] * vector[-1, 0]) <= tol * values[0]
 
 
 def _empty_triple(rows, n):
@@ -237,12 +287,16 @@ def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
         exhausted = built <= steps  # an invariant subspace of dimension ``built``
         m = built if exhausted else steps
         count = min(n_modes, m // 2)
+        last = max_steps is not None or exhausted or steps >= available - 2
+        if not last and count == n_modes and not _may_have_converged(beta[:m], count, tol):
+            steps = min(available - available % 2, steps + CHECK_INTERVAL)
+            continue
         values, vectors = _largest_eigenpairs(beta[:m - 1], count)
         residual = np.abs(beta[m - 1] * vectors[-1]) if not exhausted else np.zeros(count)
         converged = count == n_modes and values[-1] > 0 and np.all(residual <= tol * values)
-        if converged or max_steps is not None or exhausted or steps >= available - 2:
+        if converged or last:
             break
-        steps = min(available - available % 2, _next_check(steps))
+        steps = min(available - available % 2, steps + CHECK_INTERVAL)
     # Ritz vectors Q D s with D = diag(i^j): even rows real, odd rows imaginary
     signs = np.where(np.arange(m) % 4 < 2, 1.0, -1.0)[:, None] * vectors
 
