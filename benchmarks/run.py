@@ -288,7 +288,8 @@ def profile_rows(function, wanted, repeats: int) -> list:
 def profile_one_solve(blade, repeats: int) -> list:
     """Where the time of a 64-element solve goes (cProfile over ``repeats`` solves)."""
     wanted = [("modal.py", "solve", "symblade.solve (total)"),
-              ("assembly.py", "assemble", "assembly (element kernels + band scatter)"),
+              ("guards.py", "checked_assemble",
+               "assembly (kept by value: warm, a digest of the blade)"),
               ("gyroscopic.py", "solve_sparse", "gyroscopic.solve_sparse"),
               ("assembly.py", "deformation_factors", "  K in deformation coordinates (deformation.factor)"),
               ("gyroscopic.py", "_band_cholesky", "  band Cholesky of M"),
@@ -297,10 +298,10 @@ def profile_one_solve(blade, repeats: int) -> list:
               ("lanczos.py", "_may_have_converged",
                "  convergence screens (the highest wanted pair: bisection, inverse iteration)"),
               ("lanczos.py", "_largest_eigenpairs", "  projected problem (bidiagonal SVD)"),
-              ("modes.py", "label_modes", "modes.label_modes (labels from the shapes)"),
               ("gyroscopic.py", "frequencies_below",
                "  count of the frequencies below the highest found (Sylvester's inertia)"),
-              ("modes.py", "participation", "modes.participation (energy shares)")]
+              ("modes.py", "participation", "modes.participation (energy shares)"),
+              ("modes.py", "label_modes", "modes.label_modes (labels from the shapes)")]
     return profile_rows(lambda: symblade.solve(blade, SPEED_HZ, N_ELEMENTS, N_MODES), wanted,
                         repeats)
 

@@ -181,9 +181,11 @@ def matrices_bytes(matrices: BladeMatrices) -> int:
 
 
 # A blade's matrices per power of the rotor speed, kept by value (symblade.fem.value_cache):
-# they do not depend on the speed, so the solves of one blade and mesh at any speed share them.
-# Consumers only read them (every matrix at a speed, BladeMatrices.switched, is a new array).
-ASSEMBLED = ValueCache(8, max_bytes=256 << 20, weight=matrices_bytes)
+# they do not depend on the speed, so the solves of one blade and mesh at any speed share them
+# (its consumers only read them: the matrices at a speed are their sums, the mass matrix the
+# kept sum itself).  Meshes whose matrices pass 64 MB (some thousands of elements, where the
+# assembly is a small part of a solve) are assembled afresh rather than held in memory.
+ASSEMBLED = ValueCache(8, max_bytes=64 << 20, weight=matrices_bytes)
 
 
 def checked_assemble(blade: Blade, n_elements: int, order: int) -> BladeMatrices:

@@ -1,0 +1,33 @@
+"""The screen of a Lanczos convergence check (symblade.linalg.lanczos._may_have_converged)
+against a dense eigen-solve of the projected tridiagonal: it passes a run exactly when the
+residual of the count-th largest Ritz pair meets the tolerance."""
+import numpy as np
+
+from symblade.linalg import lanczos
+
+
+def _dense_residual(beta, count):
+    """beta_m |s_m| / theta of the count-th largest eigenpair (theta, s) of the tridiagonal J
+    with zero diagonal and off-diagonal beta[:-1], by numpy's dense symmetric solver."""
+    m = beta.size
+    J = np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
+    values, vectors = np.linalg.eigh(J)
+    return abs(beta[-1] * vectors[-1, m - count]) / values[m - count]
+
+
+def test_the_screen_passes_exactly_the_runs_whose_highest_wanted_pair_converged():
+    rng = np.random.default_rng(7)
+    decided, checked = set(), 0
+    for trial in range(150):
+        m, count = 2 * int(rng.integers(6, 30)), int(rng.integers(1, 6))
+        # a decaying coupling: the largest Ritz values converge first, as in shift-invert
+        beta = np.exp(-np.linspace(0.0, rng.uniform(0.0, 4.0), m)) * rng.uniform(0.1, 1.0, m)
+        residual = _dense_residual(beta, count)
+        if residual < 1e-10:  # (the eigenvector's last component is rounding there)
+            continue
+        checked += 1
+        for tol in (0.5 * residual, 2.0 * residual):
+            passed = lanczos._may_have_converged(beta, count, tol)
+            assert passed == (residual <= tol), (trial, m, count, residual, tol)
+            decided.add(passed)
+    assert decided == {True, False} and checked >= 30  # both outcomes met, on many runs
