@@ -165,10 +165,10 @@ def lanczos_steps(solve, gyroscopic, mass_factor, locked, basis, beta, start, st
     """Extend the Lanczos basis from ``start`` to ``stop`` vectors.
 
     ``solve(load, out)``: out = K^-1 load; ``gyroscopic``, ``mass_factor``: G's strict upper
-    band and Um's upper band, stored by diagonals (by_diagonals).  basis = (P, Z, A) row arrays: vector j is
-    (P[j], Z[j]) with A[j] = K^-1 P[j]; row 0 must hold the normalised start vector, orthogonal
-    to ``locked`` (the same triple for converged vectors spanning an invariant subspace, kept out
-    of the new Krylov space).  beta[j] couples vectors j and j + 1.  The vectors are
+    band and Um's upper band, stored by diagonals (by_diagonals).  basis = (P, Z, A) row
+    arrays: vector j is (P[j], Z[j]) with A[j] = K^-1 P[j]; row 0 must hold the normalised start
+    vector, orthogonal to ``locked`` (the same triple for converged vectors spanning an
+    invariant subspace, kept out of the new Krylov space).  beta[j] couples vectors j and j + 1.  The vectors are
     reorthogonalised in full, the pass repeated while it cancels (DGKS, at most three passes),
     and a = K^-1 p is solved afresh after each pass: updated along with p it would carry the
     rounding of the cancelled parts.  Returns the number of vectors built (less than ``stop`` at
