@@ -44,8 +44,8 @@ def transport(length):
 @njit(cache=True, nogil=True)
 def factor(clamped, centrifugal, tip, lengths):
     """Cholesky factors (lower) of H_xx and W = H_xx^-1 H_xq of every element, tip first; the
-    factors' diagonals are stored inverted (1 / L_ii: the substitutions of a solve multiply,
-    which is several times faster than dividing on their chain of dependent rows).
+    factors' diagonals are stored inverted (1 / L_ii: the substitutions of a solve multiply
+    rather than divide on their chain of dependent rows, a fifth off a solve's time).
 
     clamped (n, m, m): D_k; centrifugal (n, 6 + m, 6 + m): E of each element in its DOF order
     (inboard node, outboard node, bubbles); tip (6, 6): E of the tip body at the tip node.
