@@ -68,8 +68,17 @@ class BladeMatrices:
 
     def by_power(self, role: str) -> dict:
         """{power p: sum of factor * matrix} over the matrices of a role (upper bands for band
-        matrices): the role's matrix at Omega is sum over p of Omega^p of these (equation (3))."""
-        return _by_power(self.terms, role, self.matrices)
+        matrices): the role's matrix at Omega is sum over p of Omega^p of these (equation (3)).
+        Summed once per role (the matrices are fixed); the caller must not change the dict or
+        its arrays."""
+        groups = self._power_groups
+        if role not in groups:
+            groups[role] = _by_power(self.terms, role, self.matrices)
+        return groups[role]
+
+    @cached_property
+    def _power_groups(self) -> dict:
+        return {}
 
     def _combined(self, role: str, omega: float):
         """sum of factor Omega^p matrix over the matrices of a role, grouped by power (None if
@@ -95,7 +104,8 @@ class BladeMatrices:
         return None if upper is None else BandMatrix(upper)
 
     def deformation_factors(self, omega: float) -> tuple:
-        """symblade.fem.deformation factors of K(Omega) (solves accurate on any mesh); raises
+        """symblade.fem.deformation factors of K(Omega) (solves accurate on any mesh; the
+        Cholesky factors with their diagonals inverted, see deformation.factor); raises
         NotPositiveDefinite if K(Omega) is not positive definite."""
         lengths = np.diff(self.node_positions)
         clamped = _at_speed(self.deformation_stiffness, omega)
@@ -113,7 +123,9 @@ class BladeMatrices:
         except np.linalg.LinAlgError:
             raise NotPositiveDefinite("stiffness matrix is not positive definite (the root's "
                                       f"free directions {self.root_directions})") from None
-        return cholesky, coupling, lengths, free, np.ascontiguousarray(root_cholesky)
+        root_cholesky = np.array(root_cholesky)  # its diagonal inverted, as factor stores it
+        root_cholesky[np.diag_indices(free.size)] = 1.0 / np.diag(root_cholesky)
+        return cholesky, coupling, lengths, free, root_cholesky
 
     @property
     def nodal_shape(self) -> tuple:

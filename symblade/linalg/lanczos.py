@@ -28,6 +28,7 @@ from functools import partial
 
 import numpy as np
 import scipy.linalg as sla
+from scipy.linalg import lapack
 
 from ..kernel_cache import njit
 from .banded import solve_factored
@@ -40,27 +41,33 @@ def band_solver(band_factor):
     return partial(solve_factored, band_factor, np.empty(band_factor.shape[0]))
 
 
+def by_diagonals(upper: np.ndarray) -> np.ndarray:
+    """A band matrix's upper band ``upper[i, d]`` (symblade.linalg.banded) stored by diagonals,
+    ``diagonals[d, i] = upper[i, d]``: the layout _apply runs through, each diagonal contiguous."""
+    return np.ascontiguousarray(upper.T)
+
+
 @njit(cache=True, nogil=True)
-def _apply(mass_factor, gyroscopic, a, z, w_p, w_z):
-    """(w_p, w_z) = (-(G a + Um^T z), Um a) in one pass over the bands' rows (G skew, from its
-    strict upper band)."""
-    n, mass_width = mass_factor.shape
-    gyroscopic_width = gyroscopic.shape[1]
-    w_p[:] = 0.0
+def _apply(mass_diagonals, gyroscopic_diagonals, a, z, w_p, w_z):
+    """(w_p, w_z) = (-(G a + Um^T z), Um a), the bands by diagonals (by_diagonals; G skew, from
+    its strict upper band): one contiguous pass per diagonal and product, which the compiler
+    vectorises (a pass over the rows, scattering into w_p, does not: about twice as slow)."""
+    mass_width, n = mass_diagonals.shape
     for i in range(n):
-        z_i, a_i = z[i], a[i]
-        mass_part = 0.0
-        for d in range(min(mass_width, n - i)):
-            value = mass_factor[i, d]
-            mass_part += value * a[i + d]
-            w_p[i + d] -= value * z_i
-        gyroscopic_part = 0.0
-        for d in range(1, min(gyroscopic_width, n - i)):
-            value = gyroscopic[i, d]
-            gyroscopic_part += value * a[i + d]
-            w_p[i + d] += value * a_i
-        w_z[i] = mass_part
-        w_p[i] -= gyroscopic_part
+        w_p[i] = 0.0
+        w_z[i] = 0.0
+    for d in range(mass_width):
+        diagonal = mass_diagonals[d]
+        for i in range(n - d):
+            w_z[i] += diagonal[i] * a[i + d]
+        for i in range(n - d):
+            w_p[i + d] -= diagonal[i] * z[i]
+    for d in range(1, gyroscopic_diagonals.shape[0]):
+        diagonal = gyroscopic_diagonals[d]
+        for i in range(n - d):
+            w_p[i] -= diagonal[i] * a[i + d]
+        for i in range(n - d):
+            w_p[i + d] += diagonal[i] * a[i]
 
 
 @njit(cache=True, nogil=True)
@@ -99,7 +106,8 @@ def _orthogonalise(basis, locked, w_p, w_z, j):
 
 @njit(cache=True, nogil=True)
 def _expand(gyroscopic, mass_factor, basis, beta, w_p, w_z, j):
-    """w = C q_j + beta_{j-1} q_{j-1} (its orthogonalisation passes follow, _orthogonalise)."""
+    """w = C q_j + beta_{j-1} q_{j-1} (its orthogonalisation passes follow, _orthogonalise);
+    the bands by diagonals (by_diagonals)."""
     basis_p, basis_z, basis_a = basis
     _apply(mass_factor, gyroscopic, basis_a[j], basis_z[j], w_p, w_z)
     if j > 0:
@@ -131,35 +139,63 @@ def _after_solve(basis, beta, w_p, w_z, w_a, j, part, removed, passes):
     return -1, removed
 
 
+@njit(cache=True, nogil=True)
+def _candidate(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, j):
+    """w = C q_j + beta_{j-1} q_{j-1} after its first orthogonalisation pass (_expand,
+    _orthogonalise); returns the squared norm the pass removed."""
+    _expand(gyroscopic, mass_factor, basis, beta, w_p, w_z, j)
+    return _orthogonalise(basis, locked, w_p, w_z, j)
+
+
+@njit(cache=True, nogil=True)
+def _advance(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, w_a, j, part, removed,
+             passes, stop):
+    """After the solve w_a = K^-1 w_p: _after_solve, then the next pass -- another over w (status
+    1) or, with q_{j+1} stored (status -1) and j + 2 < stop, the first over the next candidate
+    (_candidate); returns (status, removed, the squared norm the next pass removed)."""
+    status, removed = _after_solve(basis, beta, w_p, w_z, w_a, j, part, removed, passes)
+    if status > 0:
+        part = _orthogonalise(basis, locked, w_p, w_z, j)
+    elif status < 0 and j + 2 < stop:
+        part = _candidate(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, j + 1)
+    return status, removed, part
+
+
 def lanczos_steps(solve, gyroscopic, mass_factor, locked, basis, beta, start, stop):
     """Extend the Lanczos basis from ``start`` to ``stop`` vectors.
 
-    ``solve(load, out)``: out = K^-1 load.  basis = (P, Z, A) row arrays: vector j is
-    (P[j], Z[j]) with A[j] = K^-1 P[j]; row 0 must hold the normalised start vector, orthogonal
-    to ``locked`` (the same triple for converged vectors spanning an invariant subspace, kept out
-    of the new Krylov space).  beta[j] couples vectors j and j + 1.  The vectors are
+    ``solve(load, out)``: out = K^-1 load; ``gyroscopic``, ``mass_factor``: G's strict upper
+    band and Um's upper band, stored by diagonals (by_diagonals).  basis = (P, Z, A) row
+    arrays: vector j is (P[j], Z[j]) with A[j] = K^-1 P[j]; row 0 must hold the normalised start
+    vector, orthogonal to ``locked`` (the same triple for converged vectors spanning an
+    invariant subspace, kept out of the new Krylov space).  beta[j] couples vectors j and j + 1.  The vectors are
     reorthogonalised in full, the pass repeated while it cancels (DGKS, at most three passes),
     and a = K^-1 p is solved afresh after each pass: updated along with p it would carry the
     rounding of the cancelled parts.  Returns the number of vectors built (less than ``stop`` at
     an invariant subspace)."""
     n = basis[0].shape[1]
     w_p, w_z, w_a = np.empty(n), np.empty(n), np.empty(n)
-    for j in range(start - 1, stop - 1):
-        # the Gram-Schmidt pass is called from here, not from _expand and _after_solve: Numba
-        # compiles the code of every kernel a kernel calls into the caller again, and the pass
-        # (with its BLAS calls) would be compiled three times
-        _expand(gyroscopic, mass_factor, basis, beta, w_p, w_z, j)
-        part = _orthogonalise(basis, locked, w_p, w_z, j)
-        removed, passes, status = 0.0, 1, 1
-        while status > 0:
-            solve(w_p, w_a)
-            status, removed = _after_solve(basis, beta, w_p, w_z, w_a, j, part, removed, passes)
-            if status > 0:
-                part = _orthogonalise(basis, locked, w_p, w_z, j)
+    if start >= stop:
+        return stop
+    # two compiled calls per pass (the solve, and _advance: its vector stored and the next
+    # pass made): each call from Python costs microseconds of argument handling, as much as a
+    # tenth of a step on a 64-element blade
+    j = start - 1
+    part = _candidate(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z, j)
+    removed, passes = 0.0, 1
+    while True:
+        solve(w_p, w_a)
+        status, removed, part = _advance(gyroscopic, mass_factor, basis, locked, beta, w_p, w_z,
+                                         w_a, j, part, removed, passes, stop)
+        if status > 0:
             passes += 1
-        if status == 0:
+        elif status == 0:
             return j + 1
-    return stop
+        else:
+            j += 1
+            if j >= stop - 1:
+                return stop
+            removed, passes = 0.0, 1
 
 
 def _largest_eigenpairs(beta, count):
@@ -181,21 +217,43 @@ def _largest_eigenpairs(beta, count):
 
 
 def _next_check(steps):
-    """The basis size of the convergence check after one at ``steps`` (even)."""
+    """The basis size of the sequence of _first_check after ``steps`` (even)."""
     return steps + 2 * max(2, steps // 16)
 
 
 # No run for n_modes wanted modes has converged before about 3 n_modes + 14 vectors (measured
 # on the paper's blades and BModes Test01, 1 to 18 modes, 12 to 256 elements: 3.6 to 5 vectors
 # per mode), so the first convergence check is the last of the sequence from 2 n_modes + 16 at
-# or below it: the checks skipped would not have stopped the run, and the checks that remain
-# fall where they always did (the same basis, the same result; a run that would have converged
-# at a skipped check takes the few more steps to the next one, converged further).
+# or below it; from there the run is checked every second vector (CHECK_INTERVAL), each check
+# screened first by the pair that converges last (_may_have_converged).
 def _first_check(n_modes):
     steps = 2 * n_modes + 16
     while _next_check(steps) <= 3 * n_modes + 14:
         steps = _next_check(steps)
     return steps
+
+
+# Vectors between convergence checks (even: the bipartite J of an even basis, see
+# _largest_eigenpairs).  A check screened out costs a bisection and one inverse iteration,
+# less than a Lanczos step; a full check (the bidiagonal SVD) about four steps.
+CHECK_INTERVAL = 2
+
+
+def _may_have_converged(beta, count, tol):
+    """Whether the count-th largest Ritz pair of J (zero diagonal, off-diagonal ``beta[:-1]``,
+    the basis' coupling to the next vector ``beta[-1]``) meets the convergence test of
+    _krylov_run, by bisection for its value and inverse iteration for its vector (LAPACK
+    dstebz, dstein): the highest wanted frequency's pair is the last to converge in the runs
+    measured, so a run whose pair fails is not converged and the full check (every pair's
+    vector by the SVD) is skipped; when it passes, the full check decides."""
+    m = beta.size
+    diagonal = np.zeros(m)
+    found, values, block, split, info = lapack.dstebz(diagonal, beta[:-1], 3, 0.0, 0.0,
+                                                      m - count + 1, m - count + 1, 0.0, "E")
+    if info != 0 or found != 1 or not values[0] > 0.0:
+        return True  # (let the full check decide)
+    vector, info = lapack.dstein(diagonal, beta[:-1], values[:1], block, split)
+    return info != 0 or abs(beta[-1] * vector[-1, 0]) <= tol * values[0]
 
 
 def _empty_triple(rows, n):
@@ -229,12 +287,16 @@ def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
         exhausted = built <= steps  # an invariant subspace of dimension ``built``
         m = built if exhausted else steps
         count = min(n_modes, m // 2)
+        last = max_steps is not None or exhausted or steps >= available - 2
+        if not last and count == n_modes and not _may_have_converged(beta[:m], count, tol):
+            steps = min(available - available % 2, steps + CHECK_INTERVAL)
+            continue
         values, vectors = _largest_eigenpairs(beta[:m - 1], count)
         residual = np.abs(beta[m - 1] * vectors[-1]) if not exhausted else np.zeros(count)
         converged = count == n_modes and values[-1] > 0 and np.all(residual <= tol * values)
-        if converged or max_steps is not None or exhausted or steps >= available - 2:
+        if converged or last:
             break
-        steps = min(available - available % 2, _next_check(steps))
+        steps = min(available - available % 2, steps + CHECK_INTERVAL)
     # Ritz vectors Q D s with D = diag(i^j): even rows real, odd rows imaginary
     signs = np.where(np.arange(m) % 4 < 2, 1.0, -1.0)[:, None] * vectors
 
@@ -279,7 +341,7 @@ def lowest_modes(solve, gyroscopic, mass_factor, n_modes: int,
     is left.  Raises NotConverged (a RuntimeError) if the Krylov space is exhausted first."""
     options = resolve(options)
     tol = options.tol
-    operator = (solve, gyroscopic, mass_factor)
+    operator = (solve, by_diagonals(gyroscopic), by_diagonals(mass_factor))
     rng = np.random.default_rng(20261212)  # deterministic results
     n = mass_factor.shape[0]
     values, ritz_of, converged = _krylov_run(operator, _empty_triple(0, n), n_modes, options, rng)
