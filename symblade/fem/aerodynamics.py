@@ -94,16 +94,6 @@ def point_parameters(blade: Blade, aerodynamics, x: np.ndarray, rotor_speed: flo
     return values
 
 
-def _shape_values(order: int, points: np.ndarray, h: float) -> np.ndarray:
-    """(points, fields, element dofs): the element's field vector g = B q at local points."""
-    station = kernels.station_module()
-    shape_kernel = getattr(station, f"shape_functions_order{order}")
-    values = np.zeros((points.size, station.N_FIELDS, kernels.element_module(order).N_DOFS))
-    for q, xi in enumerate(points):
-        shape_kernel(xi, h, values[q])
-    return values
-
-
 def _densities(module, table: np.ndarray) -> np.ndarray:
     """(points, OUTPUTS, fields, fields): the generated densities D at each row of ``table``."""
     out = np.empty((table.shape[0], len(module.OUTPUTS), module.N_FIELDS, module.N_FIELDS))
@@ -149,7 +139,7 @@ def element_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, ro
                                                   len(module.OUTPUTS), module.N_FIELDS,
                                                   module.N_FIELDS)
     n = len(element_dof_names(order, shear_flexible))
-    out = _projected(densities, _shape_values(order, points, h)[:, :, :n],
+    out = _projected(densities, quadrature.element_shape_values(order, points, h)[:, :, :n],
                      quadrature.WEIGHTS * h)
     return {name: out[:, k] * (0.0 if still and name != "Mn" else 1.0)
             for k, name in enumerate(module.OUTPUTS)}
@@ -215,7 +205,7 @@ def wake_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, root_
     n = len(element_dof_names(order, shear_flexible))
     h = blade.length / n_elements
     points, weights = wake_rule(wake_points)
-    shape_values = _shape_values(order, points, h)[:, :, :n]
+    shape_values = quadrature.element_shape_values(order, points, h)[:, :, :n]
     x = ((np.arange(n_elements)[:, None] + points[None, :]) * h).ravel()
     values = point_parameters(blade, aerodynamics, x, rotor_speed, axial_flow, freestream,
                               air_density)

@@ -18,6 +18,7 @@ import numpy as np
 from ..kernel_cache import njit
 from . import kernels
 from .assembly import NODE_DOFS, SHEAR_DOFS, dofs_per_element_block, element_dof_map
+from .quadrature import element_shape_values
 
 FIELD_ROWS = (0, 2, 3, 5, 6, 8)  # u, v, dv, w, dw, phi of the field vector g (theory.kinematics)
 SHEAR_ROWS = (10, 12)  # gamma_y, gamma_z
@@ -26,16 +27,11 @@ SHEAR_ROWS = (10, 12)  # gamma_y, gamma_z
 def _shape_polynomials(order: int, length: float, rows=FIELD_ROWS) -> np.ndarray:
     """(degree + 1, len(rows), n_element_dofs): coefficients in xi of the shape functions of
     the fields ``rows`` of g."""
-    kernel = getattr(kernels.station_module(), f"shape_functions_order{order}")
     degree = max(3, order)
     samples = np.linspace(0.0, 1.0, degree + 1)
-    values = []
-    for xi in samples:
-        out = np.empty((kernels.station_module().N_FIELDS, kernels.element_module(order).N_DOFS))
-        kernel(float(xi), float(length), out)
-        values.append(out[list(rows)])
+    values = element_shape_values(order, samples, length)[:, list(rows)]
     vandermonde = np.vander(samples, degree + 1, increasing=True)
-    return np.linalg.solve(vandermonde, np.array(values).reshape(degree + 1, -1)).reshape(
+    return np.linalg.solve(vandermonde, values.reshape(degree + 1, -1)).reshape(
         degree + 1, len(rows), -1)
 
 

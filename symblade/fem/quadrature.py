@@ -39,6 +39,21 @@ def _shear_centers(sections: dict) -> np.ndarray:
     return np.column_stack([np.zeros(len(eta)), eta * c - zeta * s, eta * s + zeta * c])
 
 
+def element_shape_values(order: int, points: np.ndarray, length: float) -> np.ndarray:
+    """(points, fields, element dofs): the field vector g = B q of an element of ``length`` at
+    its local points xi in [0, 1], by the generated ``shape_functions_order{order}`` run as
+    Python: a few polynomials at a handful of points, which would cost a solve more to compile
+    (about a second) than to evaluate (tens of microseconds).  (Python's ``xi**3`` rounds once,
+    the compiled code's product twice: the values agree to one unit in the last place.)"""
+    station = kernels.station_module()
+    shape_functions = getattr(station, f"shape_functions_order{order}")
+    shape_functions = getattr(shape_functions, "py_func", shape_functions)
+    values = np.zeros((len(points), station.N_FIELDS, kernels.element_module(order).N_DOFS))
+    for q, xi in enumerate(points):
+        shape_functions(float(xi), float(length), values[q])
+    return values
+
+
 def cutting_forces_at(stations, values, hub_radius, length, x_points, tip=None) -> np.ndarray:
     """(len(x), 6) resultants per Omega^2 at span positions x, moments about S(x); ``values``:
     the sections' kernel arguments at the stations (by name); ``tip``: the resultants at the
@@ -123,12 +138,9 @@ def element_matrices(stations, values, hub_radius, length, n_elements, order, ti
     ``transform``: a function of the kernel constants at the quadrature points (by name)
     returning the ones to integrate (the damping's scaled stiffness, symblade.fem.damping)."""
     module = kernels.station_module()
-    shape_kernel = getattr(module, f"shape_functions_order{order}")
     n_dofs = kernels.element_module(order).N_DOFS
     h = length / n_elements
-    shape_values = np.zeros((POINTS.size, module.N_FIELDS, n_dofs))
-    for q, xi in enumerate(POINTS):
-        shape_kernel(xi, h, shape_values[q])
+    shape_values = element_shape_values(order, POINTS, h)
     x = ((np.arange(n_elements)[:, None] + POINTS[None, :]) * h).ravel()
     forces = cutting_forces_at(stations, values, hub_radius, length, x, tip)
     points = interpolate_sections(stations, values, x)
