@@ -275,6 +275,7 @@ def test_the_helper_starts_only_for_a_cold_cache_with_a_second_cpu(monkeypatch, 
     monkeypatch.setattr(parallel_compile, "_HELPERS", [])
     monkeypatch.setattr(kernel_cache, "WAIT_FOR_ENTRY", [None])
     monkeypatch.setattr(parallel_compile, "_available_cpus", lambda: 2)
+    monkeypatch.setattr(parallel_compile, "_can_fork", lambda: False)  # (a new interpreter)
     monkeypatch.delenv(parallel_compile.ENVIRONMENT_VARIABLE, raising=False)
     arguments = {"blade": symblade.princeton_blade("I"), "rotor_speed_hz": 1.0}
     assert parallel_compile.has_cache_entry(deformation.factor)  # (the suite's warm cache)
@@ -305,6 +306,29 @@ def test_the_helper_starts_only_for_a_cold_cache_with_a_second_cpu(monkeypatch, 
     assert parallel_compile._helper_compiles(deformation.factor.py_func)
     assert not parallel_compile._helper_compiles(station.density_matrices.py_func)
     assert kernel_cache.WAIT_FOR_ENTRY[0] is parallel_compile._helper_compiles
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helper forks on Linux only")
+def test_a_forked_helper_runs_the_solve_apart_and_reports_its_end(capfd):
+    """The helper forked from this process runs the solve (here on the suite's warm cache) with
+    its kernels as Python in its own copy of the modules, writes nothing to this process's
+    streams and ends with its exit code: 0 after the solve, 1 when the solve fails."""
+    from symblade.analysis import parallel_compile
+    from symblade.fem import kernels
+    from symblade.linalg import banded
+
+    inertia, station = banded.quadratic_inertia, kernels._module("station")
+    solved = parallel_compile._forked_helper(
+        {"blade": symblade.princeton_blade("I"), "rotor_speed_hz": 1.0, "n_elements": 4,
+         "n_modes": 4})
+    failed = parallel_compile._forked_helper({"blade": symblade.princeton_blade("I"),
+                                              "rotor_speed_hz": 1.0, "n_elements": -1})
+    assert solved.wait() == 0 and solved.poll() == 0
+    assert failed.wait() == 1
+    failed.terminate()  # (ended: nothing to stop)
+    assert capfd.readouterr() == ("", "")
+    assert banded.quadratic_inertia is inertia  # this process's kernels untouched
+    assert hasattr(station.density_matrices, "py_func")
 
 
 def test_the_helpers_quadrature_is_the_generated_one():

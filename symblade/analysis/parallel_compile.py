@@ -4,8 +4,9 @@ Numba compiles one function at a time per process (under its compiler lock), and
 reaches its kernels in order: the generated station kernels first (densities, quadrature,
 shape functions, centrifugal load), then the deformation-coordinate factor, the band and
 Lanczos kernels and the modal energies.  When a solve finds the latter missing from the kernel
-cache (symblade.kernel_cache: a fresh install, a new build), it starts one helper process that
-runs the same solve with the same arguments, but with the generated kernels and the
+cache (symblade.kernel_cache: a fresh install, a new build), it starts one helper process (a
+fork of this one on Linux, which saves the helper the second of CPU a new interpreter spends
+importing NumPy, SciPy and Numba; a new interpreter elsewhere) that runs the same solve with the same arguments, but with the generated kernels and the
 quadrature's carry from the tip run as plain Python (their ``py_func``; the element quadrature
 as NumPy products): the helper compiles, at once, exactly the solver kernels and type signatures
 this solve will reach, and writes them to the shared cache, where this process finds them when
@@ -24,9 +25,12 @@ from __future__ import annotations
 import atexit
 import os
 import pickle
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
+import warnings
 from pathlib import Path
 
 ENVIRONMENT_VARIABLE = "SYMBLADE_PARALLEL_COMPILE"
@@ -48,9 +52,9 @@ def has_cache_entry(dispatcher) -> bool:
 
 def start_helper(solve_arguments: dict) -> bool:
     """Start the helper for ``symblade.analysis.modal.solve(**solve_arguments)`` if the solver
-    kernels are not in the cache and the conditions above hold; whether it was started.  The
-    arguments reach it in a temporary pickle file (which it deletes), so that starting it costs
-    this process no more than the file."""
+    kernels are not in the cache and the conditions above hold; whether it was started.  On
+    Linux, with no other thread running, the helper is a fork of this process (_forked_helper);
+    elsewhere a new interpreter (_new_interpreter)."""
     if _HELPERS or os.environ.get(ENVIRONMENT_VARIABLE) == "0" or _available_cpus() < 2:
         return False
     from .. import kernel_cache
@@ -60,6 +64,78 @@ def start_helper(solve_arguments: dict) -> bool:
     if has_cache_entry(deformation.factor) or \
             kernel_cache.cache_directory() != root / kernel_cache.build_key():
         return False  # (a private temporary cache, which the helper would not find)
+    helper = _forked_helper(solve_arguments) if _can_fork() else \
+        _new_interpreter(solve_arguments, root)
+    if helper is None:
+        return False
+    if not _HELPERS:
+        atexit.register(stop_helpers)
+    _HELPERS.append(helper)
+    kernel_cache.WAIT_FOR_ENTRY[0] = _helper_compiles
+    compile_after_eigen_solve()
+    return True
+
+
+def _can_fork() -> bool:
+    """A copy of this process can be the helper: Linux's fork (elsewhere fork is unsafe with
+    the system's libraries or missing), and no other thread running (a forked copy has only
+    the calling thread: one holding a lock would leave it held)."""
+    return sys.platform.startswith("linux") and hasattr(os, "fork") and \
+        threading.active_count() == 1
+
+
+class _ForkedHelper:
+    """A helper forked from this process: the interface of subprocess.Popen that stop_helpers
+    and _helper_compiles use."""
+
+    def __init__(self, pid: int):
+        self.pid, self.returncode = pid, None
+
+    def poll(self):
+        if self.returncode is None:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid:
+                self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def terminate(self):
+        if self.poll() is None:
+            os.kill(self.pid, signal.SIGTERM)
+
+    def wait(self):
+        if self.returncode is None:
+            self.returncode = os.waitstatus_to_exitcode(os.waitpid(self.pid, 0)[1])
+        return self.returncode
+
+
+def _forked_helper(solve_arguments: dict):
+    """The helper as a copy of this process (os.fork): it starts with the modules this process
+    has imported (NumPy, SciPy, Numba, symblade: most of a second interpreter's CPU second of
+    start-up saved), runs run_helper and ends without running this process's exit handlers."""
+    from .. import kernel_cache
+
+    pid = os.fork()
+    if pid:
+        return _ForkedHelper(pid)
+    code = 1
+    try:  # the helper: nothing of it reaches this process's streams
+        devnull = os.open(os.devnull, os.O_RDWR)
+        for stream in range(3):
+            os.dup2(devnull, stream)
+        warnings.simplefilter("ignore")
+        os.environ[ENVIRONMENT_VARIABLE] = "0"
+        kernel_cache.NOTE.enabled = False
+        run_helper(solve_arguments)
+        code = 0
+    finally:
+        os._exit(code)
+
+
+def _new_interpreter(solve_arguments: dict, root: Path):
+    """The helper as a new Python process (``python -m`` this module), its arguments in a
+    temporary pickle file, which it deletes; None if it cannot be started."""
+    from .. import kernel_cache
+
     package_parent = str(Path(__file__).resolve().parents[2])
     environment = dict(os.environ, **{ENVIRONMENT_VARIABLE: "0",
                                       kernel_cache.ENVIRONMENT_VARIABLE: str(root)})
@@ -70,18 +146,12 @@ def start_helper(solve_arguments: dict) -> bool:
         path = Path(arguments.name)
     try:
         path.write_bytes(pickle.dumps(solve_arguments))
-        helper = subprocess.Popen([sys.executable, "-W", "ignore", "-m", __name__, str(path)],
-                                  stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                  stderr=subprocess.DEVNULL, env=environment)
+        return subprocess.Popen([sys.executable, "-W", "ignore", "-m", __name__, str(path)],
+                                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, env=environment)
     except Exception:  # (a blade that cannot be pickled, no process): no helper, no harm
         path.unlink(missing_ok=True)
-        return False
-    if not _HELPERS:
-        atexit.register(stop_helpers)
-    _HELPERS.append(helper)
-    kernel_cache.WAIT_FOR_ENTRY[0] = _helper_compiles
-    compile_after_eigen_solve()
-    return True
+        return None
 
 
 def compile_after_eigen_solve() -> None:
