@@ -2,19 +2,19 @@
 
 Numba compiles one function at a time per process (under its compiler lock), and a solve
 reaches its kernels in order: the generated station kernels first (densities, quadrature,
-shape functions, centrifugal load), then the deformation-coordinate factor, the band and
-Lanczos kernels and the modal energies.  When a solve finds the latter missing from the kernel
-cache (symblade.kernel_cache: a fresh install, a new build), it starts one helper process (a
-fork of this one on Linux, which saves the helper the second of CPU a new interpreter spends
-importing NumPy, SciPy and Numba; a new interpreter elsewhere) that runs the same solve with the same arguments, but with the generated kernels and the
-quadrature's carry from the tip run as plain Python (their ``py_func``; the element quadrature
-as NumPy products): the helper compiles, at once, exactly the solver kernels and type signatures
-this solve will reach, and writes them to the shared cache, where this process finds them when
-it gets there: a missing entry of a kernel the helper compiles is waited for while the helper
-runs (symblade.kernel_cache.WAIT_FOR_ENTRY), and whatever it did not write is compiled here
-once it has exited.  So that this process is not idle while it waits, it compiles the kernels
-that follow the eigen-solve first (compile_after_eigen_solve), then the station kernels.  The
-results are this process's alone.
+centrifugal load), then the deformation-coordinate factor, the band and Lanczos
+kernels and the modal energies.  When a solve finds the latter missing from the kernel cache
+(symblade.kernel_cache: a fresh install, a new build), it starts one helper process (a fork of
+this one on Linux, which saves the helper the second of CPU a new interpreter spends importing
+NumPy, SciPy and Numba; a new interpreter elsewhere) that runs the same solve with the same
+arguments, but with the generated kernels and the quadrature's carry from the tip run as plain
+Python (their ``py_func``; the element quadrature as NumPy products): the helper compiles, at
+once, exactly the solver kernels and type signatures this solve will reach, and writes them to
+the shared cache, where this process finds them when it gets there: a missing entry of a kernel
+the helper compiles is waited for while the helper runs (symblade.kernel_cache.WAIT_FOR_ENTRY),
+and whatever it did not write is compiled here once it has exited.  So that this process is not
+idle while it waits, it compiles the kernels that follow the eigen-solve first
+(compile_after_eigen_solve), then the station kernels.  The results are this process's alone.
 
 Started once per process at most, only with two or more CPUs available, never from the helper
 itself, and not when the environment variable SYMBLADE_PARALLEL_COMPILE is "0".  The helper is stopped when this process

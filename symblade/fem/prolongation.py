@@ -16,7 +16,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..kernel_cache import njit
-from . import kernels
 from .assembly import NODE_DOFS, SHEAR_DOFS, dofs_per_element_block, element_dof_map
 from .quadrature import element_shape_values
 

@@ -10,6 +10,8 @@ gives the closed-form kernels' matrices to round-off (tested).
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..kernel_cache import njit
@@ -42,15 +44,23 @@ def _shear_centers(sections: dict) -> np.ndarray:
 def element_shape_values(order: int, points: np.ndarray, length: float) -> np.ndarray:
     """(points, fields, element dofs): the field vector g = B q of an element of ``length`` at
     its local points xi in [0, 1], by the generated ``shape_functions_order{order}`` run as
-    Python: a few polynomials at a handful of points, which would cost a solve more to compile
-    (about a second) than to evaluate (tens of microseconds).  (Python's ``xi**3`` rounds once,
-    the compiled code's product twice: the values agree to one unit in the last place.)"""
+    Python: a few polynomials at a handful of points, which would cost a first solve more to
+    compile (about a second) than to evaluate (half a millisecond; kept per element size, so a
+    repeated solve pays a copy).  Python's ``xi**3`` rounds once where the compiled product
+    rounds twice: the values agree with the compiled kernel's to rounding."""
     station = kernels.station_module()
     shape_functions = getattr(station, f"shape_functions_order{order}")
-    shape_functions = getattr(shape_functions, "py_func", shape_functions)
-    values = np.zeros((len(points), station.N_FIELDS, kernels.element_module(order).N_DOFS))
+    return _shape_values(getattr(shape_functions, "py_func", shape_functions), station.N_FIELDS,
+                         kernels.element_module(order).N_DOFS, tuple(map(float, points)),
+                         float(length)).copy()
+
+
+@lru_cache(maxsize=64)
+def _shape_values(shape_functions, n_fields: int, n_dofs: int, points: tuple,
+                  length: float) -> np.ndarray:
+    values = np.zeros((len(points), n_fields, n_dofs))
     for q, xi in enumerate(points):
-        shape_functions(float(xi), float(length), values[q])
+        shape_functions(xi, length, values[q])
     return values
 
 
