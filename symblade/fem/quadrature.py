@@ -10,6 +10,8 @@ gives the closed-form kernels' matrices to round-off (tested).
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..kernel_cache import njit
@@ -37,6 +39,29 @@ def _shear_centers(sections: dict) -> np.ndarray:
     c, s = np.cos(sections["pitch"]), np.sin(sections["pitch"])
     eta, zeta = sections["eta_S"], sections["zeta_S"]
     return np.column_stack([np.zeros(len(eta)), eta * c - zeta * s, eta * s + zeta * c])
+
+
+def element_shape_values(order: int, points: np.ndarray, length: float) -> np.ndarray:
+    """(points, fields, element dofs): the field vector g = B q of an element of ``length`` at
+    its local points xi in [0, 1], by the generated ``shape_functions_order{order}`` run as
+    Python: a few polynomials at a handful of points, which would cost a first solve more to
+    compile (about a second) than to evaluate (half a millisecond; kept per element size, so a
+    repeated solve pays a copy).  Python's ``xi**3`` rounds once where the compiled product
+    rounds twice: the values agree with the compiled kernel's to rounding."""
+    station = kernels.station_module()
+    shape_functions = getattr(station, f"shape_functions_order{order}")
+    return _shape_values(getattr(shape_functions, "py_func", shape_functions), station.N_FIELDS,
+                         kernels.element_module(order).N_DOFS, tuple(map(float, points)),
+                         float(length)).copy()
+
+
+@lru_cache(maxsize=64)
+def _shape_values(shape_functions, n_fields: int, n_dofs: int, points: tuple,
+                  length: float) -> np.ndarray:
+    values = np.zeros((len(points), n_fields, n_dofs))
+    for q, xi in enumerate(points):
+        shape_functions(xi, length, values[q])
+    return values
 
 
 def cutting_forces_at(stations, values, hub_radius, length, x_points, tip=None) -> np.ndarray:
@@ -123,12 +148,9 @@ def element_matrices(stations, values, hub_radius, length, n_elements, order, ti
     ``transform``: a function of the kernel constants at the quadrature points (by name)
     returning the ones to integrate (the damping's scaled stiffness, symblade.fem.damping)."""
     module = kernels.station_module()
-    shape_kernel = getattr(module, f"shape_functions_order{order}")
     n_dofs = kernels.element_module(order).N_DOFS
     h = length / n_elements
-    shape_values = np.zeros((POINTS.size, module.N_FIELDS, n_dofs))
-    for q, xi in enumerate(POINTS):
-        shape_kernel(xi, h, shape_values[q])
+    shape_values = element_shape_values(order, POINTS, h)
     x = ((np.arange(n_elements)[:, None] + POINTS[None, :]) * h).ravel()
     forces = cutting_forces_at(stations, values, hub_radius, length, x, tip)
     points = interpolate_sections(stations, values, x)
