@@ -19,12 +19,18 @@ import pytest
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import symblade  # noqa: E402
+from symblade.theory import memo  # noqa: E402
 from symblade.reports.paper import seed_tables  # noqa: E402
 
 TESTS = Path(__file__).resolve().parent
 
 # The background jobs that start first (the longest: they would otherwise end the run)
 LONGEST = ("foundation_copy", "rayleigh_free_copy")
+
+# The variable that names, for the background jobs' processes, the file that exists once
+# PRECOMPILE has ended (set only in a run with PRECOMPILE): a job that copies the test process's
+# compiled kernels waits for it (tests/test_theory_changes.py, Copy.seed_kernel_cache).
+PRECOMPILED = "SYMBLADE_TESTS_PRECOMPILED"
 
 # Two processes compiling different kernels into the kernel cache at once (the axial/twist
 # orders other than the default one and the aeroelastic strips; the other steps of `symblade
@@ -136,20 +142,32 @@ def pytest_collection_modifyitems(session, config, items):
 
 @pytest.fixture(scope="session", autouse=True)
 def background_started(request, tmp_path_factory):
-    """The jobs of ``background``, started as the session starts (after PRECOMPILE in a run of
-    most of the suite; on a warm kernel cache that only loads the kernels, a few seconds)."""
+    """The jobs of ``background``, started as the session starts, beside PRECOMPILE in a run of
+    most of the suite (on a warm kernel cache that only loads the kernels, a few seconds): their
+    first steps are SymPy work that loads no kernel, and a job that copies this process's
+    compiled kernels waits for PRECOMPILED first.  Their processes share one directory of
+    derivation products (symblade.theory.memo), so that what the regenerated copies derive
+    alike is derived once."""
     items = request.session.items
     modules = {getattr(item, "module", None) for item in items} - {None}
-    if 2 * len(modules) >= len(list(TESTS.rglob("test_*.py"))):
-        precompile()
+    precompiling = 2 * len(modules) >= len(list(TESTS.rglob("test_*.py")))
     waiting = dict.fromkeys(item.module for item in items if _waits_for_background(item))
     jobs = [(name, job) for module in waiting
             for name, job in getattr(module, "BACKGROUND", {}).items()]
     jobs.sort(key=lambda job: job[0] not in LONGEST)  # stable: the longest first
     environment = dict(os.environ)
+    environment.setdefault(memo.ENVIRONMENT_VARIABLE, str(tmp_path_factory.mktemp("derivations")))
+    compiled = tmp_path_factory.getbasetemp() / "precompiled"
+    if precompiling:
+        environment[PRECOMPILED] = str(compiled)
     runner = BackgroundJobs([(name, functools.partial(job, tmp_path_factory.mktemp(name),
                                                       environment)) for name, job in jobs])
     try:
+        if precompiling:
+            try:
+                precompile()
+            finally:
+                compiled.touch()
         yield {name: _Job(runner, name) for name, _ in jobs}
     finally:
         runner.shutdown()

@@ -17,7 +17,7 @@ from symblade import codegen, fingerprint
 from symblade.fem import kernels
 from symblade.cli import main
 from symblade.errors import SymbladeWarning, TheoryError
-from symblade.theory import equation
+from symblade.theory import equation, memo
 from symblade.theory import kinematics as kin
 from symblade.theory.element import (ELEMENT_PARAMETERS, element_theory, output_names,
                                      stiffness_parts, strain_fields)
@@ -37,9 +37,11 @@ def test_generated_is_up_to_date_by_its_hashes_alone(monkeypatch):
 
 
 def check_full(directory: Path, environment: dict) -> subprocess.CompletedProcess:
-    """`symblade generate --check --full`, in a process of its own."""
-    env = dict(environment,
-               PYTHONPATH=os.pathsep.join([str(ROOT), environment.get("PYTHONPATH", "")]))
+    """`symblade generate --check --full`, in a process of its own, deriving every module
+    itself (no derivation product read back: symblade.theory.memo off)."""
+    env = {name: value for name, value in environment.items()
+           if name != memo.ENVIRONMENT_VARIABLE}
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT), environment.get("PYTHONPATH", "")])
     return subprocess.run([sys.executable, "-m", "symblade", "generate", "--check", "--full"],
                           cwd=ROOT, env=env, capture_output=True, text=True)
 

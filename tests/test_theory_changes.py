@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +19,8 @@ import symblade
 from symblade.fem import kernels
 
 ROOT = Path(__file__).resolve().parents[1]
+# tests/conftest.py's PRECOMPILED: the file that exists once PRECOMPILE has ended
+PRECOMPILED = "SYMBLADE_TESTS_PRECOMPILED"
 
 
 class Copy:
@@ -78,6 +81,11 @@ class Copy:
         theory change leaves as they are."""
         from numba.core.caching import _CacheLocator
 
+        compiled = self.environment.get(PRECOMPILED)
+        waited = 0
+        while compiled and not Path(compiled).exists() and waited < 1800:
+            time.sleep(1)  # this process's cache is still being filled by PRECOMPILE
+            waited += 1
         source_cache, target_cache = (self.kernel_cache_directory(root)
                                       for root in (ROOT, self.path))
         copied = 0

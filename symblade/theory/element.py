@@ -16,7 +16,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from . import classic, energies, equation, parameters
+from . import classic, energies, equation, memo, parameters
 from . import interpolation as interp
 from . import kinematics as kin
 
@@ -175,11 +175,11 @@ def element_theory(order: int) -> ElementTheory:
 
     # the dofs that each field's shape functions reach: no integral elsewhere
     reached = [[i for i in range(n_dofs) if shape_terms[a][i]] for a in range(n_fields)]
-    coefficients, matrices = {}, {}
-    for name, density in density_matrices().items():
+
+    def integrated(name: str, density: sp.Matrix, symmetric: bool) -> tuple:
+        """(its coefficients, the matrix) of one output."""
         source = name.removesuffix("_nodal")  # a nodal part shares its matrix's coefficients
-        symmetric = equation.matrix_term(source).role != "gyroscopic"
-        entries = {}  # (i, j) -> the terms of the entry, summed once
+        coefficients, entries = {}, {}  # entries: (i, j) -> the terms of the entry, summed once
         for a in range(n_fields):
             for b in range(a if symmetric else 0, n_fields):
                 if density[a, b] == 0:
@@ -197,5 +197,16 @@ def element_theory(order: int) -> ElementTheory:
                         if integral != 0:
                             entries.setdefault((i, j), []).append(c * integral)
         matrix = sp.Matrix(n_dofs, n_dofs, lambda i, j: sp.Add(*entries.get((i, j), ())))
-        matrices[name] = (interp.length * matrix).applyfunc(sp.expand)
+        return coefficients, (interp.length * matrix).applyfunc(sp.expand)
+
+    coefficients, matrices = {}, {}
+    for name, density in density_matrices().items():
+        symmetric = equation.matrix_term(name.removesuffix("_nodal")).role != "gyroscopic"
+        # kept by content (memo): a theory change that leaves this output's density as it was
+        # leaves its integrals too
+        found, matrices[name] = memo.remembered(
+            "element-integrals", (sp.Integer(order), sp.Symbol(name), sp.true if symmetric
+                                  else sp.false, density, shape),
+            lambda: integrated(name, density, symmetric))
+        coefficients.update(found)
     return ElementTheory(order, coefficients, matrices, element_cutting_forces())

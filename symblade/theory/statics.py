@@ -63,6 +63,7 @@ import sympy as sp
 
 from . import beam_energies
 from . import kinematics as kin
+from . import memo
 from . import parameters
 
 # ---- fields at a span station (the kernel's variables) ---------------------------------------
@@ -246,9 +247,14 @@ def potential_derivatives():
     explicit = [sp.diff(energy, f) for f in FIELDS]
     mixed = [[sp.diff(stress[i], f) for f in FIELDS] for i in range(6)]
     at = lambda expr: sp.sympify(expr).xreplace(at_state)
+    # the loads' derivatives are kept by the loads' content (memo): a change of the strain energy
+    # leaves them as they are
+    load_gradient, load_hessian = memo.remembered("potential-loads", (loads, *FIELDS), lambda: (
+        [sp.diff(loads, f) for f in FIELDS],
+        {(a, b): sp.diff(loads, FIELDS[a], FIELDS[b]) for a in range(n) for b in range(a, n)}))
     density = at(energy) + loads
     gradient = [at(explicit[a] + sum(stress[i] * jacobian[i, a] for i in range(6)))
-                + sp.diff(loads, FIELDS[a]) for a in range(n)]
+                + load_gradient[a] for a in range(n)]
     stress_weights = {w: at(stress[i]) for i, w in enumerate(strain_weights)}
     hessian = {}
     for a in range(n):
@@ -258,7 +264,7 @@ def potential_derivatives():
                 + sum(sp.diff(stress[i], strains[j]) * jacobian[i, a] * jacobian[j, b]
                       for j in range(6)) for i in range(6))
             hessian[(a, b)] = (at(term) + curvature[(a, b)].xreplace(stress_weights)
-                               + sp.diff(loads, FIELDS[a], FIELDS[b]))
+                               + load_hessian[(a, b)])
     return density, gradient, hessian
 
 
