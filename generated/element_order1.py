@@ -11,11 +11,12 @@ INPUTS = {'arguments': '(1,)',
  'sympy': '1.14.0',
  'codegen/__init__.py': '7b61c8ee1a2d',
  'theory/beam_energies.py': '05f67278bfd7',
- 'theory/element.py': '210fb5a578ac',
+ 'theory/element.py': '669bcabcf973',
  'theory/energies.py': '7ba75046e093',
  'theory/equation.py': '582a2f58bc4c',
  'theory/interpolation.py': '264afb395574',
  'theory/kinematics.py': '9b8eb1ea4f8c',
+ 'theory/memo.py': '1e86dc328e5a',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/polynomial.py': '846ba8a6524a'}
 BODY_HASH = "cfda3fac9184f1c9"

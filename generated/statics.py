@@ -12,8 +12,9 @@ INPUTS = {'arguments': '()',
  'codegen/__init__.py': '7d26e98ecd6d',
  'theory/beam_energies.py': '1ac81a47a036',
  'theory/kinematics.py': '030286e28da6',
+ 'theory/memo.py': '1e86dc328e5a',
  'theory/parameters.py': 'b73c135ce6bc',
- 'theory/statics.py': '748d28702f00'}
+ 'theory/statics.py': '9c4aaebe0b3c'}
 BODY_HASH = "cb0be0da1b52484d"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')
