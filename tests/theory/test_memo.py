@@ -42,3 +42,16 @@ def test_an_unreadable_product_is_derived_again(tmp_path, monkeypatch):
     (stored,) = tmp_path.glob("test-*.pickle")
     stored.write_bytes(b"garbled")
     assert memo.remembered("test", (y,), lambda: y**3) == y**3
+
+
+def test_an_edit_of_the_deriving_module_is_a_new_key(tmp_path, monkeypatch):
+    monkeypatch.setenv(memo.ENVIRONMENT_VARIABLE, str(tmp_path / "products"))
+    module = tmp_path / "deriving.py"
+    calls = []
+    for body in ("x**2", "x**2", "x**3"):
+        module.write_text(f"def derive():\n    calls.append({body!r})\n    return {body}\n")
+        namespace = {"x": x, "calls": calls}
+        exec(compile(module.read_text(), str(module), "exec"), namespace)
+        assert memo.remembered("test", (x,), namespace["derive"]) == sp.sympify(body,
+                                                                                 locals={"x": x})
+    assert calls == ["x**2", "x**3"]
