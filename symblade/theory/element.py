@@ -206,7 +206,7 @@ def element_theory(order: int) -> ElementTheory:
         # leaves its integrals too
         found, matrices[name] = memo.remembered(
             "element-integrals", (sp.Integer(order), sp.Symbol(name), sp.true if symmetric
-                                  else sp.false, density, shape),
+                                  else sp.false, density, shape, *kin.FIELDS),
             lambda: integrated(name, density, symmetric))
         coefficients.update(found)
     return ElementTheory(order, coefficients, matrices, element_cutting_forces())
