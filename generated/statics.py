@@ -12,7 +12,7 @@ INPUTS = {'arguments': '()',
  'codegen/__init__.py': '7d26e98ecd6d',
  'theory/beam_energies.py': '1ac81a47a036',
  'theory/kinematics.py': '030286e28da6',
- 'theory/memo.py': '1e86dc328e5a',
+ 'theory/memo.py': 'b0c2a5950bf8',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/statics.py': '9c4aaebe0b3c'}
 BODY_HASH = "cb0be0da1b52484d"
