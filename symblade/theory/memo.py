@@ -9,7 +9,7 @@ keyed by the expressions it is computed from and the code that computes it, so a
 theory that does not reach those expressions leaves its key as it was, and one that does (or
 an edit of the deriving module) gives a new key.  What is read back is the pickled expression
 itself (the same tree, so the same printed code); a file that cannot be read back is derived
-again.
+again.  The products are pickles, loaded as code is: name a directory that only you write.
 """
 from __future__ import annotations
 
