@@ -1,5 +1,6 @@
 """The steady state's Newton path: a diverging load step is halved at once without changing the
-path that converges, and on a real blade two load paths give the same modes.
+path that converges, and on a real blade and on the paper's blade IV (rigid in shear: the
+shear penalty, symblade.fem.mixed_tangent) two load paths give the same modes.
 
 Oracles: Newton's method without the early halving (``DIVERGING_TURN`` infinite: every step
 iterated until it converges or reaches a failure of its own) and the modes about an equilibrium
@@ -76,3 +77,23 @@ def test_two_load_paths_give_the_same_frequencies_on_a_real_blade(dtu):
                                   cold.equilibrium.residual_norms)  # another path
         assert np.allclose(warm.frequencies_hz, cold.frequencies_hz, rtol=1e-10, atol=0.0), \
             other_rpm
+
+
+def test_two_load_paths_give_the_same_frequencies_on_a_blade_rigid_in_shear():
+    """Blade IV at 6 Hz, 64 elements (sections rigid in shear: the modal shear penalty): the
+    modes about the equilibrium from the straight blade (16 load steps) and about those from
+    the 5.76 Hz and the 6.12 Hz equilibria agree to 1e-10 (measured 2.7e-11 and 9.3e-12; with
+    K_T factorised as formed, whose entries hold the penalty, they differed by 1e-7)."""
+    blade = symblade.princeton_blade("IV")
+    model = deformed_modes.modal_model(blade, 64)
+    fem_statics.EQUILIBRIA.clear()
+    cold = deformed_modes.solve_deformed(blade, 6.0, 64, 18, "auto", True, model=model)
+    for other in (5.76, 6.12):
+        start = equilibrium_of(model.statics, _centrifugal(other))
+        warm = deformed_modes.solve_deformed(blade, 6.0, 64, 18, "auto", True, initial=start,
+                                             model=model)
+        assert warm.equilibrium.converged_steps == (True,)
+        assert not np.array_equal(warm.equilibrium.node_positions,
+                                  cold.equilibrium.node_positions)  # another state's last bits
+        assert np.allclose(warm.frequencies_hz, cold.frequencies_hz, rtol=1e-10, atol=0.0), \
+            other

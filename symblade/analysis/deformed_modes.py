@@ -31,6 +31,7 @@ import numpy as np
 from . import guards, modes
 from .statics import StaticEquilibrium, equilibrium_nodes, equilibrium_of
 from ..fem import deformed as fem_deformed
+from ..fem import mixed_tangent as fem_mixed
 from ..fem import kernels, sections
 from ..fem import statics as fem_statics
 from ..fem.damping import blade_damping
@@ -41,6 +42,7 @@ from ..fem.value_cache import ValueCache
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
 from ..linalg.options import resolve
+from ..errors import NotPositiveDefinite
 
 # The shear penalty of the modes (GA = MODAL_SHEAR_PENALTY max(EI) / L^2), softer than the
 # statics' 1e8: the tangent's condition number grows with it, and on the paper's blade I at 64
@@ -210,6 +212,28 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
     return energies
 
 
+def mixed_stiffness_solver(model: ModalModel, nodes: np.ndarray, rotor_speed_hz: float,
+                           equilibrium: StaticEquilibrium):
+    """The eigen-solve's solves with K_T for a blade rigid in shear: a callable returning the
+    StiffnessSolver of symblade.fem.mixed_tangent (the shear penalty in mixed form, its
+    resultants in equilibrium with the centrifugal load), which keeps the frequencies to
+    round-off of the bending stiffness where K_T's own entries, of the penalty's size, would
+    move them by 1e-7; None (K_T factorised as it is) for sections flexible in shear or matrix
+    sections, and about a steady state that is not stable (the general solver's fallback)."""
+    if equilibrium.stable is not True or not fem_mixed.rigid_in_shear(model.statics.blade):
+        return None
+    omega = 2.0 * math.pi * rotor_speed_hz
+    loads = fem_statics.StaticLoads(rotor_speed_squared=omega * omega)
+
+    def solver():
+        try:
+            return fem_mixed.MixedTangent(model.statics, nodes, loads).solver()
+        except np.linalg.LinAlgError as error:
+            raise NotPositiveDefinite(f"stiffness matrix: {error}") from None
+
+    return solver
+
+
 def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system, options=None,
                  memory_limit=None, stiffness=None):
     """The ModalResult of the system_matrices ``system``: eigen-solve, shapes and labels.
@@ -226,8 +250,10 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
     damping = damping_matrices(blade, model, nodes, M)
     with threads.budget(options.threads):
         if damping is None and stiffness is None:
-            pairs = gyroscopic.solve_gyroscopic(M, G, K, n_modes, method, options=options,
-                                                memory_limit=memory_limit)
+            pairs = gyroscopic.solve_gyroscopic(
+                M, G, K, n_modes, method, options=options, memory_limit=memory_limit,
+                stiffness_solver=mixed_stiffness_solver(model, nodes, rotor_speed_hz,
+                                                        equilibrium))
         else:
             pairs = damped_pairs(M, [G, *(damping or [])], K if stiffness is None else
                                  stiffness, n_modes, method, None, options, memory_limit)
