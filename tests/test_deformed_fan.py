@@ -82,9 +82,9 @@ def test_warm_start_of_another_mesh_is_refused_by_name():
 
 def test_deformed_fan_equals_independent_solves(fan_iv):
     """Each speed of the fan (the refined ones too) against a cold symblade.solve.  The steady
-    states agree to 1e-9 L; the frequencies to 2e-7: a change of the tangent K_T by round-off
-    (1e-15 of it, the difference between two converged equilibria) moves the first
-    frequency by up to 1e-7 at the modal shear penalty (measured: at most 1.2e-7 here)."""
+    states agree to 1e-9 L; the frequencies to 1e-10 (measured at most 1.5e-11; with K_T
+    factorised as formed, whose entries hold the modal shear penalty, the round-off difference
+    between two converged equilibria moved them by up to 1.2e-7: symblade.fem.mixed_tangent)."""
     blade = fan_iv.blade
     for k, speed in enumerate(fan_iv.rotor_speeds_hz):
         result = fan_iv.results[k]
@@ -92,7 +92,7 @@ def test_deformed_fan_equals_independent_solves(fan_iv):
         assert np.abs(result.equilibrium.node_positions
                       - alone.equilibrium.node_positions).max() < 1e-9 * blade.length
         columns = [list(result.frequencies_hz).index(f) for f in fan_iv.frequencies_hz[k]]
-        assert np.allclose(fan_iv.frequencies_hz[k], alone.frequencies_hz[columns], rtol=2e-7,
+        assert np.allclose(fan_iv.frequencies_hz[k], alone.frequencies_hz[columns], rtol=1e-10,
                            atol=0.0), speed
 
 

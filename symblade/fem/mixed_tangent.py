@@ -37,13 +37,13 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg.lapack as lapack
-import scipy.sparse as sps
-import scipy.sparse.linalg as spl
 
 from . import kernels, sections
 from . import statics as fem_statics
 from .blade import Section
 from .matrix_section import centring
+from .value_cache import ValueCache
+from ..kernel_cache import njit
 from ..linalg.gyroscopic import StiffnessSolver
 
 # the stiff strains in mixed form: the axial strain of the tension centre and the shear strains
@@ -87,24 +87,132 @@ def _new_index(n_free: int) -> np.ndarray:
 
 
 def equilibrium_resultants(model: fem_statics.StaticModel, jacobians: np.ndarray,
-                            residual: np.ndarray) -> np.ndarray:
-    """(n_elements, 2, 6): the change of the Gauss points' resultants that brings them into
-    equilibrium with the loads, ``sum_(e, q) w_q h_e J_eq^T delta_sigma_eq = -residual`` (the
-    free values' residual of the resultants C e).  The cantilever is statically determinate in
-    the discrete sense too: twelve resultants per element against twelve free values (its
-    middle and end nodes), so the system is square and, element by element from the tip,
-    triangular in blocks; zero at an exact equilibrium."""
+                           residual: np.ndarray) -> np.ndarray:
+    """(n_elements, 2, 6): the Gauss points' resultants sigma that balance ``residual`` on the
+    free values, ``sum_(e, q) w_q h_e J_eq^T sigma_eq = -residual``: with the residual of the
+    potential without strain energy (minus the loads' generalised forces), the resultants in
+    equilibrium with the loads.
+    The discrete cantilever is statically determinate: twelve resultants per element against
+    the twelve values of its middle and end nodes, solved element by element from the tip (the
+    end node's equations hold the next element's resultants too)."""
     n = model.n_elements
     weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
-    values = weights[:, :, None, None] * jacobians  # (n, q, 6, 18)
-    element = np.arange(n)[:, None, None, None]
-    rows = np.broadcast_to(12 * element + np.arange(fem_statics.ELEMENT_VALUES) - 6,
-                           values.shape)
-    columns = np.broadcast_to(12 * element + 6 * np.arange(2)[None, :, None, None] +
-                              np.arange(6)[None, None, :, None], values.shape)
-    keep = rows >= 0
-    system = sps.csc_matrix((values[keep], (rows[keep], columns[keep])), shape=(12 * n, 12 * n))
-    return spl.splu(system).solve(-residual).reshape(n, 2, 6)
+    # (n, 18, 12): the element's generalised forces from its twelve resultants
+    forces = np.swapaxes(weights[:, :, None, None] * jacobians, 2, 3)
+    forces = np.moveaxis(forces, 1, 2).reshape(n, fem_statics.ELEMENT_VALUES, 12)
+    out = np.empty((n, 12))
+    _equilibrium_resultants(np.ascontiguousarray(forces), -residual.reshape(-1, 12), out)
+    return out.reshape(n, 2, 6)
+
+
+@njit(cache=True, nogil=True)
+def _band_lu_solve(factor, pivots, lower, index, load, out):
+    """out <- (A^-1 r)[index], r the vector with ``load`` at ``index`` (zero elsewhere), from
+    LAPACK's band LU of A (dgbtrf: ``factor`` with kl = ku = ``lower``, ``pivots`` 0-based):
+    the row interchanges and L forward, U backward."""
+    n = factor.shape[1]
+    kv = 2 * lower
+    right = np.zeros(n)
+    for k in range(index.size):
+        right[index[k]] = load[k]
+    for j in range(n - 1):
+        p = pivots[j]
+        if p != j:
+            right[p], right[j] = right[j], right[p]
+        value = right[j]
+        if value != 0.0:
+            for k in range(1, min(lower, n - j - 1) + 1):
+                right[j + k] -= factor[kv + k, j] * value
+    for j in range(n - 1, -1, -1):
+        value = right[j] / factor[kv, j]
+        right[j] = value
+        if value != 0.0:
+            for k in range(1, min(kv, j) + 1):
+                right[j - k] -= factor[kv - k, j] * value
+    for k in range(index.size):
+        out[k] = right[index[k]]
+
+
+@njit(cache=True)
+def _assemble(band_general, curvature, coupling, compliance, index, general_half_band,
+              half_band, out):
+    """The augmented band (LAPACK's dgbtrf layout, kl = ku = HALF_BAND) of the saddle-point
+    system: K_0 (the general band of the free values, rows u + i - j) with the element matrices
+    ``curvature`` added, the couplings B (n, 2, STIFF, 18) of each element's values to its
+    resultants and their compliances -D^-1 (n, 2, STIFF, STIFF); ``index``: the augmented index
+    of every free value."""
+    u = general_half_band
+    kv = 2 * half_band
+    n_free = band_general.shape[1]
+    out[:, :] = 0.0
+    for j in range(n_free):
+        for i in range(max(0, j - u), min(n_free, j + u + 1)):
+            value = band_general[u + i - j, j]
+            if value != 0.0:
+                out[kv + index[i] - index[j], index[j]] += value
+    stiff = coupling.shape[2]
+    chunk = 12 + 2 * stiff
+    for e in range(curvature.shape[0]):
+        for a in range(18):
+            i = 12 * e + a - 6
+            if i < 0:
+                continue
+            row = index[i]
+            for b in range(18):
+                j = 12 * e + b - 6
+                if j >= 0:
+                    out[kv + row - index[j], index[j]] += curvature[e, a, b]
+            for q in range(2):
+                for k in range(stiff):
+                    force = chunk * e + 6 + stiff * q + k
+                    value = coupling[e, q, k, a]
+                    out[kv + force - row, row] += value
+                    out[kv + row - force, force] += value
+        for q in range(2):
+            for k in range(stiff):
+                for m in range(stiff):
+                    first = chunk * e + 6 + stiff * q
+                    out[kv + k - m, first + m] += compliance[e, q, k, m]
+
+
+@njit(cache=True)
+def _equilibrium_resultants(forces, load, out):
+    """equilibrium_resultants' back substitution: ``forces`` (n, 18, 12) the elements'
+    generalised forces per resultant, ``load`` (n, 12) the right-hand side per element."""
+    carried = np.zeros(6)
+    for e in range(forces.shape[0] - 1, -1, -1):
+        right = load[e].copy()
+        right[6:] -= carried
+        out[e] = np.linalg.solve(forces[e, 6:, :], right)
+        carried = forces[e, :6] @ out[e]
+
+
+# the state-independent parts of the last few models (penalty_split, the table with C_0, the
+# compliances and the augmented indices)
+PARTS = ValueCache(8)
+
+
+def _parts(model: fem_statics.StaticModel, loads: fem_statics.StaticLoads):
+    def build():
+        projection, stiff, rest = penalty_split(model)
+        columns = kernels.statics_module().STATION_PARAMETERS
+        table = model.table.copy()
+        for i in range(6):
+            for j in range(i, 6):
+                table[..., columns.index(f"C_{i + 1}{j + 1}")] = rest[..., i, j]
+        weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
+        compliance = -np.linalg.inv(weights[..., None, None] * stiff)
+        index = _new_index(6 * (model.n_nodes - 1))
+        return projection, table, compliance, index
+
+    projection, table, compliance, index = PARTS.get(
+        ("mixed", model.n_elements, model.lengths, model.table, model.stiffness,
+         model.gauss_span, model.blade), build)
+    loaded = fem_statics.StaticModel(model.blade, model.n_elements, model.span, model.lengths,
+                                     model.gauss_span, table, model.stiffness,
+                                     model.reference_positions, model.tip_parameters,
+                                     model.axis_frames)
+    return projection, loaded.loaded_table(loads, 1.0), compliance, index
 
 
 class MixedTangent:
@@ -115,87 +223,44 @@ class MixedTangent:
     def __init__(self, model: fem_statics.StaticModel, nodes: np.ndarray,
                  loads: fem_statics.StaticLoads):
         statics = kernels.statics_module()
-        projection, shear, rest = penalty_split(model)
+        projection, table, compliance, self.index = _parts(model, loads)
         n = model.n_elements
-        columns = statics.STATION_PARAMETERS
-        table = model.loaded_table(loads, 1.0)
-        for i in range(6):
-            for j in range(i, 6):
-                table[..., columns.index(f"C_{i + 1}{j + 1}")] = rest[..., i, j]
         contiguous = np.ascontiguousarray(nodes)
         state = fem_statics.linearise(model, contiguous, table, loads, 1.0)
         strains = np.empty(model.gauss_span.shape + (6,))
         jacobians = np.empty(model.gauss_span.shape + (6, fem_statics.ELEMENT_VALUES))
         statics.element_strains(contiguous, model.lengths, table, strains, jacobians)
         # the geometric part takes the resultants in equilibrium with the loads in place of
-        # C e (which rests on shear strains at round-off, times the penalty): the kernels'
-        # C_0 e is in K_0, the rest added.  The loads' generalised forces are the residual of
-        # the potential without strain energy.
-        unstrained = model.loaded_table(loads, 1.0)
-        for i in range(6):
-            for j in range(i, 6):
-                unstrained[..., columns.index(f"C_{i + 1}{j + 1}")] = 0.0
-        loading = fem_statics.linearise(model, contiguous, unstrained, loads, 1.0).residual
-        stress = equilibrium_resultants(model, jacobians, loading) - \
-            np.einsum("eqij,eqj->eqi", rest, strains)
+        # C e (whose stiff part rests on strains at round-off times the penalty): K_0 holds
+        # C_0 e, and the rest balances the residual of K_0's potential (its loads less C_0 e)
+        stress = equilibrium_resultants(model, jacobians, state.residual)
         curvature = np.empty((n, fem_statics.ELEMENT_VALUES, fem_statics.ELEMENT_VALUES))
         statics.element_strain_curvature(contiguous, model.lengths, table,
                                          np.ascontiguousarray(stress), curvature)
-        n_free = state.band.shape[1]
-        added = np.empty_like(state.band)
-        fem_statics._scatter(np.zeros((n, fem_statics.ELEMENT_VALUES)), curvature,
-                             np.empty(n_free), added, np.empty(6))
-        self.n_free = n_free
-        self.index = _new_index(n_free)
-        size = _CHUNK * n
-        band = np.zeros((3 * HALF_BAND + 1, size))
-        u = fem_statics.HALF_BAND
-        rows, cols = np.nonzero(np.ones_like(state.band, dtype=bool))
-        free_rows = rows - u + cols  # the general band's row u + i - j holds A[i, j]
-        keep = (free_rows >= 0) & (free_rows < n_free)
-        i, j = self.index[free_rows[keep]], self.index[cols[keep]]
-        values = (state.band + added)[rows[keep], cols[keep]]
-        # the general band also holds the structural zeros between nodes of different elements
-        coupled = np.abs(i - j) <= HALF_BAND
-        self._add(band, i[coupled], j[coupled], values[coupled])
-        # B = P J on the element's values, and -D^-1 on the shear forces
-        weights = model.lengths[:, None] * statics.GAUSS_WEIGHTS[None, :]
-        coupling = projection @ jacobians  # (n, 2, STIFF, 18)
-        element_free = 12 * np.arange(n)[:, None] + np.arange(fem_statics.ELEMENT_VALUES) - 6
-        force_index = _CHUNK * np.arange(n)[:, None, None] + 6 + \
-            STIFF * np.arange(2)[None, :, None] + np.arange(STIFF)[None, None, :]  # (n, q, k)
-        valid = element_free >= 0
-        value_index = np.where(valid, self.index[np.maximum(element_free, 0)], -1)
-        r = np.broadcast_to(force_index[..., None], coupling.shape)
-        c = np.broadcast_to(value_index[:, None, None, :], coupling.shape)
-        mask = np.broadcast_to(valid[:, None, None, :], coupling.shape)
-        self._add(band, r[mask], c[mask], coupling[mask])
-        self._add(band, c[mask], r[mask], coupling[mask])
-        compliance = -np.linalg.inv(weights[..., None, None] * shear)  # (n, q, STIFF, STIFF)
-        r = np.broadcast_to(force_index[..., :, None], compliance.shape)
-        c = np.broadcast_to(force_index[..., None, :], compliance.shape)
-        self._add(band, r.ravel(), c.ravel(), compliance.ravel())
+        self.size = _CHUNK * n
+        band = np.empty((3 * HALF_BAND + 1, self.size))
+        _assemble(state.band, curvature, np.ascontiguousarray(projection @ jacobians),
+                  compliance, self.index, fem_statics.HALF_BAND, HALF_BAND, band)
         self.factor, self.pivots, info = lapack.dgbtrf(band, HALF_BAND, HALF_BAND)
         if info != 0:
             raise np.linalg.LinAlgError(f"the mixed tangent is singular (pivot {info})")
-        self.size = size
-
-    @staticmethod
-    def _add(band, rows, cols, values):
-        np.add.at(band, (2 * HALF_BAND + rows - cols, cols), values)
 
     def solve(self, load: np.ndarray) -> np.ndarray:
         """K_T^-1 load for a vector (n_free,) or columns (n_free, k)."""
-        right = np.zeros((self.size,) + load.shape[1:])
-        right[self.index] = load
-        out, info = lapack.dgbtrs(self.factor, HALF_BAND, HALF_BAND, right, self.pivots)
-        return out[self.index]
+        out = np.empty(load.shape)
+        self._into(load, out)
+        return out
 
-    def solver(self):
-        def vector(load, out):
-            out[:] = self.solve(load)
+    def _into(self, load, out):
+        if load.ndim == 1:
+            _band_lu_solve(self.factor, self.pivots, HALF_BAND, self.index, load, out)
+            return
+        column = np.empty(load.shape[0])
+        for c in range(load.shape[1]):
+            _band_lu_solve(self.factor, self.pivots, HALF_BAND, self.index,
+                           np.ascontiguousarray(load[:, c]), column)
+            out[:, c] = column
 
-        def columns(load, out):
-            out[:] = self.solve(load)
-
-        return StiffnessSolver(vector, columns)
+    def solver(self) -> StiffnessSolver:
+        """The StiffnessSolver of symblade.linalg.gyroscopic: its solves with K_T."""
+        return StiffnessSolver(self._into, self._into)
