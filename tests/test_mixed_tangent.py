@@ -112,3 +112,15 @@ def test_only_blades_rigid_in_shear_take_it():
     flexible = dataclasses.replace(symblade.princeton_blade("IV"), section=dataclasses.replace(
         section, GA_flap=1e8, GA_lag=1e8))
     assert not mixed_tangent.rigid_in_shear(flexible)
+
+
+def test_the_first_frequency_at_rest_is_that_of_the_straight_element():
+    """Blade IV at rest on 128 elements: the deformed path's first frequency (the straight
+    configuration, the shear penalty in mixed form) against the linear element's in deformation
+    coordinates at 256 elements (accurate on any mesh).  Measured 1.4e-8 (the penalty's shear
+    flexibility and the discretisation; 1.3e-8 at 64 elements); with K_T factorised as formed
+    its round-off left 7.3e-6 (3.7e-7 at 64 elements)."""
+    blade = symblade.princeton_blade("IV")
+    reference = symblade.solve(blade, 0.0, n_elements=256, n_modes=2).frequencies_hz[0]
+    deformed = symblade.solve(blade, 0.0, n_elements=128, n_modes=2, equilibrium="deformed")
+    assert abs(deformed.frequencies_hz[0] / reference - 1.0) < 1e-7

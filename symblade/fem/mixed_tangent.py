@@ -67,7 +67,7 @@ def penalty_split(model: fem_statics.StaticModel):
     strain of the tension centre, the shear strains of the shear centre) from the pitch axis'
     strains, G_s (..., 3, 3) their centred stiffness and C_0 (..., 6, 6) = C - P^T G_s P
     (module docstring)."""
-    values = fem_statics.gauss_point_sections(model.blade, model.gauss_span)
+    values = fem_statics.gauss_point_sections(model.blade, model.gauss_span)  # N and S only
     s = centring((values["eta_N"], values["zeta_N"]), (values["eta_S"], values["zeta_S"]))
     # the stiff strains' columns of S^-1 are unit vectors (S's off-diagonal entries are in the
     # curvatures' columns): their centred stiffness is C's own block
@@ -78,8 +78,9 @@ def penalty_split(model: fem_statics.StaticModel):
 
 
 def _new_index(n_free: int) -> np.ndarray:
-    """The augmented system's index of every free nodal value (node m's six values: after its
-    element's start node when m is a middle node, after the shear forces when an end node)."""
+    """The augmented system's index of every free nodal value: element e's unknowns are its
+    middle node's six values, its resultants at the two Gauss points and its end node's six
+    values, from _CHUNK e on."""
     node = np.arange(n_free) // 6 + 1
     component = np.arange(n_free) % 6
     element = (node - 1) // 2
@@ -187,32 +188,29 @@ def _equilibrium_resultants(forces, load, out):
         carried = forces[e, :6] @ out[e]
 
 
-# the state-independent parts of the last few models (penalty_split, the table with C_0, the
-# compliances and the augmented indices)
+# the state-independent parts of the last few models (penalty_split, the compliances and the
+# augmented indices)
 PARTS = ValueCache(8)
 
 
 def _parts(model: fem_statics.StaticModel, loads: fem_statics.StaticLoads):
+    """(P, the station table under the loads with C_0 in place of C, -D^-1, the augmented
+    indices of the free values)."""
     def build():
         projection, stiff, rest = penalty_split(model)
-        columns = kernels.statics_module().STATION_PARAMETERS
-        table = model.table.copy()
-        for i in range(6):
-            for j in range(i, 6):
-                table[..., columns.index(f"C_{i + 1}{j + 1}")] = rest[..., i, j]
         weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
         compliance = -np.linalg.inv(weights[..., None, None] * stiff)
-        index = _new_index(6 * (model.n_nodes - 1))
-        return projection, table, compliance, index
+        return projection, rest, compliance, _new_index(6 * (model.n_nodes - 1))
 
-    projection, table, compliance, index = PARTS.get(
-        ("mixed", model.n_elements, model.lengths, model.table, model.stiffness,
-         model.gauss_span, model.blade), build)
-    loaded = fem_statics.StaticModel(model.blade, model.n_elements, model.span, model.lengths,
-                                     model.gauss_span, table, model.stiffness,
-                                     model.reference_positions, model.tip_parameters,
-                                     model.axis_frames)
-    return projection, loaded.loaded_table(loads, 1.0), compliance, index
+    projection, rest, compliance, index = PARTS.get(
+        ("mixed", model.n_elements, model.lengths, model.table, model.stiffness, model.blade),
+        build)
+    table = model.loaded_table(loads, 1.0)
+    columns = kernels.statics_module().STATION_PARAMETERS
+    for i in range(6):
+        for j in range(i, 6):
+            table[..., columns.index(f"C_{i + 1}{j + 1}")] = rest[..., i, j]
+    return projection, table, compliance, index
 
 
 class MixedTangent:
