@@ -4,7 +4,8 @@ The steady state at the rotor speed is ``static_equilibrium`` (the geometrically
 symblade.theory.statics under the centrifugal field); about it the small motion obeys
 ``M q'' + Omega G q' + K_T q = 0`` (symblade.theory.deformed_inertia, symblade.fem.deformed):
 K_T the Hessian of the total potential, M and G the mass and Coriolis matrices of the deformed
-configuration.  The modes come from symblade.linalg.gyroscopic.solve_gyroscopic.
+configuration.  The modes come from symblade.linalg.gyroscopic.solve_gyroscopic; for sections
+rigid in shear its solves with K_T are those of symblade.fem.mixed_tangent.
 
 A blade with damping (Blade.damping, symblade.fem.damping) adds ``C q'`` with C = alpha M +
 the Hessian, at the deformed state and without loads, of the strain energy at the damping's
@@ -215,11 +216,12 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
 def mixed_stiffness_solver(model: ModalModel, nodes: np.ndarray, rotor_speed_hz: float,
                            equilibrium: StaticEquilibrium):
     """The eigen-solve's solves with K_T for a blade rigid in shear: a callable returning the
-    StiffnessSolver of symblade.fem.mixed_tangent (the shear penalty in mixed form, its
-    resultants in equilibrium with the centrifugal load), which keeps the frequencies to
-    round-off of the bending stiffness where K_T's own entries, of the penalty's size, would
-    move them by 1e-7; None (K_T factorised as it is) for sections flexible in shear or matrix
-    sections, and about a steady state that is not stable (the general solver's fallback)."""
+    StiffnessSolver of symblade.fem.mixed_tangent (the axial and shear strains in mixed form,
+    the geometric part from resultants in equilibrium with the centrifugal load), which keeps
+    the frequencies to round-off of the bending stiffness where K_T's own entries, of the shear
+    penalty's size, would move them by 1e-7; None (K_T factorised as it is) for sections
+    flexible in shear or matrix sections, and about a steady state that is not stable (the
+    general solver's fallback)."""
     if equilibrium.stable is not True or not fem_mixed.rigid_in_shear(model.statics.blade):
         return None
     omega = 2.0 * math.pi * rotor_speed_hz
