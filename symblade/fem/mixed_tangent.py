@@ -42,6 +42,7 @@ from . import kernels, sections
 from . import statics as fem_statics
 from .blade import Section
 from .matrix_section import centring
+from .statics import equilibrium_resultants
 from .value_cache import ValueCache
 from ..kernel_cache import njit
 from ..linalg.gyroscopic import StiffnessSolver
@@ -85,25 +86,6 @@ def _new_index(n_free: int) -> np.ndarray:
     component = np.arange(n_free) % 6
     element = (node - 1) // 2
     return np.where(node % 2 == 1, _CHUNK * element, _CHUNK * element + 6 + 2 * STIFF) + component
-
-
-def equilibrium_resultants(model: fem_statics.StaticModel, jacobians: np.ndarray,
-                           residual: np.ndarray) -> np.ndarray:
-    """(n_elements, 2, 6): the Gauss points' resultants sigma that balance ``residual`` on the
-    free values, ``sum_(e, q) w_q h_e J_eq^T sigma_eq = -residual``: with the residual of the
-    potential without strain energy (minus the loads' generalised forces), the resultants in
-    equilibrium with the loads.
-    The discrete cantilever is statically determinate: twelve resultants per element against
-    the twelve values of its middle and end nodes, solved element by element from the tip (the
-    end node's equations hold the next element's resultants too)."""
-    n = model.n_elements
-    weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
-    # (n, 18, 12): the element's generalised forces from its twelve resultants
-    forces = np.swapaxes(weights[:, :, None, None] * jacobians, 2, 3)
-    forces = np.moveaxis(forces, 1, 2).reshape(n, fem_statics.ELEMENT_VALUES, 12)
-    out = np.empty((n, 12))
-    _equilibrium_resultants(np.ascontiguousarray(forces), -residual.reshape(-1, 12), out)
-    return out.reshape(n, 2, 6)
 
 
 @njit(cache=True, nogil=True)
@@ -174,18 +156,6 @@ def _assemble(band_general, curvature, coupling, compliance, index, general_half
                 for m in range(stiff):
                     first = chunk * e + 6 + stiff * q
                     out[kv + k - m, first + m] += compliance[e, q, k, m]
-
-
-@njit(cache=True)
-def _equilibrium_resultants(forces, load, out):
-    """equilibrium_resultants' back substitution: ``forces`` (n, 18, 12) the elements'
-    generalised forces per resultant, ``load`` (n, 12) the right-hand side per element."""
-    carried = np.zeros(6)
-    for e in range(forces.shape[0] - 1, -1, -1):
-        right = load[e].copy()
-        right[6:] -= carried
-        out[e] = np.linalg.solve(forces[e, 6:, :], right)
-        carried = forces[e, :6] @ out[e]
 
 
 # the state-independent parts of the last few models (penalty_split, the compliances and the

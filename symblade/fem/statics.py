@@ -516,6 +516,53 @@ def physical_residual(nodes: np.ndarray, residual: np.ndarray) -> np.ndarray:
     return out
 
 
+def equilibrium_resultants(model: StaticModel, jacobians: np.ndarray,
+                           residual: np.ndarray) -> np.ndarray:
+    """(n_elements, 2, 6): the Gauss points' resultants sigma that balance ``residual`` on the
+    free values, ``sum_(e, q) w_q h_e J_eq^T sigma_eq = -residual``: with the residual of the
+    potential without strain energy (minus the loads' generalised forces), the resultants in
+    equilibrium with the loads.
+    The discrete cantilever is statically determinate: twelve resultants per element against
+    the twelve values of its middle and end nodes, solved element by element from the tip (the
+    end node's equations hold the next element's resultants too)."""
+    n = model.n_elements
+    weights = model.lengths[:, None] * _statics().GAUSS_WEIGHTS[None, :]
+    # (n, 18, 12): the element's generalised forces from its twelve resultants
+    forces = np.swapaxes(weights[:, :, None, None] * jacobians, 2, 3)
+    forces = np.moveaxis(forces, 1, 2).reshape(n, ELEMENT_VALUES, 12)
+    out = np.empty((n, 12))
+    _equilibrium_resultants(np.ascontiguousarray(forces), -residual.reshape(-1, 12), out)
+    return out.reshape(n, 2, 6)
+
+
+@njit(cache=True)
+def _equilibrium_resultants(forces, load, out):
+    """equilibrium_resultants' back substitution: ``forces`` (n, 18, 12) the elements'
+    generalised forces per resultant, ``load`` (n, 12) the right-hand side per element."""
+    carried = np.zeros(6)
+    for e in range(forces.shape[0] - 1, -1, -1):
+        right = load[e].copy()
+        right[6:] -= carried
+        out[e] = np.linalg.solve(forces[e, 6:, :], right)
+        carried = forces[e, :6] @ out[e]
+
+
+def load_resultants(model: StaticModel, nodes: np.ndarray, table: np.ndarray,
+                    loads: StaticLoads, factor: float, jacobians: np.ndarray) -> np.ndarray:
+    """(n_elements, 2, 6): the resultants at the nodal values ``nodes`` in equilibrium with
+    factor x loads (``equilibrium_resultants`` of the residual with C = 0 in the loaded station
+    table ``table``: the loads' generalised forces alone); ``jacobians`` the strain Jacobians
+    at ``nodes``.  Newton's predictor (_newton): the first tangent of a load step carries the
+    stress of the new load, in particular the centrifugal tension, in its geometric part."""
+    columns = _statics().STATION_PARAMETERS
+    unstrained = table.copy()
+    for i in range(6):
+        for j in range(i, 6):
+            unstrained[..., columns.index(f"C_{i + 1}{j + 1}")] = 0.0
+    state = linearise(model, nodes, unstrained, loads, factor)
+    return equilibrium_resultants(model, jacobians, state.residual)
+
+
 def _newton(model, nodes, loads, factor, scale, first=None):
     """Newton's method at one load factor from ``nodes``: (nodes, NewtonStep); ``first``: the
     Linearisation at ``nodes`` under these loads, if at hand.
@@ -526,8 +573,12 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     place of ``C e`` of the new iterate.  For stiff constraints (the shear penalty, EA >> EI/L^2)
     this keeps the spurious resultants of a large step (C times an O(theta^2) strain error) out
     of the tangent; the right-hand side is the residual itself, so the equilibrium found is the
-    same, and the iteration stays quadratic.  An iteration whose rotation increments grow past
-    DIVERGING_TURN ends the step as failed (the load stepping halves it)."""
+    same, and the iteration stays quadratic.  The first iteration's resultants are those in
+    equilibrium with the step's load at its start (load_resultants, a predictor): from the
+    straight blade C e is zero, and a tangent without the centrifugal tension's stiffening sent
+    the first increment of blade IV at 6 Hz past DIVERGING_TURN down to 1/16 of the load.  An
+    iteration whose rotation increments grow past DIVERGING_TURN ends the step as failed (the
+    load stepping halves it)."""
     statics = _statics()
     table = model.loaded_table(loads, factor)
     length = model.blade.length
@@ -570,6 +621,8 @@ def _newton(model, nodes, loads, factor, scale, first=None):
             return nodes, step
         contiguous = np.ascontiguousarray(nodes)
         statics.element_strains(contiguous, model.lengths, table, strains, jacobians)
+        if resultants is None:  # the predictor: the stress of the new load (load_resultants)
+            resultants = load_resultants(model, contiguous, table, loads, factor, jacobians)
         if resultants is not None:  # the carried resultants in the geometric stiffness
             weights = resultants - np.einsum("eqij,eqj->eqi", model.stiffness, strains)
             correction = np.empty((model.n_elements, ELEMENT_VALUES, ELEMENT_VALUES))
@@ -747,8 +800,9 @@ def _load_stepping(model, loads, nodes, scale, history, start=0.0, size=1.0, fir
     at hand (the first step's first iteration when that step goes the whole way)."""
     done, factor = 0.0, start  # share of the way from start to 1, and its load factor
     while done < 1.0:
-        # each step starts from the last equilibrium (a secant predictor, linear in positions
-        # and rotation parameters, stretches stiff axes: it doubled the iterations on blade IV)
+        # each step starts from the last equilibrium, its first tangent stiffened by the new
+        # load's stress (_newton); a secant predictor, linear in positions and rotation
+        # parameters, stretches stiff axes: it doubled the iterations on blade IV
         share = min(1.0, done + size)
         target = 1.0 if share == 1.0 else start + share * (1.0 - start)
         trial, step = _newton(model, nodes, loads, target, scale,
