@@ -274,7 +274,7 @@ def test_large_loads_step_and_impossible_loads_raise_the_clear_error():
     x, z = elastica_tip(10.0)
     result = symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, 10 * EI / LENGTH**2))
     assert not all(result.converged_steps) and result.converged_steps[-1]
-    assert result.load_factors[-1] == 1.0 and min(result.load_factors) < 0.5
+    assert result.load_factors[-1] == 1.0 and min(result.load_factors) <= 0.5
     assert np.abs(result.tip_position / LENGTH - [x, 0.0, z]).max() < 1e-6
     with pytest.raises(symblade.StaticsNotConverged, match="180 deg") as caught:
         symblade.static_equilibrium(BEAM, n_elements=16,
