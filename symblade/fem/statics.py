@@ -547,22 +547,6 @@ def _equilibrium_resultants(forces, load, out):
         carried = forces[e, :6] @ out[e]
 
 
-def load_resultants(model: StaticModel, nodes: np.ndarray, table: np.ndarray,
-                    loads: StaticLoads, factor: float, jacobians: np.ndarray) -> np.ndarray:
-    """(n_elements, 2, 6): the resultants at the nodal values ``nodes`` in equilibrium with
-    factor x loads (``equilibrium_resultants`` of the residual with C = 0 in the loaded station
-    table ``table``: the loads' generalised forces alone); ``jacobians`` the strain Jacobians
-    at ``nodes``.  Newton's predictor (_newton): the first tangent of a load step carries the
-    stress of the new load, in particular the centrifugal tension, in its geometric part."""
-    columns = _statics().STATION_PARAMETERS
-    unstrained = table.copy()
-    for i in range(6):
-        for j in range(i, 6):
-            unstrained[..., columns.index(f"C_{i + 1}{j + 1}")] = 0.0
-    state = linearise(model, nodes, unstrained, loads, factor)
-    return equilibrium_resultants(model, jacobians, state.residual)
-
-
 def _newton(model, nodes, loads, factor, scale, first=None):
     """Newton's method at one load factor from ``nodes``: (nodes, NewtonStep); ``first``: the
     Linearisation at ``nodes`` under these loads, if at hand.
@@ -574,7 +558,7 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     this keeps the spurious resultants of a large step (C times an O(theta^2) strain error) out
     of the tangent; the right-hand side is the residual itself, so the equilibrium found is the
     same, and the iteration stays quadratic.  The first iteration's resultants are those in
-    equilibrium with the step's load at its start (load_resultants, a predictor): from the
+    equilibrium with the step's load at its start (equilibrium_resultants, a predictor): from the
     straight blade C e is zero, and a tangent without the centrifugal tension's stiffening sent
     the first increment of blade IV at 6 Hz past DIVERGING_TURN down to 1/16 of the load.  An
     iteration whose rotation increments grow past DIVERGING_TURN ends the step as failed (the
@@ -621,17 +605,19 @@ def _newton(model, nodes, loads, factor, scale, first=None):
             return nodes, step
         contiguous = np.ascontiguousarray(nodes)
         statics.element_strains(contiguous, model.lengths, table, strains, jacobians)
-        if resultants is None:  # the predictor: the stress of the new load (load_resultants)
-            resultants = load_resultants(model, contiguous, table, loads, factor, jacobians)
-        if resultants is not None:  # the carried resultants in the geometric stiffness
-            weights = resultants - np.einsum("eqij,eqj->eqi", model.stiffness, strains)
-            correction = np.empty((model.n_elements, ELEMENT_VALUES, ELEMENT_VALUES))
-            statics.element_strain_curvature(contiguous, model.lengths, table,
-                                             np.ascontiguousarray(weights), correction)
-            band = np.empty_like(state.band)
-            _scatter(np.zeros((model.n_elements, ELEMENT_VALUES)), correction,
-                     np.empty(n_free), band, np.empty(6))
-            state.band += band
+        # the geometric stiffness takes the carried resultants, at the first iteration (the
+        # predictor) those in equilibrium with the load: C e plus the resultants that balance
+        # the residual (its strain energy's part is sum w h J^T C e)
+        weights = (equilibrium_resultants(model, jacobians, state.residual)
+                   if resultants is None else
+                   resultants - np.einsum("eqij,eqj->eqi", model.stiffness, strains))
+        correction = np.empty((model.n_elements, ELEMENT_VALUES, ELEMENT_VALUES))
+        statics.element_strain_curvature(contiguous, model.lengths, table,
+                                         np.ascontiguousarray(weights), correction)
+        band = np.empty_like(state.band)
+        _scatter(np.zeros((model.n_elements, ELEMENT_VALUES)), correction,
+                 np.empty(n_free), band, np.empty(6))
+        state.band += band
         try:
             increment = scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), state.band,
                                                   -state.residual, check_finite=False)
