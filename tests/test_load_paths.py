@@ -5,7 +5,8 @@ shear penalty, symblade.fem.mixed_tangent) two load paths give the same modes.
 Oracles: Newton's method without the early halving (``DIVERGING_TURN`` infinite: every step
 iterated until it converges or reaches a failure of its own) and the modes about an equilibrium
 reached along another path (a warm start from another rotor speed's equilibrium, below and
-above the speed).
+above the speed); for the predictor's first stress, the axial force of the centrifugal load
+outboard of a straight blade (closed form).
 """
 import dataclasses
 import math
@@ -97,3 +98,29 @@ def test_two_load_paths_give_the_same_frequencies_on_a_blade_rigid_in_shear():
                                   cold.equilibrium.node_positions)  # another state's last bits
         assert np.allclose(warm.frequencies_hz, cold.frequencies_hz, rtol=1e-10, atol=0.0), \
             other
+
+
+def test_the_predictors_first_stress_is_the_centrifugal_tension():
+    """The predictor (the first tangent of a load step takes the resultants in equilibrium with
+    the step's load) on a straight uniform blade at rest: the axial force of the load outboard,
+    N(s) = m Omega^2 (R (L - s) + (L^2 - s^2) / 2) with R the hub radius, at the Gauss points,
+    no shear, torsion or bending.  The discrete values are exact: N is quadratic, and the
+    two-point rule integrates N times the quadratic element's shape slopes (cubic) exactly."""
+    mass, length, hub, omega = 3.0, 2.0, 0.5, 7.0
+    section = symblade.Section(mass_per_length=mass, EA=4e6, EI_flap=3e2, EI_lag=5e2, GJ=2e2,
+                               mass_inertia_flap=0.0, mass_inertia_lag=0.0)
+    model = fem_statics.build_model(symblade.Blade(length=length, section=section,
+                                                   hub_radius=hub), 4)
+    loads = fem_statics.StaticLoads(rotor_speed_squared=omega**2)
+    nodes = model.reference_nodes()
+    table = model.loaded_table(loads, 1.0)
+    strains = np.empty(model.gauss_span.shape + (6,))
+    jacobians = np.empty(model.gauss_span.shape + (6, fem_statics.ELEMENT_VALUES))
+    fem_statics._statics().element_strains(nodes, model.lengths, table, strains, jacobians)
+    residual = fem_statics.linearise(model, nodes, table, loads, 1.0).residual
+    stress = fem_statics.equilibrium_resultants(model, jacobians, residual)
+    s = model.gauss_span
+    tension = mass * omega**2 * (hub * (length - s) + (length**2 - s**2) / 2.0)
+    assert np.abs(strains).max() == 0.0  # C e is zero: the stress is the predictor's alone
+    np.testing.assert_allclose(stress[..., 0], tension, rtol=1e-12, atol=0.0)
+    assert np.abs(stress[..., 1:]).max() < 1e-12 * tension.max()
