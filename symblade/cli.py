@@ -437,6 +437,9 @@ def _elastodyn_deck(args, deck, rows, patched, several) -> tuple:
     if target in patched:  # one deck's file, or two of the same name: never one over the other
         return _error("elastodyn", f"--out {target} is already the patched blade file of "
                                    f"{patched[target]}; patch {deck} on its own"), "error"
+    if target.resolve() == Path(source).resolve():
+        return _error("elastodyn", f"--out {target} is the blade file {source} itself; the "
+                                   "patched file goes elsewhere"), "error"
     patched[target] = deck
     coefficients = {name: fit.coefficients for name, fit in fits.items()}
 

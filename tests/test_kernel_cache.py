@@ -316,27 +316,44 @@ def test_the_helper_starts_only_for_a_cold_cache_with_a_second_cpu(monkeypatch, 
     assert kernel_cache.WAIT_FOR_ENTRY[0] is parallel_compile._helper_compiles
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helper forks on Linux only")
-def test_a_forked_helper_runs_the_solve_apart_and_reports_its_end(capfd):
-    """The helper forked from this process runs the solve (here on the suite's warm cache) with
-    its kernels as Python in its own copy of the modules, writes nothing to this process's
-    streams and ends with its exit code: 0 after the solve, 1 when the solve fails."""
-    from symblade.analysis import parallel_compile
-    from symblade.fem import kernels
-    from symblade.linalg import banded
+FORKED_HELPERS = """
+import sys
+import symblade
+from symblade.analysis import parallel_compile
+from symblade.fem import kernels
+from symblade.linalg import banded
 
-    inertia, station = banded.quadratic_inertia, kernels._module("station")
-    solved = parallel_compile._forked_helper(
-        {"blade": symblade.princeton_blade("I"), "rotor_speed_hz": 1.0, "n_elements": 4,
-         "n_modes": 4})
-    failed = parallel_compile._forked_helper({"blade": symblade.princeton_blade("I"),
-                                              "rotor_speed_hz": 1.0, "n_elements": -1})
-    assert solved.wait() == 0 and solved.poll() == 0
-    assert failed.wait() == 1
-    failed.terminate()  # (ended: nothing to stop)
-    assert capfd.readouterr() == ("", "")
-    assert banded.quadratic_inertia is inertia  # this process's kernels untouched
-    assert hasattr(station.density_matrices, "py_func")
+inertia, station = banded.quadratic_inertia, kernels._module("station")
+solved = parallel_compile._forked_helper(
+    {"blade": symblade.princeton_blade("I"), "rotor_speed_hz": 1.0, "n_elements": 4,
+     "n_modes": 4})
+failed = parallel_compile._forked_helper({"blade": symblade.princeton_blade("I"),
+                                          "rotor_speed_hz": 1.0, "n_elements": -1})
+assert solved.wait() == 0 and solved.poll() == 0
+assert failed.wait() == 1
+failed.terminate()  # (ended: nothing to stop)
+assert banded.quadratic_inertia is inertia  # this process's kernels untouched
+assert hasattr(station.density_matrices, "py_func")
+print("done")
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the helper forks on Linux only")
+def test_a_forked_helper_runs_the_solve_apart_and_reports_its_end():
+    """The helper forked from a process runs the solve (here on the suite's warm cache) with
+    its kernels as Python in its own copy of the modules, writes nothing to that process's
+    streams and ends with its exit code: 0 after the solve, 1 when the solve fails.  The fork
+    is made in a fresh interpreter (one thread, as the helper requires: the suite's process
+    runs background threads)."""
+    import subprocess
+
+    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        p for p in (str(Path(symblade.__file__).resolve().parents[1]),
+                    os.environ.get("PYTHONPATH")) if p))
+    run = subprocess.run([sys.executable, "-c", FORKED_HELPERS], capture_output=True, text=True,
+                         timeout=600, env=environment)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == "done\n"  # nothing of the helpers reached the streams
 
 
 def test_the_helpers_quadrature_is_the_generated_one():

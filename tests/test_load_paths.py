@@ -82,7 +82,7 @@ def test_two_load_paths_give_the_same_frequencies_on_a_real_blade(dtu):
 
 def test_two_load_paths_give_the_same_frequencies_on_a_blade_rigid_in_shear():
     """Blade IV at 6 Hz, 64 elements (sections rigid in shear: the modal shear penalty): the
-    modes about the equilibrium from the straight blade (16 load steps) and about those from
+    modes about the equilibrium from the straight blade (3 load steps) and about those from
     the 5.76 Hz and the 6.12 Hz equilibria agree to 1e-10 (measured 2.7e-11 and 9.3e-12; with
     K_T factorised as formed, whose entries hold the penalty, they differed by 1e-7)."""
     blade = symblade.princeton_blade("IV")

@@ -112,13 +112,18 @@ def test_the_statics_memory_model_bounds_the_measured_peaks():
 
 
 def test_modes_about_the_deformed_state_beyond_their_accurate_meshes():
-    """Round-off of the nodal tangent: refused above 4096 elements, a warning above 1024."""
+    """Round-off of the nodal tangent: refused above 4096 elements, a warning above 1024 for a
+    blade whose tangent is formed (flexible in shear), none for one rigid in shear (the mixed
+    tangent)."""
     from symblade.analysis import guards
 
     blade = symblade.princeton_blade("IV")
+    flexible = dataclasses.replace(blade, section=dataclasses.replace(
+        blade.section, GA_flap=1e9, GA_lag=1e9))
     start = time.perf_counter()
     with pytest.raises(InputError, match=r"n_elements=4097: at most 4096 elements, as the tangent "
-                                         r"about the deformed state is factorised in nodal "
+                                         r"about the deformed state of sections flexible in "
+                                         r"shear or matrix sections is factorised in nodal "
                                          r"coordinates.*12 % at 100000"):
         symblade.solve(blade, 6.0, 4097, 4, equilibrium="deformed")
     with pytest.raises(InputError, match="at most 4096 elements"):
@@ -126,10 +131,11 @@ def test_modes_about_the_deformed_state_beyond_their_accurate_meshes():
     assert time.perf_counter() - start < 5.0
     with pytest.warns(SymbladeWarning, match=r"n_elements=1025: above 1024 elements the "
                                              r"frequencies lose digits"):
-        guards.check_deformed_mesh(1025)
+        guards.check_deformed_mesh(1025, flexible)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        guards.check_deformed_mesh(1024)
+        guards.check_deformed_mesh(1024, flexible)
+        guards.check_deformed_mesh(4096, blade)
 
 
 # --- the fallback chain ----------------------------------------------------------------------

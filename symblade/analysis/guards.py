@@ -74,28 +74,34 @@ def check_resources(blade: Blade, n_elements: int, n_modes: int, order: int, met
     return cost
 
 
-# The finest meshes of the modes about the deformed state: their tangent is factorised in nodal
-# coordinates (positions and rotation parameters, not the straight element's deformation
-# coordinates), whose condition number grows with the number of elements, and the frequencies
-# lose digits to round-off.  Measured on the paper's blade IV at 6 Hz (first three frequencies
-# against 256 elements, where the quadratic element has converged to 1e-6): 1024 elements
-# within 6e-6; 4096 within 6e-5; 8192 3e-4; 16384 1.2e-3; 100000 12 % (docs/statics.md).
-DEFORMED_ACCURATE_ELEMENTS = 1024  # above: a warning
+# The finest meshes of the modes about the deformed state with a formed tangent (sections
+# flexible in shear, matrix sections): it is factorised in nodal coordinates (positions and
+# rotation parameters, not the straight element's deformation coordinates), whose condition
+# number grows with the number of elements, and the frequencies lose digits to round-off.
+# Measured with the formed tangent on the paper's blade IV at 6 Hz (first three frequencies
+# against 256 elements, where the quadratic element has converged to 1e-6): 1024 elements within
+# 6e-6; 4096 within 6e-5; 8192 3e-4; 16384 1.2e-3; 100000 12 % (docs/statics.md).  Sections
+# rigid in shear take the mixed tangent (symblade.fem.mixed_tangent): within 3.4e-10 at 4096.
+DEFORMED_ACCURATE_ELEMENTS = 1024  # above: a warning for a formed tangent
 DEFORMED_MAX_ELEMENTS = 4096  # above: refused
 
 
-def check_deformed_mesh(n_elements: int) -> None:
-    """Refuse the modes about the deformed state beyond DEFORMED_MAX_ELEMENTS, warn beyond
-    DEFORMED_ACCURATE_ELEMENTS, saying why (round-off of the nodal tangent)."""
-    why = (f"the tangent about the deformed state is factorised in nodal coordinates, whose "
-           f"round-off grows with the mesh (blade IV at 6 Hz against 256 elements: within 6e-6 "
+def check_deformed_mesh(n_elements: int, blade) -> None:
+    """Refuse the modes about the deformed state beyond DEFORMED_MAX_ELEMENTS; warn beyond
+    DEFORMED_ACCURATE_ELEMENTS where the tangent is formed and factorised in nodal coordinates
+    (a blade not rigid in shear), saying why (its round-off)."""
+    from ..fem.mixed_tangent import rigid_in_shear
+
+    why = (f"the tangent about the deformed state of sections flexible in shear or matrix "
+           f"sections is factorised in nodal coordinates, whose round-off grows with the mesh "
+           f"(measured with that tangent on blade IV at 6 Hz against 256 elements: within 6e-6 "
            f"up to {DEFORMED_ACCURATE_ELEMENTS} elements, 6e-5 at {DEFORMED_MAX_ELEMENTS}, "
            "3e-4 at 8192, 1.2e-3 at 16384, 12 % at 100000); the quadratic element has "
            "converged to about 1e-6 at 256 elements")
     if n_elements > DEFORMED_MAX_ELEMENTS:
         raise InputError(f"equilibrium='deformed' with n_elements={n_elements}: at most "
                          f"{DEFORMED_MAX_ELEMENTS} elements, as {why}; use fewer elements")
-    if n_elements > DEFORMED_ACCURATE_ELEMENTS:
+    if n_elements > DEFORMED_ACCURATE_ELEMENTS and not rigid_in_shear(blade):
         warnings.warn(f"equilibrium='deformed' with n_elements={n_elements}: above "
                       f"{DEFORMED_ACCURATE_ELEMENTS} elements the frequencies lose digits, as "
                       f"{why}", SymbladeWarning, stacklevel=4)

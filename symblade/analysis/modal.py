@@ -382,7 +382,7 @@ def check_deformed_arguments(blade, n_elements, n_modes, method="auto",
         raise InputError(f"n_modes={n_modes!r} is more than the {free_values} free values of "
                          f"n_elements={n_elements!r} about the deformed state")
     guards.check_deformed_resources(int(n_elements), int(n_modes), method, memory_limit)
-    guards.check_deformed_mesh(int(n_elements))
+    guards.check_deformed_mesh(int(n_elements), blade)
     return free_values
 
 

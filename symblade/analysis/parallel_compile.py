@@ -30,11 +30,16 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 import warnings
 from pathlib import Path
 
 ENVIRONMENT_VARIABLE = "SYMBLADE_PARALLEL_COMPILE"
 _HELPERS: list = []  # the helper processes started by this process
+_STARTED = [0.0]  # time.monotonic() when the helper started
+# Seconds after which a helper still running is taken to hang and is stopped (a cold compile of
+# the solver kernels takes some 10 s on a quiet machine, minutes on a loaded one)
+HELPER_TIME_LIMIT = 900.0
 
 
 def _available_cpus() -> int:
@@ -71,6 +76,7 @@ def start_helper(solve_arguments: dict) -> bool:
     if not _HELPERS:
         atexit.register(stop_helpers)
     _HELPERS.append(helper)
+    _STARTED[0] = time.monotonic()
     kernel_cache.WAIT_FOR_ENTRY[0] = _helper_compiles
     compile_after_eigen_solve()
     return True
@@ -86,16 +92,28 @@ def _can_fork() -> bool:
 
 class _ForkedHelper:
     """A helper forked from this process: the interface of subprocess.Popen that stop_helpers
-    and _helper_compiles use."""
+    and _helper_compiles use.  Only the process that forked it can reap it: in a copy of that
+    process (a fork of a sweep's worker pool) or where the children are reaped by the system
+    (SIGCHLD ignored) it counts as ended."""
 
     def __init__(self, pid: int):
-        self.pid, self.returncode = pid, None
+        self.pid, self.returncode, self.owner = pid, None, os.getpid()
+
+    def _reap(self, options: int):
+        if os.getpid() != self.owner:
+            self.returncode = 0
+            return
+        try:
+            pid, status = os.waitpid(self.pid, options)
+        except ChildProcessError:
+            self.returncode = 0
+            return
+        if pid:
+            self.returncode = os.waitstatus_to_exitcode(status)
 
     def poll(self):
         if self.returncode is None:
-            pid, status = os.waitpid(self.pid, os.WNOHANG)
-            if pid:
-                self.returncode = os.waitstatus_to_exitcode(status)
+            self._reap(os.WNOHANG)
         return self.returncode
 
     def terminate(self):
@@ -104,7 +122,7 @@ class _ForkedHelper:
 
     def wait(self):
         if self.returncode is None:
-            self.returncode = os.waitstatus_to_exitcode(os.waitpid(self.pid, 0)[1])
+            self._reap(0)
         return self.returncode
 
 
@@ -119,6 +137,8 @@ def _forked_helper(solve_arguments: dict):
         return _ForkedHelper(pid)
     code = 1
     try:  # the helper: nothing of it reaches this process's streams
+        for number in (signal.SIGTERM, signal.SIGINT):  # (stop_helpers must be able to end it)
+            signal.signal(number, signal.SIG_DFL)
         devnull = os.open(os.devnull, os.O_RDWR)
         for stream in range(3):
             os.dup2(devnull, stream)
@@ -196,8 +216,11 @@ def _compiled_after_eigen_solve(py_func) -> bool:
 def _helper_compiles(py_func) -> bool:
     """A helper is still running and compiles ``py_func`` (so its cache entry is worth waiting
     for rather than compiling it here too)."""
-    return not _compiled_here(py_func) and not _compiled_after_eigen_solve(py_func) and \
-        any(h.poll() is None for h in _HELPERS)
+    if _compiled_here(py_func) or _compiled_after_eigen_solve(py_func):
+        return False
+    if time.monotonic() - _STARTED[0] > HELPER_TIME_LIMIT:
+        stop_helpers()  # (a helper that hangs: this process compiles what is left)
+    return any(h.poll() is None for h in _HELPERS)
 
 
 def stop_helpers() -> None:

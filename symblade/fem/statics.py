@@ -617,7 +617,7 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         band = np.empty_like(state.band)
         _scatter(np.zeros((model.n_elements, ELEMENT_VALUES)), correction,
                  np.empty(n_free), band, np.empty(6))
-        state.band += band
+        state = replace(state, band=state.band + band)  # (the caller's linearisation kept)
         try:
             increment = scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), state.band,
                                                   -state.residual, check_finite=False)

@@ -189,7 +189,7 @@ def _elastodyn_lines(blade, result) -> tuple:
 def write_frequencies_csv(result, path) -> None:
     """The report's frequency table: mode, frequency [Hz], label, its source, the energy shares."""
     sources = result.label_sources or ("",) * len(result.labels)
-    with open(path, "w", newline="") as handle:
+    with open(path, "w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(["mode", "frequency_hz", "label", "label_source", "flap", "lag",
                          "torsion", "elongation"])
@@ -201,7 +201,7 @@ def write_frequencies_csv(result, path) -> None:
 def write_elastodyn_csv(fits, path) -> None:
     """The fitted coefficients: shape, mode label, frequency [Hz], power, coefficient, and the
     fit's RMS residual and MAC."""
-    with open(path, "w", newline="") as handle:
+    with open(path, "w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(["shape", "label", "frequency_hz", "power", "coefficient",
                          "rms_residual", "mac"])
@@ -293,8 +293,8 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
             write("elastodyn.csv", lambda temporary: write_elastodyn_csv(fits, temporary))
     markdown = "\n".join(lines)
     if "md" in settings.formats:
-        write("report.md", lambda temporary: Path(temporary).write_text(markdown))
+        write("report.md", lambda temporary: Path(temporary).write_text(markdown, encoding="utf-8"))
     if "html" in settings.formats:
         page = markdown_html(markdown, f"{name}: modes, Campbell diagram, mode shapes")
-        write("report.html", lambda temporary: Path(temporary).write_text(page))
+        write("report.html", lambda temporary: Path(temporary).write_text(page, encoding="utf-8"))
     return written

@@ -48,9 +48,13 @@ def remembered(kind: str, inputs, derive: Callable):
     except Exception:  # noqa: BLE001 - absent, or not a whole product: derived again
         pass
     product = derive()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # written whole under another name, then renamed: another process reads all of it or nothing
-    with tempfile.NamedTemporaryFile(dir=path.parent, delete=False, suffix=".part") as part:
-        part.write(pickle.dumps(product, protocol=pickle.HIGHEST_PROTOCOL))
-    os.replace(part.name, path)
+    part = None
+    try:  # written whole under another name, then renamed: a reader gets all of it or nothing
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path.parent, delete=False, suffix=".part") as part:
+            part.write(pickle.dumps(product, protocol=pickle.HIGHEST_PROTOCOL))
+        os.replace(part.name, path)
+    except OSError:  # (a full or read-only disk: the product stands, unremembered)
+        if part is not None:
+            Path(part.name).unlink(missing_ok=True)
     return product
