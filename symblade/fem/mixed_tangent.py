@@ -88,13 +88,36 @@ def _new_index(n_free: int) -> np.ndarray:
     return np.where(node % 2 == 1, _CHUNK * element, _CHUNK * element + 6 + 2 * STIFF) + component
 
 
-@njit(cache=True, nogil=True)
-def _band_lu_solve(factor, pivots, lower, index, load, out):
-    """out <- (A^-1 r)[index], r the vector with ``load`` at ``index`` (zero elsewhere), from
-    LAPACK's band LU of A (dgbtrf: ``factor`` with kl = ku = ``lower``, ``pivots`` 0-based):
-    the row interchanges and L forward, U backward."""
+@njit(cache=True)
+def _reaches(factor, lower):
+    """(below, above): for every column j of LAPACK's band LU (dgbtrf's ``factor``, kl = ku =
+    ``lower``) the distance of its last non-zero multiplier of L below the diagonal and of its
+    first non-zero entry of U above it.  The element-ordered unknowns leave much of the band's
+    room for fill empty (on average 14 of L's 23 rows, 28 of U's 46), and the solves skip it."""
     n = factor.shape[1]
     kv = 2 * lower
+    below = np.zeros(n, dtype=np.int64)
+    above = np.zeros(n, dtype=np.int64)
+    for j in range(n):
+        for k in range(min(lower, n - j - 1), 0, -1):
+            if factor[kv + k, j] != 0.0:
+                below[j] = k
+                break
+        for k in range(min(kv, j), 0, -1):
+            if factor[kv - k, j] != 0.0:
+                above[j] = k
+                break
+    return below, above
+
+
+@njit(cache=True, nogil=True)
+def _band_lu_solve(factor, pivots, below, above, index, load, out):
+    """out <- (A^-1 r)[index], r the vector with ``load`` at ``index`` (zero elsewhere), from
+    LAPACK's band LU of A (dgbtrf: ``factor`` with kl = ku = HALF_BAND, ``pivots`` 0-based):
+    the row interchanges and L forward, U backward, each column only as far as its last
+    non-zero entry (``below``, ``above``: _reaches), the skipped products being exact zeros."""
+    n = factor.shape[1]
+    kv = 2 * HALF_BAND
     right = np.zeros(n)
     for k in range(index.size):
         right[index[k]] = load[k]
@@ -104,13 +127,13 @@ def _band_lu_solve(factor, pivots, lower, index, load, out):
             right[p], right[j] = right[j], right[p]
         value = right[j]
         if value != 0.0:
-            for k in range(1, min(lower, n - j - 1) + 1):
+            for k in range(1, below[j] + 1):
                 right[j + k] -= factor[kv + k, j] * value
     for j in range(n - 1, -1, -1):
         value = right[j] / factor[kv, j]
         right[j] = value
         if value != 0.0:
-            for k in range(1, min(kv, j) + 1):
+            for k in range(1, above[j] + 1):
                 right[j - k] -= factor[kv - k, j] * value
     for k in range(index.size):
         out[k] = right[index[k]]
@@ -212,6 +235,7 @@ class MixedTangent:
         self.factor, self.pivots, info = lapack.dgbtrf(band, HALF_BAND, HALF_BAND)
         if info != 0:
             raise np.linalg.LinAlgError(f"the mixed tangent is singular (pivot {info})")
+        self.below, self.above = _reaches(self.factor, HALF_BAND)
 
     def solve(self, load: np.ndarray) -> np.ndarray:
         """K_T^-1 load for a vector (n_free,) or columns (n_free, k)."""
@@ -221,11 +245,12 @@ class MixedTangent:
 
     def _into(self, load, out):
         if load.ndim == 1:
-            _band_lu_solve(self.factor, self.pivots, HALF_BAND, self.index, load, out)
+            _band_lu_solve(self.factor, self.pivots, self.below, self.above, self.index, load,
+                           out)
             return
         column = np.empty(load.shape[0])
         for c in range(load.shape[1]):
-            _band_lu_solve(self.factor, self.pivots, HALF_BAND, self.index,
+            _band_lu_solve(self.factor, self.pivots, self.below, self.above, self.index,
                            np.ascontiguousarray(load[:, c]), column)
             out[:, c] = column
 
