@@ -88,7 +88,7 @@ def _new_index(n_free: int) -> np.ndarray:
     return np.where(node % 2 == 1, _CHUNK * element, _CHUNK * element + 6 + 2 * STIFF) + component
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _reaches(factor, lower):
     """(below, above): for every column j of LAPACK's band LU (dgbtrf's ``factor``, kl = ku =
     ``lower``) the distance of its last non-zero multiplier of L below the diagonal and of its
@@ -139,7 +139,14 @@ def _band_lu_solve(factor, pivots, below, above, index, load, out):
         out[k] = right[index[k]]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
+def _band_lu_solve_columns(factor, pivots, below, above, index, load, out):
+    """_band_lu_solve of every column of ``load`` (n_free, k) into ``out``, in one call."""
+    for c in range(load.shape[1]):
+        _band_lu_solve(factor, pivots, below, above, index, load[:, c], out[:, c])
+
+
+@njit(cache=True, nogil=True)
 def _assemble(band_general, curvature, coupling, compliance, index, general_half_band,
               half_band, out):
     """The augmented band (LAPACK's dgbtrf layout, kl = ku = HALF_BAND) of the saddle-point
@@ -248,11 +255,8 @@ class MixedTangent:
             _band_lu_solve(self.factor, self.pivots, self.below, self.above, self.index, load,
                            out)
             return
-        column = np.empty(load.shape[0])
-        for c in range(load.shape[1]):
-            _band_lu_solve(self.factor, self.pivots, self.below, self.above, self.index,
-                           np.ascontiguousarray(load[:, c]), column)
-            out[:, c] = column
+        _band_lu_solve_columns(self.factor, self.pivots, self.below, self.above, self.index,
+                               load, out)
 
     def solver(self) -> StiffnessSolver:
         """The StiffnessSolver of symblade.linalg.gyroscopic: its solves with K_T."""
