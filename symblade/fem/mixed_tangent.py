@@ -89,35 +89,52 @@ def _new_index(n_free: int) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
-def _reaches(factor, lower):
-    """(below, above): for every column j of LAPACK's band LU (dgbtrf's ``factor``, kl = ku =
-    ``lower``) the distance of its last non-zero multiplier of L below the diagonal and of its
-    first non-zero entry of U above it.  The element-ordered unknowns leave much of the band's
-    room for fill empty (on average 14 of L's 23 rows, 28 of U's 46), and the solves skip it."""
+def _packed(factor, lower):
+    """LAPACK's band LU (dgbtrf's ``factor``, kl = ku = ``lower``) packed column by column as
+    far as each column's last non-zero entry: (the multipliers of L below the diagonal, where
+    column j's start at ``below[j]`` and end at ``below[j + 1]``; the entries of U above the
+    diagonal, column j's ascending from its first non-zero row, between ``above[j]`` and
+    ``above[j + 1]``; U's diagonal).  The element-ordered unknowns leave much of the band's room
+    for fill empty (on blade IV, 64 elements, on average 14 of L's 23 rows and 28 of U's 46):
+    the solves skip exact zeros only, and the packed factor (0.4 MB against the band's 0.65 MB
+    on 64 elements) stays in the core's cache."""
     n = factor.shape[1]
     kv = 2 * lower
-    below = np.zeros(n, dtype=np.int64)
-    above = np.zeros(n, dtype=np.int64)
+    below = np.zeros(n + 1, dtype=np.int64)
+    above = np.zeros(n + 1, dtype=np.int64)
     for j in range(n):
+        reach_below = 0
         for k in range(min(lower, n - j - 1), 0, -1):
             if factor[kv + k, j] != 0.0:
-                below[j] = k
+                reach_below = k
                 break
+        reach_above = 0
         for k in range(min(kv, j), 0, -1):
             if factor[kv - k, j] != 0.0:
-                above[j] = k
+                reach_above = k
                 break
-    return below, above
+        below[j + 1] = below[j] + reach_below
+        above[j + 1] = above[j] + reach_above
+    multipliers = np.empty(below[n])
+    upper = np.empty(above[n])
+    diagonal = np.empty(n)
+    for j in range(n):
+        for k in range(below[j + 1] - below[j]):
+            multipliers[below[j] + k] = factor[kv + 1 + k, j]
+        reach_above = above[j + 1] - above[j]
+        for k in range(reach_above):
+            upper[above[j] + k] = factor[kv - reach_above + k, j]
+        diagonal[j] = factor[kv, j]
+    return multipliers, below, upper, above, diagonal
 
 
 @njit(cache=True, nogil=True)
-def _band_lu_solve(factor, pivots, below, above, index, load, out):
+def _band_lu_solve(factor, pivots, index, load, out):
     """out <- (A^-1 r)[index], r the vector with ``load`` at ``index`` (zero elsewhere), from
-    LAPACK's band LU of A (dgbtrf: ``factor`` with kl = ku = HALF_BAND, ``pivots`` 0-based):
-    the row interchanges and L forward, U backward, each column only as far as its last
-    non-zero entry (``below``, ``above``: _reaches), the skipped products being exact zeros."""
-    n = factor.shape[1]
-    kv = 2 * HALF_BAND
+    LAPACK's band LU of A (dgbtrf, ``pivots`` 0-based; ``factor``: its _packed columns): the
+    row interchanges and L forward, U backward."""
+    multipliers, below, upper, above, diagonal = factor
+    n = diagonal.size
     right = np.zeros(n)
     for k in range(index.size):
         right[index[k]] = load[k]
@@ -127,23 +144,26 @@ def _band_lu_solve(factor, pivots, below, above, index, load, out):
             right[p], right[j] = right[j], right[p]
         value = right[j]
         if value != 0.0:
-            for k in range(1, below[j] + 1):
-                right[j + k] -= factor[kv + k, j] * value
+            first = below[j]
+            for k in range(below[j + 1] - first):
+                right[j + 1 + k] -= multipliers[first + k] * value
     for j in range(n - 1, -1, -1):
-        value = right[j] / factor[kv, j]
+        value = right[j] / diagonal[j]
         right[j] = value
         if value != 0.0:
-            for k in range(1, above[j] + 1):
-                right[j - k] -= factor[kv - k, j] * value
+            first = above[j]
+            reach = above[j + 1] - first
+            for k in range(reach):
+                right[j - reach + k] -= upper[first + k] * value
     for k in range(index.size):
         out[k] = right[index[k]]
 
 
 @njit(cache=True, nogil=True)
-def _band_lu_solve_columns(factor, pivots, below, above, index, load, out):
+def _band_lu_solve_columns(factor, pivots, index, load, out):
     """_band_lu_solve of every column of ``load`` (n_free, k) into ``out``, in one call."""
     for c in range(load.shape[1]):
-        _band_lu_solve(factor, pivots, below, above, index, load[:, c], out[:, c])
+        _band_lu_solve(factor, pivots, index, load[:, c], out[:, c])
 
 
 @njit(cache=True, nogil=True)
@@ -236,13 +256,14 @@ class MixedTangent:
         statics.element_strain_curvature(contiguous, model.lengths, table,
                                          np.ascontiguousarray(stress), curvature)
         self.size = _CHUNK * n
-        band = np.empty((3 * HALF_BAND + 1, self.size))
+        band = np.empty((3 * HALF_BAND + 1, self.size), order="F")  # dgbtrf factorises in place
         _assemble(state.band, curvature, np.ascontiguousarray(projection @ jacobians),
                   compliance, self.index, fem_statics.HALF_BAND, HALF_BAND, band)
-        self.factor, self.pivots, info = lapack.dgbtrf(band, HALF_BAND, HALF_BAND)
+        factor, self.pivots, info = lapack.dgbtrf(band, HALF_BAND, HALF_BAND,
+                                                  overwrite_ab=True)
         if info != 0:
             raise np.linalg.LinAlgError(f"the mixed tangent is singular (pivot {info})")
-        self.below, self.above = _reaches(self.factor, HALF_BAND)
+        self.factor = _packed(factor, HALF_BAND)
 
     def solve(self, load: np.ndarray) -> np.ndarray:
         """K_T^-1 load for a vector (n_free,) or columns (n_free, k)."""
@@ -252,11 +273,9 @@ class MixedTangent:
 
     def _into(self, load, out):
         if load.ndim == 1:
-            _band_lu_solve(self.factor, self.pivots, self.below, self.above, self.index, load,
-                           out)
+            _band_lu_solve(self.factor, self.pivots, self.index, load, out)
             return
-        _band_lu_solve_columns(self.factor, self.pivots, self.below, self.above, self.index,
-                               load, out)
+        _band_lu_solve_columns(self.factor, self.pivots, self.index, load, out)
 
     def solver(self) -> StiffnessSolver:
         """The StiffnessSolver of symblade.linalg.gyroscopic: its solves with K_T."""
