@@ -98,8 +98,8 @@ def _packed(factor, lower):
     diagonal, column j's ascending from its first non-zero row, between ``above[j]`` and
     ``above[j + 1]``; U's diagonal).  The element-ordered unknowns leave much of the band's room
     for fill empty (on blade IV, 64 elements, on average 14 of L's 23 rows and 28 of U's 46):
-    the solves skip exact zeros only, and the packed factor (0.4 MB against the band's 0.65 MB
-    on 64 elements) stays in the core's cache."""
+    the solves skip exact zeros only (the packed factor: 0.4 MB against the band's 0.65 MB on
+    64 elements)."""
     n = factor.shape[1]
     kv = 2 * lower
     below = np.zeros(n + 1, dtype=np.int64)
