@@ -172,3 +172,53 @@ def test_the_rayleigh_start_lies_nearer_a_mode_the_lag_moves(case):
         else:
             assert after < 0.01
     assert moved >= {"goland": 2, "hinged": 1, "hover": 0}[name]
+
+
+def _structure(system):
+    return system.mass, system.gyroscopic, system.structural_stiffness
+
+
+def test_the_projected_starts_are_the_quasi_steady_modes(case):
+    """The starts from the structural modes (``projected_seeds``: the quasi-steady problem
+    projected on them and their corrections) against the quasi-steady eigenvalues of smallest
+    |lambda| by the dense companion form of M, D, K written out here: every one found, none
+    doubled, each within 1e-5 of its |lambda| (residuals of 1e-3 here: a projection's Ritz
+    values err by about their square)."""
+    name, arguments, n_modes, system, dense = case
+    M, D, K, wake = _operands(system)
+    M, D, K = (np.asarray(X.todense()) for X in (M, D, K))
+    n = K.shape[0]
+    companion = np.block([[np.zeros((n, n)), np.eye(n)],
+                          [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
+    values = np.linalg.eigvals(companion)
+    values = values[values.imag > 1e-9 * np.abs(values)]
+    values = values[np.argsort(np.abs(values))][:n_modes + 1]
+    problem = aeroelastic.RationalProblem(*_operands(system))
+    options = aeroelastic.dataclasses.replace(aeroelastic.resolve(None),
+                                              tol=aeroelastic.SEED_TOLERANCE)
+    seeds = aeroelastic.projected_seeds(problem, _structure(system), n_modes + 1, options)
+    assert seeds is not None
+    nearest = np.abs(seeds[0][:, None] - values[None, :]).argmin(axis=1)
+    assert sorted(nearest) == list(range(n_modes + 1))
+    assert np.all(np.abs(seeds[0] - values[nearest]) <= 1e-5 * np.abs(values[nearest]))
+
+
+def test_starts_the_projection_cannot_vouch_for_are_the_arnoldi_process(case, monkeypatch):
+    """With the structural modes the rational solve gives the modes it gives from the Arnoldi
+    process's starts; where the projected starts are refused (a residual bound of 0) the
+    Arnoldi process's starts take over, and the modes are the same."""
+    name, arguments, n_modes, system, dense = case
+    calls = []
+    projected = aeroelastic.projected_seeds
+    monkeypatch.setattr(aeroelastic, "projected_seeds",
+                        lambda *args: calls.append(projected(*args)) or calls[-1])
+    plain = aeroelastic.rational_modes(*_operands(system), n_modes)
+    structural = aeroelastic.rational_modes(*_operands(system), n_modes,
+                                            structure=_structure(system))
+    assert calls[-1] is not None
+    monkeypatch.setattr(aeroelastic, "PROJECTED_RESIDUAL", 0.0)
+    refused = aeroelastic.rational_modes(*_operands(system), n_modes,
+                                         structure=_structure(system))
+    assert calls[-1] is None
+    for modes in (structural, refused):
+        assert np.max(np.abs(modes[0] / plain[0] - 1.0)) < 1e-9
