@@ -58,7 +58,7 @@ NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproble
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
 SEED_TOLERANCE = 1e-2  # the quasi-steady starts' Ritz pairs: residuals at most its square
-PROJECTED_RESIDUAL = 1e-2  # the largest relative residual of a projected start (on T_qs)
+PROJECTED_RESIDUAL = 1e-3  # the largest relative residual of a projected start (on T_qs)
 STRUCTURAL_MARGIN = 1  # the structural modes beyond the starts wanted that span their basis
 LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
 
