@@ -58,8 +58,6 @@ NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproble
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
 SEED_TOLERANCE = 1e-2  # the quasi-steady starts' Ritz pairs: residuals at most its square
-PROJECTED_RESIDUAL = 1e-3  # the largest relative residual of a projected start (on T_qs)
-STRUCTURAL_MARGIN = 1  # the structural modes beyond the starts wanted that span their basis
 LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
 
 
@@ -158,9 +156,6 @@ class AeroelasticSystem:
     structural_stiffness: object
     aerodynamic: dict
     wake: tuple | None
-    # G, the gyroscopic band of the structure (BandMatrix): with M and K the structural modes
-    # that start the rational eigenproblem (``rational_modes``' ``structure``)
-    gyroscopic: object = None
     # shared by the systems at_flow_speed makes of one wing: the first-order matrix by powers
     # of the flow speed (``_first_order_powers``), built on the first scaling
     scaled_parts: dict = field(default_factory=dict, compare=False, repr=False)
@@ -234,10 +229,8 @@ class AeroelasticSystem:
                     _sparse_velocity(velocity, aero_damping)
                 rational = None
                 if first_order_system is None and not wake_roots:
-                    structure = None if self.gyroscopic is None else \
-                        (self.mass, self.gyroscopic, self.structural_stiffness)
                     rational = rational_modes(mass, velocity_matrix, stiffness, self.wake,
-                                              n_modes, options, structure)
+                                              n_modes, options)
                 if rational is not None:
                     (eigenvalues, vectors, first_order), method = rational, \
                         "rational-finite-state"
@@ -330,7 +323,7 @@ def aeroelastic_system(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_sp
     return AeroelasticSystem(blade=blade, matrices=matrices, rotor_speed_hz=speed,
                              flow_speed=flow_speed, mass=M.to_sparse(), stiffness=K.to_sparse(),
                              velocity=velocity, structural_stiffness=K, aerodynamic=aero,
-                             wake=wake, gyroscopic=G)
+                             wake=wake)
 
 
 def check_state_flow(state, aerodynamics, flow_speed: float, air_density: float) -> None:
@@ -645,7 +638,7 @@ class RationalProblem:
     factorised as a band."""
 
     def __init__(self, M, D, K, wake):
-        forces, angles, angle_rates, rates = self.wake = wake
+        forces, angles, angle_rates, rates = wake
         (self.a1, self.b1), (self.a2, self.b2) = fem_aerodynamics.wagner_jones()
         self.rates = np.asarray(rates, dtype=float)
         self.lag = 1.0
@@ -666,7 +659,6 @@ class RationalProblem:
         # product each per evaluation, no real-to-complex conversion of their values in it
         self.rows = sps.vstack([*structure, self.angles, self.angle_rates], format="csr",
                                dtype=complex)
-        self.structure_rows = sps.vstack(structure, format="csr")  # real, for projected_seeds
         self.force_rows = sps.csr_matrix(self.forces, dtype=complex)
         # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
         # each entry of A_g's and A_r's row p
@@ -806,7 +798,7 @@ class RationalProblem:
                                alpha / (value + self.b2 * self.rates)])
 
 
-def rational_modes(M, D, K, wake, n_modes: int, options=None, structure=None):
+def rational_modes(M, D, K, wake, n_modes: int, options=None):
     """The ``n_modes`` structural modes of smallest |lambda| of the finite-state system as the
     rational eigenproblem (R1) (``RationalProblem``), or None where it cannot vouch for them
     (``finite_state_modes`` then runs its Arnoldi process).  From the quasi-steady modes (the
@@ -829,12 +821,6 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None, structure=None):
     # the starts need not be at the solve's tolerance (Newton's method refines them and every
     # pair is certified on the full T): a looser one and a shorter first Krylov space
     seed_options = dataclasses.replace(options, tol=max(options.tol, SEED_TOLERANCE))
-    problem = RationalProblem(M, D, K, wake)
-    if structure is not None:
-        seeds = projected_seeds(problem, structure, n_modes + extra, seed_options)
-        modes = None if seeds is None else _refined(problem, *seeds, n_modes, options.tol)
-        if modes is not None:
-            return modes
     try:
         seeds = state_space.solve_state_space(sps.csr_matrix(M), sps.csr_matrix(D),
                                               sps.csc_matrix(K), n_modes + extra, None,
@@ -842,90 +828,19 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None, structure=None):
                                               first_steps=2 * (n_modes + extra) + 12)
     except (NotConverged, NotPositiveDefinite):
         return None
-    return _refined(problem, seeds.eigenvalues, seeds.vectors, n_modes, options.tol)
-
-
-def projected_seeds(problem, structure, count: int, options):
-    """(eigenvalues, q vectors (n, count)) of the quasi-steady problem (``problem`` at lag 0,
-    lambda^2 M + lambda D + K of (R1)) by its Rayleigh-Ritz projection on the structural modes
-    and their corrections: with (i omega_k, q_k) the structural modes of ``structure`` (M, G, K
-    band matrices: M q'' + G q' + K q = 0, symblade.linalg.gyroscopic.solve_sparse to
-    ``options.tol``, STRUCTURAL_MARGIN more than ``count``), the basis holds the real and
-    imaginary parts of q_k and of K_qs^-1 T_qs(i omega_k) q_k (K_qs = T_qs(0), the
-    aerodynamic stiffness in it: one inverse-iteration step toward the mode the aerodynamic
-    matrices move q_k to); the small quadratic eigenproblem V^T T_qs(lambda) V y = 0 is solved
-    densely and its ``count`` pairs of smallest |lambda| (Im >= 0) are the starts, each with
-    its relative residual on the full T_qs (``RationalProblem.residual``) at most
-    SEED_TOLERANCE^2 (the Arnoldi starts' bound), else None (the Arnoldi process starts)."""
-    mass, velocity, stiffness = structure
-    n = problem.n
-    try:
-        pairs = gyroscopic.solve_sparse(mass, velocity, stiffness,
-                                        min(n, count + STRUCTURAL_MARGIN), options)
-        zero = problem.factor(0.0)
-    except (NotConverged, NotPositiveDefinite, RuntimeError):
-        return None
-    modes = pairs.vectors / problem.scaling[:, None]
-
-    def products(X):
-        """M X, D X, K X (3, n, columns) by the real rows of M, D, K: the real and imaginary
-        parts of X side by side, a quarter of a complex product's work."""
-        columns = X.shape[1]
-        real = problem.structure_rows @ np.hstack([X.real, X.imag])
-        return (real[:, :columns] + 1j * real[:, columns:]).reshape(3, n, columns)
-
-    try:
-        structural = products(modes)
-        value = 1j * pairs.omega
-        corrections = zero(np.ascontiguousarray(value**2 * structural[0] + value * structural[1]
-                                                + structural[2]))
-        # complex: the modes of Im lambda >= 0 alone (their conjugates are the other half)
-        basis, _ = np.linalg.qr(np.hstack([modes, corrections]))
-        images = products(basis)  # M V, D V, K V
-        m = basis.shape[1]
-        mass_r, velocity_r, stiffness_r = basis.conj().T @ images
-        # the companion form of the projected problem, M_r^-1 applied: its eigenvalues alone
-        # (the eigenvectors would double the cost), then each wanted one's vector y by one
-        # inverse-iteration step on V^H T_qs(lambda) V, singular at lambda to rounding
-        inverse = np.linalg.inv(mass_r)
-        values = np.linalg.eigvals(np.block([[np.zeros((m, m)), np.eye(m)],
-                                             [-inverse @ stiffness_r, -inverse @ velocity_r]]))
-        upper = np.flatnonzero(np.isfinite(values) & (values.imag >= -1e-9 * np.abs(values)))
-        chosen = upper[np.argsort(np.abs(values[upper]), kind="stable")][:count]
-        if chosen.size < count:
-            return None
-        values = values[chosen]
-        projected = values[:, None, None]**2 * mass_r + values[:, None, None] * velocity_r + \
-            stiffness_r
-        load = np.random.default_rng(0).standard_normal((count, m, 1))
-        y = np.linalg.solve(projected, load)[..., 0].T
-    except np.linalg.LinAlgError:  # a singular projected mass or T_qs: no starts from it
-        return None
-    # the relative residual of RationalProblem.residual at lag 0, by the basis' images
-    terms = np.array([values**2 * (images[0] @ y), values * (images[1] @ y), images[2] @ y])
-    residual = np.linalg.norm(terms.sum(axis=0), axis=0) / \
-        np.linalg.norm(terms, axis=1).sum(axis=0)
-    if np.any(residual > PROJECTED_RESIDUAL):
-        return None
-    ritz = basis @ y
-    return values, ritz * problem.scaling[:, None]
-
-
-def _refined(problem, seed_values, seed_vectors, n_modes: int, tol: float):
-    """``rational_modes``' modes by Newton's method from the quasi-steady starts (eigenvalues,
-    q vectors in the structure's coordinates), certified; None where they are not."""
-    starts = seed_vectors / problem.scaling[:, None]
+    problem = RationalProblem(M, D, K, wake)
+    starts = seeds.vectors / problem.scaling[:, None]
     normalisations = (starts / np.einsum("ij,ij->j", starts.conj(), starts)).conj().T
     # every mode's Newton's method at once: its products with the other modes' (one sparse
     # product of m columns per step), each with its own factor
-    pairs = _newton(problem, problem.rayleigh_starts(seed_values, starts, normalisations),
-                    starts, normalisations, tol)
+    pairs = _newton(problem, problem.rayleigh_starts(seeds.eigenvalues, starts, normalisations),
+                    starts, normalisations, options.tol)
     values, vectors = [], []
-    for seed, start, c, pair in zip(seed_values, starts.T, normalisations, pairs):
+    for seed, start, c, pair in zip(seeds.eigenvalues, starts.T, normalisations, pairs):
         if pair is not None and abs(pair[0] - seed) > SEED_DISTANCE * abs(seed):
             # the wake's lag moved the mode far from its quasi-steady start: followed from it
             # as the lag grows, each step's mode near the one before
-            pair = _continued(problem, complex(seed), start, c, tol)
+            pair = _continued(problem, complex(seed), start, c, options.tol)
         if pair is None:
             return None
         value, q, residual = pair
@@ -938,7 +853,7 @@ def _refined(problem, seed_values, seed_vectors, n_modes: int, tol: float):
     if np.any(gaps <= 1e-6 * np.abs(values)[:, None]):
         return None  # two quasi-steady modes led to one mode
     x = np.array([problem.states(v, q[:, k]) for k, v in enumerate(values)]).T
-    if np.any(_wake_roots(values, x, problem.wake, problem.n, complete=False)):
+    if np.any(_wake_roots(values, x, wake, problem.n, complete=False)):
         return None
     order = np.argsort(np.abs(values), kind="stable")[:n_modes]
     return values[order], q[:, order], x[:, order]
