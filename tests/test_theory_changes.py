@@ -42,7 +42,7 @@ class Copy:
         command = [sys.executable, "-c", code] if code else [sys.executable, "-m", *arguments]
         env = dict(self.environment, PYTHONPATH=str(self.path))
         return subprocess.run(command, cwd=self.path, env=env, capture_output=True, text=True,
-                              timeout=900)
+                              timeout=1800)  # (a hang guard: a loaded machine compiles slowly)
 
     def generate(self, *options: str) -> set:
         """The documented command (it also writes the copy's docs/theory*.md, unless
