@@ -10,21 +10,21 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '6952a054827a',
- 'theory/beam_energies.py': '05f67278bfd7',
- 'theory/element.py': 'b751756bf8d2',
- 'theory/energies.py': '329637b99b1c',
+ 'theory/beam_energies.py': 'b4cac825d69b',
+ 'theory/element.py': '48791d5b855b',
+ 'theory/energies.py': '3a743f2681cc',
  'theory/equation.py': 'd1295a2c0986',
  'theory/interpolation.py': 'b53fa2e8a69e',
  'theory/kinematics.py': '9b8eb1ea4f8c',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/polynomial.py': '846ba8a6524a'}
-BODY_HASH = "dde47096276fe852"
+BODY_HASH = "2aa44984b8ac55cd"
 # ---- generated body ----
 N_FIELDS = 14
 
 
 @njit(cache=True)
-def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, twist_rate, radius, N_x, Q_y, Q_z, M_x, M_y, M_z, out):
+def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, twist_rate, radius, N_x, Q_y, Q_z, M_x, M_y, M_z, compliance_11, compliance_12, compliance_13, compliance_14, compliance_15, compliance_16, compliance_22, compliance_23, compliance_24, compliance_25, compliance_26, compliance_33, compliance_34, compliance_35, compliance_36, compliance_44, compliance_45, compliance_46, compliance_55, compliance_56, compliance_66, out):
     """out[k] (k over OUTPUTS): energy densities over the field vector g (N_FIELDS),
     each per its power of Omega."""
     out[:] = 0.0
@@ -484,54 +484,216 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[1, 8, 8] = d_Kf_038042f71f*d_Kf_65b1a4725f - d_Kf_081d58826a*d_Kf_653c77715e + d_Kf_124000afbf*d_Kf_53f0ebb8ce - d_Kf_1dc987c2ea*d_Kf_90c89e9277*eta_M + d_Kf_2403b772e7*d_Kf_6b1804dbf6 - d_Kf_2403b772e7 - 4*d_Kf_3a85aa6020*d_Kf_5f29645d17 + 8*d_Kf_4a36883b7e*d_Kf_d140037eef - d_Kf_4c996d9f42*d_Kf_f715de44ab - d_Kf_4fe1e68630 + d_Kf_537a01138f*d_Kf_d893f385b0 + d_Kf_537a01138f*d_Kf_e8a896caf9 - d_Kf_53f0ebb8ce*d_Kf_65b1a4725f*d_Kf_93f4fafb5e + d_Kf_53f0ebb8ce*d_Kf_6d90c0ad40 + d_Kf_53f0ebb8ce*d_Kf_8d134225cd + d_Kf_53f0ebb8ce*d_Kf_d03b4526d8 + d_Kf_58e41af965*d_Kf_65b1a4725f - d_Kf_58e41af965*d_Kf_d893f385b0 - d_Kf_5b3527abab*d_Kf_99dc1fa9a9 + d_Kf_5b3527abab*d_Kf_e8a896caf9 + d_Kf_607d047412 - d_Kf_69e4e6f624*d_Kf_b166a4ed40 - d_Kf_6a318d23a2*eta_S*zeta_S + d_Kf_6b1804dbf6*d_Kf_934194116a*d_Kf_f3adb07a39 + d_Kf_6b1804dbf6*d_Kf_e1c36e83c7 + d_Kf_6d90c0ad40*d_Kf_7d3b17a5f2 - 2*d_Kf_6eca248122*d_Kf_7ce8060efc + 3*d_Kf_70a3ede7a6 - d_Kf_79d0b165c6*d_Kf_93f4fafb5e - 2*d_Kf_7a961d50f1*d_Kf_ce34b436c3 - d_Kf_7ce8060efc*d_Kf_f3dad11e37 + d_Kf_7d3b17a5f2*d_Kf_8d134225cd - d_Kf_7d3b17a5f2*d_Kf_93f4fafb5e*d_Kf_e8a896caf9 + d_Kf_7d3b17a5f2*d_Kf_bf939a40d6 + 3*d_Kf_8cfcb2ea0f + 8*d_Kf_8e577e665c - d_Kf_93f4fafb5e*d_Kf_b6e1820862 - d_Kf_953889afc0 + d_Kf_9fd8d81b02 - d_Kf_b166a4ed40*d_Kf_f05638c839 - d_Kf_b2fc23e088*d_Kf_c7db27179f*eta_S - d_Kf_b63a92beb4*d_Kf_c385029e03 - d_Kf_b63a92beb4*d_Kf_ef7eabd3ea - 4*d_Kf_c669c53a75*d_Kf_f68e152296 - d_Kf_cb2af1ba2e*d_Kf_f8d2b74083 - d_Kf_cf2a52714f*d_Kf_f715de44ab - d_Kf_e1c36e83c7 + 3*d_Kf_f07fa024ef + 3*d_Kf_f090109b11
     d_Kg_623ccfb5d1 = -Q_y
     d_Kg_2dfca7291e = -Q_z
+    d_Kg_c25d1d0137 = Ep2*M_x
+    d_Kg_20f1fa8780 = compliance_44*d_Kg_c25d1d0137
+    d_Kg_123f2ae7f6 = Ep2*N_x
+    d_Kg_b1e051fdb4 = compliance_14*d_Kg_123f2ae7f6
+    d_Kg_279697db97 = M_y*compliance_45
     d_Kg_ffbb894657 = math.cos(pitch)
-    d_Kg_3ac47c3303 = Q_y*d_Kg_ffbb894657
+    d_Kg_aa4fec539b = Ep2*d_Kg_ffbb894657
+    d_Kg_690288899e = d_Kg_279697db97*d_Kg_aa4fec539b
     d_Kg_3aaf5b0835 = math.sin(pitch)
+    d_Kg_92f5c98336 = Ep2*d_Kg_3aaf5b0835
+    d_Kg_dcafc09ad5 = M_z*compliance_45
+    d_Kg_0c25d7be89 = M_z*compliance_46
+    d_Kg_0acd99c065 = d_Kg_0c25d7be89*d_Kg_aa4fec539b
+    d_Kg_5ab8e8094d = compliance_45*zeta_S
+    d_Kg_48eeec6fa3 = d_Kg_123f2ae7f6*d_Kg_5ab8e8094d
+    d_Kg_3ac47c3303 = Q_y*d_Kg_ffbb894657
+    d_Kg_69499fc2da = Ep2*compliance_24
+    d_Kg_9450dfc6df = Q_z*d_Kg_3aaf5b0835
+    d_Kg_34e0d8c8ae = Q_z*d_Kg_ffbb894657
+    d_Kg_2f388deb1a = Ep2*compliance_34
+    d_Kg_0b630ad070 = M_y*compliance_46
+    d_Kg_d3ae7d27ee = compliance_46*eta_S
+    d_Kg_d5d53f251e = d_Kg_123f2ae7f6*d_Kg_d3ae7d27ee
     d_Kg_191de702ec = Q_y*d_Kg_3aaf5b0835
-    d_Kg_5d31d0fdce = Q_y*d_Kg_3aaf5b0835*zeta_N + Q_y*d_Kg_ffbb894657*eta_S - d_Kg_191de702ec*zeta_S - d_Kg_3ac47c3303*eta_N
+    d_Kg_518b5ffd8a = d_Kg_34e0d8c8ae*eta_S
+    d_Kg_d81cc6cbd1 = Ep2*compliance_44
+    d_Kg_0b89d75cf6 = d_Kg_191de702ec*eta_S
+    d_Kg_41784b8b64 = d_Kg_3ac47c3303*zeta_S
+    d_Kg_fc1ea618b1 = d_Kg_9450dfc6df*zeta_S
+    d_Kg_6a011e8553 = d_Kg_0acd99c065 - d_Kg_0b630ad070*d_Kg_92f5c98336 - d_Kg_0b89d75cf6*d_Kg_d81cc6cbd1 - d_Kg_191de702ec*d_Kg_2f388deb1a + d_Kg_20f1fa8780 + d_Kg_2f388deb1a*d_Kg_34e0d8c8ae + d_Kg_3ac47c3303*d_Kg_69499fc2da - d_Kg_41784b8b64*d_Kg_d81cc6cbd1 + d_Kg_48eeec6fa3 + d_Kg_518b5ffd8a*d_Kg_d81cc6cbd1 + d_Kg_690288899e + d_Kg_69499fc2da*d_Kg_9450dfc6df + d_Kg_92f5c98336*d_Kg_dcafc09ad5 + d_Kg_b1e051fdb4 - d_Kg_d5d53f251e - d_Kg_d81cc6cbd1*d_Kg_fc1ea618b1
+    d_Kg_004394dad7 = d_Kg_3ac47c3303*eta_N
+    d_Kg_0a69017b96 = d_Kg_191de702ec*zeta_S
+    d_Kg_875e5b2c9e = Q_y*d_Kg_3aaf5b0835*zeta_N + Q_y*d_Kg_ffbb894657*eta_S - d_Kg_004394dad7 - d_Kg_0a69017b96
     d_Kg_3ae60f875e = (0.5)*M_x
-    d_Kg_8cf5be7600 = Q_y*d_Kg_3aaf5b0835*eta_S + Q_y*d_Kg_ffbb894657*zeta_S - d_Kg_191de702ec*eta_N - d_Kg_3ac47c3303*zeta_N - d_Kg_3ae60f875e
+    d_Kg_2f6c221add = d_Kg_3ac47c3303*zeta_N
+    d_Kg_ec93e29b7f = Q_y*d_Kg_3aaf5b0835*eta_S + Q_y*d_Kg_ffbb894657*zeta_S - d_Kg_191de702ec*eta_N - d_Kg_2f6c221add - d_Kg_3ae60f875e
     d_Kg_057c7e5230 = -0.5*Q_z
     d_Kg_59425f3190 = (0.5)*M_y
     d_Kg_30325c5c6b = -d_Kg_59425f3190
-    d_Kg_34e0d8c8ae = Q_z*d_Kg_ffbb894657
-    d_Kg_9450dfc6df = Q_z*d_Kg_3aaf5b0835
-    d_Kg_4a8d86dde8 = -d_Kg_34e0d8c8ae*eta_N + d_Kg_34e0d8c8ae*eta_S + d_Kg_3ae60f875e + d_Kg_9450dfc6df*zeta_N - d_Kg_9450dfc6df*zeta_S
-    d_Kg_ae68f60de6 = Q_z*d_Kg_3aaf5b0835*eta_S + Q_z*d_Kg_ffbb894657*zeta_S - d_Kg_34e0d8c8ae*zeta_N - d_Kg_9450dfc6df*eta_N
+    d_Kg_96d823eec9 = d_Kg_34e0d8c8ae*eta_N
+    d_Kg_8f0fcbf249 = d_Kg_3ae60f875e + d_Kg_518b5ffd8a + d_Kg_9450dfc6df*zeta_N - d_Kg_96d823eec9 - d_Kg_fc1ea618b1
+    d_Kg_87377d292c = Ep2_eta*d_Kg_279697db97
+    d_Kg_0e3ac202f8 = Ep2_eta*d_Kg_0c25d7be89
+    d_Kg_3130fc5fa1 = Q_y*compliance_24
+    d_Kg_8f26fa1328 = Ep2_eta*d_Kg_3130fc5fa1
+    d_Kg_adedbf3106 = Q_z*compliance_34
+    d_Kg_dedff8a1f8 = Ep2_eta*d_Kg_adedbf3106
+    d_Kg_08901a72df = Ep2*eta_N
+    d_Kg_a8290d52c7 = d_Kg_08901a72df*d_Kg_279697db97
+    d_Kg_bd3d904f13 = d_Kg_08901a72df*d_Kg_0c25d7be89
+    d_Kg_a942a8bd2d = d_Kg_08901a72df*d_Kg_3130fc5fa1
+    d_Kg_846d252424 = d_Kg_08901a72df*d_Kg_adedbf3106
+    d_Kg_e2b8520ba1 = d_Kg_3aaf5b0835**2
+    d_Kg_4b8b9aea2b = Ep2_eta*compliance_44
+    d_Kg_3cba6c1a54 = Q_y*zeta_S
+    d_Kg_24700380a3 = d_Kg_3cba6c1a54*d_Kg_4b8b9aea2b
+    d_Kg_c09395e75a = Ep2_zeta*M_x
+    d_Kg_05346cee3a = compliance_44*d_Kg_3aaf5b0835
+    d_Kg_75985d17a9 = Ep2_zeta*d_Kg_e2b8520ba1
+    d_Kg_c382e0aee4 = Ep2_zeta*N_x
+    d_Kg_9f6f0d0f14 = compliance_14*d_Kg_3aaf5b0835
+    d_Kg_6625c01e8e = Q_z*compliance_24
+    d_Kg_785d4f8709 = Ep2*eta_S
+    d_Kg_0c85b74d98 = d_Kg_279697db97*d_Kg_785d4f8709
+    d_Kg_ec6ff32d9a = d_Kg_0c25d7be89*d_Kg_785d4f8709
+    d_Kg_3bfb56ce46 = d_Kg_3130fc5fa1*d_Kg_785d4f8709
+    d_Kg_5d143bfc1b = d_Kg_785d4f8709*d_Kg_adedbf3106
+    d_Kg_65b1a4725f = eta_S**2
+    d_Kg_89f95c142e = Q_z*d_Kg_d81cc6cbd1
+    d_Kg_8116ccbc9c = d_Kg_65b1a4725f*d_Kg_89f95c142e
+    d_Kg_6041c6fc98 = Ep2_eta*M_x
+    d_Kg_6ffb2a27c1 = compliance_44*d_Kg_ffbb894657
+    d_Kg_9067ab299f = Ep2_eta*N_x
+    d_Kg_ba704b6403 = compliance_14*d_Kg_ffbb894657
+    d_Kg_c33dba8cd3 = Q_z*eta_S
+    d_Kg_45ff1cc8c4 = d_Kg_4b8b9aea2b*d_Kg_c33dba8cd3
+    d_Kg_09a30c2e46 = d_Kg_ffbb894657*eta_N
+    d_Kg_6b1b2b03cb = d_Kg_3aaf5b0835*zeta_S
+    d_Kg_fa74f5d908 = Ep2*zeta_N
+    d_Kg_7986b5dbf8 = d_Kg_0b630ad070*d_Kg_e2b8520ba1
+    d_Kg_a1b4d57135 = Ep2*zeta_S
+    d_Kg_3d925fc64b = d_Kg_dcafc09ad5*d_Kg_e2b8520ba1
+    d_Kg_e8a896caf9 = zeta_S**2
+    d_Kg_06b07a2ead = d_Kg_123f2ae7f6*d_Kg_e8a896caf9
+    d_Kg_33617e2e97 = compliance_45*d_Kg_06b07a2ead
+    d_Kg_837980f9fd = d_Kg_123f2ae7f6*d_Kg_65b1a4725f
+    d_Kg_9fc07a2133 = d_Kg_2f388deb1a*d_Kg_e2b8520ba1
+    d_Kg_4e3bd778a4 = Q_y*d_Kg_9fc07a2133
+    d_Kg_5afec79d9c = compliance_44*d_Kg_3cba6c1a54
+    d_Kg_6fcf07a4e2 = d_Kg_5afec79d9c*d_Kg_785d4f8709
+    d_Kg_f55aa25bb1 = Q_z*zeta_S
+    d_Kg_6f79364afb = d_Kg_69499fc2da*d_Kg_e2b8520ba1
+    d_Kg_d4be318494 = compliance_44*d_Kg_08901a72df*d_Kg_c33dba8cd3
+    d_Kg_d61df9bd11 = Ep2_eta*d_Kg_ffbb894657
+    d_Kg_62a8c5afd3 = d_Kg_3aaf5b0835*d_Kg_d61df9bd11
+    d_Kg_e86090c1c8 = d_Kg_9067ab299f*d_Kg_ffbb894657
+    d_Kg_06bdc3dcf5 = Ep2_eta*d_Kg_3aaf5b0835
+    d_Kg_808dcbebcb = Ep2_zeta*d_Kg_279697db97
+    d_Kg_5f430a6767 = d_Kg_3aaf5b0835*d_Kg_ffbb894657
+    d_Kg_2e3b284998 = Ep2_zeta*d_Kg_0c25d7be89
+    d_Kg_c04421aa64 = d_Kg_3aaf5b0835*d_Kg_c382e0aee4
+    d_Kg_7c29579aab = Ep2_zeta*d_Kg_3aaf5b0835
+    d_Kg_4e69682830 = compliance_24*d_Kg_3ac47c3303
+    d_Kg_a056abad7f = compliance_34*d_Kg_34e0d8c8ae
+    d_Kg_0af354042c = d_Kg_ffbb894657*eta_S
+    d_Kg_0651255673 = d_Kg_3aaf5b0835*zeta_N
+    d_Kg_679347dfd9 = d_Kg_08901a72df*d_Kg_5afec79d9c
+    d_Kg_47d1c49114 = d_Kg_89f95c142e*d_Kg_e2b8520ba1
+    d_Kg_d0333684b8 = compliance_24*d_Kg_34e0d8c8ae
+    d_Kg_167af0e237 = compliance_44*d_Kg_75985d17a9
+    d_Kg_90c9800d3b = Q_y*eta_S
+    d_Kg_8862fa69d1 = d_Kg_3aaf5b0835*eta_S
+    d_Kg_aa37b0e93e = d_Kg_0b630ad070*d_Kg_aa4fec539b
+    d_Kg_f6136e60bd = d_Kg_3aaf5b0835*eta_N
+    d_Kg_72b6067b37 = d_Kg_aa4fec539b*d_Kg_dcafc09ad5
+    d_Kg_2892f3332c = compliance_24*d_Kg_92f5c98336
+    d_Kg_c9826cdb22 = d_Kg_3ac47c3303*eta_S
+    d_Kg_c06f717cca = compliance_34*d_Kg_92f5c98336
+    d_Kg_abe7111f44 = compliance_44*d_Kg_785d4f8709
+    d_Kg_ba36961692 = d_Kg_abe7111f44*zeta_N
+    d_Kg_816e94db03 = compliance_44*d_Kg_92f5c98336
+    d_Kg_5745a9eeb7 = d_Kg_65b1a4725f*d_Kg_816e94db03
+    d_Kg_395330f950 = d_Kg_34e0d8c8ae*zeta_S
+    d_Kg_9a38a63f66 = d_Kg_3aaf5b0835*d_Kg_4b8b9aea2b
+    d_Kg_1ff1d5e3c3 = Ep2_zeta*d_Kg_05346cee3a
+    d_Kg_fe0f501cd0 = d_Kg_3ac47c3303*d_Kg_e8a896caf9
+    d_Kg_a8a642e1e6 = d_Kg_34e0d8c8ae*zeta_N
+    d_Kg_178f333ae6 = d_Kg_816e94db03*zeta_N
+    d_Kg_2b5719787a = d_Kg_816e94db03*zeta_S
+    d_Kg_90c007a90e = -Q_y*compliance_34*d_Kg_75985d17a9 + Q_y*d_Kg_ba36961692*d_Kg_e2b8520ba1 - Q_z*d_Kg_6f79364afb*zeta_N + compliance_34*d_Kg_06bdc3dcf5*d_Kg_3ac47c3303 + compliance_46*d_Kg_837980f9fd*d_Kg_ffbb894657 - d_Kg_004394dad7*d_Kg_c06f717cca + d_Kg_05346cee3a*d_Kg_c09395e75a - d_Kg_0651255673*d_Kg_0acd99c065 - d_Kg_0651255673*d_Kg_20f1fa8780 - d_Kg_0651255673*d_Kg_48eeec6fa3 - d_Kg_0651255673*d_Kg_690288899e - d_Kg_0651255673*d_Kg_b1e051fdb4 + d_Kg_0651255673*d_Kg_d5d53f251e - d_Kg_06bdc3dcf5*d_Kg_d0333684b8 + d_Kg_09a30c2e46*d_Kg_20f1fa8780 + d_Kg_09a30c2e46*d_Kg_48eeec6fa3 + d_Kg_09a30c2e46*d_Kg_b1e051fdb4 - d_Kg_09a30c2e46*d_Kg_d5d53f251e + d_Kg_0acd99c065*d_Kg_6b1b2b03cb - d_Kg_0af354042c*d_Kg_20f1fa8780 - d_Kg_0af354042c*d_Kg_48eeec6fa3 - d_Kg_0af354042c*d_Kg_b1e051fdb4 + d_Kg_0b630ad070*d_Kg_62a8c5afd3 - d_Kg_0b630ad070*d_Kg_75985d17a9 + d_Kg_0c85b74d98*d_Kg_e2b8520ba1 - d_Kg_0c85b74d98 + d_Kg_0e3ac202f8*d_Kg_e2b8520ba1 - d_Kg_0e3ac202f8 - d_Kg_167af0e237*d_Kg_90c9800d3b - d_Kg_167af0e237*d_Kg_f55aa25bb1 + d_Kg_178f333ae6*d_Kg_41784b8b64 - d_Kg_178f333ae6*d_Kg_518b5ffd8a - d_Kg_1ff1d5e3c3*d_Kg_41784b8b64 + d_Kg_1ff1d5e3c3*d_Kg_518b5ffd8a + d_Kg_20f1fa8780*d_Kg_6b1b2b03cb - d_Kg_24700380a3*d_Kg_e2b8520ba1 + d_Kg_24700380a3 - d_Kg_2892f3332c*d_Kg_2f6c221add + d_Kg_2892f3332c*d_Kg_41784b8b64 - d_Kg_2892f3332c*d_Kg_518b5ffd8a + d_Kg_2892f3332c*d_Kg_96d823eec9 + 2*d_Kg_2b5719787a*d_Kg_518b5ffd8a - d_Kg_2b5719787a*d_Kg_96d823eec9 + d_Kg_2e3b284998*d_Kg_5f430a6767 + d_Kg_33617e2e97*d_Kg_3aaf5b0835 + d_Kg_395330f950*d_Kg_9a38a63f66 + d_Kg_395330f950*d_Kg_c06f717cca + d_Kg_3ac47c3303*d_Kg_5745a9eeb7 + d_Kg_3bfb56ce46*d_Kg_e2b8520ba1 - d_Kg_3bfb56ce46 - d_Kg_3cba6c1a54*d_Kg_9fc07a2133 + d_Kg_3d925fc64b*d_Kg_a1b4d57135 - d_Kg_3d925fc64b*d_Kg_fa74f5d908 + d_Kg_45ff1cc8c4*d_Kg_e2b8520ba1 - d_Kg_45ff1cc8c4 - d_Kg_47d1c49114*d_Kg_e8a896caf9 + d_Kg_47d1c49114*zeta_N*zeta_S + d_Kg_4e3bd778a4*zeta_N + d_Kg_4e69682830*d_Kg_7c29579aab + d_Kg_5ab8e8094d*d_Kg_c04421aa64 - d_Kg_5ab8e8094d*d_Kg_e86090c1c8 + d_Kg_5d143bfc1b*d_Kg_e2b8520ba1 - d_Kg_5d143bfc1b + d_Kg_5f430a6767*d_Kg_808dcbebcb - d_Kg_6041c6fc98*d_Kg_6ffb2a27c1 - d_Kg_62a8c5afd3*d_Kg_dcafc09ad5 + d_Kg_6625c01e8e*d_Kg_75985d17a9 + d_Kg_679347dfd9*d_Kg_e2b8520ba1 - d_Kg_679347dfd9 + d_Kg_690288899e*d_Kg_6b1b2b03cb + d_Kg_6b1b2b03cb*d_Kg_b1e051fdb4 - d_Kg_6b1b2b03cb*d_Kg_d5d53f251e + d_Kg_6f79364afb*d_Kg_f55aa25bb1 - 2*d_Kg_6fcf07a4e2*d_Kg_e2b8520ba1 + d_Kg_6fcf07a4e2 - d_Kg_72b6067b37*d_Kg_8862fa69d1 + d_Kg_72b6067b37*d_Kg_f6136e60bd + d_Kg_75985d17a9*d_Kg_dcafc09ad5 - d_Kg_7986b5dbf8*d_Kg_a1b4d57135 + d_Kg_7986b5dbf8*d_Kg_fa74f5d908 + d_Kg_7c29579aab*d_Kg_a056abad7f + d_Kg_8116ccbc9c*d_Kg_e2b8520ba1 - d_Kg_8116ccbc9c - d_Kg_816e94db03*d_Kg_c9826cdb22*eta_N - d_Kg_816e94db03*d_Kg_fe0f501cd0 - d_Kg_846d252424*d_Kg_e2b8520ba1 + d_Kg_846d252424 + d_Kg_87377d292c*d_Kg_e2b8520ba1 - d_Kg_87377d292c + d_Kg_8862fa69d1*d_Kg_aa37b0e93e + d_Kg_8f26fa1328*d_Kg_e2b8520ba1 - d_Kg_8f26fa1328 - d_Kg_9067ab299f*d_Kg_ba704b6403 + d_Kg_9a38a63f66*d_Kg_c9826cdb22 + d_Kg_9f6f0d0f14*d_Kg_c382e0aee4 - d_Kg_a8290d52c7*d_Kg_e2b8520ba1 + d_Kg_a8290d52c7 - d_Kg_a8a642e1e6*d_Kg_c06f717cca - d_Kg_a942a8bd2d*d_Kg_e2b8520ba1 + d_Kg_a942a8bd2d - d_Kg_aa37b0e93e*d_Kg_f6136e60bd - d_Kg_bd3d904f13*d_Kg_e2b8520ba1 + d_Kg_bd3d904f13 - d_Kg_c04421aa64*d_Kg_d3ae7d27ee + d_Kg_c06f717cca*d_Kg_c9826cdb22 + d_Kg_d3ae7d27ee*d_Kg_e86090c1c8 - d_Kg_d4be318494*d_Kg_e2b8520ba1 + d_Kg_d4be318494 + d_Kg_dedff8a1f8*d_Kg_e2b8520ba1 - d_Kg_dedff8a1f8 + d_Kg_e2b8520ba1*d_Kg_ec6ff32d9a - d_Kg_ec6ff32d9a
+    d_Kg_1da571f365 = Q_z*d_Kg_3aaf5b0835*eta_S + Q_z*d_Kg_ffbb894657*zeta_S - d_Kg_9450dfc6df*eta_N - d_Kg_a8a642e1e6
     d_Kg_7af05e0222 = (0.5)*Q_y
     d_Kg_3d6b756f1c = (0.5)*M_z
     d_Kg_3aba073cc4 = -d_Kg_3d6b756f1c
+    d_Kg_c3d24edfe2 = Ep2_eta*d_Kg_e2b8520ba1
+    d_Kg_edfe548d52 = d_Kg_ffbb894657*zeta_S
+    d_Kg_c8b79b4dd6 = compliance_44*d_Kg_08901a72df*d_Kg_e2b8520ba1
+    d_Kg_7baefea24d = Ep2*M_x*compliance_44*d_Kg_3aaf5b0835*eta_N + Ep2*M_x*compliance_44*d_Kg_ffbb894657*zeta_N + Ep2*M_y*compliance_45*d_Kg_3aaf5b0835*d_Kg_ffbb894657*eta_N + Ep2*M_y*compliance_45*d_Kg_e2b8520ba1*zeta_S + Ep2*M_y*compliance_45*zeta_N + Ep2*M_y*compliance_46*d_Kg_3aaf5b0835*d_Kg_ffbb894657*zeta_S + Ep2*M_y*compliance_46*d_Kg_e2b8520ba1*eta_S + Ep2*M_z*compliance_45*d_Kg_3aaf5b0835*d_Kg_ffbb894657*zeta_N + Ep2*M_z*compliance_45*d_Kg_e2b8520ba1*eta_N + Ep2*M_z*compliance_46*d_Kg_3aaf5b0835*d_Kg_ffbb894657*eta_N + Ep2*M_z*compliance_46*d_Kg_e2b8520ba1*zeta_S + Ep2*M_z*compliance_46*zeta_N + Ep2*N_x*compliance_14*d_Kg_3aaf5b0835*eta_N + Ep2*N_x*compliance_14*d_Kg_ffbb894657*zeta_N + Ep2*N_x*compliance_45*d_Kg_3aaf5b0835*eta_N*zeta_S + Ep2*N_x*compliance_45*d_Kg_ffbb894657*zeta_N*zeta_S + Ep2*N_x*compliance_46*d_Kg_3aaf5b0835*d_Kg_65b1a4725f + Ep2*N_x*compliance_46*d_Kg_ffbb894657*eta_S*zeta_S + Ep2*Q_y*compliance_24*d_Kg_3aaf5b0835*d_Kg_ffbb894657*eta_N + Ep2*Q_y*compliance_24*d_Kg_e2b8520ba1*zeta_S + Ep2*Q_y*compliance_24*zeta_N + Ep2*Q_y*compliance_34*d_Kg_3aaf5b0835*d_Kg_ffbb894657*zeta_S + Ep2*Q_y*compliance_34*d_Kg_e2b8520ba1*eta_S + 2*Ep2*Q_y*compliance_44*d_Kg_3aaf5b0835*d_Kg_ffbb894657*eta_S*zeta_S + Ep2*Q_y*compliance_44*d_Kg_65b1a4725f*d_Kg_e2b8520ba1 + Ep2*Q_y*compliance_44*d_Kg_e2b8520ba1*zeta_N*zeta_S + Ep2*Q_y*compliance_44*d_Kg_e8a896caf9 + Ep2*Q_z*compliance_24*d_Kg_3aaf5b0835*d_Kg_ffbb894657*zeta_N + Ep2*Q_z*compliance_24*d_Kg_e2b8520ba1*eta_N + Ep2*Q_z*compliance_34*d_Kg_3aaf5b0835*d_Kg_ffbb894657*eta_N + Ep2*Q_z*compliance_34*d_Kg_e2b8520ba1*zeta_S + Ep2*Q_z*compliance_34*zeta_N + Ep2*Q_z*compliance_44*d_Kg_3aaf5b0835*d_Kg_e8a896caf9*d_Kg_ffbb894657 + Ep2*Q_z*compliance_44*d_Kg_3aaf5b0835*d_Kg_ffbb894657*eta_N*eta_S + 2*Ep2*Q_z*compliance_44*d_Kg_e2b8520ba1*eta_S*zeta_S + Ep2*Q_z*compliance_44*eta_S*zeta_N + Ep2_eta*M_y*compliance_46*d_Kg_e2b8520ba1 + Ep2_eta*N_x*compliance_46*d_Kg_3aaf5b0835*eta_S + Ep2_eta*Q_y*compliance_34*d_Kg_e2b8520ba1 + Ep2_eta*Q_y*compliance_44*d_Kg_3aaf5b0835*d_Kg_ffbb894657*zeta_S + Ep2_eta*Q_y*compliance_44*d_Kg_e2b8520ba1*eta_S + Ep2_eta*Q_z*compliance_44*d_Kg_e2b8520ba1*zeta_S + Ep2_zeta*M_y*compliance_45*d_Kg_e2b8520ba1 + Ep2_zeta*M_y*compliance_46*d_Kg_3aaf5b0835*d_Kg_ffbb894657 + Ep2_zeta*M_z*compliance_46*d_Kg_e2b8520ba1 + Ep2_zeta*N_x*compliance_46*d_Kg_ffbb894657*eta_S + Ep2_zeta*Q_y*compliance_24*d_Kg_e2b8520ba1 + Ep2_zeta*Q_y*compliance_34*d_Kg_3aaf5b0835*d_Kg_ffbb894657 + Ep2_zeta*Q_y*compliance_44*d_Kg_3aaf5b0835*d_Kg_ffbb894657*eta_S + Ep2_zeta*Q_y*compliance_44*zeta_S + Ep2_zeta*Q_z*compliance_34*d_Kg_e2b8520ba1 + Ep2_zeta*Q_z*compliance_44*d_Kg_3aaf5b0835*d_Kg_ffbb894657*zeta_S + Ep2_zeta*Q_z*compliance_44*d_Kg_e2b8520ba1*eta_S - Ep2_zeta*compliance_44*d_Kg_c33dba8cd3 - Ep2_zeta*d_Kg_3130fc5fa1 - Ep2_zeta*d_Kg_adedbf3106 - Q_y*d_Kg_d81cc6cbd1*d_Kg_e2b8520ba1*d_Kg_e8a896caf9 - Q_z*d_Kg_ba36961692*d_Kg_e2b8520ba1 - d_Kg_004394dad7*d_Kg_2b5719787a - d_Kg_05346cee3a*d_Kg_6041c6fc98 - d_Kg_0651255673*d_Kg_aa37b0e93e - d_Kg_06bdc3dcf5*d_Kg_4e69682830 - d_Kg_06bdc3dcf5*d_Kg_a056abad7f - d_Kg_08901a72df*d_Kg_7986b5dbf8 - d_Kg_0acd99c065*d_Kg_8862fa69d1 - d_Kg_0c25d7be89*d_Kg_a1b4d57135 - d_Kg_0c25d7be89*d_Kg_e2b8520ba1*d_Kg_fa74f5d908 - d_Kg_0e3ac202f8*d_Kg_5f430a6767 - d_Kg_178f333ae6*d_Kg_395330f950 - d_Kg_178f333ae6*d_Kg_c9826cdb22 - d_Kg_20f1fa8780*d_Kg_8862fa69d1 - d_Kg_20f1fa8780*d_Kg_edfe548d52 - d_Kg_279697db97*d_Kg_a1b4d57135 - d_Kg_279697db97*d_Kg_e2b8520ba1*d_Kg_fa74f5d908 - d_Kg_2892f3332c*d_Kg_395330f950 - d_Kg_2892f3332c*d_Kg_c9826cdb22 - d_Kg_2e3b284998 - d_Kg_2f6c221add*d_Kg_c06f717cca - d_Kg_3130fc5fa1*d_Kg_a1b4d57135 - d_Kg_3130fc5fa1*d_Kg_e2b8520ba1*d_Kg_fa74f5d908 - d_Kg_33617e2e97*d_Kg_ffbb894657 - d_Kg_34e0d8c8ae*d_Kg_5745a9eeb7 - d_Kg_3aaf5b0835*d_Kg_5ab8e8094d*d_Kg_9067ab299f - d_Kg_3cba6c1a54*d_Kg_d81cc6cbd1*zeta_N - d_Kg_3d925fc64b*d_Kg_785d4f8709 - d_Kg_48eeec6fa3*d_Kg_8862fa69d1 - d_Kg_4e3bd778a4*eta_N - d_Kg_518b5ffd8a*d_Kg_9a38a63f66 - d_Kg_518b5ffd8a*d_Kg_c06f717cca - d_Kg_5ab8e8094d*d_Kg_c382e0aee4*d_Kg_ffbb894657 - d_Kg_5afec79d9c*d_Kg_75985d17a9 - d_Kg_5f430a6767*d_Kg_87377d292c - d_Kg_6625c01e8e*d_Kg_c3d24edfe2 - d_Kg_690288899e*d_Kg_8862fa69d1 - d_Kg_6b1b2b03cb*d_Kg_72b6067b37 - d_Kg_6f79364afb*d_Kg_c33dba8cd3 - d_Kg_6ffb2a27c1*d_Kg_c09395e75a - d_Kg_7c29579aab*d_Kg_d0333684b8 - d_Kg_7c29579aab*d_Kg_dcafc09ad5*d_Kg_ffbb894657 - d_Kg_808dcbebcb - d_Kg_8862fa69d1*d_Kg_b1e051fdb4 - d_Kg_9067ab299f*d_Kg_9f6f0d0f14 - d_Kg_90c9800d3b*d_Kg_c8b79b4dd6 - d_Kg_a1b4d57135*d_Kg_adedbf3106 - d_Kg_abe7111f44*d_Kg_f55aa25bb1 - d_Kg_adedbf3106*d_Kg_e2b8520ba1*d_Kg_fa74f5d908 - d_Kg_b1e051fdb4*d_Kg_edfe548d52 - d_Kg_ba704b6403*d_Kg_c382e0aee4 - d_Kg_c3d24edfe2*d_Kg_dcafc09ad5 - d_Kg_c8b79b4dd6*d_Kg_f55aa25bb1 - d_Kg_d5d53f251e*d_Kg_f6136e60bd - d_Kg_d5d53f251e*d_Kg_ffbb894657*zeta_N
+    d_Kg_8dc848084c = M_y*d_Kg_aa4fec539b
+    d_Kg_4ff78e9a2a = M_z*d_Kg_92f5c98336
+    d_Kg_5043e74dad = M_z*d_Kg_aa4fec539b
+    d_Kg_baed44a0a9 = Ep2*compliance_12
+    d_Kg_d31f51b25a = Ep2*compliance_13
+    d_Kg_665519e662 = Ep2_eta*M_y
+    d_Kg_7d6e759cff = compliance_66*eta_S
+    d_Kg_b2c7b99bb1 = Ep2_eta*compliance_36
+    d_Kg_226cb69367 = Ep2_zeta*compliance_55
+    d_Kg_b02ac1f1a2 = M_z*d_Kg_3aaf5b0835
+    d_Kg_0825d1243e = compliance_56*d_Kg_ffbb894657
+    d_Kg_5931e57954 = compliance_55*zeta_S
+    d_Kg_20c44534d8 = Ep2_zeta*compliance_25
+    d_Kg_e491492b7c = Ep2_zeta*compliance_35
+    d_Kg_cc282b09ea = M_y*d_Kg_92f5c98336
+    d_Kg_a82cef1c9f = compliance_56*zeta_S
+    d_Kg_c43c0e8c5d = Ep2_eta*compliance_26
+    d_Kg_8a05f26879 = compliance_56*eta_S
+    d_Kg_e1a66e1d99 = 2*d_Kg_123f2ae7f6
+    d_Kg_42f4add98a = d_Kg_e1a66e1d99*eta_S
+    d_Kg_e5f201229d = 3*Ep4*twist_rate
+    d_Kg_0c013acfa7 = compliance_44*d_Kg_e5f201229d
+    d_Kg_81fadcdfb1 = N_x*d_Kg_e5f201229d
+    d_Kg_43d0a5319e = Ep2*compliance_25
+    d_Kg_eee849188b = Ep2*d_Kg_0b89d75cf6
+    d_Kg_ee2104d04a = Ep2*compliance_46*d_Kg_65b1a4725f
+    d_Kg_6f75c08cd2 = Ep2*compliance_14
+    d_Kg_424ac21f35 = Ep2*compliance_35
+    d_Kg_0d2b59cd83 = Ep2_eta*compliance_46
+    d_Kg_a18405ef46 = Ep2_zeta*compliance_45
+    d_Kg_7bb5c24b2b = Ep2*compliance_26
+    d_Kg_b2908a9388 = Ep2*compliance_45
+    d_Kg_6bd5e07aee = Ep2*d_Kg_518b5ffd8a
+    d_Kg_3ac87cbb49 = d_Kg_3aaf5b0835*d_Kg_e5f201229d
+    d_Kg_f7afdfa38a = d_Kg_e5f201229d*d_Kg_ffbb894657
     out[2, 1, 3] = d_Kg_623ccfb5d1
     out[2, 1, 6] = d_Kg_2dfca7291e
+    out[2, 1, 9] = d_Kg_6a011e8553
     out[2, 3, 1] = d_Kg_623ccfb5d1
     out[2, 3, 3] = N_x
-    out[2, 3, 4] = d_Kg_5d31d0fdce
-    out[2, 3, 7] = d_Kg_8cf5be7600
+    out[2, 3, 4] = d_Kg_875e5b2c9e
+    out[2, 3, 7] = d_Kg_ec93e29b7f
     out[2, 3, 8] = d_Kg_057c7e5230
     out[2, 3, 9] = d_Kg_30325c5c6b
     out[2, 3, 10] = N_x
-    out[2, 4, 3] = d_Kg_5d31d0fdce
-    out[2, 4, 6] = d_Kg_4a8d86dde8
+    out[2, 4, 3] = d_Kg_875e5b2c9e
+    out[2, 4, 6] = d_Kg_8f0fcbf249
     out[2, 4, 8] = d_Kg_59425f3190
+    out[2, 4, 9] = d_Kg_90c007a90e
     out[2, 6, 1] = d_Kg_2dfca7291e
-    out[2, 6, 4] = d_Kg_4a8d86dde8
+    out[2, 6, 4] = d_Kg_8f0fcbf249
     out[2, 6, 6] = N_x
-    out[2, 6, 7] = d_Kg_ae68f60de6
+    out[2, 6, 7] = d_Kg_1da571f365
     out[2, 6, 8] = d_Kg_7af05e0222
     out[2, 6, 9] = d_Kg_3aba073cc4
     out[2, 6, 12] = N_x
-    out[2, 7, 3] = d_Kg_8cf5be7600
-    out[2, 7, 6] = d_Kg_ae68f60de6
+    out[2, 7, 3] = d_Kg_ec93e29b7f
+    out[2, 7, 6] = d_Kg_1da571f365
     out[2, 7, 8] = d_Kg_3d6b756f1c
+    out[2, 7, 9] = d_Kg_7baefea24d
     out[2, 8, 3] = d_Kg_057c7e5230
     out[2, 8, 4] = d_Kg_59425f3190
     out[2, 8, 6] = d_Kg_7af05e0222
     out[2, 8, 7] = d_Kg_3d6b756f1c
     out[2, 8, 10] = d_Kg_2dfca7291e
     out[2, 8, 12] = Q_y
+    out[2, 9, 1] = d_Kg_6a011e8553
     out[2, 9, 3] = d_Kg_30325c5c6b
+    out[2, 9, 4] = d_Kg_90c007a90e
     out[2, 9, 6] = d_Kg_3aba073cc4
-    out[2, 9, 9] = Ep2*N_x/C11
+    out[2, 9, 7] = d_Kg_7baefea24d
+    out[2, 9, 9] = Ep2*d_Kg_d3ae7d27ee*d_Kg_fc1ea618b1 - Ep2_eta*compliance_56*d_Kg_b02ac1f1a2 + Ep2_zeta*M_z*d_Kg_0825d1243e + M_x*d_Kg_0c013acfa7 - M_y*compliance_56*d_Kg_7c29579aab + M_y*d_Kg_226cb69367*d_Kg_ffbb894657 - M_z*compliance_66*d_Kg_d61df9bd11 + compliance_11*d_Kg_123f2ae7f6 + compliance_14*d_Kg_81fadcdfb1 + compliance_14*d_Kg_c25d1d0137 - compliance_14*d_Kg_eee849188b + compliance_15*d_Kg_4ff78e9a2a + compliance_15*d_Kg_8dc848084c + compliance_15*d_Kg_c382e0aee4 + compliance_15*d_Kg_e1a66e1d99*zeta_S - compliance_16*d_Kg_42f4add98a + compliance_16*d_Kg_5043e74dad - compliance_16*d_Kg_9067ab299f - compliance_16*d_Kg_cc282b09ea + compliance_24*d_Kg_9450dfc6df*d_Kg_e5f201229d - compliance_34*d_Kg_191de702ec*d_Kg_e5f201229d - compliance_36*d_Kg_6bd5e07aee + compliance_36*d_Kg_eee849188b - compliance_45*d_Kg_0a69017b96*d_Kg_785d4f8709 + compliance_45*d_Kg_c09395e75a - compliance_46*d_Kg_6041c6fc98 + compliance_46*d_Kg_a1b4d57135*d_Kg_c9826cdb22 + compliance_55*d_Kg_06b07a2ead + compliance_66*d_Kg_3aaf5b0835*d_Kg_665519e662 + compliance_66*d_Kg_837980f9fd - d_Kg_0825d1243e*d_Kg_665519e662 - d_Kg_0a69017b96*d_Kg_424ac21f35 - d_Kg_0b630ad070*d_Kg_3ac87cbb49 - d_Kg_0b89d75cf6*d_Kg_0c013acfa7 + d_Kg_0b89d75cf6*d_Kg_0d2b59cd83 - d_Kg_0b89d75cf6*d_Kg_a18405ef46 - d_Kg_0c013acfa7*d_Kg_41784b8b64 + d_Kg_0c013acfa7*d_Kg_518b5ffd8a - d_Kg_0c013acfa7*d_Kg_fc1ea618b1 + d_Kg_0c25d7be89*d_Kg_f7afdfa38a + d_Kg_0d2b59cd83*d_Kg_41784b8b64 - d_Kg_0d2b59cd83*d_Kg_518b5ffd8a + d_Kg_0d2b59cd83*d_Kg_fc1ea618b1 + d_Kg_191de702ec*d_Kg_b2c7b99bb1 - d_Kg_191de702ec*d_Kg_d31f51b25a - d_Kg_191de702ec*d_Kg_e491492b7c + d_Kg_191de702ec*d_Kg_ee2104d04a + d_Kg_20c44534d8*d_Kg_3ac47c3303 + d_Kg_20c44534d8*d_Kg_9450dfc6df + d_Kg_226cb69367*d_Kg_b02ac1f1a2 + d_Kg_279697db97*d_Kg_f7afdfa38a - d_Kg_34e0d8c8ae*d_Kg_b2c7b99bb1 + d_Kg_34e0d8c8ae*d_Kg_d31f51b25a + d_Kg_34e0d8c8ae*d_Kg_e491492b7c - d_Kg_34e0d8c8ae*d_Kg_ee2104d04a + d_Kg_395330f950*d_Kg_424ac21f35 + d_Kg_3ac47c3303*d_Kg_baed44a0a9 - d_Kg_3ac47c3303*d_Kg_c43c0e8c5d + d_Kg_3ac87cbb49*d_Kg_dcafc09ad5 + d_Kg_41784b8b64*d_Kg_43d0a5319e - d_Kg_41784b8b64*d_Kg_6f75c08cd2 - d_Kg_41784b8b64*d_Kg_a18405ef46 - d_Kg_42f4add98a*d_Kg_a82cef1c9f + d_Kg_43d0a5319e*d_Kg_fc1ea618b1 + d_Kg_4e69682830*d_Kg_e5f201229d + d_Kg_4ff78e9a2a*d_Kg_5931e57954 - d_Kg_4ff78e9a2a*d_Kg_8a05f26879 - d_Kg_5043e74dad*d_Kg_7d6e759cff + d_Kg_5043e74dad*d_Kg_a82cef1c9f + d_Kg_518b5ffd8a*d_Kg_6f75c08cd2 + d_Kg_518b5ffd8a*d_Kg_a18405ef46 + d_Kg_5931e57954*d_Kg_8dc848084c + d_Kg_5931e57954*d_Kg_c382e0aee4 + d_Kg_5ab8e8094d*d_Kg_6bd5e07aee + d_Kg_5ab8e8094d*d_Kg_81fadcdfb1 + d_Kg_5ab8e8094d*d_Kg_c25d1d0137 - d_Kg_6f75c08cd2*d_Kg_fc1ea618b1 - d_Kg_7bb5c24b2b*d_Kg_9450dfc6df*eta_S - d_Kg_7bb5c24b2b*d_Kg_c9826cdb22 + d_Kg_7d6e759cff*d_Kg_9067ab299f + d_Kg_7d6e759cff*d_Kg_cc282b09ea - d_Kg_81fadcdfb1*d_Kg_d3ae7d27ee - d_Kg_8a05f26879*d_Kg_8dc848084c - d_Kg_8a05f26879*d_Kg_c382e0aee4 - d_Kg_9067ab299f*d_Kg_a82cef1c9f - d_Kg_9450dfc6df*d_Kg_b2908a9388*d_Kg_e8a896caf9 + d_Kg_9450dfc6df*d_Kg_baed44a0a9 - d_Kg_9450dfc6df*d_Kg_c43c0e8c5d + d_Kg_a056abad7f*d_Kg_e5f201229d - d_Kg_a18405ef46*d_Kg_fc1ea618b1 - d_Kg_a82cef1c9f*d_Kg_cc282b09ea - d_Kg_b2908a9388*d_Kg_fe0f501cd0 - d_Kg_c25d1d0137*d_Kg_d3ae7d27ee
     out[2, 10, 3] = N_x
     out[2, 10, 8] = d_Kg_2dfca7291e
     out[2, 12, 6] = N_x
@@ -724,7 +886,7 @@ def element_quadrature(parameters, weights, shape_values, length, out):
     for e in range(parameters.shape[0]):
         for q in range(weights.size):
             p = parameters[e, q]
-            density_matrices(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], densities)
+            density_matrices(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], p[45], p[46], p[47], p[48], p[49], p[50], p[51], p[52], p[53], p[54], p[55], p[56], p[57], p[58], p[59], p[60], p[61], p[62], p[63], p[64], p[65], densities)
             b = shape_values[q]
             scale = weights[q] * length
             for k in range(7):

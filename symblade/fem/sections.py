@@ -142,12 +142,37 @@ def blade_values(precone_deg: float) -> dict:
 
 
 def kernel_values(section, precone_deg: float = 0.0) -> dict:
-    """The kernel constants of one section and the blade's precone, by name."""
+    """The kernel constants of one section and the blade's precone, by name, with the
+    section's compliance (``compliance_values``)."""
     if isinstance(section, MatrixSection):
         values = matrix_values(section)
     else:
         values = kernel_values_of_classic(classic_fields(section))
+    values.update(compliance_values(values))
     return {**values, **blade_values(precone_deg)}
+
+
+def compliance_names() -> list:
+    """names[i][j]: the station input of the compliance entry (i, j), the upper triangle's for
+    both (symblade.theory.energies.COMPLIANCE_ENTRIES)."""
+    return [[f"compliance_{min(i, j) + 1}{max(i, j) + 1}" for j in range(6)] for i in range(6)]
+
+
+def compliance_values(values: dict) -> dict:
+    """The compliance C^-1 of the kernel constants' stiffness C, by name (numbers or arrays as
+    the stiffness entries are): the linear element's steady strains are ``e0 = C^-1 sigma0``
+    (symblade.theory.energies.steady_strain).  A section rigid in shear has no stiffness in its
+    shear strains (their rows and columns of C zero, the strains held at zero): the inverse is
+    taken on the other four, the shear strains' entries zero, as their steady strains are."""
+    stiffness = stiffness_of(values)
+    rigid = np.all(stiffness == 0.0, axis=-1)  # (..., 6): strains without stiffness
+    inverse = np.linalg.inv(stiffness + np.eye(6) * rigid[..., None, :])
+    kept = ~rigid
+    inverse = inverse * (kept[..., :, None] & kept[..., None, :])
+    names = compliance_names()
+    scalar = inverse.ndim == 2
+    return {names[i][j]: float(inverse[i, j]) if scalar else inverse[..., i, j]
+            for i in range(6) for j in range(i, 6)}
 
 
 def table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
@@ -173,7 +198,7 @@ def _span_table(table: SectionTable, precone_deg: float) -> SpanTable:
         rows = [dict(classic_fields(s), pretwist_given=float(any(s.stiffness_fourth_moments)))
                 for s in table.sections]
     else:
-        rows = [_centred(kernel_values(s)) for s in table.sections]
+        rows = [_centred(matrix_values(s)) for s in table.sections]
     stations = np.asarray(table.stations, dtype=float)
     values = {name: np.array([row[name] for row in rows]) for name in rows[0]}
     values.update({name: np.full(stations.size, value)
@@ -218,10 +243,12 @@ def _at_pitch_axis(values: dict) -> dict:
 
 def to_kernel(values: dict) -> dict:
     """Interpolated table values -> kernel constants (classic ones mapped, centred matrix
-    stiffnesses moved to the pitch axis)."""
+    stiffnesses moved to the pitch axis) and the compliance of their stiffness."""
     if "centred_C11" in values:
-        return _at_pitch_axis(values)
+        mapped = _at_pitch_axis(values)
+        return {**mapped, **compliance_values(mapped)}
     mapped = kernel_values_of_classic(values)
+    mapped.update(compliance_values(mapped))
     return {**mapped, **{name: values[name] for name in values if name not in mapped and
                          name not in kernels.declarations().SECTION_PARAMETERS}}
 

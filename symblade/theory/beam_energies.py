@@ -28,6 +28,7 @@ strains' second-order part (symblade.theory.energies).
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import sympy as sp
@@ -286,15 +287,13 @@ def prestressed_density(density, steady_strains: sp.Matrix, beam: Beam | None = 
     pre-stress energy (energies.prestress_energy), ``d2U(0)`` its elastic stiffness, and the
     part of ``d2U(e0) - d2U(0)`` linear in e0 is this: ``1/2 e1^T (d3U e0) e1``, zero for a
     density quadratic in the strains (1/2 e^T C e), for the helical fibres' (B2) the trapeze
-    term ``Gamma_x0(S) Ep2 kappa_x^2 / 2`` and its bending analogues.  ``steady_strains``
-    may carry a load's symbols (the cutting forces per Omega^2)."""
+    terms of the whole steady strain (energies.trapeze_density).  ``steady_strains`` may carry
+    a load's symbols (the linear element's: ``e0 = C^-1 sigma0`` per Omega^2,
+    energies.steady_strain).  e1 is ``first_order`` of the Beam's strains."""
     beam = linear_beam() if beam is None else beam
     load = sp.Symbol("steady_state_bookkeeping")
-    fields = {f: _order * f for f in (*kin.FIELDS, *kin.FIELD_RATES)}
-    first_order_strains = beam.strains.xreplace(fields).diff(_order).xreplace({_order: 0})
-    about_steady = Beam(beam.displacement, beam.rotation, first_order_strains + load * steady_strains,
-                        beam.stiffness, beam.position, beam.axes, beam.velocity, beam.axes_rate,
-                        beam.mass)
+    about_steady = dataclasses.replace(
+        beam, strains=beam.strains.applyfunc(first_order) + load * steady_strains)
     quadratic = second_order(parameters.declared_as(sp.sympify(density(about_steady))))
     return sp.expand(quadratic.diff(load).xreplace({load: 0}))
 

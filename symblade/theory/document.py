@@ -179,7 +179,10 @@ _FAMILY_OF_CONSTANT = {c: name for name, cs in CONSTANT_FAMILIES.items() for c i
 # A monomial whose constants are of more than one family, or of none: printed under this name.
 OTHER_TERMS = "other terms"
 # What a monomial carries besides its section constants: the offsets, the radius, the twist rate.
-_NOT_CONSTANTS = frozenset((*OFFSET_SYMBOLS, kin.twist_rate, *_ANGLES))
+# The steady strains (energies.steady_strain_symbols) stand beside the fields like the offsets:
+# a trapeze term is collected under its stiffness moment.
+_NOT_CONSTANTS = frozenset((*OFFSET_SYMBOLS, kin.twist_rate, *_ANGLES,
+                            *energies.steady_strain_symbols))
 
 
 def declared_families() -> dict:
@@ -215,17 +218,10 @@ def family_order() -> list:
 OFFSET_NAMES = {"e_NS": "the neutral-axis offset e_NS", "e_MS": "the centre-of-gravity offset e_MS",
                 "r_S": "the shear-centre position r_S", "radius": "the radius x"}
 
-# k_A^2 = Ep2 / EA: the E-weighted polar radius of gyration about S, squared, in which the
-# trapeze term of U_pre is printed (its Ep2 / C11 is a ratio of kernel constants).
-POLAR_RADIUS_SQUARED = sp.Symbol("k_A2", positive=True)
-
-
 def prestress_energy() -> sp.Expr:
-    """U_pre / Omega^2 as Kg takes it: the cutting forces' work and the trapeze term, printed
-    with ``POLAR_RADIUS_SQUARED``."""
-    ep2, axial_stiffness = kin.pretwist_moments[0], parameters.symbol("stiffness_matrix")[0]
-    trapeze = energies.trapeze_energy().xreplace({ep2: POLAR_RADIUS_SQUARED * axial_stiffness})
-    return sp.expand(energies.prestress_energy() + trapeze)
+    """U_pre / Omega^2 as Kg takes it: the cutting forces' work and the trapeze terms, these
+    printed in the steady strains e0 = C^-1 sigma0 as symbols (energies.trapeze_density)."""
+    return sp.expand(energies.prestress_energy() + energies.trapeze_density())
 
 
 # The energy densities, their symbols and the frame of the offsets they are printed in: the
@@ -336,8 +332,23 @@ TERM_NAMES = {
     ("prestress", (F, F), "shear forces", "e", False): "work of the flap shear through the neutral-axis offset",
     ("prestress", (F, T), "shear forces", "", False): "flap-torsion coupling by the lag shear",
     ("prestress", (F, T), "bending moments", "", False): "flap-torsion coupling by the lag bending moment",
-    ("prestress", (T, T), OTHER_TERMS, "", False):
-        "trapeze term, k_A^2 = Ep2/EA",
+    ("prestress", (A, T), "pretwist_moments", "", False):
+        "extension-torsion coupling by the steady twist on the fibres it inclines",
+    ("prestress", (L, T), "pretwist_moments", "", False):
+        "lag-torsion coupling by the steady twist on the fibres it inclines",
+    ("prestress", (L, T), "pretwist_moments", "e", False):
+        "lag-torsion coupling by the steady twist through the neutral-axis offset",
+    ("prestress", (F, T), "pretwist_moments", "", False):
+        "flap-torsion coupling by the steady twist on the fibres it inclines",
+    ("prestress", (F, T), "pretwist_moments", "e", False):
+        "flap-torsion coupling by the steady twist through the neutral-axis offset",
+    ("prestress", (T, T), "pretwist_moments", "", False):
+        "trapeze term: the steady fibre strain (tension and curvatures) on the fibres a twist rate "
+        "inclines, Gamma_x0 Ep2 = N k_A^2 for the tension alone",
+    ("prestress", (T, T), "pretwist_moments", "r_S", False):
+        "trapeze term of the steady curvatures at the shear-centre position",
+    ("prestress", (T, T), "pretwist_moments", "", True):
+        "trapeze term of the steady twist on the pre-twisted helix",
 }
 
 
@@ -474,7 +485,7 @@ def integrated_potential() -> tuple:
          + m * (z_MS * (y_MS + y_S) / 2 - (y_MS - y_NS) * (z_MS - z_NS)) * dv * dw),
         ("centrifugal terms of the rotary inertia of the slopes", -(inertia_w * dw**2 + inertia_vw * dv * dw) / 2),
         ("propeller moment", phi**2 * (inertia_v - inertia_w + m * (y_MS * (y_MS + y_S) - z_MS**2)) / 2),
-        ("trapeze term", N_x * POLAR_RADIUS_SQUARED * kin.dphi**2 / 2),
+        ("trapeze terms of the steady strains e0 = C^-1 sigma0", energies.trapeze_density()),
     )
 
 
@@ -551,7 +562,6 @@ _LATEX_NAMES = {kin.pitch: r"\theta", kin.precone: r"\beta", kin.twist_rate: "k"
                 kin.mass_inertia_lag: r"I_{m,lag}", kin.mass_inertia_flap: r"I_{m,flap}",
                 kin.mass_product_of_inertia: r"I_{m,\eta\zeta}",
                 classic.EI_lag: r"EI_{lag}", classic.EI_flap: r"EI_{flap}", N_x: "N_x",
-                POLAR_RADIUS_SQUARED: "k_A^2",
                 interp.length: "L", radius_start: "x_0", interp.xi: r"\xi",
                 **{f: f"{f.name.split('_', 1)[1][0]}_{{b,{f.name.split('_', 2)[2]}}}"
                    for f in (*outboard_force, *outboard_moment)}}
@@ -690,9 +700,12 @@ What the energies above take as given, and where another model would differ:
 - **Helical fibres and the trapeze term.** A fibre at p from S of the pre-twisted section is
   stretched by k phi' |p|^2 + |p|^2 phi'^2/2 (beam_energies (B2), first order in the helix's
   inclination k |p|; the helical shape of offset S and N lines is left out). Its quadratic
-  part is U_pretwist, its cubic part about a steady axial strain Gamma_x0 the trapeze term
-  Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2: the deformed-state paths take it about their
-  steady strains, U_pre about the tension's N/EA only (B4), a modelling choice.
+  part is U_pretwist, its cubic part about the steady strains e0 the trapeze terms (for the
+  tension alone Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2; the steady twist and curvatures
+  add theirs): the deformed-state paths take them about their steady state, U_pre about
+  the straight reference's e0 = C^-1 sigma0, first order in the load (B4). Kept: first
+  order in the helix's inclination; the pre-twist coupling's own share of the steady strain
+  (C holds no pre-twist terms) is left out, a modelling choice.
 - **Rigid section in its plane, St Venant torsion.** No in-plane deformation of the section,
   no warping stiffness (no E C_w phi''^2/2 term, C_w the warping constant).
 - **Linearised about the pre-stressed undeformed blade.** The cutting forces are those of the
@@ -802,7 +815,11 @@ def _main_document(theory_hash: str) -> str:
         "U_pre = F . Gamma_2 + M_S . kappa_2: the work sigma_0 . e_2 of the steady cutting forces "
         "on the second-order part of the declared strains, the cutting forces in equilibrium "
         "with the first variation of the same potential (the load f, m_S); plus the trapeze "
-        "term (B4).\n",
+        "terms (B4): the Hessian of the declared strain energy about the steady strains "
+        "e0 = C^-1 sigma0 (C the section stiffness, sigma0 = (F, M_B) the steady resultants at "
+        "B in the section frame; the kernels take the compliance C^-1 as a station input), "
+        "printed in e0's components Gamma_x0, gamma_eta0, gamma_zeta0, kappa_x0, kappa_eta0, "
+        "kappa_zeta0.\n",
         _integrated_section(),
         "The centrifugal load, the steady cutting forces it gives, the tip body's energies and "
         "the geometrically exact beam (curved axes, deformed states): "
@@ -866,8 +883,9 @@ def _geometrically_exact_beam() -> str:
         "rate derivatives. The centrifugal potential (B3) is one declaration: the statics' (S4), "
         "the linear element's T_cf (second order), its load f, m_S (first variation) and, "
         "through the cutting forces, U_pre. The helical fibres' energy is declared there too "
-        "(B2): its second-order part is $U_{pretwist}$, its cubic trapeze term is in the "
-        "deformed-state paths and $U_{pre}$ (B4).\n",
+        "(B2): its second-order part is $U_{pretwist}$, its cubic part, the trapeze terms, is in "
+        "the deformed-state paths and, about the steady strains $e_0 = C^{-1}\\sigma_0$, in "
+        "$U_{pre}$ (B4).\n",
     ]
     return "\n".join(lines) + "\n"
 

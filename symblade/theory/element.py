@@ -27,11 +27,14 @@ outboard_moment = sp.Matrix(sp.symbols("outboard_M_x outboard_M_y outboard_M_z",
 # The kernels' section constants and the blade's, in declaration order
 # (symblade.theory.parameters.KERNEL and BLADE).
 CONSTANTS = (*classic.kernel_constant_symbols(), *parameters.blade_symbols())
-# Kernel arguments, by name: a uniform element ...
-ELEMENT_PARAMETERS = (interp.length, radius_start, *CONSTANTS, *outboard_force, *outboard_moment)
-# ... one span station of a span-varying blade (its radius and cutting forces per Omega^2) ...
+# Kernel arguments, by name: a uniform element (with its section's compliance, by which the
+# steady strains follow from the cutting forces: energies.steady_strain) ...
+ELEMENT_PARAMETERS = (interp.length, radius_start, *CONSTANTS, *outboard_force, *outboard_moment,
+                      *energies.compliance_symbols)
+# ... one span station of a span-varying blade (its radius, cutting forces per Omega^2 and
+# compliance) ...
 STATION_PARAMETERS = (*CONSTANTS, kin.twist_rate, energies.radius, *energies.cutting_force,
-                      *energies.cutting_moment)
+                      *energies.cutting_moment, *energies.compliance_symbols)
 # ... and the centrifugal load at a station.
 LOAD_PARAMETERS = (*CONSTANTS, energies.radius)
 MATRIX_NAMES = equation.MATRIX_NAMES

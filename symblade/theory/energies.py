@@ -18,7 +18,6 @@ import sympy as sp
 
 from . import beam_energies, polynomial
 from . import kinematics as kin
-from . import parameters
 
 # Radius of the span station (distance of B from the rotor centre), m.
 radius = beam_energies.radius
@@ -26,6 +25,23 @@ radius = beam_energies.radius
 # (normal force, lag shear, flap shear) and moment about the shear centre (torsion, flap, lag).
 cutting_force = sp.Matrix(sp.symbols("N_x Q_y Q_z", real=True))
 cutting_moment = sp.Matrix(sp.symbols("M_x M_y M_z", real=True))
+# The section's compliance C^-1 at the pitch axis B (section frame, strains in the order of
+# parameters.STRAINS; upper triangle row by row): a station input beside the cutting forces, the
+# inverse of the stiffness matrix the strain energy is built with (symblade.fem.sections.
+# compliance_values; rigid in shear, the inverse on the other four strains, the shear strains'
+# rows and columns zero), by which the steady strains follow from the steady resultants.
+COMPLIANCE_ENTRIES = tuple(f"compliance_{i + 1}{j + 1}" for i in range(6) for j in range(i, 6))
+compliance_symbols = sp.symbols(" ".join(COMPLIANCE_ENTRIES), real=True)
+# The steady strains e0 per Omega^2 at B (section frame, the order of parameters.STRAINS) as
+# symbols of their own: the trapeze term as the theory document prints it.
+steady_strain_symbols = sp.Matrix(sp.symbols(
+    "Gamma_x0 gamma_eta0 gamma_zeta0 kappa_x0 kappa_eta0 kappa_zeta0", real=True))
+
+
+def compliance_matrix() -> sp.Matrix:
+    """The symmetric 6x6 compliance of the entries compliance_11 ... compliance_66."""
+    entries = dict(zip(COMPLIANCE_ENTRIES, compliance_symbols))
+    return sp.Matrix(6, 6, lambda i, j: entries[f"compliance_{min(i, j) + 1}{max(i, j) + 1}"])
 
 
 def strain_energy() -> sp.Expr:
@@ -115,13 +131,13 @@ def steady_resultants() -> sp.Matrix:
 
 
 def steady_strain() -> sp.Matrix:
-    """The steady strains e0 per Omega^2 of the reference line at B (section frame, the order of
-    parameters.STRAINS) that the pre-stress's helical-fibre term takes: the tension's,
-    ``Gamma_x0 = N_x / EA`` with ``EA = C11`` (the tension acts at the neutral axis N: uniform
-    over the section, no curvature), the same at B and S.  The steady twist and curvatures of
-    the cutting moments are not taken (docs/limitations.md)."""
-    axial_stiffness = parameters.symbol("stiffness_matrix")[0]
-    return sp.Matrix([cutting_force[0] / axial_stiffness, 0, 0, 0, 0, 0])
+    """The steady strains per Omega^2 of the reference line at B (section frame, the order of
+    parameters.STRAINS): ``e0 = C^-1 sigma0``, the compliance (``compliance_matrix``) on the
+    steady resultants (``steady_resultants``), so that ``C e0 = sigma0`` as the expansion of
+    the strain energy about the pre-stressed reference takes it (prestress_energy).  All six:
+    the tension's stretch, the shear forces' shear strains, the torque's twist kappa_x0 and the
+    bending moments' curvatures, each with the couplings C gives them."""
+    return compliance_matrix() * steady_resultants()
 
 
 @lru_cache(maxsize=None)
@@ -158,14 +174,30 @@ def _rigid_section_motion(translation: sp.Matrix, rotation: sp.Matrix) -> beam_e
                                axes=(sp.eye(3) + turn) * reference.axes)
 
 
+def trapeze_density() -> sp.Expr:
+    """U_trapeze / Omega^2 in the steady strains as symbols (``steady_strain_symbols``): the
+    strain energy's Hessian about the steady strains (beam_energies.prestressed_density (B4)),
+    the part of the pre-stressed reference's quadratic form that the work on the second-order
+    strains (prestress_energy) does not hold.  For the declared energy it is the cubic part of
+    the helical fibres' energy (B2) about e0, with ``F = Gamma_x(S) Ep2 + kappa_eta Ep2_zeta -
+    kappa_zeta Ep2_eta`` and F0 the same of e0:
+
+        F0 kappa_x^2 / 2 + kappa_x0 kappa_x F + 3/2 k Ep4 kappa_x0 kappa_x^2:
+
+    the steady fibre stress's work on the fibres that a twist rate inclines (for the tension
+    alone ``Gamma_x0 Ep2 phi'^2 / 2 = N k_A^2 phi'^2 / 2``, k_A^2 = Ep2 / EA; the steady
+    curvatures add ``(kappa_eta0 Ep2_zeta - kappa_zeta0 Ep2_eta) kappa_x^2 / 2``), and the
+    steady twist's: the fibres it inclines stretched by the motion's strains, and the helix of
+    the pre-twist inclined further."""
+    return beam_energies.prestressed_density(beam_energies.strain_energy, steady_strain_symbols)
+
+
+@lru_cache(maxsize=None)
 def trapeze_energy() -> sp.Expr:
-    """U_trapeze / Omega^2: the strain energy's Hessian about the steady strains
-    (beam_energies.prestressed_density (B4)) with ``steady_strain``'s e0, the part of the
-    pre-stressed reference's quadratic form that the work on the second-order strains
-    (prestress_energy) does not hold.  For the declared energy it is the helical fibres'
-    trapeze term ``Gamma_x0 Ep2 phi'^2 / 2 = N k_A^2 phi'^2 / 2`` (k_A^2 = Ep2 / EA): the
-    tension's work on the fibres that a twist rate inclines."""
-    return beam_energies.prestressed_density(beam_energies.strain_energy, steady_strain())
+    """U_trapeze / Omega^2 as Kg takes it: ``trapeze_density`` at the steady strains
+    ``e0 = C^-1 sigma0`` (``steady_strain``), in the station's compliance and cutting forces."""
+    steady = dict(zip(steady_strain_symbols, steady_strain()))
+    return _turned_back_by_the_pitch(trapeze_density().xreplace(steady))
 
 
 def centrifugal_load():

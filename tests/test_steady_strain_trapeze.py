@@ -1,0 +1,142 @@
+"""The linear element's trapeze terms about the whole steady strain e0 = C^-1 sigma0.
+
+A rotating strip (S = N = M at its centre, no precone) pitched or pre-twisted: the centrifugal
+torque of its pitched sections twists it steadily (kappa_x0 = M_x / GJ) beside the tension's
+stretch (Gamma_x0 = N / EA).  Oracle: the Hessian of the helical fibres' energy about those
+steady strains written out by hand (tests/trapeze_oracle.py, steady_twist_trapeze_energies),
+against the energy of the element's Kg for the fields phi = x and u = x (linear axial and twist
+fields, which the element of order 1 represents exactly; no other term of Kg acts on them: the
+section's rotation about its own axis leaves the strains first order).  Then the two
+linearisations of the pre-twisted strip: the deformed-state path takes the whole strain energy
+about its steady state, the linear element its expansion about e0.
+"""
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import symblade
+from symblade.fem import assembly, kernels
+from symblade.theory import beam_energies, energies
+from symblade.theory import kinematics as kin
+from trapeze_oracle import steady_twist_trapeze_energies
+
+LENGTH, HUB_RADIUS = 1.0, 0.5
+YOUNG, SHEAR, DENSITY = 2.1e11, 8.1e10, 7850.0
+
+
+def strip(pitch_deg, chord=0.1, thickness=0.01, shear_coefficient=None):
+    return symblade.Section.rectangle(chord, thickness, YOUNG, SHEAR, DENSITY, 1.0,
+                                      shear_coefficient, pitch_deg=pitch_deg)
+
+
+def twisted_strip(root_deg, tip_deg, **dimensions):
+    table = symblade.SectionTable((0.0, LENGTH), (strip(root_deg, **dimensions),
+                                                  strip(tip_deg, **dimensions)))
+    return symblade.Blade(length=LENGTH, section=table, hub_radius=HUB_RADIUS)
+
+
+def test_the_trapeze_density_is_the_fibres_hessian_about_the_whole_steady_strain():
+    """The declared density about e0 (symbols) against the fibres' cubic energy differentiated
+    by hand: with ``F(e) = Gamma_x(S) Ep2 + kappa_eta Ep2_zeta - kappa_zeta Ep2_eta`` and
+    ``Gamma_x(S) = Gamma_x + kappa_eta zeta_S - kappa_zeta eta_S`` the cubic part of (B2) is
+    ``kappa_x^2 F / 2 + k Ep4 kappa_x^3 / 2``, whose Hessian linear in e0 is
+    ``F(e0) kappa_x^2 / 2 + kappa_x0 kappa_x F(e) + 3/2 k Ep4 kappa_x0 kappa_x^2``, e the
+    linear element's first-order strains at B (every offset and the pitch symbolic)."""
+    ep2, ep2_eta, ep2_zeta, ep4 = kin.pretwist_moments
+    eta_s, zeta_s = kin.shear_center
+
+    def fibre_moment(e):
+        axial_at_s = e[0] + e[4] * zeta_s - e[5] * eta_s
+        return axial_at_s * ep2 + e[4] * ep2_zeta - e[5] * ep2_eta
+
+    e1 = beam_energies.linear_beam().strains.applyfunc(beam_energies.first_order)
+    e0 = energies.steady_strain_symbols
+    twist, twist0 = e1[3], e0[3]
+    by_hand = (fibre_moment(e0) * twist**2 / 2 + twist0 * twist * fibre_moment(e1)
+               + sp.Rational(3, 2) * kin.twist_rate * ep4 * twist0 * twist**2)
+    assert sp.expand(energies.trapeze_density() - by_hand) == 0
+
+
+def kg_energies(blade, n_elements):
+    """(1/2 phi^T Kg phi, u^T Kg phi) per Omega^2 of phi = x, u = x on the order-1 element."""
+    element = assembly.element_matrices(blade, n_elements, 1)
+    kg = element[:, kernels.declarations().OUTPUTS.index("Kg")]
+    names = kernels.element_module(1).DOF_NAMES[:kg.shape[-1]]
+    nodes = np.linspace(0.0, blade.length, n_elements + 1)
+
+    def field(name):
+        values = np.zeros((n_elements, kg.shape[-1]))
+        values[:, names.index(f"{name}_a")], values[:, names.index(f"{name}_b")] = \
+            nodes[:-1], nodes[1:]
+        return values
+
+    twist, axial = field("phi"), field("u")
+    return (0.5 * np.einsum("ei,eij,ej->", twist, kg, twist),
+            np.einsum("ei,eij,ej->", axial, kg, twist))
+
+
+@pytest.mark.parametrize("shear_coefficient", [None, 5 / 6])
+def test_steady_twist_of_a_pitched_strip_couples_extension_and_twist(shear_coefficient):
+    """Uniform strip at 30 deg pitch (closed-form kernels, exact in the span): the steady twist
+    couples u' and phi' by kappa_x0 Ep2; rigid in shear and shear-flexible (the compliance on
+    four strains, and on six).  The kernels integrate polynomials exactly: measured 7e-16,
+    tolerance 1e-10."""
+    section = strip(30.0, shear_coefficient=shear_coefficient)
+    blade = symblade.Blade(length=LENGTH, section=section, hub_radius=HUB_RADIUS)
+    by_tension, by_steady_twist, cross = steady_twist_trapeze_energies(
+        section, LENGTH, HUB_RADIUS, 0.0)
+    assert by_steady_twist == 0.0 and cross < 0.0  # the torque turns the chord to the plane
+    twist, found_cross = kg_energies(blade, 8)
+    assert twist == pytest.approx(by_tension, rel=1e-10)
+    assert found_cross == pytest.approx(cross, rel=1e-10)
+
+
+@pytest.mark.parametrize("shear_coefficient", [None, 5 / 6])
+def test_steady_twist_stiffens_a_pre_twisted_strip_through_its_helices(shear_coefficient):
+    """A strip twisted from 0 to 60 deg over its span (station kernels, Gauss quadrature): the
+    steady twist adds 3/2 k Ep4 kappa_x0 phi'^2 to the tension's trapeze term (here -11 % of
+    it: the torque twists against the pre-twist) and couples u' and phi' by kappa_x0 Ep2.
+    Measured agreement 6e-15 at 32 elements: tolerance 1e-10."""
+    blade = twisted_strip(0.0, 60.0, shear_coefficient=shear_coefficient)
+    section = blade.section.sections[0]
+    by_tension, by_steady_twist, cross = steady_twist_trapeze_energies(
+        section, LENGTH, HUB_RADIUS, math.radians(60.0) / LENGTH)
+    assert by_steady_twist / by_tension < -0.05
+    twist, found_cross = kg_energies(blade, 32)
+    assert twist == pytest.approx(by_tension + by_steady_twist, rel=1e-10)
+    assert found_cross == pytest.approx(cross, rel=1e-10)
+
+
+def _torsion_shift(blade, rotor_speed_hz, equilibrium):
+    """omega^2 of the first torsion mode at the speed less at rest [rad^2/s^2], one path."""
+    def torsion(speed):
+        result = symblade.solve(blade, speed, 32, 8, equilibrium=equilibrium)
+        index = [k for k, label in enumerate(result.labels) if "Tors" in label][0]
+        return (2 * math.pi * result.frequencies_hz[index]) ** 2
+    return torsion(rotor_speed_hz) - torsion(0.0)
+
+
+@pytest.fixture(scope="module")
+def wide_twisted_strip():
+    """A wide thin strip twisted by 60 deg: its steady twist's trapeze term is large beside the
+    tension's (the one grows as b^7 / t, the other as b^3 t)."""
+    return twisted_strip(0.0, 60.0, chord=0.2, thickness=0.005)
+
+
+def test_the_two_linearisations_agree_on_a_steadily_twisted_pre_twisted_strip(wide_twisted_strip):
+    """The shift of the first torsion's omega^2 with the rotor speed on the two paths: the
+    deformed-state one (the whole strain energy about its steady state) and the linear
+    element (its expansion about e0 = C^-1 sigma0) agree to the order of the steady
+    deformation, O(Omega^2) relative, and exactly in the limit: halving the speed divides
+    their parting by about four.  Without the steady twist's terms (the expansion about N / EA
+    alone) the parting is the terms' share of the shift, independent of the speed."""
+    partings = []
+    for speed in (1.0, 2.0):
+        linear = _torsion_shift(wide_twisted_strip, speed, "undeformed")
+        deformed = _torsion_shift(wide_twisted_strip, speed, "deformed")
+        partings.append(deformed / linear - 1.0)
+    small, large = partings
+    assert abs(large) < 2e-2
+    assert 3.0 < large / small < 5.0
