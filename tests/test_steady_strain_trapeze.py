@@ -7,9 +7,11 @@ steady strains written out by hand (tests/trapeze_oracle.py, steady_twist_trapez
 against the energy of the element's Kg for the fields phi = x and u = x (linear axial and twist
 fields, which the element of order 1 represents exactly; no other term of Kg acts on them: the
 section's rotation about its own axis leaves the strains first order).  Then the two
-linearisations of the pre-twisted strip: the deformed-state path takes the whole strain energy
-about its steady state, the linear element its expansion about e0.
+linearisations of a section with stiffness moments and steady moments: the deformed-state path
+takes the whole strain energy about its steady state, the linear element its expansion about
+e0.
 """
+import dataclasses
 import math
 
 import numpy as np
@@ -109,34 +111,37 @@ def test_steady_twist_stiffens_a_pre_twisted_strip_through_its_helices(shear_coe
     assert found_cross == pytest.approx(cross, rel=1e-10)
 
 
-def _torsion_shift(blade, rotor_speed_hz, equilibrium):
-    """omega^2 of the first torsion mode at the speed less at rest [rad^2/s^2], one path."""
-    def torsion(speed):
-        result = symblade.solve(blade, speed, 32, 8, equilibrium=equilibrium)
-        index = [k for k, label in enumerate(result.labels) if "Tors" in label][0]
-        return (2 * math.pi * result.frequencies_hz[index]) ** 2
-    return torsion(rotor_speed_hz) - torsion(0.0)
+def _shifts(blade, rotor_speed_hz, equilibrium):
+    """(omega^2 at the speed less at rest [rad^2/s^2], labels) of the first 8 modes, one path."""
+    def solved(speed):
+        return symblade.solve(blade, speed, 32, 8, equilibrium=equilibrium)
+    rest, turning = solved(0.0), solved(rotor_speed_hz)
+    return (2 * math.pi) ** 2 * (turning.frequencies_hz**2 - rest.frequencies_hz**2), rest.labels
 
 
-@pytest.fixture(scope="module")
-def wide_twisted_strip():
-    """A wide thin strip twisted by 60 deg: its steady twist's trapeze term is large beside the
-    tension's (the one grows as b^7 / t, the other as b^3 t)."""
-    return twisted_strip(0.0, 60.0, chord=0.2, thickness=0.005)
-
-
-def test_the_two_linearisations_agree_on_a_steadily_twisted_pre_twisted_strip(wide_twisted_strip):
-    """The shift of the first torsion's omega^2 with the rotor speed on the two paths: the
-    deformed-state one (the whole strain energy about its steady state) and the linear
-    element (its expansion about e0 = C^-1 sigma0) agree to the order of the steady
-    deformation, O(Omega^2) relative, and exactly in the limit: halving the speed divides
-    their parting by about four.  Without the steady twist's terms (the expansion about N / EA
-    alone) the parting is the terms' share of the shift, independent of the speed."""
+def test_the_two_linearisations_agree_on_an_offset_section_with_stiffness_moments():
+    """A strip whose neutral axis N is 20 mm chordwise from S and M, with the rectangle's
+    stiffness moments (an idealised offset section, span table of equal sections): the tension
+    at N bends it steadily in lag (kappa_zeta0), the offset gives Ep2_eta, and the trapeze terms
+    of that curvature are of the size of the tension's.  The shift of every torsion mode's
+    omega^2 with the rotor speed on the two paths, the deformed-state one (the whole strain
+    energy about its steady state) and the linear element (its expansion about e0 = C^-1
+    sigma0), agree to the order of the steady deformation and exactly in the limit: measured
+    parting 5.4e-4 and 8.0e-4 at 2 Hz, 2.2e-3 and 3.2e-3 at 4 Hz (four times: O(Omega^2)).
+    Expanded about the tension's N / EA alone the linear element's shifts part from the deformed
+    path's by -48 % and -61 % at both speeds."""
+    section = dataclasses.replace(strip(0.0), neutral_axis=(0.02, 0.0))
+    assert section.stiffness_fourth_moments[0] > 0.0
+    blade = symblade.Blade(length=LENGTH, section=symblade.SectionTable(
+        (0.0, LENGTH), (section, section)), hub_radius=HUB_RADIUS)
     partings = []
-    for speed in (1.0, 2.0):
-        linear = _torsion_shift(wide_twisted_strip, speed, "undeformed")
-        deformed = _torsion_shift(wide_twisted_strip, speed, "deformed")
-        partings.append(deformed / linear - 1.0)
+    for speed in (2.0, 4.0):
+        linear, labels = _shifts(blade, speed, "undeformed")
+        deformed, deformed_labels = _shifts(blade, speed, "deformed")
+        assert deformed_labels == labels
+        torsion = [k for k, label in enumerate(labels) if "Tors" in label]
+        assert len(torsion) == 2
+        partings.append(deformed[torsion] / linear[torsion] - 1.0)
     small, large = partings
-    assert abs(large) < 2e-2
-    assert 3.0 < large / small < 5.0
+    assert np.all(np.abs(small) < 2e-3), small
+    assert np.all((large / small > 3.5) & (large / small < 4.5)), large / small
