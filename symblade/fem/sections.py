@@ -63,7 +63,8 @@ def classic_fields(section: Section) -> dict:
 
 
 def kernel_values_of_classic(values: dict) -> dict:
-    """Kernel constants from classic components by name (arrays of equal length or numbers).
+    """Kernel constants from classic components by name (arrays of equal length or numbers),
+    with the compliance of their stiffness (``compliance_values``).
 
     The pre-twist moments (a term of the theory, U_pretwist) are kept only where the section
     gives fourth stiffness moments: without the k^2 int E p^4 stiffening the extension-twist
@@ -85,6 +86,7 @@ def kernel_values_of_classic(values: dict) -> dict:
                        axis=0)
     for name in PRETWIST:
         result[name] = np.where(given, result[name], 0.0)
+    result.update(compliance_values(result))
     if not shape:
         result = {name: float(value) for name, value in result.items()}
     return result
@@ -92,7 +94,7 @@ def kernel_values_of_classic(values: dict) -> dict:
 
 def matrix_values(section: MatrixSection) -> dict:
     """A matrix section's kernel constants by name (constants the 6x6 matrices do not hold at
-    their declared defaults)."""
+    their declared defaults), with the compliance of its stiffness."""
     stiffness = section.stiffness
     values = {name: float(stiffness[i, j]) for i, row in enumerate(stiffness_names())
               for j, name in enumerate(row) if j >= i}
@@ -104,6 +106,7 @@ def matrix_values(section: MatrixSection) -> dict:
                   zeta_N=zeta_n, eta_S=eta_s, zeta_S=zeta_s, pitch=math.radians(section.pitch_deg))
     for constant in matrix_section_defaults():
         values.update(zip(constant["components"], kernels.radians(constant, constant["default"])))
+    values.update(compliance_values(values))
     return values
 
 
@@ -142,13 +145,11 @@ def blade_values(precone_deg: float) -> dict:
 
 
 def kernel_values(section, precone_deg: float = 0.0) -> dict:
-    """The kernel constants of one section and the blade's precone, by name, with the
-    section's compliance (``compliance_values``)."""
+    """The kernel constants of one section and the blade's precone, by name."""
     if isinstance(section, MatrixSection):
         values = matrix_values(section)
     else:
         values = kernel_values_of_classic(classic_fields(section))
-    values.update(compliance_values(values))
     return {**values, **blade_values(precone_deg)}
 
 
@@ -223,7 +224,8 @@ def _centred(values: dict) -> dict:
     names = stiffness_names()
     centred = centred_stiffness(stiffness_of(values), (values["eta_N"], values["zeta_N"]),
                                 (values["eta_S"], values["zeta_S"]))
-    out = {k: v for k, v in values.items() if not (k.startswith("C") and k[1:].isdigit())}
+    out = {k: v for k, v in values.items()
+           if not (k.startswith("C") and k[1:].isdigit()) and not k.startswith("compliance_")}
     out.update({f"centred_{names[i][j]}": float(centred[i, j])
                 for i in range(6) for j in range(i, 6)})
     return out
@@ -248,7 +250,6 @@ def to_kernel(values: dict) -> dict:
         mapped = _at_pitch_axis(values)
         return {**mapped, **compliance_values(mapped)}
     mapped = kernel_values_of_classic(values)
-    mapped.update(compliance_values(mapped))
     return {**mapped, **{name: values[name] for name in values if name not in mapped and
                          name not in kernels.declarations().SECTION_PARAMETERS}}
 

@@ -459,6 +459,11 @@ def pitched_rotary_inertias() -> dict:
             ROTARY_PITCHED[2]: inertia_flap * _C**2 + inertia_lag * _S**2 + product * sp.sin(2 * theta)}
 
 
+# The integrated form's row of the trapeze terms: U_pre's own (they hold no cutting force, so
+# integrate as they are), printed there and named here.
+TRAPEZE_ROW = "trapeze terms of the steady strains e0 = C^-1 sigma0"
+
+
 def integrated_potential() -> tuple:
     """((name, density), ...): U_prestress - T_centrifugal of an Euler-Bernoulli blade without
     precone, integrated by parts along the span with the cutting forces in equilibrium, term by
@@ -485,7 +490,7 @@ def integrated_potential() -> tuple:
          + m * (z_MS * (y_MS + y_S) / 2 - (y_MS - y_NS) * (z_MS - z_NS)) * dv * dw),
         ("centrifugal terms of the rotary inertia of the slopes", -(inertia_w * dw**2 + inertia_vw * dv * dw) / 2),
         ("propeller moment", phi**2 * (inertia_v - inertia_w + m * (y_MS * (y_MS + y_S) - z_MS**2)) / 2),
-        ("trapeze terms of the steady strains e0 = C^-1 sigma0", energies.trapeze_density()),
+        (TRAPEZE_ROW, energies.trapeze_density()),
     )
 
 
@@ -512,7 +517,8 @@ def _integrated_section() -> str:
         "vanish at a clamped root and a free tip without tip body (the tests integrate this "
         "form by parts against the energies):\n",
     ]
-    lines += [f"- {name}: ${latex(expr)}$" for name, expr in integrated_potential()]
+    lines += [f"- {name}: $U_{{trapeze}}$, those of U_pre above, as they are" if name == TRAPEZE_ROW
+              else f"- {name}: ${latex(expr)}$" for name, expr in integrated_potential()]
     definitions = ", ".join(f"${latex(s)} = {latex(d)}$" for s, d in pitched_rotary_inertias().items())
     lines += [
         "",
@@ -557,7 +563,10 @@ def _latex(expr) -> str:
     return sp.latex(expr, symbol_names=_LATEX_NAMES)
 
 
-_LATEX_NAMES = {kin.pitch: r"\theta", kin.precone: r"\beta", kin.twist_rate: "k",
+_LATEX_NAMES = {**dict(zip(energies.steady_strain_symbols,
+                          (r"\Gamma_{x0}", r"\gamma_{\eta 0}", r"\gamma_{\zeta 0}", r"\kappa_{x0}",
+                           r"\kappa_{\eta 0}", r"\kappa_{\zeta 0}"))),
+                kin.pitch: r"\theta", kin.precone: r"\beta", kin.twist_rate: "k",
                 energies.radius: "x", kin.mass_per_length: "m",
                 kin.mass_inertia_lag: r"I_{m,lag}", kin.mass_inertia_flap: r"I_{m,flap}",
                 kin.mass_product_of_inertia: r"I_{m,\eta\zeta}",

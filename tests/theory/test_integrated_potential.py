@@ -114,7 +114,10 @@ def test_the_split_between_centrifugal_and_prestress_terms(potential, printed):
         return sp.expand(linear.coeff(rate, 1) * phi.diff(x) + linear.coeff(rate, 0) * phi)
 
     centrifugal = bending_torsion(-_on_span(document._energy("centrifugal")))
-    prestress = bending_torsion(_on_span(document._energy("prestress")))
+    # the trapeze terms (the strain energy's Hessian about the steady strains) are no part of
+    # the cutting forces' work that the split is about
+    prestress = bending_torsion(_on_span(document._energy("prestress"))
+                                - printed[document.TRAPEZE_ROW])
     assert _is_null_lagrangian(centrifugal - (classical / 2 + MASS * z_MS * v * phi), slopes)
     assert _is_null_lagrangian(prestress - (classical / 2 + moments), slopes)
 
