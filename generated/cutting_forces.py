@@ -9,20 +9,20 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '8ab368470945',
+ 'codegen/__init__.py': '7749c34ed7f2',
  'theory/beam_energies.py': '1006b8dc314f',
- 'theory/element.py': '87cd8043f0c1',
+ 'theory/element.py': '3e23ecb2b33e',
  'theory/energies.py': 'd67fc62160a8',
  'theory/interpolation.py': 'b95d5627cc26',
  'theory/kinematics.py': '2d06cb79cfa5',
  'theory/parameters.py': '81dc83ed25f3'}
-BODY_HASH = "17612c96b6a34a81"
+BODY_HASH = "53c3bdd1d471d25f"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')
 
 
 @njit(cache=True)
-def element_cutting_forces(xi, length, radius_start, C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, outboard_N_x, outboard_Q_y, outboard_Q_z, outboard_M_x, outboard_M_y, outboard_M_z, compliance_11, compliance_12, compliance_13, compliance_14, compliance_15, compliance_16, compliance_22, compliance_23, compliance_24, compliance_25, compliance_26, compliance_33, compliance_34, compliance_35, compliance_36, compliance_44, compliance_45, compliance_46, compliance_55, compliance_56, compliance_66, out):
+def element_cutting_forces(xi, length, radius_start, C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, outboard_N_x, outboard_Q_y, outboard_Q_z, outboard_M_x, outboard_M_y, outboard_M_z, steady_strain_axial_0, steady_strain_shear_eta_0, steady_strain_shear_zeta_0, steady_strain_twist_0, steady_strain_curvature_eta_0, steady_strain_curvature_zeta_0, steady_strain_axial_1, steady_strain_shear_eta_1, steady_strain_shear_zeta_1, steady_strain_twist_1, steady_strain_curvature_eta_1, steady_strain_curvature_zeta_1, steady_strain_axial_2, steady_strain_shear_eta_2, steady_strain_shear_zeta_2, steady_strain_twist_2, steady_strain_curvature_eta_2, steady_strain_curvature_zeta_2, steady_strain_axial_3, steady_strain_shear_eta_3, steady_strain_shear_zeta_3, steady_strain_twist_3, steady_strain_curvature_eta_3, steady_strain_curvature_zeta_3, out):
     """out[:] = resultants at local coordinate xi (0 = element start, 1 = end)."""
     c_5145dbed2d = length**2*mass_per_length
     c_17e6a5e1c0 = (0.5)*c_5145dbed2d
@@ -148,4 +148,13 @@ def fill_outboard_resultants(parameters, tip):
     for e in range(parameters.shape[0] - 1, -1, -1):  # statically determinate: tip first
         p = parameters[e]
         p[39:45] = outboard
-        element_cutting_forces(0.0, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], p[45], p[46], p[47], p[48], p[49], p[50], p[51], p[52], p[53], p[54], p[55], p[56], p[57], p[58], p[59], p[60], p[61], p[62], p[63], p[64], p[65], outboard)
+        element_cutting_forces(0.0, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], p[45], p[46], p[47], p[48], p[49], p[50], p[51], p[52], p[53], p[54], p[55], p[56], p[57], p[58], p[59], p[60], p[61], p[62], p[63], p[64], p[65], p[66], p[67], p[68], outboard)
+
+
+@njit(cache=True)
+def element_cutting_forces_batch(xi, parameters, out):
+    """out[e] = element_cutting_forces at xi of row e of parameters (columns
+    ELEMENT_PARAMETERS)."""
+    for e in range(parameters.shape[0]):
+        p = parameters[e]
+        element_cutting_forces(xi, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], p[45], p[46], p[47], p[48], p[49], p[50], p[51], p[52], p[53], p[54], p[55], p[56], p[57], p[58], p[59], p[60], p[61], p[62], p[63], p[64], p[65], p[66], p[67], p[68], out[e])

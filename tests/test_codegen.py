@@ -202,9 +202,9 @@ def _random_parameters(rng):
     for constant in (*declarations.KERNEL_CONSTANTS, *declarations.BLADE_CONSTANTS):
         for component in constant["components"]:
             values[component] = typical.get(component, 0.2 if constant["rule"] == "real" else 1.0)
-    for name in declarations.ELEMENT_PARAMETERS:  # the compliance, an input beside the loads
-        if name.startswith("compliance_"):
-            values[name] = 2e-7
+    for name in declarations.ELEMENT_PARAMETERS:  # the steady strains, inputs beside the loads
+        if name.startswith("steady_strain_"):
+            values[name] = 3e-6
     values["precone"] = 0.05
     return {k: v * (1 + 0.2 * rng.uniform(-1, 1)) for k, v in values.items()}
 

@@ -13,7 +13,7 @@ import pytest
 
 import symblade
 from symblade.fem import kernels
-from symblade.fem.sections import kernel_values
+from symblade.fem.sections import kernel_values, steady_strain_values
 from trapeze_oracle import torsion_with_trapeze
 
 CHORD, THICKNESS, LENGTH = 0.1, 0.01, 1.0
@@ -48,6 +48,7 @@ def test_condensed_twist_stiffness_is_chus_thin_strip_result():
     module = kernels.station_module()
     values = dict(kernel_values(section), twist_rate=rate, radius=1.0,
                   **{name: 0.0 for name in ("N_x", "Q_y", "Q_z", "M_x", "M_y", "M_z")})
+    values.update(steady_strain_values(values, np.zeros(6)))  # unloaded: no steady strain
     arguments = kernels.table(kernels.declarations().STATION_PARAMETERS, values, 1)[0]
     fields = kernels.declarations().FIELDS
     densities = np.zeros((len(kernels.declarations().OUTPUTS), len(fields), len(fields)))

@@ -3,7 +3,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symblade.fem import kernels, sections
+from symblade.fem import assembly, kernels, sections
 
 offset = st.floats(-0.3, 0.3)
 positive = lambda lo, hi: st.floats(lo, hi)
@@ -29,8 +29,10 @@ def test_element_matrices_are_symmetric_skew_and_definite(length, radius, mass, 
                   precone=precone, **dict(zip(("outboard_N_x", "outboard_Q_y", "outboard_Q_z",
                                                "outboard_M_x", "outboard_M_y", "outboard_M_z"),
                                               outboard)))
-    columns = kernels.declarations().ELEMENT_PARAMETERS
-    outputs = kernels.element_matrices(order, kernels.table(columns, values, 1))[0]
+    values.update({name: 0.0 for name in assembly.steady_strain_columns()})
+    table = kernels.table(kernels.declarations().ELEMENT_PARAMETERS, values, 1)
+    assembly.fill_steady_strains(table, values)
+    outputs = kernels.element_matrices(order, table)[0]
     ks, kf, kg, dg, ms, mr = (outputs[kernels.declarations().OUTPUTS.index(n)]
                               for n in ("Ks", "Kf", "Kg", "Dg", "Ms", "Mr"))
     ms = ms + mr

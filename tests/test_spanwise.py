@@ -8,7 +8,7 @@ import pytest
 
 import symblade
 from symblade.fem import kernels
-from symblade.fem.assembly import element_matrices
+from symblade.fem.assembly import element_matrices, fill_steady_strains
 from symblade.fem.sections import kernel_values
 
 
@@ -64,6 +64,7 @@ def _piecewise_uniform_frequencies(blade, rotor_speed_hz, n_pieces, n_modes):
         for name, value in zip(("outboard_N_x", "outboard_Q_y", "outboard_Q_z", "outboard_M_x",
                                 "outboard_M_y", "outboard_M_z"), outboard):
             table[e, names.index(name)] = value
+        fill_steady_strains(table[e:e + 1], values)
         outboard = kernels.element_cutting_forces(0.0, table[e])
         previous_shear = shear
     order = 3

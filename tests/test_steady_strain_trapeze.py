@@ -19,7 +19,7 @@ import pytest
 import sympy as sp
 
 import symblade
-from symblade.fem import assembly, kernels
+from symblade.fem import assembly, kernels, sections
 from symblade.theory import beam_energies, energies
 from symblade.theory import kinematics as kin
 from trapeze_oracle import steady_twist_trapeze_energies
@@ -59,6 +59,45 @@ def test_the_trapeze_density_is_the_fibres_hessian_about_the_whole_steady_strain
     by_hand = (fibre_moment(e0) * twist**2 / 2 + twist0 * twist * fibre_moment(e1)
                + sp.Rational(3, 2) * kin.twist_rate * ep4 * twist0 * twist**2)
     assert sp.expand(energies.trapeze_density() - by_hand) == 0
+
+
+@pytest.mark.parametrize("rigid_in_shear", [False, True])
+def test_the_kernels_steady_strains_solve_the_section_stiffness_for_the_steady_resultants(
+        rigid_in_shear):
+    """The six steady strains the kernels take (fem.sections.steady_strain_values) against
+    sigma0 built by hand: the moment about S moved to B (M_B = M_S + r_S x F, r_S = R(theta)
+    (eta_S, zeta_S)), both vectors turned into the section frame by R(theta)^T, and C e0 =
+    sigma0 solved (on the four strains with stiffness for a section rigid in shear, its shear
+    strains zero); random coupled stiffness, offsets, pitch and resultants at three stations.
+    Then the theory's statement energies.steady_strain() = C^-1 sigma0 at the same numbers."""
+    rng = np.random.default_rng(3)
+    factor = rng.normal(size=(3, 6, 6))
+    stiffness = factor @ np.swapaxes(factor, 1, 2) + 6.0 * np.eye(6)
+    kept = [0, 3, 4, 5] if rigid_in_shear else list(range(6))
+    if rigid_in_shear:
+        stiffness[:, [1, 2], :] = stiffness[:, :, [1, 2]] = 0.0
+    values = {f"C{i + 1}{j + 1}": stiffness[:, i, j] for i in range(6) for j in range(i, 6)}
+    values.update(pitch=rng.uniform(-1.0, 1.0, 3), eta_S=rng.normal(size=3) * 0.1,
+                  zeta_S=rng.normal(size=3) * 0.1)
+    resultants = rng.normal(size=(3, 6))
+    found = sections.steady_strain_values(values, resultants)
+    found = np.column_stack([found[f"steady_strain_{s}"] for s in kernels.declarations().STRAINS])
+    for k in range(3):
+        c, s = math.cos(values["pitch"][k]), math.sin(values["pitch"][k])
+        turn = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])  # section -> blade frame
+        shear_center = turn @ [0.0, values["eta_S"][k], values["zeta_S"][k]]
+        force, moment = resultants[k, :3], resultants[k, 3:]
+        sigma = np.concatenate([turn.T @ force, turn.T @ (moment + np.cross(shear_center, force))])
+        expected = np.zeros(6)
+        expected[kept] = np.linalg.solve(stiffness[k][np.ix_(kept, kept)], sigma[kept])
+        assert np.allclose(found[k], expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+        theory = {**dict(zip(energies.compliance_symbols, sections.compliance_of(
+                      {n: v[k] for n, v in values.items() if n.startswith("C")})[np.triu_indices(6)])),
+                  kin.pitch: values["pitch"][k], kin.shear_center[0]: values["eta_S"][k],
+                  kin.shear_center[1]: values["zeta_S"][k],
+                  **dict(zip([*energies.cutting_force, *energies.cutting_moment], resultants[k]))}
+        symbolic = np.array(energies.steady_strain().xreplace(theory).evalf(), dtype=float).ravel()
+        assert np.allclose(symbolic, found[k], rtol=0, atol=1e-12 * np.abs(expected).max())
 
 
 def kg_energies(blade, n_elements):

@@ -281,7 +281,14 @@ def cutting_forces_module_source(inputs: dict) -> str:
               "    for e in range(parameters.shape[0] - 1, -1, -1):  # statically determinate: tip first",
               "        p = parameters[e]",
               f"        p[{first}:{first + 6}] = outboard",
-              f"        element_cutting_forces(0.0, {_columns('p', len(ELEMENT_PARAMETERS))}, outboard)"]
+              f"        element_cutting_forces(0.0, {_columns('p', len(ELEMENT_PARAMETERS))}, outboard)",
+              "\n\n@njit(cache=True)",
+              "def element_cutting_forces_batch(xi, parameters, out):",
+              '    """out[e] = element_cutting_forces at xi of row e of parameters (columns',
+              '    ELEMENT_PARAMETERS)."""',
+              "    for e in range(parameters.shape[0]):",
+              "        p = parameters[e]",
+              f"        element_cutting_forces(xi, {_columns('p', len(ELEMENT_PARAMETERS))}, out[e])"]
     return _module("Steady cutting forces per Omega^2 inside a uniform element (moments about S).",
                    lines, inputs)
 
@@ -768,6 +775,8 @@ def parameters_module_source(inputs: dict) -> str:
     values = {"SECTION_CONSTANTS": records["section"],
               "KERNEL_CONSTANTS": (*records["kernel"], *passthrough),
               "BLADE_CONSTANTS": records["blade"], "STRAINS": parameters.STRAINS,
+              "STEADY_STRAIN_POINTS": tuple(float(xi) for xi in
+                                            element_theory_module.STEADY_STRAIN_POINTS),
               "MATRICES": matrices, "OUTPUTS": element_theory_module.output_names(),
               "STIFFNESS_PARTS": element_theory_module.stiffness_parts(), "ORDERS": interp.ORDERS,
               "NODE_FIELDS": interp.NODE_FIELDS, "SHEAR_DOFS": interp.SHEAR_DOFS,

@@ -277,9 +277,31 @@ def element_parameter_table(blade: Blade, n_elements: int) -> np.ndarray:
     values = dict(sections.kernel_values(blade.section, blade.precone_deg), length=length,
                   radius_start=blade.hub_radius + length * np.arange(n_elements),
                   **{name: 0.0 for name in OUTBOARD})
+    values.update({name: 0.0 for name in steady_strain_columns()})
     table = kernels.table(kernels.declarations().ELEMENT_PARAMETERS, values, n_elements)
     kernels.fill_outboard_resultants(table, tip_resultants(blade))
+    fill_steady_strains(table, values)
     return table
+
+
+def steady_strain_columns() -> tuple:
+    """The uniform element's steady strains at its points (symblade.theory.element,
+    STEADY_STRAIN_POINTS of the declarations): kernel arguments ``steady_strain_<strain>_<k>``."""
+    declarations = kernels.declarations()
+    return tuple(f"steady_strain_{strain}_{k}" for k in range(len(declarations.STEADY_STRAIN_POINTS))
+                 for strain in declarations.STRAINS)
+
+
+def fill_steady_strains(table: np.ndarray, values: dict) -> None:
+    """Fill the steady-strain columns of a uniform blade's element table (outboard resultants
+    filled): e0 = C^-1 sigma0 (sections.steady_strain_values) of the section ``values`` and the
+    cutting forces at each element's points."""
+    declarations = kernels.declarations()
+    columns = {name: k for k, name in enumerate(declarations.ELEMENT_PARAMETERS)}
+    for k, xi in enumerate(declarations.STEADY_STRAIN_POINTS):
+        forces = kernels.element_cutting_forces_batch(xi, table)
+        for name, strain in sections.steady_strain_values(values, forces).items():
+            table[:, columns[f"{name}_{k}"]] = strain
 
 
 OUTBOARD = ("outboard_N_x", "outboard_Q_y", "outboard_Q_z", "outboard_M_x", "outboard_M_y",

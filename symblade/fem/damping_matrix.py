@@ -170,7 +170,8 @@ def damping_matrix(blade, matrices) -> DampingMatrix | None:
         values = dict(sections.kernel_values(blade.section, blade.precone_deg),
                       length=blade.length / n,
                       radius_start=blade.hub_radius + blade.length / n * np.arange(n),
-                      **{name: 0.0 for name in assembly.OUTBOARD})
+                      **{name: 0.0 for name in (*assembly.OUTBOARD,
+                                                *assembly.steady_strain_columns())})
         table = kernels.table(kernels.declarations().ELEMENT_PARAMETERS,
                               damped_constants(values, coefficients), n)
         element = kernels.element_matrices(order, table)

@@ -185,6 +185,14 @@ def element_cutting_forces(xi: float, parameters: np.ndarray) -> np.ndarray:
     return out
 
 
+def element_cutting_forces_batch(xi: float, parameters: np.ndarray) -> np.ndarray:
+    """(rows, 6) resultants per Omega^2 at local xi of every row of element parameters."""
+    parameters = np.ascontiguousarray(parameters, dtype=np.float64)
+    out = np.empty((parameters.shape[0], 6))
+    _module("cutting_forces").element_cutting_forces_batch(float(xi), parameters, out)
+    return out
+
+
 def fill_outboard_resultants(parameters: np.ndarray, tip: np.ndarray) -> None:
     """Fill the outboard_* columns of a uniform blade's element table (rows root to tip, float64,
     C order) from the resultants ``tip`` at the tip inwards, element by element."""

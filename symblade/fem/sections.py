@@ -63,8 +63,7 @@ def classic_fields(section: Section) -> dict:
 
 
 def kernel_values_of_classic(values: dict) -> dict:
-    """Kernel constants from classic components by name (arrays of equal length or numbers),
-    with the compliance of their stiffness (``compliance_values``).
+    """Kernel constants from classic components by name (arrays of equal length or numbers).
 
     The pre-twist moments (a term of the theory, U_pretwist) are kept only where the section
     gives fourth stiffness moments: without the k^2 int E p^4 stiffening the extension-twist
@@ -86,7 +85,6 @@ def kernel_values_of_classic(values: dict) -> dict:
                        axis=0)
     for name in PRETWIST:
         result[name] = np.where(given, result[name], 0.0)
-    result.update(compliance_values(result))
     if not shape:
         result = {name: float(value) for name, value in result.items()}
     return result
@@ -94,7 +92,7 @@ def kernel_values_of_classic(values: dict) -> dict:
 
 def matrix_values(section: MatrixSection) -> dict:
     """A matrix section's kernel constants by name (constants the 6x6 matrices do not hold at
-    their declared defaults), with the compliance of its stiffness."""
+    their declared defaults)."""
     stiffness = section.stiffness
     values = {name: float(stiffness[i, j]) for i, row in enumerate(stiffness_names())
               for j, name in enumerate(row) if j >= i}
@@ -106,7 +104,6 @@ def matrix_values(section: MatrixSection) -> dict:
                   zeta_N=zeta_n, eta_S=eta_s, zeta_S=zeta_s, pitch=math.radians(section.pitch_deg))
     for constant in matrix_section_defaults():
         values.update(zip(constant["components"], kernels.radians(constant, constant["default"])))
-    values.update(compliance_values(values))
     return values
 
 
@@ -153,27 +150,45 @@ def kernel_values(section, precone_deg: float = 0.0) -> dict:
     return {**values, **blade_values(precone_deg)}
 
 
-def compliance_names() -> list:
-    """names[i][j]: the station input of the compliance entry (i, j), the upper triangle's for
-    both (symblade.theory.energies.COMPLIANCE_ENTRIES)."""
-    return [[f"compliance_{min(i, j) + 1}{max(i, j) + 1}" for j in range(6)] for i in range(6)]
-
-
-def compliance_values(values: dict) -> dict:
-    """The compliance C^-1 of the kernel constants' stiffness C, by name (numbers or arrays as
-    the stiffness entries are): the linear element's steady strains are ``e0 = C^-1 sigma0``
-    (symblade.theory.energies.steady_strain).  A section rigid in shear has no stiffness in its
-    shear strains (their rows and columns of C zero, the strains held at zero): the inverse is
-    taken on the other four, the shear strains' entries zero, as their steady strains are."""
+def compliance_of(values: dict) -> np.ndarray:
+    """The compliance C^-1 (..., 6, 6) of the kernel constants' stiffness C (``stiffness_of``).
+    A section rigid in shear has no stiffness in its shear strains (their rows and columns of C
+    zero, the strains held at zero): the inverse is taken on the other four, the shear strains'
+    entries zero, as their steady strains are."""
     stiffness = stiffness_of(values)
     rigid = np.all(stiffness == 0.0, axis=-1)  # (..., 6): strains without stiffness
     inverse = np.linalg.inv(stiffness + np.eye(6) * rigid[..., None, :])
     kept = ~rigid
-    inverse = inverse * (kept[..., :, None] & kept[..., None, :])
-    names = compliance_names()
-    scalar = inverse.ndim == 2
-    return {names[i][j]: float(inverse[i, j]) if scalar else inverse[..., i, j]
-            for i in range(6) for j in range(i, 6)}
+    return inverse * (kept[..., :, None] & kept[..., None, :])
+
+
+def steady_strain_values(values: dict, resultants) -> dict:
+    """The steady strains ``e0 = C^-1 sigma0`` per Omega^2 at B, section frame
+    (symblade.theory.energies.steady_strain), by kernel argument name ``steady_strain_<strain>``
+    (STRAINS of the declarations), from the kernel constants ``values`` (numbers or arrays)
+    and ``resultants`` (..., 6): the cutting force (N, Q_y, Q_z) and moment about S per Omega^2
+    in the blade frame.  sigma0 = (F, M_B) with ``M_B = M_S + r_S x F`` (r_S the shear centre
+    turned by the pitch into the blade frame), both turned into the section frame by the pitch
+    (radians), as energies.steady_resultants states it."""
+    resultants = np.asarray(resultants, dtype=float)
+    force, moment = resultants[..., :3], resultants[..., 3:]
+    pitch = np.asarray(values["pitch"], dtype=float)
+    cosine, sine = np.cos(pitch), np.sin(pitch)
+    eta, zeta = np.asarray(values["eta_S"], dtype=float), np.asarray(values["zeta_S"], dtype=float)
+    shear_center = np.stack(np.broadcast_arrays(np.zeros_like(eta), eta * cosine - zeta * sine,
+                                                eta * sine + zeta * cosine), axis=-1)
+    moment = moment + np.cross(shear_center, force)
+
+    def in_section_frame(vector):
+        y, z = vector[..., 1], vector[..., 2]
+        return np.stack(np.broadcast_arrays(vector[..., 0], cosine * y + sine * z,
+                                            cosine * z - sine * y), axis=-1)
+
+    sigma = np.concatenate(np.broadcast_arrays(in_section_frame(force), in_section_frame(moment)),
+                           axis=-1)
+    strains = np.einsum("...ij,...j->...i", compliance_of(values), sigma)
+    return {f"steady_strain_{strain}": strains[..., i]
+            for i, strain in enumerate(kernels.declarations().STRAINS)}
 
 
 def table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
@@ -224,8 +239,7 @@ def _centred(values: dict) -> dict:
     names = stiffness_names()
     centred = centred_stiffness(stiffness_of(values), (values["eta_N"], values["zeta_N"]),
                                 (values["eta_S"], values["zeta_S"]))
-    out = {k: v for k, v in values.items()
-           if not (k.startswith("C") and k[1:].isdigit()) and not k.startswith("compliance_")}
+    out = {k: v for k, v in values.items() if not (k.startswith("C") and k[1:].isdigit())}
     out.update({f"centred_{names[i][j]}": float(centred[i, j])
                 for i in range(6) for j in range(i, 6)})
     return out
@@ -245,10 +259,9 @@ def _at_pitch_axis(values: dict) -> dict:
 
 def to_kernel(values: dict) -> dict:
     """Interpolated table values -> kernel constants (classic ones mapped, centred matrix
-    stiffnesses moved to the pitch axis) and the compliance of their stiffness."""
+    stiffnesses moved to the pitch axis)."""
     if "centred_C11" in values:
-        mapped = _at_pitch_axis(values)
-        return {**mapped, **compliance_values(mapped)}
+        return _at_pitch_axis(values)
     mapped = kernel_values_of_classic(values)
     return {**mapped, **{name: values[name] for name in values if name not in mapped and
                          name not in kernels.declarations().SECTION_PARAMETERS}}

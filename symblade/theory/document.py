@@ -23,7 +23,7 @@ from . import classic, energies, parameters
 from . import kinematics as kin
 from . import interpolation as interp
 from .element import (MATRIX_NAMES, density_matrices, element_cutting_forces, element_theory,
-                      outboard_force, outboard_moment, radius_start)
+                      outboard_force, outboard_moment, radius_start, steady_strain_at_points)
 from .interpolation import element_dof_names
 
 SYMMETRIC_UNPITCHED = {s: 0 for s in (*kin.center_of_gravity, *kin.neutral_axis,
@@ -563,9 +563,11 @@ def _latex(expr) -> str:
     return sp.latex(expr, symbol_names=_LATEX_NAMES)
 
 
-_LATEX_NAMES = {**dict(zip(energies.steady_strain_symbols,
-                          (r"\Gamma_{x0}", r"\gamma_{\eta 0}", r"\gamma_{\zeta 0}", r"\kappa_{x0}",
-                           r"\kappa_{\eta 0}", r"\kappa_{\zeta 0}"))),
+_STEADY_STRAIN_NAMES = (r"\Gamma_{x0}", r"\gamma_{\eta 0}", r"\gamma_{\zeta 0}", r"\kappa_{x0}",
+                        r"\kappa_{\eta 0}", r"\kappa_{\zeta 0}")
+_LATEX_NAMES = {**dict(zip(energies.steady_strain_symbols, _STEADY_STRAIN_NAMES)),
+                **{e: f"{name}^{{({k})}}" for k, point in enumerate(steady_strain_at_points)
+                   for e, name in zip(point, _STEADY_STRAIN_NAMES)},
                 kin.pitch: r"\theta", kin.precone: r"\beta", kin.twist_rate: "k",
                 energies.radius: "x", kin.mass_per_length: "m",
                 kin.mass_inertia_lag: r"I_{m,lag}", kin.mass_inertia_flap: r"I_{m,flap}",
@@ -826,9 +828,10 @@ def _main_document(theory_hash: str) -> str:
         "with the first variation of the same potential (the load f, m_S); plus the trapeze "
         "terms (B4): the Hessian of the declared strain energy about the steady strains "
         "e0 = C^-1 sigma0 (C the section stiffness, sigma0 = (F, M_B) the steady resultants at "
-        "B in the section frame; the kernels take the compliance C^-1 as a station input), "
-        "printed in e0's components Gamma_x0, gamma_eta0, gamma_zeta0, kappa_x0, kappa_eta0, "
-        "kappa_zeta0.\n",
+        "B in the section frame), printed in e0's components Gamma_x0, gamma_eta0, gamma_zeta0, "
+        "kappa_x0, kappa_eta0, kappa_zeta0. The kernels take e0 itself, computed numerically: six "
+        "inputs per station; in a uniform element, where e0 is cubic in xi, its values e0^(k) "
+        "at xi = k/3 (k = 0 ... 3).\n",
         _integrated_section(),
         "The centrifugal load, the steady cutting forces it gives, the tip body's energies and "
         "the geometrically exact beam (curved axes, deformed states): "

@@ -27,14 +27,22 @@ outboard_moment = sp.Matrix(sp.symbols("outboard_M_x outboard_M_y outboard_M_z",
 # The kernels' section constants and the blade's, in declaration order
 # (symblade.theory.parameters.KERNEL and BLADE).
 CONSTANTS = (*classic.kernel_constant_symbols(), *parameters.blade_symbols())
-# Kernel arguments, by name: a uniform element (with its section's compliance, by which the
-# steady strains follow from the cutting forces: energies.steady_strain) ...
+# The steady strains inside a uniform element (energies.steady_strain_symbols): e0 = C^-1 sigma0
+# with C constant and sigma0 a cubic in xi (the cutting forces of a load linear in the radius,
+# their moment moved to B), so its values at the points xi_k = k / 3 give it exactly (Lagrange
+# interpolation, ``steady_strain_inside``); computed numerically like the stations' (inputs
+# ``steady_strain_<strain>_<k>``).
+STEADY_STRAIN_POINTS = tuple(sp.Rational(k, 3) for k in range(4))
+steady_strain_at_points = tuple(
+    sp.Matrix(sp.symbols(" ".join(f"{name}_{k}" for name in energies.STEADY_STRAINS), real=True))
+    for k in range(len(STEADY_STRAIN_POINTS)))
+# Kernel arguments, by name: a uniform element (with its steady strains at the points) ...
 ELEMENT_PARAMETERS = (interp.length, radius_start, *CONSTANTS, *outboard_force, *outboard_moment,
-                      *energies.compliance_symbols)
-# ... one span station of a span-varying blade (its radius, cutting forces per Omega^2 and
-# compliance) ...
+                      *(e for point in steady_strain_at_points for e in point))
+# ... one span station of a span-varying blade (its radius, cutting forces and steady strains
+# per Omega^2) ...
 STATION_PARAMETERS = (*CONSTANTS, kin.twist_rate, energies.radius, *energies.cutting_force,
-                      *energies.cutting_moment, *energies.compliance_symbols)
+                      *energies.cutting_moment, *energies.steady_strain_symbols)
 # ... and the centrifugal load at a station.
 LOAD_PARAMETERS = (*CONSTANTS, energies.radius)
 MATRIX_NAMES = equation.MATRIX_NAMES
@@ -134,8 +142,30 @@ def density_matrices() -> dict:
     station = {energies.radius: radius_start + interp.xi * interp.length, kin.twist_rate: 0}
     cutting = element_cutting_forces()
     station.update(dict(zip([*energies.cutting_force, *energies.cutting_moment], cutting)))
+    station.update(dict(zip(energies.steady_strain_symbols, steady_strain_inside())))
     return {name: d.xreplace(station).applyfunc(sp.expand)
             for name, d in output_densities().items()}
+
+
+def steady_strain_inside() -> sp.Matrix:
+    """e0 at local coordinate xi of a uniform element: the Lagrange interpolation of its values
+    at ``STEADY_STRAIN_POINTS`` (``steady_strain_at_points``), exact for e0 = C^-1 sigma0 whose
+    resultants (energies.steady_resultants of ``element_cutting_forces``) are of degree at most
+    3 in xi (checked here: a load of higher degree in the radius asks for more points)."""
+    cutting = dict(zip([*energies.cutting_force, *energies.cutting_moment],
+                       element_cutting_forces()))
+    degree = max(sp.Poly(r, interp.xi).degree()
+                 for r in energies.steady_resultants().xreplace(cutting) if r != 0)
+    if degree >= len(STEADY_STRAIN_POINTS):
+        raise ValueError(f"the steady resultants inside an element are of degree {degree} in xi: "
+                         f"{len(STEADY_STRAIN_POINTS)} points of the steady strains cannot "
+                         "interpolate them (element.STEADY_STRAIN_POINTS)")
+    inside = sp.zeros(len(energies.STEADY_STRAINS), 1)
+    for k, (point, values) in enumerate(zip(STEADY_STRAIN_POINTS, steady_strain_at_points)):
+        others = [p for j, p in enumerate(STEADY_STRAIN_POINTS) if j != k]
+        basis = sp.prod([(interp.xi - p) / (point - p) for p in others])
+        inside += sp.expand(basis) * values
+    return inside
 
 
 @dataclass(frozen=True)

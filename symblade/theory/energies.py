@@ -18,6 +18,7 @@ import sympy as sp
 
 from . import beam_energies, polynomial
 from . import kinematics as kin
+from . import parameters
 
 # Radius of the span station (distance of B from the rotor centre), m.
 radius = beam_energies.radius
@@ -25,23 +26,24 @@ radius = beam_energies.radius
 # (normal force, lag shear, flap shear) and moment about the shear centre (torsion, flap, lag).
 cutting_force = sp.Matrix(sp.symbols("N_x Q_y Q_z", real=True))
 cutting_moment = sp.Matrix(sp.symbols("M_x M_y M_z", real=True))
-# The section's compliance C^-1 at the pitch axis B (section frame, strains in the order of
-# parameters.STRAINS; upper triangle row by row): a station input beside the cutting forces, the
-# inverse of the stiffness matrix the strain energy is built with (symblade.fem.sections.
-# compliance_values; rigid in shear, the inverse on the other four strains, the shear strains'
-# rows and columns zero), by which the steady strains follow from the steady resultants.
-COMPLIANCE_ENTRIES = tuple(f"compliance_{i + 1}{j + 1}" for i in range(6) for j in range(i, 6))
-compliance_symbols = sp.symbols(" ".join(COMPLIANCE_ENTRIES), real=True)
-# The steady strains e0 per Omega^2 at B (section frame, the order of parameters.STRAINS) as
-# symbols of their own: the trapeze term as the theory document prints it.
-steady_strain_symbols = sp.Matrix(sp.symbols(
-    "Gamma_x0 gamma_eta0 gamma_zeta0 kappa_x0 kappa_eta0 kappa_zeta0", real=True))
+# The steady strains e0 per Omega^2 of the reference line at B (section frame, the order of
+# parameters.STRAINS): station inputs beside the cutting forces, ``e0 = C^-1 sigma0``
+# (``steady_strain``) computed numerically from the section's stiffness and the steady
+# resultants (symblade.fem.sections.steady_strain_values), so that the kernels take six numbers
+# and no symbolic inverse.
+STEADY_STRAINS = tuple(f"steady_strain_{strain}" for strain in parameters.STRAINS)
+steady_strain_symbols = sp.Matrix(sp.symbols(" ".join(STEADY_STRAINS), real=True))
+# The section's compliance C^-1 (symmetric, upper triangle row by row): the theory's statement of
+# the steady strains (``steady_strain``), not a kernel input.
+compliance_symbols = sp.symbols(" ".join(
+    f"compliance_{i + 1}{j + 1}" for i in range(6) for j in range(i, 6)), real=True)
 
 
 def compliance_matrix() -> sp.Matrix:
     """The symmetric 6x6 compliance of the entries compliance_11 ... compliance_66."""
-    entries = dict(zip(COMPLIANCE_ENTRIES, compliance_symbols))
-    return sp.Matrix(6, 6, lambda i, j: entries[f"compliance_{min(i, j) + 1}{max(i, j) + 1}"])
+    entries = iter(compliance_symbols)
+    upper = {(i, j): next(entries) for i in range(6) for j in range(i, 6)}
+    return sp.Matrix(6, 6, lambda i, j: upper[min(i, j), max(i, j)])
 
 
 def strain_energy() -> sp.Expr:
@@ -194,10 +196,11 @@ def trapeze_density() -> sp.Expr:
 
 @lru_cache(maxsize=None)
 def trapeze_energy() -> sp.Expr:
-    """U_trapeze / Omega^2 as Kg takes it: ``trapeze_density`` at the steady strains
-    ``e0 = C^-1 sigma0`` (``steady_strain``), in the station's compliance and cutting forces."""
-    steady = dict(zip(steady_strain_symbols, steady_strain()))
-    return _turned_back_by_the_pitch(trapeze_density().xreplace(steady))
+    """U_trapeze / Omega^2 as Kg takes it: ``trapeze_density`` with the pitch turned back, in
+    the station's steady strains ``e0 = C^-1 sigma0`` (``steady_strain``) as the six inputs
+    ``steady_strain_symbols``: the kernels receive e0 computed from the section's compliance
+    and the cutting forces (symblade.fem.sections.steady_strain_values)."""
+    return _turned_back_by_the_pitch(trapeze_density())
 
 
 def centrifugal_load():
