@@ -10,21 +10,21 @@ from numba import njit
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
  'codegen/__init__.py': '6952a054827a',
- 'theory/beam_energies.py': '05f67278bfd7',
- 'theory/element.py': 'b751756bf8d2',
- 'theory/energies.py': '329637b99b1c',
+ 'theory/beam_energies.py': 'b4cac825d69b',
+ 'theory/element.py': '425175da4693',
+ 'theory/energies.py': '8e1fde737884',
  'theory/equation.py': 'd1295a2c0986',
  'theory/interpolation.py': 'b53fa2e8a69e',
  'theory/kinematics.py': '9b8eb1ea4f8c',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/polynomial.py': '846ba8a6524a'}
-BODY_HASH = "dde47096276fe852"
+BODY_HASH = "f0caceee2c7570d7"
 # ---- generated body ----
 N_FIELDS = 14
 
 
 @njit(cache=True)
-def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, twist_rate, radius, N_x, Q_y, Q_z, M_x, M_y, M_z, out):
+def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, twist_rate, radius, N_x, Q_y, Q_z, M_x, M_y, M_z, steady_strain_axial, steady_strain_shear_eta, steady_strain_shear_zeta, steady_strain_twist, steady_strain_curvature_eta, steady_strain_curvature_zeta, out):
     """out[k] (k over OUTPUTS): energy densities over the field vector g (N_FIELDS),
     each per its power of Omega."""
     out[:] = 0.0
@@ -484,6 +484,7 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[1, 8, 8] = d_Kf_038042f71f*d_Kf_65b1a4725f - d_Kf_081d58826a*d_Kf_653c77715e + d_Kf_124000afbf*d_Kf_53f0ebb8ce - d_Kf_1dc987c2ea*d_Kf_90c89e9277*eta_M + d_Kf_2403b772e7*d_Kf_6b1804dbf6 - d_Kf_2403b772e7 - 4*d_Kf_3a85aa6020*d_Kf_5f29645d17 + 8*d_Kf_4a36883b7e*d_Kf_d140037eef - d_Kf_4c996d9f42*d_Kf_f715de44ab - d_Kf_4fe1e68630 + d_Kf_537a01138f*d_Kf_d893f385b0 + d_Kf_537a01138f*d_Kf_e8a896caf9 - d_Kf_53f0ebb8ce*d_Kf_65b1a4725f*d_Kf_93f4fafb5e + d_Kf_53f0ebb8ce*d_Kf_6d90c0ad40 + d_Kf_53f0ebb8ce*d_Kf_8d134225cd + d_Kf_53f0ebb8ce*d_Kf_d03b4526d8 + d_Kf_58e41af965*d_Kf_65b1a4725f - d_Kf_58e41af965*d_Kf_d893f385b0 - d_Kf_5b3527abab*d_Kf_99dc1fa9a9 + d_Kf_5b3527abab*d_Kf_e8a896caf9 + d_Kf_607d047412 - d_Kf_69e4e6f624*d_Kf_b166a4ed40 - d_Kf_6a318d23a2*eta_S*zeta_S + d_Kf_6b1804dbf6*d_Kf_934194116a*d_Kf_f3adb07a39 + d_Kf_6b1804dbf6*d_Kf_e1c36e83c7 + d_Kf_6d90c0ad40*d_Kf_7d3b17a5f2 - 2*d_Kf_6eca248122*d_Kf_7ce8060efc + 3*d_Kf_70a3ede7a6 - d_Kf_79d0b165c6*d_Kf_93f4fafb5e - 2*d_Kf_7a961d50f1*d_Kf_ce34b436c3 - d_Kf_7ce8060efc*d_Kf_f3dad11e37 + d_Kf_7d3b17a5f2*d_Kf_8d134225cd - d_Kf_7d3b17a5f2*d_Kf_93f4fafb5e*d_Kf_e8a896caf9 + d_Kf_7d3b17a5f2*d_Kf_bf939a40d6 + 3*d_Kf_8cfcb2ea0f + 8*d_Kf_8e577e665c - d_Kf_93f4fafb5e*d_Kf_b6e1820862 - d_Kf_953889afc0 + d_Kf_9fd8d81b02 - d_Kf_b166a4ed40*d_Kf_f05638c839 - d_Kf_b2fc23e088*d_Kf_c7db27179f*eta_S - d_Kf_b63a92beb4*d_Kf_c385029e03 - d_Kf_b63a92beb4*d_Kf_ef7eabd3ea - 4*d_Kf_c669c53a75*d_Kf_f68e152296 - d_Kf_cb2af1ba2e*d_Kf_f8d2b74083 - d_Kf_cf2a52714f*d_Kf_f715de44ab - d_Kf_e1c36e83c7 + 3*d_Kf_f07fa024ef + 3*d_Kf_f090109b11
     d_Kg_623ccfb5d1 = -Q_y
     d_Kg_2dfca7291e = -Q_z
+    d_Kg_df82e24d2e = Ep2*steady_strain_twist
     d_Kg_ffbb894657 = math.cos(pitch)
     d_Kg_3ac47c3303 = Q_y*d_Kg_ffbb894657
     d_Kg_3aaf5b0835 = math.sin(pitch)
@@ -497,12 +498,19 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     d_Kg_34e0d8c8ae = Q_z*d_Kg_ffbb894657
     d_Kg_9450dfc6df = Q_z*d_Kg_3aaf5b0835
     d_Kg_4a8d86dde8 = -d_Kg_34e0d8c8ae*eta_N + d_Kg_34e0d8c8ae*eta_S + d_Kg_3ae60f875e + d_Kg_9450dfc6df*zeta_N - d_Kg_9450dfc6df*zeta_S
+    d_Kg_4ed04b59fe = d_Kg_3aaf5b0835*steady_strain_twist
+    d_Kg_8305004f0c = d_Kg_ffbb894657*steady_strain_twist
+    d_Kg_d294d77f82 = d_Kg_df82e24d2e*d_Kg_ffbb894657
+    d_Kg_d3e36b9716 = d_Kg_3aaf5b0835*d_Kg_df82e24d2e
+    d_Kg_070d6a1385 = -Ep2_eta*d_Kg_8305004f0c + Ep2_zeta*d_Kg_4ed04b59fe + d_Kg_d294d77f82*eta_N - d_Kg_d294d77f82*eta_S - d_Kg_d3e36b9716*zeta_N + d_Kg_d3e36b9716*zeta_S
     d_Kg_ae68f60de6 = Q_z*d_Kg_3aaf5b0835*eta_S + Q_z*d_Kg_ffbb894657*zeta_S - d_Kg_34e0d8c8ae*zeta_N - d_Kg_9450dfc6df*eta_N
     d_Kg_7af05e0222 = (0.5)*Q_y
     d_Kg_3d6b756f1c = (0.5)*M_z
     d_Kg_3aba073cc4 = -d_Kg_3d6b756f1c
+    d_Kg_1983bd69ec = Ep2*d_Kg_3aaf5b0835*eta_N*steady_strain_twist + Ep2*d_Kg_ffbb894657*steady_strain_twist*zeta_N - Ep2_eta*d_Kg_4ed04b59fe - Ep2_zeta*d_Kg_8305004f0c - d_Kg_d294d77f82*zeta_S - d_Kg_d3e36b9716*eta_S
     out[2, 1, 3] = d_Kg_623ccfb5d1
     out[2, 1, 6] = d_Kg_2dfca7291e
+    out[2, 1, 9] = d_Kg_df82e24d2e
     out[2, 3, 1] = d_Kg_623ccfb5d1
     out[2, 3, 3] = N_x
     out[2, 3, 4] = d_Kg_5d31d0fdce
@@ -513,6 +521,7 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[2, 4, 3] = d_Kg_5d31d0fdce
     out[2, 4, 6] = d_Kg_4a8d86dde8
     out[2, 4, 8] = d_Kg_59425f3190
+    out[2, 4, 9] = d_Kg_070d6a1385
     out[2, 6, 1] = d_Kg_2dfca7291e
     out[2, 6, 4] = d_Kg_4a8d86dde8
     out[2, 6, 6] = N_x
@@ -523,15 +532,19 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[2, 7, 3] = d_Kg_8cf5be7600
     out[2, 7, 6] = d_Kg_ae68f60de6
     out[2, 7, 8] = d_Kg_3d6b756f1c
+    out[2, 7, 9] = d_Kg_1983bd69ec
     out[2, 8, 3] = d_Kg_057c7e5230
     out[2, 8, 4] = d_Kg_59425f3190
     out[2, 8, 6] = d_Kg_7af05e0222
     out[2, 8, 7] = d_Kg_3d6b756f1c
     out[2, 8, 10] = d_Kg_2dfca7291e
     out[2, 8, 12] = Q_y
+    out[2, 9, 1] = d_Kg_df82e24d2e
     out[2, 9, 3] = d_Kg_30325c5c6b
+    out[2, 9, 4] = d_Kg_070d6a1385
     out[2, 9, 6] = d_Kg_3aba073cc4
-    out[2, 9, 9] = Ep2*N_x/C11
+    out[2, 9, 7] = d_Kg_1983bd69ec
+    out[2, 9, 9] = -Ep2*eta_S*steady_strain_curvature_zeta + Ep2*steady_strain_axial + Ep2*steady_strain_curvature_eta*zeta_S - Ep2_eta*steady_strain_curvature_zeta + Ep2_zeta*steady_strain_curvature_eta + 3*Ep4*steady_strain_twist*twist_rate
     out[2, 10, 3] = N_x
     out[2, 10, 8] = d_Kg_2dfca7291e
     out[2, 12, 6] = N_x
@@ -724,7 +737,7 @@ def element_quadrature(parameters, weights, shape_values, length, out):
     for e in range(parameters.shape[0]):
         for q in range(weights.size):
             p = parameters[e, q]
-            density_matrices(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], densities)
+            density_matrices(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], p[45], p[46], p[47], p[48], p[49], p[50], densities)
             b = shape_values[q]
             scale = weights[q] * length
             for k in range(7):

@@ -150,6 +150,47 @@ def kernel_values(section, precone_deg: float = 0.0) -> dict:
     return {**values, **blade_values(precone_deg)}
 
 
+def compliance_of(values: dict) -> np.ndarray:
+    """The compliance C^-1 (..., 6, 6) of the kernel constants' stiffness C (``stiffness_of``).
+    A section rigid in shear has no stiffness in its shear strains (their rows and columns of C
+    zero, the strains held at zero): the inverse is taken on the other four, the shear strains'
+    entries zero, as their steady strains are."""
+    stiffness = stiffness_of(values)
+    rigid = np.all(stiffness == 0.0, axis=-1)  # (..., 6): strains without stiffness
+    inverse = np.linalg.inv(stiffness + np.eye(6) * rigid[..., None, :])
+    kept = ~rigid
+    return inverse * (kept[..., :, None] & kept[..., None, :])
+
+
+def steady_strain_values(values: dict, resultants) -> dict:
+    """The steady strains ``e0 = C^-1 sigma0`` per Omega^2 at B, section frame
+    (symblade.theory.energies.steady_strain), by kernel argument name ``steady_strain_<strain>``
+    (STRAINS of the declarations), from the kernel constants ``values`` (numbers or arrays)
+    and ``resultants`` (..., 6): the cutting force (N, Q_y, Q_z) and moment about S per Omega^2
+    in the blade frame.  sigma0 = (F, M_B) with ``M_B = M_S + r_S x F`` (r_S the shear centre
+    turned by the pitch into the blade frame), both turned into the section frame by the pitch
+    (radians), as energies.steady_resultants states it."""
+    resultants = np.asarray(resultants, dtype=float)
+    force, moment = resultants[..., :3], resultants[..., 3:]
+    pitch = np.asarray(values["pitch"], dtype=float)
+    cosine, sine = np.cos(pitch), np.sin(pitch)
+    eta, zeta = np.asarray(values["eta_S"], dtype=float), np.asarray(values["zeta_S"], dtype=float)
+    shear_center = np.stack(np.broadcast_arrays(np.zeros_like(eta), eta * cosine - zeta * sine,
+                                                eta * sine + zeta * cosine), axis=-1)
+    moment = moment + np.cross(shear_center, force)
+
+    def in_section_frame(vector):
+        y, z = vector[..., 1], vector[..., 2]
+        return np.stack(np.broadcast_arrays(vector[..., 0], cosine * y + sine * z,
+                                            cosine * z - sine * y), axis=-1)
+
+    sigma = np.concatenate(np.broadcast_arrays(in_section_frame(force), in_section_frame(moment)),
+                           axis=-1)
+    strains = np.einsum("...ij,...j->...i", compliance_of(values), sigma)
+    return {f"steady_strain_{strain}": strains[..., i]
+            for i, strain in enumerate(kernels.declarations().STRAINS)}
+
+
 def table_values(table: SectionTable, precone_deg: float = 0.0) -> tuple:
     """(stations, SpanTable): the table's values at its stations, by name, to be interpolated
     linearly along the span (``SpanTable.at``) and passed through ``to_kernel`` at each point
@@ -173,7 +214,7 @@ def _span_table(table: SectionTable, precone_deg: float) -> SpanTable:
         rows = [dict(classic_fields(s), pretwist_given=float(any(s.stiffness_fourth_moments)))
                 for s in table.sections]
     else:
-        rows = [_centred(kernel_values(s)) for s in table.sections]
+        rows = [_centred(matrix_values(s)) for s in table.sections]
     stations = np.asarray(table.stations, dtype=float)
     values = {name: np.array([row[name] for row in rows]) for name in rows[0]}
     values.update({name: np.full(stations.size, value)

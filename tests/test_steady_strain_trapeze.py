@@ -1,0 +1,186 @@
+"""The linear element's trapeze terms about the whole steady strain e0 = C^-1 sigma0.
+
+A rotating strip (S = N = M at its centre, no precone) pitched or pre-twisted: the centrifugal
+torque of its pitched sections twists it steadily (kappa_x0 = M_x / GJ) beside the tension's
+stretch (Gamma_x0 = N / EA).  Oracle: the Hessian of the helical fibres' energy about those
+steady strains written out by hand (tests/trapeze_oracle.py, steady_twist_trapeze_energies),
+against the energy of the element's Kg for the fields phi = x and u = x (linear axial and twist
+fields, which the element of order 1 represents exactly; no other term of Kg acts on them: the
+section's rotation about its own axis leaves the strains first order).  Then the two
+linearisations of a section with stiffness moments and steady moments: the deformed-state path
+takes the whole strain energy about its steady state, the linear element its expansion about
+e0.
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import symblade
+from symblade.fem import assembly, kernels, sections
+from symblade.theory import beam_energies, energies
+from symblade.theory import kinematics as kin
+from trapeze_oracle import steady_twist_trapeze_energies
+
+LENGTH, HUB_RADIUS = 1.0, 0.5
+YOUNG, SHEAR, DENSITY = 2.1e11, 8.1e10, 7850.0
+
+
+def strip(pitch_deg, chord=0.1, thickness=0.01, shear_coefficient=None):
+    return symblade.Section.rectangle(chord, thickness, YOUNG, SHEAR, DENSITY, 1.0,
+                                      shear_coefficient, pitch_deg=pitch_deg)
+
+
+def twisted_strip(root_deg, tip_deg, **dimensions):
+    table = symblade.SectionTable((0.0, LENGTH), (strip(root_deg, **dimensions),
+                                                  strip(tip_deg, **dimensions)))
+    return symblade.Blade(length=LENGTH, section=table, hub_radius=HUB_RADIUS)
+
+
+def test_the_trapeze_density_is_the_fibres_hessian_about_the_whole_steady_strain():
+    """The declared density about e0 (symbols) against the fibres' cubic energy differentiated
+    by hand: with ``F(e) = Gamma_x(S) Ep2 + kappa_eta Ep2_zeta - kappa_zeta Ep2_eta`` and
+    ``Gamma_x(S) = Gamma_x + kappa_eta zeta_S - kappa_zeta eta_S`` the cubic part of (B2) is
+    ``kappa_x^2 F / 2 + k Ep4 kappa_x^3 / 2``, whose Hessian linear in e0 is
+    ``F(e0) kappa_x^2 / 2 + kappa_x0 kappa_x F(e) + 3/2 k Ep4 kappa_x0 kappa_x^2``, e the
+    linear element's first-order strains at B (every offset and the pitch symbolic)."""
+    ep2, ep2_eta, ep2_zeta, ep4 = kin.pretwist_moments
+    eta_s, zeta_s = kin.shear_center
+
+    def fibre_moment(e):
+        axial_at_s = e[0] + e[4] * zeta_s - e[5] * eta_s
+        return axial_at_s * ep2 + e[4] * ep2_zeta - e[5] * ep2_eta
+
+    e1 = beam_energies.linear_beam().strains.applyfunc(beam_energies.first_order)
+    e0 = energies.steady_strain_symbols
+    twist, twist0 = e1[3], e0[3]
+    by_hand = (fibre_moment(e0) * twist**2 / 2 + twist0 * twist * fibre_moment(e1)
+               + sp.Rational(3, 2) * kin.twist_rate * ep4 * twist0 * twist**2)
+    assert sp.expand(energies.trapeze_density() - by_hand) == 0
+
+
+@pytest.mark.parametrize("rigid_in_shear", [False, True])
+def test_the_kernels_steady_strains_solve_the_section_stiffness_for_the_steady_resultants(
+        rigid_in_shear):
+    """The six steady strains the kernels take (fem.sections.steady_strain_values) against
+    sigma0 built by hand: the moment about S moved to B (M_B = M_S + r_S x F, r_S = R(theta)
+    (eta_S, zeta_S)), both vectors turned into the section frame by R(theta)^T, and C e0 =
+    sigma0 solved (on the four strains with stiffness for a section rigid in shear, its shear
+    strains zero); random coupled stiffness, offsets, pitch and resultants at three stations.
+    Then the theory's statement energies.steady_strain() = C^-1 sigma0 at the same numbers."""
+    rng = np.random.default_rng(3)
+    factor = rng.normal(size=(3, 6, 6))
+    stiffness = factor @ np.swapaxes(factor, 1, 2) + 6.0 * np.eye(6)
+    kept = [0, 3, 4, 5] if rigid_in_shear else list(range(6))
+    if rigid_in_shear:
+        stiffness[:, [1, 2], :] = stiffness[:, :, [1, 2]] = 0.0
+    values = {f"C{i + 1}{j + 1}": stiffness[:, i, j] for i in range(6) for j in range(i, 6)}
+    values.update(pitch=rng.uniform(-1.0, 1.0, 3), eta_S=rng.normal(size=3) * 0.1,
+                  zeta_S=rng.normal(size=3) * 0.1)
+    resultants = rng.normal(size=(3, 6))
+    found = sections.steady_strain_values(values, resultants)
+    found = np.column_stack([found[f"steady_strain_{s}"] for s in kernels.declarations().STRAINS])
+    for k in range(3):
+        c, s = math.cos(values["pitch"][k]), math.sin(values["pitch"][k])
+        turn = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])  # section -> blade frame
+        shear_center = turn @ [0.0, values["eta_S"][k], values["zeta_S"][k]]
+        force, moment = resultants[k, :3], resultants[k, 3:]
+        sigma = np.concatenate([turn.T @ force, turn.T @ (moment + np.cross(shear_center, force))])
+        expected = np.zeros(6)
+        expected[kept] = np.linalg.solve(stiffness[k][np.ix_(kept, kept)], sigma[kept])
+        assert np.allclose(found[k], expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+        theory = {**dict(zip(energies.compliance_symbols, sections.compliance_of(
+                      {n: v[k] for n, v in values.items() if n.startswith("C")})[np.triu_indices(6)])),
+                  kin.pitch: values["pitch"][k], kin.shear_center[0]: values["eta_S"][k],
+                  kin.shear_center[1]: values["zeta_S"][k],
+                  **dict(zip([*energies.cutting_force, *energies.cutting_moment], resultants[k]))}
+        symbolic = np.array(energies.steady_strain().xreplace(theory).evalf(), dtype=float).ravel()
+        assert np.allclose(symbolic, found[k], rtol=0, atol=1e-12 * np.abs(expected).max())
+
+
+def kg_energies(blade, n_elements):
+    """(1/2 phi^T Kg phi, u^T Kg phi) per Omega^2 of phi = x, u = x on the order-1 element."""
+    element = assembly.element_matrices(blade, n_elements, 1)
+    kg = element[:, kernels.declarations().OUTPUTS.index("Kg")]
+    names = kernels.element_module(1).DOF_NAMES[:kg.shape[-1]]
+    nodes = np.linspace(0.0, blade.length, n_elements + 1)
+
+    def field(name):
+        values = np.zeros((n_elements, kg.shape[-1]))
+        values[:, names.index(f"{name}_a")], values[:, names.index(f"{name}_b")] = \
+            nodes[:-1], nodes[1:]
+        return values
+
+    twist, axial = field("phi"), field("u")
+    return (0.5 * np.einsum("ei,eij,ej->", twist, kg, twist),
+            np.einsum("ei,eij,ej->", axial, kg, twist))
+
+
+@pytest.mark.parametrize("shear_coefficient", [None, 5 / 6])
+def test_steady_twist_of_a_pitched_strip_couples_extension_and_twist(shear_coefficient):
+    """Uniform strip at 30 deg pitch (closed-form kernels, exact in the span): the steady twist
+    couples u' and phi' by kappa_x0 Ep2; rigid in shear and shear-flexible (the compliance on
+    four strains, and on six).  The kernels integrate polynomials exactly: measured 7e-16,
+    tolerance 1e-10."""
+    section = strip(30.0, shear_coefficient=shear_coefficient)
+    blade = symblade.Blade(length=LENGTH, section=section, hub_radius=HUB_RADIUS)
+    by_tension, by_steady_twist, cross = steady_twist_trapeze_energies(
+        section, LENGTH, HUB_RADIUS, 0.0)
+    assert by_steady_twist == 0.0 and cross < 0.0  # the torque turns the chord to the plane
+    twist, found_cross = kg_energies(blade, 8)
+    assert twist == pytest.approx(by_tension, rel=1e-10)
+    assert found_cross == pytest.approx(cross, rel=1e-10)
+
+
+@pytest.mark.parametrize("shear_coefficient", [None, 5 / 6])
+def test_steady_twist_stiffens_a_pre_twisted_strip_through_its_helices(shear_coefficient):
+    """A strip twisted from 0 to 60 deg over its span (station kernels, Gauss quadrature): the
+    steady twist adds 3/2 k Ep4 kappa_x0 phi'^2 to the tension's trapeze term (here -11 % of
+    it: the torque twists against the pre-twist) and couples u' and phi' by kappa_x0 Ep2.
+    Measured agreement 6e-15 at 32 elements: tolerance 1e-10."""
+    blade = twisted_strip(0.0, 60.0, shear_coefficient=shear_coefficient)
+    section = blade.section.sections[0]
+    by_tension, by_steady_twist, cross = steady_twist_trapeze_energies(
+        section, LENGTH, HUB_RADIUS, math.radians(60.0) / LENGTH)
+    assert by_steady_twist / by_tension < -0.05
+    twist, found_cross = kg_energies(blade, 32)
+    assert twist == pytest.approx(by_tension + by_steady_twist, rel=1e-10)
+    assert found_cross == pytest.approx(cross, rel=1e-10)
+
+
+def _shifts(blade, rotor_speed_hz, equilibrium):
+    """(omega^2 at the speed less at rest [rad^2/s^2], labels) of the first 8 modes, one path."""
+    def solved(speed):
+        return symblade.solve(blade, speed, 32, 8, equilibrium=equilibrium)
+    rest, turning = solved(0.0), solved(rotor_speed_hz)
+    return (2 * math.pi) ** 2 * (turning.frequencies_hz**2 - rest.frequencies_hz**2), rest.labels
+
+
+def test_the_two_linearisations_agree_on_an_offset_section_with_stiffness_moments():
+    """A strip whose neutral axis N is 20 mm chordwise from S and M, with the rectangle's
+    stiffness moments (an idealised offset section, span table of equal sections): the tension
+    at N bends it steadily in lag (kappa_zeta0), the offset gives Ep2_eta, and the trapeze terms
+    of that curvature are of the size of the tension's.  The shift of every torsion mode's
+    omega^2 with the rotor speed on the two paths, the deformed-state one (the whole strain
+    energy about its steady state) and the linear element (its expansion about e0 = C^-1
+    sigma0), agree to the order of the steady deformation and exactly in the limit: measured
+    parting 5.4e-4 and 8.0e-4 at 2 Hz, 2.2e-3 and 3.2e-3 at 4 Hz (four times: O(Omega^2)).
+    Expanded about the tension's N / EA alone the linear element's shifts part from the deformed
+    path's by -48 % and -61 % at both speeds."""
+    section = dataclasses.replace(strip(0.0), neutral_axis=(0.02, 0.0))
+    assert section.stiffness_fourth_moments[0] > 0.0
+    blade = symblade.Blade(length=LENGTH, section=symblade.SectionTable(
+        (0.0, LENGTH), (section, section)), hub_radius=HUB_RADIUS)
+    partings = []
+    for speed in (2.0, 4.0):
+        linear, labels = _shifts(blade, speed, "undeformed")
+        deformed, deformed_labels = _shifts(blade, speed, "deformed")
+        assert deformed_labels == labels
+        torsion = [k for k, label in enumerate(labels) if "Tors" in label]
+        assert len(torsion) == 2
+        partings.append(deformed[torsion] / linear[torsion] - 1.0)
+    small, large = partings
+    assert np.all(np.abs(small) < 2e-3), small
+    assert np.all((large / small > 3.5) & (large / small < 4.5)), large / small
