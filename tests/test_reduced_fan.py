@@ -99,20 +99,26 @@ def blade_speed_scale(blade):
     return float(symblade.solve(blade, 0.0, n_elements=ELEMENTS, n_modes=1).frequencies_hz[0])
 
 
+def _projected_system(n_solve: int, anchor_speeds: tuple):
+    """Blade IV on 6 elements: its matrices and the system projected on the modes of full
+    solves at ``anchor_speeds`` [Hz] (their real and imaginary parts, mass-orthonormal)."""
+    blade = symblade.princeton_blade("IV")
+    matrices = guards.checked_assemble(steady_state.steady_blade(blade, 7.0), 6, 3)
+    stiffness, gyroscopic, mass = reduced_fan.matrices_by_power(matrices)
+    anchors = [symblade.analysis.modal.solve_matrices(matrices, blade, s, n_solve)
+               for s in anchor_speeds]
+    vectors = np.hstack([a.vectors for a in anchors])
+    return matrices, reduced_basis.ProjectedSystem(
+        reduced_basis.mass_orthonormal(mass, np.hstack([vectors.real, vectors.imag])),
+        stiffness, gyroscopic, mass, reduced_fan.deformation_products(matrices))
+
+
 def test_bound_holds_against_dense_reference():
     """On 6 elements the dense Hermitian reduction of the full matrices is the reference: every
     reduced frequency lies within its certified bound of it (plus the dense solve's rounding,
     a few eps times the largest frequency of the mesh against each)."""
-    blade = symblade.princeton_blade("IV")
-    elements, n_solve = 6, 10
-    matrices = guards.checked_assemble(steady_state.steady_blade(blade, 7.0), elements, 3)
-    stiffness, gyroscopic, mass = reduced_fan.matrices_by_power(matrices)
-    anchors = [symblade.analysis.modal.solve_matrices(matrices, blade, s, n_solve)
-               for s in (0.0, 7.0)]
-    vectors = np.hstack([a.vectors for a in anchors])
-    system = reduced_basis.ProjectedSystem(
-        reduced_basis.mass_orthonormal(mass, np.hstack([vectors.real, vectors.imag])),
-        stiffness, gyroscopic, mass, reduced_fan.deformation_products(matrices))
+    n_solve = 10
+    matrices, system = _projected_system(n_solve, (0.0, 7.0))
     checked = 0
     for speed in np.linspace(0.5, 6.5, 7):
         omega = 2.0 * math.pi * speed
@@ -141,21 +147,14 @@ def test_certificate_measures_the_quotient_on_the_full_system():
     certificate that took the projected Rayleigh quotient as exact would certify a wrong
     frequency; it measures the quotient on the full system (the defect q^H P(i theta) q) and
     corrects it, so every frequency stays within its bound of the dense reference."""
-    blade = symblade.princeton_blade("IV")
-    elements, n_solve = 6, 10
-    matrices = guards.checked_assemble(steady_state.steady_blade(blade, 7.0), elements, 3)
-    stiffness, gyroscopic, mass = reduced_fan.matrices_by_power(matrices)
-    anchors = [symblade.analysis.modal.solve_matrices(matrices, blade, s, n_solve)
-               for s in (2.6, 3.4)]
-    vectors = np.hstack([a.vectors for a in anchors])
-    system = reduced_basis.ProjectedSystem(
-        reduced_basis.mass_orthonormal(mass, np.hstack([vectors.real, vectors.imag])),
-        stiffness, gyroscopic, mass, reduced_fan.deformation_products(matrices))
+    n_solve = 10
+    matrices, system = _projected_system(n_solve, (2.6, 3.4))
     projected = system.projected["stiffness"][0]
     noise = np.random.default_rng(7).standard_normal(projected.shape)
     noise += noise.T
     speed = 3.0
     omega = 2.0 * math.pi * speed
+    blade = symblade.princeton_blade("IV")
     lowest = symblade.analysis.modal.solve_matrices(matrices, blade, speed, 1).frequencies_hz[0]
     projected += 1e-6 * (2.0 * math.pi * lowest)**2 * noise / np.linalg.norm(noise, 2)
     theta, reduced = reduced_basis.projected_modes(system, omega, n_solve)

@@ -101,7 +101,7 @@ def system_matrices(blade, rotor_speed_hz: float, n_elements: int, coriolis: boo
     if model is None:
         model = modal_model(blade, n_elements)
     omega = 2.0 * math.pi * rotor_speed_hz
-    loads = fem_statics.StaticLoads(rotor_speed_squared=omega * omega)
+    loads = centrifugal_loads(rotor_speed_hz)
     solved = equilibrium is None
     if solved:
         equilibrium = equilibrium_of(model.statics, loads, initial)
@@ -213,6 +213,12 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
     return energies
 
 
+def centrifugal_loads(rotor_speed_hz: float) -> fem_statics.StaticLoads:
+    """The steady state's loads at the rotor speed [Hz]: the centrifugal ones alone."""
+    omega = 2.0 * math.pi * rotor_speed_hz
+    return fem_statics.StaticLoads(rotor_speed_squared=omega * omega)
+
+
 def mixed_stiffness_solver(model: ModalModel, nodes: np.ndarray, rotor_speed_hz: float,
                            equilibrium: StaticEquilibrium):
     """The eigen-solve's solves with K_T for a blade rigid in shear: a callable returning the
@@ -224,8 +230,7 @@ def mixed_stiffness_solver(model: ModalModel, nodes: np.ndarray, rotor_speed_hz:
     general solver's fallback)."""
     if equilibrium.stable is not True or not fem_mixed.rigid_in_shear(model.statics.blade):
         return None
-    omega = 2.0 * math.pi * rotor_speed_hz
-    loads = fem_statics.StaticLoads(rotor_speed_squared=omega * omega)
+    loads = centrifugal_loads(rotor_speed_hz)
 
     def solver():
         try:
