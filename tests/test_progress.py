@@ -55,3 +55,36 @@ def test_cli_fan_progress_in_a_log(capsys):
                  "--steps", "3", "--elements", "8", "--modes", "2", "--threads", "1"]) == 0
     err = capsys.readouterr().err
     assert "fan diagram: 3/3 speeds" in err
+
+
+def test_the_fan_closes_its_bar_when_a_solve_fails(monkeypatch):
+    """An error in the middle of a fan (here a solve that fails at the second speed) leaves no
+    bar open on the terminal."""
+    import pytest
+
+    from symblade.analysis import fan
+
+    blade = symblade.princeton_blade("I")
+    first = symblade.solve(blade, 0.0, n_elements=8, n_modes=2)
+    bars = []
+
+    class Bar:
+        def __init__(self, *arguments, **options):
+            self.closed = False
+            bars.append(self)
+
+        def update(self, steps):
+            pass
+
+        def close(self):
+            self.closed = True
+
+    def solve_at(speed):
+        if speed > 0.0:
+            raise RuntimeError("a solve that fails")
+        return first
+
+    monkeypatch.setattr(fan, "progress_bar", Bar)
+    with pytest.raises(RuntimeError, match="a solve that fails"):
+        fan._track(blade, np.array([0.0, 1.0]), solve_at, lambda result: None, 2, 0.8, 2, True)
+    assert [bar.closed for bar in bars] == [True]

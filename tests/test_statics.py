@@ -12,6 +12,7 @@ Euler-Bernoulli answers apply to about 1e-8 L.
 """
 import dataclasses
 import math
+import types
 
 import numpy as np
 import pytest
@@ -538,3 +539,12 @@ def test_matrix_and_classic_sections_give_the_same_deflection():
     classic = symblade.static_equilibrium(symblade.Blade(8.0, section), **loads)
     matrix = symblade.static_equilibrium(symblade.Blade(8.0, section.to_matrix_section()), **loads)
     assert np.abs(classic.node_positions - matrix.node_positions).max() < 1e-10 * 8.0
+
+
+def test_resultants_at_a_state_that_cannot_carry_a_load_are_refused_by_name():
+    """A state whose elements' strain Jacobians are singular has no resultants in equilibrium
+    with the loads: a SymbladeError naming the elements, not LAPACK's "singular matrix"."""
+    model = types.SimpleNamespace(n_elements=3, lengths=np.full(3, 0.5))
+    jacobians = np.zeros((3, 2, 6, fem_statics.ELEMENT_VALUES))
+    with pytest.raises(symblade.SymbladeError, match=r"element\(s\) \[0, 1, 2\] of 3"):
+        fem_statics.equilibrium_resultants(model, jacobians, np.ones(3 * 12))

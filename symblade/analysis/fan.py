@@ -388,47 +388,49 @@ def _track(blade, speeds, solve_at, weight_of, n_modes, mac_threshold, max_halvi
         return cols[order_], mac[rows[order_], cols[order_]]
 
     bar = progress_bar(len(speeds), "fan diagram", progress, unit="speed")  # the requested ones
-    try:
-        first = solve_at(speeds[0])
-    except NotPositiveDefinite as error:
-        bar.close()
-        raise InputError(f"the blade is past a divergence at the lowest rotor speed, "
-                         f"{speeds[0]:.6g} Hz: {not_positive_definite_reason(error)}") from None
-    bar.update(1)
-    tracked = np.arange(n_modes)  # column of each branch in the current result
-    history = [(speeds[0], first, tracked.copy(), True)]
-    macs = []
-    for target in speeds[1:]:
-        stack = [(target, 0)]
-        while stack:
-            speed, depth = stack[-1]
-            previous_speed, previous, previous_tracked, _ = history[-1]
-            try:
-                current = solve_at(speed)
-            except NotPositiveDefinite:
-                # past a divergence the modes are no vibration about a stable state: say so and
-                # stop, rather than following the branches on the general dense solver
-                warnings.warn(f"fan diagram: the stiffness is not positive definite at "
-                              f"{speed:.6g} Hz (a divergence between {previous_speed:.6g} and "
-                              f"{speed:.6g} Hz): the fan stops at {previous_speed:.6g} Hz",
-                              SymbladeWarning, stacklevel=3)
-                stack = None
-                break
-            columns, mac = match(previous, current, previous_tracked)
-            if mac.min() < mac_threshold and depth < max_halvings:
-                stack.append((0.5 * (previous_speed + speed), depth + 1))
-                continue
-            if mac.min() < mac_threshold:
-                warnings.warn(f"fan diagram: branch tracking uncertain between {previous_speed:.6g} "
-                              f"and {speed:.6g} Hz (MAC {mac.min():.3f} < {mac_threshold})",
-                              SymbladeWarning, stacklevel=3)
-            stack.pop()
-            history.append((speed, current, columns, speed == target))
-            macs.append(mac)
-        if stack is None:
-            break
+    try:  # (the bar is closed however the tracking ends)
+        try:
+            first = solve_at(speeds[0])
+        except NotPositiveDefinite as error:
+            raise InputError(f"the blade is past a divergence at the lowest rotor speed, "
+                             f"{speeds[0]:.6g} Hz: {not_positive_definite_reason(error)}") from None
         bar.update(1)
-    bar.close()
+        tracked = np.arange(n_modes)  # column of each branch in the current result
+        history = [(speeds[0], first, tracked.copy(), True)]
+        macs = []
+        for target in speeds[1:]:
+            stack = [(target, 0)]
+            while stack:
+                speed, depth = stack[-1]
+                previous_speed, previous, previous_tracked, _ = history[-1]
+                try:
+                    current = solve_at(speed)
+                except NotPositiveDefinite:
+                    # past a divergence the modes are no vibration about a stable state: say
+                    # so and stop, rather than following the branches on the general solver
+                    warnings.warn(f"fan diagram: the stiffness is not positive definite at "
+                                  f"{speed:.6g} Hz (a divergence between {previous_speed:.6g} and "
+                                  f"{speed:.6g} Hz): the fan stops at {previous_speed:.6g} Hz",
+                                  SymbladeWarning, stacklevel=3)
+                    stack = None
+                    break
+                columns, mac = match(previous, current, previous_tracked)
+                if mac.min() < mac_threshold and depth < max_halvings:
+                    stack.append((0.5 * (previous_speed + speed), depth + 1))
+                    continue
+                if mac.min() < mac_threshold:
+                    warnings.warn(f"fan diagram: branch tracking uncertain between "
+                                  f"{previous_speed:.6g} and {speed:.6g} Hz (MAC "
+                                  f"{mac.min():.3f} < {mac_threshold})",
+                                  SymbladeWarning, stacklevel=3)
+                stack.pop()
+                history.append((speed, current, columns, speed == target))
+                macs.append(mac)
+            if stack is None:
+                break
+            bar.update(1)
+    finally:
+        bar.close()
     if len(history) < 2:
         raise InputError(f"the blade diverges between the first two rotor speeds, "
                          f"{speeds[0]:.6g} and {speeds[1]:.6g} Hz: no fan to track")

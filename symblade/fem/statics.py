@@ -27,7 +27,7 @@ from . import kernels, quadrature, sections
 from .axis import section_frames
 from .blade import Blade, Section
 from .value_cache import ValueCache
-from ..errors import InputError, StaticsNotConverged
+from ..errors import InputError, StaticsNotConverged, SymbladeError
 
 # Shear stiffness of a section rigid in shear [N]: GA = SHEAR_PENALTY max(EI_flap, EI_lag) /
 # L^2, so that a cantilever's shear deflection, 3 EI / (GA L^2) of its bending deflection, is
@@ -531,7 +531,15 @@ def equilibrium_resultants(model: StaticModel, jacobians: np.ndarray,
     forces = np.swapaxes(weights[:, :, None, None] * jacobians, 2, 3)
     forces = np.moveaxis(forces, 1, 2).reshape(n, ELEMENT_VALUES, 12)
     out = np.empty((n, 12))
-    _equilibrium_resultants(np.ascontiguousarray(forces), -residual.reshape(-1, 12), out)
+    try:
+        _equilibrium_resultants(np.ascontiguousarray(forces), -residual.reshape(-1, 12), out)
+    except np.linalg.LinAlgError:
+        # (a state whose Gauss-point strain Jacobians cannot carry a load: a section turned
+        # through 90 degrees about itself, far outside a blade's steady state)
+        singular = [e for e in range(n) if np.linalg.matrix_rank(forces[e, 6:, :]) < 12]
+        raise SymbladeError(
+            f"the resultants in equilibrium with the loads are not defined at this state: "
+            f"element(s) {singular[:5]} of {n} have singular strain Jacobians") from None
     return out.reshape(n, 2, 6)
 
 
