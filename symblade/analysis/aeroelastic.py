@@ -59,9 +59,6 @@ ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
 SEED_TOLERANCE = 1e-2  # the quasi-steady starts' Ritz pairs: residuals at most its square
 LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
-PROJECTED_EXPANSIONS = 4  # the most expansions of the projected problem's basis (R2)
-PROJECTED_STEPS = NEWTON_STEPS  # the most Newton steps on (R2) per expansion
-PROJECTED_SHIFTS = 6  # the most band factors of T preconditioning the expansions of (R2)
 
 
 def _number(name: str, value, minimum=None) -> float:
@@ -710,12 +707,11 @@ class RationalProblem:
                                       f"lambda = {value:.6g}")
         return lambda loads: solve(lu, self.lower, self.upper, loads, pivots)[0]
 
-    def weights(self, value, rates=None):
-        """(phi, phi') of (R1) at the points (or at the wake ``rates`` given), times ``lag``
-        (1: the finite-state model; 0 the quasi-steady one, whose modes start
-        ``rational_modes``); for an array of m values (points, m) arrays."""
-        rates = self.rates if rates is None else rates
-        rates = rates if np.ndim(value) == 0 else rates[:, None]
+    def weights(self, value):
+        """(phi, phi') of (R1) at the points, times ``lag`` (1: the finite-state model; 0 the
+        quasi-steady one, whose modes start ``rational_modes``); for an array of m values
+        (points, m) arrays."""
+        rates = self.rates if np.ndim(value) == 0 else self.rates[:, None]
         poles = (self.b1 * rates, self.b2 * rates)
         phi = self.a1 * value / (value + poles[0]) + self.a2 * value / (value + poles[1])
         slope = self.a1 * poles[0] / (value + poles[0])**2 + \
@@ -802,8 +798,7 @@ class RationalProblem:
                                alpha / (value + self.b2 * self.rates)])
 
 
-def rational_modes(M, D, K, wake, n_modes: int, options=None,
-                   projected: bool = True):
+def rational_modes(M, D, K, wake, n_modes: int, options=None):
     """The ``n_modes`` structural modes of smallest |lambda| of the finite-state system as the
     rational eigenproblem (R1) (``RationalProblem``), or None where it cannot vouch for them
     (``finite_state_modes`` then runs its Arnoldi process).  From the quasi-steady modes (the
@@ -820,9 +815,7 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None,
     SEED_DISTANCE |lambda| of its start (else followed from the start as the lag grows,
     ``_continued``) and in the upper half plane; the modes must be distinct and none of them a
     wake root (_wake_roots): else None.  Returns (eigenvalues, q vectors,
-    first-order vectors) in ascending |lambda|.  ``projected``: the pairs first by the
-    projected problem (R2) (``_projected``), Newton's method only for those it leaves
-    unconverged."""
+    first-order vectors) in ascending |lambda|."""
     options = resolve(options)
     extra = 1  # one more: a mode that the wake's lag moves past the last wanted one
     # the starts need not be at the solve's tolerance (Newton's method refines them and every
@@ -840,16 +833,8 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None,
     normalisations = (starts / np.einsum("ij,ij->j", starts.conj(), starts)).conj().T
     # every mode's Newton's method at once: its products with the other modes' (one sparse
     # product of m columns per step), each with its own factor
-    rayleigh = problem.rayleigh_starts(seeds.eigenvalues, starts, normalisations)
-    pairs = _projected(problem, rayleigh, starts, normalisations) if projected else \
-        [None] * len(rayleigh)
-    # a pair the projected problem left unconverged: by Newton's method from its start
-    missing = [k for k, pair in enumerate(pairs) if pair is None]
-    if missing:
-        for k, pair in zip(missing, _newton(problem, [rayleigh[k] for k in missing],
-                                            starts[:, missing], normalisations[missing],
-                                            options.tol)):
-            pairs[k] = pair
+    pairs = _newton(problem, problem.rayleigh_starts(seeds.eigenvalues, starts, normalisations),
+                    starts, normalisations, options.tol)
     values, vectors = [], []
     for seed, start, c, pair in zip(seeds.eigenvalues, starts.T, normalisations, pairs):
         if pair is not None and abs(pair[0] - seed) > SEED_DISTANCE * abs(seed):
@@ -925,165 +910,6 @@ def _newton(problem, values, q, c, tol) -> list:
             break
     return pairs
 
-
-def _projected(problem, values, q, c) -> list:
-    """Per pair (lambda, q, relative residual) of (R1), or None where it did not converge, by
-    the projected (Rayleigh-Ritz) problem of a growing basis V of T's coordinates (the
-    nonlinear Arnoldi method; Voss 2004),
-
-        V^H T(lambda) V y = 0,   q = V y,                                                  (R2)
-
-    from the starts (``values`` (m,), the columns of ``q`` (n, m), the normalisations c_k^H
-    q_k = 1 the rows of ``c``; ``rational_modes``).  V: the starts, then each expansion the
-    residuals T(lambda_k) q_k of the pairs not yet converged, preconditioned by one of at most
-    PROJECTED_SHIFTS band factors of T (the starts, sorted by |lambda|, in as many groups, each
-    group's factor at its middle start), orthonormalised.  (R2) is small: the terms of T are
-    projected once per basis (``_Projection``), and every mode's pair of (R2) follows by
-    Newton's method on the small matrix from the one before.  A pair converges at a relative
-    residual on the full T (``RationalProblem.residual``) of 0.1 ROUNDING_BOUND, within
-    PROJECTED_EXPANSIONS expansions."""
-    values, q = np.array(values, dtype=complex), np.array(q, dtype=complex)
-    m = values.size
-    pairs = [None] * m
-    order = np.argsort(np.abs(values), kind="stable")
-    groups = np.array_split(order, min(PROJECTED_SHIFTS, m))
-    shift_of = np.empty(m, dtype=int)
-    try:
-        solves = [problem.factor(values[members[members.size // 2]]) for members in groups]
-    except NotPositiveDefinite:
-        return pairs
-    for group, members in enumerate(groups):
-        shift_of[members] = group
-    bound = 0.1 * ROUNDING_BOUND
-    projection = _Projection(problem)
-    projection.extend(q)
-    pending = np.arange(m)
-    terms, _ = problem.evaluate(values, q)
-    for _ in range(PROJECTED_EXPANSIONS):
-        functions = terms.sum(axis=0)
-        corrections = np.empty_like(functions)
-        for group in np.unique(shift_of[pending]):
-            columns = shift_of[pending] == group
-            corrections[:, columns] = solves[group](functions[:, columns])
-        projection.extend(corrections)
-        basis = projection.basis
-        try:
-            values[pending], y = projection.newton(values[pending],
-                                                   basis.conj().T @ q[:, pending],
-                                                   c[pending] @ basis)
-        except np.linalg.LinAlgError:  # a singular projected T: no pair to certify
-            return pairs
-        q[:, pending] = basis @ y
-        terms, _ = problem.evaluate(values[pending], q[:, pending])
-        residual = problem.residual(values[pending], q[:, pending], terms)
-        if not np.all(np.isfinite(residual)):
-            return pairs
-        for k, value in zip(pending[residual <= bound], residual[residual <= bound]):
-            pairs[k] = values[k], q[:, k].copy(), float(value)
-        unconverged = residual > bound
-        pending, terms = pending[unconverged], terms[:, :, unconverged]
-        if not pending.size:
-            break
-    return pairs
-
-
-def _expanded(basis, vectors):
-    """``basis`` (orthonormal columns) with the part of the columns of ``vectors`` outside it,
-    orthonormalised (classical Gram-Schmidt twice, then a QR factorisation); columns already
-    in its span (to 1e-10 of their size) are left out."""
-    for _ in range(2):
-        vectors = vectors - basis @ (basis.conj().T @ vectors)
-    size = np.linalg.norm(vectors, axis=0).max(initial=0.0)
-    if size == 0.0:
-        return basis
-    Q, R = np.linalg.qr(vectors)
-    keep = np.abs(np.diag(R)) > 1e-10 * size
-    return np.hstack([basis, Q[:, keep]])
-
-
-class _Projection:
-    """The terms of T (R1) projected on a basis V (orthonormal columns, (n, k)):
-    V^H M V, V^H D V, V^H K V and the wake's V^H H diag(phi) (A_g V + lambda A_r V).  The
-    wake's lag phi depends on a point only by its rate S: where few rates are distinct (a
-    wing of one chord in a freestream) the points sharing one are summed once,
-    sum_g phi_g(lambda) (W_g + lambda R_g) with W_g, R_g = V^H H_g A_{g,r} V (k, k), else
-    the product with phi at every point is formed per lambda.  ``extend`` adds columns to V,
-    projecting only the new ones against the basis."""
-
-    def __init__(self, problem):
-        self.problem = problem
-        rates, self.groups = np.unique(problem.rates, return_inverse=True)
-        self.grouped = 2 * rates.size <= problem.rates.size
-        self.rates = rates if self.grouped else None
-        n = problem.n
-        self.basis = np.zeros((n, 0), dtype=complex)
-        self.products = np.zeros((problem.rows.shape[0], 0), dtype=complex)
-        self.forces = np.zeros((0, problem.rates.size), dtype=complex)
-
-    def extend(self, vectors) -> None:
-        """V <- [V, the part of ``vectors``' columns outside V, orthonormalised] (``_expanded``),
-        and the projections with it."""
-        problem, n, p = self.problem, self.problem.n, self.problem.rates.size
-        new = _expanded(self.basis, vectors)[:, self.basis.shape[1]:]
-        self.basis = np.hstack([self.basis, new])
-        self.products = np.hstack([self.products, problem.rows @ new])
-        self.forces = np.vstack([self.forces, (problem.force_rows.T @ new.conj()).T])
-        adjoint, products = self.basis.conj().T, self.products
-        self.structure = np.array([adjoint @ products[k * n:(k + 1) * n] for k in range(3)])
-        angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
-        if self.grouped:
-            self.wake = tuple(np.array([self.forces[:, self.groups == group] @
-                                        part[self.groups == group]
-                                        for group in range(self.rates.size)])
-                              for part in (angles, angle_rates))
-        else:
-            self.wake = (self.forces, angles, angle_rates)
-
-    def matrices(self, values, y):
-        """(V^H T(lambda_j) V (m, k, k), V^H T'(lambda_j) V y_j (m, k)) for the m ``values``
-        and the columns of ``y`` (k, m)."""
-        mass, damping, stiffness = self.structure
-        phi, slope = self.problem.weights(values, self.rates)  # (groups or points, m)
-        square = values[:, None, None]
-        T = square**2 * mass + square * damping + stiffness
-        derivative = (2.0 * values * (mass @ y) + damping @ y).T
-        if self.grouped:
-            W, R = self.wake
-            g, k = W.shape[0], W.shape[1]
-            T += (phi.T @ W.reshape(g, -1) + (phi * values).T @ R.reshape(g, -1)
-                  ).reshape(-1, k, k)
-            Wy, Ry = W @ y, R @ y  # (groups, k, m)
-            derivative += np.einsum("gm,gkm->mk", slope, Wy + values * Ry) + \
-                np.einsum("gm,gkm->mk", phi, Ry)
-        else:
-            forces, angles, angle_rates = self.wake
-            alpha = angles[None] + square * angle_rates[None]  # (m, points, k)
-            T += (forces[None] * phi.T[:, None, :]) @ alpha
-            rates_y = angle_rates @ y
-            loads = slope * (angles @ y + values * rates_y) + phi * rates_y
-            derivative += (forces @ loads).T
-        return T, derivative
-
-    def newton(self, values, y, c):
-        """The pairs of (R2) of every column of ``y`` (k, m) from ``values`` (m,), normalised
-        c_j y_j = 1 (the rows of ``c``): Newton's method on the small matrix, each step with
-        its own factor (Ruhe's nonlinear inverse iteration: u = T(lambda)^-1 T'(lambda) y,
-        lambda <- lambda - c y / c u, y <- u / c u), until every step is below 1e-12 |lambda|
-        or stops shrinking, at most NEWTON_STEPS.  (values, y)."""
-        values, y = values.copy(), y / (c * y.T).sum(axis=1)
-        previous = np.full(values.size, np.inf)
-        for _ in range(PROJECTED_STEPS):
-            T, derivative = self.matrices(values, y)
-            u = np.linalg.solve(T, derivative[:, :, None])[:, :, 0]
-            scale = (c * u).sum(axis=1)
-            step = -1.0 / scale
-            values += step
-            y = (u / scale[:, None]).T
-            size = np.abs(step)
-            if np.all((size <= 1e-12 * np.abs(values)) | (size > 0.5 * previous)):
-                break
-            previous = size
-        return values, y
 
 def _continued(problem, value, q, c, tol):
     """(lambda, q, relative residual) of (R1) followed from the quasi-steady mode (``value``,
