@@ -157,6 +157,40 @@ def _rated_rpm(text) -> float:
             "(symblade fan FILE --rpm, or --rpm 9.6 for a rated speed)") from None
 
 
+def _rotor_speed_rpm(text) -> float:
+    """``--rpm SPEED`` of modes, elastodyn, report, blades and operating: a number (checked
+    finite and >= 0 by each command); anything else (e.g. the blade file written after a bare
+    --rpm) named as what --rpm takes."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"takes a rotor speed [rpm], e.g. --rpm 9.6; got {text!r}") from None
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, whose bare ``--rpm`` error says what to write (``rpm_hint``, set by
+    _rpm_option) instead of "expected one argument"."""
+
+    rpm_hint = None
+
+    def error(self, message):
+        if self.rpm_hint and message == "argument --rpm: expected one argument":
+            message = self.rpm_hint
+        super().error(message)
+
+
+def _rpm_option(parser, container, example: str, default_text: str, help_text: str) -> None:
+    """The ``--rpm SPEED`` option [rpm] of ``parser`` (added to ``container``: the parser or a
+    group of it); a bare ``--rpm`` refused with an example command (``example``: the words
+    between the command and --rpm) and the speed without it (``default_text``).  On ``fan``
+    alone a bare ``--rpm`` means its speeds are given in rpm."""
+    parser.rpm_hint = (f"argument --rpm: give the rotor speed [rpm] after it, e.g. `"
+                       f"{parser.prog} {example}--rpm 9.6`; without --rpm: {default_text}")
+    container.add_argument("--rpm", type=_rotor_speed_rpm, default=None, metavar="SPEED",
+                           help=f"{help_text} (default: {default_text})")
+
+
 def _fan(args) -> int:
     import numpy as np
 
@@ -493,6 +527,7 @@ def _file_options(parser) -> None:
                              "HubRad; WindIO: default half the hub diameter)")
 
 
+FILE_SPEED = "a BModes or main ElastoDyn file's speed, else 0"
 FILE_HELP = ("blade file: TOML (.toml), BModes (.bmi), HAWC2 model (.htc: blade1 along its "
              "c2_def), HAWC2 st, classic or FPM (.st, .dat; see --set), main ElastoDyn file (its "
              "blade file, TipRad, HubRad, PreCone, RotSpeed), ElastoDyn or BeamDyn blade (.dat; "
@@ -682,9 +717,7 @@ def _user_commands(commands) -> None:
                     "need.")
     report.add_argument("blade", help=FILE_HELP)
     _file_options(report)
-    report.add_argument("--rpm", type=float, default=None,
-                        help="operating rotor speed [rpm] (default: a BModes or main ElastoDyn "
-                             "file's, else 0)")
+    _rpm_option(report, report, "FILE ", FILE_SPEED, "operating rotor speed [rpm]")
     report.add_argument("--to", type=float, default=None,
                         help="highest rotor speed of the Campbell diagram [rpm] (default 1.25 x "
                              "the operating speed; at rest: the speed whose 1P meets the lowest "
@@ -795,7 +828,7 @@ def _warm_up(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="symblade",
         description="Coupled eigenbehaviour of rotating elastic blades with cross-section offsets.")
     from . import __version__
@@ -824,8 +857,8 @@ def build_parser() -> argparse.ArgumentParser:
     speed.add_argument("--rotor-speed", type=float, default=None,
                        help="rotor speed n [Hz] (default: a BModes or main ElastoDyn "
                             "file's, else 0)")
-    speed.add_argument("--rpm", type=float, default=None,
-                       help="rotor speed n [rpm] (instead of --rotor-speed)")
+    _rpm_option(modes, speed, "FILE ", FILE_SPEED,
+                "rotor speed n [rpm], instead of --rotor-speed")
     _file_options(modes)
     modes.add_argument("--elements", type=int, default=64, help="number of elements (default 64)")
     modes.add_argument("--modes", type=int, default=18, help="number of modes (default 18)")
@@ -913,9 +946,7 @@ def build_parser() -> argparse.ArgumentParser:
                                 "decks (main or blade files; a directory: the main ElastoDyn "
                                 "files in it and below)")
     _file_options(elastodyn)
-    elastodyn.add_argument("--rpm", type=float, default=None,
-                           help="rotor speed [rpm] (default: a BModes or main ElastoDyn file's, "
-                                "else 0)")
+    _rpm_option(elastodyn, elastodyn, "FILE ", FILE_SPEED, "rotor speed [rpm]")
     elastodyn.add_argument("--validate", action="store_true",
                            help="compare each deck's mode-shape coefficients with symblade's fit")
     elastodyn.add_argument("--patch", action="store_true",
@@ -987,10 +1018,9 @@ def build_parser() -> argparse.ArgumentParser:
                                              "with the other tools' own frequencies, and the "
                                              "IEA 15 MW blade from its four formats.")
     blades.add_argument("--out", default="validation-blades.md", help="markdown file to write")
-    blades.add_argument("--rpm", type=float, default=None,
-                        help="rotor speed [rpm] of the IEA 15 MW comparison of formats (default "
-                             "0: at rest); the BModes and DTU blades are solved at their "
-                             "references' own speeds (60 rpm; 0 and 10 rpm)")
+    _rpm_option(blades, blades, "", "0, at rest",
+                "rotor speed [rpm] of the IEA 15 MW comparison of formats; the BModes and DTU "
+                "blades are solved at their references' own speeds (60 rpm; 0 and 10 rpm)")
     blades.set_defaults(run=_blades)
 
     operating_parser = commands.add_parser(
@@ -1006,9 +1036,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--wind", default=None, help="wind speeds [m/s]: start:stop[:step] (stop included, "
                                      "step 1 by default) or a list 5,8,11 (default: the "
                                      "operation file's points)")
-    operating_parser.add_argument("--rpm", type=float, default=None,
-                                  help="rotor speed [rpm] at every point (default: the "
-                                       "operation file's, linear between its points)")
+    _rpm_option(operating_parser, operating_parser, "FILE.htc ",
+                "the operation file's, linear between its points",
+                "rotor speed [rpm] at every point")
     operating_parser.add_argument("--pitch", type=float, default=None,
                                   help="pitch [deg], toward feather positive, at every point "
                                        "(default: the operation file's)")

@@ -67,3 +67,24 @@ def test_a_fan_stops_at_a_divergence(diverging_blade):
 def test_a_fan_past_divergence_from_the_start_is_refused(diverging_blade):
     with pytest.raises(InputError, match="past a divergence at the lowest rotor speed, 2 Hz"):
         symblade.fan_diagram(diverging_blade, [2.0, 3.0], 16, 3, threads=1)
+
+
+@pytest.mark.parametrize("command, example", [
+    (["modes", TOML], "symblade modes FILE --rpm 9.6"),
+    (["elastodyn", TOML], "symblade elastodyn FILE --rpm 9.6"),
+    (["report", TOML], "symblade report FILE --rpm 9.6"),
+    (["blades"], "symblade blades --rpm 9.6"),
+    (["operating", "DTU_10MW_RWT.htc"], "symblade operating FILE.htc --rpm 9.6")])
+def test_a_bare_rpm_says_what_to_write(capsys, command, example):
+    """`--rpm` without its number (the rotor speed on every command but fan) is refused before
+    any file is read, with an example to copy and the speed used without it."""
+    with pytest.raises(SystemExit) as stop:
+        main([*command, "--rpm"])
+    last = capsys.readouterr().err.splitlines()[-1]
+    assert stop.value.code == 2 and "expected one argument" not in last
+    assert last.startswith(f"symblade {command[0]}: error: argument --rpm: give the rotor speed "
+                           f"[rpm] after it, e.g. `{example}`; without --rpm: ")
+    with pytest.raises(SystemExit):  # the file read as the speed: named as what --rpm takes
+        main([command[0], "--rpm", *command[1:]] if len(command) > 1 else [*command, "--rpm=x"])
+    assert "argument --rpm: takes a rotor speed [rpm], e.g. --rpm 9.6; got" in \
+        capsys.readouterr().err
