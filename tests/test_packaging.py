@@ -30,12 +30,16 @@ print("ok")
 
 def built_and_installed(directory: Path, environment: dict) -> tuple:
     """(the wheel built from the files a clone has, no build/ left over from an earlier layout;
-    pip installing it into a target directory; CHECK run there with only that on the path)."""
+    pip installing it into a target directory; CHECK run there with only that on the path; the
+    build's output, verbose: setuptools' warnings)."""
     source = directory / "source" / "symblade"
     ignore = shutil.ignore_patterns("build", "dist", "*.egg-info", "__pycache__", ".git", ".*venv*")
     shutil.copytree(ROOT, source, ignore=ignore)
+    # a working tree's byte-code folder (Python's, Numba's): importable by name, never shipped
+    (source / "symblade" / "fem" / "__pycache__").mkdir()
+    (source / "symblade" / "fem" / "__pycache__" / "kernels.nbi").write_bytes(b"")
     out = directory / "wheel"
-    done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet",
+    done = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--verbose",
                            "--wheel-dir", str(out), str(source)], capture_output=True, text=True,
                           env=environment)
     assert done.returncode == 0, done.stderr
@@ -49,7 +53,7 @@ def built_and_installed(directory: Path, environment: dict) -> tuple:
         env = {"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"}
         checked = subprocess.run([sys.executable, "-c", CHECK.format(target=target)],
                                  cwd=directory, capture_output=True, text=True, env=env)
-    return path, installed, checked
+    return path, installed, checked, done.stdout + done.stderr
 
 
 # building and installing run beside the other tests (tests/conftest.py)
@@ -69,9 +73,21 @@ def test_wheel_holds_every_package_and_the_kernels(wheel):
         assert f"{package}/__init__.py" in names, package
     assert "symblade/generated/element_order3.py" in names
     assert not any(name.startswith("generated/") for name in names)
+    shipped = {str(p.relative_to(ROOT)).replace("\\", "/")
+               for p in (ROOT / "symblade" / "data").rglob("*") if p.is_file()}
+    assert shipped and shipped <= set(names), sorted(shipped - set(names))
+    assert not any("__pycache__" in name for name in names)
+
+
+def test_the_build_finds_every_package_it_ships(background):
+    """setuptools warns of a folder Python can import but the package list leaves out (the data
+    folders, which have no __init__.py): none is left out."""
+    build_output = background["wheel"].result()[3]
+    assert "Successfully built symblade" in build_output
+    assert "absent from the `packages` configuration" not in build_output, build_output[-3000:]
 
 
 def test_installed_wheel_works_outside_the_source_tree(background):
-    _, installed, checked = background["wheel"].result()
+    _, installed, checked, _ = background["wheel"].result()
     assert installed.returncode == 0, installed.stderr
     assert checked.returncode == 0 and "ok" in checked.stdout, checked.stderr
