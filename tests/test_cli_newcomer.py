@@ -122,3 +122,33 @@ def test_report_formats_refused_by_name(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["report", TEST01, "--format", "pdf", "--out", str(tmp_path)])
     assert "invalid choice: 'pdf'" in capsys.readouterr().err
+
+
+def test_a_report_with_fewer_modes_leaves_no_figure_of_the_earlier_one(report, tmp_path, capsys):
+    """A second report into the same directory with fewer --modes removes the earlier report's
+    mode figures it does not draw (symblade's, by their PNG mark), never a user's file."""
+    import shutil
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from symblade.reports.plots import written_by_symblade
+
+    out = tmp_path / "r"
+    shutil.copytree(report[1], out)
+    shutil.copyfile(out / "mode01.png", out / "mode07.png")  # an earlier run's, as symblade wrote
+    figure = plt.figure()
+    figure.savefig(out / "mode09.png")  # a user's figure of the same pattern of name
+    plt.close(figure)
+    assert written_by_symblade(out / "mode05.png") and not written_by_symblade(out / "mode09.png")
+    again = ["report", TEST01, "--elements", "12", "--modes", "3", "--steps", "3", "--out",
+             str(out)]
+    assert main(again) == 2  # the earlier files are kept unless --force
+    assert "exists (use --force" in capsys.readouterr().err
+    assert (out / "mode05.png").exists()
+    assert main([*again, "--force"]) == 0
+    left = sorted(p.name for p in out.glob("mode*.png"))
+    assert left == ["mode01.png", "mode02.png", "mode03.png", "mode09.png"]
+    listed = re.findall(r"\]\((mode\d+\.png)\)", (out / "report.md").read_text())
+    assert listed == left[:3]

@@ -13,6 +13,7 @@ elastodyn.csv), as asked.  Rotor speeds are Hz inside, rpm in the report's text.
 from __future__ import annotations
 
 import csv
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,6 +35,7 @@ LINEARISED_ABOUT = {"undeformed": "the straight, pre-stressed blade",
                     "deformed": "its deformed steady state at that speed"}
 ORDERS = (1, 3, 6, 9)  # the excitation orders drawn: 1P and the multiples of 3P
 FORMATS = ("md", "html", "csv")  # report.md, report.html, the CSV tables
+MODE_FIGURE = re.compile(r"mode\d{2,}\.png")  # mode01.png, ...: a figure per mode solved
 
 
 @dataclass(frozen=True)
@@ -230,13 +232,16 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
     one per mode solved) and, by ``settings.formats``, report.md, report.html and the CSV
     tables frequencies.csv, campbell.csv (FanDiagram.to_csv) and elastodyn.csv; returns the
     paths written.  Every file is written atomically; one that exists is replaced only with
-    ``overwrite`` (symblade.files.ResultsFileExists), checked before any solve."""
+    ``overwrite`` (symblade.files.ResultsFileExists), checked before any solve.  With
+    ``overwrite``, the mode figures of an earlier report in ``out`` that this one does not draw
+    (mode11.png ... after a run with more modes) are removed, if symblade wrote them
+    (symblade.reports.plots.written_by_symblade), so that the directory holds one report."""
     import matplotlib
 
     matplotlib.use("Agg")
     from .campbell_plot import plot_campbell
     from .html import markdown_html
-    from .plots import save
+    from .plots import save, written_by_symblade
 
     if settings.steps < 2:
         raise InputError(f"steps must be at least 2, got {settings.steps!r}")
@@ -297,4 +302,9 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
     if "html" in settings.formats:
         page = markdown_html(markdown, f"{name}: modes, Campbell diagram, mode shapes")
         write("report.html", lambda temporary: Path(temporary).write_text(page, encoding="utf-8"))
+    if overwrite:
+        for path in out.glob("mode*.png"):
+            if MODE_FIGURE.fullmatch(path.name) and path not in written and \
+                    written_by_symblade(path):
+                path.unlink()
     return written

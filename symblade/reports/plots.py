@@ -264,9 +264,31 @@ def plot_deformed_mode(result, mode: int, amplitude: float = 0.08, title=None,
     return figure
 
 
+# The PNG text chunk "Software" of every figure symblade writes: how a later run tells its own
+# figures (which it may replace or remove) from files a user put beside them.
+WRITTEN_BY = "symblade"
+
+
 def save(figure, path) -> None:
+    """Write ``figure`` to ``path`` (the format from its extension) and close it; a PNG carries
+    WRITTEN_BY as its "Software" (written_by_symblade)."""
+    import matplotlib
     import matplotlib.pyplot as plt
 
-    figure.savefig(path, dpi=130, bbox_inches="tight")
+    png = str(path).lower().endswith(".png")
+    metadata = {"Software": f"{WRITTEN_BY} (matplotlib {matplotlib.__version__})"} if png else None
+    figure.savefig(path, dpi=130, bbox_inches="tight", metadata=metadata)
     plt.close(figure)
+
+
+def written_by_symblade(path) -> bool:
+    """Whether ``path`` is a PNG file that ``save`` wrote (its "Software" text chunk)."""
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(path) as image:
+            return image.format == "PNG" and str(image.info.get("Software", "")).startswith(
+                WRITTEN_BY + " ")
+    except (OSError, UnidentifiedImageError, ValueError):
+        return False
 
