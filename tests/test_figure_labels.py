@@ -174,6 +174,25 @@ def test_tower_frequencies_are_labelled_horizontal_lines(test01_fan):
         plot_campbell(test01_fan, "rpm", tower_hz=(-1.0,))
 
 
+@pytest.mark.parametrize("unit", ["rpm", "per-rev"])
+def test_labels_of_close_tower_frequencies_do_not_overlap(test01_fan, unit):
+    """Two tower modes 0.05 Hz apart (a few points on the frequency axis): their labels are
+    spread apart, each on a box that reads over the branches."""
+    from symblade.reports.campbell_plot import LABEL_SPACING_POINTS, TOWER_LABEL
+
+    figure = plot_campbell(test01_fan, unit, orders=(3,), tower_hz=(1.0, 1.05), rated=None)
+    figure.canvas.draw()
+    ax = figure.axes[0]
+    labels = [t for t in ax.texts if t.get_gid() == TOWER_LABEL]
+    assert len(labels) == 2
+    lines = sorted(ax.transData.transform(t.xy)[1] * 72 / figure.dpi for t in labels)
+    assert np.diff(lines)[0] < LABEL_SPACING_POINTS  # the lines themselves are crowded
+    boxes = [t.get_window_extent(figure.canvas.get_renderer()) for t in labels]
+    assert not _overlap(*boxes)
+    assert all(t.get_bbox_patch() is not None and t.get_zorder() > 3 for t in labels)
+    plt.close(figure)
+
+
 def test_inline_order_labels_sit_on_their_lines_along_them(test01_fan):
     from symblade.reports.campbell_plot import INLINE_LABEL
 

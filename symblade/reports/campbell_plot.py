@@ -96,18 +96,20 @@ RIGHT_EDGE_LABEL = "order label, right edge"
 LABEL_SPACING_POINTS = 9.0  # least distance of two right-edge labels (8-point text)
 
 
-def spread_edge_labels(ax) -> None:
-    """Move the order labels beside the right edge apart (upwards, in order of height) until
-    neighbours are at least LABEL_SPACING_POINTS apart, so that the labels of lines ending
-    close together (1P, 2P, 3P of a slow rotor) do not print over each other.  Call once the
-    axes' limits and layout are final."""
-    labels = [t for t in ax.texts if t.get_gid() == RIGHT_EDGE_LABEL]
+def spread_edge_labels(ax, gid=RIGHT_EDGE_LABEL) -> None:
+    """Move the labels of ``gid`` (default: the order labels beside the right edge; also the
+    tower frequencies' labels, TOWER_LABEL) apart, upwards in order of height, until neighbours
+    are at least LABEL_SPACING_POINTS apart, so that the labels of lines close together (1P, 2P,
+    3P of a slow rotor; two tower modes) do not print over each other.  Call once the axes'
+    limits and layout are final."""
+    labels = [t for t in ax.texts if t.get_gid() == gid]
     points_per_pixel = 72.0 / ax.figure.dpi
-    heights = [(ax.transData.transform(t.xy)[1] * points_per_pixel, t) for t in labels]
+    heights = [(ax.transData.transform(t.xy)[1] * points_per_pixel + t.xyann[1], t)
+               for t in labels]
     previous = -np.inf
     for height, label in sorted(heights, key=lambda item: item[0]):
         placed = max(height, previous + LABEL_SPACING_POINTS)
-        label.xyann = (label.xyann[0], placed - height)
+        label.xyann = (label.xyann[0], label.xyann[1] + placed - height)
         previous = placed
 
 
@@ -144,14 +146,16 @@ def turn_inline_labels(ax) -> None:
 def _tower_line(ax, x, curve, mode, frequency, top, at) -> None:
     """A tower frequency: a dark dotted line (curve against x), in the legend once as "tower",
     labelled "tower k: f Hz" just above the line at its end ``at`` (0 the left end, -1 the
-    right) where that is below ``top``."""
+    right) where that is below ``top``, on a white box over the branches it may cross (the
+    labels of close tower modes spread apart by plot_campbell)."""
     ax.plot(x, curve, color="0.2", linestyle=(0, (1, 1.5)), linewidth=1.4, zorder=2,
             label="tower" if mode == 1 else None)
     if curve[at] < top:
         ax.annotate(f"tower {mode}: {frequency:.3g} Hz", (x[at], curve[at]),
                     xytext=(4 if at == 0 else -4, 2), textcoords="offset points", fontsize=8,
                     color="0.2", ha="left" if at == 0 else "right", va="bottom", zorder=4,
-                    gid=TOWER_LABEL)
+                    gid=TOWER_LABEL, bbox={"boxstyle": "round,pad=0.1", "facecolor": "white",
+                                           "edgecolor": "none", "alpha": 0.8})
 
 
 def _rated_label(ax, rated, unit, top, x, curves, name="rated"):
@@ -257,6 +261,7 @@ def plot_campbell(fan, unit: str = "rpm", orders=WIND_ORDERS, rated=None, crossi
         ax.set_xlabel("")
     figure.tight_layout()
     spread_edge_labels(ax)
+    spread_edge_labels(ax, TOWER_LABEL)
     if order_labels == "inline":
         turn_inline_labels(ax)
     return figure
