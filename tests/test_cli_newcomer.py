@@ -124,9 +124,10 @@ def test_report_formats_refused_by_name(tmp_path, capsys):
     assert "invalid choice: 'pdf'" in capsys.readouterr().err
 
 
-def test_a_report_with_fewer_modes_leaves_no_figure_of_the_earlier_one(report, tmp_path, capsys):
-    """A second report into the same directory with fewer --modes removes the earlier report's
-    mode figures it does not draw (symblade's, by their PNG mark), never a user's file."""
+def test_a_second_report_leaves_no_file_of_the_earlier_one(report, tmp_path, capsys):
+    """A second report into the same directory with fewer --modes and only md removes the
+    earlier report's files it does not write (mode figures, report.html, the CSV tables:
+    symblade's, recognised by their PNG mark, text and headers), never a user's file."""
     import shutil
 
     import matplotlib
@@ -141,14 +142,18 @@ def test_a_report_with_fewer_modes_leaves_no_figure_of_the_earlier_one(report, t
     figure = plt.figure()
     figure.savefig(out / "mode09.png")  # a user's figure of the same pattern of name
     plt.close(figure)
+    (out / "elastodyn.csv").write_text("my,own\n1,2\n")  # a user's table of a report's name
+    (out / "notes.md").write_text("symblade report notes\n")
     assert written_by_symblade(out / "mode05.png") and not written_by_symblade(out / "mode09.png")
     again = ["report", TEST01, "--elements", "12", "--modes", "3", "--steps", "3", "--out",
              str(out)]
     assert main(again) == 2  # the earlier files are kept unless --force
     assert "exists (use --force" in capsys.readouterr().err
-    assert (out / "mode05.png").exists()
+    assert (out / "mode05.png").exists() and (out / "report.html").exists()
     assert main([*again, "--force"]) == 0
-    left = sorted(p.name for p in out.glob("mode*.png"))
-    assert left == ["mode01.png", "mode02.png", "mode03.png", "mode09.png"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "campbell.png", "elastodyn.csv", "mode01.png", "mode02.png", "mode03.png", "mode09.png",
+        "notes.md", "report.md"]
     listed = re.findall(r"\]\((mode\d+\.png)\)", (out / "report.md").read_text())
-    assert listed == left[:3]
+    assert listed == ["mode01.png", "mode02.png", "mode03.png"]
+    assert (out / "elastodyn.csv").read_text() == "my,own\n1,2\n"

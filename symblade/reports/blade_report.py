@@ -36,6 +36,13 @@ LINEARISED_ABOUT = {"undeformed": "the straight, pre-stressed blade",
 ORDERS = (1, 3, 6, 9)  # the excitation orders drawn: 1P and the multiples of 3P
 FORMATS = ("md", "html", "csv")  # report.md, report.html, the CSV tables
 MODE_FIGURE = re.compile(r"mode\d{2,}\.png")  # mode01.png, ...: a figure per mode solved
+FREQUENCY_COLUMNS = ("mode", "frequency_hz", "label", "label_source", "flap", "lag", "torsion",
+                     "elongation")
+ELASTODYN_COLUMNS = ("shape", "label", "frequency_hz", "power", "coefficient", "rms_residual",
+                     "mac")
+# The report's CSV tables by the start of their header (campbell.csv: FanDiagram.to_csv)
+CSV_HEADERS = {"frequencies.csv": FREQUENCY_COLUMNS, "elastodyn.csv": ELASTODYN_COLUMNS,
+               "campbell.csv": ("rotor_speed_hz", "branch", "frequency_hz")}
 
 
 @dataclass(frozen=True)
@@ -193,8 +200,7 @@ def write_frequencies_csv(result, path) -> None:
     sources = result.label_sources or ("",) * len(result.labels)
     with open(path, "w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["mode", "frequency_hz", "label", "label_source", "flap", "lag",
-                         "torsion", "elongation"])
+        writer.writerow(FREQUENCY_COLUMNS)
         for k, (f, label, source, shares) in enumerate(zip(result.frequencies_hz, result.labels,
                                                            sources, result.participation), 1):
             writer.writerow([k, repr(float(f)), label, source, *(repr(float(v)) for v in shares)])
@@ -205,8 +211,7 @@ def write_elastodyn_csv(fits, path) -> None:
     fit's RMS residual and MAC."""
     with open(path, "w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["shape", "label", "frequency_hz", "power", "coefficient",
-                         "rms_residual", "mac"])
+        writer.writerow(ELASTODYN_COLUMNS)
         for name, fit in fits.items():
             for power, value in zip(range(2, 7), fit.coefficients):
                 writer.writerow([name, fit.label, repr(fit.frequency_hz), power, repr(value),
@@ -225,6 +230,37 @@ def report_file_names(settings: ReportSettings) -> list:
     return names + [f"report.{kind}" for kind in ("md", "html") if kind in settings.formats]
 
 
+def earlier_report_file(path) -> bool:
+    """Whether ``path``, named as a report's file, is one that a symblade report wrote: a figure
+    with symblade's PNG mark (symblade.reports.plots.written_by_symblade), a report.md or
+    report.html saying it was written by `symblade report`, or a CSV table whose header is
+    the report's."""
+    from .plots import written_by_symblade
+
+    path = Path(path)
+    if path.suffix == ".png":
+        return written_by_symblade(path)
+    try:
+        with open(path, encoding="utf-8", errors="replace") as handle:
+            head = handle.read(4000)
+    except OSError:
+        return False
+    if path.name in CSV_HEADERS:
+        return head.startswith(",".join(CSV_HEADERS[path.name]))
+    return path.name in ("report.md", "report.html") and "symblade report" in head
+
+
+def _remove_earlier_report(out: Path, written: list) -> None:
+    """Remove the files of an earlier report in ``out`` that this one did not write (``written``):
+    mode figures beyond its modes, a table or page of a format not asked this time, elastodyn.csv
+    where nothing was fitted; only those earlier_report_file recognises, never a user's."""
+    fixed = {"campbell.png", *CSV_HEADERS, "report.md", "report.html"}
+    for path in out.iterdir():
+        if (MODE_FIGURE.fullmatch(path.name) or path.name in fixed) and path not in written \
+                and path.is_file() and earlier_report_file(path):
+            path.unlink()
+
+
 def write_blade_report(blade_file, name: str, out, settings: ReportSettings = ReportSettings(),
                        overwrite: bool = False) -> list:
     """Write the report on the blade of ``blade_file`` (a symblade.io.formats.BladeFile) named
@@ -233,15 +269,16 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
     tables frequencies.csv, campbell.csv (FanDiagram.to_csv) and elastodyn.csv; returns the
     paths written.  Every file is written atomically; one that exists is replaced only with
     ``overwrite`` (symblade.files.ResultsFileExists), checked before any solve.  With
-    ``overwrite``, the mode figures of an earlier report in ``out`` that this one does not draw
-    (mode11.png ... after a run with more modes) are removed, if symblade wrote them
-    (symblade.reports.plots.written_by_symblade), so that the directory holds one report."""
+    ``overwrite``, the files of an earlier report in ``out`` that this one does not write
+    (mode11.png ... after a run with more modes, report.html after one with --format html) are
+    removed where symblade wrote them (_remove_earlier_report), so that ``out`` holds one
+    report."""
     import matplotlib
 
     matplotlib.use("Agg")
     from .campbell_plot import plot_campbell
     from .html import markdown_html
-    from .plots import save, written_by_symblade
+    from .plots import save
 
     if settings.steps < 2:
         raise InputError(f"steps must be at least 2, got {settings.steps!r}")
@@ -303,8 +340,5 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
         page = markdown_html(markdown, f"{name}: modes, Campbell diagram, mode shapes")
         write("report.html", lambda temporary: Path(temporary).write_text(page, encoding="utf-8"))
     if overwrite:
-        for path in out.glob("mode*.png"):
-            if MODE_FIGURE.fullmatch(path.name) and path not in written and \
-                    written_by_symblade(path):
-                path.unlink()
+        _remove_earlier_report(out, written)
     return written
