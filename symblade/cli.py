@@ -738,7 +738,10 @@ def _user_commands(commands) -> None:
                              "frequencies, every tracked speed and the ElastoDyn coefficients)")
     report.add_argument("--out", default=None,
                         help="output directory (default: the file's name + '-report')")
-    report.add_argument("--force", action="store_true", help="replace existing output files")
+    report.add_argument("--force", action="store_true",
+                        help="replace existing output files, and remove those of an earlier "
+                             "report in --out that this one does not write (its figures of "
+                             "more modes, its other formats)")
     report.set_defaults(run=_report)
 
     examples = commands.add_parser(
