@@ -143,7 +143,7 @@ def test_a_second_report_leaves_no_file_of_the_earlier_one(report, tmp_path, cap
     figure.savefig(out / "mode09.png")  # a user's figure of the same pattern of name
     plt.close(figure)
     (out / "elastodyn.csv").write_text("my,own\n1,2\n")  # a user's table of a report's name
-    (out / "notes.md").write_text("symblade report notes\n")
+    (out / "notes.md").write_text("Written by `symblade report`. My notes\n")
     assert written_by_symblade(out / "mode05.png") and not written_by_symblade(out / "mode09.png")
     again = ["report", TEST01, "--elements", "12", "--modes", "3", "--steps", "3", "--out",
              str(out)]

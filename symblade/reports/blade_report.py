@@ -40,6 +40,9 @@ FREQUENCY_COLUMNS = ("mode", "frequency_hz", "label", "label_source", "flap", "l
                      "elongation")
 ELASTODYN_COLUMNS = ("shape", "label", "frequency_hz", "power", "coefficient", "rms_residual",
                      "mac")
+# The sentence that report.md and report.html open with (_blade_lines, as markdown_html writes it)
+REPORT_MARKS = {"report.md": "Written by `symblade report`.",
+                "report.html": "Written by <code>symblade report</code>."}
 # The report's CSV tables by the start of their header (campbell.csv: FanDiagram.to_csv)
 CSV_HEADERS = {"frequencies.csv": FREQUENCY_COLUMNS, "elastodyn.csv": ELASTODYN_COLUMNS,
                "campbell.csv": ("rotor_speed_hz", "branch", "frequency_hz")}
@@ -233,8 +236,8 @@ def report_file_names(settings: ReportSettings) -> list:
 def earlier_report_file(path) -> bool:
     """Whether ``path``, named as a report's file, is one that a symblade report wrote: a figure
     with symblade's PNG mark (symblade.reports.plots.written_by_symblade), a report.md or
-    report.html saying it was written by `symblade report`, or a CSV table whose header is
-    the report's."""
+    report.html with the report's opening sentence (REPORT_MARKS), or a CSV table whose header
+    is the report's."""
     from .plots import written_by_symblade
 
     path = Path(path)
@@ -247,7 +250,7 @@ def earlier_report_file(path) -> bool:
         return False
     if path.name in CSV_HEADERS:
         return head.startswith(",".join(CSV_HEADERS[path.name]))
-    return path.name in ("report.md", "report.html") and "symblade report" in head
+    return REPORT_MARKS.get(path.name, "\0") in head
 
 
 def _remove_earlier_report(out: Path, written: list) -> None:
