@@ -19,9 +19,17 @@ entry that cannot be read back (a truncated or garbled file) is discarded with a
 SymbladeWarning and the kernel compiled again.  While a kernel really compiles (not when it is
 loaded from the cache), one line "compiling kernels (once) ..." is written to standard error (by
 the command line always, by the library when standard error is a terminal).
+
+Interpreted solves: within ``interpreted()`` (a context variable, so per thread), a call of one
+of symblade's compiled functions that finds no compiled version for its argument types runs its
+Python function (``py_func``, or the stand-in STAND_IN gives for it) instead of compiling it:
+the same algorithm, no compilation, and nothing of the process's modules changed, so that other
+threads compile and run compiled code as usual (symblade.analysis.parallel_compile).
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import os
 import sys
 import tempfile
@@ -205,6 +213,41 @@ def _discard_entries(cache) -> int:
     return removed
 
 
+_INTERPRETED = contextvars.ContextVar("symblade_interpreted", default=False)
+# STAND_IN[0](py_func) -> the function run for it in an interpreted call (py_func itself, or an
+# equivalent that runs faster as Python: the element quadrature as NumPy products)
+STAND_IN: list = [lambda py_func: py_func]
+
+
+@contextlib.contextmanager
+def interpreted():
+    """Within the block, on this thread, symblade's compiled functions that have no compiled
+    version for a call run as Python (STAND_IN) instead of compiling."""
+    token = _INTERPRETED.set(True)
+    try:
+        yield
+    finally:
+        _INTERPRETED.reset(token)
+
+
+def is_interpreted() -> bool:
+    """This thread is within ``interpreted()``."""
+    return _INTERPRETED.get()
+
+
+def _interpreting_compile(original):
+    """Dispatcher._compile_for_args (what a call without a matching compiled version runs;
+    Numba calls what it returns) that, within ``interpreted()``, returns the Python stand-in of
+    symblade's functions instead of compiling them."""
+
+    def compile_for_args(self, *args, **kws):
+        if _INTERPRETED.get() and is_symblade_source(self.py_func.__code__.co_filename):
+            return STAND_IN[0](self.py_func)
+        return original(self, *args, **kws)
+
+    return compile_for_args
+
+
 class _CompilationNote:
     """Numba compile-event listener: the note on standard error, once per process, when one of
     symblade's functions really compiles, on a terminal and in a log alike (one plain line, so
@@ -214,6 +257,13 @@ class _CompilationNote:
     def __init__(self):
         self.shown = False
         self.enabled = True
+        self.said = set()
+
+    def say(self, text: str) -> None:
+        """Write ``text`` as a note on standard error, once per process (if enabled)."""
+        if self.enabled and text not in self.said:
+            self.said.add(text)
+            print(text, file=sys.stderr, flush=True)
 
     def on_start(self, event):
         if self.shown or not self.enabled:
@@ -274,13 +324,14 @@ NOTE = _CompilationNote()
 
 def install() -> None:
     """Put the locator first in Numba's list, guard cache loads, listen for compilations,
-    remember the typing of functions on scalars (once; before any of symblade's kernels is
-    defined)."""
+    remember the typing of functions on scalars, let interpreted() calls run as Python (once;
+    before any of symblade's kernels is defined)."""
     global _LOCATOR
     with _INSTALLING:
         if _LOCATOR is not None:
             return
         from numba.core import caching, event
+        from numba.core.dispatcher import Dispatcher
         from numba.core.types import functions
 
         locator = _locator_class()
@@ -290,6 +341,7 @@ def install() -> None:
         event.register("numba:compile", _compile_listener(event.Listener))
         functions.BaseFunction.get_call_type = _remembered_scalar_typing(
             functions.BaseFunction.get_call_type)
+        Dispatcher._compile_for_args = _interpreting_compile(Dispatcher._compile_for_args)
         _LOCATOR = locator
 
 

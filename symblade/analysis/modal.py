@@ -1,6 +1,7 @@
 """Blade -> matrices -> eigen-solver -> modal result."""
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 import warnings
@@ -321,14 +322,19 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
         _warn_inaccurate(n_elements, method, options.accurate_elements)
     if not _nested(n_elements, n_modes, order, method, options) or \
             blade_damping(blade) is not None:
-        parallel_compile.start_helper(dict(
-            blade=blade, rotor_speed_hz=speed, n_elements=n_elements, n_modes=n_modes,
-            order=order, method=method, coriolis=coriolis, options=options,
-            memory_limit=memory_limit, rotary_inertia=rotary_inertia, equilibrium="undeformed"))
-        matrices = guards.checked_assemble(root_steady.steady_blade(blade, speed), n_elements,
-                                           order)
-        return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade, speed,
-                              n_modes, method, coriolis, options=options, memory_limit=memory_limit)
+        arguments = dict(blade=blade, rotor_speed_hz=speed, n_elements=n_elements,
+                         n_modes=n_modes, order=order, method=method, coriolis=coriolis,
+                         options=options, memory_limit=memory_limit,
+                         rotary_inertia=rotary_inertia, equilibrium="undeformed")
+        with parallel_compile.first_solve(arguments, guards.n_dofs(blade, n_elements, order)) \
+                as uncompiled:
+            if uncompiled:  # (Python kernels hold the GIL: a second thread would only wait)
+                options = dataclasses.replace(options, threads=1)
+            matrices = guards.checked_assemble(root_steady.steady_blade(blade, speed),
+                                               n_elements, order)
+            return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade,
+                                  speed, n_modes, method, coriolis, options=options,
+                                  memory_limit=memory_limit)
     return _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, options,
                          memory_limit, rotary_inertia)
 

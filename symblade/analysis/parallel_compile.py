@@ -1,6 +1,30 @@
-"""A first solve's kernels compiled on two cores.
+"""A first solve's kernels: compiled on two cores, or a small solve run uncompiled while they
+compile in the background.
 
-Numba compiles one function at a time per process (under its compiler lock), and a solve
+Tiered first solve.  When a solve finds its solver kernels missing from the kernel cache
+(symblade.kernel_cache: a fresh install, a new build) and its mesh has at most
+INTERPRETED_DOFS degrees of freedom (first_solve), it
+
+- starts one background compile (start_background), unless one is running already (this
+  process's or another's: it holds BACKGROUND_LOCK in the cache directory, a lock the system
+  releases when the holder ends, so that a killed one blocks nobody): a process in its own
+  session, its streams on /dev/null, that runs the same solve compiled (with the two-process
+  scheme below), writes the cache and exits; stopped after BACKGROUND_TIME_LIMIT seconds.  Numba
+  writes each cache file whole (a temporary file, then renamed), so a background compile killed
+  at any moment leaves no broken entry (an index without its data file reads as missing);
+- runs this solve uncompiled: every symblade kernel as its Python function
+  (symblade.kernel_cache.interpreted; the generated element quadrature as NumPy products,
+  python_stand_in), on one thread (Python holds the GIL), the same algorithm: the results agree
+  with the compiled solve's to rounding.  One note line says so.
+
+A later solve of the same process runs compiled once the background compile has filled the
+cache, uncompiled again while it runs (if small), and as below otherwise.  Being a per-thread
+context variable, the uncompiled mode changes nothing that other threads see (fan_diagram's
+solves on two threads, the nested iteration's coarse solve): each solve decides for itself.
+Larger meshes, the modes about the deformed state, SYMBLADE_PARALLEL_COMPILE=0 and a private
+temporary cache keep the behaviour below; ``symblade warm-up`` compiles everything up front.
+
+Two processes.  Numba compiles one function at a time per process (under its compiler lock), and a solve
 reaches its kernels in order: the generated station kernels first (densities, quadrature,
 centrifugal load), then the deformation-coordinate factor, the band and Lanczos
 kernels and the modal energies.  When a solve finds the latter missing from the kernel cache
@@ -23,6 +47,7 @@ exits (Numba writes each cache file whole, so an interrupted helper leaves no br
 from __future__ import annotations
 
 import atexit
+import contextlib
 import os
 import pickle
 import signal
@@ -34,12 +59,28 @@ import time
 import warnings
 from pathlib import Path
 
+try:
+    import fcntl
+except ImportError:  # (not on Windows: no tiered first solve there)
+    fcntl = None
+
 ENVIRONMENT_VARIABLE = "SYMBLADE_PARALLEL_COMPILE"
 _HELPERS: list = []  # the helper processes started by this process
 _STARTED = [0.0]  # time.monotonic() when the helper started
 # Seconds after which a helper still running is taken to hang and is stopped (a cold compile of
 # the solver kernels takes some 10 s on a quiet machine, minutes on a loaded one)
 HELPER_TIME_LIMIT = 900.0
+
+# The largest mesh (degrees of freedom) whose first solve runs uncompiled: its Python kernels
+# cost about 1.5 s per 1000 degrees of freedom on the reference machine, where compiling them
+# costs some 20 s of CPU (docs/performance.md, "First solve after an install")
+INTERPRETED_DOFS = 3000
+BACKGROUND_LOCK = "background-compile.lock"  # in the build's cache directory
+BACKGROUND_TIME_LIMIT = 900  # seconds
+INTERPRETED_NOTE = ("symblade: this solve runs uncompiled while the kernels compile in the "
+                    "background (once) ...")
+_BACKGROUND: list = []  # the background compile this process started (at most one)
+_IN_BACKGROUND = [False]  # this process is a background compile
 
 
 def _available_cpus() -> int:
@@ -53,6 +94,187 @@ def has_cache_entry(dispatcher) -> bool:
     """A compiled function of symblade has an entry (an index file) in the kernel cache."""
     cache = dispatcher._cache
     return (Path(cache._cache_path) / f"{cache._impl.filename_base}.nbi").exists()
+
+
+def _solver_kernels_cached() -> bool:
+    from ..fem import deformation
+
+    return has_cache_entry(deformation.factor)
+
+
+def _shared_cache() -> bool:
+    """The kernels are cached in the user's cache directory (not a private temporary one, which
+    another process would not find)."""
+    from .. import kernel_cache
+
+    return kernel_cache.cache_directory() == kernel_cache.cache_root() / kernel_cache.build_key()
+
+
+@contextlib.contextmanager
+def first_solve(solve_arguments: dict, n_dofs: int):
+    """The block runs ``symblade.analysis.modal.solve(**solve_arguments)`` (a mesh of
+    ``n_dofs`` degrees of freedom): uncompiled, beside a background compile, when its solver
+    kernels are not cached and the mesh is small (the block's value True; see the module's
+    docstring), else compiled (False), with the compile helper where it is missing."""
+    from .. import kernel_cache
+
+    if _IN_BACKGROUND[0] or fcntl is None or os.environ.get(ENVIRONMENT_VARIABLE) == "0" or \
+            n_dofs > INTERPRETED_DOFS or _solver_kernels_cached() or not _shared_cache() or \
+            not _background_compiling(solve_arguments):
+        start_helper(solve_arguments)
+        yield False
+        return
+    kernel_cache.NOTE.say(INTERPRETED_NOTE)
+    with uncompiled():
+        yield True
+
+
+@contextlib.contextmanager
+def uncompiled():
+    """Within the block, on this thread, symblade's kernels that are not compiled yet run as
+    Python (python_stand_in), none is compiled."""
+    from .. import kernel_cache
+
+    kernel_cache.STAND_IN[0] = python_stand_in
+    with kernel_cache.interpreted():
+        yield
+
+
+def _lock_path() -> Path:
+    from .. import kernel_cache
+
+    return kernel_cache.cache_directory() / BACKGROUND_LOCK
+
+
+def _try_lock():
+    """A descriptor of the lock file holding its lock, or None where another process holds
+    it (or it cannot be opened)."""
+    try:
+        descriptor = os.open(_lock_path(), os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError:
+        return None
+    try:
+        fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(descriptor)
+        return None
+    return descriptor
+
+
+def background_running() -> bool:
+    """A background compile (of this process or another) is running for this build."""
+    if fcntl is None:
+        return False
+    descriptor = _try_lock()
+    if descriptor is None:
+        return _lock_path().exists()  # (held: a background compile runs)
+    os.close(descriptor)  # (releases the lock just taken)
+    return False
+
+
+def wait_for_background(timeout: float = BACKGROUND_TIME_LIMIT) -> bool:
+    """Wait until no background compile runs for this build (at most ``timeout`` seconds);
+    whether none runs."""
+    deadline = time.monotonic() + timeout
+    for process in _BACKGROUND:
+        process.poll()  # (reaps this process's own: it must not stay a zombie)
+    while background_running():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.1)
+        for process in _BACKGROUND:
+            process.poll()
+    return True
+
+
+_STARTING = threading.Lock()
+
+
+def _background_compiling(solve_arguments: dict) -> bool:
+    """A background compile runs for this build: another process's, or this process's, started
+    now if it has started none (one that ended without filling the cache is not started
+    again: this process then compiles as without it)."""
+    with _STARTING:
+        for process in _BACKGROUND:
+            process.poll()
+        if background_running():
+            return True
+        if _BACKGROUND:
+            return False
+        return start_background(solve_arguments)
+
+
+def start_background(solve_arguments: dict) -> bool:
+    """Start the background compile of ``solve(**solve_arguments)`` holding the lock (a fork of
+    this process on Linux with no other thread running, else a new interpreter); whether it
+    was started (False also when another process holds the lock)."""
+    lock = _try_lock()
+    if lock is None:
+        return False
+    try:  # the background process holds the lock through its own copy of the descriptor
+        process = _forked_background(solve_arguments) if _can_fork() else \
+            _background_interpreter(solve_arguments, lock)
+    finally:
+        os.close(lock)
+    if process is None:
+        return False
+    _BACKGROUND.append(process)
+    return True
+
+
+def _forked_background(solve_arguments: dict):
+    """The background compile as a copy of this process in a session of its own."""
+    pid = os.fork()
+    if pid:
+        return _ForkedHelper(pid)
+    code = 1
+    try:
+        os.setsid()  # (no signal of this process's terminal reaches it)
+        for number in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+            signal.signal(number, signal.SIG_DFL)
+        devnull = os.open(os.devnull, os.O_RDWR)
+        for stream in range(3):
+            os.dup2(devnull, stream)
+        warnings.simplefilter("ignore")
+        run_background(solve_arguments)
+        code = 0
+    finally:
+        os._exit(code)
+
+
+def _background_interpreter(solve_arguments: dict, lock: int):
+    """The background compile as a new Python process in a session of its own, inheriting the
+    lock's descriptor; None if it cannot be started."""
+    return _new_interpreter(solve_arguments, _shared_root(), "--background",
+                            start_new_session=True, pass_fds=(lock,))
+
+
+def _shared_root() -> Path:
+    from .. import kernel_cache
+
+    return kernel_cache.cache_root()
+
+
+def _end_background(number, frame):
+    """SIGALRM in a background compile past its time limit: it and its helper end at once."""
+    os.killpg(os.getpgid(0), signal.SIGKILL)
+
+
+def run_background(solve_arguments: dict) -> None:
+    """The background compile's work: the solve, compiled (the kernels written to the cache),
+    with the compile helper beside it; ended by SIGALRM after BACKGROUND_TIME_LIMIT seconds."""
+    from .. import kernel_cache
+    from .modal import solve
+
+    _IN_BACKGROUND[0] = True
+    kernel_cache.NOTE.enabled = False
+    signal.signal(signal.SIGALRM, _end_background)
+    signal.alarm(BACKGROUND_TIME_LIMIT)
+    try:
+        solve(**solve_arguments)
+    finally:
+        while _HELPERS:  # (ended, or ending: it stops at the inertia count)
+            _HELPERS.pop().wait()
 
 
 def start_helper(solve_arguments: dict) -> bool:
@@ -151,14 +373,16 @@ def _forked_helper(solve_arguments: dict):
         os._exit(code)
 
 
-def _new_interpreter(solve_arguments: dict, root: Path):
-    """The helper as a new Python process (``python -m`` this module), its arguments in a
-    temporary pickle file, which it deletes; None if it cannot be started."""
+def _new_interpreter(solve_arguments: dict, root: Path, *flags, **popen_options):
+    """The helper (or with the flag "--background", the background compile) as a new Python
+    process (``python -m`` this module), its arguments in a temporary pickle file, which it
+    deletes; None if it cannot be started."""
     from .. import kernel_cache
 
     package_parent = str(Path(__file__).resolve().parents[2])
-    environment = dict(os.environ, **{ENVIRONMENT_VARIABLE: "0",
-                                      kernel_cache.ENVIRONMENT_VARIABLE: str(root)})
+    environment = dict(os.environ, **{kernel_cache.ENVIRONMENT_VARIABLE: str(root)})
+    if not flags:  # (the helper starts no helper; the background compile does)
+        environment[ENVIRONMENT_VARIABLE] = "0"
     environment["PYTHONPATH"] = os.pathsep.join(
         p for p in (package_parent, os.environ.get("PYTHONPATH")) if p)
     with tempfile.NamedTemporaryFile("wb", prefix="symblade-solve-", suffix=".pickle",
@@ -166,9 +390,10 @@ def _new_interpreter(solve_arguments: dict, root: Path):
         path = Path(arguments.name)
     try:
         path.write_bytes(pickle.dumps(solve_arguments))
-        return subprocess.Popen([sys.executable, "-W", "ignore", "-m", __name__, str(path)],
-                                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL, env=environment)
+        return subprocess.Popen([sys.executable, "-W", "ignore", "-m", __name__, *flags,
+                                 str(path)], stdin=subprocess.DEVNULL,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                env=environment, **popen_options)
     except Exception:  # (a blade that cannot be pickled, no process): no helper, no harm
         path.unlink(missing_ok=True)
         return None
@@ -252,6 +477,21 @@ def _numpy_quadrature(module):
     return element_quadrature
 
 
+_STAND_INS: dict = {}
+
+
+def python_stand_in(py_func):
+    """What an uncompiled call of ``py_func`` runs (symblade.kernel_cache.STAND_IN): the
+    generated element quadrature as NumPy products, any other function itself."""
+    if py_func.__name__ == "element_quadrature" and \
+            py_func.__module__.startswith("symblade.generated."):
+        stand_in = _STAND_INS.get(py_func)
+        if stand_in is None:
+            stand_in = _STAND_INS[py_func] = _numpy_quadrature(sys.modules[py_func.__module__])
+        return stand_in
+    return py_func
+
+
 def _as_python(module) -> None:
     """Replace the compiled functions of ``module`` by their Python functions (in the module's
     namespace, so that they call each other as Python too)."""
@@ -307,7 +547,14 @@ def run_helper(solve_arguments: dict) -> None:
 
 
 if __name__ == "__main__":
-    _arguments = Path(sys.argv[1])
+    from symblade.analysis import parallel_compile as _module  # (this module, not __main__)
+
+    if sys.argv[1:] == ["--wait"]:  # (for scripts: wait for a background compile to end)
+        sys.exit(0 if _module.wait_for_background() else 1)
+    _arguments = Path(sys.argv[-1])
     _solve_arguments = pickle.loads(_arguments.read_bytes())
     _arguments.unlink()
-    run_helper(_solve_arguments)
+    if sys.argv[1] == "--background":
+        _module.run_background(_solve_arguments)
+    else:
+        _module.run_helper(_solve_arguments)
