@@ -71,10 +71,11 @@ _STARTED = [0.0]  # time.monotonic() when the helper started
 # the solver kernels takes some 10 s on a quiet machine, minutes on a loaded one)
 HELPER_TIME_LIMIT = 900.0
 
-# The largest mesh (degrees of freedom) whose first solve runs uncompiled: its Python kernels
-# cost about 1.5 s per 1000 degrees of freedom on the reference machine, where compiling them
-# costs some 20 s of CPU (docs/performance.md, "First solve after an install")
-INTERPRETED_DOFS = 3000
+# The largest mesh (degrees of freedom) whose first solve runs uncompiled: as Python, a solve
+# costs about 1.5 s + 3 s per 1000 degrees of freedom of CPU (18 modes), where compiling its
+# kernels costs some 20 s, 10-12 s on two cores (docs/performance.md, "First solve after an
+# install")
+INTERPRETED_DOFS = 1500
 BACKGROUND_LOCK = "background-compile.lock"  # in the build's cache directory
 BACKGROUND_TIME_LIMIT = 900  # seconds
 INTERPRETED_NOTE = ("symblade: this solve runs uncompiled while the kernels compile in the "
@@ -214,6 +215,9 @@ def start_background(solve_arguments: dict) -> bool:
     try:  # the background process holds the lock through its own copy of the descriptor
         process = _forked_background(solve_arguments) if _can_fork() else \
             _background_interpreter(solve_arguments, lock)
+        if process is not None:  # (its process id in the lock file, for whoever must stop it)
+            os.ftruncate(lock, 0)
+            os.write(lock, f"{process.pid}\n".encode())
     finally:
         os.close(lock)
     if process is None:

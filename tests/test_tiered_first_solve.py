@@ -1,0 +1,242 @@
+"""The tiered first solve (symblade.analysis.parallel_compile.first_solve): a small solve whose
+kernels are not cached runs uncompiled, with the same results as the compiled solve, while one
+background compile fills the cache for the next process; the uncompiled mode is per thread."""
+import os
+import signal
+import subprocess
+import sys
+import threading
+import types
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numba
+import pytest
+
+import symblade
+from symblade import kernel_cache
+from symblade.analysis import parallel_compile
+
+PACKAGE_PARENT = str(Path(symblade.__file__).resolve().parents[1])
+
+# Solved uncompiled first (in a fresh interpreter, so that no kernel is loaded yet), then
+# compiled; prints the largest relative differences of the frequencies and the mode shapes.
+UNCOMPILED_AGAINST_COMPILED = """
+import sys
+import numpy as np
+import numba.core.registry
+import symblade
+from symblade.analysis import parallel_compile
+from symblade.linalg.options import SolverOptions
+
+def compiled_signatures():
+    return sum(len(value.signatures) for name, module in list(sys.modules.items())
+               if name.startswith("symblade") for value in list(vars(module).values())
+               if isinstance(value, numba.core.registry.CPUDispatcher))
+
+case = symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi"))
+arguments = dict(n_elements=12, n_modes=8, options=SolverOptions(threads=1))
+with parallel_compile.uncompiled():
+    python = symblade.solve(case.blade, case.rotor_speed_hz, **arguments)
+assert compiled_signatures() == 0, "a kernel was compiled or loaded in the uncompiled solve"
+compiled = symblade.solve(case.blade, case.rotor_speed_hz, **arguments)
+assert compiled_signatures() > 10
+frequencies = np.abs(python.frequencies_hz / compiled.frequencies_hz - 1).max()
+shapes = max(np.abs(p - c).max() / np.abs(c).max()
+             for p, c in zip(python.mode_shapes, compiled.mode_shapes))
+assert python.labels == compiled.labels and python.method == compiled.method
+print(frequencies, shapes)
+"""
+
+
+def _environment(**variables):
+    return dict(os.environ, PYTHONPATH=os.pathsep.join(
+        p for p in (PACKAGE_PARENT, os.environ.get("PYTHONPATH")) if p), **variables)
+
+
+def test_an_uncompiled_solve_agrees_with_the_compiled_one_to_rounding():
+    """Every kernel run as Python (none compiled or loaded: no dispatcher has a signature
+    after it), the element quadrature as NumPy products: the frequencies and the mass-normalised
+    mode shapes of the compiled solve (here from the suite's cache; its first solve not
+    tiered, so that it cannot run uncompiled itself) to 1e-12."""
+    run = subprocess.run([sys.executable, "-c", UNCOMPILED_AGAINST_COMPILED],
+                         capture_output=True, text=True, timeout=600,
+                         env=_environment(**{parallel_compile.ENVIRONMENT_VARIABLE: "0"}))
+    assert run.returncode == 0, run.stderr
+    frequencies, shapes = (float(x) for x in run.stdout.split())
+    assert frequencies < 1e-12 and shapes < 1e-12, (frequencies, shapes)
+
+
+def test_uncompiled_calls_are_per_thread(monkeypatch):
+    """Within interpreted() a kernel without a compiled version runs as its Python function on
+    that thread only: another thread at the same moment, and a pool thread the block starts,
+    compile and run it compiled (the process's modules are never changed)."""
+    kernel_cache.install()
+    monkeypatch.setattr(kernel_cache, "is_symblade_source", lambda path: True)
+
+    def make_kernels():
+        @numba.njit
+        def inner(x):
+            return 2.0 * x
+
+        @numba.njit
+        def outer(x):
+            return inner(x) + 1.0
+
+        return inner, outer
+
+    inner, outer = make_kernels()
+    inside, release = threading.Event(), threading.Event()
+    seen = {}
+
+    def uncompiled_thread():
+        with kernel_cache.interpreted():
+            seen["value"] = outer(3.0)
+            seen["compiled inside"] = list(outer.signatures) + list(inner.signatures)
+            with ThreadPoolExecutor(1) as pool:  # (a pool thread does not inherit the mode)
+                pooled_inner, pooled_outer = make_kernels()
+                seen["pool"] = pool.submit(pooled_outer, 1.0).result()
+                seen["pool compiled"] = bool(pooled_outer.signatures)
+            inside.set()
+            release.wait(60)
+            seen["still uncompiled"] = kernel_cache.is_interpreted()
+
+    thread = threading.Thread(target=uncompiled_thread)
+    thread.start()
+    assert inside.wait(60)
+    other_inner, other_outer = make_kernels()
+    assert other_outer(2.0) == 5.0 and other_outer.signatures  # compiled beside the block
+    release.set()
+    thread.join(60)
+    assert seen == {"value": 7.0, "compiled inside": [], "pool": 3.0, "pool compiled": True,
+                    "still uncompiled": True}
+    assert not kernel_cache.is_interpreted()
+    assert outer(3.0) == 7.0 and outer.signatures  # after the block: compiled as usual
+
+
+def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_cache(
+        monkeypatch, capsys):
+    started = []
+    monkeypatch.setattr(parallel_compile, "_BACKGROUND", [])
+    monkeypatch.setattr(parallel_compile, "start_helper", lambda arguments: started.append(
+        "helper"))
+    monkeypatch.setattr(parallel_compile, "start_background", lambda arguments: started.append(
+        "background") or True)
+    monkeypatch.setattr(parallel_compile, "background_running", lambda: False)
+    monkeypatch.setattr(kernel_cache.NOTE, "said", set())
+    monkeypatch.setattr(kernel_cache.NOTE, "enabled", True)
+    monkeypatch.delenv(parallel_compile.ENVIRONMENT_VARIABLE, raising=False)
+    small, large = parallel_compile.INTERPRETED_DOFS, parallel_compile.INTERPRETED_DOFS + 1
+
+    def chosen(n_dofs):
+        with parallel_compile.first_solve({}, n_dofs) as uncompiled:
+            assert kernel_cache.is_interpreted() == uncompiled
+            return uncompiled
+
+    assert not chosen(small) and started == ["helper"]  # (the suite's warm cache)
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_cached", lambda: False)
+    assert not chosen(large) and started == ["helper"] * 2
+    assert chosen(small) and started == ["helper"] * 2 + ["background"]
+    assert not kernel_cache.is_interpreted()
+    ended = types.SimpleNamespace(poll=lambda: 0)
+    monkeypatch.setattr(parallel_compile, "_BACKGROUND", [ended])  # its compile ended
+    assert not chosen(small) and started[-1] == "helper"
+    monkeypatch.setattr(parallel_compile, "background_running", lambda: True)  # another's
+    assert chosen(small) and started.count("background") == 1
+    monkeypatch.setenv(parallel_compile.ENVIRONMENT_VARIABLE, "0")
+    assert not chosen(small)
+    assert capsys.readouterr().err == parallel_compile.INTERPRETED_NOTE + "\n"  # once
+
+
+def test_the_background_compile_is_a_new_session_holding_the_lock(monkeypatch, tmp_path):
+    """Where the process cannot fork (other threads run), the background compile is a new
+    interpreter in its own session that inherits the lock's descriptor; the lock file names
+    it; while the lock is held another start is refused."""
+    started = []
+
+    class Process:
+        pid = 4242
+
+        def __init__(self, command, **options):
+            started.append((command, options))
+
+        def poll(self):
+            return None
+
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    monkeypatch.setattr(parallel_compile.subprocess, "Popen", Process)
+    monkeypatch.setattr(parallel_compile, "_can_fork", lambda: False)
+    monkeypatch.setattr(parallel_compile, "_BACKGROUND", [])
+    assert not parallel_compile.background_running()
+    assert parallel_compile.start_background({"rotor_speed_hz": 1.0})
+    (command, options), = started
+    assert command[-2] == "--background" and options["start_new_session"]
+    assert options["env"].get(parallel_compile.ENVIRONMENT_VARIABLE) != "0"
+    lock_file = tmp_path / parallel_compile.BACKGROUND_LOCK
+    assert lock_file.read_text() == "4242\n"
+    Path(command[-1]).unlink()
+    # the lock as the background process would hold it: its own open descriptor
+    import fcntl
+
+    with open(lock_file) as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        assert parallel_compile.background_running()
+        assert not parallel_compile.start_background({}) and len(started) == 1
+    assert not parallel_compile.background_running()
+
+
+FIRST_SOLVE = """
+import numpy as np, symblade
+case = symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi"))
+result = symblade.solve(case.blade, case.rotor_speed_hz, n_elements=12, n_modes=8)
+from symblade.analysis import parallel_compile
+print(parallel_compile.background_running(), *result.frequencies_hz.tolist())
+"""
+
+
+def empty_cache_background_compile(directory: Path, variables: dict):
+    """An empty cache: the first process solves uncompiled (the note only on stderr) and leaves
+    a background compile running; after it has ended, a second process loads every kernel of
+    the same solve from the cache (none compiled: no compile note) and gets the same
+    frequencies.  Returns the two processes' outputs."""
+    cache = directory / "cache"
+    environment = dict(variables, SYMBLADE_CACHE_DIR=str(cache), PYTHONPATH=os.pathsep.join(
+        p for p in (PACKAGE_PARENT, variables.get("PYTHONPATH")) if p))
+    environment.pop(parallel_compile.ENVIRONMENT_VARIABLE, None)
+
+    def run(*arguments):
+        done = subprocess.run([sys.executable, *arguments], capture_output=True, text=True,
+                              timeout=900, env=environment, cwd=directory)
+        assert done.returncode == 0, done.stderr
+        return done
+
+    first = run("-c", FIRST_SOLVE)
+    try:
+        waited = run("-m", "symblade.analysis.parallel_compile", "--wait")
+    finally:  # (never leave it running: stop it where the wait failed)
+        locks = list(cache.glob(f"*/{parallel_compile.BACKGROUND_LOCK}"))
+        pid = int(locks[0].read_text()) if locks and locks[0].read_text().strip() else None
+        if pid is not None:
+            try:
+                os.killpg(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass  # (ended)
+    second = run("-c", FIRST_SOLVE)
+    return first.stdout, first.stderr, waited.returncode, second.stdout, second.stderr, \
+        sorted(p.name for p in cache.glob("*/*"))
+
+
+BACKGROUND = {"empty_cache_background_compile": empty_cache_background_compile}
+
+
+def test_an_empty_cache_gives_a_background_compile_that_a_second_process_loads(background):
+    first, first_note, waited, second, second_note, entries = \
+        background["empty_cache_background_compile"].result()
+    assert first_note == parallel_compile.INTERPRETED_NOTE + "\n"
+    assert first.split()[0] == "True"  # it returned while its background compile ran
+    assert waited == 0
+    assert second_note == ""  # loaded: neither compiled nor uncompiled
+    assert second.split()[0] == "False"
+    assert [float(f) for f in second.split()[1:]] == pytest.approx(
+        [float(f) for f in first.split()[1:]], rel=1e-12, abs=0)
+    assert {"fem", "linalg", "analysis", "generated"} <= {e.split("_")[0] for e in entries}
