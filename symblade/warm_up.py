@@ -96,8 +96,10 @@ def warm_up(report=print) -> float:
     """Run STEPS, calling ``report(line)`` after each with its time; the total time [s]."""
     import warnings
 
+    from .analysis.parallel_compile import compile_every_solve
     from .kernel_cache import cache_directory
 
+    compile_every_solve()  # (no solve runs uncompiled: the point is to compile them)
     report(f"kernel cache: {cache_directory()}")  # (a warning here if it cannot be written)
     start = time.perf_counter()
     for k, (what, step) in enumerate(STEPS, 1):

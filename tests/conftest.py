@@ -17,6 +17,10 @@ import pytest
 # test_eigen.py and test_fan.py: 110 s of CPU and 1089 s wall with the default two threads, 15 s
 # and 131 s with one; each of its paper cases against the dense reference 15-28 s against 1 s).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# The suite's processes compile (or load) their kernels: no first solve runs uncompiled beside
+# a background compile that would outlive its test (tests/test_tiered_first_solve.py sets it
+# where it tests that)
+os.environ["SYMBLADE_BACKGROUND_COMPILE"] = "0"
 
 import symblade  # noqa: E402
 from symblade.theory import memo  # noqa: E402

@@ -126,15 +126,17 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     monkeypatch.setattr(kernel_cache.NOTE, "said", set())
     monkeypatch.setattr(kernel_cache.NOTE, "enabled", True)
     monkeypatch.delenv(parallel_compile.ENVIRONMENT_VARIABLE, raising=False)
+    monkeypatch.delenv(parallel_compile.BACKGROUND_VARIABLE, raising=False)
+    monkeypatch.setattr(parallel_compile, "_COMPILE_ONLY", [False])
     small, large = parallel_compile.INTERPRETED_DOFS, parallel_compile.INTERPRETED_DOFS + 1
 
-    def chosen(n_dofs):
-        with parallel_compile.first_solve({}, n_dofs) as uncompiled:
+    def chosen(n_dofs, deformed=False):
+        with parallel_compile.first_solve({}, n_dofs, deformed) as uncompiled:
             assert kernel_cache.is_interpreted() == uncompiled
             return uncompiled
 
     assert not chosen(small) and started == ["helper"]  # (the suite's warm cache)
-    monkeypatch.setattr(parallel_compile, "_solver_kernels_cached", lambda: False)
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_cached", lambda deformed: False)
     assert not chosen(large) and started == ["helper"] * 2
     assert chosen(small) and started == ["helper"] * 2 + ["background"]
     assert not kernel_cache.is_interpreted()
@@ -143,7 +145,15 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     assert not chosen(small) and started[-1] == "helper"
     monkeypatch.setattr(parallel_compile, "background_running", lambda: True)  # another's
     assert chosen(small) and started.count("background") == 1
-    monkeypatch.setenv(parallel_compile.ENVIRONMENT_VARIABLE, "0")
+    before = len(started)
+    assert not chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES + 1, deformed=True)
+    assert len(started) == before  # (about the deformed state: no helper)
+    assert chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES, deformed=True)
+    for variable in (parallel_compile.BACKGROUND_VARIABLE, parallel_compile.ENVIRONMENT_VARIABLE):
+        monkeypatch.setenv(variable, "0")
+        assert not chosen(small)
+        monkeypatch.delenv(variable)
+    parallel_compile.compile_every_solve()  # (symblade warm-up)
     assert not chosen(small)
     assert capsys.readouterr().err == parallel_compile.INTERPRETED_NOTE + "\n"  # once
 
@@ -202,7 +212,8 @@ def empty_cache_background_compile(directory: Path, variables: dict):
     cache = directory / "cache"
     environment = dict(variables, SYMBLADE_CACHE_DIR=str(cache), PYTHONPATH=os.pathsep.join(
         p for p in (PACKAGE_PARENT, variables.get("PYTHONPATH")) if p))
-    environment.pop(parallel_compile.ENVIRONMENT_VARIABLE, None)
+    for name in (parallel_compile.ENVIRONMENT_VARIABLE, parallel_compile.BACKGROUND_VARIABLE):
+        environment.pop(name, None)  # (the suite turns the tier off: tests/conftest.py)
 
     def run(*arguments):
         done = subprocess.run([sys.executable, *arguments], capture_output=True, text=True,

@@ -347,10 +347,16 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
         # the geometrically exact section carries its rotary inertia by construction
         raise InputError("rotary_inertia=False is not available with equilibrium='deformed' "
                          "(the geometrically exact element has no switch for the rotary inertia)")
-    check_deformed_arguments(blade, n_elements, n_modes, method, memory_limit)
+    free_values = check_deformed_arguments(blade, n_elements, n_modes, method, memory_limit)
     guards.check_speed(speed)
-    return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes), method,
-                                         coriolis, options, memory_limit)
+    arguments = dict(blade=blade, rotor_speed_hz=speed, n_elements=n_elements, n_modes=n_modes,
+                     method=method, coriolis=coriolis, options=options,
+                     memory_limit=memory_limit, equilibrium="deformed")
+    with parallel_compile.first_solve(arguments, free_values, deformed=True) as uncompiled:
+        if uncompiled:  # (Python kernels hold the GIL: a second thread would only wait)
+            options = dataclasses.replace(resolve(options), threads=1)
+        return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes),
+                                             method, coriolis, options, memory_limit)
 
 
 def _solve_about_steady_state(blade, speed, n_elements, n_modes, method, coriolis, options,

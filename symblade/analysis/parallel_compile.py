@@ -21,8 +21,10 @@ A later solve of the same process runs compiled once the background compile has 
 cache, uncompiled again while it runs (if small), and as below otherwise.  Being a per-thread
 context variable, the uncompiled mode changes nothing that other threads see (fan_diagram's
 solves on two threads, the nested iteration's coarse solve): each solve decides for itself.
-Larger meshes, the modes about the deformed state, SYMBLADE_PARALLEL_COMPILE=0 and a private
-temporary cache keep the behaviour below; ``symblade warm-up`` compiles everything up front.
+Larger meshes, SYMBLADE_BACKGROUND_COMPILE=0 (this tier off), SYMBLADE_PARALLEL_COMPILE=0
+(this and the helper below off), a private temporary cache and ``symblade warm-up``
+(compile_every_solve) keep the behaviour below.  About the deformed state (no helper) the
+same holds up to INTERPRETED_DEFORMED_VALUES free values.
 
 Two processes.  Numba compiles one function at a time per process (under its compiler lock), and a solve
 reaches its kernels in order: the generated station kernels first (densities, quadrature,
@@ -64,7 +66,8 @@ try:
 except ImportError:  # (not on Windows: no tiered first solve there)
     fcntl = None
 
-ENVIRONMENT_VARIABLE = "SYMBLADE_PARALLEL_COMPILE"
+ENVIRONMENT_VARIABLE = "SYMBLADE_PARALLEL_COMPILE"  # "0": neither helper nor background
+BACKGROUND_VARIABLE = "SYMBLADE_BACKGROUND_COMPILE"  # "0": no uncompiled first solve
 _HELPERS: list = []  # the helper processes started by this process
 _STARTED = [0.0]  # time.monotonic() when the helper started
 # Seconds after which a helper still running is taken to hang and is stopped (a cold compile of
@@ -76,12 +79,15 @@ HELPER_TIME_LIMIT = 900.0
 # kernels costs some 20 s, 10-12 s on two cores (docs/performance.md, "First solve after an
 # install")
 INTERPRETED_DOFS = 1500
+# The same about the deformed state (free values): about 0.6 s + 4.5 s per 1000 values as
+# Python, where compiling its kernels costs
+INTERPRETED_DEFORMED_VALUES = 1000
 BACKGROUND_LOCK = "background-compile.lock"  # in the build's cache directory
 BACKGROUND_TIME_LIMIT = 900  # seconds
 INTERPRETED_NOTE = ("symblade: this solve runs uncompiled while the kernels compile in the "
                     "background (once) ...")
 _BACKGROUND: list = []  # the background compile this process started (at most one)
-_IN_BACKGROUND = [False]  # this process is a background compile
+_COMPILE_ONLY = [False]  # this process compiles every solve (a background compile, warm-up)
 
 
 def _available_cpus() -> int:
@@ -97,10 +103,13 @@ def has_cache_entry(dispatcher) -> bool:
     return (Path(cache._cache_path) / f"{cache._impl.filename_base}.nbi").exists()
 
 
-def _solver_kernels_cached() -> bool:
-    from ..fem import deformation
+def _solver_kernels_cached(deformed: bool = False) -> bool:
+    """The kernels of the solve are in the cache (one that only it compiles, late: the
+    deformation-coordinate factor, or about the deformed state the generated strains)."""
+    from ..fem import deformation, kernels
 
-    return has_cache_entry(deformation.factor)
+    return has_cache_entry(kernels.statics_module().element_strains if deformed else
+                           deformation.factor)
 
 
 def _shared_cache() -> bool:
@@ -112,17 +121,21 @@ def _shared_cache() -> bool:
 
 
 @contextlib.contextmanager
-def first_solve(solve_arguments: dict, n_dofs: int):
+def first_solve(solve_arguments: dict, n_dofs: int, deformed: bool = False):
     """The block runs ``symblade.analysis.modal.solve(**solve_arguments)`` (a mesh of
-    ``n_dofs`` degrees of freedom): uncompiled, beside a background compile, when its solver
-    kernels are not cached and the mesh is small (the block's value True; see the module's
-    docstring), else compiled (False), with the compile helper where it is missing."""
+    ``n_dofs`` degrees of freedom; ``deformed``: about the deformed state, ``n_dofs`` its free
+    values): uncompiled, beside a background compile, when its kernels are not cached and the
+    mesh is small (the block's value True; see the module's docstring), else compiled (False),
+    with the compile helper where it is missing (not about the deformed state)."""
     from .. import kernel_cache
 
-    if _IN_BACKGROUND[0] or fcntl is None or os.environ.get(ENVIRONMENT_VARIABLE) == "0" or \
-            n_dofs > INTERPRETED_DOFS or _solver_kernels_cached() or not _shared_cache() or \
+    if _COMPILE_ONLY[0] or fcntl is None or "0" in (os.environ.get(ENVIRONMENT_VARIABLE),
+                                                     os.environ.get(BACKGROUND_VARIABLE)) or \
+            n_dofs > (INTERPRETED_DEFORMED_VALUES if deformed else INTERPRETED_DOFS) or \
+            _solver_kernels_cached(deformed) or not _shared_cache() or \
             not _background_compiling(solve_arguments):
-        start_helper(solve_arguments)
+        if not deformed:
+            start_helper(solve_arguments)
         yield False
         return
     kernel_cache.NOTE.say(INTERPRETED_NOTE)
@@ -139,6 +152,12 @@ def uncompiled():
     kernel_cache.STAND_IN[0] = python_stand_in
     with kernel_cache.interpreted():
         yield
+
+
+def compile_every_solve() -> None:
+    """From now on this process's solves compile their kernels (``symblade warm-up``): none
+    runs uncompiled."""
+    _COMPILE_ONLY[0] = True
 
 
 def _lock_path() -> Path:
@@ -270,7 +289,7 @@ def run_background(solve_arguments: dict) -> None:
     from .. import kernel_cache
     from .modal import solve
 
-    _IN_BACKGROUND[0] = True
+    _COMPILE_ONLY[0] = True
     kernel_cache.NOTE.enabled = False
     signal.signal(signal.SIGALRM, _end_background)
     signal.alarm(BACKGROUND_TIME_LIMIT)
