@@ -79,9 +79,9 @@ HELPER_TIME_LIMIT = 900.0
 # kernels costs some 20 s, 10-12 s on two cores (docs/performance.md, "First solve after an
 # install")
 INTERPRETED_DOFS = 1500
-# The same about the deformed state (free values): about 0.6 s + 4.5 s per 1000 values as
-# Python, where compiling its kernels costs
-INTERPRETED_DEFORMED_VALUES = 1000
+# The same about the deformed state (free values, 12 per element): about 0.6 s + 4.5 s per
+# 1000 values as Python, where compiling its kernels costs some 35 s of CPU in one process
+INTERPRETED_DEFORMED_VALUES = 2000
 BACKGROUND_LOCK = "background-compile.lock"  # in the build's cache directory
 BACKGROUND_TIME_LIMIT = 900  # seconds
 INTERPRETED_NOTE = ("symblade: this solve runs uncompiled while the kernels compile in the "
@@ -129,11 +129,13 @@ def first_solve(solve_arguments: dict, n_dofs: int, deformed: bool = False):
     with the compile helper where it is missing (not about the deformed state)."""
     from .. import kernel_cache
 
-    if _COMPILE_ONLY[0] or fcntl is None or "0" in (os.environ.get(ENVIRONMENT_VARIABLE),
-                                                     os.environ.get(BACKGROUND_VARIABLE)) or \
-            n_dofs > (INTERPRETED_DEFORMED_VALUES if deformed else INTERPRETED_DOFS) or \
-            _solver_kernels_cached(deformed) or not _shared_cache() or \
-            not _background_compiling(solve_arguments):
+    tiered = not _COMPILE_ONLY[0] and fcntl is not None and "0" not in (
+        os.environ.get(ENVIRONMENT_VARIABLE), os.environ.get(BACKGROUND_VARIABLE)) and \
+        n_dofs <= (INTERPRETED_DEFORMED_VALUES if deformed else INTERPRETED_DOFS) and \
+        _shared_cache()
+    # (while a background compile runs, the cache may hold some of the kernels only)
+    if not tiered or not (background_running() or (not _solver_kernels_cached(deformed) and
+                                                    _background_compiling(solve_arguments))):
         if not deformed:
             start_helper(solve_arguments)
         yield False
