@@ -270,14 +270,10 @@ def _forked_background(solve_arguments: dict):
 def _background_interpreter(solve_arguments: dict, lock: int):
     """The background compile as a new Python process in a session of its own, inheriting the
     lock's descriptor; None if it cannot be started."""
-    return _new_interpreter(solve_arguments, _shared_root(), "--background",
-                            start_new_session=True, pass_fds=(lock,))
-
-
-def _shared_root() -> Path:
     from .. import kernel_cache
 
-    return kernel_cache.cache_root()
+    return _new_interpreter(solve_arguments, kernel_cache.cache_root(), "--background",
+                            start_new_session=True, pass_fds=(lock,))
 
 
 def _end_background(number, frame):
