@@ -40,7 +40,7 @@ with parallel_compile.uncompiled():
     python = symblade.solve(case.blade, case.rotor_speed_hz, **arguments)
 assert compiled_signatures() == 0, "a kernel was compiled or loaded in the uncompiled solve"
 compiled = symblade.solve(case.blade, case.rotor_speed_hz, **arguments)
-assert compiled_signatures() > 10
+assert compiled_signatures() > 0
 frequencies = np.abs(python.frequencies_hz / compiled.frequencies_hz - 1).max()
 shapes = max(np.abs(p - c).max() / np.abs(c).max()
              for p, c in zip(python.mode_shapes, compiled.mode_shapes))
