@@ -45,7 +45,17 @@ frequencies = np.abs(python.frequencies_hz / compiled.frequencies_hz - 1).max()
 shapes = max(np.abs(p - c).max() / np.abs(c).max()
              for p, c in zip(python.mode_shapes, compiled.mode_shapes))
 assert python.labels == compiled.labels and python.method == compiled.method
-print(frequencies, shapes)
+# about the deformed state (a curved blade: its statics' Newton iteration as Python too)
+curved = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc")).blade()
+arguments = dict(n_elements=8, n_modes=4, options=SolverOptions(threads=1))
+with parallel_compile.uncompiled():
+    before = compiled_signatures()
+    python = symblade.solve(curved, 0.16, **arguments)
+    assert compiled_signatures() == before, "a kernel was compiled about the deformed state"
+compiled = symblade.solve(curved, 0.16, **arguments)
+assert python.equilibrium_kind == compiled.equilibrium_kind == "deformed"
+deformed = np.abs(python.frequencies_hz / compiled.frequencies_hz - 1).max()
+print(frequencies, shapes, deformed)
 """
 
 
@@ -58,13 +68,14 @@ def test_an_uncompiled_solve_agrees_with_the_compiled_one_to_rounding():
     """Every kernel run as Python (none compiled or loaded: no dispatcher has a signature
     after it), the element quadrature as NumPy products: the frequencies and the mass-normalised
     mode shapes of the compiled solve (here from the suite's cache; its first solve not
-    tiered, so that it cannot run uncompiled itself) to 1e-12."""
+    tiered, so that it cannot run uncompiled itself) to 1e-12; and the frequencies about a
+    curved blade's deformed state."""
     run = subprocess.run([sys.executable, "-c", UNCOMPILED_AGAINST_COMPILED],
                          capture_output=True, text=True, timeout=600,
                          env=_environment(**{parallel_compile.ENVIRONMENT_VARIABLE: "0"}))
     assert run.returncode == 0, run.stderr
-    frequencies, shapes = (float(x) for x in run.stdout.split())
-    assert frequencies < 1e-12 and shapes < 1e-12, (frequencies, shapes)
+    frequencies, shapes, deformed = (float(x) for x in run.stdout.split())
+    assert frequencies < 1e-12 and shapes < 1e-12 and deformed < 1e-12, run.stdout
 
 
 def test_uncompiled_calls_are_per_thread(monkeypatch):
