@@ -18,7 +18,7 @@ import pytest
 # and 131 s with one; each of its paper cases against the dense reference 15-28 s against 1 s).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 # The suite's processes compile (or load) their kernels: no first solve runs uncompiled beside
-# a background compile that would outlive its test (tests/test_tiered_first_solve.py sets it
+# a background compile that would outlive its test (tests/test_tiered_first_solve.py unsets it
 # where it tests that)
 os.environ["SYMBLADE_BACKGROUND_COMPILE"] = "0"
 

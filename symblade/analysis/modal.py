@@ -1,11 +1,10 @@
 """Blade -> matrices -> eigen-solver -> modal result."""
 from __future__ import annotations
 
-import dataclasses
 import math
 import numbers
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -298,6 +297,9 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     that produced the modes.  ``memory_limit`` [bytes]: the budget of the solve, refused with an
     InputError stating the estimate beyond it (default: the environment variable
     SYMBLADE_MEMORY_LIMIT, else half the physical memory; see symblade.linalg.resources).
+    A small solve whose kernels are not compiled yet runs them as Python, on one thread, while
+    a background process compiles them (symblade.analysis.parallel_compile.first_solve): the
+    same results to rounding.
     """
     speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis,
                             rotary_inertia)
@@ -329,7 +331,7 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
         with parallel_compile.first_solve(arguments, guards.n_dofs(blade, n_elements, order)) \
                 as uncompiled:
             if uncompiled:  # (Python kernels hold the GIL: a second thread would only wait)
-                options = dataclasses.replace(options, threads=1)
+                options = replace(options, threads=1)
             matrices = guards.checked_assemble(root_steady.steady_blade(blade, speed),
                                                n_elements, order)
             return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade,
@@ -354,7 +356,7 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
                      memory_limit=memory_limit, equilibrium="deformed")
     with parallel_compile.first_solve(arguments, free_values, deformed=True) as uncompiled:
         if uncompiled:  # (Python kernels hold the GIL: a second thread would only wait)
-            options = dataclasses.replace(resolve(options), threads=1)
+            options = replace(resolve(options), threads=1)
         return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes),
                                              method, coriolis, options, memory_limit)
 
