@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 import numbers
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -297,6 +297,9 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
     that produced the modes.  ``memory_limit`` [bytes]: the budget of the solve, refused with an
     InputError stating the estimate beyond it (default: the environment variable
     SYMBLADE_MEMORY_LIMIT, else half the physical memory; see symblade.linalg.resources).
+    A small solve whose kernels are not compiled yet runs them as Python, on one thread, while
+    a background process compiles them (symblade.analysis.parallel_compile.first_solve): the
+    same results to rounding.
     """
     speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, method, coriolis,
                             rotary_inertia)
@@ -321,14 +324,19 @@ def solve(blade: Blade, rotor_speed_hz: float = 0.0, n_elements: int = 64, n_mod
         _warn_inaccurate(n_elements, method, options.accurate_elements)
     if not _nested(n_elements, n_modes, order, method, options) or \
             blade_damping(blade) is not None:
-        parallel_compile.start_helper(dict(
-            blade=blade, rotor_speed_hz=speed, n_elements=n_elements, n_modes=n_modes,
-            order=order, method=method, coriolis=coriolis, options=options,
-            memory_limit=memory_limit, rotary_inertia=rotary_inertia, equilibrium="undeformed"))
-        matrices = guards.checked_assemble(root_steady.steady_blade(blade, speed), n_elements,
-                                           order)
-        return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade, speed,
-                              n_modes, method, coriolis, options=options, memory_limit=memory_limit)
+        arguments = dict(blade=blade, rotor_speed_hz=speed, n_elements=n_elements,
+                         n_modes=n_modes, order=order, method=method, coriolis=coriolis,
+                         options=options, memory_limit=memory_limit,
+                         rotary_inertia=rotary_inertia, equilibrium="undeformed")
+        with parallel_compile.first_solve(arguments, guards.n_dofs(blade, n_elements, order)) \
+                as uncompiled:
+            if uncompiled:  # (Python kernels hold the GIL: a second thread would only wait)
+                options = replace(options, threads=1)
+            matrices = guards.checked_assemble(root_steady.steady_blade(blade, speed),
+                                               n_elements, order)
+            return solve_matrices(matrices.switched(rotary_inertia=rotary_inertia), blade,
+                                  speed, n_modes, method, coriolis, options=options,
+                                  memory_limit=memory_limit)
     return _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, options,
                          memory_limit, rotary_inertia)
 
@@ -341,10 +349,16 @@ def _solve_about_deformed(blade, speed, n_elements, n_modes, method, coriolis, o
         # the geometrically exact section carries its rotary inertia by construction
         raise InputError("rotary_inertia=False is not available with equilibrium='deformed' "
                          "(the geometrically exact element has no switch for the rotary inertia)")
-    check_deformed_arguments(blade, n_elements, n_modes, method, memory_limit)
+    free_values = check_deformed_arguments(blade, n_elements, n_modes, method, memory_limit)
     guards.check_speed(speed)
-    return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes), method,
-                                         coriolis, options, memory_limit)
+    arguments = dict(blade=blade, rotor_speed_hz=speed, n_elements=n_elements, n_modes=n_modes,
+                     method=method, coriolis=coriolis, options=options,
+                     memory_limit=memory_limit, equilibrium="deformed")
+    with parallel_compile.first_solve(arguments, free_values, deformed=True) as uncompiled:
+        if uncompiled:  # (Python kernels hold the GIL: a second thread would only wait)
+            options = replace(resolve(options), threads=1)
+        return deformed_modes.solve_deformed(blade, speed, int(n_elements), int(n_modes),
+                                             method, coriolis, options, memory_limit)
 
 
 def _solve_about_steady_state(blade, speed, n_elements, n_modes, method, coriolis, options,
