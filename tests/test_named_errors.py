@@ -16,6 +16,7 @@ from symblade.io.blade_toml import BladeFileError, read_blade
 from symblade.io.elastodyn import ElastoDynFileError
 from symblade.io.hawc2 import HAWC2FileError, read_hawc2_st
 from symblade.io.windio import WindIOFileError, read_windio
+from symblade.kernel_cache import COMPILING_NOTE
 from symblade.linalg.gyroscopic import solve_gyroscopic
 
 BIG = 10**400  # an integer past the range of double precision (1.8e308)
@@ -129,7 +130,9 @@ def test_statics_not_converged_is_one_line_on_the_command_line(command):
     code, _, err = _cli([command, IV_TOML, "--equilibrium", "deformed", "--elements", "8",
                          "--modes", "2", *extra])
     # besides the progress lines of the speeds solved before (a log's: symblade.analysis.progress)
-    lines = [line for line in err.splitlines() if not re.match(r"^[\w ]+: \d+/\d+ \w+, ", line)]
+    # and the one compile note of a process that compiles
+    lines = [line for line in err.splitlines() if not re.match(r"^[\w ]+: \d+/\d+ \w+, ", line)
+             and line != COMPILING_NOTE]
     assert code == 2 and len(lines) == 1
     assert lines[0].startswith(f"symblade {command}: static equilibrium not found: Newton failed")
 
