@@ -19,8 +19,9 @@ import pytest
 import sympy as sp
 
 import symblade
+from symblade.errors import TheoryError
 from symblade.fem import assembly, kernels, sections
-from symblade.theory import beam_energies, energies
+from symblade.theory import beam_energies, energies, parameters
 from symblade.theory import kinematics as kin
 from trapeze_oracle import steady_twist_trapeze_energies
 
@@ -61,43 +62,138 @@ def test_the_trapeze_density_is_the_fibres_hessian_about_the_whole_steady_strain
     assert sp.expand(energies.trapeze_density() - by_hand) == 0
 
 
-@pytest.mark.parametrize("rigid_in_shear", [False, True])
-def test_the_kernels_steady_strains_solve_the_section_stiffness_for_the_steady_resultants(
-        rigid_in_shear):
-    """The six steady strains the kernels take (fem.sections.steady_strain_values) against
-    sigma0 built by hand: the moment about S moved to B (M_B = M_S + r_S x F, r_S = R(theta)
-    (eta_S, zeta_S)), both vectors turned into the section frame by R(theta)^T, and C e0 =
-    sigma0 solved (on the four strains with stiffness for a section rigid in shear, its shear
-    strains zero); random coupled stiffness, offsets, pitch and resultants at three stations.
-    Then the theory's statement energies.steady_strain() = C^-1 sigma0 at the same numbers."""
+def _fibre_hessian(section, chord, thickness, twist_rate, n_points=24):
+    """The Hessian of the homogeneous rectangle's fibre energy in the six strains at B at the
+    straight reference, by Gauss quadrature over the rectangle: the fibre at p from S (its
+    centre, at r_S from B) is stretched by ``Gamma_x + kappa_eta (zeta_S + p_zeta) - kappa_zeta
+    (eta_S + p_eta) + |p|^2 (k kappa_x + kappa_x^2 / 2)``, whose gradient at the reference is
+    ``a(p) = (1, 0, 0, k |p|^2, zeta_S + p_zeta, -(eta_S + p_eta))``: H = int E a a^T dA plus
+    the St Venant GJ on the twist (rigid in shear: no shear stiffness)."""
+    nodes, weights = np.polynomial.legendre.leggauss(n_points)
+    eta_s, zeta_s = section.shear_center
+    hessian = np.zeros((6, 6))
+    for p_eta, w_eta in zip(nodes * chord / 2, weights * chord / 2):
+        for p_zeta, w_zeta in zip(nodes * thickness / 2, weights * thickness / 2):
+            gradient = np.array([1.0, 0.0, 0.0, twist_rate * (p_eta**2 + p_zeta**2),
+                                 zeta_s + p_zeta, -(eta_s + p_eta)])
+            hessian += YOUNG * w_eta * w_zeta * np.outer(gradient, gradient)
+    hessian[3, 3] += section.GJ
+    return hessian
+
+
+@pytest.mark.parametrize("twist_deg", [0.0, 60.0])
+def test_the_steady_strains_stiffness_is_the_fibres_hessian_at_the_reference(twist_deg):
+    """H (fem.sections.reference_stiffness, the generated Hessian of the declared strain energy)
+    of a pitched strip whose centre (S = N = M) is off the pitch axis, pre-twisted by 60 deg
+    over 1 m, against the fibres' energy differentiated and integrated over the rectangle by
+    hand (``_fibre_hessian``): C plus k Ep2 between the stretch and the twist, k^2 Ep4 on the
+    twist and -k eta_S Ep2 between the twist and the lag curvature.  Measured 1e-15 of the
+    largest entry; without pre-twist H is C, bit for bit."""
+    centre = (0.03, -0.004)
+    section = symblade.Section.rectangle(0.2, 0.005, YOUNG, SHEAR, DENSITY, 1.0, pitch_deg=20.0,
+                                         neutral_axis=centre, shear_center=centre,
+                                         center_of_gravity=centre)
+    rate = math.radians(twist_deg) / LENGTH
+    values = dict(sections.kernel_values(section), twist_rate=rate)
+    found = sections.reference_stiffness(values)
+    expected = _fibre_hessian(section, 0.2, 0.005, rate)
+    assert np.allclose(found, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    coupling = found - sections.stiffness_of(values)
+    if twist_deg == 0.0:
+        assert np.array_equal(found, sections.stiffness_of(values))
+    else:  # the helical terms are there, and large: k Ep2 about sqrt(EA GJ)
+        assert coupling[0, 3] ** 2 > 0.5 * found[0, 0] * section.GJ
+        assert coupling[3, 5] != 0.0
+
+
+def _random_sections(rigid_in_shear, twist_rate):
+    """Kernel values of three stations: random coupled stiffness, pre-twist moments, offsets
+    and pitch (a section rigid in shear without stiffness in its shear strains)."""
     rng = np.random.default_rng(3)
     factor = rng.normal(size=(3, 6, 6))
     stiffness = factor @ np.swapaxes(factor, 1, 2) + 6.0 * np.eye(6)
-    kept = [0, 3, 4, 5] if rigid_in_shear else list(range(6))
     if rigid_in_shear:
         stiffness[:, [1, 2], :] = stiffness[:, :, [1, 2]] = 0.0
     values = {f"C{i + 1}{j + 1}": stiffness[:, i, j] for i in range(6) for j in range(i, 6)}
+    values.update({name: 0.0 for name in (*kernels.declarations().KERNEL_PARAMETERS, "precone")
+                   if name not in values})
     values.update(pitch=rng.uniform(-1.0, 1.0, 3), eta_S=rng.normal(size=3) * 0.1,
-                  zeta_S=rng.normal(size=3) * 0.1)
-    resultants = rng.normal(size=(3, 6))
+                  zeta_S=rng.normal(size=3) * 0.1, Ep2=rng.uniform(0.5, 1.0, 3),
+                  Ep2_eta=rng.normal(size=3) * 0.1, Ep2_zeta=rng.normal(size=3) * 0.1,
+                  Ep4=rng.uniform(1.0, 2.0, 3), twist_rate=np.full(3, twist_rate))
+    return values, stiffness, rng.normal(size=(3, 6))
+
+
+def _hessian_by_hand(values, stiffness, k):
+    """C plus the helical fibres' quadratic part k kappa_x F + k^2 Ep4 kappa_x^2 / 2 with
+    F = Gamma_x(S) Ep2 + kappa_eta Ep2_zeta - kappa_zeta Ep2_eta and Gamma_x(S) = Gamma_x +
+    kappa_eta zeta_S - kappa_zeta eta_S, differentiated twice by hand."""
+    ep2, rate = values["Ep2"][k], values["twist_rate"][k]
+    helix = np.zeros((6, 6))
+    helix[0, 3] = rate * ep2
+    helix[3, 4] = rate * (ep2 * values["zeta_S"][k] + values["Ep2_zeta"][k])
+    helix[3, 5] = -rate * (ep2 * values["eta_S"][k] + values["Ep2_eta"][k])
+    helix += helix.T
+    helix[3, 3] = rate**2 * values["Ep4"][k]
+    return stiffness[k] + helix
+
+
+@pytest.mark.parametrize("rigid_in_shear", [False, True])
+@pytest.mark.parametrize("twist_rate", [0.0, 0.8])
+def test_the_kernels_steady_strains_solve_the_reference_hessian_for_the_steady_resultants(
+        rigid_in_shear, twist_rate):
+    """The six steady strains the kernels take (fem.sections.steady_strain_values) against
+    sigma0 built by hand: the moment about S moved to B (M_B = M_S + r_S x F, r_S = R(theta)
+    (eta_S, zeta_S)), both vectors turned into the section frame by R(theta)^T, and H e0 =
+    sigma0 solved with H written out by hand (``_hessian_by_hand``; on the four strains with
+    stiffness for a section rigid in shear, its shear strains zero); random coupled stiffness,
+    pre-twist moments, offsets, pitch and resultants at three stations.  Then the theory's
+    statement, energies.steady_strain_equation() = H e0 - sigma0 = 0 at the same numbers.
+    Without pre-twist the strains are those of C^-1 sigma0 with the compliance taken as before
+    the pre-twist coupling joined it (the inverse of C on the kept strains), bit for bit."""
+    values, stiffness, resultants = _random_sections(rigid_in_shear, twist_rate)
+    kept = [0, 3, 4, 5] if rigid_in_shear else list(range(6))
     found = sections.steady_strain_values(values, resultants)
     found = np.column_stack([found[f"steady_strain_{s}"] for s in kernels.declarations().STRAINS])
+    symbols = parameters.declared_symbols()
     for k in range(3):
         c, s = math.cos(values["pitch"][k]), math.sin(values["pitch"][k])
         turn = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])  # section -> blade frame
         shear_center = turn @ [0.0, values["eta_S"][k], values["zeta_S"][k]]
         force, moment = resultants[k, :3], resultants[k, 3:]
         sigma = np.concatenate([turn.T @ force, turn.T @ (moment + np.cross(shear_center, force))])
+        hessian = _hessian_by_hand(values, stiffness, k)
         expected = np.zeros(6)
-        expected[kept] = np.linalg.solve(stiffness[k][np.ix_(kept, kept)], sigma[kept])
+        expected[kept] = np.linalg.solve(hessian[np.ix_(kept, kept)], sigma[kept])
         assert np.allclose(found[k], expected, rtol=0, atol=1e-12 * np.abs(expected).max())
-        theory = {**dict(zip(energies.compliance_symbols, sections.compliance_of(
-                      {n: v[k] for n, v in values.items() if n.startswith("C")})[np.triu_indices(6)])),
-                  kin.pitch: values["pitch"][k], kin.shear_center[0]: values["eta_S"][k],
-                  kin.shear_center[1]: values["zeta_S"][k],
-                  **dict(zip([*energies.cutting_force, *energies.cutting_moment], resultants[k]))}
-        symbolic = np.array(energies.steady_strain().xreplace(theory).evalf(), dtype=float).ravel()
-        assert np.allclose(symbolic, found[k], rtol=0, atol=1e-12 * np.abs(expected).max())
+        numbers = {symbols[name]: value[k] for name, value in values.items()
+                   if name in symbols and np.ndim(value)}
+        numbers.update({kin.twist_rate: twist_rate, kin.pitch: values["pitch"][k],
+                        **dict(zip(energies.steady_strain_symbols, found[k])),
+                        **dict(zip([*energies.cutting_force, *energies.cutting_moment],
+                                   resultants[k]))})
+        residual = np.array(energies.steady_strain_equation().xreplace(numbers).evalf(),
+                            dtype=float).ravel()
+        assert np.allclose(residual[kept], 0.0, rtol=0, atol=1e-12 * np.abs(sigma).max())
+        if twist_rate == 0.0:
+            rigid = np.all(stiffness[k] == 0.0, axis=-1)
+            inverse = np.linalg.inv(stiffness[k] + np.eye(6) * rigid) * np.outer(~rigid, ~rigid)
+            assert np.array_equal(found[k], np.einsum("ij,j->i", inverse, sigma))
+
+
+def test_a_singular_hessian_is_refused_by_name():
+    """A declaration whose H has no stiffness in a combination of strains has no steady state:
+    a strip's pre-twist moments without their fourth moment (Ep4 = 0) at the twist rate where
+    the extension-twist coupling k Ep2 takes the whole sqrt(EA GJ) leaves
+    ``[[EA, k Ep2], [k Ep2, GJ]]`` singular; the steady strains are refused by name."""
+    section = strip(0.0)
+    values = dict(sections.kernel_values(section))
+    values.update(Ep2=section.EI_flap + section.EI_lag, Ep4=0.0)
+    values["twist_rate"] = math.sqrt(section.EA * section.GJ) / values["Ep2"]
+    with pytest.raises(TheoryError, match="singular .* axial, twist"):
+        sections.steady_strain_values(values, np.ones(6))
+    values["twist_rate"] *= 0.5
+    assert np.isfinite(sections.steady_strain_values(values, np.ones(6))["steady_strain_twist"])
 
 
 def kg_energies(blade, n_elements):

@@ -48,23 +48,27 @@ def steady_twist_trapeze_energies(section, length, hub_radius, twist_rate, n_poi
     """(tension, steady_twist, cross): the trapeze energies per Omega^2 of the strip of ``section`` (S = N = M
     at its centre, no precone, pitch ``section.pitch_deg`` at the root growing by
     ``twist_rate`` [rad/m] along the span) for the twist field phi = x and the axial field
-    u = x: ``1/2 int K_phi phi'^2 dx`` in its tension's and its steady twist's parts, and
+    u = x: ``1/2 int K_phi phi'^2 dx`` in its steady stretch's and its steady twist's parts, and
     ``int K_u u' phi' dx`` (phi' = u' = 1).
 
     A fibre at p from the centre of the pre-twisted section (its helix inclined by k |p|) is
     stretched by ``eps = Gamma_x + |p|^2 (k kappa_x + kappa_x^2 / 2)`` (Gamma_x = u', kappa_x =
-    phi'); the cubic part of 1/2 int E eps^2 dA is ``Gamma_x Ep2 kappa_x^2 / 2 + k Ep4
-    kappa_x^3 / 2`` (Ep2 = int E |p|^2 = EI_flap + EI_lag, Ep4 = int E |p|^4 dA).  Its Hessian
-    about the steady strains (Gamma_x0, kappa_x0), to first order in them:
+    phi'); 1/2 int E eps^2 dA + 1/2 GJ kappa_x^2 has the quadratic part
+    ``1/2 EA Gamma_x^2 + k Ep2 Gamma_x kappa_x + 1/2 (GJ + k^2 Ep4) kappa_x^2`` and the cubic
+    part ``Gamma_x Ep2 kappa_x^2 / 2 + k Ep4 kappa_x^3 / 2`` (Ep2 = int E |p|^2 = EI_flap +
+    EI_lag, Ep4 = int E |p|^4 dA).  The cubic part's Hessian about the steady strains
+    (Gamma_x0, kappa_x0), to first order in them:
 
         K_phi = Gamma_x0 Ep2 + 3 k Ep4 kappa_x0,   K_u = kappa_x0 Ep2.
 
-    The steady strains per Omega^2: the tension T(x) of ``torsion_with_trapeze`` over EA, and
-    the steady twist of the centrifugal torque over GJ: a section at pitch psi has the
-    centrifugal potential ``-Omega^2 / 2 (I_lag cos^2 psi + I_flap sin^2 psi)`` per span
+    The steady strains per Omega^2 solve the quadratic part's Hessian for the steady tension and
+    torque, ``[[EA, k Ep2], [k Ep2, GJ + k^2 Ep4]] (Gamma_x0, kappa_x0) = (T, M_x)`` (the
+    bending strains stay apart: the strip's third moments vanish), T(x) the tension of
+    ``torsion_with_trapeze`` per Omega^2 and M_x the centrifugal torque: a section at pitch psi
+    has the centrifugal potential ``-Omega^2 / 2 (I_lag cos^2 psi + I_flap sin^2 psi)`` per span
     (its chord in the rotor plane at psi = 0), so the distributed torque
     ``m_x = -Omega^2 (I_lag - I_flap) sin psi cos psi`` and, the tip free,
-    ``GJ kappa_x0(x) = int_x^L m_x ds``."""
+    ``M_x(x) = int_x^L m_x ds``.  Without pre-twist, Gamma_x0 = T / EA and kappa_x0 = M_x / GJ."""
     nodes, weights = np.polynomial.legendre.leggauss(n_points)
     x = (nodes + 1) * length / 2
     w = weights * length / 2
@@ -76,11 +80,13 @@ def steady_twist_trapeze_energies(section, length, hub_radius, twist_rate, n_poi
         torque = -spread * math.sin(pitch_tip) * math.cos(pitch_tip) * (length - x)
     else:  # int_x^L sin(2 psi(s)) / 2 ds, psi linear in s
         torque = -spread * (np.cos(2 * pitch) - math.cos(2 * pitch_tip)) / (4 * twist_rate)
-    steady_twist = torque / section.GJ
     polar = section.EI_flap + section.EI_lag
     eta4, _, eta2zeta2, _, zeta4 = section.stiffness_fourth_moments
     fourth = eta4 + 2 * eta2zeta2 + zeta4
-    by_tension = 0.5 * np.sum(w * tension / section.EA * polar)
+    pair = np.array([[section.EA, twist_rate * polar],
+                     [twist_rate * polar, section.GJ + twist_rate**2 * fourth]])
+    steady_stretch, steady_twist = np.linalg.solve(pair, np.array([tension, torque]))
+    by_tension = 0.5 * np.sum(w * steady_stretch * polar)
     by_steady_twist = 0.5 * np.sum(w * 3 * twist_rate * fourth * steady_twist)
     cross = np.sum(w * steady_twist * polar)
     return float(by_tension), float(by_steady_twist), float(cross)

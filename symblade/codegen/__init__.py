@@ -28,6 +28,7 @@ import pprint
 from pathlib import Path
 
 import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..errors import TheoryError
@@ -39,7 +40,7 @@ from ..theory import (aerodynamics, classic, deformed_inertia, deformed_tip, equ
 from ..theory import interpolation as interp
 from ..theory import kinematics as kin
 from ..theory.element import (ELEMENT_PARAMETERS, LOAD_PARAMETERS, STATION_PARAMETERS,
-                             element_theory, outboard_force)
+                             STRAIN_HESSIAN_PARAMETERS, element_theory, outboard_force)
 from .inputs import generator_inputs
 
 PACKAGE_ROOT = Path(__file__).resolve().parents[1]
@@ -342,6 +343,42 @@ def station_module_source(inputs: dict) -> str:
                   for i in range(shape.shape[0]) for j in range(shape.shape[1]) if shape[i, j] != 0]
     return _module("Station kernels for span-varying blades: densities, load, shape functions.",
                    lines, inputs)
+
+
+class _NumpyKernelPrinter(NumPyPrinter):
+    """The printer of numpy functions of arrays (``numpy.<function>``), exact rationals as
+    floats."""
+
+    def _print_Rational(self, expr):
+        return repr(float(expr))
+
+    def _print_Half(self, expr):
+        return "0.5"
+
+
+def steady_strain_module_source(inputs: dict) -> str:
+    """The stiffness the steady strains solve (symblade.theory.energies.strain_hessian): the
+    declared strain energy's Hessian in the six strains at the straight reference, a numpy
+    function elementwise over arrays of stations (no compilation)."""
+    from ..theory import energies
+
+    printer = _NumpyKernelPrinter({"fully_qualified_modules": True})
+    hessian = energies.strain_hessian()
+    check_symbols(hessian, STRAIN_HESSIAN_PARAMETERS, "strain energy Hessian")
+    lines = ["import numpy\n",
+             f"STRAIN_HESSIAN_PARAMETERS = {tuple(str(p) for p in STRAIN_HESSIAN_PARAMETERS)!r}"
+             "\n\n",
+             f"def strain_hessian({_names(STRAIN_HESSIAN_PARAMETERS)}, out):",
+             '    """out[..., i, j] = H_ij, arrays of stations (broadcast): the Hessian of the declared',
+             "    strain energy in the strains (STRAINS of symblade.generated.parameters) at the",
+             '    straight reference, the stiffness of H e0 = sigma0."""',
+             "    out[...] = 0.0"]
+    pairs = [(f"out[..., {i}, {j}]", hessian[i, j]) for i in range(6) for j in range(i, 6)]
+    lines += _scoped_assignments([("h_", pairs)], printer)
+    lines += [f"    out[..., {j}, {i}] = out[..., {i}, {j}]" for i in range(6)
+              for j in range(i + 1, 6) if hessian[i, j] != 0]
+    return _module("The steady strains' stiffness: the strain energy's Hessian at the straight "
+                   "reference.", lines, inputs, numba=False)
 
 
 def _point_module_source(description, function, arguments, matrices, load, inputs):
@@ -815,6 +852,7 @@ def generators() -> dict:
         modules[f"element_order{order}.py"] = (element_module_source, (order,))
     modules.update({"cutting_forces.py": (cutting_forces_module_source, ()),
                     "station.py": (station_module_source, ()),
+                    "steady_strain.py": (steady_strain_module_source, ()),
                     "classic.py": (classic_module_source, ()),
                     "tip_body.py": (tip_body_module_source, ()),
                     "root.py": (root_module_source, ()),

@@ -306,13 +306,15 @@ def steady_strain_columns() -> tuple:
 
 def fill_steady_strains(table: np.ndarray, values: dict) -> None:
     """Fill the steady-strain columns of a uniform blade's element table (outboard resultants
-    filled): e0 = C^-1 sigma0 (sections.steady_strain_values) of the section ``values`` and the
-    cutting forces at each element's points."""
+    filled): the solution of H e0 = sigma0 (sections.steady_strain_values) of the section
+    ``values`` and the cutting forces at each element's points; a uniform element has a constant
+    pitch, no twist rate (symblade.theory.element.density_matrices)."""
     declarations = kernels.declarations()
     columns = {name: k for k, name in enumerate(declarations.ELEMENT_PARAMETERS)}
     for k, xi in enumerate(declarations.STEADY_STRAIN_POINTS):
         forces = kernels.element_cutting_forces_batch(xi, table)
-        for name, strain in sections.steady_strain_values(values, forces).items():
+        for name, strain in sections.steady_strain_values(dict(values, twist_rate=0.0),
+                                                          forces).items():
             table[:, columns[f"{name}_{k}"]] = strain
 
 

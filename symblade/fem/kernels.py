@@ -153,6 +153,11 @@ def station_module():
     return _module("station")
 
 
+def steady_strain_module():
+    """The stiffness the steady strains solve: the strain energy's Hessian at the reference."""
+    return _module("steady_strain")
+
+
 def table(columns: tuple, values: dict, rows: int) -> np.ndarray:
     """(rows, len(columns)) float64 table with column c = values[c] (a number or an array of
     rows values): kernel arguments by name, never by position."""

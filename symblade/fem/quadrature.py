@@ -155,7 +155,8 @@ def element_matrices(stations, values, hub_radius, length, n_elements, order, ti
     forces = cutting_forces_at(stations, values, hub_radius, length, x, tip)
     points = interpolate_sections(stations, values, x)
     points.update(radius=hub_radius + x, twist_rate=twist_rate(stations, values, x),
-                  **dict(zip(RESULTANTS, forces.T)), **sections.steady_strain_values(points, forces))
+                  **dict(zip(RESULTANTS, forces.T)))
+    points.update(sections.steady_strain_values(points, forces))
     if transform is not None:
         points = transform(points)
     columns = kernels.declarations().STATION_PARAMETERS

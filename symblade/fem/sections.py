@@ -26,7 +26,7 @@ from . import kernels
 from .blade import Section, SectionTable
 from .matrix_section import MatrixSection, centred_stiffness, centring
 from .span_table import SpanTable
-from ..errors import InputError
+from ..errors import InputError, TheoryError
 
 PRETWIST = ("Ep2", "Ep2_eta", "Ep2_zeta", "Ep4")  # zero for a matrix section (their default)
 FOURTH_MOMENTS = ("E4_eeee", "E4_eeez", "E4_eezz", "E4_ezzz", "E4_zzzz")
@@ -150,26 +150,80 @@ def kernel_values(section, precone_deg: float = 0.0) -> dict:
     return {**values, **blade_values(precone_deg)}
 
 
-def compliance_of(values: dict) -> np.ndarray:
-    """The compliance C^-1 (..., 6, 6) of the kernel constants' stiffness C (``stiffness_of``).
-    A section rigid in shear has no stiffness in its shear strains (their rows and columns of C
+def reference_stiffness(values: dict) -> np.ndarray:
+    """H (..., 6, 6): the declared strain energy's Hessian in the six strains at the straight
+    reference (symblade.theory.energies.strain_hessian, generated/steady_strain.py) of the
+    kernel constants and the twist rate ``twist_rate`` [rad/m] by name (numbers or arrays): the
+    section stiffness C plus the pre-twisted section's helical fibres' coupling; C itself, bit
+    for bit, where the twist rate is zero."""
+    module = kernels.steady_strain_module()
+    names = module.STRAIN_HESSIAN_PARAMETERS
+    missing = [name for name in names if name not in values]
+    if missing:
+        raise TheoryError(f"no value for the strain Hessian's argument(s) {', '.join(missing)}: "
+                          "generated/steady_strain.py expects arguments the blade description "
+                          "does not provide (stale kernels? run `symblade generate`)")
+    arguments = np.broadcast_arrays(*[np.asarray(values[name], dtype=float) for name in names])
+    out = np.empty((*arguments[0].shape, 6, 6))
+    module.strain_hessian(*arguments, out)
+    return out
+
+
+def reference_compliance(values: dict) -> np.ndarray:
+    """H^-1 (..., 6, 6) of ``reference_stiffness``: the steady strains per unit resultant.  A
+    section rigid in shear has no stiffness in its shear strains (their rows and columns of C
     zero, the strains held at zero): the inverse is taken on the other four, the shear strains'
-    entries zero, as their steady strains are."""
+    entries zero, as their steady strains are.  A declaration whose H is singular on the strains
+    the section keeps is refused (TheoryError naming the strains): no steady state solves it."""
     stiffness = stiffness_of(values)
     rigid = np.all(stiffness == 0.0, axis=-1)  # (..., 6): strains without stiffness
-    inverse = np.linalg.inv(stiffness + np.eye(6) * rigid[..., None, :])
+    hessian = reference_stiffness(values)
     kept = ~rigid
+    held = hessian * (kept[..., :, None] & kept[..., None, :]) + np.eye(6) * rigid[..., None, :]
+    _refuse_singular(held, kept)
+    inverse = np.linalg.inv(held)
     return inverse * (kept[..., :, None] & kept[..., None, :])
 
 
+# the smallest eigenvalue of H scaled to a unit diagonal, relative, below which H is singular
+SINGULAR_HESSIAN = 1e-12
+
+
+def _refuse_singular(hessian: np.ndarray, kept: np.ndarray) -> None:
+    """TheoryError at the first station where ``hessian`` (the strains held at zero on a unit
+    diagonal) is singular: its smallest eigenvalue, scaled to a unit diagonal, below
+    SINGULAR_HESSIAN; the message names the strains of that eigenvector."""
+    diagonal = np.abs(np.diagonal(hessian, axis1=-2, axis2=-1))
+    scale = 1.0 / np.sqrt(np.where(diagonal > 0.0, diagonal, 1.0))
+    scaled = hessian * scale[..., :, None] * scale[..., None, :]
+    eigenvalues, vectors = np.linalg.eigh(scaled.reshape(-1, 6, 6))
+    smallest = np.abs(eigenvalues).min(axis=-1)
+    zero_diagonal = np.any((diagonal == 0.0) & kept, axis=-1).reshape(-1)
+    singular = (smallest < SINGULAR_HESSIAN) | zero_diagonal
+    if not np.any(singular):
+        return
+    station = int(np.flatnonzero(singular)[0])
+    vector = vectors[station][:, np.argmin(np.abs(eigenvalues[station]))]
+    strains = kernels.declarations().STRAINS
+    named = [strains[i] for i in np.flatnonzero(np.abs(vector) > 0.1 * np.abs(vector).max())]
+    raise TheoryError(
+        "the declared strain energy's Hessian in the strains at the straight reference "
+        "(symblade.theory.beam_energies.strain_energy, the stiffness H of the steady strains' "
+        f"H e0 = sigma0) is singular at section point {station} in the strain(s) "
+        f"{', '.join(named)} (smallest eigenvalue {smallest[station]:.3g} of H scaled to a unit "
+        "diagonal): the declaration gives these strains no stiffness of their own")
+
+
 def steady_strain_values(values: dict, resultants) -> dict:
-    """The steady strains ``e0 = C^-1 sigma0`` per Omega^2 at B, section frame
-    (symblade.theory.energies.steady_strain), by kernel argument name ``steady_strain_<strain>``
-    (STRAINS of the declarations), from the kernel constants ``values`` (numbers or arrays)
-    and ``resultants`` (..., 6): the cutting force (N, Q_y, Q_z) and moment about S per Omega^2
-    in the blade frame.  sigma0 = (F, M_B) with ``M_B = M_S + r_S x F`` (r_S the shear centre
-    turned by the pitch into the blade frame), both turned into the section frame by the pitch
-    (radians), as energies.steady_resultants states it."""
+    """The steady strains per Omega^2 at B, section frame, the solution of ``H e0 = sigma0``
+    (symblade.theory.energies.steady_strain_equation; H ``reference_stiffness``, on the four
+    strains other than the shears for a section rigid in shear), by kernel argument name
+    ``steady_strain_<strain>`` (STRAINS of the declarations), from the kernel constants and the
+    twist rate ``values`` (numbers or arrays) and ``resultants`` (..., 6): the cutting force
+    (N, Q_y, Q_z) and moment about S per Omega^2 in the blade frame.  sigma0 = (F, M_B) with
+    ``M_B = M_S + r_S x F`` (r_S the shear centre turned by the pitch into the blade frame),
+    both turned into the section frame by the pitch (radians), as energies.steady_resultants
+    states it."""
     resultants = np.asarray(resultants, dtype=float)
     force, moment = resultants[..., :3], resultants[..., 3:]
     pitch = np.asarray(values["pitch"], dtype=float)
@@ -186,7 +240,7 @@ def steady_strain_values(values: dict, resultants) -> dict:
 
     sigma = np.concatenate(np.broadcast_arrays(in_section_frame(force), in_section_frame(moment)),
                            axis=-1)
-    strains = np.einsum("...ij,...j->...i", compliance_of(values), sigma)
+    strains = np.einsum("...ij,...j->...i", reference_compliance(values), sigma)
     return {f"steady_strain_{strain}": strains[..., i]
             for i, strain in enumerate(kernels.declarations().STRAINS)}
 

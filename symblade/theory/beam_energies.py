@@ -274,6 +274,29 @@ def first_order(expr: sp.Expr) -> sp.Expr:
     return sp.expand(scaled.diff(_order).xreplace({_order: 0}))
 
 
+# the six strains as variables of a density at the straight reference (``reference_hessian``)
+_reference_strains = sp.Matrix(sp.symbols("reference_strain1:7", real=True))
+
+
+def reference_hessian(density, beam: Beam | None = None) -> sp.Matrix:
+    """H = d2U/de2 at e = 0: the Hessian of a Beam density in its six strains (at B, section
+    frame, the order of parameters.STRAINS) at the straight, unstressed reference (the linear
+    element's fields zero).  For the declared strain energy (``strain_energy``) it is the
+    section stiffness C plus the helical fibres' quadratic part (B2),
+    ``k kappa_x F + k^2 Ep4 kappa_x^2 / 2`` (k = twist_rate, F = Gamma_x(S) Ep2 + kappa_eta
+    Ep2_zeta - kappa_zeta Ep2_eta), and whatever else a model declares in the strains; a term of
+    the displacement alone (a foundation) has none.  The density's quadratic part on the linear
+    element's first-order strains e1 is ``1/2 e1^T H e1`` (energies.strain_energy), and the
+    straight reference's steady strains solve ``H e0 = sigma0`` to first order in the load
+    (B4)."""
+    beam = linear_beam() if beam is None else beam
+    at_reference = {f: 0 for f in (*kin.FIELDS, *kin.FIELD_RATES)}
+    energy = parameters.declared_as(sp.sympify(density(
+        dataclasses.replace(beam, strains=_reference_strains)))).xreplace(at_reference)
+    unstrained = {e: 0 for e in _reference_strains}
+    return sp.hessian(energy, _reference_strains).xreplace(unstrained).applyfunc(sp.expand)
+
+
 def prestressed_density(density, steady_strains: sp.Matrix, beam: Beam | None = None) -> sp.Expr:
     """The part of a Beam density's quadratic form about a steady state of strains e0 (at B,
     section frame) that is linear in e0 and that the reference's pre-stress does not hold.
@@ -281,15 +304,25 @@ def prestressed_density(density, steady_strains: sp.Matrix, beam: Beam | None = 
     About e0 the density of strains ``e0 + e1 + e2`` (e1, e2 the first- and second-order
     strains of the motion, ``linear_beam``) is, to second order in the motion,
 
-        U(e0) + dU(e0) . (e1 + e2) + 1/2 e1^T d2U(e0) e1:                                  (B4)
+        U(e0) + dU(e0) . (e1 + e2) + 1/2 e1^T d2U(e0) e1,                                  (B4)
 
-    ``dU(e0)`` is the steady stress resultant sigma0, whose work on e2 is the linear element's
-    pre-stress energy (energies.prestress_energy), ``d2U(0)`` its elastic stiffness, and the
-    part of ``d2U(e0) - d2U(0)`` linear in e0 is this: ``1/2 e1^T (d3U e0) e1``, zero for a
-    density quadratic in the strains (1/2 e^T C e), for the helical fibres' (B2) the trapeze
-    terms of the whole steady strain (energies.trapeze_density).  ``steady_strains`` may carry
-    a load's symbols (the linear element's: ``e0 = C^-1 sigma0`` per Omega^2,
-    energies.steady_strain).  e1 is ``first_order`` of the Beam's strains."""
+    and to first order in the steady state (U(0) = 0, dU(0) = 0 at the unstressed reference)
+    ``dU(e0) = H e0`` and ``d2U(e0) = H + d3U e0``, H the Hessian at the reference
+    (``reference_hessian``: C and the helical fibres' quadratic part).  The steady strains solve
+    ``H e0 = sigma0``, sigma0 the steady stress resultants in equilibrium with the load (the
+    linear element's: energies.steady_strain_equation), so that ``dU(e0) = sigma0`` and the
+    three terms of the quadratic form are, without overlap: ``1/2 e1^T H e1``, the
+    density's second-order part about the reference (the elastic stiffness, U_strain, which
+    holds the helical fibres' quadratic part: the straight reference's ``dU(0) = 0`` leaves e2
+    no share of it); ``sigma0 . e2``, the pre-stress work (energies.prestress_energy); and this,
+    ``1/2 e1^T (d3U e0) e1``, zero for a density quadratic in the strains (1/2 e^T C e), for
+    the helical fibres' (B2) the trapeze terms of the whole steady strain
+    (energies.trapeze_density).  With ``C e0 = sigma0`` in its place (e0 without the pre-twist
+    coupling's share), ``dU(e0) = H e0`` would differ from the sigma0 of the pre-stress by
+    the coupling's ``(H - C) e0`` and the trapeze terms would be taken about another steady
+    state than the one the load makes.  ``steady_strains`` may carry a load's symbols (the
+    linear element's six per Omega^2, energies.steady_strain_symbols).  e1 is ``first_order``
+    of the Beam's strains."""
     beam = linear_beam() if beam is None else beam
     load = sp.Symbol("steady_state_bookkeeping")
     about_steady = dataclasses.replace(

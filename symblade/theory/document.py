@@ -220,7 +220,7 @@ OFFSET_NAMES = {"e_NS": "the neutral-axis offset e_NS", "e_MS": "the centre-of-g
 
 def prestress_energy() -> sp.Expr:
     """U_pre / Omega^2 as Kg takes it: the cutting forces' work and the trapeze terms, these
-    printed in the steady strains e0 = C^-1 sigma0 as symbols (energies.trapeze_density)."""
+    printed in the steady strains e0 of H e0 = sigma0 as symbols (energies.trapeze_density)."""
     return sp.expand(energies.prestress_energy() + energies.trapeze_density())
 
 
@@ -461,7 +461,7 @@ def pitched_rotary_inertias() -> dict:
 
 # The integrated form's row of the trapeze terms: U_pre's own (they hold no cutting force, so
 # integrate as they are), printed there and named here.
-TRAPEZE_ROW = "trapeze terms of the steady strains e0 = C^-1 sigma0"
+TRAPEZE_ROW = "trapeze terms of the steady strains e0 = H^-1 sigma0"
 
 
 def integrated_potential() -> tuple:
@@ -714,9 +714,10 @@ What the energies above take as given, and where another model would differ:
   part is U_pretwist, its cubic part about the steady strains e0 the trapeze terms (for the
   tension alone Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2; the steady twist and curvatures
   add theirs): the deformed-state paths take them about their steady state, U_pre about
-  the straight reference's e0 = C^-1 sigma0, first order in the load (B4). Kept: first
-  order in the helix's inclination; the pre-twist coupling's own share of the steady strain
-  (C holds no pre-twist terms) is left out, a modelling choice.
+  the straight reference's steady strains, H e0 = sigma0 with H the whole Hessian of the
+  declared strain energy there (C and the helical fibres' k kappa_x F + k^2 Ep4 kappa_x^2/2:
+  the tension twists a pre-twisted section), first order in the load (B4). Kept: first
+  order in the helix's inclination.
 - **Rigid section in its plane, St Venant torsion.** No in-plane deformation of the section,
   no warping stiffness (no E C_w phi''^2/2 term, C_w the warping constant).
 - **Linearised about the pre-stressed undeformed blade.** The cutting forces are those of the
@@ -826,12 +827,19 @@ def _main_document(theory_hash: str) -> str:
         "U_pre = F . Gamma_2 + M_S . kappa_2: the work sigma_0 . e_2 of the steady cutting forces "
         "on the second-order part of the declared strains, the cutting forces in equilibrium "
         "with the first variation of the same potential (the load f, m_S); plus the trapeze "
-        "terms (B4): the Hessian of the declared strain energy about the steady strains "
-        "e0 = C^-1 sigma0 (C the section stiffness, sigma0 = (F, M_B) the steady resultants at "
-        "B in the section frame), printed in e0's components Gamma_x0, gamma_eta0, gamma_zeta0, "
-        "kappa_x0, kappa_eta0, kappa_zeta0. The kernels take e0 itself, computed numerically: six "
-        "inputs per station; in a uniform element, where e0 is cubic in xi, its values e0^(k) "
-        "at xi = k/3 (k = 0 ... 3).\n",
+        "terms (B4): the Hessian of the declared strain energy about the steady strains e0, "
+        "printed in e0's components Gamma_x0, gamma_eta0, gamma_zeta0, kappa_x0, kappa_eta0, "
+        "kappa_zeta0. The steady strains solve H e0 = sigma0 (sigma0 = (F, M_B) the steady "
+        "resultants at B in the section frame), H the Hessian of the declared strain energy in "
+        "the strains at the straight reference: the section stiffness C plus the helical "
+        "fibres' k kappa_x F + k^2 Ep4 kappa_x^2/2, a station kernel of its own "
+        "(generated/steady_strain.py); C where there is no pre-twist. So the expansion about the "
+        "pre-stressed reference, 1/2 e_1^T H e_1 + sigma_0 . e_2 + 1/2 e_1^T (d^3U e_0) e_1, is "
+        "U_strain (which holds the helical fibres' quadratic part), the cutting forces' work and "
+        "the trapeze terms, none holding another's part. The kernels take e0 itself, solved "
+        "numerically per station (on the four strains other than the shears for a section rigid "
+        "in shear); in a uniform element (no twist rate, H = C), where e0 is cubic in xi, its "
+        "values e0^(k) at xi = k/3 (k = 0 ... 3).\n",
         _integrated_section(),
         "The centrifugal load, the steady cutting forces it gives, the tip body's energies and "
         "the geometrically exact beam (curved axes, deformed states): "
@@ -896,8 +904,8 @@ def _geometrically_exact_beam() -> str:
         "the linear element's T_cf (second order), its load f, m_S (first variation) and, "
         "through the cutting forces, U_pre. The helical fibres' energy is declared there too "
         "(B2): its second-order part is $U_{pretwist}$, its cubic part, the trapeze terms, is in "
-        "the deformed-state paths and, about the steady strains $e_0 = C^{-1}\\sigma_0$, in "
-        "$U_{pre}$ (B4).\n",
+        "the deformed-state paths and, about the steady strains of $H e_0 = \\sigma_0$ ($H$ the "
+        "declared strain energy's Hessian at the straight reference), in $U_{pre}$ (B4).\n",
     ]
     return "\n".join(lines) + "\n"
 

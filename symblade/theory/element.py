@@ -27,8 +27,9 @@ outboard_moment = sp.Matrix(sp.symbols("outboard_M_x outboard_M_y outboard_M_z",
 # The kernels' section constants and the blade's, in declaration order
 # (symblade.theory.parameters.KERNEL and BLADE).
 CONSTANTS = (*classic.kernel_constant_symbols(), *parameters.blade_symbols())
-# The steady strains inside a uniform element (energies.steady_strain_symbols): e0 = C^-1 sigma0
-# with C constant and sigma0 a cubic in xi (the cutting forces of a load linear in the radius,
+# The steady strains inside a uniform element (energies.steady_strain_symbols): e0 = H^-1 sigma0
+# (energies.steady_strain_equation) with H constant (C: a uniform element has no twist rate)
+# and sigma0 a cubic in xi (the cutting forces of a load linear in the radius,
 # their moment moved to B), so its values at the points xi_k = k / 3 give it exactly (Lagrange
 # interpolation, ``steady_strain_inside``); computed numerically like the stations' (inputs
 # ``steady_strain_<strain>_<k>``).
@@ -43,8 +44,11 @@ ELEMENT_PARAMETERS = (interp.length, radius_start, *CONSTANTS, *outboard_force, 
 # per Omega^2) ...
 STATION_PARAMETERS = (*CONSTANTS, kin.twist_rate, energies.radius, *energies.cutting_force,
                       *energies.cutting_moment, *energies.steady_strain_symbols)
-# ... and the centrifugal load at a station.
+# ... the centrifugal load at a station ...
 LOAD_PARAMETERS = (*CONSTANTS, energies.radius)
+# ... and the strain energy's Hessian at the straight reference (energies.strain_hessian), the
+# stiffness the steady strains solve.
+STRAIN_HESSIAN_PARAMETERS = (*CONSTANTS, kin.twist_rate)
 MATRIX_NAMES = equation.MATRIX_NAMES
 
 
@@ -149,7 +153,7 @@ def density_matrices() -> dict:
 
 def steady_strain_inside() -> sp.Matrix:
     """e0 at local coordinate xi of a uniform element: the Lagrange interpolation of its values
-    at ``STEADY_STRAIN_POINTS`` (``steady_strain_at_points``), exact for e0 = C^-1 sigma0 whose
+    at ``STEADY_STRAIN_POINTS`` (``steady_strain_at_points``), exact for e0 = H^-1 sigma0 (H constant) whose
     resultants (energies.steady_resultants of ``element_cutting_forces``) are of degree at most
     3 in xi (checked here: a load of higher degree in the radius asks for more points)."""
     cutting = dict(zip([*energies.cutting_force, *energies.cutting_moment],

@@ -27,23 +27,13 @@ radius = beam_energies.radius
 cutting_force = sp.Matrix(sp.symbols("N_x Q_y Q_z", real=True))
 cutting_moment = sp.Matrix(sp.symbols("M_x M_y M_z", real=True))
 # The steady strains e0 per Omega^2 of the reference line at B (section frame, the order of
-# parameters.STRAINS): station inputs beside the cutting forces, ``e0 = C^-1 sigma0``
-# (``steady_strain``) computed numerically from the section's stiffness and the steady
-# resultants (symblade.fem.sections.steady_strain_values), so that the kernels take six numbers
-# and no symbolic inverse.
+# parameters.STRAINS): station inputs beside the cutting forces, the solution of
+# ``H e0 = sigma0`` (``steady_strain_equation``, H the strain energy's Hessian at the straight
+# reference) computed numerically from the section constants and the steady resultants
+# (symblade.fem.sections.steady_strain_values), so that the kernels take six numbers and no
+# symbolic inverse.
 STEADY_STRAINS = tuple(f"steady_strain_{strain}" for strain in parameters.STRAINS)
 steady_strain_symbols = sp.Matrix(sp.symbols(" ".join(STEADY_STRAINS), real=True))
-# The section's compliance C^-1 (symmetric, upper triangle row by row): the theory's statement of
-# the steady strains (``steady_strain``), not a kernel input.
-compliance_symbols = sp.symbols(" ".join(
-    f"compliance_{i + 1}{j + 1}" for i in range(6) for j in range(i, 6)), real=True)
-
-
-def compliance_matrix() -> sp.Matrix:
-    """The symmetric 6x6 compliance of the entries compliance_11 ... compliance_66."""
-    entries = iter(compliance_symbols)
-    upper = {(i, j): next(entries) for i in range(6) for j in range(i, 6)}
-    return sp.Matrix(6, 6, lambda i, j: upper[min(i, j), max(i, j)])
 
 
 def strain_energy() -> sp.Expr:
@@ -51,19 +41,32 @@ def strain_energy() -> sp.Expr:
     axis (strains e of kinematics.section_strains; a classic section fills C through
     symblade.theory.classic).  ``1/2 e^T C e`` and every term added to it are declared once in
     the geometrically exact beam's variables (symblade.theory.beam_energies.strain_energy); this
-    is their second-order part about the straight reference (B1).
+    is their second-order part about the straight reference (B1), ``1/2 e1^T H e1`` with H the
+    declared energy's Hessian in the strains there (``strain_hessian``) and e1 the first-order
+    strains.
 
     ``U_pretwist = k phi' (Gamma_x(S) Ep2 + kappa_eta Ep2_zeta - kappa_zeta Ep2_eta)
     + 1/2 k^2 phi'^2 Ep4`` (k = twist_rate = d pitch / dx) is the second-order part of the
-    helical fibres' energy (beam_energies (B2)).  It couples extension and twist, bending and
-    twist, and stiffens the twist by k^2 int E p^4: with the extension condensed,
-    GJ + k^2 (int E p^4 - (int E p^2)^2 / EA); for a thin strip of width b and thickness t,
-    int p^4 dA = t b^5 / 80 and (int p^2 dA)^2 / A = t b^5 / 144, so GJ + E t b^5 k^2 / 180,
-    the classical thin-strip result.  Rigid motions have phi' = 0, so the term adds no
-    stiffness to them.  The trapeze term of (B2) is cubic: it reaches the linear element about
-    the pre-stressed state, in trapeze_energy (Kg).
+    helical fibres' energy (beam_energies (B2)), ``H - C`` in the strains.  It couples
+    extension and twist, bending and twist, and stiffens the twist by k^2 int E p^4: with the
+    extension condensed, GJ + k^2 (int E p^4 - (int E p^2)^2 / EA); for a thin strip of width b
+    and thickness t, int p^4 dA = t b^5 / 80 and (int p^2 dA)^2 / A = t b^5 / 144, so
+    GJ + E t b^5 k^2 / 180, the classical thin-strip result.  Rigid motions have phi' = 0, so
+    the term adds no stiffness to them.  The trapeze term of (B2) is cubic: it reaches the
+    linear element about the pre-stressed state, in trapeze_energy (Kg).
     """
     return sp.expand(beam_energies.linear_density(beam_energies.strain_energy))
+
+
+@lru_cache(maxsize=None)
+def strain_hessian() -> sp.Matrix:
+    """H: the Hessian of the declared strain energy density (beam_energies.strain_energy, all of
+    it) in the six strains at B (section frame, the order of parameters.STRAINS) at the straight,
+    unstressed reference (beam_energies.reference_hessian): the section stiffness C plus the
+    helical fibres' quadratic part, in the section constants and the twist rate.  Without
+    pre-twist (k = 0) it is C.  The stiffness the steady strains solve
+    (``steady_strain_equation``); generated as a station kernel (generated/steady_strain.py)."""
+    return beam_energies.reference_hessian(beam_energies.strain_energy)
 
 
 def _per_rotor_speed(energy, power: int) -> sp.Expr:
@@ -132,14 +135,19 @@ def steady_resultants() -> sp.Matrix:
     return sp.Matrix([*kin.to_section_frame(cutting_force), *kin.to_section_frame(moment)])
 
 
-def steady_strain() -> sp.Matrix:
-    """The steady strains per Omega^2 of the reference line at B (section frame, the order of
-    parameters.STRAINS): ``e0 = C^-1 sigma0``, the compliance (``compliance_matrix``) on the
-    steady resultants (``steady_resultants``), so that ``C e0 = sigma0`` as the expansion of
-    the strain energy about the pre-stressed reference takes it (prestress_energy).  All six:
-    the tension's stretch, the shear forces' shear strains, the torque's twist kappa_x0 and the
-    bending moments' curvatures, each with the couplings C gives them."""
-    return compliance_matrix() * steady_resultants()
+def steady_strain_equation() -> sp.Matrix:
+    """``H e0 - sigma0``, zero for the steady strains per Omega^2 of the reference line at B
+    (``steady_strain_symbols``, section frame, the order of parameters.STRAINS): H the declared
+    strain energy's Hessian at the straight reference (``strain_hessian``), sigma0 the steady
+    resultants (``steady_resultants``).  The steady state of the load sigma0 has
+    ``dU(e0) = sigma0``; to first order in the load ``dU(e0) = H e0`` (beam_energies (B4)), so
+    all six: the tension's stretch, the shear forces' shear strains, the torque's twist
+    kappa_x0 and the bending moments' curvatures, each with the couplings H gives them, the
+    pre-twisted section's helical fibres' among them (a twist rate couples the tension and the
+    twist: ``k Ep2`` in H).  The kernels take e0, solved numerically per station
+    (symblade.fem.sections.steady_strain_values; a section rigid in shear on its other four
+    strains, its shear strains zero)."""
+    return strain_hessian() * steady_strain_symbols - steady_resultants()
 
 
 @lru_cache(maxsize=None)
@@ -147,10 +155,19 @@ def prestress_energy() -> sp.Expr:
     """U_prestress / Omega^2 = sigma0 . e_2: the work of the steady stress resultants
     (``steady_resultants``, in equilibrium with the declared centrifugal load) on the
     second-order part of the strains of the linear Beam (beam_energies.linear_beam, the exact
-    strains to second order).  Expanding the strain energy of the pre-stressed reference,
-    ``1/2 (e0 + e)^T C (e0 + e)`` with ``C e0 = sigma0``, gives ``1/2 e_1^T C e_1 + sigma0 . e_2``
-    at second order: the first is U_strain, the second this.  With the section frame turned back
-    to the blade frame it is ``F . Gamma_2 + M_S . kappa_2`` at the shear centre S."""
+    strains to second order).  The strain energy of the pre-stressed reference about its steady
+    strains e0 (``H e0 = sigma0``, ``steady_strain_equation``) is, at second order in the
+    motion and first in the load (beam_energies (B4)),
+
+        1/2 e_1^T H e_1 + sigma0 . e_2 + 1/2 e_1^T (d3U e0) e_1:
+
+    the first is U_strain (``strain_energy``: the 6x6 stiffness's and the helical fibres'
+    quadratic parts, H the whole Hessian at the straight reference), the second this, the
+    third the trapeze terms (``trapeze_energy``).  None holds another's part: the reference is
+    unstressed (dU(0) = 0), so the second-order strains e_2 enter through sigma0 alone, and
+    sigma0 is the whole ``dU(e0) = H e0``, the helical fibres' share of the steady stress
+    included.  With the section frame turned back to the blade frame it is
+    ``F . Gamma_2 + M_S . kappa_2`` at the shear centre S."""
     work = (steady_resultants().T * beam_energies.linear_beam().strains)[0, 0]
     return _turned_back_by_the_pitch(beam_energies.second_order(work))
 
@@ -179,10 +196,10 @@ def _rigid_section_motion(translation: sp.Matrix, rotation: sp.Matrix) -> beam_e
 def trapeze_density() -> sp.Expr:
     """U_trapeze / Omega^2 in the steady strains as symbols (``steady_strain_symbols``): the
     strain energy's Hessian about the steady strains (beam_energies.prestressed_density (B4)),
-    the part of the pre-stressed reference's quadratic form that the work on the second-order
-    strains (prestress_energy) does not hold.  For the declared energy it is the cubic part of
-    the helical fibres' energy (B2) about e0, with ``F = Gamma_x(S) Ep2 + kappa_eta Ep2_zeta -
-    kappa_zeta Ep2_eta`` and F0 the same of e0:
+    the part of the pre-stressed reference's quadratic form that neither U_strain (the Hessian
+    H at the reference) nor the work on the second-order strains (prestress_energy) holds.
+    For the declared energy it is the cubic part of the helical fibres' energy (B2) about e0,
+    with ``F = Gamma_x(S) Ep2 + kappa_eta Ep2_zeta - kappa_zeta Ep2_eta`` and F0 the same of e0:
 
         F0 kappa_x^2 / 2 + kappa_x0 kappa_x F + 3/2 k Ep4 kappa_x0 kappa_x^2:
 
@@ -190,16 +207,18 @@ def trapeze_density() -> sp.Expr:
     alone ``Gamma_x0 Ep2 phi'^2 / 2 = N k_A^2 phi'^2 / 2``, k_A^2 = Ep2 / EA; the steady
     curvatures add ``(kappa_eta0 Ep2_zeta - kappa_zeta0 Ep2_eta) kappa_x^2 / 2``), and the
     steady twist's: the fibres it inclines stretched by the motion's strains, and the helix of
-    the pre-twist inclined further."""
+    the pre-twist inclined further.  e0 is the whole steady strain of ``H e0 = sigma0``: on a
+    pre-twisted section the tension twists it (``k Ep2`` in H) and the torque stretches it."""
     return beam_energies.prestressed_density(beam_energies.strain_energy, steady_strain_symbols)
 
 
 @lru_cache(maxsize=None)
 def trapeze_energy() -> sp.Expr:
     """U_trapeze / Omega^2 as Kg takes it: ``trapeze_density`` with the pitch turned back, in
-    the station's steady strains ``e0 = C^-1 sigma0`` (``steady_strain``) as the six inputs
-    ``steady_strain_symbols``: the kernels receive e0 computed from the section's compliance
-    and the cutting forces (symblade.fem.sections.steady_strain_values)."""
+    the station's steady strains (the solution of ``H e0 = sigma0``,
+    ``steady_strain_equation``) as the six inputs ``steady_strain_symbols``: the kernels
+    receive e0 computed from the section constants, the twist rate and the cutting forces
+    (symblade.fem.sections.steady_strain_values)."""
     return _turned_back_by_the_pitch(trapeze_density())
 
 
