@@ -98,7 +98,8 @@ def _touched(inputs):
 def test_a_change_is_an_input_of_the_modules_it_reaches(tmp_path):
     """A term in the strain energy (declared once, theory/beam_energies.py) is an input of the
     kernels built from the strain energy, the linear element's and the geometrically exact
-    statics', and of no others; a new section constant of the element kernels, the classic
+    statics' and the steady strains' Hessian, and of no others; a new section constant of the
+    element kernels, the steady strains' Hessian, the classic
     mapping, the statics and the deformed modes' inertia (whose declared strain and kinetic
     energies may use any declared constant), not of the tip body (it reads the symbols it uses,
     not the list)."""
@@ -107,13 +108,15 @@ def test_a_change_is_an_input_of_the_modules_it_reaches(tmp_path):
         "return (strains.T * beam.stiffness * strains)[0, 0] / 2",
         "return (strains.T * beam.stiffness * strains)[0, 0] / 2 + beam.displacement[2]**2")])
     elements = {f"element_order{order}.py" for order in kernels.orders()}
-    assert _touched(energy) == {"parameters.py", "station.py", "statics.py", *elements}
+    assert _touched(energy) == {"parameters.py", "station.py", "steady_strain.py", "statics.py",
+                                *elements}
     constant = _copy_with(tmp_path / "constant", [(
         "theory/parameters.py", '    Constant("mass_inertia_flap",',
         '    Constant("k_f", ("k_f",), "N/m^2", "nonnegative", "a foundation", (0.0,)),\n'
         '    Constant("mass_inertia_flap",')])
-    assert _touched(constant) == {"parameters.py", "station.py", "cutting_forces.py",
-                                  "classic.py", "statics.py", "deformed_inertia.py", *elements}
+    assert _touched(constant) == {"parameters.py", "station.py", "steady_strain.py",
+                                  "cutting_forces.py", "classic.py", "statics.py",
+                                  "deformed_inertia.py", *elements}
     unchanged = _copy_with(tmp_path / "comment", [(
         "theory/statics.py", "from . import kinematics as kin",
         "from . import kinematics as kin  # a comment")])

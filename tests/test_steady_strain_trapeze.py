@@ -1,15 +1,19 @@
-"""The linear element's trapeze terms about the whole steady strain e0 = C^-1 sigma0.
+"""The linear element's trapeze terms about the whole steady strain e0, H e0 = sigma0.
 
-A rotating strip (S = N = M at its centre, no precone) pitched or pre-twisted: the centrifugal
-torque of its pitched sections twists it steadily (kappa_x0 = M_x / GJ) beside the tension's
-stretch (Gamma_x0 = N / EA).  Oracle: the Hessian of the helical fibres' energy about those
-steady strains written out by hand (tests/trapeze_oracle.py, steady_twist_trapeze_energies),
-against the energy of the element's Kg for the fields phi = x and u = x (linear axial and twist
-fields, which the element of order 1 represents exactly; no other term of Kg acts on them: the
-section's rotation about its own axis leaves the strains first order).  Then the two
-linearisations of a section with stiffness moments and steady moments: the deformed-state path
-takes the whole strain energy about its steady state, the linear element its expansion about
-e0.
+H is the declared strain energy's Hessian in the strains at the straight reference: the section
+stiffness C plus the pre-twisted section's helical fibres' coupling.  Checked against the fibres'
+energy differentiated and integrated over a rectangle by hand, and e0 against sigma0 with H
+written out by hand.  A rotating strip (S = N = M at its centre, no precone) pitched or
+pre-twisted: the centrifugal torque of its pitched sections twists it steadily beside the
+tension's stretch, and on the pre-twisted strip each stretches it as well as twists it (k Ep2
+in H).  Oracle: the Hessian of the helical fibres' energy about those steady strains written out
+by hand (tests/trapeze_oracle.py, steady_twist_trapeze_energies), against the energy of the
+element's Kg for the fields phi = x and u = x (linear axial and twist fields, which the element
+of order 1 represents exactly; no other term of Kg acts on them: the section's rotation about
+its own axis leaves the strains first order).  Then the two linearisations of a section with
+stiffness moments and steady moments, and of a strongly pre-twisted strip: the deformed-state
+path takes the whole strain energy about its steady state, the linear element its expansion
+about e0.
 """
 import dataclasses
 import math
@@ -60,6 +64,20 @@ def test_the_trapeze_density_is_the_fibres_hessian_about_the_whole_steady_strain
     by_hand = (fibre_moment(e0) * twist**2 / 2 + twist0 * twist * fibre_moment(e1)
                + sp.Rational(3, 2) * kin.twist_rate * ep4 * twist0 * twist**2)
     assert sp.expand(energies.trapeze_density() - by_hand) == 0
+
+
+def test_the_linear_elements_strain_energy_is_the_reference_hessians_quadratic_form():
+    """U_strain (energies.strain_energy, the declared strain energy's second-order part on the
+    linear element's fields) is 1/2 e1^T H e1 exactly, e1 the first-order strains and H
+    (energies.strain_hessian) the Hessian the steady strains solve: the helical fibres'
+    quadratic part is in the elastic stiffness once, and the second-order strains e2 take no
+    share of it (dU = 0 at the unstressed reference), so the pre-stress work sigma0 . e2 and
+    the trapeze terms hold none of it."""
+    e1 = beam_energies.linear_beam().strains.applyfunc(beam_energies.first_order)
+    hessian = energies.strain_hessian()
+    assert sp.expand(energies.strain_energy() - (e1.T * hessian * e1)[0, 0] / 2) == 0
+    helix = hessian - kin.stiffness_matrix
+    assert helix[0, 3] == kin.twist_rate * kin.pretwist_moments[0]  # the term C alone lacks
 
 
 def _fibre_hessian(section, chord, thickness, twist_rate, n_points=24):
@@ -149,8 +167,8 @@ def test_the_kernels_steady_strains_solve_the_reference_hessian_for_the_steady_r
     stiffness for a section rigid in shear, its shear strains zero); random coupled stiffness,
     pre-twist moments, offsets, pitch and resultants at three stations.  Then the theory's
     statement, energies.steady_strain_equation() = H e0 - sigma0 = 0 at the same numbers.
-    Without pre-twist the strains are those of C^-1 sigma0 with the compliance taken as before
-    the pre-twist coupling joined it (the inverse of C on the kept strains), bit for bit."""
+    Without pre-twist they are C^-1 sigma0 as the inverse of C on the kept strains gives them,
+    bit for bit."""
     values, stiffness, resultants = _random_sections(rigid_in_shear, twist_rate)
     kept = [0, 3, 4, 5] if rigid_in_shear else list(range(6))
     found = sections.steady_strain_values(values, resultants)
@@ -233,14 +251,16 @@ def test_steady_twist_of_a_pitched_strip_couples_extension_and_twist(shear_coeff
 @pytest.mark.parametrize("shear_coefficient", [None, 5 / 6])
 def test_steady_twist_stiffens_a_pre_twisted_strip_through_its_helices(shear_coefficient):
     """A strip twisted from 0 to 60 deg over its span (station kernels, Gauss quadrature): the
-    steady twist adds 3/2 k Ep4 kappa_x0 phi'^2 to the tension's trapeze term (here -11 % of
-    it: the torque twists against the pre-twist) and couples u' and phi' by kappa_x0 Ep2.
-    Measured agreement 6e-15 at 32 elements: tolerance 1e-10."""
+    steady twist adds 3/2 k Ep4 kappa_x0 phi'^2 to the steady stretch's trapeze term (here
+    -39 % of it: the tension, through the helices' k Ep2, and the torque twist against the
+    pre-twist) and couples u' and phi' by kappa_x0 Ep2; the steady strains solve the whole
+    extension-twist Hessian (the oracle's 2x2, ``H e0 = sigma0``).  Measured agreement 6e-15
+    at 32 elements: tolerance 1e-10."""
     blade = twisted_strip(0.0, 60.0, shear_coefficient=shear_coefficient)
     section = blade.section.sections[0]
     by_tension, by_steady_twist, cross = steady_twist_trapeze_energies(
         section, LENGTH, HUB_RADIUS, math.radians(60.0) / LENGTH)
-    assert by_steady_twist / by_tension < -0.05
+    assert by_steady_twist / by_tension < -0.3
     twist, found_cross = kg_energies(blade, 32)
     assert twist == pytest.approx(by_tension + by_steady_twist, rel=1e-10)
     assert found_cross == pytest.approx(cross, rel=1e-10)
@@ -260,8 +280,8 @@ def test_the_two_linearisations_agree_on_an_offset_section_with_stiffness_moment
     at N bends it steadily in lag (kappa_zeta0), the offset gives Ep2_eta, and the trapeze terms
     of that curvature are of the size of the tension's.  The shift of every torsion mode's
     omega^2 with the rotor speed on the two paths, the deformed-state one (the whole strain
-    energy about its steady state) and the linear element (its expansion about e0 = C^-1
-    sigma0), agree to the order of the steady deformation and exactly in the limit: measured
+    energy about its steady state) and the linear element (its expansion about e0, H e0 =
+    sigma0, here H = C: no pre-twist), agree to the order of the steady deformation and exactly in the limit: measured
     parting 5.4e-4 and 8.0e-4 at 2 Hz, 2.2e-3 and 3.2e-3 at 4 Hz (four times: O(Omega^2)).
     Expanded about the tension's N / EA alone the linear element's shifts part from the deformed
     path's by -48 % and -61 % at both speeds."""
@@ -279,4 +299,38 @@ def test_the_two_linearisations_agree_on_an_offset_section_with_stiffness_moment
         partings.append(deformed[torsion] / linear[torsion] - 1.0)
     small, large = partings
     assert np.all(np.abs(small) < 2e-3), small
+    assert np.all((large / small > 3.5) & (large / small < 4.5)), large / small
+
+
+def test_the_two_linearisations_agree_on_a_strongly_pre_twisted_strip():
+    """A strip 0.2 m by 5 mm twisted by 60 deg over 1 m, whose extension-twist coupling k Ep2
+    is about twice sqrt(EA GJ): the tension twists it steadily and the torque stretches it
+    (H e0 = sigma0, H with k Ep2), and the trapeze terms about that steady state move its
+    torsion modes.  The shift of each torsion mode's omega^2 with the rotor speed on the
+    deformed-state path and on the linear element agree to the order of the steady deformation,
+    O(Omega^2) relative: measured parting 4.9e-4 and 3.0e-4 at 1 Hz, 2.0e-3 and 1.2e-3 at 2 Hz
+    (four times).  With e0 = C^-1 sigma0 (the coupling's share of the steady strain left out)
+    the linear element's shifts were 78 % larger than the deformed path's at both speeds.  The
+    modes are paired by their frequency at rest (the coupled pair's labels may differ between
+    the paths' elements)."""
+    blade = twisted_strip(0.0, 60.0, chord=0.2, thickness=0.005)
+    section = blade.section.sections[0]
+    rate = math.radians(60.0) / LENGTH
+    assert rate * (section.EI_flap + section.EI_lag) > 1.5 * math.sqrt(section.EA * section.GJ)
+    paths = ("undeformed", "deformed")
+    rest = {path: symblade.solve(blade, 0.0, 32, 8, equilibrium=path) for path in paths}
+    linear_rest, deformed_rest = (rest[path].frequencies_hz for path in paths)
+    torsion = [k for k, label in enumerate(rest["undeformed"].labels) if "Tors" in label]
+    assert len(torsion) == 2
+    paired = [int(np.argmin(np.abs(deformed_rest - linear_rest[k]))) for k in torsion]
+    assert np.allclose(deformed_rest[paired], linear_rest[torsion], rtol=1e-3)
+    partings = []
+    for speed in (1.0, 2.0):
+        shift = {path: (2 * math.pi) ** 2 * (symblade.solve(blade, speed, 32, 8, equilibrium=path)
+                                             .frequencies_hz ** 2 - rest[path].frequencies_hz ** 2)
+                 for path in paths}
+        assert np.all(shift["undeformed"][torsion] < 0.0)
+        partings.append(shift["deformed"][paired] / shift["undeformed"][torsion] - 1.0)
+    small, large = partings
+    assert np.all(np.abs(small) < 1e-3), small
     assert np.all((large / small > 3.5) & (large / small < 4.5)), large / small

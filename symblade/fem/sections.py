@@ -211,7 +211,8 @@ def _refuse_singular(hessian: np.ndarray, kept: np.ndarray) -> None:
         "(symblade.theory.beam_energies.strain_energy, the stiffness H of the steady strains' "
         f"H e0 = sigma0) is singular at section point {station} in the strain(s) "
         f"{', '.join(named)} (smallest eigenvalue {smallest[station]:.3g} of H scaled to a unit "
-        "diagonal): the declaration gives these strains no stiffness of their own")
+        "diagonal): no steady strain carries the steady load there; give the declared energy "
+        "a stiffness in these strains")
 
 
 def steady_strain_values(values: dict, resultants) -> dict:
