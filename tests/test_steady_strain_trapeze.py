@@ -119,8 +119,8 @@ def test_the_steady_strains_stiffness_is_the_fibres_hessian_at_the_reference(twi
     coupling = found - sections.stiffness_of(values)
     if twist_deg == 0.0:
         assert np.array_equal(found, sections.stiffness_of(values))
-    else:  # the helical terms are there, and large: k Ep2 about sqrt(EA GJ)
-        assert coupling[0, 3] ** 2 > 0.5 * found[0, 0] * section.GJ
+    else:  # the helical terms are there, and large: k Ep2 about twice sqrt(EA GJ)
+        assert coupling[0, 3] ** 2 > 2.0 * found[0, 0] * section.GJ
         assert coupling[3, 5] != 0.0
 
 
@@ -200,10 +200,11 @@ def test_the_kernels_steady_strains_solve_the_reference_hessian_for_the_steady_r
 
 
 def test_a_singular_hessian_is_refused_by_name():
-    """A declaration whose H has no stiffness in a combination of strains has no steady state:
-    a strip's pre-twist moments without their fourth moment (Ep4 = 0) at the twist rate where
-    the extension-twist coupling k Ep2 takes the whole sqrt(EA GJ) leaves
-    ``[[EA, k Ep2], [k Ep2, GJ]]`` singular; the steady strains are refused by name."""
+    """An H without stiffness in a combination of strains has no steady state: here a strip's
+    pre-twist moments without their fourth moment (Ep4 = 0) at the twist rate where the
+    extension-twist coupling k Ep2 is the whole sqrt(EA GJ), which leaves
+    ``[[EA, k Ep2], [k Ep2, GJ]]`` singular; the steady strains are refused, the strains named.
+    At half that twist rate they are solved."""
     section = strip(0.0)
     values = dict(sections.kernel_values(section))
     values.update(Ep2=section.EI_flap + section.EI_lag, Ep4=0.0)
