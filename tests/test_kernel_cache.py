@@ -180,7 +180,8 @@ def test_remembered_scalar_typing_keeps_argument_types_apart():
 def test_a_plain_solve_compiles_only_the_kernels_it_uses():
     """A BModes blade solved about its straight state loads no generated module of another path
     (statics, deformed state, tip body, cutting forces) and compiles each kernel it calls for one
-    type signature only: what the first solve after an install pays for."""
+    type signature only: what the first solve after an install pays for (the steady strains'
+    Hessian, generated/steady_strain.py, is numpy: nothing to compile)."""
     import json
     import subprocess
 
@@ -200,7 +201,8 @@ def test_a_plain_solve_compiles_only_the_kernels_it_uses():
     assert run.returncode == 0, run.stderr
     modules, kernels = json.loads(run.stdout.splitlines()[-1])
     assert set(modules) == {f"symblade.generated.{name}" for name in
-                            ("parameters", "classic", "station", "element_order3")}
+                            ("parameters", "classic", "station", "steady_strain",
+                             "element_order3")}
     assert kernels and set(kernels.values()) == {1}, kernels
     assert "symblade.generated.station.element_quadrature" in kernels
 
