@@ -19,12 +19,15 @@ import pytest
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import symblade  # noqa: E402
+from symblade import kernel_cache  # noqa: E402
+from symblade.analysis import parallel_compile  # noqa: E402
 from symblade.theory import memo  # noqa: E402
 from symblade.reports.paper import seed_tables  # noqa: E402
 
 TESTS = Path(__file__).resolve().parent
 
-# The background jobs that start first (the longest: they would otherwise end the run)
+# The background jobs that start first, side by side on threads of their own (the longest: one
+# after the other, the second of them ended the run)
 LONGEST = ("foundation_copy", "rayleigh_free_copy")
 
 # The variable that names, for the background jobs' processes, the file that exists once
@@ -51,24 +54,36 @@ PRECOMPILE = (
 )
 
 
+# The test modules that run first, while PRECOMPILE compiles: they derive SymPy expressions or read
+# and check files, and compile or load (almost) no kernel; a kernel one of them does load is
+# waited for while PRECOMPILE runs (Precompile.loads_wait).  Every other test starts once
+# PRECOMPILE has ended, as it would without this order.
+BESIDE_PRECOMPILE = ("test_beam_energies.py", "test_codegen.py", "test_jet_oracle.py",
+                     "test_section_motion_theory.py", "theory/test_classic.py",
+                     "theory/test_deformed_inertia.py", "theory/test_document.py",
+                     "theory/test_equilibrium.py", "theory/test_integrated_potential.py",
+                     "theory/test_kinematics.py", "theory/test_memo.py")
+
+
 @pytest.fixture(scope="session")
 def paper_rows():
     return seed_tables()
 
 
 class BackgroundJobs:
-    """The jobs of ``background``: one after the other on a thread of their own; while this
-    process waits for one that is not done, a helper thread takes queued jobs too (the one
-    waited for first), so that the waiting process's core works.  The helper takes no new job
-    once nobody waits: the suite's own tests keep their core."""
+    """The jobs of ``background``: one after the other on ``lines`` threads of their own (each
+    takes the next queued job when it is done with one); while this process waits for one that
+    is not done, a helper thread takes queued jobs too (the one waited for first), so that the
+    waiting process's core works.  The helper takes no new job once nobody waits: the suite's
+    own tests keep their core."""
 
-    def __init__(self, jobs: list):
+    def __init__(self, jobs: list, lines: int = 1):
         self._queue = list(jobs)  # [(name, call)], in order
         self.futures = {name: Future() for name, _ in jobs}
         self._lock = threading.Lock()
         self._waiting = []  # the names this process waits for
         self._helper = None  # the second thread while it takes jobs
-        self._threads = [self._start(helper=False)]
+        self._threads = [self._start(helper=False) for _ in range(max(1, min(lines, len(jobs))))]
 
     def _start(self, helper: bool) -> threading.Thread:
         thread = threading.Thread(target=self._work, args=(helper,), daemon=True,
@@ -133,11 +148,30 @@ def _waits_for_background(item) -> bool:
     return "background" in getattr(item, "fixturenames", ())
 
 
+def _beside_precompile(item) -> bool:
+    path = Path(item.path).resolve()
+    return (path.is_relative_to(TESTS) and not _waits_for_background(item)
+            and path.relative_to(TESTS).as_posix() in BESIDE_PRECOMPILE)
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """The tests that wait for a background job run last (in their order): the suite's other
-    tests run while the jobs do, instead of waiting for them in the middle of the run."""
-    items[:] = ([item for item in items if not _waits_for_background(item)]
-                + [item for item in items if _waits_for_background(item)])
+    """The tests of BESIDE_PRECOMPILE first (while PRECOMPILE compiles), and the tests that wait
+    for a background job last (in their order): the suite's other tests run while the jobs
+    do, instead of waiting for them in the middle of the run."""
+    first = [item for item in items if _beside_precompile(item)]
+    last = [item for item in items if _waits_for_background(item)]
+    chosen = {id(item) for item in first + last}
+    items[:] = first + [item for item in items if id(item) not in chosen] + last
+
+
+_PRECOMPILING: list = []  # the session's Precompile, while it may still run
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item):
+    """A test outside BESIDE_PRECOMPILE starts once PRECOMPILE has ended (its fixtures too)."""
+    if _PRECOMPILING and not _beside_precompile(item):
+        _PRECOMPILING.pop().wait()
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -161,15 +195,20 @@ def background_started(request, tmp_path_factory):
     if precompiling:
         environment[PRECOMPILED] = str(compiled)
     runner = BackgroundJobs([(name, functools.partial(job, tmp_path_factory.mktemp(name),
-                                                      environment)) for name, job in jobs])
+                                                      environment)) for name, job in jobs],
+                            lines=sum(name in LONGEST for name, _ in jobs))
+    compiling = Precompile(compiled) if precompiling else None
     try:
-        if precompiling:
-            try:
-                precompile()
-            finally:
-                compiled.touch()
+        if compiling is not None:
+            if items and _beside_precompile(items[0]):
+                _PRECOMPILING.append(compiling)  # (pytest_runtest_setup waits for it)
+            else:
+                compiling.wait()
         yield {name: _Job(runner, name) for name, _ in jobs}
     finally:
+        if compiling is not None:
+            _PRECOMPILING.clear()
+            compiling.wait()
         runner.shutdown()
 
 
@@ -177,8 +216,9 @@ def background_started(request, tmp_path_factory):
 def background(background_started):
     """Fixtures that are chains of other processes (regenerating a copy of the package, deriving
     every module again, building wheels and virtual environments) start as the session does,
-    one after the other on a thread of their own (the longest first, LONGEST; a second thread
-    joins while this process waits, BackgroundJobs), and the tests that take them run last
+    on threads of their own (the longest, LONGEST, side by side, each on a thread that then
+    takes the other jobs one after the other; a further thread joins while this process waits,
+    BackgroundJobs), and the tests that take them run last
     (pytest_collection_modifyitems): this process mostly runs other tests meanwhile, so on two
     cores the jobs run beside them instead of after them.  A test module offers them as
     ``BACKGROUND = {name: job}``, ``job(directory, environment)`` returning what its tests check
@@ -189,18 +229,54 @@ def background(background_started):
     return background_started
 
 
-def precompile() -> None:
-    """PRECOMPILE's processes, with this copy of symblade (a failure is a warning: the tests
-    compile what they need anyway, and report the failure themselves)."""
-    package = str(Path(symblade.__file__).resolve().parents[1])
-    # each process compiles in itself: a first solve's compile helper (parallel_compile) in
-    # both would compile the same solver kernels twice, on the cores the two processes use
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([package, os.environ.get("PYTHONPATH", "")]),
-               SYMBLADE_PARALLEL_COMPILE="0")
-    runs = [subprocess.Popen([sys.executable, "-W", "ignore", "-c", code], cwd=package, env=env,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-            for code in PRECOMPILE]
-    for run in runs:
-        _, error = run.communicate()
-        if run.returncode != 0:
-            warnings.warn(f"compiling the kernels before the tests failed: {error[-2000:]}")
+class Precompile:
+    """PRECOMPILE's processes, with this copy of symblade, started at once; ``marker`` is
+    created when both have ended.  While they run, this process does not compile a kernel
+    they may be compiling: a missing cache entry is looked up again until they have written it
+    or ended (symblade.kernel_cache.WAIT_FOR_ENTRY), and no first solve starts its compile
+    helper (symblade.analysis.parallel_compile, whose kernels they compile).  A failure is a
+    warning: the tests compile what they need anyway, and report the failure themselves."""
+
+    def __init__(self, marker: Path):
+        package = str(Path(symblade.__file__).resolve().parents[1])
+        # each process compiles in itself: a first solve's compile helper (parallel_compile)
+        # in both would compile the same solver kernels twice, on the cores the two use
+        env = dict(os.environ, SYMBLADE_PARALLEL_COMPILE="0",
+                   PYTHONPATH=os.pathsep.join([package, os.environ.get("PYTHONPATH", "")]))
+        self._marker = marker
+        self._runs = [subprocess.Popen([sys.executable, "-W", "ignore", "-c", code], cwd=package,
+                                       env=env, stdout=subprocess.DEVNULL,
+                                       stderr=subprocess.PIPE, text=True)
+                      for code in PRECOMPILE]
+        self._errors = []
+        self._ended = threading.Event()
+        self._waiter = threading.Thread(target=self._reap, daemon=True, name="precompile")
+        self._waiter.start()
+        self._start_helper = parallel_compile.start_helper
+        parallel_compile.start_helper = lambda arguments: False
+        if kernel_cache.WAIT_FOR_ENTRY[0] is None:
+            kernel_cache.WAIT_FOR_ENTRY[0] = self.loads_wait
+
+    def _reap(self) -> None:
+        try:
+            for run in self._runs:
+                _, error = run.communicate()
+                if run.returncode != 0:
+                    self._errors.append(error[-2000:])
+        finally:
+            self._marker.touch()
+            self._ended.set()
+
+    def loads_wait(self, py_func) -> bool:
+        """WAIT_FOR_ENTRY's answer: a missing entry may still come while PRECOMPILE runs."""
+        return not self._ended.is_set()
+
+    def wait(self) -> None:
+        """Until both processes have ended; then this process compiles as usual."""
+        self._waiter.join()
+        if parallel_compile.start_helper is not self._start_helper:
+            parallel_compile.start_helper = self._start_helper
+        if kernel_cache.WAIT_FOR_ENTRY[0] == self.loads_wait:
+            kernel_cache.WAIT_FOR_ENTRY[0] = None
+        while self._errors:
+            warnings.warn(f"compiling the kernels before the tests failed: {self._errors.pop()}")
