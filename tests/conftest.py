@@ -1,5 +1,5 @@
-"""Shared fixtures: the paper's tables, the kernels compiled on both cores before a run of the
-suite, and the jobs that run beside the suite."""
+"""Shared fixtures: the paper's tables, the kernels compiled on both cores as a run of the suite
+starts (beside its first tests), and the jobs that run beside the suite."""
 import functools
 import os
 import subprocess
@@ -54,15 +54,15 @@ PRECOMPILE = (
 )
 
 
-# The test modules that run first, while PRECOMPILE compiles: they derive SymPy expressions or read
-# and check files, and compile or load (almost) no kernel; a kernel one of them does load is
-# waited for while PRECOMPILE runs (Precompile.loads_wait).  Every other test starts once
-# PRECOMPILE has ended, as it would without this order.
-BESIDE_PRECOMPILE = ("test_beam_energies.py", "test_codegen.py", "test_jet_oracle.py",
-                     "test_section_motion_theory.py", "theory/test_classic.py",
-                     "theory/test_deformed_inertia.py", "theory/test_document.py",
-                     "theory/test_equilibrium.py", "theory/test_integrated_potential.py",
-                     "theory/test_kinematics.py", "theory/test_memo.py")
+# The test modules that run first, in this order, while PRECOMPILE compiles: they derive SymPy
+# expressions or check generated files and load few kernels (test_codegen's kernel tests, last);
+# a kernel one of them loads is waited for while PRECOMPILE runs (Precompile.loads_wait).
+# Every other test starts once PRECOMPILE has ended, as it would without this order.
+BESIDE_PRECOMPILE = ("test_beam_energies.py", "test_jet_oracle.py", "test_section_motion_theory.py",
+                     "theory/test_classic.py", "theory/test_deformed_inertia.py",
+                     "theory/test_document.py", "theory/test_equilibrium.py",
+                     "theory/test_integrated_potential.py", "theory/test_kinematics.py",
+                     "theory/test_memo.py", "test_codegen.py")
 
 
 @pytest.fixture(scope="session")
@@ -148,17 +148,22 @@ def _waits_for_background(item) -> bool:
     return "background" in getattr(item, "fixturenames", ())
 
 
-def _beside_precompile(item) -> bool:
+def _beside_precompile(item) -> int | None:
+    """The place of the item's module in BESIDE_PRECOMPILE, None if it is not there (or the item
+    waits for a background job)."""
     path = Path(item.path).resolve()
-    return (path.is_relative_to(TESTS) and not _waits_for_background(item)
-            and path.relative_to(TESTS).as_posix() in BESIDE_PRECOMPILE)
+    if not path.is_relative_to(TESTS) or _waits_for_background(item):
+        return None
+    name = path.relative_to(TESTS).as_posix()
+    return BESIDE_PRECOMPILE.index(name) if name in BESIDE_PRECOMPILE else None
 
 
 def pytest_collection_modifyitems(session, config, items):
     """The tests of BESIDE_PRECOMPILE first (while PRECOMPILE compiles), and the tests that wait
     for a background job last (in their order): the suite's other tests run while the jobs
     do, instead of waiting for them in the middle of the run."""
-    first = [item for item in items if _beside_precompile(item)]
+    first = sorted((item for item in items if _beside_precompile(item) is not None),
+                   key=_beside_precompile)  # (stable: each module's tests in their order)
     last = [item for item in items if _waits_for_background(item)]
     chosen = {id(item) for item in first + last}
     items[:] = first + [item for item in items if id(item) not in chosen] + last
@@ -170,16 +175,17 @@ _PRECOMPILING: list = []  # the session's Precompile, while it may still run
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_setup(item):
     """A test outside BESIDE_PRECOMPILE starts once PRECOMPILE has ended (its fixtures too)."""
-    if _PRECOMPILING and not _beside_precompile(item):
+    if _PRECOMPILING and _beside_precompile(item) is None:
         _PRECOMPILING.pop().wait()
 
 
 @pytest.fixture(scope="session", autouse=True)
 def background_started(request, tmp_path_factory):
     """The jobs of ``background``, started as the session starts, beside PRECOMPILE in a run of
-    most of the suite (on a warm kernel cache that only loads the kernels, a few seconds): their
-    first steps are SymPy work that loads no kernel, and a job that copies this process's
-    compiled kernels waits for PRECOMPILED first.  Their processes share one directory of
+    most of the suite (on a warm kernel cache that only loads the kernels, a few seconds; the
+    tests of BESIDE_PRECOMPILE run meanwhile, the others after it): the jobs' first steps are
+    SymPy work that loads no kernel, and a job that copies this process's compiled kernels
+    waits for PRECOMPILED first.  Their processes share one directory of
     derivation products (symblade.theory.memo), so that what the regenerated copies derive
     alike is derived once."""
     items = request.session.items
@@ -200,7 +206,7 @@ def background_started(request, tmp_path_factory):
     compiling = Precompile(compiled) if precompiling else None
     try:
         if compiling is not None:
-            if items and _beside_precompile(items[0]):
+            if items and _beside_precompile(items[0]) is not None:
                 _PRECOMPILING.append(compiling)  # (pytest_runtest_setup waits for it)
             else:
                 compiling.wait()
