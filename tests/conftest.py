@@ -26,8 +26,8 @@ from symblade.reports.paper import seed_tables  # noqa: E402
 
 TESTS = Path(__file__).resolve().parent
 
-# The background jobs that start first, side by side on threads of their own (the longest: one
-# after the other, the second of them ended the run)
+# The background jobs that start first, side by side, each on a thread of its own (the longest:
+# run one after the other, the second of them ended the run)
 LONGEST = ("foundation_copy", "rayleigh_free_copy")
 
 # The variable that names, for the background jobs' processes, the file that exists once
