@@ -15,8 +15,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import sympy as sp
+from scipy.optimize import brentq
+
+import coupling_oracle
 import symblade
 from symblade.fem import kernels
+from symblade.theory import beam_energies
+from symblade.theory import kinematics as kin
 
 ROOT = Path(__file__).resolve().parents[1]
 # tests/conftest.py's PRECOMPILED: the file that exists once PRECOMPILE has ended
@@ -130,9 +136,10 @@ data = resources.files("symblade").joinpath("data", "blades")
 bmodes = symblade.read_bmodes(str(data / "Test01_nonunif_blade.bmi"))
 blades = {"IV": (symblade.princeton_blade("IV"), 6.0),
           "bmodes": (bmodes.blade, bmodes.rotor_speed_hz)}
-print(json.dumps({name: [float(f).hex() for f in
-                         symblade.solve(blade, speed, 32, 12).frequencies_hz]
-                  for name, (blade, speed) in blades.items()}))
+results = {name: symblade.solve(blade, speed, 32, 12) for name, (blade, speed) in blades.items()}
+print(json.dumps({name: {"frequencies": [float(f).hex() for f in result.frequencies_hz],
+                         "method": result.method, "damped": result.damped}
+                  for name, result in results.items()}))
 """
 
 FOUNDATION = """
@@ -183,8 +190,55 @@ out = {}
 for coupling in (0.0, 7e4):
     blade = symblade.Blade(length=6.0, section=symblade.Section(**section,
                                                                 bending_torsion_coupling=coupling))
-    out[str(coupling)] = {kind: [float(f) for f in symblade.solve(
-        blade, 0.0, 64, 8, equilibrium=kind).frequencies_hz] for kind in ("undeformed", "deformed")}
+    runs = [("undeformed", n) for n in (16, 64, 4096)] + [("deformed", n) for n in (16, 32, 64)]
+    for kind, n in runs:
+        result = symblade.solve(blade, 0.0, n, 8, equilibrium=kind)
+        out[f"{kind} {n} {coupling}"] = [(float(f), label) for f, label in
+                                         zip(result.frequencies_hz, result.labels)]
+print(json.dumps(out))
+"""
+
+# C = alpha M as a matrix of the theory (docs/extending.md, "Add a matrix"): its coefficient
+# mass_damping zero and not, on the sparse path, 4096 elements, rotating without Coriolis, and
+# the paths that do not carry it
+DAMPING = """
+section = dict(mass_per_length=20.0, EA=1e9, EI_flap=2e5, EI_lag=4e6, GJ=1e5,
+               mass_inertia_flap=0.05, mass_inertia_lag=0.2)
+alpha = 0.8
+
+def blade(value):
+    return symblade.Blade(length=6.0, section=symblade.Section(**section, mass_damping=value))
+
+def record(result):
+    values = result.eigenvalues
+    return {"method": result.method, "frequencies": [float(f).hex() for f in result.frequencies_hz],
+            "natural": [float(f) for f in result.natural_frequencies_hz],
+            "ratios": [float(z) for z in result.damping_ratios],
+            "eigenvalues": None if values is None else [[float(v.real), float(v.imag)]
+                                                        for v in values]}
+
+out = {}
+for value in (0.0, alpha):
+    for name, speed, n, coriolis in (("rest 64", 0.0, 64, True), ("rest 4096", 0.0, 4096, True),
+                                     ("rotating 64", 2.0, 64, False),
+                                     ("coriolis 64", 2.0, 64, True)):
+        out[f"{name} {value}"] = record(symblade.solve(blade(value), speed, n, 8,
+                                                       coriolis=coriolis))
+    out[f"tip {value}"] = float(symblade.static_equilibrium(blade(value), 2.0, 8,
+                                                            tip_force=(0, 0, 1.0)).tip_position[2])
+out["deformed 0.0"] = record(symblade.solve(blade(0.0), 2.0, 16, 6, equilibrium="deformed"))
+import dataclasses
+import symblade.mbs
+paths = {"deformed": lambda b: symblade.solve(b, 2.0, 16, 6, equilibrium="deformed"),
+         "multibody": lambda b: symblade.mbs.solve(b, 0.0, 8, 4),
+         "matrix": lambda b: dataclasses.replace(b.section, GA_flap=2e7,
+                                                 GA_lag=2e7).to_matrix_section()}
+for path, call in paths.items():
+    try:
+        call(blade(alpha))
+        out["refused " + path] = None
+    except symblade.InputError as error:
+        out["refused " + path] = str(error)
 print(json.dumps(out))
 """
 
@@ -235,6 +289,13 @@ def write_kinetic_example(copy: "Copy", example: str) -> None:
               textwrap.indent("\n".join(lines) + "\n", "    "))
 
 
+def write_matrix_example(copy: "Copy", example: str) -> None:
+    """"Add a matrix": the example joins theory/equation.py's MATRICES after the rotary
+    inertia's term."""
+    anchor = '               _mass(energies.kinetic_energy_rotary), switch="rotary_inertia"),\n'
+    copy.edit("theory/equation.py", anchor, anchor + textwrap.indent(example, "    "))
+
+
 def foundation_chain(path: Path, environment: dict) -> tuple:
     """A Winkler foundation 1/2 k_f w^2 in the strain energy: first written as docs/extending.md's
     example but with an undeclared sp.Symbol (what the copy then says: on import, to
@@ -276,15 +337,22 @@ def foundation_chain(path: Path, environment: dict) -> tuple:
               "           Constant('bending_torsion_coupling', ('bending_torsion_coupling',), "
               "'N m^2', 'real',\n             'twist-flap curvature coupling', (0.0,)),\n"
               "           Constant('added_flap_mass', ('added_flap_mass',), 'kg/m', "
-              "'nonnegative',\n             'added mass on the flap motion', (0.0,)))\n\n"
+              "'nonnegative',\n             'added mass on the flap motion', (0.0,)),\n"
+              "           Constant('mass_damping', ('mass_damping',), '1/s', 'nonnegative',\n"
+              "             'mass-proportional damping coefficient', (0.0,)))\n\n"
               "# Constants of the blade rather than of a section.")
     copy.edit("theory/beam_energies.py", "beam.displacement[2]**2 / 2)",
               "beam.displacement[2]**2 / 2\n"
               "            + parameters.symbol('bending_torsion_coupling') * strains[3] * strains[4])")
     write_kinetic_example(copy, extending_example("Add a kinetic energy term"))
+    write_matrix_example(copy, extending_example("Add a matrix"))
+    started = time.perf_counter()
     copy.generate("--no-docs")
-    existing, coupling, added_mass = copy.results(EXISTING_BLADES, COUPLING, ADDED_MASS)
-    last = {"existing": existing, "coupling": coupling, "added mass": added_mass}
+    generate_seconds = time.perf_counter() - started
+    existing, coupling, added_mass, damping = copy.results(EXISTING_BLADES, COUPLING, ADDED_MASS,
+                                                           DAMPING)
+    last = {"existing": existing, "coupling": coupling, "added mass": added_mass,
+            "damping": damping, "generate seconds": generate_seconds}
     return undeclared, first, last
 
 
@@ -436,16 +504,82 @@ def test_the_multibody_chain_and_matrix_sections_refuse_the_foundation_by_name(
         assert message and "foundation_stiffness" in message and name in message, message
 
 
-def test_a_bending_torsion_coupling_reaches_the_deformed_modes(foundation_results):
-    """K kappa_x kappa_eta, written once in the strains, couples flap and twist on both paths:
-    the modes about the (here undeformed) steady state of the geometrically exact beam agree
-    with the linear element's, with and without the coupling, and the coupling moves them."""
-    coupling = foundation_results[1]["coupling"]
-    for value in ("0.0", "70000.0"):
-        linear, exact = (np.array(coupling[value][kind]) for kind in ("undeformed", "deformed"))
-        assert np.allclose(exact[:5], linear[:5], rtol=2e-4, atol=0), (value, linear, exact)
-    moved = np.array(coupling["70000.0"]["undeformed"]) / np.array(coupling["0.0"]["undeformed"])
-    assert np.abs(moved[:5] - 1).max() > 0.01
+# the coupled beam of COUPLING: N, N m^2, kg/m, kg m, m
+COUPLED = dict(EI=2e5, GJ=1e5, m=20.0, i=0.05, polar=0.25, length=6.0)
+
+
+def test_the_coupling_oracle_against_its_limits():
+    """Without coupling and rotary inertia the transfer-matrix oracle gives the Euler-Bernoulli
+    cantilever's flap frequencies (beta_n L of 1 + cos cosh = 0) and the bar's torsion ones
+    ((2k - 1) pi / 2L sqrt(GJ / I_p)); the coupling's sign does not matter (phi -> -phi)."""
+    beta = [brentq(lambda b: 1 + math.cos(b) * math.cosh(b), (k - 0.5) * math.pi - 0.5,
+                   (k - 0.5) * math.pi + 0.5, xtol=1e-15) for k in range(1, 5)]
+    L, EI, GJ, m, polar = (COUPLED[k] for k in ("length", "EI", "GJ", "m", "polar"))
+    flap = [b * b / L**2 * math.sqrt(EI / m) / (2 * math.pi) for b in beta]
+    torsion = [(2 * k - 1) * math.pi / (2 * L) * math.sqrt(GJ / polar) / (2 * math.pi)
+               for k in (1, 2)]
+    exact = sorted(flap + torsion)[:6]
+    found = coupling_oracle.natural_frequencies_hz(6, **dict(COUPLED, i=0.0), c=0.0)
+    np.testing.assert_allclose(found, exact, rtol=1e-12, atol=0)
+    plus, minus = (coupling_oracle.natural_frequencies_hz(6, **COUPLED, c=c) for c in (7e4, -7e4))
+    np.testing.assert_allclose(plus, minus, rtol=1e-13, atol=0)
+    assert np.abs(plus / coupling_oracle.natural_frequencies_hz(6, **COUPLED, c=0.0) - 1).max() \
+        > 0.05
+
+
+def test_the_copy_s_coupling_is_the_oracle_s():
+    """The copy writes K kappa_x kappa_eta with the strains of the Beam (theory/beam_energies.py);
+    on the linear element of an unpitched section without offsets their first-order parts are
+    kappa_x = phi' and kappa_eta = -w'' (the flap rotation is -w'), so the term is
+    -K w'' phi': the oracle's c = -K (whose sign does not matter)."""
+    beam = beam_energies.linear_beam()
+    straight = {kin.pitch: 0, **{s: 0 for s in (*kin.shear_center, *kin.neutral_axis)}}
+    twist, curvature = (beam_energies.first_order(beam.strains[k]).xreplace(straight)
+                        for k in (3, 4))
+    assert sp.expand(twist * curvature + kin.ddw * kin.dphi) == 0, (twist, curvature)
+
+
+def _coupled(modes):
+    """The flap and torsion frequencies [Hz] of (frequency, label) pairs: the lag modes of the
+    unpitched section are uncoupled from them, the axial ones far above."""
+    return np.array([f for f, label in modes if "Lag" not in label and "Long" not in label])
+
+
+@pytest.fixture(scope="module")
+def coupling_errors(foundation_results):
+    """{(path, elements, K): the largest relative error of the copy's flap and torsion
+    frequencies against the transfer-matrix oracle}."""
+    results = foundation_results[1]["coupling"]
+    errors, exact = {}, {}
+    for key, modes in results.items():
+        kind, n, value = key.split()
+        found = _coupled(modes)
+        assert found.size >= 5, (key, modes)
+        if (found.size, value) not in exact:
+            exact[found.size, value] = coupling_oracle.natural_frequencies_hz(
+                found.size, **COUPLED, c=-float(value))
+        errors[kind, int(n), float(value)] = np.abs(found / exact[found.size, value] - 1).max()
+    return errors
+
+
+def test_a_bending_torsion_coupling_on_the_linear_element_is_exact(coupling_errors):
+    """K kappa_x kappa_eta written once in the strains: the linear element's flap and torsion
+    frequencies, coupled and not, against the exact solution of the coupled beam, converging
+    as h^4 (Hermite cubic flap, cubic twist field) to the rounding on 4096 elements (there
+    the nested iteration of the default path)."""
+    for value in (0.0, 7e4):
+        e16, e64, e4096 = (coupling_errors["undeformed", n, value] for n in (16, 64, 4096))
+        assert e64 < 1e-5 and e4096 < 1e-11, (value, e16, e64, e4096)
+        assert e16 / e64 > 100, (value, e16, e64)
+
+
+def test_a_bending_torsion_coupling_reaches_the_deformed_modes(coupling_errors):
+    """The geometrically exact beam's modes about its (here undeformed) steady state carry the
+    same declared term: they converge to the exact coupled solution with the mesh (its
+    quadratic elements, h^2 on the slopes' fields)."""
+    for value in (0.0, 7e4):
+        e16, e32, e64 = (coupling_errors["deformed", n, value] for n in (16, 32, 64))
+        assert e64 < 5e-4 and e32 / e64 > 3 and e16 / e32 > 3, (value, e16, e32, e64)
 
 
 def test_an_added_mass_in_the_kinetic_energy_reaches_the_linear_and_deformed_paths(
@@ -466,6 +600,51 @@ def test_an_added_mass_in_the_kinetic_energy_reaches_the_linear_and_deformed_pat
             assert bare.size == count and loaded.size == count, (kind, family, results)
             assert np.allclose((loaded / bare) ** 2, expected, rtol=tolerance, atol=0), \
                 (kind, family, bare, loaded)
+
+
+ALPHA = 0.8  # 1/s, DAMPING's mass_damping
+
+
+@pytest.fixture(scope="module")
+def damping_results(foundation_results):
+    return foundation_results[1]["damping"]
+
+
+@pytest.mark.parametrize("case", ["rest 64", "rest 4096", "rotating 64"])
+def test_a_mass_proportional_damping_matrix_is_exact_on_the_sparse_path(damping_results, case):
+    """docs/extending.md's "Add a matrix", C = alpha M with alpha a declared constant, in the same
+    regeneration as the other terms.  With C = alpha M, q = e^(-alpha t / 2) p turns
+    M q'' + C q' + K q = 0 into M p'' + (K - alpha^2/4 M) p = 0: every mode keeps its shape and
+    has lambda = -alpha/2 +- i sqrt(omega_n^2 - alpha^2/4), |lambda| = omega_n the undamped
+    frequency, damping ratio alpha / (2 omega_n).  So at rest (64 elements and 4096, the sparse
+    state-space solver on both) and rotating without the Coriolis matrix (K(Omega) symmetric,
+    omega_n the rotating blade's)."""
+    bare, damped = damping_results[f"{case} 0.0"], damping_results[f"{case} {ALPHA}"]
+    assert "state-space" not in bare["method"] and not any(bare["ratios"]), bare
+    assert damped["method"].startswith("sparse-state-space"), damped["method"]
+    omega = 2 * math.pi * np.array([float.fromhex(f) for f in bare["frequencies"]])
+    eigenvalues = np.array([complex(*v) for v in damped["eigenvalues"]])
+    np.testing.assert_allclose(2 * math.pi * np.array(damped["natural"]), omega, rtol=1e-9,
+                               atol=0)
+    np.testing.assert_allclose(damped["ratios"], ALPHA / (2 * omega), rtol=1e-8, atol=0)
+    np.testing.assert_allclose(eigenvalues.real, -ALPHA / 2, rtol=0, atol=1e-9 * omega)
+    np.testing.assert_allclose(eigenvalues.imag, np.sqrt(omega**2 - ALPHA**2 / 4), rtol=1e-9,
+                               atol=0)
+
+
+def test_a_damping_matrix_the_other_paths_do_not_carry_is_refused_by_name(damping_results):
+    """The damping matrix is the linear element's only: about a deformed state (the default of
+    a blade with a curved axis) a non-zero one is refused naming the matrix, a zero one leaves
+    that path as it was (undamped, gyroscopic); the multibody chain and matrix sections refuse
+    its coefficient by name; the statics, with no rates, are the same with and without it."""
+    message = damping_results["refused deformed"]
+    assert message and "Cm" in message and "equilibrium='undeformed'" in message, message
+    undamped = damping_results["deformed 0.0"]
+    assert "state-space" not in undamped["method"] and not any(undamped["ratios"]), undamped
+    for path, name in (("multibody", "multibody chain"), ("matrix", "MatrixSection")):
+        message = damping_results["refused " + path]
+        assert message and "mass_damping" in message and name in message, message
+    assert damping_results["tip 0.0"] == damping_results[f"tip {ALPHA}"]
 
 
 def renumbered_away(changed: list, moved: int) -> list:
@@ -507,14 +686,17 @@ def test_a_one_term_change_rewrites_only_the_lines_it_touches(foundation_results
 
 
 def test_where_a_constant_is_declared_changes_no_result(foundation_results):
+    """Bit for bit, and on the same solver: the second copy declares the constants elsewhere
+    and adds the coupling, the added mass and a damping matrix, all zero for these blades (the
+    damping's zero coefficient leaves them on the undamped gyroscopic path)."""
     first, last = foundation_results
     assert first["existing"] == last["existing"]  # bit for bit
-    for name, frequencies in first["existing"].items():  # and the unchanged theory's, closely
-        blade = (symblade.princeton_blade("IV"), 6.0) if name == "IV" else None
-        if blade is None:
-            continue
-        ours = symblade.solve(*blade, 32, 12).frequencies_hz
-        assert np.allclose([float.fromhex(f) for f in frequencies], ours, rtol=1e-12, atol=0)
+    for name, solved in last["existing"].items():
+        assert not solved["damped"] and "state-space" not in solved["method"], solved
+    ours = symblade.solve(symblade.princeton_blade("IV"), 6.0, 32, 12)  # the unchanged theory's
+    assert first["existing"]["IV"]["method"] == ours.method
+    assert np.allclose([float.fromhex(f) for f in first["existing"]["IV"]["frequencies"]],
+                       ours.frequencies_hz, rtol=1e-12, atol=0)
 
 
 EULER_BERNOULLI = """
