@@ -301,8 +301,9 @@ def foundation_chain(path: Path, environment: dict) -> tuple:
     example but with an undeclared sp.Symbol (what the copy then says: on import, to
     `generate --check` and to `generate`); then docs/extending.md's two steps exactly as written
     (the energy term, the declaration), `symblade generate`, and the same constant declared last
-    instead, with a bending-torsion coupling in the strains and docs/extending.md's added
-    mass in the kinetic energy."""
+    instead, with a bending-torsion coupling in the strains, docs/extending.md's added mass in
+    the kinetic energy and its mass-proportional damping matrix ("Add a matrix"), all in one
+    regeneration."""
     copy = Copy(path, environment)
     example = extending_example("Add an energy term")
     assert 'parameters.symbol("foundation_stiffness")' in example
@@ -346,13 +347,11 @@ def foundation_chain(path: Path, environment: dict) -> tuple:
               "            + parameters.symbol('bending_torsion_coupling') * strains[3] * strains[4])")
     write_kinetic_example(copy, extending_example("Add a kinetic energy term"))
     write_matrix_example(copy, extending_example("Add a matrix"))
-    started = time.perf_counter()
     copy.generate("--no-docs")
-    generate_seconds = time.perf_counter() - started
     existing, coupling, added_mass, damping = copy.results(EXISTING_BLADES, COUPLING, ADDED_MASS,
                                                            DAMPING)
     last = {"existing": existing, "coupling": coupling, "added mass": added_mass,
-            "damping": damping, "generate seconds": generate_seconds}
+            "damping": damping}
     return undeclared, first, last
 
 
@@ -575,11 +574,11 @@ def test_a_bending_torsion_coupling_on_the_linear_element_is_exact(coupling_erro
 
 def test_a_bending_torsion_coupling_reaches_the_deformed_modes(coupling_errors):
     """The geometrically exact beam's modes about its (here undeformed) steady state carry the
-    same declared term: they converge to the exact coupled solution with the mesh (its
-    quadratic elements, h^2 on the slopes' fields)."""
+    same declared term: they converge to the exact coupled solution with the mesh, as h^4
+    (its quadratic elements' eigenvalues)."""
     for value in (0.0, 7e4):
         e16, e32, e64 = (coupling_errors["deformed", n, value] for n in (16, 32, 64))
-        assert e64 < 5e-4 and e32 / e64 > 3 and e16 / e32 > 3, (value, e16, e32, e64)
+        assert e64 < 1e-5 and e32 / e64 > 8 and e16 / e32 > 8, (value, e16, e32, e64)
 
 
 def test_an_added_mass_in_the_kinetic_energy_reaches_the_linear_and_deformed_paths(
@@ -627,7 +626,7 @@ def test_a_mass_proportional_damping_matrix_is_exact_on_the_sparse_path(damping_
     np.testing.assert_allclose(2 * math.pi * np.array(damped["natural"]), omega, rtol=1e-9,
                                atol=0)
     np.testing.assert_allclose(damped["ratios"], ALPHA / (2 * omega), rtol=1e-8, atol=0)
-    np.testing.assert_allclose(eigenvalues.real, -ALPHA / 2, rtol=0, atol=1e-9 * omega)
+    assert np.all(np.abs(eigenvalues.real + ALPHA / 2) <= 1e-9 * omega), eigenvalues
     np.testing.assert_allclose(eigenvalues.imag, np.sqrt(omega**2 - ALPHA**2 / 4), rtol=1e-9,
                                atol=0)
 

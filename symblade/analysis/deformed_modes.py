@@ -43,7 +43,7 @@ from ..fem.value_cache import ValueCache
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
 from ..linalg.options import resolve
-from ..errors import NotPositiveDefinite
+from ..errors import InputError, NotPositiveDefinite
 
 # The shear penalty of the modes (GA = MODAL_SHEAR_PENALTY max(EI) / L^2), softer than the
 # statics' 1e8: the tangent's condition number grows with it, and on the paper's blade I at 64
@@ -133,7 +133,10 @@ def _inertia_matrices(model: ModalModel, nodes: np.ndarray):
 
 def damping_matrices(blade, model: ModalModel, nodes: np.ndarray, mass: BandMatrix):
     """The blade's damping about the state ``nodes`` (module docstring) as BandMatrix terms
-    (alpha M, the strain part), None without damping."""
+    (alpha M, the strain part), None without damping.  A damping matrix of the theory
+    (symblade.theory.equation, role "damping") is the linear element's only: not zero for the
+    blade, it is refused by name (refuse_declared_damping)."""
+    refuse_declared_damping(blade, model.statics.n_elements)
     damping = blade_damping(blade)
     if damping is None:
         return None
@@ -144,6 +147,28 @@ def damping_matrices(blade, model: ModalModel, nodes: np.ndarray, mass: BandMatr
                                    lambda: _damped_model(blade, statics, damping))
         parts.append(fem_deformed.tangent_stiffness(damped, nodes, fem_statics.StaticLoads()))
     return parts
+
+
+def refuse_declared_damping(blade, n_elements: int) -> None:
+    """InputError naming each damping matrix of the theory (symblade.theory.equation, role
+    "damping") that is not zero for the blade: the geometrically exact beam has no such term
+    (its matrices are the declared energies'), so about a deformed state it would be dropped.
+    Whether it is zero is read from the linear element's matrix of the blade's sections on the
+    same mesh (straight: the matrix does not depend on the axis), assembled only where the
+    theory declares such a term."""
+    declared = [t for t in kernels.declarations().MATRICES if t["role"] == "damping"]
+    if not declared:
+        return
+    from .modal import DEFAULT_ORDER
+
+    straight = replace(blade, axis=None) if getattr(blade, "axis", None) is not None else blade
+    matrices = guards.checked_assemble(straight, n_elements, DEFAULT_ORDER).matrices
+    for term in declared:
+        if np.any(matrices[term["name"]].upper):
+            raise InputError(f"the modes about a deformed state do not carry the damping matrix "
+                             f"{term['name']} of the theory ({term['description']}), which is "
+                             f"not zero for this blade: solve it with equilibrium='undeformed' "
+                             f"(a straight blade), or give its coefficients zero")
 
 
 # the statics models with the damping's scaled section stiffness of the last few blades
