@@ -35,7 +35,9 @@ MASS, LENGTH, HUB, OFFSET, SECTION_INERTIA = 10.0, 5.0, 0.5, 0.1, 1e-9  # kg/m, 
 SPRING = 2e4  # N m/rad
 SPEED = 6.0  # Hz
 OMEGA = 2.0 * math.pi * SPEED
-RIGID = 1e14  # N, N m^2: stiff enough for the elastic modes to leave the hinge's alone
+# N, N m^2: so stiff that the blade's own compliance against the spring, k L / EI = 1e-9,
+# moves the hinge's frequency by a few 1e-10 (the tolerance 1e-9 below)
+RIGID = 1e14
 
 
 def blade(offset=OFFSET, **stiffness):
@@ -78,7 +80,7 @@ def test_the_oracle_against_the_classical_articulated_rotor():
     assert steady_angle(0.0) == 0.0
     classical = OMEGA**2 * (1 + 1.5 * HUB / LENGTH) + 3 * SPRING / (MASS * LENGTH**3)
     assert hinge_frequency_hz(0.0) == pytest.approx(math.sqrt(classical) / (2 * math.pi),
-                                                    rel=1e-10)
+                                                    rel=1e-9)
     beta = steady_angle(OFFSET)
     assert -0.1 < beta < -1e-3  # the offset mass pulls the blade down, the spring holds it
     step = 1e-5
@@ -90,23 +92,23 @@ def test_the_oracle_against_the_classical_articulated_rotor():
 def test_the_sprung_hinge_on_the_default_path(offset):
     result = symblade.solve(blade(offset), SPEED, 16, 1)
     assert result.method.startswith("sparse") and result.labels[0] == "1. Flap"
-    assert result.frequencies_hz[0] == pytest.approx(hinge_frequency_hz(offset), rel=1e-7)
+    assert result.frequencies_hz[0] == pytest.approx(hinge_frequency_hz(offset), rel=1e-9)
     at_rest = symblade.solve(blade(offset), 0.0, 16, 1).frequencies_hz[0]
-    assert at_rest == pytest.approx(hinge_frequency_hz(offset, 0.0), rel=1e-7)
+    assert at_rest == pytest.approx(hinge_frequency_hz(offset, 0.0), rel=1e-9)
 
 
 def test_the_sprung_hinge_on_the_nested_path():
     options = symblade.SolverOptions(nested_above=256, nested_coarse=64)
     result = symblade.solve(blade(), SPEED, 256, 2, options=options)
     assert result.method == "sparse-block-krylov"
-    assert result.frequencies_hz[0] == pytest.approx(hinge_frequency_hz(OFFSET), rel=1e-7)
+    assert result.frequencies_hz[0] == pytest.approx(hinge_frequency_hz(OFFSET), rel=1e-9)
 
 
 def test_the_sprung_hinge_with_shear_flexible_sections():
     flexible = blade(GA_flap=RIGID, GA_lag=RIGID)
     result = symblade.solve(flexible, SPEED, 16, 1)
     assert result.labels[0] == "1. Flap"
-    assert result.frequencies_hz[0] == pytest.approx(hinge_frequency_hz(OFFSET), rel=1e-7)
+    assert result.frequencies_hz[0] == pytest.approx(hinge_frequency_hz(OFFSET), rel=1e-9)
     state = symblade.root_steady_state(flexible, SPEED)
     assert math.radians(state.flap_angle_deg) == pytest.approx(steady_angle(OFFSET), rel=1e-9)
 
