@@ -714,10 +714,8 @@ What the energies above take as given, and where another model would differ:
   part is U_pretwist, its cubic part about the steady strains e0 the trapeze terms (for the
   tension alone Gamma_x0 Ep2 phi'^2/2 = N k_A^2 phi'^2/2; the steady twist and curvatures
   add theirs): the deformed-state paths take them about their steady state, U_pre about
-  the straight reference's steady strains, H e0 = sigma0 with H the whole Hessian of the
-  declared strain energy there (C and the helical fibres' k kappa_x F + k^2 Ep4 kappa_x^2/2:
-  the tension twists a pre-twisted section), first order in the load (B4). Kept: first
-  order in the helix's inclination.
+  the straight reference's steady strains (H e0 = sigma0, H the strain energy's Hessian
+  there), first order in the load (B4). Kept: first order in the helix's inclination.
 - **Rigid section in its plane, St Venant torsion.** No in-plane deformation of the section,
   no warping stiffness (no E C_w phi''^2/2 term, C_w the warping constant).
 - **Linearised about the pre-stressed undeformed blade.** The cutting forces are those of the
@@ -829,17 +827,11 @@ def _main_document(theory_hash: str) -> str:
         "with the first variation of the same potential (the load f, m_S); plus the trapeze "
         "terms (B4): the Hessian of the declared strain energy about the steady strains e0, "
         "printed in e0's components Gamma_x0, gamma_eta0, gamma_zeta0, kappa_x0, kappa_eta0, "
-        "kappa_zeta0. The steady strains solve H e0 = sigma0 (sigma0 = (F, M_B) the steady "
-        "resultants at B in the section frame), H the Hessian of the declared strain energy in "
-        "the strains at the straight reference: the section stiffness C plus the helical "
-        "fibres' k kappa_x F + k^2 Ep4 kappa_x^2/2, a station kernel of its own "
-        "(generated/steady_strain.py); C where there is no pre-twist. So the expansion about the "
-        "pre-stressed reference, 1/2 e_1^T H e_1 + sigma_0 . e_2 + 1/2 e_1^T (d^3U e_0) e_1, is "
-        "U_strain (which holds the helical fibres' quadratic part), the cutting forces' work and "
-        "the trapeze terms, none holding another's part. The kernels take e0 itself, solved "
-        "numerically per station (on the four strains other than the shears for a section rigid "
-        "in shear); in a uniform element (no twist rate, H = C), where e0 is cubic in xi, its "
-        "values e0^(k) at xi = k/3 (k = 0 ... 3).\n",
+        "kappa_zeta0, where H e0 = sigma0 (sigma0 = (F, M_B) at B; H the strain energy's "
+        "Hessian at the straight reference, generated/steady_strain.py), so that 1/2 e_1^T H "
+        "e_1 + sigma_0 . e_2 + 1/2 e_1^T (d^3U e_0) e_1 is U_strain, this work and the "
+        "trapeze terms. The kernels take e0 per station (a uniform element: at xi = k/3, "
+        "k = 0 ... 3, e0 being cubic there).\n",
         _integrated_section(),
         "The centrifugal load, the steady cutting forces it gives, the tip body's energies and "
         "the geometrically exact beam (curved axes, deformed states): "
