@@ -262,3 +262,22 @@ def test_an_empty_cache_gives_a_background_compile_that_a_second_process_loads(b
     assert [float(f) for f in second.split()[1:]] == pytest.approx(
         [float(f) for f in first.split()[1:]], rel=1e-12, abs=0)
     assert {"fem", "linalg", "analysis", "generated"} <= {e.split("_")[0] for e in entries}
+
+
+def test_a_lock_file_that_cannot_be_opened_is_no_background_compile(monkeypatch, tmp_path):
+    """A lock file this process may not open (another user's in a shared cache) is not taken
+    for a background compile that runs for ever (every small solve uncompiled, --wait for its
+    whole time limit): none runs, and none is started."""
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    (tmp_path / parallel_compile.BACKGROUND_LOCK).write_text("4242\n")
+    opened = os.open
+
+    def refuse_lock(path, *arguments, **options):
+        if Path(path).name == parallel_compile.BACKGROUND_LOCK:
+            raise PermissionError(13, "Permission denied", str(path))
+        return opened(path, *arguments, **options)
+
+    monkeypatch.setattr(parallel_compile.os, "open", refuse_lock)
+    assert not parallel_compile.background_running()
+    assert parallel_compile.wait_for_background(timeout=0.0)
+    assert not parallel_compile.start_background({"rotor_speed_hz": 1.0})

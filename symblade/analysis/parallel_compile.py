@@ -168,9 +168,9 @@ def _lock_path() -> Path:
     return kernel_cache.cache_directory() / BACKGROUND_LOCK
 
 
-def _try_lock():
+def _try_lock(held: list = None):
     """A descriptor of the lock file holding its lock, or None where another process holds
-    it (or it cannot be opened)."""
+    it (then True is appended to ``held``) or it cannot be opened (nothing appended)."""
     try:
         descriptor = os.open(_lock_path(), os.O_RDWR | os.O_CREAT, 0o644)
     except OSError:
@@ -179,17 +179,22 @@ def _try_lock():
         fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
         os.close(descriptor)
+        if held is not None:
+            held.append(True)
         return None
     return descriptor
 
 
 def background_running() -> bool:
-    """A background compile (of this process or another) is running for this build."""
+    """A background compile (of this process or another) is running for this build: another
+    process holds the lock (a lock file that cannot be opened, e.g. another user's, counts as
+    none running, not as one running for ever)."""
     if fcntl is None:
         return False
-    descriptor = _try_lock()
+    held = []
+    descriptor = _try_lock(held)
     if descriptor is None:
-        return _lock_path().exists()  # (held: a background compile runs)
+        return bool(held)
     os.close(descriptor)  # (releases the lock just taken)
     return False
 
