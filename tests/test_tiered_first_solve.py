@@ -236,16 +236,30 @@ def empty_cache_background_compile(directory: Path, variables: dict):
     try:
         waited = run("-m", "symblade.analysis.parallel_compile", "--wait")
     finally:  # (never leave it running: stop it where the wait failed)
-        locks = list(cache.glob(f"*/{parallel_compile.BACKGROUND_LOCK}"))
-        pid = int(locks[0].read_text()) if locks and locks[0].read_text().strip() else None
-        if pid is not None:
-            try:
-                os.killpg(pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass  # (ended)
+        _stop_background(cache)
     second = run("-c", FIRST_SOLVE)
     return first.stdout, first.stderr, waited.returncode, second.stdout, second.stderr, \
         sorted(p.name for p in cache.glob("*/*"))
+
+
+def _stop_background(cache: Path) -> None:
+    """Kill the session of a background compile that still holds its lock in ``cache``: only
+    then is the process id in the lock file its own (after it ended the id may name another
+    process's group)."""
+    import fcntl
+
+    for lock in cache.glob(f"*/{parallel_compile.BACKGROUND_LOCK}"):
+        with open(lock) as handle:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                continue  # (not held: nothing runs)
+            except OSError:
+                text = handle.read().strip()
+        if text:
+            try:
+                os.killpg(int(text), signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass  # (ended meanwhile)
 
 
 BACKGROUND = {"empty_cache_background_compile": empty_cache_background_compile}
