@@ -139,6 +139,7 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     monkeypatch.delenv(parallel_compile.ENVIRONMENT_VARIABLE, raising=False)
     monkeypatch.delenv(parallel_compile.BACKGROUND_VARIABLE, raising=False)
     monkeypatch.setattr(parallel_compile, "_COMPILE_ONLY", [False])
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_loaded", lambda deformed: False)
     small, large = parallel_compile.INTERPRETED_DOFS, parallel_compile.INTERPRETED_DOFS + 1
 
     def chosen(n_dofs, deformed=False):
@@ -146,7 +147,8 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
             assert kernel_cache.is_interpreted() == uncompiled
             return uncompiled
 
-    assert not chosen(small) and started == ["helper"]  # (the suite's warm cache)
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_cached", lambda deformed: True)
+    assert not chosen(small) and started == ["helper"]  # a warm cache
     monkeypatch.setattr(parallel_compile, "_solver_kernels_cached", lambda deformed: False)
     assert not chosen(large) and started == ["helper"] * 2
     assert chosen(small) and started == ["helper"] * 2 + ["background"]
@@ -160,6 +162,11 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     assert not chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES + 1, deformed=True)
     assert len(started) == before  # (about the deformed state: no helper)
     assert chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES, deformed=True)
+    # a process that runs the kernels compiled already (an earlier solve loaded them) keeps
+    # them, its threads and no note, whatever another process's background compile does
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_loaded", lambda deformed: True)
+    assert not chosen(small) and not chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES, True)
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_loaded", lambda deformed: False)
     for variable in (parallel_compile.BACKGROUND_VARIABLE, parallel_compile.ENVIRONMENT_VARIABLE):
         monkeypatch.setenv(variable, "0")
         assert not chosen(small)
@@ -167,6 +174,18 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     parallel_compile.compile_every_solve()  # (symblade warm-up)
     assert not chosen(small)
     assert capsys.readouterr().err == parallel_compile.INTERPRETED_NOTE + "\n"  # once
+
+
+def test_a_process_with_compiled_kernels_does_not_run_uncompiled(monkeypatch):
+    """The solve's marker kernel with a compiled version in this process (here a stand-in with
+    one signature) counts as loaded; without one, as not."""
+    monkeypatch.setattr(parallel_compile, "_marker_kernel",
+                        lambda deformed: types.SimpleNamespace(signatures=[("float64",)]))
+    assert parallel_compile._solver_kernels_loaded() and \
+        parallel_compile._solver_kernels_loaded(True)
+    monkeypatch.setattr(parallel_compile, "_marker_kernel",
+                        lambda deformed: types.SimpleNamespace(signatures=[]))
+    assert not parallel_compile._solver_kernels_loaded()
 
 
 def test_the_background_compile_is_a_new_session_holding_the_lock(monkeypatch, tmp_path):

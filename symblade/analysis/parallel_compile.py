@@ -103,13 +103,24 @@ def has_cache_entry(dispatcher) -> bool:
     return (Path(cache._cache_path) / f"{cache._impl.filename_base}.nbi").exists()
 
 
-def _solver_kernels_cached(deformed: bool = False) -> bool:
-    """The kernels of the solve are in the cache (one that only it compiles, late: the
-    deformation-coordinate factor, or about the deformed state the generated strains)."""
+def _marker_kernel(deformed: bool):
+    """A kernel that only the solve compiles, late: the deformation-coordinate factor, or
+    about the deformed state the generated strains."""
     from ..fem import deformation, kernels
 
-    return has_cache_entry(kernels.statics_module().element_strains if deformed else
-                           deformation.factor)
+    return kernels.statics_module().element_strains if deformed else deformation.factor
+
+
+def _solver_kernels_cached(deformed: bool = False) -> bool:
+    """The kernels of the solve are in the cache (``_marker_kernel``'s entry)."""
+    return has_cache_entry(_marker_kernel(deformed))
+
+
+def _solver_kernels_loaded(deformed: bool = False) -> bool:
+    """This process runs the solve's kernels compiled already (``_marker_kernel`` has a
+    compiled version: an earlier solve compiled or loaded them), so that an uncompiled mode
+    would change nothing but its thread count."""
+    return bool(_marker_kernel(deformed).signatures)
 
 
 def _shared_cache() -> bool:
@@ -132,7 +143,7 @@ def first_solve(solve_arguments: dict, n_dofs: int, deformed: bool = False):
     tiered = not _COMPILE_ONLY[0] and fcntl is not None and "0" not in (
         os.environ.get(ENVIRONMENT_VARIABLE), os.environ.get(BACKGROUND_VARIABLE)) and \
         n_dofs <= (INTERPRETED_DEFORMED_VALUES if deformed else INTERPRETED_DOFS) and \
-        _shared_cache()
+        _shared_cache() and not _solver_kernels_loaded(deformed)
     # (while a background compile runs, the cache may hold some of the kernels only)
     if not tiered or not (background_running() or (not _solver_kernels_cached(deformed) and
                                                     _background_compiling(solve_arguments))):
