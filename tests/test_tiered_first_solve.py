@@ -314,3 +314,27 @@ def test_a_lock_file_that_cannot_be_opened_is_no_background_compile(monkeypatch,
     assert not parallel_compile.background_running()
     assert parallel_compile.wait_for_background(timeout=0.0)
     assert not parallel_compile.start_background({"rotor_speed_hz": 1.0})
+
+
+def test_a_helper_forked_by_the_background_compile_does_not_hold_its_lock(monkeypatch, tmp_path):
+    """The background compile's forked helper closes its copy of the lock's descriptor: once
+    the background process is gone (here: its descriptor closed), the lock is free although
+    the helper still runs."""
+    import fcntl
+    import time
+
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    monkeypatch.setattr(parallel_compile, "run_helper", lambda arguments: time.sleep(20))
+    lock = os.open(tmp_path / parallel_compile.BACKGROUND_LOCK, os.O_RDWR | os.O_CREAT)
+    fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)  # as the background compile holds it
+    helper = parallel_compile._forked_helper({})
+    try:
+        os.close(lock)  # (the background compile ends)
+        deadline = time.monotonic() + 15.0  # (a loaded machine: the helper's start may lag)
+        while parallel_compile.background_running() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert helper.poll() is None  # still running
+        assert not parallel_compile.background_running()
+    finally:
+        helper.terminate()
+        helper.wait()

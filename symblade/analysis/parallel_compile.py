@@ -385,6 +385,19 @@ class _ForkedHelper:
         return self.returncode
 
 
+def _close_background_lock() -> None:
+    """Close this (forked) process's descriptors of BACKGROUND_LOCK: a helper forked by a
+    background compile would otherwise hold the lock after that compile has been killed, and
+    every small solve would run uncompiled until the helper ends."""
+    for name in os.listdir("/proc/self/fd"):
+        try:
+            target = os.readlink(f"/proc/self/fd/{name}")
+        except OSError:  # (the listing's own descriptor, closed meanwhile)
+            continue
+        if os.path.basename(target) == BACKGROUND_LOCK:
+            os.close(int(name))
+
+
 def _forked_helper(solve_arguments: dict):
     """The helper as a copy of this process (os.fork): it starts with the modules this process
     has imported (NumPy, SciPy, Numba, symblade: most of a second interpreter's CPU second of
@@ -398,6 +411,7 @@ def _forked_helper(solve_arguments: dict):
     try:  # the helper: nothing of it reaches this process's streams
         for number in (signal.SIGTERM, signal.SIGINT):  # (stop_helpers must be able to end it)
             signal.signal(number, signal.SIG_DFL)
+        _close_background_lock()
         devnull = os.open(os.devnull, os.O_RDWR)
         for stream in range(3):
             os.dup2(devnull, stream)
