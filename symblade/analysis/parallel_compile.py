@@ -389,7 +389,11 @@ def _close_background_lock() -> None:
     """Close this (forked) process's descriptors of BACKGROUND_LOCK: a helper forked by a
     background compile would otherwise hold the lock after that compile has been killed, and
     every small solve would run uncompiled until the helper ends."""
-    for name in os.listdir("/proc/self/fd"):
+    try:
+        names = os.listdir("/proc/self/fd")
+    except OSError:  # (no /proc: nothing to close that can be found)
+        return
+    for name in names:
         try:
             target = os.readlink(f"/proc/self/fd/{name}")
         except OSError:  # (the listing's own descriptor, closed meanwhile)
