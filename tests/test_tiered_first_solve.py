@@ -139,6 +139,7 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     monkeypatch.delenv(parallel_compile.ENVIRONMENT_VARIABLE, raising=False)
     monkeypatch.delenv(parallel_compile.BACKGROUND_VARIABLE, raising=False)
     monkeypatch.setattr(parallel_compile, "_COMPILE_ONLY", [False])
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_loaded", lambda deformed: False)
     small, large = parallel_compile.INTERPRETED_DOFS, parallel_compile.INTERPRETED_DOFS + 1
 
     def chosen(n_dofs, deformed=False):
@@ -146,7 +147,8 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
             assert kernel_cache.is_interpreted() == uncompiled
             return uncompiled
 
-    assert not chosen(small) and started == ["helper"]  # (the suite's warm cache)
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_cached", lambda deformed: True)
+    assert not chosen(small) and started == ["helper"]  # a warm cache
     monkeypatch.setattr(parallel_compile, "_solver_kernels_cached", lambda deformed: False)
     assert not chosen(large) and started == ["helper"] * 2
     assert chosen(small) and started == ["helper"] * 2 + ["background"]
@@ -160,6 +162,11 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     assert not chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES + 1, deformed=True)
     assert len(started) == before  # (about the deformed state: no helper)
     assert chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES, deformed=True)
+    # a process that runs the kernels compiled already (an earlier solve loaded them) keeps
+    # them, its threads and no note, whatever another process's background compile does
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_loaded", lambda deformed: True)
+    assert not chosen(small) and not chosen(parallel_compile.INTERPRETED_DEFORMED_VALUES, True)
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_loaded", lambda deformed: False)
     for variable in (parallel_compile.BACKGROUND_VARIABLE, parallel_compile.ENVIRONMENT_VARIABLE):
         monkeypatch.setenv(variable, "0")
         assert not chosen(small)
@@ -167,6 +174,18 @@ def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_ca
     parallel_compile.compile_every_solve()  # (symblade warm-up)
     assert not chosen(small)
     assert capsys.readouterr().err == parallel_compile.INTERPRETED_NOTE + "\n"  # once
+
+
+def test_a_process_with_compiled_kernels_does_not_run_uncompiled(monkeypatch):
+    """The solve's marker kernel with a compiled version in this process (here a stand-in with
+    one signature) counts as loaded; without one, as not."""
+    monkeypatch.setattr(parallel_compile, "_marker_kernel",
+                        lambda deformed: types.SimpleNamespace(signatures=[("float64",)]))
+    assert parallel_compile._solver_kernels_loaded() and \
+        parallel_compile._solver_kernels_loaded(True)
+    monkeypatch.setattr(parallel_compile, "_marker_kernel",
+                        lambda deformed: types.SimpleNamespace(signatures=[]))
+    assert not parallel_compile._solver_kernels_loaded()
 
 
 def test_the_background_compile_is_a_new_session_holding_the_lock(monkeypatch, tmp_path):
@@ -236,16 +255,30 @@ def empty_cache_background_compile(directory: Path, variables: dict):
     try:
         waited = run("-m", "symblade.analysis.parallel_compile", "--wait")
     finally:  # (never leave it running: stop it where the wait failed)
-        locks = list(cache.glob(f"*/{parallel_compile.BACKGROUND_LOCK}"))
-        pid = int(locks[0].read_text()) if locks and locks[0].read_text().strip() else None
-        if pid is not None:
-            try:
-                os.killpg(pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass  # (ended)
+        _stop_background(cache)
     second = run("-c", FIRST_SOLVE)
     return first.stdout, first.stderr, waited.returncode, second.stdout, second.stderr, \
         sorted(p.name for p in cache.glob("*/*"))
+
+
+def _stop_background(cache: Path) -> None:
+    """Kill the session of a background compile that still holds its lock in ``cache``: only
+    then is the process id in the lock file its own (after it ended the id may name another
+    process's group)."""
+    import fcntl
+
+    for lock in cache.glob(f"*/{parallel_compile.BACKGROUND_LOCK}"):
+        with open(lock) as handle:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                continue  # (not held: nothing runs)
+            except OSError:
+                text = handle.read().strip()
+        if text:
+            try:
+                os.killpg(int(text), signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass  # (ended meanwhile)
 
 
 BACKGROUND = {"empty_cache_background_compile": empty_cache_background_compile}
@@ -262,3 +295,46 @@ def test_an_empty_cache_gives_a_background_compile_that_a_second_process_loads(b
     assert [float(f) for f in second.split()[1:]] == pytest.approx(
         [float(f) for f in first.split()[1:]], rel=1e-12, abs=0)
     assert {"fem", "linalg", "analysis", "generated"} <= {e.split("_")[0] for e in entries}
+
+
+def test_a_lock_file_that_cannot_be_opened_is_no_background_compile(monkeypatch, tmp_path):
+    """A lock file this process may not open (another user's in a shared cache) is not taken
+    for a background compile that runs for ever (every small solve uncompiled, --wait for its
+    whole time limit): none runs, and none is started."""
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    (tmp_path / parallel_compile.BACKGROUND_LOCK).write_text("4242\n")
+    opened = os.open
+
+    def refuse_lock(path, *arguments, **options):
+        if Path(path).name == parallel_compile.BACKGROUND_LOCK:
+            raise PermissionError(13, "Permission denied", str(path))
+        return opened(path, *arguments, **options)
+
+    monkeypatch.setattr(parallel_compile.os, "open", refuse_lock)
+    assert not parallel_compile.background_running()
+    assert parallel_compile.wait_for_background(timeout=0.0)
+    assert not parallel_compile.start_background({"rotor_speed_hz": 1.0})
+
+
+def test_a_helper_forked_by_the_background_compile_does_not_hold_its_lock(monkeypatch, tmp_path):
+    """The background compile's forked helper closes its copy of the lock's descriptor: once
+    the background process is gone (here: its descriptor closed), the lock is free although
+    the helper still runs."""
+    import fcntl
+    import time
+
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    monkeypatch.setattr(parallel_compile, "run_helper", lambda arguments: time.sleep(20))
+    lock = os.open(tmp_path / parallel_compile.BACKGROUND_LOCK, os.O_RDWR | os.O_CREAT)
+    fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)  # as the background compile holds it
+    helper = parallel_compile._forked_helper({})
+    try:
+        os.close(lock)  # (the background compile ends)
+        deadline = time.monotonic() + 15.0  # (a loaded machine: the helper's start may lag)
+        while parallel_compile.background_running() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert helper.poll() is None  # still running
+        assert not parallel_compile.background_running()
+    finally:
+        helper.terminate()
+        helper.wait()

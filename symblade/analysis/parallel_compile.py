@@ -103,13 +103,24 @@ def has_cache_entry(dispatcher) -> bool:
     return (Path(cache._cache_path) / f"{cache._impl.filename_base}.nbi").exists()
 
 
-def _solver_kernels_cached(deformed: bool = False) -> bool:
-    """The kernels of the solve are in the cache (one that only it compiles, late: the
-    deformation-coordinate factor, or about the deformed state the generated strains)."""
+def _marker_kernel(deformed: bool):
+    """A kernel that only the solve compiles, late: the deformation-coordinate factor, or
+    about the deformed state the generated strains."""
     from ..fem import deformation, kernels
 
-    return has_cache_entry(kernels.statics_module().element_strains if deformed else
-                           deformation.factor)
+    return kernels.statics_module().element_strains if deformed else deformation.factor
+
+
+def _solver_kernels_cached(deformed: bool = False) -> bool:
+    """The kernels of the solve are in the cache (``_marker_kernel``'s entry)."""
+    return has_cache_entry(_marker_kernel(deformed))
+
+
+def _solver_kernels_loaded(deformed: bool = False) -> bool:
+    """This process runs the solve's kernels compiled already (``_marker_kernel`` has a
+    compiled version: an earlier solve compiled or loaded them), so that an uncompiled mode
+    would change nothing but its thread count."""
+    return bool(_marker_kernel(deformed).signatures)
 
 
 def _shared_cache() -> bool:
@@ -132,7 +143,7 @@ def first_solve(solve_arguments: dict, n_dofs: int, deformed: bool = False):
     tiered = not _COMPILE_ONLY[0] and fcntl is not None and "0" not in (
         os.environ.get(ENVIRONMENT_VARIABLE), os.environ.get(BACKGROUND_VARIABLE)) and \
         n_dofs <= (INTERPRETED_DEFORMED_VALUES if deformed else INTERPRETED_DOFS) and \
-        _shared_cache()
+        _shared_cache() and not _solver_kernels_loaded(deformed)
     # (while a background compile runs, the cache may hold some of the kernels only)
     if not tiered or not (background_running() or (not _solver_kernels_cached(deformed) and
                                                     _background_compiling(solve_arguments))):
@@ -168,9 +179,9 @@ def _lock_path() -> Path:
     return kernel_cache.cache_directory() / BACKGROUND_LOCK
 
 
-def _try_lock():
+def _try_lock(held: list = None):
     """A descriptor of the lock file holding its lock, or None where another process holds
-    it (or it cannot be opened)."""
+    it (then True is appended to ``held``) or it cannot be opened (nothing appended)."""
     try:
         descriptor = os.open(_lock_path(), os.O_RDWR | os.O_CREAT, 0o644)
     except OSError:
@@ -179,17 +190,22 @@ def _try_lock():
         fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
         os.close(descriptor)
+        if held is not None:
+            held.append(True)
         return None
     return descriptor
 
 
 def background_running() -> bool:
-    """A background compile (of this process or another) is running for this build."""
+    """A background compile (of this process or another) is running for this build: another
+    process holds the lock (a lock file that cannot be opened, e.g. another user's, counts as
+    none running, not as one running for ever)."""
     if fcntl is None:
         return False
-    descriptor = _try_lock()
+    held = []
+    descriptor = _try_lock(held)
     if descriptor is None:
-        return _lock_path().exists()  # (held: a background compile runs)
+        return bool(held)
     os.close(descriptor)  # (releases the lock just taken)
     return False
 
@@ -369,6 +385,23 @@ class _ForkedHelper:
         return self.returncode
 
 
+def _close_background_lock() -> None:
+    """Close this (forked) process's descriptors of BACKGROUND_LOCK: a helper forked by a
+    background compile would otherwise hold the lock after that compile has been killed, and
+    every small solve would run uncompiled until the helper ends."""
+    try:
+        names = os.listdir("/proc/self/fd")
+    except OSError:  # (no /proc: nothing to close that can be found)
+        return
+    for name in names:
+        try:
+            target = os.readlink(f"/proc/self/fd/{name}")
+        except OSError:  # (the listing's own descriptor, closed meanwhile)
+            continue
+        if os.path.basename(target) == BACKGROUND_LOCK:
+            os.close(int(name))
+
+
 def _forked_helper(solve_arguments: dict):
     """The helper as a copy of this process (os.fork): it starts with the modules this process
     has imported (NumPy, SciPy, Numba, symblade: most of a second interpreter's CPU second of
@@ -382,6 +415,7 @@ def _forked_helper(solve_arguments: dict):
     try:  # the helper: nothing of it reaches this process's streams
         for number in (signal.SIGTERM, signal.SIGINT):  # (stop_helpers must be able to end it)
             signal.signal(number, signal.SIG_DFL)
+        _close_background_lock()
         devnull = os.open(os.devnull, os.O_RDWR)
         for stream in range(3):
             os.dup2(devnull, stream)
