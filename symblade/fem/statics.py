@@ -536,7 +536,7 @@ def equilibrium_resultants(model: StaticModel, jacobians: np.ndarray,
     except np.linalg.LinAlgError:
         # (a state whose Gauss-point strain Jacobians cannot carry a load: a section turned
         # through 90 degrees about itself, far outside a blade's steady state)
-        singular = [e for e in range(n) if np.linalg.matrix_rank(forces[e, 6:, :]) < 12]
+        singular = [e for e in range(n) if np.linalg.cond(forces[e, 6:, :]) > 1e14]
         raise SymbladeError(
             f"the resultants in equilibrium with the loads are not defined at this state: "
             f"element(s) {singular[:5]} of {n} have singular strain Jacobians") from None
