@@ -203,6 +203,14 @@ for coupling in (0.0, 7e4):
         result = symblade.solve(blade, 0.0, n, 8, equilibrium=kind)
         out[f"{kind} {n} {coupling}"] = [(float(f), label) for f, label in
                                          zip(result.frequencies_hz, result.labels)]
+    shear = symblade.Blade(length=6.0, section=symblade.Section(
+        **section, bending_torsion_coupling=coupling, GA_flap=1e11, GA_lag=1e11))
+    result = symblade.solve(shear, 0.0, 64, 8)
+    out[f"shear 64 {coupling}"] = [(float(f), label) for f, label in
+                                   zip(result.frequencies_hz, result.labels)]
+    static = symblade.static_equilibrium(blade, 0.0, 16, tip_moment=(1.0, 0.0, 0.0))
+    out[f"static 16 {coupling}"] = {"twist": float(static.rotation_matrices()[-1][2, 1]),
+                                    "flap": float(static.displacements[-1][2])}
 print(json.dumps(out))
 """
 
@@ -365,9 +373,10 @@ def foundation_chain(path: Path, environment: dict) -> tuple:
 
 def rayleigh_free_chain(path: Path, environment: dict) -> dict:
     """The bending slopes' rotations carry no inertia (Euler-Bernoulli), and axial and twist
-    fields of degree 4 besides 3."""
+    fields of degree 4 besides 1 to 3 (docs/extending.md's "Change the interpolation" as
+    written)."""
     copy = Copy(path, environment)
-    copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (3, 4)")
+    copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (1, 2, 3, 4)")
     copy.edit("theory/equation.py",
               '    MatrixTerm("Mr", "mass", 0, 1.0, "rotary inertia of the bending rotations",\n'
               '               _mass(energies.kinetic_energy_rotary), switch="rotary_inertia"),\n',
@@ -560,6 +569,8 @@ def coupling_errors(foundation_results):
     errors, exact = {}, {}
     for key, modes in results.items():
         kind, n, value = key.split()
+        if kind == "static":
+            continue
         found = _coupled(modes)
         assert found.size >= 5, (key, modes)
         if (found.size, value) not in exact:
@@ -587,6 +598,34 @@ def test_a_bending_torsion_coupling_reaches_the_deformed_modes(coupling_errors):
     for value in (0.0, 7e4):
         e16, e32, e64 = (coupling_errors["deformed", n, value] for n in (16, 32, 64))
         assert e64 < 1e-5 and e32 / e64 > 8 and e16 / e32 > 8, (value, e16, e32, e64)
+
+
+def test_a_bending_torsion_coupling_reaches_the_shear_flexible_element(coupling_errors):
+    """The shear-flexible element carries the declared coupling: with a shear stiffness of
+    GA = 1e11 N (EI k^2 / GA below 4e-6 for these modes) its flap and torsion frequencies are
+    those of the exact coupled Euler-Bernoulli beam within 1e-5 at 64 elements, where the
+    coupling itself moves them by up to tens of percent."""
+    for value in (0.0, 7e4):
+        assert coupling_errors["shear", 64, value] < 1e-5, (value, coupling_errors)
+
+
+def test_a_bending_torsion_coupling_reaches_the_statics(foundation_results):
+    """static_equilibrium under a tip torque T = 1 N m (rotations below 1e-4, so the geometric
+    nonlinearity is far below the tolerance): with U = 1/2 EI w''^2 + 1/2 GJ phi'^2 + c w''
+    phi' (c = -K, the copy's K kappa_x kappa_eta on the unpitched section) and no transverse
+    load, the bending moment EI w'' + c phi' vanishes along the span and the torque GJ phi' +
+    c w'' is T, so the strains are uniform: phi' = T / (GJ - c^2 / EI), w'' = -c phi' / EI; the
+    tip twist phi' L and flap deflection w'' L^2 / 2.  The quadratic elements hold uniform
+    strains exactly."""
+    results = foundation_results[1]["coupling"]
+    EI, GJ, length = COUPLED["EI"], COUPLED["GJ"], COUPLED["length"]
+    for value in (0.0, 7e4):
+        c = -value
+        twist_rate = 1.0 / (GJ - c * c / EI)
+        found = results[f"static 16 {value}"]
+        assert found["twist"] == pytest.approx(twist_rate * length, rel=1e-6), (value, found)
+        assert found["flap"] == pytest.approx(-c * twist_rate / EI * length**2 / 2, rel=1e-6,
+                                              abs=1e-15), (value, found)
 
 
 def test_an_added_mass_in_the_kinetic_energy_reaches_the_linear_and_deformed_paths(
