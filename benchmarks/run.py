@@ -34,6 +34,11 @@ if BLAS_THREADS != "default":
     for _name in BLAS_ENV:
         os.environ[_name] = BLAS_THREADS
 
+# A benchmark times compiled kernels: a solve on a cold kernel cache compiles them in this
+# process (the first, untimed call of every item) instead of running uncompiled while a background
+# process compiles them, which would time the Python stand-ins.
+os.environ.setdefault("SYMBLADE_BACKGROUND_COMPILE", "0")
+
 import argparse  # noqa: E402
 import cProfile
 import dataclasses
