@@ -220,10 +220,11 @@ STAND_IN: list = [lambda py_func: py_func]
 
 
 @contextlib.contextmanager
-def interpreted():
+def interpreted(selected=None):
     """Within the block, on this thread, symblade's compiled functions that have no compiled
-    version for a call run as Python (STAND_IN) instead of compiling."""
-    token = _INTERPRETED.set(True)
+    version for a call run as Python (STAND_IN) instead of compiling: all of them, or those
+    whose Python function ``selected(py_func)`` is true (the others compile as usual)."""
+    token = _INTERPRETED.set(selected or True)
     try:
         yield
     finally:
@@ -232,7 +233,7 @@ def interpreted():
 
 def is_interpreted() -> bool:
     """This thread is within ``interpreted()``."""
-    return _INTERPRETED.get()
+    return bool(_INTERPRETED.get())
 
 
 def _interpreting_compile(original):
@@ -241,7 +242,9 @@ def _interpreting_compile(original):
     symblade's functions instead of compiling them."""
 
     def compile_for_args(self, *args, **kws):
-        if _INTERPRETED.get() and is_symblade_source(self.py_func.__code__.co_filename):
+        selected = _INTERPRETED.get()
+        if selected and is_symblade_source(self.py_func.__code__.co_filename) and \
+                (selected is True or selected(self.py_func)):
             return STAND_IN[0](self.py_func)
         return original(self, *args, **kws)
 

@@ -125,6 +125,29 @@ def test_uncompiled_calls_are_per_thread(monkeypatch):
     assert outer(3.0) == 7.0 and outer.signatures  # after the block: compiled as usual
 
 
+def test_uncompiled_calls_can_be_restricted_to_some_kernels(monkeypatch):
+    """interpreted(selected) runs as Python only the kernels ``selected`` names (the compile
+    helper's: the generated ones), and a Python kernel calling another still compiles that one
+    where it is not selected (the solver kernels the helper is there to compile)."""
+    kernel_cache.install()
+    monkeypatch.setattr(kernel_cache, "is_symblade_source", lambda path: True)
+    monkeypatch.setattr(kernel_cache, "STAND_IN", [lambda py_func: py_func])
+
+    @numba.njit
+    def compiled_inner(x):
+        return 2.0 * x
+
+    @numba.njit
+    def python_outer(x):
+        return compiled_inner(x) + 1.0
+
+    with kernel_cache.interpreted(lambda py_func: py_func.__name__ == "python_outer"):
+        assert kernel_cache.is_interpreted()
+        assert python_outer(3.0) == 7.0
+    assert not python_outer.signatures and list(compiled_inner.signatures) == [(numba.float64,)]
+    assert not kernel_cache.is_interpreted()
+
+
 def test_the_first_solve_chooses_uncompiled_only_for_a_small_mesh_with_a_cold_cache(
         monkeypatch, capsys):
     started = []
@@ -338,3 +361,47 @@ def test_a_helper_forked_by_the_background_compile_does_not_hold_its_lock(monkey
     finally:
         helper.terminate()
         helper.wait()
+
+
+def test_the_forked_background_compile_closes_the_pipes_it_inherits(monkeypatch):
+    """A program that writes to a pipe and then closes its end: its reader sees the end of file
+    at once, not when the background compile forked meanwhile has ended."""
+    import time
+
+    monkeypatch.setattr(parallel_compile, "run_background", lambda arguments: time.sleep(20))
+    read_end, write_end = os.pipe()
+    background = parallel_compile._forked_background({})
+    try:
+        os.write(write_end, b"table")
+        os.close(write_end)
+        started = time.monotonic()
+        with os.fdopen(read_end, "rb") as reader:
+            assert reader.read() == b"table"
+        assert time.monotonic() - started < 10.0 and background.poll() is None
+    finally:
+        background.terminate()
+        background.wait()
+
+
+def test_the_background_compile_leaves_no_process_id_in_the_lock_file(monkeypatch, tmp_path):
+    """After its solve the background compile empties the lock file it holds: a process id
+    read from it later would name another process."""
+    import fcntl
+
+    from symblade.analysis import modal
+
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    monkeypatch.setattr(modal, "solve", lambda **arguments: None)
+    monkeypatch.setattr(parallel_compile, "_COMPILE_ONLY", [False])
+    monkeypatch.setattr(kernel_cache.NOTE, "enabled", True)
+    previous = signal.getsignal(signal.SIGALRM)
+    lock = os.open(tmp_path / parallel_compile.BACKGROUND_LOCK, os.O_RDWR | os.O_CREAT)
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)  # (as the background compile holds it)
+        os.write(lock, b"4242\n")
+        parallel_compile.run_background({})
+        assert (tmp_path / parallel_compile.BACKGROUND_LOCK).read_text() == ""
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+        os.close(lock)

@@ -193,9 +193,15 @@ def test_plot_mode(test01_result):
     figure = result.plot_mode(-1, style="deformed")
     assert f"mode 5: {result.labels[4]}" in figure.axes[0].get_title()
     plt.close(figure)
+    figure = result.plot_mode(f"  {result.labels[2].upper()} ")  # (by its label)
+    assert f"mode 3: {result.labels[2]}" in figure.axes[0].get_title()
+    plt.close(figure)
     for bad in (5, 1.0, True):
         with pytest.raises(InputError, match="index must be"):
             result.plot_mode(bad)
+    with pytest.raises(InputError, match="no mode of this result has that label; its labels: "
+                                         + result.labels[0]):
+        result.plot_mode("7. Flap")
     with pytest.raises(InputError, match="style must be"):
         result.plot_mode(0, style="movie")
 

@@ -98,15 +98,28 @@ class ModalResult:
         return bool(np.any(self.damping_ratios != 0.0))
 
     def _mode_index(self, index) -> int:
+        """The position of mode ``index``: an integer (0-based, negative from the highest) or
+        a label of ``labels`` ("1. Flap"; case and surrounding blanks ignored) that one mode
+        has."""
         count = len(self.frequencies_hz)
+        if isinstance(index, str):
+            wanted = " ".join(index.split()).casefold()
+            matches = [k for k, label in enumerate(self.labels)
+                       if " ".join(label.split()).casefold() == wanted]
+            if len(matches) == 1:
+                return matches[0]
+            found = "modes " + ", ".join(str(k) for k in matches) if matches else "no mode"
+            raise InputError(f"index {index!r}: {found} of this result has that label; its "
+                             f"labels: {', '.join(self.labels)}")
         if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or \
                 not -count <= index < count:
             raise InputError(f"index must be an integer mode index 0..{count - 1} (0 the lowest "
-                             f"mode), got {index!r}")
+                             f"mode) or a mode's label, got {index!r}")
         return int(index) % count
 
-    def plot_mode(self, index: int, style: str = "components", title=None, amplitude=0.08):
-        """A matplotlib figure of mode ``index`` (0-based, as ``frequencies_hz``); its axes are
+    def plot_mode(self, index, style: str = "components", title=None, amplitude=0.08):
+        """A matplotlib figure of mode ``index`` (0-based, as ``frequencies_hz``, or a label of
+        ``labels`` such as "1. Tors"); its axes are
         ``figure.axes``.  ``style`` "components": the real and imaginary parts of flap, lag,
         elongation and torsion along the span (symblade.reports.plots.plot_mode_components);
         "deformed": a 3-D drawing of the deformed blade, the largest displacement ``amplitude``

@@ -53,6 +53,7 @@ import contextlib
 import os
 import pickle
 import signal
+import stat
 import subprocess
 import sys
 import tempfile
@@ -276,6 +277,7 @@ def _forked_background(solve_arguments: dict):
         devnull = os.open(os.devnull, os.O_RDWR)
         for stream in range(3):
             os.dup2(devnull, stream)
+        _close_inherited_pipes()
         warnings.simplefilter("ignore")
         run_background(solve_arguments)
         code = 0
@@ -312,6 +314,7 @@ def run_background(solve_arguments: dict) -> None:
     finally:
         while _HELPERS:  # (ended, or ending: it stops at the inertia count)
             _HELPERS.pop().wait()
+        _clear_lock_owner()
 
 
 def start_helper(solve_arguments: dict) -> bool:
@@ -385,21 +388,49 @@ class _ForkedHelper:
         return self.returncode
 
 
+def _inherited_descriptors():
+    """(descriptor, os.stat_result, target path) of this process's open descriptors above the
+    standard streams (none where there is no /proc)."""
+    try:
+        names = os.listdir("/proc/self/fd")
+    except OSError:
+        return
+    for name in names:
+        descriptor = int(name)
+        if descriptor <= 2:
+            continue
+        try:
+            target, status = os.readlink(f"/proc/self/fd/{name}"), os.fstat(descriptor)
+        except OSError:  # (the listing's own descriptor, closed meanwhile)
+            continue
+        yield descriptor, status, target
+
+
 def _close_background_lock() -> None:
     """Close this (forked) process's descriptors of BACKGROUND_LOCK: a helper forked by a
     background compile would otherwise hold the lock after that compile has been killed, and
     every small solve would run uncompiled until the helper ends."""
-    try:
-        names = os.listdir("/proc/self/fd")
-    except OSError:  # (no /proc: nothing to close that can be found)
-        return
-    for name in names:
-        try:
-            target = os.readlink(f"/proc/self/fd/{name}")
-        except OSError:  # (the listing's own descriptor, closed meanwhile)
-            continue
+    for descriptor, _, target in list(_inherited_descriptors()):
         if os.path.basename(target) == BACKGROUND_LOCK:
-            os.close(int(name))
+            os.close(descriptor)
+
+
+def _close_inherited_pipes() -> None:
+    """Close the pipes and sockets a forked background compile inherits: a reader of a pipe
+    whose write end the calling program holds would otherwise wait for its end of file until the
+    background compile ends."""
+    for descriptor, status, _ in list(_inherited_descriptors()):
+        if stat.S_ISFIFO(status.st_mode) or stat.S_ISSOCK(status.st_mode):
+            os.close(descriptor)
+
+
+def _clear_lock_owner() -> None:
+    """Empty the lock file this background compile holds (its process id, written by
+    start_background, names no process once it has ended)."""
+    for descriptor, _, target in list(_inherited_descriptors()):
+        if os.path.basename(target) == BACKGROUND_LOCK:
+            with contextlib.suppress(OSError):
+                os.ftruncate(descriptor, 0)
 
 
 def _forked_helper(solve_arguments: dict):
@@ -547,18 +578,6 @@ def python_stand_in(py_func):
     return py_func
 
 
-def _as_python(module) -> None:
-    """Replace the compiled functions of ``module`` by their Python functions (in the module's
-    namespace, so that they call each other as Python too)."""
-    from numba.core.registry import CPUDispatcher
-
-    for name, value in list(vars(module).items()):
-        if isinstance(value, CPUDispatcher) and _compiled_here(value.py_func):
-            setattr(module, name, value.py_func)
-    if hasattr(module, "element_quadrature") and hasattr(module, "density_matrices"):
-        module.element_quadrature = _numpy_quadrature(module)
-
-
 class _Handover(Exception):
     """The helper has reached the kernels this process compiles after its own (the inertia
     count that certifies the eigen-solve, the modal energies): it stops there."""
@@ -569,36 +588,23 @@ def _hand_over(*arguments):
 
 
 def run_helper(solve_arguments: dict) -> None:
-    """The helper's work: the solve with the generated kernels and the carry as Python, up to
+    """The helper's work: the solve with the generated kernels and the carry as Python
+    (python_stand_in, on this thread: the kernels this process compiles, _compiled_here), up to
     the inertia count after the eigen-solve.  This process compiles the station kernels (about
     8 s of CPU for a BModes blade) while the helper compiles the deformation-coordinate factor,
     the band Cholesky and the Lanczos kernels (about 8 s after its start-up); what follows the
     eigen-solve this process compiles itself, which balances the two."""
-    from ..fem import kernels
+    from .. import kernel_cache
     from ..linalg import banded
-
-    load = kernels._load
-
-    def load_as_python(name):
-        module = load(name)
-        if name:
-            _as_python(module)
-        return module
-
-    kernels._load = load_as_python
-    for name, module in list(sys.modules.items()):  # generated modules loaded on import
-        if name.startswith("symblade.generated."):
-            _as_python(module)
-    from ..fem import quadrature
-
-    _as_python(quadrature)
     from .modal import solve
 
+    kernel_cache.STAND_IN[0] = python_stand_in
     banded.quadratic_inertia = _hand_over
-    try:
-        solve(**solve_arguments)
-    except _Handover:
-        pass
+    with kernel_cache.interpreted(_compiled_here):
+        try:
+            solve(**solve_arguments)
+        except _Handover:
+            pass
 
 
 if __name__ == "__main__":
