@@ -31,14 +31,14 @@ def fan_iv():
 
 
 def test_warm_start_finds_the_cold_equilibrium_in_fewer_iterations():
-    """Blade IV at 6 Hz (1.7 m of lag deflection): from the straight blade it needs load steps
-    (the full load's first step fails); from the 5.5 Hz equilibrium one Newton solve in less
-    than half the iterations.  Same equilibrium to 1e-9 L."""
+    """Blade IV at 7 Hz (sections turned by 64 deg): from the straight blade it needs load
+    steps (the full load's first step fails); from the 6.5 Hz equilibrium one Newton solve in
+    less than half the iterations.  Same equilibrium to 1e-9 L."""
     blade = symblade.princeton_blade("IV")
     model = fem_statics.build_model(blade, 16)
-    near = equilibrium_of(model, _centrifugal(5.5))
-    cold = equilibrium_of(model, _centrifugal(6.0))
-    warm = equilibrium_of(model, _centrifugal(6.0), initial=near)
+    near = equilibrium_of(model, _centrifugal(6.5))
+    cold = equilibrium_of(model, _centrifugal(7.0))
+    warm = equilibrium_of(model, _centrifugal(7.0), initial=near)
     assert warm.warm_start and not cold.warm_start
     assert len(warm.load_factors) == 1 and warm.converged_steps == (True,)
     assert len(cold.load_factors) > 1 and not cold.converged_steps[0]
@@ -48,14 +48,14 @@ def test_warm_start_finds_the_cold_equilibrium_in_fewer_iterations():
 
 
 def test_a_failed_warm_start_steps_the_load_on_and_is_recorded():
-    """From the equilibrium at 0.25 Hz (next to rest) the full load of 6 Hz fails for blade IV,
+    """From the equilibrium at 0.25 Hz (next to rest) the full load of 7 Hz fails for blade IV,
     as it does from the straight blade: the first step (load factor 1, warm_start) is recorded
     as failed, the load steps follow from the given state (its loads are proportional) and
     reach the cold equilibrium."""
     blade = symblade.princeton_blade("IV")
     model = fem_statics.build_model(blade, 16)
-    cold = equilibrium_of(model, _centrifugal(6.0))
-    warm = equilibrium_of(model, _centrifugal(6.0), initial=equilibrium_of(model, _centrifugal(0.25)))
+    cold = equilibrium_of(model, _centrifugal(7.0))
+    warm = equilibrium_of(model, _centrifugal(7.0), initial=equilibrium_of(model, _centrifugal(0.25)))
     assert warm.warm_start and warm.load_factors[0] == 1.0 and not warm.converged_steps[0]
     assert warm.converged_steps[-1] and warm.load_factors[-1] == 1.0
     assert np.abs(warm.node_positions - cold.node_positions).max() < 1e-9 * blade.length

@@ -30,12 +30,13 @@ def _cold(model, loads):
 
 
 def test_a_diverging_step_is_halved_at_once_on_the_same_load_path(monkeypatch):
-    """Blade IV at 6 Hz from the straight blade: the steps whose rotation increments grow past
-    DIVERGING_TURN fail (and are halved) after fewer iterations; the steps that converge are
-    those of the unabridged iteration, so the equilibrium is the same bit for bit."""
+    """Blade IV at 7 Hz from the straight blade: the steps whose rotation increments grow past
+    DIVERGING_TURN while the residual grows fail (and are halved) after fewer iterations; the
+    steps that converge are those of the unabridged iteration, so the equilibrium is the same
+    bit for bit."""
     model = fem_statics.build_model(symblade.princeton_blade("IV"), 32,
                                     deformed_modes.MODAL_SHEAR_PENALTY)
-    loads = _centrifugal(6.0)
+    loads = _centrifugal(7.0)
     nodes, history = _cold(model, loads)
     limit = fem_statics.DIVERGING_TURN
     monkeypatch.setattr(fem_statics, "DIVERGING_TURN", math.inf)

@@ -171,14 +171,16 @@ def test_precone_tilts_the_centrifugal_force():
 
 def test_the_paper_blade_with_offsets_at_6_hz_finds_its_deformed_equilibrium():
     """Blade IV (M and N 0.45 m apart on a 0.2 m chord, 15 deg pitch) at 6 Hz: the centrifugal
-    force at M and the tension at N bend it by 1.7 m in lag; Newton needs load steps and ends at
-    the residual's round-off (the shear penalty's GA eps).  The clamp carries the centrifugal
+    force at M and the tension at N bend it by 1.7 m in lag; Newton reaches it at the full load
+    in one step (the predictor's first stress and the positions re-integrated from the
+    rotations, symblade.fem.statics) and ends at the residual's round-off (the shear penalty's
+    GA eps).  The clamp carries the centrifugal
     force of the deformed mass, m Omega^2 P (R + x_M) integrated by Simpson's rule over the nodes
     (measured 5e-11 of it at 64 elements)."""
     blade = symblade.princeton_blade("IV")
     speed = 2 * math.pi * 6.0
     result = symblade.static_equilibrium(blade, rotor_speed_hz=6.0, n_elements=64)
-    assert len(result.load_factors) > 1 and result.converged_steps[-1]
+    assert result.load_factors == (1.0,) and result.converged_steps == (True,)
     assert result.displacements[-1, 1] < -1.5
     section = blade.section
     offset = _about_x(section.pitch_deg) @ [0.0, *section.center_of_gravity]
@@ -304,14 +306,15 @@ def test_a_stiff_axis_converges_in_one_load_step():
     """EA L^2 / EI = 1e4 with the shear penalty GA = 1e8 EI / L^2: plain Newton diverges from
     the straight blade (spurious resultants GA O(theta^3) of the first iterate in the tangent)
     and needed 131 load steps, 1498 iterations, for the quarter circle; the mixed integration
-    point iteration takes one step."""
+    point iteration takes one step (5 iterations with the positions re-integrated from the
+    rotations, symblade.fem.statics; 6 without)."""
     section = symblade.Section(mass_per_length=1.0, EA=1e4 * EI / LENGTH**2, EI_flap=EI,
                                EI_lag=EI, GJ=2.0, mass_inertia_flap=0.0, mass_inertia_lag=0.0)
     blade = symblade.Blade(length=LENGTH, section=section)
     result = symblade.static_equilibrium(blade, n_elements=64,
                                          tip_moment=(0, -math.pi / 2 * EI / LENGTH, 0))
     rho = 2 * LENGTH / math.pi
-    assert result.load_factors == (1.0,) and result.iterations <= 8  # measured 6
+    assert result.load_factors == (1.0,) and result.iterations <= 6  # measured 5
     # the extensible arc: the bending moment leaves the axis unstretched
     assert np.linalg.norm(result.tip_position - [rho, 0.0, rho]) < 1e-8 * LENGTH
 
@@ -501,7 +504,7 @@ def test_a_newton_solve_of_64_elements_takes_milliseconds():
     start = time.perf_counter()
     result = symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, EI / LENGTH**2))
     elapsed = time.perf_counter() - start
-    assert result.iterations <= 10
+    assert result.iterations <= 6  # measured 4
     assert elapsed < 0.25, elapsed  # measured 8 ms alone (8 iterations), four users on 2 cores
 
 

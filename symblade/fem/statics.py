@@ -57,10 +57,11 @@ INCREMENT_TOLERANCE = 1e-12
 MIN_LOAD_STEP = 1.0 / 1024  # load stepping halves the step down to this before giving up
 # Newton's iteration is taken as diverging (the step is halved at once) when its increment of
 # the rotation parameters grows from one iteration to the next beyond DIVERGING_TURN (|dc| = 1:
-# from no rotation, a section turned by 53 deg in one iteration).  Within Newton's basin the increments contract;
-# on the paper's blades III and IV at 3, 6 and 7 Hz every step whose increments grew beyond it
-# went on to the 180 deg end of the parameters' range (2 to 8 more iterations), and every step
-# that converged kept its increments below 0.91.
+# from no rotation, a section turned by 53 deg in one iteration) while the residual grows too.
+# On the paper's blades III and IV at 3, 6, 7, 8 and 10 Hz (32 and 64 elements, from the
+# straight blade, every load step iterated on) every step that met this went on to the 180 deg
+# end of the parameters' range, and none that converged met it; blade IV at 6 Hz converges at
+# the full load with an increment growing to 1.10 while the residual falls.
 DIVERGING_TURN = 1.0
 # |c| of a rotation by 179 deg: beyond it an iterate is taken as leaving the parametrisation's
 # range (rotations below 180 deg)
@@ -568,9 +569,13 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     same, and the iteration stays quadratic.  The first iteration's resultants are those in
     equilibrium with the step's load at its start (equilibrium_resultants, a predictor): from the
     straight blade C e is zero, and a tangent without the centrifugal tension's stiffening sent
-    the first increment of blade IV at 6 Hz past DIVERGING_TURN down to 1/16 of the load.  An
-    iteration whose rotation increments grow past DIVERGING_TURN ends the step as failed (the
-    load stepping halves it)."""
+    the first increment of blade IV at 6 Hz past DIVERGING_TURN down to 1/16 of the load.  After
+    every increment the positions are re-integrated from the rotations (_reintegrated), so that
+    the stiff strains of the new iterate are the linearised ones: the residual then holds no
+    penalty-sized part of the step's O(theta^2) stretch (blade IV at 6 Hz from the straight blade:
+    the full load in 6 iterations, where 3 load steps of 13 iterations did without).  An
+    iteration whose rotation increments grow past DIVERGING_TURN while its residual grows ends
+    the step as failed (the load stepping halves it)."""
     statics = _statics()
     table = model.loaded_table(loads, factor)
     length = model.blade.length
@@ -638,7 +643,8 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         per_node = increment.reshape(-1, 6)
         turn = float(np.abs(per_node[:, 3:]).max())
         step.increment_norms.append(max(float(np.abs(per_node[:, :3]).max()) / length, turn))
-        if turn > DIVERGING_TURN and turn > previous_turn:
+        falling = len(step.residual_norms) > 1 and norm < step.residual_norms[-2]
+        if turn > DIVERGING_TURN and turn > previous_turn and not falling:
             step.reason = (f"Newton's method diverged (the rotation parameters' increment grew "
                            f"to {turn:.3g})")
             return nodes, step
@@ -646,11 +652,64 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         linearised = strains + np.einsum("eqia,ea->eqi", jacobians,
                                          _element_values(model, increment))
         resultants = np.einsum("eqij,eqj->eqi", model.stiffness, linearised)
-        nodes = _with_free(nodes, _free(nodes) + increment)
+        nodes = _reintegrated(model, _with_free(nodes, _free(nodes) + increment), table,
+                              linearised)
         if float(np.linalg.norm(nodes[:, 3:], axis=1).max()) > GIBBS_LIMIT:
             step.reason = "a rotation reached 180 deg, the end of the rotation parameters' range"
             return nodes, step
     return nodes, step  # not reached
+
+
+def _reintegrated(model, nodes, table, linearised):
+    """``nodes`` (changed in place, C-ordered) with the positions re-integrated from the root
+    at their rotations, so that the force resultants C e of each Gauss point are those of the
+    linearised strains ``linearised`` (n_elements, 2, 6) at its curvatures.
+
+    The strains Gamma = Lambda0^T (R^T x' - t0) (symblade.theory.statics, S1) are linear in the
+    positions at fixed rotations, so the element strain Jacobian's position columns map a
+    position change exactly.  The targets: with the curvatures kappa of the new rotations, the
+    Gamma that keeps n = C_GG Gamma + C_Gk kappa at the linearised n, Gamma_lin - C_GG^-1 C_Gk
+    (kappa - kappa_lin).  Element by element from the clamped root, the two Gauss points' three
+    Gamma each fix the middle and end node's positions given the start node's.  A large Newton
+    increment of the rotations moves the positions linearly, which stretches and shears the
+    stiff axis by O(theta^2): with EA and the shear penalty that is a spurious residual of the
+    penalty's size (blade IV at 6 Hz: 1.8e10 against the load's 1.4e5 after the first
+    increment, 4.3e4 re-integrated)."""
+    statics = _statics()
+    shape = (model.n_elements, statics.GAUSS_POINTS.size)
+    strains = np.empty(shape + (6,))
+    jacobians = np.empty(shape + (6, ELEMENT_VALUES))
+    statics.element_strains(nodes, model.lengths, table, strains, jacobians)
+    stiffness = model.stiffness
+    coupled = np.einsum("eqij,eqj->eqi", stiffness[..., :3, 3:],
+                        strains[..., 3:] - linearised[..., 3:])
+    target = linearised[..., :3] - np.linalg.solve(stiffness[..., :3, :3],
+                                                   coupled[..., None])[..., 0]
+    _reintegrate_positions(nodes, strains, jacobians, np.ascontiguousarray(target))
+    return nodes
+
+
+@njit(cache=True)
+def _reintegrate_positions(nodes, strains, jacobians, target):
+    """_reintegrated's sweep from the root: per element the 6 x 6 system of its Gauss points'
+    Gamma in the middle and end node's position changes, the start node's change carried."""
+    carried = np.zeros(3)
+    system = np.empty((6, 6))
+    right = np.empty(6)
+    for e in range(strains.shape[0]):
+        for q in range(2):
+            for i in range(3):
+                value = target[e, q, i] - strains[e, q, i]
+                for k in range(3):
+                    value -= jacobians[e, q, i, k] * carried[k]
+                    system[3 * q + i, k] = jacobians[e, q, i, 6 + k]
+                    system[3 * q + i, 3 + k] = jacobians[e, q, i, 12 + k]
+                right[3 * q + i] = value
+        change = np.linalg.solve(system, right)
+        for k in range(3):
+            nodes[2 * e + 1, k] += change[k]
+            nodes[2 * e + 2, k] += change[3 + k]
+            carried[k] = change[3 + k]
 
 
 def rotation_matrices(gibbs: np.ndarray) -> np.ndarray:
