@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.lapack as lapack
 
 from ..kernel_cache import njit
 from . import kernels, quadrature, sections
@@ -498,6 +499,19 @@ class NewtonStep:
     linearisation: Linearisation | None = field(default=None, repr=False)
 
 
+def _tangent_solve(band: np.ndarray, right: np.ndarray, symmetric: bool) -> np.ndarray:
+    """The Newton increment: the tangent (general band) solved for ``right``.  A symmetric
+    tangent (conservative loads: no dead moment) is tried by LAPACK's band Cholesky (dpbsv on its
+    upper rows, a third of the band LU's work), which refuses a tangent that is not positive
+    definite (away from a stable equilibrium); that one, and an unsymmetric one, by the band LU
+    with partial pivoting."""
+    if symmetric:
+        _, solution, info = lapack.dpbsv(band[:HALF_BAND + 1], right)
+        if info == 0:
+            return solution
+    return scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), band, right, check_finite=False)
+
+
 def _element_values(model: StaticModel, free: np.ndarray) -> np.ndarray:
     """(n_elements, 18): the values of each element's three nodes from the free values (the
     clamped root's are zero)."""
@@ -580,6 +594,8 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     table = model.loaded_table(loads, factor)
     length = model.blade.length
     step = NewtonStep(factor, [], [], False)
+    symmetric = not np.any(loads.tip_moment) and (loads.nodal_moments is None
+                                                  or not np.any(loads.nodal_moments))
     n_free = 6 * (model.n_nodes - 1)
     shape = (model.n_elements, statics.GAUSS_POINTS.size)
     strains = np.empty(shape + (6,))
@@ -632,8 +648,7 @@ def _newton(model, nodes, loads, factor, scale, first=None):
                  np.empty(n_free), band, np.empty(6))
         state = replace(state, band=state.band + band)  # (the caller's linearisation kept)
         try:
-            increment = scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), state.band,
-                                                  -state.residual, check_finite=False)
+            increment = _tangent_solve(state.band, -state.residual, symmetric)
         except (np.linalg.LinAlgError, ValueError):
             step.reason = "the tangent is singular"
             return nodes, step
