@@ -61,6 +61,37 @@ def test_a_failed_warm_start_steps_the_load_on_and_is_recorded():
     assert np.abs(warm.node_positions - cold.node_positions).max() < 1e-9 * blade.length
 
 
+def test_the_secant_start_of_two_equilibria_converges_sooner_to_the_same_state():
+    """Blade IV at 6 Hz, 16 elements: Newton's method from the secant extrapolation in Omega^2
+    of the 5.8 and 5.9 Hz equilibria (``equilibrium_of(..., before=)``) takes fewer iterations
+    than from the 5.9 Hz one alone (measured 2 against 3) and finds the cold equilibrium."""
+    blade = symblade.princeton_blade("IV")
+    model = fem_statics.build_model(blade, 16)
+    before, initial = (equilibrium_of(model, _centrifugal(s)) for s in (5.8, 5.9))
+    cold = equilibrium_of(model, _centrifugal(6.0))
+    warm = equilibrium_of(model, _centrifugal(6.0), initial=initial)
+    secant = equilibrium_of(model, _centrifugal(6.0), initial=initial, before=before)
+    assert secant.warm_start and secant.converged_steps == (True,)
+    assert secant.iterations < warm.iterations
+    assert np.abs(secant.node_positions - cold.node_positions).max() < 1e-9 * blade.length
+    assert np.abs(secant.rotations - cold.rotations).max() < 1e-9
+
+
+def test_a_failed_secant_start_steps_the_load_on_from_the_last_equilibrium():
+    """Extrapolated from 0.5 and 1 Hz to 6 Hz the secant start is far off and its Newton solve
+    fails: the load steps go on from the 1 Hz equilibrium (not from the extrapolation, which is
+    in equilibrium under no load) and reach the cold equilibrium."""
+    blade = symblade.princeton_blade("IV")
+    model = fem_statics.build_model(blade, 16)
+    cold = equilibrium_of(model, _centrifugal(6.0))
+    initial, before = (equilibrium_of(model, _centrifugal(s)) for s in (1.0, 0.5))
+    warm = equilibrium_of(model, _centrifugal(6.0), initial=initial, before=before)
+    assert warm.warm_start and not warm.converged_steps[0] and warm.converged_steps[-1]
+    # the load steps start at 1 Hz's factor (1/6)^2, halfway from it first
+    assert warm.load_factors[1] == pytest.approx(0.5 + 0.5 / 36.0, rel=1e-12)
+    assert np.abs(warm.node_positions - cold.node_positions).max() < 1e-9 * blade.length
+
+
 def test_a_bad_warm_start_never_gives_a_wrong_answer():
     """A start far from any equilibrium (and from loads not proportional: no load factor to go
     on from) falls back to the load steps from the straight blade."""

@@ -92,19 +92,21 @@ def modal_model(blade, n_elements: int) -> ModalModel:
 
 def system_matrices(blade, rotor_speed_hz: float, n_elements: int, coriolis: bool = True,
                     equilibrium: StaticEquilibrium | None = None,
-                    initial: StaticEquilibrium | None = None, model: ModalModel | None = None):
+                    initial: StaticEquilibrium | None = None, model: ModalModel | None = None,
+                    before: StaticEquilibrium | None = None):
     """(M, G, K_T, equilibrium, model, nodes) about the steady state at the rotor speed [Hz]:
     BandMatrix of the free values, G = Omega G_1 (zero without Coriolis), ``model`` the
     ModalModel (built unless given).  The steady state is ``equilibrium`` if given, else solved
     with MODAL_SHEAR_PENALTY, Newton's method warm-started from ``initial`` (an equilibrium of
-    the same mesh, e.g. at a neighbouring speed) if given."""
+    the same mesh, e.g. at a neighbouring speed) if given, from the secant extrapolation of
+    ``before`` and ``initial`` if both are (symblade.analysis.statics.equilibrium_of)."""
     if model is None:
         model = modal_model(blade, n_elements)
     omega = 2.0 * math.pi * rotor_speed_hz
     loads = centrifugal_loads(rotor_speed_hz)
     solved = equilibrium is None
     if solved:
-        equilibrium = equilibrium_of(model.statics, loads, initial)
+        equilibrium = equilibrium_of(model.statics, loads, initial, before)
     nodes = equilibrium_nodes(equilibrium)
     if solved:  # its last Newton linearisation is this model's tangent there
         stiffness = BandMatrix(fem_deformed.general_to_upper(equilibrium.tangent))

@@ -176,9 +176,11 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
     "undeformed" for a straight blade, "deformed" for one with a reference axis).
     "undeformed": the straight pre-stressed blade, its matrices assembled once (polynomials in
     Omega).  "deformed": each speed's own steady state (the statics model built once); Newton's
-    method starts from the previous requested speed's equilibrium, a speed inserted by the
-    refinement from the nearer of the two it halves (the lower on a tie), so the result does
-    not depend on ``threads`` either; with several threads the steady states follow one another
+    method starts from the secant extrapolation in Omega^2 of the two previous requested speeds'
+    equilibria (from the previous one's alone at the second speed; the load steps, should it
+    fail, from the previous equilibrium), a speed inserted by the refinement from the nearer of
+    the two it halves (the lower on a tie), so the result does not depend on ``threads``
+    either; with several threads the steady states follow one another
     while the eigen-solves of solved ones run beside them.  The MAC between two speeds then
     weights with the deformed mass matrix of the lower one (the mode vectors are the nodal
     values (x, c) of the one mesh at every speed); ``order`` does not apply (symblade.solve).
@@ -312,17 +314,19 @@ def _deformed_solves(blade, speeds, n_elements, n_solve, options, pool):
     model = deformed_modes.modal_model(blade, n_elements)
     masses = {}  # speed -> the deformed mass matrix, the MAC's weight
 
-    def steady_state(speed, initial):
+    def steady_state(speed, initial, before=None):
         return deformed_modes.system_matrices(blade, float(speed), n_elements, initial=initial,
-                                              model=model)
+                                              model=model, before=before)
 
     def modes_about(speed, system) -> ModalResult:
         masses[float(speed)] = system[0]
         return deformed_modes.modal_result(blade, float(speed), n_solve, "auto", system, options)
 
-    def chained(speed, previous: Future | None, found: Future) -> ModalResult:
+    def chained(speed, previous: Future | None, before: Future | None,
+                found: Future) -> ModalResult:
         try:  # the next speed's task waits for ``found``: it must be set, whatever happens
-            system = steady_state(speed, None if previous is None else previous.result())
+            system = steady_state(speed, None if previous is None else previous.result(),
+                                  None if before is None else before.result())
         except BaseException as error:
             found.set_exception(error)
             raise
@@ -331,31 +335,33 @@ def _deformed_solves(blade, speeds, n_elements, n_solve, options, pool):
 
     requested = {}
     if pool is not None:
-        previous = None
+        previous = before = None
         for speed in speeds:
             found = Future()
-            requested[speed] = pool.submit(chained, speed, previous, found)
-            previous = found
+            requested[speed] = pool.submit(chained, speed, previous, before, found)
+            previous, before = found, previous
     requested_speeds = list(speeds)
     solved = {}
 
-    def start_of(speed):
-        """The warm start: the previous requested speed's equilibrium, for an inserted speed
-        the nearer (the lower on a tie) of the solved speeds it lies between."""
+    def starts_of(speed):
+        """The warm starts (initial, before): the previous two requested speeds' equilibria
+        (None where there are none), for an inserted speed the nearer (the lower on a tie) of
+        the solved speeds it lies between alone."""
         if speed in requested_speeds:
             k = requested_speeds.index(speed)
-            return solve_at(requested_speeds[k - 1]).equilibrium if k else None
+            return tuple(solve_at(requested_speeds[k - j]).equilibrium if k >= j else None
+                         for j in (1, 2))
         known = solved.keys() | set(requested_speeds)
         lower = max(s for s in known if s < speed)
         upper = min(s for s in known if s > speed)
         nearest = lower if speed - lower <= upper - speed else upper
-        return solve_at(nearest).equilibrium
+        return solve_at(nearest).equilibrium, None
 
     def solve_at(speed) -> ModalResult:
         if speed in requested:
             return requested[speed].result()
         if speed not in solved:
-            solved[speed] = modes_about(speed, steady_state(speed, start_of(speed)))
+            solved[speed] = modes_about(speed, steady_state(speed, *starts_of(speed)))
         return solved[speed]
 
     return solve_at, lambda result: masses[float(result.rotor_speed_hz)]

@@ -215,23 +215,36 @@ def equilibrium_nodes(equilibrium: StaticEquilibrium) -> np.ndarray:
     return np.column_stack([equilibrium.node_positions, equilibrium.gibbs])
 
 
-def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None) -> StaticEquilibrium:
+def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None,
+                   before: StaticEquilibrium | None = None) -> StaticEquilibrium:
     """The StaticEquilibrium of a statics model (symblade.fem.statics.build_model) under the
     loads (symblade.fem.statics.StaticLoads); ``initial``: an equilibrium of the same mesh to
     start Newton's method from (a warm start, see symblade.fem.statics.solve; if its loads are
-    proportional to these, the load steps go on from it when the first Newton solve fails)."""
-    start = factor = None
-    if initial is not None:
-        if not isinstance(initial, StaticEquilibrium):
-            raise InputError(f"initial must be a symblade.StaticEquilibrium, got "
-                             f"{type(initial).__name__}")
-        if initial.n_elements != model.n_elements:
-            raise InputError(f"initial is an equilibrium of {initial.n_elements} elements, the "
+    proportional to these, the load steps go on from it when the first Newton solve fails).
+    ``before``: with ``initial``, the equilibrium before it on a path of proportional loads (a
+    fan's speed before the previous one): Newton's method then starts from the secant
+    extrapolation of the two to these loads (symblade.fem.statics.secant_prediction), the load
+    steps still from ``initial``; ignored where the loads are not proportional."""
+    start = factor = predicted = None
+    for name, given in (("initial", initial), ("before", before)):
+        if given is None:
+            continue
+        if not isinstance(given, StaticEquilibrium):
+            raise InputError(f"{name} must be a symblade.StaticEquilibrium, got "
+                             f"{type(given).__name__}")
+        if given.n_elements != model.n_elements:
+            raise InputError(f"{name} is an equilibrium of {given.n_elements} elements, the "
                              f"model has n_elements={model.n_elements}")
+    if initial is not None:
         start = equilibrium_nodes(initial)
         if initial.loads is not None:
             factor = fem_statics.proportional_factor(initial.loads, loads)
-    nodes, history = fem_statics.solve(model, loads, start, factor)
+        if before is not None and before.loads is not None and factor is not None:
+            before_factor = fem_statics.proportional_factor(before.loads, loads)
+            if before_factor is not None and before_factor != factor:
+                predicted = fem_statics.secant_prediction(equilibrium_nodes(before),
+                                                          before_factor, start, factor)
+    nodes, history = fem_statics.solve(model, loads, start, factor, predicted)
     forces = fem_statics.resultants(model, nodes, loads)
     state = history[-1].linearisation if history and history[-1].load_factor == 1.0 else None
     if state is None:  # unloaded: the straight blade, no Newton step
