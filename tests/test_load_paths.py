@@ -125,3 +125,48 @@ def test_the_predictors_first_stress_is_the_centrifugal_tension():
     assert np.abs(strains).max() == 0.0  # C e is zero: the stress is the predictor's alone
     np.testing.assert_allclose(stress[..., 0], tension, rtol=1e-12, atol=0.0)
     assert np.abs(stress[..., 1:]).max() < 1e-12 * tension.max()
+
+
+def test_the_reintegrated_positions_carry_the_linearised_force_resultants():
+    """The first Newton increment of blade IV at 6 Hz from the straight blade (16 elements, the
+    predictor's tangent), then the positions re-integrated from the root: the rotations and the
+    clamp are untouched, the force resultants C e of the new iterate (its strains evaluated
+    afresh by the kernel) are those of the linearised strains (measured 8.9e-10 of the largest:
+    the strains' rounding times the shear penalty), and the residual, which the linear move of
+    the positions filled with the stiff axis' stretch, falls by orders of magnitude (measured
+    3.2e-6 of it: 8.4e4 against 2.7e10)."""
+    model = fem_statics.build_model(symblade.princeton_blade("IV"), 16,
+                                    deformed_modes.MODAL_SHEAR_PENALTY)
+    loads = _centrifugal(6.0)
+    kernels = fem_statics._statics()
+    table = model.loaded_table(loads, 1.0)
+    nodes = model.reference_nodes()
+    shape = model.gauss_span.shape
+    strains, jacobians = np.empty(shape + (6,)), np.empty(shape + (6, fem_statics.ELEMENT_VALUES))
+    kernels.element_strains(nodes, model.lengths, table, strains, jacobians)
+    state = fem_statics.linearise(model, nodes, table, loads, 1.0)
+    stress = fem_statics.equilibrium_resultants(model, jacobians, state.residual)
+    correction = np.empty((model.n_elements, fem_statics.ELEMENT_VALUES,
+                           fem_statics.ELEMENT_VALUES))
+    kernels.element_strain_curvature(nodes, model.lengths, table, np.ascontiguousarray(stress),
+                                     correction)
+    band = np.empty_like(state.band)
+    fem_statics._scatter(np.zeros((model.n_elements, fem_statics.ELEMENT_VALUES)), correction,
+                         np.empty(band.shape[1]), band, np.empty(6))
+    increment = fem_statics.band_to_dense(state.band + band)
+    increment = np.linalg.solve(increment, -state.residual)
+    moved = nodes.copy()
+    moved[1:] += increment.reshape(-1, 6)
+    linearised = strains + np.einsum("eqia,ea->eqi", jacobians,
+                                     fem_statics._element_values(model, increment))
+    reintegrated = fem_statics._reintegrated(model, moved.copy(), table, linearised)
+
+    assert np.array_equal(reintegrated[:, 3:], moved[:, 3:])
+    assert np.array_equal(reintegrated[0], nodes[0])
+    kernels.element_strains(reintegrated, model.lengths, table, strains, jacobians)
+    forces = np.einsum("eqij,eqj->eqi", model.stiffness, strains)[..., :3]
+    expected = np.einsum("eqij,eqj->eqi", model.stiffness, linearised)[..., :3]
+    assert np.abs(forces - expected).max() < 1e-8 * np.abs(expected).max()
+    residuals = [np.linalg.norm(fem_statics.linearise(model, x, table, loads, 1.0).residual)
+                 for x in (moved, reintegrated)]
+    assert residuals[1] < 1e-3 * residuals[0], residuals
