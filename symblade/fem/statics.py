@@ -908,7 +908,7 @@ def secant_prediction(before: np.ndarray, before_factor: float, initial: np.ndar
     equilibria of the same loads' path, ``before`` at ``before_factor`` and ``initial`` at
     ``initial_factor`` (their nodal values (n_nodes, 6)): a start for ``solve`` (its
     ``predicted``).  Along the 71 speeds of a fan of blade IV from 0 to 7 Hz (64 elements, the
-    factor (Omega_k / Omega)^2) Newton's method took 147 iterations from it, 210 from the last
+    factor (Omega_k / Omega)^2) Newton's method took 144 iterations from it, 210 from the last
     equilibrium alone."""
     return initial + (initial - before) * ((1.0 - initial_factor)
                                            / (initial_factor - before_factor))
