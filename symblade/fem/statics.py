@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.lapack as lapack
 
 from ..kernel_cache import njit
 from . import kernels, quadrature, sections
@@ -57,10 +58,11 @@ INCREMENT_TOLERANCE = 1e-12
 MIN_LOAD_STEP = 1.0 / 1024  # load stepping halves the step down to this before giving up
 # Newton's iteration is taken as diverging (the step is halved at once) when its increment of
 # the rotation parameters grows from one iteration to the next beyond DIVERGING_TURN (|dc| = 1:
-# from no rotation, a section turned by 53 deg in one iteration).  Within Newton's basin the increments contract;
-# on the paper's blades III and IV at 3, 6 and 7 Hz every step whose increments grew beyond it
-# went on to the 180 deg end of the parameters' range (2 to 8 more iterations), and every step
-# that converged kept its increments below 0.91.
+# from no rotation, a section turned by 53 deg in one iteration) while the residual grows too.
+# On the paper's blades III and IV at 3, 6, 7, 8 and 10 Hz (32 and 64 elements, from the
+# straight blade, every load step iterated on) every step that met this went on to the 180 deg
+# end of the parameters' range, and none that converged met it; blade IV at 6 Hz converges at
+# the full load with an increment growing to 1.10 while the residual falls.
 DIVERGING_TURN = 1.0
 # |c| of a rotation by 179 deg: beyond it an iterate is taken as leaving the parametrisation's
 # range (rotations below 180 deg)
@@ -497,6 +499,19 @@ class NewtonStep:
     linearisation: Linearisation | None = field(default=None, repr=False)
 
 
+def _tangent_solve(band: np.ndarray, right: np.ndarray, symmetric: bool) -> np.ndarray:
+    """The Newton increment: the tangent (general band) solved for ``right``.  A symmetric
+    tangent (conservative loads: no dead moment) is tried by LAPACK's band Cholesky (dpbsv on its
+    upper rows, a third of the band LU's work), which refuses a tangent that is not positive
+    definite (away from a stable equilibrium); that one, and an unsymmetric one, by the band LU
+    with partial pivoting."""
+    if symmetric:
+        _, solution, info = lapack.dpbsv(band[:HALF_BAND + 1], right)
+        if info == 0:
+            return solution
+    return scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), band, right, check_finite=False)
+
+
 def _element_values(model: StaticModel, free: np.ndarray) -> np.ndarray:
     """(n_elements, 18): the values of each element's three nodes from the free values (the
     clamped root's are zero)."""
@@ -568,13 +583,19 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     same, and the iteration stays quadratic.  The first iteration's resultants are those in
     equilibrium with the step's load at its start (equilibrium_resultants, a predictor): from the
     straight blade C e is zero, and a tangent without the centrifugal tension's stiffening sent
-    the first increment of blade IV at 6 Hz past DIVERGING_TURN down to 1/16 of the load.  An
-    iteration whose rotation increments grow past DIVERGING_TURN ends the step as failed (the
-    load stepping halves it)."""
+    the first increment of blade IV at 6 Hz past DIVERGING_TURN down to 1/16 of the load.  After
+    every increment the positions are re-integrated from the rotations (_reintegrated), so that
+    the stiff strains of the new iterate are the linearised ones: the residual then holds no
+    penalty-sized part of the step's O(theta^2) stretch (blade IV at 6 Hz from the straight blade:
+    the full load in 6 iterations, where 3 load steps of 13 iterations did without).  An
+    iteration whose rotation increments grow past DIVERGING_TURN while its residual grows ends
+    the step as failed (the load stepping halves it)."""
     statics = _statics()
     table = model.loaded_table(loads, factor)
     length = model.blade.length
     step = NewtonStep(factor, [], [], False)
+    symmetric = not np.any(loads.tip_moment) and (loads.nodal_moments is None
+                                                  or not np.any(loads.nodal_moments))
     n_free = 6 * (model.n_nodes - 1)
     shape = (model.n_elements, statics.GAUSS_POINTS.size)
     strains = np.empty(shape + (6,))
@@ -627,8 +648,7 @@ def _newton(model, nodes, loads, factor, scale, first=None):
                  np.empty(n_free), band, np.empty(6))
         state = replace(state, band=state.band + band)  # (the caller's linearisation kept)
         try:
-            increment = scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), state.band,
-                                                  -state.residual, check_finite=False)
+            increment = _tangent_solve(state.band, -state.residual, symmetric)
         except (np.linalg.LinAlgError, ValueError):
             step.reason = "the tangent is singular"
             return nodes, step
@@ -638,7 +658,8 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         per_node = increment.reshape(-1, 6)
         turn = float(np.abs(per_node[:, 3:]).max())
         step.increment_norms.append(max(float(np.abs(per_node[:, :3]).max()) / length, turn))
-        if turn > DIVERGING_TURN and turn > previous_turn:
+        falling = len(step.residual_norms) > 1 and norm < step.residual_norms[-2]
+        if turn > DIVERGING_TURN and turn > previous_turn and not falling:
             step.reason = (f"Newton's method diverged (the rotation parameters' increment grew "
                            f"to {turn:.3g})")
             return nodes, step
@@ -646,11 +667,64 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         linearised = strains + np.einsum("eqia,ea->eqi", jacobians,
                                          _element_values(model, increment))
         resultants = np.einsum("eqij,eqj->eqi", model.stiffness, linearised)
-        nodes = _with_free(nodes, _free(nodes) + increment)
+        nodes = _reintegrated(model, _with_free(nodes, _free(nodes) + increment), table,
+                              linearised)
         if float(np.linalg.norm(nodes[:, 3:], axis=1).max()) > GIBBS_LIMIT:
             step.reason = "a rotation reached 180 deg, the end of the rotation parameters' range"
             return nodes, step
     return nodes, step  # not reached
+
+
+def _reintegrated(model, nodes, table, linearised):
+    """``nodes`` (changed in place, C-ordered) with the positions re-integrated from the root
+    at their rotations, so that the force resultants C e of each Gauss point are those of the
+    linearised strains ``linearised`` (n_elements, 2, 6) at its curvatures.
+
+    The strains Gamma = Lambda0^T (R^T x' - t0) (symblade.theory.statics, S1) are linear in the
+    positions at fixed rotations, so the element strain Jacobian's position columns map a
+    position change exactly.  The targets: with the curvatures kappa of the new rotations, the
+    Gamma that keeps n = C_GG Gamma + C_Gk kappa at the linearised n, Gamma_lin - C_GG^-1 C_Gk
+    (kappa - kappa_lin).  Element by element from the clamped root, the two Gauss points' three
+    Gamma each fix the middle and end node's positions given the start node's.  A large Newton
+    increment of the rotations moves the positions linearly, which stretches and shears the
+    stiff axis by O(theta^2): with EA and the shear penalty that is a spurious residual of the
+    penalty's size (blade IV at 6 Hz: 1.8e10 against the load's 1.4e5 after the first
+    increment, 4.3e4 re-integrated)."""
+    statics = _statics()
+    shape = (model.n_elements, statics.GAUSS_POINTS.size)
+    strains = np.empty(shape + (6,))
+    jacobians = np.empty(shape + (6, ELEMENT_VALUES))
+    statics.element_strains(nodes, model.lengths, table, strains, jacobians)
+    stiffness = model.stiffness
+    coupled = np.einsum("eqij,eqj->eqi", stiffness[..., :3, 3:],
+                        strains[..., 3:] - linearised[..., 3:])
+    target = linearised[..., :3] - np.linalg.solve(stiffness[..., :3, :3],
+                                                   coupled[..., None])[..., 0]
+    _reintegrate_positions(nodes, strains, jacobians, np.ascontiguousarray(target))
+    return nodes
+
+
+@njit(cache=True)
+def _reintegrate_positions(nodes, strains, jacobians, target):
+    """_reintegrated's sweep from the root: per element the 6 x 6 system of its Gauss points'
+    Gamma in the middle and end node's position changes, the start node's change carried."""
+    carried = np.zeros(3)
+    system = np.empty((6, 6))
+    right = np.empty(6)
+    for e in range(strains.shape[0]):
+        for q in range(2):
+            for i in range(3):
+                value = target[e, q, i] - strains[e, q, i]
+                for k in range(3):
+                    value -= jacobians[e, q, i, k] * carried[k]
+                    system[3 * q + i, k] = jacobians[e, q, i, 6 + k]
+                    system[3 * q + i, 3 + k] = jacobians[e, q, i, 12 + k]
+                right[3 * q + i] = value
+        change = np.linalg.solve(system, right)
+        for k in range(3):
+            nodes[2 * e + 1, k] += change[k]
+            nodes[2 * e + 2, k] += change[3 + k]
+            carried[k] = change[3 + k]
 
 
 def rotation_matrices(gibbs: np.ndarray) -> np.ndarray:
@@ -700,13 +774,14 @@ def _history_bytes(solution) -> int:
 EQUILIBRIA = ValueCache(256, max_bytes=64 << 20, weight=_history_bytes)
 
 
-def _equilibrium_key(model: StaticModel, loads: StaticLoads, initial, initial_factor) -> tuple:
+def _equilibrium_key(model: StaticModel, loads: StaticLoads, initial, initial_factor,
+                     predicted) -> tuple:
     """All that ``_solve`` reads: the mesh, station table, section stiffness, undeformed
     positions, tip body and blade length of the model (not the blade itself, whose pickling
-    costs more than these arrays'), the loads and the start."""
+    costs more than these arrays'), the loads and the starts."""
     return ("equilibrium", model.n_elements, model.lengths, model.table, model.stiffness,
             model.reference_positions, model.tip_parameters, model.blade.length, loads, initial,
-            initial_factor)
+            initial_factor, predicted)
 
 
 def _copied(solution):
@@ -724,7 +799,7 @@ def _copied(solution):
 
 
 def solve(model: StaticModel, loads: StaticLoads, initial: np.ndarray | None = None,
-          initial_factor: float | None = None):
+          initial_factor: float | None = None, predicted: np.ndarray | None = None):
     """Nodal values (n_nodes, 6) of the equilibrium under the loads, and the list of
     NewtonSteps (the last one's ``linearisation`` kept, the earlier steps' dropped).  Kept by
     the value of the arguments (EQUILIBRIA): a repeated solve returns the same equilibrium and
@@ -736,13 +811,19 @@ def solve(model: StaticModel, loads: StaticLoads, initial: np.ndarray | None = N
     the full load from them (the first NewtonStep, ``warm_start``).  If that fails, the load
     steps go on from ``initial`` at ``initial_factor`` (the load factor of these loads it is in
     equilibrium under, e.g. (Omega_initial / Omega)^2 for the centrifugal field; above 1 the
-    steps lower the load), else, and if that fails too, from the undeformed blade.  The
-    convergence test is the same either way (the residual against the load's residual at the
-    straight blade), so a poor start costs iterations, never accuracy.  Raises
-    StaticsNotConverged when the step falls below MIN_LOAD_STEP from the undeformed blade."""
-    return _copied(EQUILIBRIA.get(_equilibrium_key(model, loads, initial, initial_factor),
-                                  lambda: _last_linearisation(
-                                      *_solve(model, loads, initial, initial_factor))))
+    steps lower the load), else, and if that fails too, from the undeformed blade.
+    ``predicted`` (n_nodes, 6), with ``initial``: nodal values nearer the new equilibrium than
+    ``initial`` (an extrapolation along a path of loads, ``secant_prediction``) that the full
+    load's Newton solve starts from instead; ``initial`` stays the equilibrium the load steps go
+    on from should it fail.  The convergence test is the same either way (the residual against
+    the load's residual at the straight blade), so a poor start costs iterations, never
+    accuracy.  Raises StaticsNotConverged when the step falls below MIN_LOAD_STEP from the
+    undeformed blade."""
+    if predicted is not None and initial is None:
+        raise InputError("predicted nodal values need the equilibrium they extrapolate, initial")
+    return _copied(EQUILIBRIA.get(
+        _equilibrium_key(model, loads, initial, initial_factor, predicted),
+        lambda: _last_linearisation(*_solve(model, loads, initial, initial_factor, predicted))))
 
 
 def _last_linearisation(nodes, history):
@@ -752,7 +833,7 @@ def _last_linearisation(nodes, history):
     return nodes, history
 
 
-def _solve(model: StaticModel, loads: StaticLoads, initial, initial_factor):
+def _solve(model: StaticModel, loads: StaticLoads, initial, initial_factor, predicted=None):
     """solve without the cache."""
     undeformed = model.reference_nodes()
     reference = linearise(model, undeformed, model.loaded_table(loads, 1.0), loads, 1.0)
@@ -762,7 +843,8 @@ def _solve(model: StaticModel, loads: StaticLoads, initial, initial_factor):
         return undeformed, history
     if initial is not None:
         start = warm_start_nodes(model, initial)
-        trial, step = _newton(model, start, loads, 1.0, scale)
+        first = start if predicted is None else warm_start_nodes(model, predicted)
+        trial, step = _newton(model, first, loads, 1.0, scale)
         step.warm_start = True
         history.append(step)
         if step.converged:
@@ -818,6 +900,18 @@ def _load_stepping(model, loads, nodes, scale, history, start=0.0, size=1.0, fir
                 "deg; a load beyond that, or past a limit point, has no equilibrium here)",
                 load_factor=factor, history=history)
     return nodes, history
+
+
+def secant_prediction(before: np.ndarray, before_factor: float, initial: np.ndarray,
+                      initial_factor: float) -> np.ndarray:
+    """The nodal values at the load factor 1 extrapolated linearly in the load factor from two
+    equilibria of the same loads' path, ``before`` at ``before_factor`` and ``initial`` at
+    ``initial_factor`` (their nodal values (n_nodes, 6)): a start for ``solve`` (its
+    ``predicted``).  Along the 71 speeds of a fan of blade IV from 0 to 7 Hz (64 elements, the
+    factor (Omega_k / Omega)^2) Newton's method took 144 iterations from it, 210 from the last
+    equilibrium alone."""
+    return initial + (initial - before) * ((1.0 - initial_factor)
+                                           / (initial_factor - before_factor))
 
 
 def proportional_factor(loads: StaticLoads, reference: StaticLoads) -> float | None:
