@@ -9,12 +9,12 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': 'f6867caeaa78',
+ 'codegen/__init__.py': '28a9a2740b02',
  'theory/aerodynamics.py': '634ea009fc94',
  'theory/energies.py': 'd9613b241ef2',
  'theory/kinematics.py': 'af3b8c64c2eb',
  'theory/parameters.py': '81dc83ed25f3'}
-BODY_HASH = "8bae26d3736b57f2"
+BODY_HASH = "4a0d3e7bb1fb6653"
 # ---- generated body ----
 N_FIELDS = 14
 AERO_PARAMETERS = ('pitch', 'eta_S', 'zeta_S', 'eta_N', 'zeta_N', 'precone', 'radius', 'rotor_speed', 'axial_flow', 'freestream', 'air_density', 'chord', 'eta_A', 'zeta_A', 'lift_slope', 'zero_lift_angle', 'drag_coefficient', 'moment_coefficient')
@@ -1551,6 +1551,15 @@ def density_matrices(pitch, eta_S, zeta_S, eta_N, zeta_N, precone, radius, rotor
 
 
 @njit(cache=True)
+def density_matrices_batch(parameters, out):
+    """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (OUTPUTS, N_FIELDS,
+    N_FIELDS): density_matrices at every point in one compiled call."""
+    for p in range(parameters.shape[0]):
+        row = parameters[p]
+        density_matrices(row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10], row[11], row[12], row[13], row[14], row[15], row[16], row[17], out[p])
+
+
+@njit(cache=True)
 def element_quadrature(parameters, weights, shape_values, length, out):
     """out[e, k] = L sum_q w_q B_q^T D_k B_q with D = density_matrices at row
     parameters[e, q] (columns AERO_PARAMETERS) and B_q = shape_values[q]
@@ -1660,6 +1669,15 @@ def wake_coupling(pitch, eta_S, zeta_S, eta_N, zeta_N, precone, radius, rotor_sp
     out[2, 8] = eta_A*steady_chordwise*w_19efe2a17d*w_214b9d04da + eta_A*steady_chordwise*w_19efe2a17d*w_d2095c5ee1 + steady_normal*w_19efe2a17d*w_214b9d04da*zeta_A + steady_normal*w_19efe2a17d*w_d2095c5ee1*zeta_A - w_05893d79f2*w_214b9d04da - w_05893d79f2*w_d2095c5ee1 - w_1b912e5a0c - w_214b9d04da*w_47a0d967ce - w_47a0d967ce*w_d2095c5ee1 - w_e852d71a53
     rate = 2*w_6f0baab448/chord
     return rate
+
+
+@njit(cache=True)
+def wake_coupling_batch(parameters, out, rates):
+    """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (WAKE_VECTORS,
+    N_FIELDS) and rates[p]: wake_coupling at every point in one compiled call."""
+    for p in range(parameters.shape[0]):
+        row = parameters[p]
+        rates[p] = wake_coupling(row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10], row[11], row[12], row[13], row[14], row[15], row[16], row[17], out[p])
 
 
 SECTION_ARGUMENTS = ('position_1', 'position_2', 'position_3', 'velocity_1', 'velocity_2', 'velocity_3', 'acceleration_1', 'acceleration_2', 'acceleration_3', 'span_1', 'span_2', 'span_3', 'chordwise_1', 'chordwise_2', 'chordwise_3', 'normal_1', 'normal_2', 'normal_3', 'angular_velocity_1', 'angular_velocity_2', 'angular_velocity_3', 'angular_acceleration_1', 'angular_acceleration_2', 'angular_acceleration_3', 'axis_1', 'axis_2', 'axis_3', 'rotor_speed', 'axial_flow', 'swirl', 'freestream', 'air_density', 'chord', 'eta_A', 'zeta_A', 'lift_coefficient', 'drag_coefficient', 'moment_coefficient')

@@ -247,11 +247,14 @@ class AeroelasticSystem:
                                                  "by the dense companion form")
                 eigenvalues, vectors, method = pairs.eigenvalues, pairs.vectors, pairs.method
             else:
-                def product(x):
-                    total = velocity @ x
-                    return total if aero_damping is None else total + aero_damping @ x
+                if velocity.strain:  # the strain damping is full: its own product
+                    def product(x):
+                        total = velocity @ x
+                        return total if aero_damping is None else total + aero_damping @ x
 
-                operator = _Operator(product, n)
+                    operator = _Operator(product, n)
+                else:  # on one band with the mass: the solver's fused product
+                    operator = _sparse_velocity(velocity, aero_damping)
                 pairs = state_space.solve_state_space(mass.tocsr(), operator, stiffness, n_modes,
                                                       None, options)
                 eigenvalues, vectors, method = pairs.eigenvalues, pairs.vectors, pairs.method

@@ -743,6 +743,13 @@ def aerodynamics_module_source(inputs: dict) -> str:
                                  printer)
     lines += _scoped_assignments(_matrix_scopes(densities, "a"), printer)
     lines += ["\n\n@njit(cache=True)",
+              "def density_matrices_batch(parameters, out):",
+              '    """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (OUTPUTS, N_FIELDS,',
+              '    N_FIELDS): density_matrices at every point in one compiled call."""',
+              "    for p in range(parameters.shape[0]):",
+              "        row = parameters[p]",
+              f"        density_matrices({_columns('row', len(arguments))}, out[p])"]
+    lines += ["\n\n@njit(cache=True)",
               "def element_quadrature(parameters, weights, shape_values, length, out):",
               '    """out[e, k] = L sum_q w_q B_q^T D_k B_q with D = density_matrices at row',
               "    parameters[e, q] (columns AERO_PARAMETERS) and B_q = shape_values[q]",
@@ -765,7 +772,14 @@ def aerodynamics_module_source(inputs: dict) -> str:
     pairs = [(f"out[{k}, {i}]", wake[name][i]) for k, name in enumerate(vectors)
              for i in range(n_fields)] + [("rate", wake["wake_rate"])]
     lines += _scoped_assignments([("w_", pairs)], printer)
-    lines += ["    return rate"]
+    lines += ["    return rate",
+              "\n\n@njit(cache=True)",
+              "def wake_coupling_batch(parameters, out, rates):",
+              '    """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (WAKE_VECTORS,',
+              '    N_FIELDS) and rates[p]: wake_coupling at every point in one compiled call."""',
+              "    for p in range(parameters.shape[0]):",
+              "        row = parameters[p]",
+              f"        rates[p] = wake_coupling({_columns('row', len(arguments))}, out[p])"]
     lines += _section_loads_lines()
     return _module("Aerodynamic matrices of the blade sections in strip theory: densities, "
                    "element quadrature and the wake states' coupling; the loads of a section "

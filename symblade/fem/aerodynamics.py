@@ -13,6 +13,7 @@ values.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -97,8 +98,7 @@ def point_parameters(blade: Blade, aerodynamics, x: np.ndarray, rotor_speed: flo
 def _densities(module, table: np.ndarray) -> np.ndarray:
     """(points, OUTPUTS, fields, fields): the generated densities D at each row of ``table``."""
     out = np.empty((table.shape[0], len(module.OUTPUTS), module.N_FIELDS, module.N_FIELDS))
-    for p, row in enumerate(table):
-        module.density_matrices(*row, out[p])
+    module.density_matrices_batch(np.ascontiguousarray(table), out)
     return out
 
 
@@ -145,16 +145,36 @@ def element_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, ro
             for k, name in enumerate(module.OUTPUTS)}
 
 
-def _global(element: dict, n_elements: int, order: int, root_free: tuple,
-            shear_flexible: bool) -> dict:
-    """key -> scipy.sparse (n_dofs, n_dofs) of element matrices (n_elements, n, n) by key,
-    assembled on the global degrees of freedom (the clamped root values left out)."""
+@functools.lru_cache(maxsize=32)
+def _global_pattern(n_elements: int, order: int, root_free: tuple, shear_flexible: bool) -> tuple:
+    """The mesh's assembly pattern: (n_global, kept (elements, n, n) the element entries on
+    free degrees of freedom, their positions in the CSR values, the CSR indices and indptr)."""
     dof_map = element_dof_map(n_elements, order, root_free, shear_flexible)
     n_global = int(dof_map.max()) + 1
     rows = np.broadcast_to(dof_map[:, :, None], (n_elements, *[dof_map.shape[1]] * 2))
     columns = np.broadcast_to(dof_map[:, None, :], rows.shape)
     kept = (rows >= 0) & (columns >= 0)
-    return {key: sps.csr_matrix((matrices[kept], (rows[kept], columns[kept])),
+    # the distinct (row, column) in CSR order (by row, then column) and each entry's place
+    keys, positions = np.unique(rows[kept].astype(np.int64) * n_global + columns[kept],
+                                return_inverse=True)
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(keys // n_global,
+                                                        minlength=n_global))])
+    indices, indptr = (keys % n_global).astype(np.int32), indptr.astype(np.int32)
+    for array in (kept, positions, indices, indptr):
+        array.flags.writeable = False
+    return n_global, kept, positions, indices, indptr
+
+
+def _global(element: dict, n_elements: int, order: int, root_free: tuple,
+            shear_flexible: bool) -> dict:
+    """key -> scipy.sparse (n_dofs, n_dofs) of element matrices (n_elements, n, n) by key,
+    assembled on the global degrees of freedom (the clamped root values left out): the element
+    entries summed into the mesh's pattern (``_global_pattern``, shared by the solves)."""
+    n_global, kept, positions, indices, indptr = _global_pattern(n_elements, order, root_free,
+                                                                 shear_flexible)
+    return {key: sps.csr_matrix((np.bincount(positions, weights=matrices[kept],
+                                             minlength=indices.size), indices.copy(),
+                                 indptr.copy()),
                                 shape=(n_global, n_global))
             for key, matrices in element.items()}
 
@@ -213,7 +233,8 @@ def wake_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, root_
     dof_map = element_dof_map(n_elements, order, root_free, shear_flexible)
     n_global = int(dof_map.max()) + 1
     vectors = np.zeros((x.size, len(module.WAKE_VECTORS), module.N_FIELDS))
-    rates = np.array([module.wake_coupling(*row, vectors[p]) for p, row in enumerate(table)])
+    rates = np.empty(x.size)
+    module.wake_coupling_batch(np.ascontiguousarray(table), vectors, rates)
     # the field vectors over g = B q at each point: (points per element, fields, dofs) by
     # element
     vectors = vectors.reshape(n_elements, points.size, len(module.WAKE_VECTORS), -1)

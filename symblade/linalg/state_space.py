@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+import scipy.linalg.lapack
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
@@ -55,6 +56,52 @@ def band_product(upper, lower, x, out):
         for d in range(1, min(width, i + 1)):
             total += lower[i - d, d] * x[i - d]
         out[i] = total
+
+
+@numba.njit(cache=True, nogil=True)
+def fused_band_product(mass, velocity, lower, x, out):
+    """out = M x[n:] + D x[:n] for M and D on one general band by diagonals, diagonal k holding
+    ``A[i, i + k - lower]`` at column i (``band_diagonals``): the state-space step's load in
+    one pass, each diagonal a contiguous (vectorised) loop."""
+    width, n = mass.shape
+    for i in range(n):
+        out[i] = 0.0
+    for k in range(width):
+        offset = k - lower
+        first, stop = max(0, -offset), min(n, n - offset)
+        # slices, so that the loop's indices start at zero (no wraparound test to vectorise)
+        m, v, o = mass[k, first:stop], velocity[k, first:stop], out[first:stop]
+        xm, xv = x[n + first + offset:n + stop + offset], x[first + offset:stop + offset]
+        for i in range(stop - first):
+            o[i] += m[i] * xm[i] + v[i] * xv[i]
+
+
+def band_diagonals(matrix, lower: int, upper: int) -> np.ndarray:
+    """(lower + upper + 1, n): the scipy.sparse ``matrix``'s band by diagonals, diagonal k
+    holding ``matrix[i, i + k - lower]`` at column i (``fused_band_product``)."""
+    entries = sps.coo_matrix(matrix)
+    entries.sum_duplicates()
+    diagonals = np.zeros((lower + upper + 1, matrix.shape[0]))
+    diagonals[entries.col - entries.row + lower, entries.row] = entries.data
+    return diagonals
+
+
+def _fused_load(M, D):
+    """x -> M x[n:] + D x[:n] by one compiled band pass where M and D are sparse (or
+    BandMatrix) with a narrow band, else None."""
+    matrices = [X.to_sparse() if isinstance(X, BandMatrix) else X for X in (M, D)]
+    if not all(sps.issparse(X) for X in matrices):
+        return None
+    n = matrices[0].shape[0]
+    lower, upper = (max(pair) for pair in zip(*(band_limits(X) for X in matrices)))
+    if not _band_worthwhile(n, lower, upper):
+        return None
+    mass, velocity = (band_diagonals(X, lower, upper) for X in matrices)
+
+    def load(x, out):
+        fused_band_product(mass, velocity, lower, x, out)
+
+    return load
 
 
 class BandOperator:
@@ -91,17 +138,63 @@ def _product(matrix):
     return matrix.__matmul__
 
 
+def band_limits(matrix) -> tuple:
+    """(sub-, super-diagonals) of a scipy.sparse matrix: the widths of its band."""
+    entries = matrix.tocoo()
+    offsets = entries.row.astype(np.int64) - entries.col
+    return int(max(offsets.max(initial=0), 0)), int(max(-offsets.min(initial=0), 0))
+
+
+def _band_worthwhile(n: int, lower: int, upper: int) -> bool:
+    """A band factor pays where LAPACK's band storage is well under the dense matrix."""
+    return (2 * lower + upper + 1) * 4 <= n
+
+
+def band_lu_solver(matrix, lower: int, upper: int) -> StiffnessSolver:
+    """Solves with a non-singular (n, n) scipy.sparse ``matrix`` of ``lower`` sub- and ``upper``
+    super-diagonals by LAPACK's band LU with partial pivoting (dgbtrf, dgbtrs), on the
+    coordinates scaled by diag(|K|)^-1/2 (the displacements' and the rotations' stiffnesses,
+    orders of magnitude apart on a fine mesh, brought to one so that the pivoting keeps its
+    digits); NotPositiveDefinite where it is singular."""
+    n = matrix.shape[0]
+    diagonal = np.abs(matrix.diagonal())
+    scaling = 1.0 / np.sqrt(np.where(diagonal > 0.0, diagonal, 1.0))
+    entries = sps.coo_matrix(matrix)
+    entries.sum_duplicates()
+    band = np.zeros((2 * lower + upper + 1, n))
+    band[lower + upper + entries.row - entries.col, entries.col] = \
+        entries.data * scaling[entries.row] * scaling[entries.col]
+    factor, pivots, info = scipy.linalg.lapack.dgbtrf(band, lower, upper, overwrite_ab=True)
+    if info != 0:
+        raise NotPositiveDefinite(f"stiffness matrix is singular (band LU: zero pivot at row "
+                                  f"{info})")
+    solve = scipy.linalg.lapack.dgbtrs
+
+    def vector(load, out):
+        out[:] = scaling * solve(factor, lower, upper, scaling * load, pivots)[0]
+
+    def columns(load, out):
+        out[:] = scaling[:, None] * solve(factor, lower, upper, scaling[:, None] * load,
+                                          pivots)[0]
+
+    return StiffnessSolver(vector, columns)
+
+
 def general_stiffness_solver(K) -> tuple:
     """(StiffnessSolver, name): a band Cholesky factor where K is a symmetric positive definite
-    BandMatrix, else a sparse LU factorisation of K (any non-singular K)."""
+    BandMatrix ("cholesky"), else an LU factorisation ("lu"): LAPACK's band LU where K's band
+    is narrow (``band_lu_solver``, a blade's K), else a sparse LU (any non-singular K)."""
     if isinstance(K, BandMatrix) and not K.skew:
         try:
             return band_stiffness_solver(K), "cholesky"
         except NotPositiveDefinite:
             pass
-    matrix = K.to_sparse() if isinstance(K, BandMatrix) else sps.csc_matrix(K)
+    matrix = sps.csc_matrix(K.to_sparse() if isinstance(K, BandMatrix) else K)
+    lower, upper = band_limits(matrix)
+    if _band_worthwhile(matrix.shape[0], lower, upper):
+        return band_lu_solver(matrix, lower, upper), "lu"
     try:
-        factor = spla.splu(sps.csc_matrix(matrix))
+        factor = spla.splu(matrix)
     except RuntimeError as error:  # "Factor is exactly singular"
         raise NotPositiveDefinite(f"stiffness matrix is singular ({error})") from None
 
@@ -146,14 +239,18 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         method = f"sparse-state-space-{kind}"
     else:
         method = "sparse-state-space"
+    fused = _fused_load(M, D)
     mass = _product(BandOperator([M]) if isinstance(M, BandMatrix) else M)
     velocity = _product(D)
-    solution = np.empty(n)
+    load, solution = np.empty(n), np.empty(n)
 
     def step(x):
         x = np.asarray(x, dtype=float).ravel()
-        load = mass(x[n:]) + velocity(x[:n])
-        stiffness_solver.vector(np.ascontiguousarray(load), solution)
+        if fused is None:
+            load[:] = mass(x[n:]) + velocity(x[:n])
+        else:
+            fused(x, load)
+        stiffness_solver.vector(load, solution)
         return np.concatenate([-solution, x[:n]])
 
     values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options,
