@@ -79,10 +79,9 @@ def fused_band_product(mass, velocity, lower, x, out):
 def band_diagonals(matrix, lower: int, upper: int) -> np.ndarray:
     """(lower + upper + 1, n): the scipy.sparse ``matrix``'s band by diagonals, diagonal k
     holding ``matrix[i, i + k - lower]`` at column i (``fused_band_product``)."""
-    entries = sps.coo_matrix(matrix)
-    entries.sum_duplicates()
+    rows, columns, values = _entries(matrix)
     diagonals = np.zeros((lower + upper + 1, matrix.shape[0]))
-    diagonals[entries.col - entries.row + lower, entries.row] = entries.data
+    diagonals[columns - rows + lower, rows] = values
     return diagonals
 
 
@@ -138,10 +137,18 @@ def _product(matrix):
     return matrix.__matmul__
 
 
+def _entries(matrix) -> tuple:
+    """(rows, columns, values) of a scipy.sparse matrix, each (row, column) once."""
+    matrix = sps.csr_matrix(matrix)
+    matrix.sum_duplicates()
+    rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))
+    return rows, matrix.indices.astype(np.int64), matrix.data
+
+
 def band_limits(matrix) -> tuple:
     """(sub-, super-diagonals) of a scipy.sparse matrix: the widths of its band."""
-    entries = matrix.tocoo()
-    offsets = entries.row.astype(np.int64) - entries.col
+    rows, columns, _ = _entries(matrix)
+    offsets = rows - columns
     return int(max(offsets.max(initial=0), 0)), int(max(-offsets.min(initial=0), 0))
 
 
@@ -159,11 +166,9 @@ def band_lu_solver(matrix, lower: int, upper: int) -> StiffnessSolver:
     n = matrix.shape[0]
     diagonal = np.abs(matrix.diagonal())
     scaling = 1.0 / np.sqrt(np.where(diagonal > 0.0, diagonal, 1.0))
-    entries = sps.coo_matrix(matrix)
-    entries.sum_duplicates()
+    rows, columns, values = _entries(matrix)
     band = np.zeros((2 * lower + upper + 1, n))
-    band[lower + upper + entries.row - entries.col, entries.col] = \
-        entries.data * scaling[entries.row] * scaling[entries.col]
+    band[lower + upper + rows - columns, columns] = values * scaling[rows] * scaling[columns]
     factor, pivots, info = scipy.linalg.lapack.dgbtrf(band, lower, upper, overwrite_ab=True)
     if info != 0:
         raise NotPositiveDefinite(f"stiffness matrix is singular (band LU: zero pivot at row "
