@@ -88,9 +88,9 @@ def band_diagonals(matrix, lower: int, upper: int) -> np.ndarray:
 def _fused_load(M, D):
     """x -> M x[n:] + D x[:n] by one compiled band pass where M and D are sparse (or
     BandMatrix) with a narrow band, else None."""
-    matrices = [X.to_sparse() if isinstance(X, BandMatrix) else X for X in (M, D)]
-    if not all(sps.issparse(X) for X in matrices):
+    if not all(sps.issparse(X) or isinstance(X, BandMatrix) for X in (M, D)):
         return None
+    matrices = [X.to_sparse() if isinstance(X, BandMatrix) else X for X in (M, D)]
     n = matrices[0].shape[0]
     lower, upper = (max(pair) for pair in zip(*(band_limits(X) for X in matrices)))
     if not _band_worthwhile(n, lower, upper):
@@ -269,6 +269,17 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
     return ComplexEigenpairs(values, normalised(q, M), method)
 
 
+def _combination(rows: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
+    """rows.T @ coefficients for real rows and complex coefficients as one real product of
+    the coefficients' real and imaginary parts side by side (the same sums as the complex
+    product, without a complex copy of the rows)."""
+    pairs = np.ascontiguousarray(coefficients, dtype=complex)
+    shape = pairs.shape
+    pairs = pairs.reshape(shape[0], -1)
+    product = rows.T @ pairs.view(float)
+    return np.ascontiguousarray(product).view(complex).reshape((rows.shape[1],) + shape[1:])
+
+
 def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=None,
             limit: int | None = None, start=None, first_steps: int | None = None):
     """(mu, x): the ``wanted`` eigenvalues of largest |mu| of the linear ``operator`` (a function
@@ -314,8 +325,8 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
         if choose is None:
             best = np.argsort(-np.abs(theta), kind="stable")[:wanted]
         else:
-            best = np.asarray(choose(theta, lambda k: basis[:steps].T @ y[:, k], residuals),
-                              dtype=int)
+            best = np.asarray(choose(theta, lambda k: _combination(basis[:steps], y[:, k]),
+                                     residuals), dtype=int)
         residual = residuals[best]
         complete = best.size == wanted
         bound = tolerance * np.abs(theta[best])
@@ -324,7 +335,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             # bounds every residual
             bound = np.maximum(bound, ROUNDING_FLOOR * np.max(np.abs(theta)))
         if (complete and np.all(residual <= bound)) or steps == size:
-            return theta[best], basis[:steps].T @ y[:, best]
+            return theta[best], _combination(basis[:steps], y[:, best])
         if steps >= limit:
             worst = np.max(residual / bound, initial=0.0) * tolerance
             raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
