@@ -1,0 +1,124 @@
+"""The band pieces of the aeroelastic solve against dense computations written out here: the
+non-symmetric stiffness's band LU (symblade.linalg.state_space.band_lu_solver) against
+numpy.linalg.solve, the state-space step's fused band product against the two sparse
+products, the Arnoldi process's real-by-complex combination against the complex product, and
+the aerodynamic matrices' global assembly on the cached mesh pattern against a loop over the
+elements' entries."""
+import numpy as np
+import pytest
+import scipy.sparse as sps
+
+import symblade
+from symblade.analysis import aeroelastic
+from symblade.errors import NotPositiveDefinite
+from symblade.fem import aerodynamics
+from symblade.fem.assembly import element_dof_map
+from symblade.fem.blade import PRINCETON
+from symblade.linalg import state_space
+
+
+def _band(n, lower, upper, rng, scales=None):
+    """A random non-symmetric band matrix, diagonally dominant, rows and columns scaled."""
+    diagonals = [rng.standard_normal(n - abs(d)) for d in range(-lower, upper + 1)]
+    matrix = sps.diags(diagonals, list(range(-lower, upper + 1)), shape=(n, n)).toarray()
+    matrix += np.diag(2.0 * np.abs(matrix).sum(axis=1))
+    if scales is not None:
+        matrix = scales[:, None] * matrix * scales[None, :]
+    return matrix
+
+
+@pytest.mark.parametrize("lower, upper", [(1, 1), (15, 14), (3, 0)])
+def test_the_band_lu_solves_a_badly_scaled_non_symmetric_system(lower, upper):
+    # displacement- and rotation-like unknowns six orders of magnitude apart, as on a fine mesh
+    n, rng = 160, np.random.default_rng(lower + 7 * upper)
+    scales = np.where(np.arange(n) % 2 == 0, 1e3, 1e-3)
+    dense = _band(n, lower, upper, rng, scales)
+    solver = state_space.band_lu_solver(sps.csr_matrix(dense), lower, upper)
+    load = rng.standard_normal(n)
+    out = np.empty(n)
+    solver.vector(load, out)
+    expected = np.linalg.solve(dense, load)
+    assert np.linalg.norm(out - expected) <= 1e-12 * np.linalg.norm(expected)
+    loads = rng.standard_normal((n, 3))
+    outs = np.empty((n, 3))
+    solver.columns(loads, outs)
+    assert np.abs(outs - np.linalg.solve(dense, loads)).max() <= \
+        1e-12 * np.abs(np.linalg.solve(dense, loads)).max()
+
+
+def test_the_general_solver_takes_the_band_lu_where_the_band_is_narrow_and_sparse_lu_else():
+    rng = np.random.default_rng(2)
+    narrow = sps.csc_matrix(_band(200, 2, 3, rng))
+    wide = sps.csc_matrix(_band(40, 12, 12, rng))  # its band storage near the dense matrix
+    for matrix in (narrow, wide):
+        solver, kind = state_space.general_stiffness_solver(matrix)
+        assert kind == "lu"
+        load, out = rng.standard_normal(matrix.shape[0]), np.empty(matrix.shape[0])
+        solver.vector(load, out)
+        expected = np.linalg.solve(matrix.toarray(), load)
+        assert np.linalg.norm(out - expected) <= 1e-12 * np.linalg.norm(expected)
+    assert state_space._band_worthwhile(200, 2, 3)
+    assert not state_space._band_worthwhile(40, 12, 12)
+
+
+def test_a_singular_band_stiffness_is_refused_by_name():
+    dense = _band(30, 2, 2, np.random.default_rng(4))
+    dense[:, 7] = 0.0  # a column of zeros: exactly singular
+    with pytest.raises(NotPositiveDefinite, match="singular"):
+        state_space.band_lu_solver(sps.csr_matrix(dense), 2, 2)
+
+
+def test_the_fused_band_product_is_the_two_products():
+    rng = np.random.default_rng(5)
+    n = 90
+    M = sps.csr_matrix(_band(n, 4, 4, rng))
+    D = sps.csr_matrix(_band(n, 6, 2, rng))  # another band: the load takes the wider one
+    load = state_space._fused_load(M, D)
+    x, out = rng.standard_normal(2 * n), np.empty(n)
+    load(x, out)
+    expected = M.toarray() @ x[n:] + D.toarray() @ x[:n]
+    assert np.abs(out - expected).max() <= 1e-13 * np.abs(expected).max()
+    # an operand without a band (a function of a vector): the solver's own products
+    assert state_space._fused_load(M, aeroelastic._Operator(lambda v: D @ v, n)) is None
+
+
+def test_the_ritz_vectors_combination_is_the_complex_product():
+    rng = np.random.default_rng(6)
+    rows = rng.standard_normal((12, 50))
+    coefficients = rng.standard_normal((12, 5)) + 1j * rng.standard_normal((12, 5))
+    for y in (coefficients, coefficients[:, 3]):
+        expected = rows.T.astype(complex) @ y
+        assert np.abs(state_space._combination(rows, y) - expected).max() <= \
+            1e-14 * np.abs(expected).max()
+
+
+@pytest.fixture(scope="module")
+def hover_matrices():
+    blade = symblade.princeton_blade("IV")
+    aero = symblade.Aerodynamics.thin_airfoil(PRINCETON["chord"], (PRINCETON["chord"] / 4, 0.0))
+    return aeroelastic.aeroelastic_system(blade, aero, 6.0, 0.0, 1.225, 4, 4).matrices
+
+
+def test_the_global_assembly_is_the_elements_entries_summed_one_by_one(hover_matrices):
+    matrices = hover_matrices
+    dof_map = element_dof_map(4, matrices.order, matrices.root_free, matrices.shear_flexible)
+    n_global, size = int(dof_map.max()) + 1, dof_map.shape[1]
+    rng = np.random.default_rng(8)
+    element = {"a": rng.standard_normal((4, size, size)),
+               "b": rng.standard_normal((4, size, size))}
+    assembled = aerodynamics._global(element, 4, matrices.order, matrices.root_free,
+                                     matrices.shear_flexible)
+    for key, values in element.items():
+        expected = np.zeros((n_global, n_global))
+        for e in range(4):
+            for a in range(size):
+                for b in range(size):
+                    if dof_map[e, a] >= 0 and dof_map[e, b] >= 0:
+                        expected[dof_map[e, a], dof_map[e, b]] += values[e, a, b]
+        assert np.abs(assembled[key].toarray() - expected).max() <= 1e-14 * np.abs(expected).max()
+    # the shared pattern is not changed through one matrix
+    assembled["a"].data[:] = 0.0
+    assembled["a"].eliminate_zeros()
+    again = aerodynamics._global(element, 4, matrices.order, matrices.root_free,
+                                 matrices.shear_flexible)
+    assert again["a"].nnz == assembled["b"].nnz > 0
