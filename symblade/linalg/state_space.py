@@ -11,9 +11,10 @@ is solved by shift-invert about zero: ``T = A^-1 B`` maps ``(x1, x2)`` to
 are the modes of smallest |lambda|.  T needs one solve with K and products with M and D: K is
 factorised once (for a blade, the solves in deformation coordinates of symblade.fem.deformation,
 which keep their digits on fine meshes; else a band Cholesky factor where K is symmetric
-positive definite, else a sparse LU), and the products keep the band structure, so a step costs
-O(n b).  An Arnoldi process in real arithmetic (``arnoldi``) finds both members of each conjugate
-pair; one of each (Im lambda >= 0) is kept.  The dense reference is
+positive definite, else LAPACK's band LU where K is banded, else a sparse LU), and the products
+keep the band structure (M x_2 + D x_1 one compiled pass where both are banded), so a step
+costs O(n b).  An Arnoldi process in real arithmetic (``arnoldi``) finds both members of each
+conjugate pair; one of each (Im lambda >= 0) is kept.  The dense reference is
 symblade.linalg.gyroscopic.solve_general.
 """
 from __future__ import annotations
@@ -166,11 +167,11 @@ def band_lu_solver(matrix, lower: int, upper: int) -> StiffnessSolver:
     n = matrix.shape[0]
     diagonal = np.abs(matrix.diagonal())
     scaling = 1.0 / np.sqrt(np.where(diagonal > 0.0, diagonal, 1.0))
-    rows, columns, values = _entries(matrix)
-    band = np.zeros((2 * lower + upper + 1, n))
-    band[lower + upper + rows - columns, columns] = values * scaling[rows] * scaling[columns]
+    row, column, values = _entries(matrix)
+    band = np.zeros((2 * lower + upper + 1, n))  # LAPACK's layout: lower rows for the fill
+    band[lower + upper + row - column, column] = values * scaling[row] * scaling[column]
     factor, pivots, info = scipy.linalg.lapack.dgbtrf(band, lower, upper, overwrite_ab=True)
-    if info != 0:
+    if info > 0:
         raise NotPositiveDefinite(f"stiffness matrix is singular (band LU: zero pivot at row "
                                   f"{info})")
     solve = scipy.linalg.lapack.dgbtrs
