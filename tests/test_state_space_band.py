@@ -46,6 +46,27 @@ def test_the_band_lu_solves_a_badly_scaled_non_symmetric_system(lower, upper):
         1e-12 * np.abs(np.linalg.solve(dense, loads)).max()
 
 
+@pytest.mark.parametrize("lower, upper", [(1, 1), (15, 14), (3, 0)])
+def test_the_band_lu_interchanges_rows_where_a_pivot_is_small(lower, upper):
+    # a diagonally dominant band matrix with the rows of every third pair swapped: its
+    # diagonal then holds off-diagonal entries, smaller than those below them, so partial
+    # pivoting interchanges the rows back (one more sub- and super-diagonal)
+    n, rng = 160, np.random.default_rng(3 + lower + 7 * upper)
+    dense = _band(n, lower, upper, rng)
+    swapped = np.arange(0, n - 1, 3)
+    dense[np.concatenate([swapped, swapped + 1])] = dense[np.concatenate([swapped + 1, swapped])]
+    solver = state_space.band_lu_solver(sps.csr_matrix(dense), lower + 1, upper + 1)
+    load = rng.standard_normal(n)
+    out = np.empty(n)
+    solver.vector(load, out)
+    expected = np.linalg.solve(dense, load)
+    assert np.linalg.norm(out - expected) <= 1e-12 * np.linalg.norm(expected)
+    # the compiled one-vector solve is LAPACK's dgbtrs (``columns``) on the same factor
+    columns = np.empty((n, 1))
+    solver.columns(load[:, None], columns)
+    assert np.abs(out - columns[:, 0]).max() <= 1e-13 * np.abs(columns).max()
+
+
 def test_the_general_solver_takes_the_band_lu_where_the_band_is_narrow_and_sparse_lu_else():
     rng = np.random.default_rng(2)
     narrow = sps.csc_matrix(_band(200, 2, 3, rng))

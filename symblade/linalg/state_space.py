@@ -77,6 +77,37 @@ def fused_band_product(mass, velocity, lower, x, out):
             o[i] += m[i] * xm[i] + v[i] * xv[i]
 
 
+@numba.njit(cache=True, nogil=True)
+def band_lu_solve(factor, pivots, lower, scaling, load, out):
+    """out = S A^-1 S load from LAPACK's band LU of S A S (dgbtrf's ``factor`` with ``lower``
+    sub-diagonals, its 0-based ``pivots``; S = diag(``scaling``)): dgbtrs's row interchanges and
+    multipliers, then its column-oriented back substitution with U (lower + upper
+    super-diagonals), in one compiled pass instead of a BLAS call per column."""
+    n = out.size
+    diagonal = factor.shape[0] - 1 - lower  # the row of U's diagonal, kl + ku
+    for i in range(n):
+        out[i] = scaling[i] * load[i]
+    # slices, so that the inner loops' indices start at zero (no wraparound test to vectorise)
+    for j in range(n - 1):
+        pivot = pivots[j]
+        if pivot != j:
+            out[pivot], out[j] = out[j], out[pivot]
+        value = out[j]
+        count = min(lower, n - 1 - j)
+        multipliers, below = factor[diagonal + 1:diagonal + 1 + count, j], out[j + 1:j + 1 + count]
+        for r in range(count):
+            below[r] -= multipliers[r] * value
+    for j in range(n - 1, -1, -1):
+        value = out[j] / factor[diagonal, j]
+        out[j] = value
+        first = max(0, j - diagonal)
+        column, above = factor[diagonal + first - j:diagonal, j], out[first:j]
+        for i in range(j - first):
+            above[i] -= value * column[i]
+    for i in range(n):
+        out[i] *= scaling[i]
+
+
 def band_diagonals(matrix, lower: int, upper: int) -> np.ndarray:
     """(lower + upper + 1, n): the scipy.sparse ``matrix``'s band by diagonals, diagonal k
     holding ``matrix[i, i + k - lower]`` at column i (``fused_band_product``)."""
@@ -177,7 +208,7 @@ def band_lu_solver(matrix, lower: int, upper: int) -> StiffnessSolver:
     solve = scipy.linalg.lapack.dgbtrs
 
     def vector(load, out):
-        out[:] = scaling * solve(factor, lower, upper, scaling * load, pivots)[0]
+        band_lu_solve(factor, pivots, lower, scaling, load, out)
 
     def columns(load, out):
         out[:] = scaling[:, None] * solve(factor, lower, upper, scaling[:, None] * load,
