@@ -11,9 +11,10 @@ is solved by shift-invert about zero: ``T = A^-1 B`` maps ``(x1, x2)`` to
 are the modes of smallest |lambda|.  T needs one solve with K and products with M and D: K is
 factorised once (for a blade, the solves in deformation coordinates of symblade.fem.deformation,
 which keep their digits on fine meshes; else a band Cholesky factor where K is symmetric
-positive definite, else a sparse LU), and the products keep the band structure, so a step costs
-O(n b).  An Arnoldi process in real arithmetic (``arnoldi``) finds both members of each conjugate
-pair; one of each (Im lambda >= 0) is kept.  The dense reference is
+positive definite, else LAPACK's band LU where K is banded, else a sparse LU), and the products
+keep the band structure (M x_2 + D x_1 one compiled pass where both are banded), so a step
+costs O(n b).  An Arnoldi process in real arithmetic (``arnoldi``) finds both members of each
+conjugate pair; one of each (Im lambda >= 0) is kept.  The dense reference is
 symblade.linalg.gyroscopic.solve_general.
 """
 from __future__ import annotations
@@ -22,6 +23,7 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+import scipy.linalg.lapack
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
@@ -55,6 +57,82 @@ def band_product(upper, lower, x, out):
         for d in range(1, min(width, i + 1)):
             total += lower[i - d, d] * x[i - d]
         out[i] = total
+
+
+@numba.njit(cache=True, nogil=True)
+def fused_band_product(mass, velocity, lower, x, out):
+    """out = M x[n:] + D x[:n] for M and D on one general band by diagonals, diagonal k holding
+    ``A[i, i + k - lower]`` at column i (``band_diagonals``): the state-space step's load in
+    one pass, each diagonal a contiguous (vectorised) loop."""
+    width, n = mass.shape
+    for i in range(n):
+        out[i] = 0.0
+    for k in range(width):
+        offset = k - lower
+        first, stop = max(0, -offset), min(n, n - offset)
+        # slices, so that the loop's indices start at zero (no wraparound test to vectorise)
+        m, v, o = mass[k, first:stop], velocity[k, first:stop], out[first:stop]
+        xm, xv = x[n + first + offset:n + stop + offset], x[first + offset:stop + offset]
+        for i in range(stop - first):
+            o[i] += m[i] * xm[i] + v[i] * xv[i]
+
+
+@numba.njit(cache=True, nogil=True)
+def band_lu_solve(factor, pivots, lower, scaling, load, out):
+    """out = S A^-1 S load from LAPACK's band LU of S A S (dgbtrf's ``factor`` with ``lower``
+    sub-diagonals, its 0-based ``pivots``; S = diag(``scaling``)): dgbtrs's row interchanges and
+    multipliers, then its column-oriented back substitution with U (lower + upper
+    super-diagonals), in one compiled pass instead of a BLAS call per column."""
+    n = out.size
+    diagonal = factor.shape[0] - 1 - lower  # the row of U's diagonal, kl + ku
+    for i in range(n):
+        out[i] = scaling[i] * load[i]
+    # slices, so that the inner loops' indices start at zero (no wraparound test to vectorise)
+    for j in range(n - 1):
+        pivot = pivots[j]
+        if pivot != j:
+            out[pivot], out[j] = out[j], out[pivot]
+        value = out[j]
+        count = min(lower, n - 1 - j)
+        multipliers, below = factor[diagonal + 1:diagonal + 1 + count, j], out[j + 1:j + 1 + count]
+        for r in range(count):
+            below[r] -= multipliers[r] * value
+    for j in range(n - 1, -1, -1):
+        value = out[j] / factor[diagonal, j]
+        out[j] = value
+        first = max(0, j - diagonal)
+        column, above = factor[diagonal + first - j:diagonal, j], out[first:j]
+        for i in range(j - first):
+            above[i] -= value * column[i]
+    for i in range(n):
+        out[i] *= scaling[i]
+
+
+def band_diagonals(matrix, lower: int, upper: int) -> np.ndarray:
+    """(lower + upper + 1, n): the scipy.sparse ``matrix``'s band by diagonals, diagonal k
+    holding ``matrix[i, i + k - lower]`` at column i (``fused_band_product``)."""
+    rows, columns, values = _entries(matrix)
+    diagonals = np.zeros((lower + upper + 1, matrix.shape[0]))
+    diagonals[columns - rows + lower, rows] = values
+    return diagonals
+
+
+def _fused_load(M, D):
+    """x -> M x[n:] + D x[:n] by one compiled band pass where M and D are sparse (or
+    BandMatrix) with a narrow band, else None."""
+    if not all(sps.issparse(X) or isinstance(X, BandMatrix) for X in (M, D)):
+        return None
+    matrices = [X.to_sparse() if isinstance(X, BandMatrix) else X for X in (M, D)]
+    n = matrices[0].shape[0]
+    lower, upper = (max(pair) for pair in zip(*(band_limits(X) for X in matrices)))
+    if not _band_worthwhile(n, lower, upper):
+        return None
+    mass, velocity = (band_diagonals(X, lower, upper) for X in matrices)
+
+    def load(x, out):
+        fused_band_product(mass, velocity, lower, x, out)
+
+    return load
 
 
 class BandOperator:
@@ -91,17 +169,69 @@ def _product(matrix):
     return matrix.__matmul__
 
 
+def _entries(matrix) -> tuple:
+    """(rows, columns, values) of a scipy.sparse matrix, each (row, column) once."""
+    matrix = sps.csr_matrix(matrix)
+    matrix.sum_duplicates()
+    rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))
+    return rows, matrix.indices.astype(np.int64), matrix.data
+
+
+def band_limits(matrix) -> tuple:
+    """(sub-, super-diagonals) of a scipy.sparse matrix: the widths of its band."""
+    rows, columns, _ = _entries(matrix)
+    offsets = rows - columns
+    return int(max(offsets.max(initial=0), 0)), int(max(-offsets.min(initial=0), 0))
+
+
+def _band_worthwhile(n: int, lower: int, upper: int) -> bool:
+    """A band factor pays where LAPACK's band storage is well under the dense matrix."""
+    return (2 * lower + upper + 1) * 4 <= n
+
+
+def band_lu_solver(matrix, lower: int, upper: int) -> StiffnessSolver:
+    """Solves with a non-singular (n, n) scipy.sparse ``matrix`` of ``lower`` sub- and ``upper``
+    super-diagonals by LAPACK's band LU with partial pivoting (dgbtrf, dgbtrs), on the
+    coordinates scaled by diag(|K|)^-1/2 (the displacements' and the rotations' stiffnesses,
+    orders of magnitude apart on a fine mesh, brought to one so that the pivoting keeps its
+    digits); NotPositiveDefinite where it is singular."""
+    n = matrix.shape[0]
+    diagonal = np.abs(matrix.diagonal())
+    scaling = 1.0 / np.sqrt(np.where(diagonal > 0.0, diagonal, 1.0))
+    row, column, values = _entries(matrix)
+    band = np.zeros((2 * lower + upper + 1, n))  # LAPACK's layout: lower rows for the fill
+    band[lower + upper + row - column, column] = values * scaling[row] * scaling[column]
+    factor, pivots, info = scipy.linalg.lapack.dgbtrf(band, lower, upper, overwrite_ab=True)
+    if info > 0:
+        raise NotPositiveDefinite(f"stiffness matrix is singular (band LU: zero pivot at row "
+                                  f"{info})")
+    solve = scipy.linalg.lapack.dgbtrs
+
+    def vector(load, out):
+        band_lu_solve(factor, pivots, lower, scaling, load, out)
+
+    def columns(load, out):
+        out[:] = scaling[:, None] * solve(factor, lower, upper, scaling[:, None] * load,
+                                          pivots)[0]
+
+    return StiffnessSolver(vector, columns)
+
+
 def general_stiffness_solver(K) -> tuple:
     """(StiffnessSolver, name): a band Cholesky factor where K is a symmetric positive definite
-    BandMatrix, else a sparse LU factorisation of K (any non-singular K)."""
+    BandMatrix ("cholesky"), else an LU factorisation ("lu"): LAPACK's band LU where K's band
+    is narrow (``band_lu_solver``, a blade's K), else a sparse LU (any non-singular K)."""
     if isinstance(K, BandMatrix) and not K.skew:
         try:
             return band_stiffness_solver(K), "cholesky"
         except NotPositiveDefinite:
             pass
-    matrix = K.to_sparse() if isinstance(K, BandMatrix) else sps.csc_matrix(K)
+    matrix = sps.csc_matrix(K.to_sparse() if isinstance(K, BandMatrix) else K)
+    lower, upper = band_limits(matrix)
+    if _band_worthwhile(matrix.shape[0], lower, upper):
+        return band_lu_solver(matrix, lower, upper), "lu"
     try:
-        factor = spla.splu(sps.csc_matrix(matrix))
+        factor = spla.splu(matrix)
     except RuntimeError as error:  # "Factor is exactly singular"
         raise NotPositiveDefinite(f"stiffness matrix is singular ({error})") from None
 
@@ -146,14 +276,18 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         method = f"sparse-state-space-{kind}"
     else:
         method = "sparse-state-space"
+    fused = _fused_load(M, D)
     mass = _product(BandOperator([M]) if isinstance(M, BandMatrix) else M)
     velocity = _product(D)
-    solution = np.empty(n)
+    load, solution = np.empty(n), np.empty(n)
 
     def step(x):
         x = np.asarray(x, dtype=float).ravel()
-        load = mass(x[n:]) + velocity(x[:n])
-        stiffness_solver.vector(np.ascontiguousarray(load), solution)
+        if fused is None:
+            load[:] = mass(x[n:]) + velocity(x[:n])
+        else:
+            fused(x, load)
+        stiffness_solver.vector(load, solution)
         return np.concatenate([-solution, x[:n]])
 
     values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options,
@@ -165,6 +299,17 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         raise NotConverged(f"the sparse state-space eigen-solver found {values.size} modes, "
                            f"{n_modes} were asked for")
     return ComplexEigenpairs(values, normalised(q, M), method)
+
+
+def _combination(rows: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
+    """rows.T @ coefficients for real rows and complex coefficients as one real product of
+    the coefficients' real and imaginary parts side by side (the same sums as the complex
+    product, without a complex copy of the rows)."""
+    pairs = np.ascontiguousarray(coefficients, dtype=complex)
+    shape = pairs.shape
+    pairs = pairs.reshape(shape[0], -1)
+    product = rows.T @ pairs.view(float)
+    return np.ascontiguousarray(product).view(complex).reshape((rows.shape[1],) + shape[1:])
 
 
 def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=None,
@@ -212,8 +357,8 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
         if choose is None:
             best = np.argsort(-np.abs(theta), kind="stable")[:wanted]
         else:
-            best = np.asarray(choose(theta, lambda k: basis[:steps].T @ y[:, k], residuals),
-                              dtype=int)
+            best = np.asarray(choose(theta, lambda k: _combination(basis[:steps], y[:, k]),
+                                     residuals), dtype=int)
         residual = residuals[best]
         complete = best.size == wanted
         bound = tolerance * np.abs(theta[best])
@@ -222,7 +367,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             # bounds every residual
             bound = np.maximum(bound, ROUNDING_FLOOR * np.max(np.abs(theta)))
         if (complete and np.all(residual <= bound)) or steps == size:
-            return theta[best], basis[:steps].T @ y[:, best]
+            return theta[best], _combination(basis[:steps], y[:, best])
         if steps >= limit:
             worst = np.max(residual / bound, initial=0.0) * tolerance
             raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
