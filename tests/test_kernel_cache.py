@@ -256,7 +256,7 @@ def test_the_kernels_compiled_beside_the_helper_have_the_solves_signatures():
     case = symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi"))
     result = symblade.solve(case.blade, case.rotor_speed_hz, n_elements=64, n_modes=18)
     assert result.method == "sparse-lanczos"
-    kernels = (banded.quadratic_inertia, banded._add_band_product_rows, banded.block_energies)
+    kernels = (banded.quadratic_inertia, banded._factor_norms, banded.block_energies)
     used = [set(kernel.signatures) for kernel in kernels]
     assert all(used)
     parallel_compile.compile_after_eigen_solve()
@@ -266,6 +266,7 @@ def test_the_kernels_compiled_beside_the_helper_have_the_solves_signatures():
 def test_the_helper_starts_only_for_a_cold_cache_with_a_second_cpu(monkeypatch, tmp_path):
     from symblade.analysis import parallel_compile
 
+    symblade.solve(symblade.princeton_blade("I"), 1.0, n_elements=4, n_modes=2)  # (compiled)
     started = []
 
     class Process:
@@ -297,6 +298,8 @@ def test_the_helper_starts_only_for_a_cold_cache_with_a_second_cpu(monkeypatch, 
     monkeypatch.setenv(parallel_compile.ENVIRONMENT_VARIABLE, "0")
     assert not parallel_compile.start_helper(arguments)
     monkeypatch.delenv(parallel_compile.ENVIRONMENT_VARIABLE)
+    assert not parallel_compile.start_helper(arguments)  # this process runs them compiled
+    monkeypatch.setattr(parallel_compile, "_solver_kernels_loaded", lambda deformed=False: False)
     assert parallel_compile.start_helper(arguments) and len(started) == 1
     assert not parallel_compile.start_helper(arguments) and len(started) == 1  # once only
     command, environment = started[0]

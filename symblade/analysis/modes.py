@@ -123,6 +123,7 @@ def _sign_changes_along_span(values, slopes, lengths, basis, floor, out):
     interpolated = slopes.shape[0] > 0
     n_points = (n_nodes - 1) * samples + 1 if interpolated else n_nodes
     field = np.empty(n_points, dtype=np.complex128)
+    turned = np.empty(n_points)
     for r in range(n_rows):
         if interpolated:
             for e in range(n_nodes - 1):
@@ -137,8 +138,8 @@ def _sign_changes_along_span(values, slopes, lengths, basis, floor, out):
             for i in range(n_nodes):
                 field[i] = values[r, i]
         largest, turn = -1.0, 0j
-        for i in range(n_points):
-            magnitude = abs(field[i])
+        for i in range(n_points):  # (by the squared magnitude: no square root per point)
+            magnitude = field[i].real * field[i].real + field[i].imag * field[i].imag
             if magnitude > largest:
                 largest, turn = magnitude, field[i]
         out[r] = 0
@@ -147,10 +148,11 @@ def _sign_changes_along_span(values, slopes, lengths, basis, floor, out):
         rotation = abs(turn) / turn
         peak = 0.0
         for i in range(n_points):
-            peak = max(peak, abs((field[i] * rotation).real))
+            turned[i] = (field[i] * rotation).real
+            peak = max(peak, abs(turned[i]))
         previous = 0.0
         for i in range(n_points):
-            real = (field[i] * rotation).real
+            real = turned[i]
             if abs(real) > floor * peak:
                 if previous != 0.0 and (real > 0.0) != (previous > 0.0):
                     out[r] += 1
@@ -223,7 +225,7 @@ def label_modes(shares: np.ndarray, shapes=None, positions=None,
     ascending frequency -- the fallback for a kind whose shape ordinals are not distinct,
     ascending and starting at 1, and for every mode without ``shapes`` (n_modes, n_nodes, 6) at
     ``positions``; ``rotations_are_slopes``: see shape_ordinal."""
-    kinds = [COMPONENTS[int(np.argmax(row))] for row in shares]
+    kinds = [COMPONENTS[k] for k in np.argmax(np.asarray(shares), axis=1).tolist()]
     ordinals, sources = [0] * len(kinds), ["order"] * len(kinds)
     own = None if shapes is None else _own_shape_ordinals(kinds, shapes, positions,
                                                           rotations_are_slopes)

@@ -143,7 +143,7 @@ def first_solve(solve_arguments: dict, n_dofs: int, deformed: bool = False):
     tiered = not _COMPILE_ONLY[0] and fcntl is not None and "0" not in (
         os.environ.get(ENVIRONMENT_VARIABLE), os.environ.get(BACKGROUND_VARIABLE)) and \
         n_dofs <= (INTERPRETED_DEFORMED_VALUES if deformed else INTERPRETED_DOFS) and \
-        _shared_cache() and not _solver_kernels_loaded(deformed)
+        not _solver_kernels_loaded(deformed) and _shared_cache()  # (the cheap test first)
     # (while a background compile runs, the cache may hold some of the kernels only)
     if not tiered or not (background_running() or (not _solver_kernels_cached(deformed) and
                                                     _background_compiling(solve_arguments))):
@@ -319,8 +319,9 @@ def start_helper(solve_arguments: dict) -> bool:
     kernels are not in the cache and the conditions above hold; whether it was started.  On
     Linux, with no other thread running, the helper is a fork of this process (_forked_helper);
     elsewhere a new interpreter (_new_interpreter)."""
-    if _HELPERS or os.environ.get(ENVIRONMENT_VARIABLE) == "0" or _available_cpus() < 2:
-        return False
+    if _HELPERS or os.environ.get(ENVIRONMENT_VARIABLE) == "0" or _solver_kernels_loaded() or \
+            _available_cpus() < 2:
+        return False  # (kernels running compiled here were compiled or found in the cache)
     from .. import kernel_cache
     from ..fem import deformation
 
@@ -456,7 +457,7 @@ def _new_interpreter(solve_arguments: dict, root: Path, *flags, **popen_options)
 
 def compile_after_eigen_solve() -> None:
     """Compile now the kernels a solve reaches after its eigen-solve (the inertia count that
-    certifies it, the product M q of the normalisation, the modal energies, the labels' sign
+    certifies it, the mass norms |Um q| of the normalisation, the modal energies, the labels' sign
     changes), by calls on
     tiny arrays of the solve's own argument types (C-ordered float64 bands, int64 components,
     complex128 modes): this process would otherwise wait, idle, for the helper's Lanczos
@@ -468,7 +469,7 @@ def compile_after_eigen_solve() -> None:
 
     band = np.zeros((2, 2))
     banded.quadratic_inertia(band, band, band, 0.0)
-    banded.BandMatrix(band) @ np.zeros((2, 1))
+    banded.factor_norms(band, np.zeros((2, 1), dtype=complex))
     banded.block_energies(band, np.zeros(2, dtype=np.int64), 1, np.zeros((2, 1), dtype=complex))
     shape = np.zeros((1, 2), dtype=complex)
     modes._sign_changes(shape, shape, np.arange(2.0))
@@ -489,7 +490,7 @@ def _compiled_after_eigen_solve(py_func) -> bool:
     from ..linalg import banded
     from . import modes
 
-    return py_func in (banded.quadratic_inertia.py_func, banded._add_band_product_rows.py_func,
+    return py_func in (banded.quadratic_inertia.py_func, banded._factor_norms.py_func,
                        banded.block_energies.py_func, modes._sign_changes_along_span.py_func)
 
 

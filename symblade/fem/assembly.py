@@ -91,6 +91,11 @@ class BladeMatrices:
         return BandMatrix(self._combined("stiffness", omega))
 
     def mass(self) -> BandMatrix:
+        """The mass matrix (independent of the speed: one matrix, its factor kept with it)."""
+        return self._mass
+
+    @cached_property
+    def _mass(self) -> BandMatrix:
         return BandMatrix(self._combined("mass", 0.0))
 
     def gyroscopic(self, omega: float) -> BandMatrix | None:

@@ -8,6 +8,7 @@ memory in order and cost O(n b) (O(n b^2) for the factorisation), never O(n^2).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sps
@@ -189,6 +190,38 @@ def scatter_elements(element, dof_map, sign, out):
 
 
 @njit(cache=True, nogil=True)
+def _factor_norms(factor, parts):
+    """factor_norms on the real and imaginary parts side by side, ``parts`` (n, 2k)."""
+    n, width = factor.shape
+    columns = parts.shape[1]
+    squares, peaks = np.zeros(columns // 2), np.zeros(columns // 2)
+    largest = np.zeros(columns // 2, dtype=np.int64)
+    row = np.empty(columns)
+    for i in range(n):
+        for j in range(columns):
+            row[j] = 0.0
+        for d in range(min(width, n - i)):
+            value = factor[i, d]
+            for j in range(columns):
+                row[j] += value * parts[i + d, j]
+        for j in range(columns // 2):
+            squares[j] += row[2 * j] * row[2 * j] + row[2 * j + 1] * row[2 * j + 1]
+            magnitude = parts[i, 2 * j] * parts[i, 2 * j] + parts[i, 2 * j + 1] * parts[i, 2 * j + 1]
+            if magnitude > peaks[j]:
+                peaks[j], largest[j] = magnitude, i
+    return np.sqrt(squares), largest
+
+
+def factor_norms(factor, vectors) -> tuple:
+    """(|U q| = sqrt(q^H A q), the row of q's largest |component|) of every complex column q of
+    ``vectors`` (n, k) for the upper band U of a factor A = U^T U: half the products of A's
+    symmetric band, on the real and imaginary parts side by side (a real kernel, which the
+    compiler vectorises)."""
+    parts = np.ascontiguousarray(vectors, dtype=complex).view(np.float64)
+    return _factor_norms(factor, parts)
+
+
+@njit(cache=True, nogil=True)
 def block_energies(upper, components, n_components, vectors):
     """(n_modes, n_components): Re q^H A q restricted to the diagonal blocks of each component,
     for complex mode columns ``vectors`` (n, n_modes) and a symmetric band matrix A."""
@@ -224,6 +257,12 @@ class BandMatrix:
     @property
     def sign(self) -> float:
         return -1.0 if self.skew else 1.0
+
+    @cached_property
+    def cholesky(self) -> tuple:
+        """cholesky_upper(upper): (U, -1), or (partial U, row) where the matrix is not positive
+        definite; computed once per matrix (its band must not change afterwards)."""
+        return cholesky_upper(self.upper)
 
     def __matmul__(self, x):
         x = np.asarray(x)

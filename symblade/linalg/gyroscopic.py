@@ -75,24 +75,35 @@ def as_band(matrix, skew: bool) -> BandMatrix:
     return matrix if isinstance(matrix, BandMatrix) else BandMatrix.from_matrix(matrix, skew)
 
 
-def _band_cholesky(upper: np.ndarray, what: str) -> np.ndarray:
-    factor, failed_row = banded.cholesky_upper(upper)
+def _band_cholesky(matrix, what: str) -> np.ndarray:
+    """The band Cholesky factor of a BandMatrix (kept with it) or of an upper band."""
+    factor, failed_row = matrix.cholesky if isinstance(matrix, BandMatrix) else \
+        banded.cholesky_upper(matrix)
     if failed_row >= 0:
         raise NotPositiveDefinite(f"{what} matrix is not positive definite (pivot {failed_row})")
     return factor
 
 
-def normalised_eigenpairs(omega, q, M, method, eigenvalues=None, mass_norms=None) -> Eigenpairs:
+def normalised_eigenpairs(omega, q, M, method, eigenvalues=None, mass_norms=None,
+                          mass_factor=None) -> Eigenpairs:
     """The pairs in ascending omega, each vector of unit M-norm with its largest component real
     and positive (so that modes compare across solvers and speeds); ``mass_norms``: the vectors'
-    M-norms where the caller has them (else from M @ q)."""
+    M-norms where the caller has them, else |Um q| from the band factor ``mass_factor`` Um of M
+    = Um^T Um where given, else from M @ q."""
     order = np.argsort(omega, kind="stable")
     omega, q = omega[order], q[:, order].astype(complex, copy=False)  # a copy: scaled in place
     eigenvalues = None if eigenvalues is None else eigenvalues[order]
-    norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q))) if mass_norms is None \
-        else np.asarray(mass_norms)[order]
+    rows = None
+    if mass_norms is not None:
+        norms = np.asarray(mass_norms)[order]
+    elif mass_factor is not None:
+        norms, rows = banded.factor_norms(mass_factor, q)
+    else:
+        norms = np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q)))
+    if rows is None:
+        rows = np.argmax(q.real**2 + q.imag**2, axis=0)
     # phase: the largest component real and positive
-    largest = q[np.argmax(q.real**2 + q.imag**2, axis=0), np.arange(q.shape[1])]
+    largest = q[rows, np.arange(q.shape[1])]
     q *= np.abs(largest) / largest / norms
     return Eigenpairs(omega, q, method, eigenvalues)
 
@@ -146,7 +157,7 @@ def solve_sparse(M, G, K, n_modes: int, options: SolverOptions | None = None,
     """
     options = resolve(options)
     M, G = as_band(M, False), as_band(G, True)
-    mass_factor = _band_cholesky(M.upper, "mass")
+    mass_factor = _band_cholesky(M, "mass")
     stiffness = band_stiffness_solver(K) if stiffness_solver is None else stiffness_solver
     if start is not None:
         try:
@@ -154,7 +165,8 @@ def solve_sparse(M, G, K, n_modes: int, options: SolverOptions | None = None,
         except block_krylov.NotConverged:
             refined = None  # the start was not good enough: the method that needs none
         if refined is not None:
-            return normalised_eigenpairs(1.0 / refined[0], refined[1], M, "sparse-block-krylov")
+            return normalised_eigenpairs(1.0 / refined[0], refined[1], M, "sparse-block-krylov",
+                                         mass_factor=mass_factor)
     count_below = None
     # the count factorises Q(sigma) in the coordinates K is given in, whose condition number
     # grows as n^4 for a blade's nodal K: only small systems are counted
@@ -166,7 +178,8 @@ def solve_sparse(M, G, K, n_modes: int, options: SolverOptions | None = None,
 
     inverse_omega, q = lanczos.lowest_modes(stiffness.vector, G.upper, mass_factor, n_modes,
                                             options, count_below)
-    return normalised_eigenpairs(1.0 / inverse_omega, q, M, "sparse-lanczos")
+    return normalised_eigenpairs(1.0 / inverse_omega, q, M, "sparse-lanczos",
+                                 mass_factor=mass_factor)
 
 
 def frequencies_below(M, G, K, omega: float, options: SolverOptions | None = None):

@@ -216,21 +216,13 @@ def _largest_eigenpairs(beta, count):
     return sigma[:count], vectors
 
 
-def _next_check(steps):
-    """The basis size of the sequence of _first_check after ``steps`` (even)."""
-    return steps + 2 * max(2, steps // 16)
-
-
 # No run for n_modes wanted modes has converged before about 3 n_modes + 14 vectors (measured
 # on the paper's blades and BModes Test01, 1 to 18 modes, 12 to 256 elements: 3.6 to 5 vectors
-# per mode), so the first convergence check is the last of the sequence from 2 n_modes + 16 at
-# or below it; from there the run is checked every second vector (CHECK_INTERVAL), each check
-# screened first by the pair that converges last (_may_have_converged).
+# per mode), so the first convergence check is there (even); from there the run is checked
+# every second vector (CHECK_INTERVAL), each check screened first by the pair that converges
+# last (_may_have_converged).
 def _first_check(n_modes):
-    steps = 2 * n_modes + 16
-    while _next_check(steps) <= 3 * n_modes + 14:
-        steps = _next_check(steps)
-    return steps
+    return 3 * n_modes + 14 - (3 * n_modes + 14) % 2
 
 
 # Vectors between convergence checks (even: the bipartite J of an even basis, see
@@ -260,6 +252,11 @@ def _empty_triple(rows, n):
     return tuple(np.zeros((rows, n)) for _ in range(3))
 
 
+def _unfilled_triple(rows, n):
+    """Basis rows to be filled (lanczos_steps writes each row before any reads it)."""
+    return tuple(np.empty((rows, n)) for _ in range(3))
+
+
 def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
     """Largest n_modes Ritz pairs restricted to the complement of ``locked``.
 
@@ -271,18 +268,23 @@ def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
     # capped: a basis of the whole space would not fit in memory on fine meshes
     available = min(2 * n - locked[0].shape[0], options.lanczos_steps(n_modes))
     steps = min(available - available % 2, max_steps or _first_check(n_modes))  # even, see above
-    basis = _empty_triple(min(available, max_steps or 4 * n_modes + 24) + 1, n)
+    basis = _unfilled_triple(min(available, max_steps or 4 * n_modes + 24) + 1, n)
     beta = np.zeros(available)
     start_p, start_z, start_a = rng.standard_normal(n), rng.standard_normal(n), np.empty(n)
     solve(start_p, start_a)
-    start = _orthonormalised((start_p[:, None], start_z[:, None], start_a[:, None]), locked)
-    for row, part in zip(basis, start):
-        row[0] = part[0]
+    if locked[0].shape[0]:
+        start = _orthonormalised((start_p[:, None], start_z[:, None], start_a[:, None]), locked)
+        for row, part in zip(basis, start):
+            row[0] = part[0]
+    else:  # one vector and nothing to project off: normalised in the inner product
+        scale = 1.0 / np.sqrt(start_a @ start_p + start_z @ start_z)
+        for row, part in zip(basis, (start_p, start_z, start_a)):
+            np.multiply(part, scale, out=row[0])
     built = 1
     while True:
         if basis[0].shape[0] < steps + 1:
             grow = steps + 1 - basis[0].shape[0]
-            basis = tuple(np.vstack([rows, np.zeros((grow, n))]) for rows in basis)
+            basis = tuple(np.vstack([rows, np.empty((grow, n))]) for rows in basis)
         built = lanczos_steps(*operator, locked, basis, beta, built, steps + 1)
         exhausted = built <= steps  # an invariant subspace of dimension ``built``
         m = built if exhausted else steps
