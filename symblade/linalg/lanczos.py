@@ -198,13 +198,136 @@ def lanczos_steps(solve, gyroscopic, mass_factor, locked, basis, beta, start, st
             removed, passes = 0.0, 1
 
 
+# Separated eigenvalues of the projected problem: relative gaps to their neighbours of at least
+# this (LAPACK's dstein orthogonalises its inverse iterates below 1e-3 of the norm) take the
+# compiled path of _largest_eigenpairs; closer ones, the SVD.
+SEPARATION = 1e-3
+
+
+@njit(cache=True, nogil=True)
+def _twisted_vector(beta, theta, floor, down, up, z):
+    """z (unnormalised) from the twisted factorisation of J - theta I (zero diagonal,
+    off-diagonal ``beta``): L D L^T from the top (pivots ``down``), U D U^T from the bottom
+    (``up``), joined at the row r where the twist gamma_r = down_r + up_r + theta is smallest
+    in magnitude, z_r = 1 (Parlett and Dhillon's getvec); returns (gamma_r, |z|^2): then
+    (J - theta I) z = gamma_r e_r and the Rayleigh quotient of z is theta + gamma_r / |z|^2."""
+    m = beta.size + 1
+    down[0] = -theta
+    for i in range(1, m):
+        if abs(down[i - 1]) < floor:
+            down[i - 1] = -floor
+        down[i] = -theta - beta[i - 1] * beta[i - 1] / down[i - 1]
+    up[m - 1] = -theta
+    for i in range(m - 2, -1, -1):
+        if abs(up[i + 1]) < floor:
+            up[i + 1] = -floor
+        up[i] = -theta - beta[i] * beta[i] / up[i + 1]
+    twist, twist_gamma = 0, np.inf
+    for i in range(m):
+        gamma = down[i] + up[i] + theta
+        if abs(gamma) < abs(twist_gamma):
+            twist, twist_gamma = i, gamma
+    z[twist] = 1.0
+    for i in range(twist - 1, -1, -1):
+        z[i] = -beta[i] / down[i] * z[i + 1]
+    for i in range(twist + 1, m):
+        z[i] = -beta[i - 1] / up[i] * z[i - 1]
+    squared = 0.0
+    for i in range(m):
+        squared += z[i] * z[i]
+    return twist_gamma, squared
+
+
+@njit(cache=True, nogil=True)
+def _separated_pairs(beta, count, values, vectors, first):
+    """The ``count`` largest eigenpairs of J (zero diagonal, off-diagonal ``beta``, size
+    beta.size + 1), from the ``first`` (0: the largest) on, into ``values`` (descending) and the
+    columns of ``vectors``, if they are separated from their neighbours (relative gaps of
+    SEPARATION) and their residuals at rounding level; returns whether.  Bisection on the Sturm counts (all values at once, so
+    that their independent divisions overlap) isolates each value to 1e-4 of the largest, a
+    Rayleigh quotient iteration on the twisted vector (_twisted_vector) converges it; O(m) per
+    pair instead of a dense SVD."""
+    m = beta.size + 1
+    lowest = max(first - 1, 0)  # lanes: the neighbours of the pairs computed too, for the gaps
+    wanted = count + 1 - lowest
+    largest_beta = 0.0
+    for i in range(m - 1):
+        largest_beta = max(largest_beta, abs(beta[i]))
+    bound = 2.0 * largest_beta * (1.0 + 1e-12) + 1e-300
+    floor = 2.2250738585072014e-308 * max(1.0, largest_beta * largest_beta)
+    eps = 2.220446049250313e-16
+    low, high, middle = np.zeros(wanted), np.full(wanted, bound), np.empty(wanted)
+    pivots = np.empty(wanted)
+    counts = np.empty(wanted, dtype=np.int64)
+    for _ in range(60):
+        done = True
+        for v in range(wanted):
+            middle[v] = 0.5 * (low[v] + high[v])
+            if high[v] - low[v] > 1e-4 * (high[0] if lowest == 0 else bound):
+                done = False
+        if done:
+            break
+        for v in range(wanted):  # Sturm counts: eigenvalues below middle
+            pivot = -middle[v]
+            if abs(pivot) < floor:
+                pivot = -floor
+            pivots[v] = pivot
+            counts[v] = 1 if pivot < 0.0 else 0
+        for i in range(1, m):
+            square = beta[i - 1] * beta[i - 1]
+            for v in range(wanted):
+                pivot = -middle[v] - square / pivots[v]
+                if abs(pivot) < floor:
+                    pivot = -floor
+                pivots[v] = pivot
+                counts[v] += 1 if pivot < 0.0 else 0
+        for v in range(wanted):  # lane v: the (m - 1 - lowest - v)-th value, ascending
+            if counts[v] > m - 1 - lowest - v:
+                high[v] = middle[v]
+            else:
+                low[v] = middle[v]
+    else:
+        return False
+    top = bound / 2.0  # (the largest value, at most)
+    for v in range(wanted - 1):
+        if not low[v] > 0.0 or low[v] - high[v + 1] < SEPARATION * top:
+            return False
+    down, up, z = np.empty(m), np.empty(m), np.empty(m)
+    for pair in range(first, count):
+        v = pair - lowest
+        theta = middle[v]
+        for _ in range(12):
+            gamma, squared = _twisted_vector(beta, theta, floor, down, up, z)
+            step = gamma / squared
+            theta += step
+            if not low[v] <= theta <= high[v]:
+                return False
+            if abs(step) <= 2.0 * eps * theta:
+                break
+        else:
+            return False
+        gamma, squared = _twisted_vector(beta, theta, floor, down, up, z)
+        norm = np.sqrt(squared)
+        if not abs(gamma) <= 1e3 * eps * top * norm:  # the residual |J z - theta z|
+            return False
+        values[pair] = theta
+        for i in range(m):
+            vectors[i, pair] = z[i] / norm
+    return True
+
+
 def _largest_eigenpairs(beta, count):
     """The ``count`` largest eigenpairs (descending) of the symmetric tridiagonal J with zero
-    diagonal and off-diagonal ``beta``.  J is bipartite: for even size its eigenpairs are
+    diagonal and off-diagonal ``beta``: where they are separated, by _separated_pairs (O(m)
+    per pair).  Otherwise, as J is bipartite: for even size its eigenpairs are
     (+-sigma, (u, +-v) / sqrt 2) from the singular triplets of the bidiagonal B with
     B[k, k] = beta[2k], B[k, k - 1] = beta[2k - 1] (even rows u, odd rows v), and an SVD of the
     half-size B is cheaper than a tridiagonal eigen-solver."""
     m = beta.size + 1
+    if count < m:
+        values, vectors = np.empty(count + 1), np.empty((m, count))
+        if _separated_pairs(np.ascontiguousarray(beta, dtype=float), count, values, vectors, 0):
+            return values[:count], vectors
     if m % 2:  # odd size (an invariant subspace): the general tridiagonal solver
         values, vectors = sla.eigh_tridiagonal(np.zeros(m), beta)
         return values[::-1][:count], vectors[:, ::-1][:, :count]
@@ -234,11 +357,16 @@ CHECK_INTERVAL = 2
 def _may_have_converged(beta, count, tol):
     """Whether the count-th largest Ritz pair of J (zero diagonal, off-diagonal ``beta[:-1]``,
     the basis' coupling to the next vector ``beta[-1]``) meets the convergence test of
-    _krylov_run, by bisection for its value and inverse iteration for its vector (LAPACK
-    dstebz, dstein): the highest wanted frequency's pair is the last to converge in the runs
+    _krylov_run, by _separated_pairs (where a neighbour is close, LAPACK's bisection dstebz
+    and inverse iteration dstein): the highest wanted frequency's pair is the last to converge in the runs
     measured, so a run whose pair fails is not converged and the full check (every pair's
     vector by the SVD) is skipped; when it passes, the full check decides."""
     m = beta.size
+    if count < m:
+        values, vectors = np.empty(count), np.empty((m, count))
+        if _separated_pairs(np.ascontiguousarray(beta[:-1], dtype=float), count, values,
+                            vectors, count - 1):
+            return abs(beta[-1] * vectors[-1, count - 1]) <= tol * values[count - 1]
     diagonal = np.zeros(m)
     found, values, block, split, info = lapack.dstebz(diagonal, beta[:-1], 3, 0.0, 0.0,
                                                       m - count + 1, m - count + 1, 0.0, "E")
