@@ -46,34 +46,41 @@ def quadratic_inertia(stiffness, mass, gyroscopic, omega):
     """(negative pivots, smallest |pivot| / largest |diagonal|) of L D L^H = Q for the Hermitian
     Q = K - omega^2 M + i omega G, from the upper bands of K, M (symmetric) and G (skew), without
     pivoting.  By Sylvester's law of inertia the first is the number of negative eigenvalues of
-    Q; the second says how reliable that is (a tiny pivot: the count may be off).  O(n b^2)."""
+    Q; the second says how reliable that is (a tiny pivot: the count may be off).  O(n b^2);
+    the band's real and imaginary parts in two real arrays (a third off complex arithmetic)."""
     n = stiffness.shape[0]
     width = max(stiffness.shape[1], mass.shape[1], gyroscopic.shape[1])
-    factor = np.zeros((n, width), dtype=np.complex128)
+    real, imaginary = np.zeros((n, width)), np.zeros((n, width))
     for i in range(n):
         for d in range(stiffness.shape[1]):
-            factor[i, d] += stiffness[i, d]
+            real[i, d] += stiffness[i, d]
         for d in range(mass.shape[1]):
-            factor[i, d] -= omega * omega * mass[i, d]
+            real[i, d] -= omega * omega * mass[i, d]
         for d in range(1, gyroscopic.shape[1]):
-            factor[i, d] += 1j * omega * gyroscopic[i, d]
+            imaginary[i, d] += omega * gyroscopic[i, d]
     largest = 0.0
     for i in range(n):
-        largest = max(largest, abs(factor[i, 0].real))
+        largest = max(largest, abs(real[i, 0]))
     negative, smallest = 0, np.inf
     for i in range(n):
-        pivot = factor[i, 0].real
+        pivot = real[i, 0]
         if pivot < 0.0:
             negative += 1
         smallest = min(smallest, abs(pivot))
         if not smallest > 0.0:  # also catches NaN
             return negative, 0.0
-        for d1 in range(1, min(width, n - i)):
-            scaled = np.conj(factor[i, d1]) / pivot
-            if scaled != 0.0:
-                row = factor[i + d1]
-                for d2 in range(d1, min(width, n - i)):
-                    row[d2 - d1] -= scaled * factor[i, d2]
+        last = min(width, n - i)
+        for d1 in range(1, last):
+            scaled_real = real[i, d1] / pivot  # conj(Q[i, i + d1]) / pivot
+            scaled_imaginary = -imaginary[i, d1] / pivot
+            if scaled_real != 0.0 or scaled_imaginary != 0.0:
+                row = i + d1
+                for d2 in range(d1, last):
+                    value_real, value_imaginary = real[i, d2], imaginary[i, d2]
+                    real[row, d2 - d1] -= scaled_real * value_real - \
+                        scaled_imaginary * value_imaginary
+                    imaginary[row, d2 - d1] -= scaled_real * value_imaginary + \
+                        scaled_imaginary * value_real
     return negative, smallest / largest
 
 
