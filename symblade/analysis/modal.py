@@ -194,7 +194,8 @@ def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bo
     gyroscopic = matrices.gyroscopic(omega)
     if gyroscopic is None:
         gyroscopic = BandMatrix(np.zeros((matrices.n_dofs, 1)), skew=True)
-    gyroscopic = gyroscopic * (1.0 if coriolis else 0.0)
+    if not coriolis:
+        gyroscopic = gyroscopic * 0.0
     damping = declared_damping_matrix(matrices, omega) if declared_damping else None
     if damping is not None:
         gyroscopic = gyroscopic.toarray() + damping.toarray()

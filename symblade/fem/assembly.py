@@ -198,8 +198,8 @@ def root_directions() -> tuple:
 
 def root_free_values(root) -> tuple:
     """Indices (into u, v, dv, w, dw, phi) of the values a Root leaves free."""
-    names = root_directions()
-    return tuple(i for i, name in enumerate(names) if name in root.free)
+    names, free = root_directions(), root.free  # (free once: it walks the Root's fields)
+    return tuple(i for i, name in enumerate(names) if name in free)
 
 
 def element_dof_names(order: int, shear_flexible: bool) -> tuple:
