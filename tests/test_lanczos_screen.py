@@ -41,11 +41,12 @@ def test_the_compiled_pairs_of_the_projected_problem_are_the_dense_solvers():
     rng = np.random.default_rng(11)
     taken = 0
     for trial in range(200):
-        m, first = 2 * int(rng.integers(3, 40)), 0
+        m = 2 * int(rng.integers(3, 40))
         count = int(rng.integers(1, m // 2))
         first = int(rng.integers(0, count))
-        beta = np.exp(-np.linspace(0.0, rng.uniform(0.0, 5.0), m - 1)) * rng.uniform(0.05, 1.0, m - 1)
-        values, vectors = np.empty(count + 1), np.empty((m, count))
+        beta = np.exp(-np.linspace(0.0, rng.uniform(0.0, 5.0), m - 1)) * \
+            rng.uniform(0.05, 1.0, m - 1)
+        values, vectors = np.empty(count), np.empty((m, count))
         if not lanczos._separated_pairs(beta, count, values, vectors, first):
             continue
         taken += 1

@@ -213,7 +213,8 @@ def _factor_norms(factor, parts):
                 row[j] += value * parts[i + d, j]
         for j in range(columns // 2):
             squares[j] += row[2 * j] * row[2 * j] + row[2 * j + 1] * row[2 * j + 1]
-            magnitude = parts[i, 2 * j] * parts[i, 2 * j] + parts[i, 2 * j + 1] * parts[i, 2 * j + 1]
+            real, imaginary = parts[i, 2 * j], parts[i, 2 * j + 1]
+            magnitude = real * real + imaginary * imaginary
             if magnitude > peaks[j]:
                 peaks[j], largest[j] = magnitude, i
     return np.sqrt(squares), largest

@@ -243,10 +243,10 @@ def _separated_pairs(beta, count, values, vectors, first):
     """The ``count`` largest eigenpairs of J (zero diagonal, off-diagonal ``beta``, size
     beta.size + 1), from the ``first`` (0: the largest) on, into ``values`` (descending) and the
     columns of ``vectors``, if they are separated from their neighbours (relative gaps of
-    SEPARATION) and their residuals at rounding level; returns whether.  Bisection on the Sturm counts (all values at once, so
-    that their independent divisions overlap) isolates each value to 1e-4 of the largest, a
-    Rayleigh quotient iteration on the twisted vector (_twisted_vector) converges it; O(m) per
-    pair instead of a dense SVD."""
+    SEPARATION) and their residuals at rounding level; returns whether.  Bisection on the Sturm
+    counts (all values at once, so that their independent divisions overlap) isolates each
+    value to 1e-4 of the largest, a Rayleigh quotient iteration on the twisted vector
+    (_twisted_vector) converges it; O(m) per pair instead of a dense SVD."""
     m = beta.size + 1
     lowest = max(first - 1, 0)  # lanes: the neighbours of the pairs computed too, for the gaps
     wanted = count + 1 - lowest
@@ -288,7 +288,7 @@ def _separated_pairs(beta, count, values, vectors, first):
                 low[v] = middle[v]
     else:
         return False
-    top = bound / 2.0  # (the largest value, at most)
+    top = bound / 2.0  # (the largest beta: within a factor two of the largest value)
     for v in range(wanted - 1):
         if not low[v] > 0.0 or low[v] - high[v + 1] < SEPARATION * top:
             return False
@@ -325,9 +325,9 @@ def _largest_eigenpairs(beta, count):
     half-size B is cheaper than a tridiagonal eigen-solver."""
     m = beta.size + 1
     if count < m:
-        values, vectors = np.empty(count + 1), np.empty((m, count))
+        values, vectors = np.empty(count), np.empty((m, count))
         if _separated_pairs(np.ascontiguousarray(beta, dtype=float), count, values, vectors, 0):
-            return values[:count], vectors
+            return values, vectors
     if m % 2:  # odd size (an invariant subspace): the general tridiagonal solver
         values, vectors = sla.eigh_tridiagonal(np.zeros(m), beta)
         return values[::-1][:count], vectors[:, ::-1][:, :count]
@@ -358,9 +358,9 @@ def _may_have_converged(beta, count, tol):
     """Whether the count-th largest Ritz pair of J (zero diagonal, off-diagonal ``beta[:-1]``,
     the basis' coupling to the next vector ``beta[-1]``) meets the convergence test of
     _krylov_run, by _separated_pairs (where a neighbour is close, LAPACK's bisection dstebz
-    and inverse iteration dstein): the highest wanted frequency's pair is the last to converge in the runs
-    measured, so a run whose pair fails is not converged and the full check (every pair's
-    vector by the SVD) is skipped; when it passes, the full check decides."""
+    and inverse iteration dstein): the highest wanted frequency's pair is the last to converge
+    in the runs measured, so a run whose pair fails is not converged and the full check (every
+    pair, _largest_eigenpairs) is skipped; when it passes, the full check decides."""
     m = beta.size
     if count < m:
         values, vectors = np.empty(count), np.empty((m, count))
