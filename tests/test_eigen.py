@@ -224,3 +224,31 @@ def test_the_frequency_count_replaces_the_probe_and_changes_nothing(monkeypatch)
     assert len(runs) == 3  # the probe's
     assert np.array_equal(counted.frequencies_hz, probed.frequencies_hz)
     assert np.array_equal(counted.vectors, probed.vectors)
+
+
+def test_the_mass_norms_from_the_factor_are_those_of_the_full_band():
+    """banded.factor_norms: |Um q| for M = Um^T Um equals sqrt(q^H M q) by the dense M, and the
+    rows of the largest |q_i| are numpy's; a sparse solve's modes have unit mass norm to
+    rounding with their largest component real and positive."""
+    from symblade.linalg import banded
+    from symblade.linalg.banded import BandMatrix
+
+    M, _, _ = gyroscopic_system()
+    band = BandMatrix.from_matrix(M, skew=False)
+    factor, failed = banded.cholesky_upper(band.upper)
+    assert failed == -1
+    rng = np.random.default_rng(3)
+    q = rng.standard_normal((M.shape[0], 5)) + 1j * rng.standard_normal((M.shape[0], 5))
+    norms, rows = banded.factor_norms(factor, q)
+    assert np.allclose(norms, np.sqrt(np.real(np.einsum("ij,ij->j", q.conj(), M @ q))),
+                       rtol=1e-13, atol=0)
+    assert np.array_equal(rows, np.argmax(np.abs(q), axis=0))
+    blade = symblade.princeton_blade("IV")
+    result = symblade.solve(blade, 6.0, 16, 6)
+    assert result.method == "sparse-lanczos"
+    mass = system_matrices(assemble(blade, 16), 6.0)[0]
+    vectors = result.vectors
+    assert np.allclose(np.real(np.einsum("ij,ij->j", vectors.conj(), mass @ vectors)), 1.0,
+                       rtol=0, atol=1e-12)
+    largest = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(vectors.shape[1])]
+    assert np.all(largest.real > 0) and np.all(np.abs(largest.imag) <= 1e-14 * largest.real)
