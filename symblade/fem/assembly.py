@@ -121,10 +121,12 @@ class BladeMatrices:
             raise NotPositiveDefinite(f"stiffness matrix is not positive definite (element "
                                       f"{failed + 1} from the root)")
         free = np.array(self.root_free, dtype=np.int64)
+        if not free.size:  # a clamped root: nothing of the root to factorise
+            return cholesky, coupling, lengths, free, np.zeros((0, 0))
         root = root + _at_speed(self.root_stiffness, omega, like=(NODE_DOFS, NODE_DOFS))
         root = root[np.ix_(free, free)]
         try:
-            root_cholesky = np.linalg.cholesky(root) if free.size else np.zeros((0, 0))
+            root_cholesky = np.linalg.cholesky(root)
         except np.linalg.LinAlgError:
             raise NotPositiveDefinite("stiffness matrix is not positive definite (the root's "
                                       f"free directions {self.root_directions})") from None
@@ -181,10 +183,16 @@ def _by_power(terms, role: str, arrays: dict) -> dict:
 def _at_speed(parts: dict, omega: float, like=None):
     """sum over p of Omega^p parts[p]; without parts, zeros of shape ``like`` (None if no shape
     is given)."""
-    total = None
+    total, owned = None, False
     for power, value in sorted(parts.items()):
         scaled = value if power == 0 else omega**power * value
-        total = scaled if total is None else total + scaled
+        if total is None:
+            total, owned = scaled, power != 0
+        elif owned:
+            total += scaled  # (in place: the same sum, one array fewer)
+        else:  # (scaled is new: the power-0 part added into it, a + b == b + a exactly)
+            scaled += total
+            total, owned = scaled, True
     if total is None:
         return None if like is None else np.zeros(like)
     return np.ascontiguousarray(total)
