@@ -301,7 +301,7 @@ def profile_one_solve(blade, repeats: int) -> list:
               ("lanczos.py", "lanczos_steps",
                "  Lanczos steps (Numba: K solves, band products, reorthogonalisation)"),
               ("lanczos.py", "_may_have_converged",
-               "  convergence screens (the highest wanted pair: bisection, inverse iteration)"),
+               "  convergence screens (the highest wanted pair: bisection, Rayleigh quotients)"),
               ("lanczos.py", "_largest_eigenpairs",
                "  projected problem (compiled pairs; the SVD where values are close)"),
               ("gyroscopic.py", "frequencies_below",
