@@ -198,13 +198,136 @@ def lanczos_steps(solve, gyroscopic, mass_factor, locked, basis, beta, start, st
             removed, passes = 0.0, 1
 
 
+# Separated eigenvalues of the projected problem: relative gaps to their neighbours of at least
+# this (LAPACK's dstein orthogonalises its inverse iterates below 1e-3 of the norm) take the
+# compiled path of _largest_eigenpairs; closer ones, the SVD.
+SEPARATION = 1e-3
+
+
+@njit(cache=True, nogil=True)
+def _twisted_vector(beta, theta, floor, down, up, z):
+    """z (unnormalised) from the twisted factorisation of J - theta I (zero diagonal,
+    off-diagonal ``beta``): L D L^T from the top (pivots ``down``), U D U^T from the bottom
+    (``up``), joined at the row r where the twist gamma_r = down_r + up_r + theta is smallest
+    in magnitude, z_r = 1 (Parlett and Dhillon's getvec); returns (gamma_r, |z|^2): then
+    (J - theta I) z = gamma_r e_r and the Rayleigh quotient of z is theta + gamma_r / |z|^2."""
+    m = beta.size + 1
+    down[0] = -theta
+    for i in range(1, m):
+        if abs(down[i - 1]) < floor:
+            down[i - 1] = -floor
+        down[i] = -theta - beta[i - 1] * beta[i - 1] / down[i - 1]
+    up[m - 1] = -theta
+    for i in range(m - 2, -1, -1):
+        if abs(up[i + 1]) < floor:
+            up[i + 1] = -floor
+        up[i] = -theta - beta[i] * beta[i] / up[i + 1]
+    twist, twist_gamma = 0, np.inf
+    for i in range(m):
+        gamma = down[i] + up[i] + theta
+        if abs(gamma) < abs(twist_gamma):
+            twist, twist_gamma = i, gamma
+    z[twist] = 1.0
+    for i in range(twist - 1, -1, -1):
+        z[i] = -beta[i] / down[i] * z[i + 1]
+    for i in range(twist + 1, m):
+        z[i] = -beta[i - 1] / up[i] * z[i - 1]
+    squared = 0.0
+    for i in range(m):
+        squared += z[i] * z[i]
+    return twist_gamma, squared
+
+
+@njit(cache=True, nogil=True)
+def _separated_pairs(beta, count, values, vectors, first):
+    """The ``count`` largest eigenpairs of J (zero diagonal, off-diagonal ``beta``, size
+    beta.size + 1), from the ``first`` (0: the largest) on, into ``values`` (descending) and the
+    columns of ``vectors``, if they are separated from their neighbours (relative gaps of
+    SEPARATION) and their residuals at rounding level; returns whether.  Bisection on the Sturm
+    counts (all values at once, so that their independent divisions overlap) isolates each
+    value to 1e-4 of the largest, a Rayleigh quotient iteration on the twisted vector
+    (_twisted_vector) converges it; O(m) per pair instead of a dense SVD."""
+    m = beta.size + 1
+    lowest = max(first - 1, 0)  # lanes: the neighbours of the pairs computed too, for the gaps
+    wanted = count + 1 - lowest
+    largest_beta = 0.0
+    for i in range(m - 1):
+        largest_beta = max(largest_beta, abs(beta[i]))
+    bound = 2.0 * largest_beta * (1.0 + 1e-12) + 1e-300
+    floor = 2.2250738585072014e-308 * max(1.0, largest_beta * largest_beta)
+    eps = 2.220446049250313e-16
+    low, high, middle = np.zeros(wanted), np.full(wanted, bound), np.empty(wanted)
+    pivots = np.empty(wanted)
+    counts = np.empty(wanted, dtype=np.int64)
+    for _ in range(60):
+        done = True
+        for v in range(wanted):
+            middle[v] = 0.5 * (low[v] + high[v])
+            if high[v] - low[v] > 1e-4 * (high[0] if lowest == 0 else bound):
+                done = False
+        if done:
+            break
+        for v in range(wanted):  # Sturm counts: eigenvalues below middle
+            pivot = -middle[v]
+            if abs(pivot) < floor:
+                pivot = -floor
+            pivots[v] = pivot
+            counts[v] = 1 if pivot < 0.0 else 0
+        for i in range(1, m):
+            square = beta[i - 1] * beta[i - 1]
+            for v in range(wanted):
+                pivot = -middle[v] - square / pivots[v]
+                if abs(pivot) < floor:
+                    pivot = -floor
+                pivots[v] = pivot
+                counts[v] += 1 if pivot < 0.0 else 0
+        for v in range(wanted):  # lane v: the (m - 1 - lowest - v)-th value, ascending
+            if counts[v] > m - 1 - lowest - v:
+                high[v] = middle[v]
+            else:
+                low[v] = middle[v]
+    else:
+        return False
+    top = bound / 2.0  # (the largest beta: within a factor two of the largest value)
+    for v in range(wanted - 1):
+        if not low[v] > 0.0 or low[v] - high[v + 1] < SEPARATION * top:
+            return False
+    down, up, z = np.empty(m), np.empty(m), np.empty(m)
+    for pair in range(first, count):
+        v = pair - lowest
+        theta = middle[v]
+        for _ in range(12):
+            gamma, squared = _twisted_vector(beta, theta, floor, down, up, z)
+            step = gamma / squared
+            theta += step
+            if not low[v] <= theta <= high[v]:
+                return False
+            if abs(step) <= 2.0 * eps * theta:
+                break
+        else:
+            return False
+        gamma, squared = _twisted_vector(beta, theta, floor, down, up, z)
+        norm = np.sqrt(squared)
+        if not abs(gamma) <= 1e3 * eps * top * norm:  # the residual |J z - theta z|
+            return False
+        values[pair] = theta
+        for i in range(m):
+            vectors[i, pair] = z[i] / norm
+    return True
+
+
 def _largest_eigenpairs(beta, count):
     """The ``count`` largest eigenpairs (descending) of the symmetric tridiagonal J with zero
-    diagonal and off-diagonal ``beta``.  J is bipartite: for even size its eigenpairs are
+    diagonal and off-diagonal ``beta``: where they are separated, by _separated_pairs (O(m)
+    per pair).  Otherwise, as J is bipartite: for even size its eigenpairs are
     (+-sigma, (u, +-v) / sqrt 2) from the singular triplets of the bidiagonal B with
     B[k, k] = beta[2k], B[k, k - 1] = beta[2k - 1] (even rows u, odd rows v), and an SVD of the
     half-size B is cheaper than a tridiagonal eigen-solver."""
     m = beta.size + 1
+    if count < m:
+        values, vectors = np.empty(count), np.empty((m, count))
+        if _separated_pairs(np.ascontiguousarray(beta, dtype=float), count, values, vectors, 0):
+            return values, vectors
     if m % 2:  # odd size (an invariant subspace): the general tridiagonal solver
         values, vectors = sla.eigh_tridiagonal(np.zeros(m), beta)
         return values[::-1][:count], vectors[:, ::-1][:, :count]
@@ -216,21 +339,13 @@ def _largest_eigenpairs(beta, count):
     return sigma[:count], vectors
 
 
-def _next_check(steps):
-    """The basis size of the sequence of _first_check after ``steps`` (even)."""
-    return steps + 2 * max(2, steps // 16)
-
-
 # No run for n_modes wanted modes has converged before about 3 n_modes + 14 vectors (measured
 # on the paper's blades and BModes Test01, 1 to 18 modes, 12 to 256 elements: 3.6 to 5 vectors
-# per mode), so the first convergence check is the last of the sequence from 2 n_modes + 16 at
-# or below it; from there the run is checked every second vector (CHECK_INTERVAL), each check
-# screened first by the pair that converges last (_may_have_converged).
+# per mode), so the first convergence check is there (even); from there the run is checked
+# every second vector (CHECK_INTERVAL), each check screened first by the pair that converges
+# last (_may_have_converged).
 def _first_check(n_modes):
-    steps = 2 * n_modes + 16
-    while _next_check(steps) <= 3 * n_modes + 14:
-        steps = _next_check(steps)
-    return steps
+    return 3 * n_modes + 14 - (3 * n_modes + 14) % 2
 
 
 # Vectors between convergence checks (even: the bipartite J of an even basis, see
@@ -242,11 +357,16 @@ CHECK_INTERVAL = 2
 def _may_have_converged(beta, count, tol):
     """Whether the count-th largest Ritz pair of J (zero diagonal, off-diagonal ``beta[:-1]``,
     the basis' coupling to the next vector ``beta[-1]``) meets the convergence test of
-    _krylov_run, by bisection for its value and inverse iteration for its vector (LAPACK
-    dstebz, dstein): the highest wanted frequency's pair is the last to converge in the runs
-    measured, so a run whose pair fails is not converged and the full check (every pair's
-    vector by the SVD) is skipped; when it passes, the full check decides."""
+    _krylov_run, by _separated_pairs (where a neighbour is close, LAPACK's bisection dstebz
+    and inverse iteration dstein): the highest wanted frequency's pair is the last to converge
+    in the runs measured, so a run whose pair fails is not converged and the full check (every
+    pair, _largest_eigenpairs) is skipped; when it passes, the full check decides."""
     m = beta.size
+    if count < m:
+        values, vectors = np.empty(count), np.empty((m, count))
+        if _separated_pairs(np.ascontiguousarray(beta[:-1], dtype=float), count, values,
+                            vectors, count - 1):
+            return abs(beta[-1] * vectors[-1, count - 1]) <= tol * values[count - 1]
     diagonal = np.zeros(m)
     found, values, block, split, info = lapack.dstebz(diagonal, beta[:-1], 3, 0.0, 0.0,
                                                       m - count + 1, m - count + 1, 0.0, "E")
@@ -260,6 +380,11 @@ def _empty_triple(rows, n):
     return tuple(np.zeros((rows, n)) for _ in range(3))
 
 
+def _unfilled_triple(rows, n):
+    """Basis rows to be filled (lanczos_steps writes each row before any reads it)."""
+    return tuple(np.empty((rows, n)) for _ in range(3))
+
+
 def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
     """Largest n_modes Ritz pairs restricted to the complement of ``locked``.
 
@@ -271,18 +396,23 @@ def _krylov_run(operator, locked, n_modes, options, rng, max_steps=None):
     # capped: a basis of the whole space would not fit in memory on fine meshes
     available = min(2 * n - locked[0].shape[0], options.lanczos_steps(n_modes))
     steps = min(available - available % 2, max_steps or _first_check(n_modes))  # even, see above
-    basis = _empty_triple(min(available, max_steps or 4 * n_modes + 24) + 1, n)
+    basis = _unfilled_triple(min(available, max_steps or 4 * n_modes + 24) + 1, n)
     beta = np.zeros(available)
     start_p, start_z, start_a = rng.standard_normal(n), rng.standard_normal(n), np.empty(n)
     solve(start_p, start_a)
-    start = _orthonormalised((start_p[:, None], start_z[:, None], start_a[:, None]), locked)
-    for row, part in zip(basis, start):
-        row[0] = part[0]
+    if locked[0].shape[0]:
+        start = _orthonormalised((start_p[:, None], start_z[:, None], start_a[:, None]), locked)
+        for row, part in zip(basis, start):
+            row[0] = part[0]
+    else:  # one vector and nothing to project off: normalised in the inner product
+        scale = 1.0 / np.sqrt(start_a @ start_p + start_z @ start_z)
+        for row, part in zip(basis, (start_p, start_z, start_a)):
+            np.multiply(part, scale, out=row[0])
     built = 1
     while True:
         if basis[0].shape[0] < steps + 1:
             grow = steps + 1 - basis[0].shape[0]
-            basis = tuple(np.vstack([rows, np.zeros((grow, n))]) for rows in basis)
+            basis = tuple(np.vstack([rows, np.empty((grow, n))]) for rows in basis)
         built = lanczos_steps(*operator, locked, basis, beta, built, steps + 1)
         exhausted = built <= steps  # an invariant subspace of dimension ``built``
         m = built if exhausted else steps
