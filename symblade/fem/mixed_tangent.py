@@ -140,23 +140,30 @@ def _band_lu_solve(factor, pivots, index, load, out):
     right = np.zeros(n)
     for k in range(index.size):
         right[index[k]] = load[k]
+    # the loops run over slices: views the compiler vectorises (indexing ``right`` at an
+    # offset inside the loop it does not), about a fifth of the solve's time
     for j in range(n - 1):
         p = pivots[j]
-        if p != j:
-            right[p], right[j] = right[j], right[p]
-        value = right[j]
+        value = right[p]
+        right[p] = right[j]
+        right[j] = value
         if value != 0.0:
             first = below[j]
-            for k in range(below[j + 1] - first):
-                right[j + 1 + k] -= multipliers[first + k] * value
+            reach = below[j + 1] - first
+            rows = right[j + 1:j + 1 + reach]
+            column = multipliers[first:first + reach]
+            for k in range(reach):
+                rows[k] -= column[k] * value
     for j in range(n - 1, -1, -1):
         value = right[j] / diagonal[j]
         right[j] = value
         if value != 0.0:
             first = above[j]
             reach = above[j + 1] - first
+            rows = right[j - reach:j]
+            column = upper[first:first + reach]
             for k in range(reach):
-                right[j - reach + k] -= upper[first + k] * value
+                rows[k] -= column[k] * value
     for k in range(index.size):
         out[k] = right[index[k]]
 
