@@ -33,7 +33,7 @@ at an exact equilibrium, and free of the state's last bits.
 The system is factorised by LAPACK's band LU (partial pivoting) with the unknowns ordered element
 by element (the element's middle node, its resultants at the two Gauss points, its end node);
 the factor is packed column by column to its last non-zero entry, which that order leaves well
-inside the band's room for fill, and the solves skip only exact zeros (_packed).
+inside the band's room for fill (_packed).
 """
 from __future__ import annotations
 
@@ -98,7 +98,7 @@ def _packed(factor, lower):
     diagonal, column j's ascending from its first non-zero row, between ``above[j]`` and
     ``above[j + 1]``; U's diagonal).  The element-ordered unknowns leave much of the band's room
     for fill empty (on blade IV, 64 elements, on average 14 of L's 23 rows and 28 of U's 46):
-    the solves skip exact zeros only (the packed factor: 0.4 MB against the band's 0.65 MB on
+    only exact zeros are left out (the packed factor: 0.4 MB against the band's 0.65 MB on
     64 elements)."""
     n = factor.shape[1]
     kv = 2 * lower
@@ -140,30 +140,30 @@ def _band_lu_solve(factor, pivots, index, load, out):
     right = np.zeros(n)
     for k in range(index.size):
         right[index[k]] = load[k]
-    # the loops run over slices: views the compiler vectorises (indexing ``right`` at an
-    # offset inside the loop it does not), about a fifth of the solve's time
+    # the column loops run over slices, which the compiler vectorises (indexing ``right`` at
+    # an offset inside the loop it does not), and without a test for a zero value (an exact
+    # zero subtracts nothing; the test keeps them from vectorising): 28 us a solve on blade
+    # IV at 64 elements, 57 us with both
     for j in range(n - 1):
         p = pivots[j]
         value = right[p]
         right[p] = right[j]
         right[j] = value
-        if value != 0.0:
-            first = below[j]
-            reach = below[j + 1] - first
-            rows = right[j + 1:j + 1 + reach]
-            column = multipliers[first:first + reach]
-            for k in range(reach):
-                rows[k] -= column[k] * value
+        first = below[j]
+        reach = below[j + 1] - first
+        rows = right[j + 1:j + 1 + reach]
+        column = multipliers[first:first + reach]
+        for k in range(reach):
+            rows[k] -= column[k] * value
     for j in range(n - 1, -1, -1):
         value = right[j] / diagonal[j]
         right[j] = value
-        if value != 0.0:
-            first = above[j]
-            reach = above[j + 1] - first
-            rows = right[j - reach:j]
-            column = upper[first:first + reach]
-            for k in range(reach):
-                rows[k] -= column[k] * value
+        first = above[j]
+        reach = above[j + 1] - first
+        rows = right[j - reach:j]
+        column = upper[first:first + reach]
+        for k in range(reach):
+            rows[k] -= column[k] * value
     for k in range(index.size):
         out[k] = right[index[k]]
 
