@@ -64,8 +64,9 @@ class ModalModel:
     """What the modes about deformed states of one blade and mesh share over rotor speeds: the
     statics model (with MODAL_SHEAR_PENALTY), the sections' mass constants at the mass's Gauss
     points (symblade.fem.deformed.inertia_table) and the offsets of the labels' coordinates
-    (symblade.fem.deformed.section_offsets) and the kinds' parts of the section stiffness
-    (symblade.fem.sections.kind_stiffness); none depends on the speed or the state."""
+    (symblade.fem.deformed.section_offsets), the kinds' parts of the section stiffness
+    (symblade.fem.sections.kind_stiffness) and the mixed tangent's speed-free parts; none
+    depends on the speed or the state."""
 
     statics: fem_statics.StaticModel
     inertia: np.ndarray
@@ -73,6 +74,9 @@ class ModalModel:
     # (kinds, n_elements, Gauss points, 6, 6): each kind's part of the section stiffness, in
     # the order of COMPONENTS (kind_energies)
     kind_parts: np.ndarray | None = None
+    # the mixed tangent's speed-free parts (symblade.fem.mixed_tangent.speed_free_parts) for
+    # sections rigid in shear, None otherwise
+    mixed: fem_mixed.SpeedFreeParts | None = None
 
 
 # the modal models of the last few blades and meshes
@@ -84,8 +88,10 @@ def modal_model(blade, n_elements: int) -> ModalModel:
     and mesh (MODELS) and shared: not to be changed in place."""
     def build():
         statics = fem_statics.build_model(blade, n_elements, MODAL_SHEAR_PENALTY)
+        mixed = fem_mixed.speed_free_parts(statics) if fem_mixed.rigid_in_shear(statics.blade) \
+            else None
         return ModalModel(statics, fem_deformed.inertia_table(statics),
-                          fem_deformed.section_offsets(statics), kind_parts(statics))
+                          fem_deformed.section_offsets(statics), kind_parts(statics), mixed)
 
     return MODELS.get(("modal", blade, int(n_elements)), build)
 
@@ -261,7 +267,7 @@ def mixed_stiffness_solver(model: ModalModel, nodes: np.ndarray, rotor_speed_hz:
 
     def solver():
         try:
-            return fem_mixed.MixedTangent(model.statics, nodes, loads).solver()
+            return fem_mixed.MixedTangent(model.statics, nodes, loads, model.mixed).solver()
         except np.linalg.LinAlgError as error:
             raise NotPositiveDefinite(f"stiffness matrix: {error}") from None
 

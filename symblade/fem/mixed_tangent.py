@@ -37,6 +37,8 @@ inside the band's room for fill (_packed).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 import numpy as np
 import scipy.linalg.lapack as lapack
 
@@ -217,40 +219,55 @@ def _assemble(band_general, curvature, coupling, compliance, index, general_half
                     out[kv + k - m, first + m] += compliance[e, q, k, m]
 
 
-# the state-independent parts of the last few models (penalty_split, the compliances and the
-# augmented indices)
-PARTS = ValueCache(8)
+@dataclass(frozen=True)
+class SpeedFreeParts:
+    """What the mixed tangents of one statics model share over speeds and states: P at the
+    Gauss points, the model with C_0 in place of C in its station table, the compliances
+    -D^-1 and the augmented index of every free value (speed_free_parts)."""
+
+    projection: np.ndarray
+    rest_model: fem_statics.StaticModel
+    compliance: np.ndarray
+    index: np.ndarray
 
 
-def _parts(model: fem_statics.StaticModel, loads: fem_statics.StaticLoads):
-    """(P, the station table under the loads with C_0 in place of C, -D^-1, the augmented
-    indices of the free values)."""
-    def build():
-        projection, stiff, rest = penalty_split(model)
-        weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
-        compliance = -np.linalg.inv(weights[..., None, None] * stiff)
-        return projection, rest, compliance, _new_index(6 * (model.n_nodes - 1))
-
-    projection, rest, compliance, index = PARTS.get(
-        ("mixed", model.n_elements, model.lengths, model.table, model.stiffness, model.blade),
-        build)
-    table = model.loaded_table(loads, 1.0)
+def speed_free_parts(model: fem_statics.StaticModel) -> SpeedFreeParts:
+    """The SpeedFreeParts of the model (penalty_split, module docstring), built afresh: the
+    caller keeps them (symblade.analysis.deformed_modes.ModalModel, or PARTS)."""
+    projection, stiff, rest = penalty_split(model)
+    weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
+    compliance = -np.linalg.inv(weights[..., None, None] * stiff)
+    table = model.table.copy()
     columns = kernels.statics_module().STATION_PARAMETERS
     for i in range(6):
         for j in range(i, 6):
             table[..., columns.index(f"C_{i + 1}{j + 1}")] = rest[..., i, j]
-    return projection, table, compliance, index
+    return SpeedFreeParts(projection, replace(model, table=table), compliance,
+                          _new_index(6 * (model.n_nodes - 1)))
+
+
+# the speed-free parts of the last few models, for callers that do not keep them
+PARTS = ValueCache(8)
+
+
+def _parts(model: fem_statics.StaticModel) -> SpeedFreeParts:
+    return PARTS.get(
+        ("mixed", model.n_elements, model.lengths, model.table, model.stiffness, model.blade),
+        lambda: speed_free_parts(model))
 
 
 class MixedTangent:
     """The factorised saddle-point system of K_T (module docstring) at the nodal values
     ``nodes`` under ``loads``; ``solver()`` the symblade.linalg.gyroscopic.StiffnessSolver of
-    its solves with K_T."""
+    its solves with K_T.  ``parts``: the model's speed_free_parts where the caller keeps them
+    (else kept by value, PARTS)."""
 
     def __init__(self, model: fem_statics.StaticModel, nodes: np.ndarray,
-                 loads: fem_statics.StaticLoads):
+                 loads: fem_statics.StaticLoads, parts: SpeedFreeParts | None = None):
         statics = kernels.statics_module()
-        projection, table, compliance, self.index = _parts(model, loads)
+        parts = _parts(model) if parts is None else parts
+        projection, compliance, self.index = parts.projection, parts.compliance, parts.index
+        table = parts.rest_model.loaded_table(loads, 1.0)
         n = model.n_elements
         contiguous = np.ascontiguousarray(nodes)
         state = fem_statics.linearise(model, contiguous, table, loads, 1.0)
