@@ -105,6 +105,26 @@ def test_the_saddle_point_system_solves_with_the_tangent(blade_iv):
     assert np.array_equal(out, got[:, 0])
 
 
+def test_the_modal_models_speed_free_parts_solve_as_the_ones_kept_by_value(blade_iv):
+    """The speed-free parts the modal model keeps give the same solves, bit for bit, as those
+    of the cache by value; a load on a single value (mostly exact zeros, which the solve does
+    not skip) against the dense solve with the kernels' K_T."""
+    model, nodes, loads = blade_iv
+    kept = deformed_modes.modal_model(symblade.princeton_blade("IV"), 8).mixed
+    assert kept is not None
+    by_value = mixed_tangent.MixedTangent(model, nodes, loads)
+    from_model = mixed_tangent.MixedTangent(model, nodes, loads, kept)
+    dense = fem_statics.band_to_dense(
+        fem_statics.linearise(model, nodes, model.loaded_table(loads, 1.0), loads, 1.0).band)
+    load = np.zeros(dense.shape[0])
+    load[-4] = 1.0  # a tip moment
+    expected = np.linalg.solve(dense, load)
+    got = from_model.solve(load)
+    assert np.array_equal(got, by_value.solve(load))
+    bound = np.linalg.cond(dense) * np.finfo(float).eps
+    assert np.abs(got - expected).max() < 10.0 * bound * np.abs(expected).max()
+
+
 def test_only_blades_rigid_in_shear_take_it():
     """Sections rigid in shear take the mixed form; sections with GA, the factorised K_T."""
     assert mixed_tangent.rigid_in_shear(symblade.princeton_blade("IV"))
