@@ -33,9 +33,11 @@ at an exact equilibrium, and free of the state's last bits.
 The system is factorised by LAPACK's band LU (partial pivoting) with the unknowns ordered element
 by element (the element's middle node, its resultants at the two Gauss points, its end node);
 the factor is packed column by column to its last non-zero entry, which that order leaves well
-inside the band's room for fill, and the solves skip only exact zeros (_packed).
+inside the band's room for fill (_packed).
 """
 from __future__ import annotations
+
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg.lapack as lapack
@@ -98,7 +100,7 @@ def _packed(factor, lower):
     diagonal, column j's ascending from its first non-zero row, between ``above[j]`` and
     ``above[j + 1]``; U's diagonal).  The element-ordered unknowns leave much of the band's room
     for fill empty (on blade IV, 64 elements, on average 14 of L's 23 rows and 28 of U's 46):
-    the solves skip exact zeros only (the packed factor: 0.4 MB against the band's 0.65 MB on
+    only exact zeros are left out (the packed factor: 0.4 MB against the band's 0.65 MB on
     64 elements)."""
     n = factor.shape[1]
     kv = 2 * lower
@@ -140,23 +142,30 @@ def _band_lu_solve(factor, pivots, index, load, out):
     right = np.zeros(n)
     for k in range(index.size):
         right[index[k]] = load[k]
+    # the column loops run over slices, which the compiler vectorises (indexing ``right`` at
+    # an offset inside the loop it does not), and without a test for a zero value (an exact
+    # zero subtracts nothing; the test keeps them from vectorising): 28 us a solve on blade
+    # IV at 64 elements, 57 us with both
     for j in range(n - 1):
         p = pivots[j]
-        if p != j:
-            right[p], right[j] = right[j], right[p]
-        value = right[j]
-        if value != 0.0:
-            first = below[j]
-            for k in range(below[j + 1] - first):
-                right[j + 1 + k] -= multipliers[first + k] * value
+        value = right[p]
+        right[p] = right[j]
+        right[j] = value
+        first = below[j]
+        reach = below[j + 1] - first
+        rows = right[j + 1:j + 1 + reach]
+        column = multipliers[first:first + reach]
+        for k in range(reach):
+            rows[k] -= column[k] * value
     for j in range(n - 1, -1, -1):
         value = right[j] / diagonal[j]
         right[j] = value
-        if value != 0.0:
-            first = above[j]
-            reach = above[j + 1] - first
-            for k in range(reach):
-                right[j - reach + k] -= upper[first + k] * value
+        first = above[j]
+        reach = above[j + 1] - first
+        rows = right[j - reach:j]
+        column = upper[first:first + reach]
+        for k in range(reach):
+            rows[k] -= column[k] * value
     for k in range(index.size):
         out[k] = right[index[k]]
 
@@ -210,40 +219,55 @@ def _assemble(band_general, curvature, coupling, compliance, index, general_half
                     out[kv + k - m, first + m] += compliance[e, q, k, m]
 
 
-# the state-independent parts of the last few models (penalty_split, the compliances and the
-# augmented indices)
-PARTS = ValueCache(8)
+@dataclass(frozen=True)
+class SpeedFreeParts:
+    """What the mixed tangents of one statics model share over speeds and states: P at the
+    Gauss points, the model with C_0 in place of C in its station table, the compliances
+    -D^-1 and the augmented index of every free value (speed_free_parts)."""
+
+    projection: np.ndarray
+    rest_model: fem_statics.StaticModel
+    compliance: np.ndarray
+    index: np.ndarray
 
 
-def _parts(model: fem_statics.StaticModel, loads: fem_statics.StaticLoads):
-    """(P, the station table under the loads with C_0 in place of C, -D^-1, the augmented
-    indices of the free values)."""
-    def build():
-        projection, stiff, rest = penalty_split(model)
-        weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
-        compliance = -np.linalg.inv(weights[..., None, None] * stiff)
-        return projection, rest, compliance, _new_index(6 * (model.n_nodes - 1))
-
-    projection, rest, compliance, index = PARTS.get(
-        ("mixed", model.n_elements, model.lengths, model.table, model.stiffness, model.blade),
-        build)
-    table = model.loaded_table(loads, 1.0)
+def speed_free_parts(model: fem_statics.StaticModel) -> SpeedFreeParts:
+    """The SpeedFreeParts of the model (penalty_split, module docstring), built afresh: the
+    caller keeps them (symblade.analysis.deformed_modes.ModalModel, or PARTS)."""
+    projection, stiff, rest = penalty_split(model)
+    weights = model.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
+    compliance = -np.linalg.inv(weights[..., None, None] * stiff)
+    table = model.table.copy()
     columns = kernels.statics_module().STATION_PARAMETERS
     for i in range(6):
         for j in range(i, 6):
             table[..., columns.index(f"C_{i + 1}{j + 1}")] = rest[..., i, j]
-    return projection, table, compliance, index
+    return SpeedFreeParts(projection, replace(model, table=table), compliance,
+                          _new_index(6 * (model.n_nodes - 1)))
+
+
+# the speed-free parts of the last few models, for callers that do not keep them
+PARTS = ValueCache(8)
+
+
+def _parts(model: fem_statics.StaticModel) -> SpeedFreeParts:
+    return PARTS.get(
+        ("mixed", model.n_elements, model.lengths, model.table, model.stiffness, model.blade),
+        lambda: speed_free_parts(model))
 
 
 class MixedTangent:
     """The factorised saddle-point system of K_T (module docstring) at the nodal values
     ``nodes`` under ``loads``; ``solver()`` the symblade.linalg.gyroscopic.StiffnessSolver of
-    its solves with K_T."""
+    its solves with K_T.  ``parts``: the model's speed_free_parts where the caller keeps them
+    (else kept by value, PARTS)."""
 
     def __init__(self, model: fem_statics.StaticModel, nodes: np.ndarray,
-                 loads: fem_statics.StaticLoads):
+                 loads: fem_statics.StaticLoads, parts: SpeedFreeParts | None = None):
         statics = kernels.statics_module()
-        projection, table, compliance, self.index = _parts(model, loads)
+        parts = _parts(model) if parts is None else parts
+        projection, compliance, self.index = parts.projection, parts.compliance, parts.index
+        table = parts.rest_model.loaded_table(loads, 1.0)
         n = model.n_elements
         contiguous = np.ascontiguousarray(nodes)
         state = fem_statics.linearise(model, contiguous, table, loads, 1.0)
