@@ -25,6 +25,9 @@ of symblade's compiled functions that finds no compiled version for its argument
 Python function (``py_func``, or the stand-in STAND_IN gives for it) instead of compiling it:
 the same algorithm, no compilation, and nothing of the process's modules changed, so that other
 threads compile and run compiled code as usual (symblade.analysis.parallel_compile).
+``run_as_python(sources)`` does the same in every thread of the process for the functions of
+some source files only (and for a function called with one of them as an argument), every
+other function compiling or loading from the cache as usual.
 """
 from __future__ import annotations
 
@@ -235,13 +238,46 @@ def is_interpreted() -> bool:
     return _INTERPRETED.get()
 
 
+# The source files (resolved paths) whose functions run as Python in every thread of this
+# process (run_as_python); empty: none
+_PYTHON_SOURCES: set = set()
+
+
+def run_as_python(sources) -> None:
+    """From now on, in every thread of this process, symblade's compiled functions defined in
+    the files ``sources`` (paths) run as Python (STAND_IN) instead of compiling, and so does a
+    compiled function called with one of them as an argument (a kernel passed in, which it
+    would otherwise compile into itself); every other function compiles or loads from the
+    cache as usual.  For a process that runs a few small solves with newly generated kernels
+    (a regenerated copy of the package in the test suite), where compiling those kernels
+    would cost far more CPU than running them as Python once.  A function compiled before
+    the call keeps its compiled version."""
+    _PYTHON_SOURCES.update(str(Path(source).resolve()) for source in sources)
+
+
+@lru_cache(maxsize=None)
+def _resolved(py_file: str) -> str:
+    return str(Path(py_file).resolve())
+
+
+def _runs_as_python(dispatcher, args) -> bool:
+    """``run_as_python`` names the dispatcher's file, or that of a dispatcher among ``args``."""
+    from numba.core.dispatcher import Dispatcher
+
+    return bool(_PYTHON_SOURCES) and any(
+        _resolved(function.py_func.__code__.co_filename) in _PYTHON_SOURCES
+        for function in (dispatcher, *args) if isinstance(function, Dispatcher))
+
+
 def _interpreting_compile(original):
     """Dispatcher._compile_for_args (what a call without a matching compiled version runs;
-    Numba calls what it returns) that, within ``interpreted()``, returns the Python stand-in of
-    symblade's functions instead of compiling them."""
+    Numba calls what it returns) that, within ``interpreted()`` or for the functions of
+    ``run_as_python``, returns the Python stand-in of symblade's functions instead of
+    compiling them."""
 
     def compile_for_args(self, *args, **kws):
-        if _INTERPRETED.get() and is_symblade_source(self.py_func.__code__.co_filename):
+        if (_INTERPRETED.get() or _runs_as_python(self, args)) and \
+                is_symblade_source(self.py_func.__code__.co_filename):
             return STAND_IN[0](self.py_func)
         return original(self, *args, **kws)
 

@@ -28,12 +28,13 @@ ROOT = Path(__file__).resolve().parents[1]
 # tests/conftest.py's PRECOMPILED: the file that exists once PRECOMPILE has ended
 PRECOMPILED = "SYMBLADE_TESTS_PRECOMPILED"
 # LLVM's optimisation level for the kernels a copy's interpreters compile (Numba's NUMBA_OPT,
-# default 3), unless the environment sets it: compiling the kernels a theory change rewrote is
-# most of a copy's CPU, and at level 1 the element kernels compile in about a fifth less CPU
-# than at level 3 (docs/performance.md, "Test suite") with the same matrices bit for bit
-# (without fast-math no level reorders a floating-point operation) and about the same run
-# time.  The copies' entries stay in their own cache directories (named for their theory
-# hashes): no kernel of this package is compiled so.
+# default 3), unless the environment sets it: the kernels the theory change rewrote run as
+# Python (PRELUDE), so what compiles there are the hand-written kernels the seeded cache lacks
+# (all of them in a run of this module alone on an empty kernel cache); at level 1 kernels
+# compile in about a fifth less CPU than at level 3 (docs/performance.md, "Test suite") with
+# the same results bit for bit (without fast-math no level reorders a floating-point
+# operation) and about the same run time.  The copies' entries stay in their own cache
+# directories (named for their theory hashes): no kernel of this package is compiled so.
 COPY_NUMBA_OPT = "1"
 
 
@@ -81,8 +82,9 @@ class Copy:
 
     def seed_kernel_cache(self) -> int:
         """Copy this package's compiled kernels of every source file the copy holds byte for
-        byte into the copy's kernel cache, so that its interpreters compile only the kernels of
-        the files the theory change rewrote; the number of cache files copied.
+        byte into the copy's kernel cache, so that its interpreters load every kernel but those
+        of the files the theory change rewrote (which they run as Python: PRELUDE); the number
+        of cache files copied.
 
         Numba stamps a file's entries with the SHA-256 of its source and keeps them in a
         sub-directory named for the source directory's path, so an entry copied into the
@@ -118,11 +120,20 @@ class Copy:
                         copied += 1
         return copied
 
+    def rewritten(self) -> list:
+        """The copy's generated modules that the theory change rewrote or added (those whose
+        compiled kernels seed_kernel_cache cannot copy)."""
+        return [str(path.resolve()) for path in sorted((self.path / "generated").glob("*.py"))
+                if not (ROOT / "generated" / path.name).exists()
+                or (ROOT / "generated" / path.name).read_bytes() != path.read_bytes()]
+
     def results(self, *scripts: str) -> list:
         """What each script prints last (a JSON line), all run in one fresh interpreter (one
-        start and one load of the compiled kernels for all of them)."""
+        start and one load of the compiled kernels for all of them), where the kernels of the
+        modules the theory change rewrote run as Python (PRELUDE)."""
         end = f"\nprint({SCRIPT_END!r})\n"
-        done = self.run(code=PRELUDE.format(root=str(self.path)) + end.join(scripts) + end)
+        prelude = PRELUDE.format(root=str(self.path), rewritten=self.rewritten())
+        done = self.run(code=prelude + end.join(scripts) + end)
         assert done.returncode == 0, done.stderr[-3000:]
         outputs = done.stdout.split(SCRIPT_END + "\n")[:len(scripts)]
         return [json.loads(output.strip().splitlines()[-1]) for output in outputs]
@@ -131,11 +142,60 @@ class Copy:
 SCRIPT_END = "-- end of script --"
 
 
+# The kernels of the rewritten modules run as Python in every thread of the copy's interpreter
+# (symblade.kernel_cache.run_as_python; the element quadrature as NumPy products, as in a
+# first solve run uncompiled), every other kernel loaded from the seeded cache: compiling the
+# rewritten ones was most of a copy's CPU, several times what the scripts' solves cost as
+# Python (docs/performance.md, "Test suite").
 PRELUDE = """
 import json, math, warnings
 import numpy as np
 import symblade
 assert symblade.__file__.startswith({root!r}), symblade.__file__
+from symblade import kernel_cache
+from symblade.analysis import parallel_compile
+import os, sys
+REWRITTEN = set({rewritten!r})
+kernel_cache.STAND_IN[0] = parallel_compile.python_stand_in
+kernel_cache.run_as_python(REWRITTEN)
+kernel_cache.install()  # (its hook first: the recording below wraps it)
+from numba.core.dispatcher import Dispatcher
+CALLED = {{}}  # a rewritten kernel run as Python -> the Numba types of its first call's arguments
+_run_as_python = Dispatcher._compile_for_args
+
+def _recording(self, *args, **kws):
+    if self not in CALLED and os.path.realpath(self.py_func.__code__.co_filename) in REWRITTEN:
+        CALLED[self] = tuple(self.typeof_pyval(a) for a in args)
+    return _run_as_python(self, *args, **kws)
+
+Dispatcher._compile_for_args = _recording
+"""
+
+# Whether the rewritten kernels the scripts before it called (CALLED) would compile for the
+# argument types they were called with, short of compiling them: Numba's type inference of
+# each (the part of a compile that checks what the printer wrote: every name, function and
+# operation supported for those types; docs/performance.md, "Test suite"), {"typed": {kernel:
+# return type}, "errors": {kernel: error}}.  A kernel that calls another kernel (a batch loop)
+# is left out: typing it would compile that kernel.
+TYPE_INFERENCE = """
+from numba.core import compiler, typed_passes
+from numba.core.registry import cpu_target
+cpu_target.target_context.refresh()
+out = {"typed": {}, "errors": {}}
+for kernel, argument_types in CALLED.items():
+    module = sys.modules[kernel.py_func.__module__]
+    if any(isinstance(getattr(module, name, None), Dispatcher)
+           for name in kernel.py_func.__code__.co_names):
+        continue
+    name = module.__name__.rsplit(".", 1)[-1] + "." + kernel.py_func.__name__
+    try:
+        typed = typed_passes.type_inference_stage(
+            cpu_target.typing_context, cpu_target.target_context,
+            compiler.run_frontend(kernel.py_func), argument_types, None)
+        out["typed"][name] = str(typed.return_type)
+    except Exception as error:
+        out["errors"][name] = type(error).__name__ + ": " + str(error)
+print(json.dumps(out))
 """
 
 EXISTING_BLADES = """
@@ -166,9 +226,11 @@ for k in (0.0, 3e4):
     out["method"] = result.method
     fine = symblade.solve(blade, 0.0, 256, 14, options=nested)
     out["nested " + str(k)], out["nested method"] = flap(fine), fine.method
+    # (16 elements: the shift is exact on any mesh, and the shear-flexible element's massless
+    # rotations take it to the general dense solver, 60 s of CPU on 64 elements)
     shear = symblade.Section(**section, foundation_stiffness=k, GA_flap=2e7, GA_lag=2e7)
     out["shear " + str(k)] = flap(symblade.solve(symblade.Blade(length=6.0, section=shear),
-                                                 0.0, 64, 14))
+                                                 0.0, 16, 14))
     for n in (16, 32):
         deformed = symblade.solve(blade, 0.0, n, 10, equilibrium="deformed")
         out[f"deformed {n} {k}"], out["deformed kind"] = flap(deformed), deformed.equilibrium_kind
@@ -341,9 +403,9 @@ def foundation_chain(path: Path, environment: dict) -> tuple:
     after = (copy.path / "generated" / "element_order3.py").read_text().splitlines()
     changed = [line for line in difflib.unified_diff(before, after, lineterm="", n=0)
                if line[:1] in "+-" and line[:3] not in ("+++", "---")]
-    existing, foundation = copy.results(EXISTING_BLADES, FOUNDATION)
+    existing, foundation, typed = copy.results(EXISTING_BLADES, FOUNDATION, TYPE_INFERENCE)
     first = {"existing": existing, "foundation": foundation, "changed_lines": changed,
-             "written": written, "check": check, "theory": theory}
+             "written": written, "check": check, "theory": theory, "typed": typed}
     # the same constant declared last instead (and the order-3 kernels only, to save time),
     # with a bending-torsion coupling K kappa_x kappa_eta added, written in the strains
     copy.edit("theory/interpolation.py", "ORDERS = (1, 2, 3)", "ORDERS = (3,)")
@@ -421,6 +483,18 @@ def test_the_documented_example_generates_and_checks(foundation_results):
     assert first["check"].returncode == 0, first["check"].stdout
     flap = first["theory"].split("**flap**")[1].split("**")[0]
     assert "Winkler foundation under the flap displacement" in flap
+
+
+def test_the_documented_example_s_rewritten_kernels_pass_numba_s_type_inference(
+        foundation_results):
+    """The copies' scripts run the kernels a theory change rewrote as Python (PRELUDE), where a
+    user's solve compiles them: every rewritten kernel the documented example's solves called
+    passes Numba's type inference for the argument types of those calls (TYPE_INFERENCE),
+    among them the element kernel and the statics' potential the foundation rewrote."""
+    typed = foundation_results[0]["typed"]
+    assert not typed["errors"], typed["errors"]
+    assert {"element_order3.element_matrices", "statics.point_potential"} <= set(typed["typed"]), \
+        typed
 
 
 def test_the_foundation_shifts_every_flap_mode_by_k_over_m_on_the_default_path(foundation_results):
