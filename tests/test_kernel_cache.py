@@ -396,3 +396,37 @@ def test_the_helper_runs_a_solve_with_python_station_kernels(tmp_path):
     assert run.returncode == 0, run.stderr
     assert not arguments.exists()
 
+
+
+def test_run_as_python_runs_the_named_files_functions_as_python_in_every_thread(
+        monkeypatch, tmp_path):
+    """run_as_python: a compiled function of a named file runs as its Python function, never
+    compiled, on any thread, and so does one called with such a function as an argument
+    (which would compile it into itself); a function of another file compiles as usual."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import numba
+
+    kernel_cache.install()
+    monkeypatch.setattr(kernel_cache, "is_symblade_source", lambda path: True)
+    monkeypatch.setattr(kernel_cache, "_PYTHON_SOURCES", set())
+    source = tmp_path / "rewritten.py"
+    source.write_text("def twice(x):\n    return 2.0 * x\n")
+    namespace = {}
+    exec(compile(source.read_text(), str(source), "exec"), namespace)
+    twice = numba.njit(namespace["twice"])
+
+    @numba.njit
+    def plus_one_of(kernel, x):
+        return kernel(x) + 1.0
+
+    @numba.njit
+    def thrice(x):
+        return 3.0 * x
+
+    kernel_cache.run_as_python([source])
+    with ThreadPoolExecutor(1) as pool:
+        assert pool.submit(twice, 2.0).result() == 4.0
+    assert twice(1.0) == 2.0 and plus_one_of(twice, 1.0) == 3.0
+    assert not twice.signatures and not plus_one_of.signatures
+    assert thrice(1.0) == 3.0 and thrice.signatures
