@@ -114,6 +114,16 @@ def test_warm_start_of_another_mesh_is_refused_by_name():
         fem_statics.solve(fem_statics.build_model(blade, 8), _centrifugal(1.0), np.zeros((5, 6)))
 
 
+def test_a_secant_start_without_the_equilibrium_it_extrapolates_is_refused_by_name():
+    """``before`` is the equilibrium before ``initial`` on a path of loads: given alone it
+    extrapolates nothing, and is refused (as fem_statics.solve refuses ``predicted`` without
+    ``initial``) rather than dropped in silence."""
+    model = fem_statics.build_model(symblade.princeton_blade("I"), 4)
+    before = equilibrium_of(model, _centrifugal(0.5))
+    with pytest.raises(symblade.InputError, match="before .* needs initial"):
+        equilibrium_of(model, _centrifugal(1.0), before=before)
+
+
 def test_deformed_fan_equals_independent_solves(fan_iv):
     """Each speed of the fan (the refined ones too) against a cold symblade.solve.  The steady
     states agree to 1e-9 L; the frequencies to 1e-10 (measured at most 1.5e-11; with K_T

@@ -235,6 +235,9 @@ def equilibrium_of(model, loads, initial: StaticEquilibrium | None = None,
         if given.n_elements != model.n_elements:
             raise InputError(f"{name} is an equilibrium of {given.n_elements} elements, the "
                              f"model has n_elements={model.n_elements}")
+    if before is not None and initial is None:
+        raise InputError("before (the equilibrium before initial on a path of loads) needs "
+                         "initial, the equilibrium it extrapolates with")
     if initial is not None:
         start = equilibrium_nodes(initial)
         if initial.loads is not None:
