@@ -349,8 +349,9 @@ def _first_check(n_modes):
 
 
 # Vectors between convergence checks (even: the bipartite J of an even basis, see
-# _largest_eigenpairs).  A check screened out costs a bisection and one inverse iteration,
-# less than a Lanczos step; a full check (the bidiagonal SVD) about four steps.
+# _largest_eigenpairs).  A check screened out costs the bisection and Rayleigh quotient
+# iteration of one pair (_separated_pairs; LAPACK's dstebz and dstein where a neighbour is
+# close); a full check, every wanted pair (the bidiagonal SVD where values are close).
 CHECK_INTERVAL = 2
 
 
