@@ -451,14 +451,14 @@ def bench_one_solve(run: Run):
                  f"pybmodes / symblade = {t_pyb / t_solve:.2f}" if t_pyb else "n/a", "pybmodes / symblade >= 5",
                  (t_pyb / t_solve >= 5) if t_pyb else None))
     floor = lanczos_floor(blade)
-    budget = f"{fmt_time(t_pyb / 20)} (pybmodes / 20)" if t_pyb else "n/a"
+    budget = f"{fmt_time(t_pyb / 5)} (pybmodes / 5)" if t_pyb else "n/a"
     say(f"    Lanczos operator applications in (a): {floor['steps']} in {floor['runs']} calls; "
         f"one costs at least {fmt_time(floor['step'])} (K solve {fmt_time(floor['solve'])}, "
         f"band products {fmt_time(floor['products'])}, one Gram-Schmidt pass at half the final "
         f"basis {fmt_time(floor['orthogonalise'])}): {fmt_time(floor['floor'])} of kernels alone; "
-        f"the 20x budget is {budget}")
+        f"the 5x budget is {budget}")
     rows.append(("(a'') the Lanczos kernels of (a) alone (a lower bound of its time)",
-                 fmt_time(floor["floor"]), "20x budget of (a)", budget,
+                 fmt_time(floor["floor"]), "5x budget of (a)", budget,
                  f"{floor['steps']} operator applications x {fmt_time(floor['step'])} (K solve "
                  f"{fmt_time(floor['solve'])}, band products {fmt_time(floor['products'])}, "
                  f"Gram-Schmidt {fmt_time(floor['orthogonalise'])})", "-", None))

@@ -252,3 +252,22 @@ def test_the_mass_norms_from_the_factor_are_those_of_the_full_band():
                        rtol=0, atol=1e-12)
     largest = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(vectors.shape[1])]
     assert np.all(largest.real > 0) and np.all(np.abs(largest.imag) <= 1e-14 * largest.real)
+
+
+def test_the_general_solver_about_a_curved_blades_deformed_state_rounds_no_mode_to_zero():
+    """A curved blade's deformed state (a positive definite tangent holding the stiff strains'
+    penalty, a badly scaled pencil): the general dense solver returns its modes, not rigid
+    zeros; they agree with the default solve's to the formed tangent's rounding."""
+    import warnings
+
+    section = symblade.princeton_blade("IV").section
+    angle = np.linspace(0.0, 0.4, 5)
+    axis = symblade.ReferenceAxis(np.column_stack([4.0 * np.sin(angle), 0.3 * angle**2,
+                                                   4.0 * (1.0 - np.cos(angle))]))
+    blade = symblade.Blade(length=axis.length, section=section, axis=axis)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", symblade.SymbladeWarning)
+        general = symblade.solve(blade, 0.0, 16, 4, equilibrium="deformed", method="general")
+    default = symblade.solve(blade, 0.0, 16, 4, equilibrium="deformed")
+    assert general.method == "general-dense" and np.all(general.frequencies_hz > 10.0)
+    assert general.frequencies_hz == pytest.approx(default.frequencies_hz, rel=1e-4)

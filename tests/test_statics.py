@@ -496,16 +496,11 @@ def test_a_blade_of_two_equal_stations_is_the_uniform_blade():
                                atol=1e-12)
 
 
-def test_a_newton_solve_of_64_elements_takes_milliseconds():
-    import time
-
-    symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, EI / LENGTH**2))  # compiled
-    fem_statics.EQUILIBRIA.clear()  # Newton's method again, not the kept equilibrium
-    start = time.perf_counter()
+def test_a_newton_solve_of_64_elements_takes_a_few_iterations():
+    """(Its time is benchmarks/run.py's, not a test's.)"""
+    fem_statics.EQUILIBRIA.clear()  # Newton's method, not a kept equilibrium
     result = symblade.static_equilibrium(BEAM, n_elements=64, tip_force=(0, 0, EI / LENGTH**2))
-    elapsed = time.perf_counter() - start
     assert result.iterations <= 6  # measured 4
-    assert elapsed < 0.25, elapsed  # measured 8 ms alone (8 iterations), four users on 2 cores
 
 
 @pytest.mark.parametrize("arguments, field", [

@@ -179,10 +179,13 @@ def _all_finite(matrix) -> bool:
 
 
 def matrices_bytes(matrices: BladeMatrices) -> int:
-    """The memory of a blade's matrices: the bands and the deformation-coordinate parts."""
+    """The memory of a blade's matrices as a solve leaves them: the bands, their sums per role
+    and power (BladeMatrices.by_power, at most as much again), the mass matrix's band Cholesky
+    factor (one band at most the widest) and the deformation-coordinate parts."""
     parts = (matrices.deformation_stiffness, matrices.nodal_stiffness, matrices.tip_stiffness,
              matrices.root_stiffness)
-    return sum(m.upper.nbytes for m in matrices.matrices.values()) + \
+    bands = [m.upper.nbytes for m in matrices.matrices.values()]
+    return 2 * sum(bands) + max(bands, default=0) + \
         sum(value.nbytes for part in parts for value in part.values())
 
 

@@ -277,7 +277,7 @@ def _forked_background(solve_arguments: dict):
         devnull = os.open(os.devnull, os.O_RDWR)
         for stream in range(3):
             os.dup2(devnull, stream)
-        _close_inherited_pipes()
+        _close_inherited_pipes(devnull)
         warnings.simplefilter("ignore")
         run_background(solve_arguments)
         code = 0
@@ -416,13 +416,15 @@ def _close_background_lock() -> None:
             os.close(descriptor)
 
 
-def _close_inherited_pipes() -> None:
-    """Close the pipes and sockets a forked background compile inherits: a reader of a pipe
+def _close_inherited_pipes(devnull: int) -> None:
+    """Release the pipes and sockets a forked background compile inherits: a reader of a pipe
     whose write end the calling program holds would otherwise wait for its end of file until the
-    background compile ends."""
+    background compile ends.  Each descriptor is pointed at ``devnull`` (/dev/null) rather than
+    closed: a Python object of the program that owns it may close it later, and a closed number
+    could by then be a file of the background compile's own."""
     for descriptor, status, _ in list(_inherited_descriptors()):
         if stat.S_ISFIFO(status.st_mode) or stat.S_ISSOCK(status.st_mode):
-            os.close(descriptor)
+            os.dup2(devnull, descriptor)
 
 
 def _clear_lock_owner() -> None:

@@ -264,10 +264,15 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
     Ms, Gs, Ks = (scale[:, None] * m * scale[None, :] for m in (M, G, K))
     a = np.block([[np.zeros((n, n)), np.eye(n)], [-Ks, -Gs]])
     b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), Ms]])
+    # a zero eigenvalue (a rigid mode) needs a singular K: with a Cholesky factor of K none is
+    # rounded to zero, since the normwise rounding bound of a badly scaled pencil (a deformed
+    # blade's tangent holding its stiff strains' penalty) can exceed its lowest |lambda|
+    singular_possible = not _positive_definite(Ks)
     del Ms, Gs, Ks
     values, left, right = sla.eig(a, b, left=True, right=True)
     nearest = np.argsort(np.abs(values))[:4 * n_modes + 4]  # both of each conjugate pair
-    cleaned = classify_eigenvalues(values[nearest], left[:, nearest], right[:, nearest], a, b)
+    cleaned = classify_eigenvalues(values[nearest], left[:, nearest], right[:, nearest], a, b,
+                                   zero_possible=singular_possible)
     raw = values[nearest]
     # keep one of each conjugate pair: Im(lambda) >= 0, both of a real pair (growing and
     # decaying); a rigid mode is a double zero (q = p, q = p t), its two roundings one mode
@@ -291,9 +296,19 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
 ROUNDING_SAFETY = 10.0
 
 
-def classify_eigenvalues(values, left, right, a, b) -> np.ndarray:
+def _positive_definite(matrix: np.ndarray) -> bool:
+    """A Cholesky factor of the symmetric part of ``matrix`` exists."""
+    try:
+        np.linalg.cholesky(0.5 * (matrix + matrix.T))
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
+def classify_eigenvalues(values, left, right, a, b, zero_possible: bool = True) -> np.ndarray:
     """The eigenvalues of the pencil ``lambda b x = a x`` with their rounding removed: 0 where
-    |lambda| is within ROUNDING_SAFETY times its rounding bound (a rigid, neutral mode),
+    |lambda| is within ROUNDING_SAFETY times its rounding bound (a rigid, neutral mode; never
+    where ``zero_possible`` is False),
     i |Im(lambda)| where |Re(lambda)| is, or is below 1e-8 |lambda| (a neutral oscillation), else
     lambda (growing or decaying).
 
@@ -312,7 +327,8 @@ def classify_eigenvalues(values, left, right, a, b) -> np.ndarray:
     out = values.astype(complex)
     neutral = np.abs(out.real) <= np.maximum(bound, 1e-8 * np.abs(out))
     out[neutral] = 1j * np.abs(out[neutral].imag)
-    out[np.isfinite(values) & (np.abs(values) <= bound)] = 0.0
+    if zero_possible:
+        out[np.isfinite(values) & (np.abs(values) <= bound)] = 0.0
     return out
 
 
