@@ -691,6 +691,11 @@ def _reintegrated(model, nodes, table, linearised):
     penalty's size (blade IV at 6 Hz: 1.8e10 against the load's 1.4e5 after the first
     increment, 4.3e4 re-integrated)."""
     statics = _statics()
+    if statics.GAUSS_POINTS.size != 2:
+        # (the sweep's 6 x 6 system: two Gauss points' Gamma fix an element's two new nodes)
+        raise SymbladeError(f"the positions' re-integration needs two Gauss points per element "
+                            f"(three nodes); the generated statics has "
+                            f"{statics.GAUSS_POINTS.size}")
     shape = (model.n_elements, statics.GAUSS_POINTS.size)
     strains = np.empty(shape + (6,))
     jacobians = np.empty(shape + (6, ELEMENT_VALUES))
