@@ -27,6 +27,15 @@ def _band(n, lower, upper, rng, scales=None):
     return matrix
 
 
+def _checked_vector_solve(solver, dense, load):
+    """The solver's one-vector solve, asserted within 1e-12 of numpy's dense solve."""
+    out = np.empty(load.size)
+    solver.vector(load, out)
+    expected = np.linalg.solve(dense, load)
+    assert np.linalg.norm(out - expected) <= 1e-12 * np.linalg.norm(expected)
+    return out
+
+
 @pytest.mark.parametrize("lower, upper", [(1, 1), (15, 14), (3, 0)])
 def test_the_band_lu_solves_a_badly_scaled_non_symmetric_system(lower, upper):
     # displacement- and rotation-like unknowns six orders of magnitude apart, as on a fine mesh
@@ -35,10 +44,7 @@ def test_the_band_lu_solves_a_badly_scaled_non_symmetric_system(lower, upper):
     dense = _band(n, lower, upper, rng, scales)
     solver = state_space.band_lu_solver(sps.csr_matrix(dense), lower, upper)
     load = rng.standard_normal(n)
-    out = np.empty(n)
-    solver.vector(load, out)
-    expected = np.linalg.solve(dense, load)
-    assert np.linalg.norm(out - expected) <= 1e-12 * np.linalg.norm(expected)
+    out = _checked_vector_solve(solver, dense, load)
     loads = rng.standard_normal((n, 3))
     outs = np.empty((n, 3))
     solver.columns(loads, outs)
@@ -57,10 +63,7 @@ def test_the_band_lu_interchanges_rows_where_a_pivot_is_small(lower, upper):
     dense[np.concatenate([swapped, swapped + 1])] = dense[np.concatenate([swapped + 1, swapped])]
     solver = state_space.band_lu_solver(sps.csr_matrix(dense), lower + 1, upper + 1)
     load = rng.standard_normal(n)
-    out = np.empty(n)
-    solver.vector(load, out)
-    expected = np.linalg.solve(dense, load)
-    assert np.linalg.norm(out - expected) <= 1e-12 * np.linalg.norm(expected)
+    out = _checked_vector_solve(solver, dense, load)
     # the compiled one-vector solve is LAPACK's dgbtrs (``columns``) on the same factor
     columns = np.empty((n, 1))
     solver.columns(load[:, None], columns)

@@ -78,24 +78,25 @@ def test_an_uncompiled_solve_agrees_with_the_compiled_one_to_rounding():
     assert frequencies < 1e-12 and shapes < 1e-12 and deformed < 1e-12, run.stdout
 
 
+def make_kernels():
+    """Two fresh compiled functions, ``outer`` calling ``inner``: (inner, outer)."""
+    @numba.njit
+    def inner(x):
+        return 2.0 * x
+
+    @numba.njit
+    def outer(x):
+        return inner(x) + 1.0
+
+    return inner, outer
+
+
 def test_uncompiled_calls_are_per_thread(monkeypatch):
     """Within interpreted() a kernel without a compiled version runs as its Python function on
     that thread only: another thread at the same moment, and a pool thread the block starts,
     compile and run it compiled (the process's modules are never changed)."""
     kernel_cache.install()
     monkeypatch.setattr(kernel_cache, "is_symblade_source", lambda path: True)
-
-    def make_kernels():
-        @numba.njit
-        def inner(x):
-            return 2.0 * x
-
-        @numba.njit
-        def outer(x):
-            return inner(x) + 1.0
-
-        return inner, outer
-
     inner, outer = make_kernels()
     inside, release = threading.Event(), threading.Event()
     seen = {}
@@ -132,19 +133,11 @@ def test_uncompiled_calls_can_be_restricted_to_some_kernels(monkeypatch):
     kernel_cache.install()
     monkeypatch.setattr(kernel_cache, "is_symblade_source", lambda path: True)
     monkeypatch.setattr(kernel_cache, "STAND_IN", [lambda py_func: py_func])
-
-    @numba.njit
-    def compiled_inner(x):
-        return 2.0 * x
-
-    @numba.njit
-    def python_outer(x):
-        return compiled_inner(x) + 1.0
-
-    with kernel_cache.interpreted(lambda py_func: py_func.__name__ == "python_outer"):
+    inner, outer = make_kernels()
+    with kernel_cache.interpreted(lambda py_func: py_func.__name__ == "outer"):
         assert kernel_cache.is_interpreted()
-        assert python_outer(3.0) == 7.0
-    assert not python_outer.signatures and list(compiled_inner.signatures) == [(numba.float64,)]
+        assert outer(3.0) == 7.0
+    assert not outer.signatures and list(inner.signatures) == [(numba.float64,)]
     assert not kernel_cache.is_interpreted()
 
 
