@@ -170,3 +170,34 @@ def test_a_fresh_process_may_start_with_a_nested_solve():
                           timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert "block-krylov" in done.stdout
+
+
+def test_a_damped_fine_mesh_computes_no_coarse_modes(monkeypatch):
+    """The damped (state-space) solver takes no start: a blade whose theory's damping term is
+    not zero for it (here C = alpha M, as the documented damping term of docs/extending.md,
+    stood in for by the theory's declared damping) solves its fine mesh without the coarse
+    mesh's modes, with the result of the same solve without nesting (bit for bit), and every
+    mode of the blade at rest has the damping ratio alpha / (2 omega_n) of C = alpha M."""
+    from symblade.analysis import modal
+
+    alpha = 0.3
+    monkeypatch.setattr(modal, "declares_damping", lambda: True)
+    monkeypatch.setattr(modal, "declared_damping_matrix",
+                        lambda matrices, omega: BandMatrix(alpha * matrices.mass().upper))
+    solved = []
+    real_solve = modal.solve
+
+    def counted(blade, speed, n_elements, *arguments, **keywords):
+        solved.append(n_elements)
+        return real_solve(blade, speed, n_elements, *arguments, **keywords)
+
+    monkeypatch.setattr(modal, "solve", counted)
+    blade = symblade.princeton_blade("I")
+    nested = SolverOptions(nested_above=256, nested_coarse=64, threads=1)
+    result = modal.solve(blade, 0.0, 256, 4, options=nested)
+    assert solved == [256]  # no coarse (64-element) solve
+    assert result.method.startswith("sparse-state-space")
+    plain = modal.solve(blade, 0.0, 256, 4, options=SolverOptions(threads=1))
+    assert np.array_equal(result.eigenvalues, plain.eigenvalues)
+    omega = 2 * math.pi * result.natural_frequencies_hz
+    np.testing.assert_allclose(result.damping_ratios, alpha / (2 * omega), rtol=1e-9)

@@ -425,6 +425,13 @@ def _warn_inaccurate(n_elements, method, accurate_elements):
                   SymbladeWarning, stacklevel=3)
 
 
+def declares_damping() -> bool:
+    """The theory declares a damping matrix (a MatrixTerm of role "damping"; none in the
+    shipped theory): whether it is zero for a blade, its assembled matrices tell
+    (declared_damping_matrix)."""
+    return any(term["role"] == "damping" for term in kernels.declarations().MATRICES)
+
+
 def _nested(n_elements, n_modes, order, method, options) -> bool:
     """Whether the fine mesh starts from a coarse mesh's modes: sparse path, order >= 2 (linear
     axial and twist elements converge as h^2, and their start needs as many blocks as Lanczos
@@ -439,13 +446,26 @@ def _solve_nested(blade, speed, n_elements, n_modes, order, method, coriolis, op
     """Nested iteration: the coarse mesh's modes, carried onto the fine mesh
     (symblade.fem.prolongation), start the sparse solver; the guard modes speed up the
     convergence of the highest wanted ones.  The coarse solve runs beside the fine mesh's
-    assembly and factorisation (symblade.linalg.threads.background); the start waits for it."""
+    assembly and factorisation (symblade.linalg.threads.background); the start waits for it.
+    A damping term of the theory that is not zero for the blade sends the solve to the damped
+    (state-space) solver, which takes no start: the fine mesh is then assembled first and
+    solved alone, no coarse mesh's modes computed."""
+    def assembled():
+        return guards.checked_assemble(root_steady.steady_blade(blade, speed), n_elements,
+                                       order).switched(rotary_inertia=rotary_inertia)
+
+    matrices = None
+    if declares_damping():
+        matrices = assembled()
+        if declared_damping_matrix(matrices, 2.0 * math.pi * speed) is not None:
+            return solve_matrices(matrices, blade, speed, n_modes, method, coriolis,
+                                  options=options, memory_limit=memory_limit)
     with threads.background(options.threads) as background:
         coarse_solve = background.submit(solve, blade, speed, options.nested_coarse,
                                          n_modes + options.nested_guard, order, method, coriolis,
                                          options, memory_limit, rotary_inertia)
-        matrices = guards.checked_assemble(root_steady.steady_blade(blade, speed), n_elements,
-                                           order).switched(rotary_inertia=rotary_inertia)
+        if matrices is None:
+            matrices = assembled()
 
         def start():
             coarse = coarse_solve.result()
