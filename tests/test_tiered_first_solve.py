@@ -278,21 +278,13 @@ def empty_cache_background_compile(directory: Path, variables: dict):
 
 
 def _stop_background(cache: Path) -> None:
-    """Kill the session of a background compile that still holds its lock in ``cache``: only
-    then is the process id in the lock file its own (after it ended the id may name another
-    process's group)."""
-    import fcntl
-
-    for lock in cache.glob(f"*/{parallel_compile.BACKGROUND_LOCK}"):
-        with open(lock) as handle:
+    """Kill the session of a background compile that still holds its lock in ``cache``
+    (background_pid: only then is the process id in the lock file its own)."""
+    for directory in cache.glob("*/"):
+        pid = parallel_compile.background_pid(directory)
+        if pid:
             try:
-                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                continue  # (not held: nothing runs)
-            except OSError:
-                text = handle.read().strip()
-        if text:
-            try:
-                os.killpg(int(text), signal.SIGKILL)
+                os.killpg(pid, signal.SIGKILL)
             except (ProcessLookupError, PermissionError):
                 pass  # (ended meanwhile)
 
@@ -398,3 +390,55 @@ def test_the_background_compile_leaves_no_process_id_in_the_lock_file(monkeypatc
         signal.alarm(0)
         signal.signal(signal.SIGALRM, previous)
         os.close(lock)
+
+
+# One of the processes of a simultaneous start: released at the instant argv[2], it decides
+# whether a background compile runs (starting one if none does; here one that sleeps 2 s) and
+# reads its process id, or (argv[3] "poll") only reads the id as soon as the lock is held.
+SIMULTANEOUS = """
+import sys, time
+from pathlib import Path
+from symblade import kernel_cache
+from symblade.analysis import parallel_compile
+kernel_cache._DIRECTORY[:] = [Path(sys.argv[1])]
+parallel_compile.run_background = lambda arguments: time.sleep(2.0)
+go = float(sys.argv[2])
+time.sleep(max(0.0, go - time.time() - 0.05))
+while time.time() < go:
+    pass
+if sys.argv[3] == "poll":
+    pid = None
+    while pid is None and time.time() < go + 1.5:
+        pid = parallel_compile.background_pid()
+    print("poll", pid)
+else:
+    compiling = parallel_compile._background_compiling({})
+    started = parallel_compile._BACKGROUND[0].pid if parallel_compile._BACKGROUND else 0
+    print(compiling, started, parallel_compile.background_pid())
+"""
+
+
+def test_two_processes_starting_together_agree_on_one_background_compile(tmp_path):
+    """Two solving processes and a reader released at the same instant, a few times: exactly
+    one background compile starts, both solving processes take it for running (neither
+    compiles in the foreground beside it), and every reader of the lock file gets its process
+    id (never an empty file or a former compile's id, which would name another process)."""
+    import time
+
+    for repetition in range(4):
+        directory = tmp_path / str(repetition)
+        directory.mkdir()
+        (directory / parallel_compile.BACKGROUND_LOCK).write_text("4242\n")  # a killed one's
+        go = str(time.time() + 1.5)
+        processes = [subprocess.Popen([sys.executable, "-c", SIMULTANEOUS, str(directory), go,
+                                       role], stdout=subprocess.PIPE, text=True,
+                                      env=_environment())
+                     for role in ("solve", "solve", "poll")]
+        outputs = [p.communicate(timeout=120)[0].split() for p in processes]
+        assert all(p.returncode == 0 for p in processes), outputs
+        (*solving, poll) = outputs
+        started = [int(started) for _, started, _ in solving if started != "0"]
+        assert len(started) == 1, outputs
+        assert [compiling for compiling, _, _ in solving] == ["True", "True"], outputs
+        assert [pid for _, _, pid in solving] == [str(started[0])] * 2, outputs
+        assert poll == ["poll", str(started[0])], outputs

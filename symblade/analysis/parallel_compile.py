@@ -9,7 +9,10 @@ INTERPRETED_DOFS degrees of freedom (first_solve), it
   process's or another's: it holds BACKGROUND_LOCK in the cache directory, a lock the system
   releases when the holder ends, so that a killed one blocks nobody): a process in its own
   session, its streams on /dev/null, that runs the same solve compiled (with the two-process
-  scheme below), writes the cache and exits; stopped after BACKGROUND_TIME_LIMIT seconds.  Numba
+  scheme below), writes the cache and exits; stopped after BACKGROUND_TIME_LIMIT seconds.
+  Whoever tests, takes or names that lock does so holding BACKGROUND_GATE (a second lock, held
+  for a moment only), so that a test never collides with another test or a start, and the
+  lock file's process id is written before anyone can see the lock held (background_pid).  Numba
   writes each cache file whole (a temporary file, then renamed), so a background compile killed
   at any moment leaves no broken entry (an index without its data file reads as missing);
 - runs this solve uncompiled: every symblade kernel as its Python function
@@ -84,6 +87,8 @@ INTERPRETED_DOFS = 1500
 # 1000 values as Python, where compiling its kernels costs some 35 s of CPU in one process
 INTERPRETED_DEFORMED_VALUES = 2000
 BACKGROUND_LOCK = "background-compile.lock"  # in the build's cache directory
+# Held (blocking, for a moment) around every test, start and reading of BACKGROUND_LOCK
+BACKGROUND_GATE = "background-compile.gate"
 BACKGROUND_TIME_LIMIT = 900  # seconds
 INTERPRETED_NOTE = ("symblade: this solve runs uncompiled while the kernels compile in the "
                     "background (once) ...")
@@ -174,17 +179,40 @@ def compile_every_solve() -> None:
     _COMPILE_ONLY[0] = True
 
 
-def _lock_path() -> Path:
+def _lock_path(name: str = BACKGROUND_LOCK, directory: Path | None = None) -> Path:
     from .. import kernel_cache
 
-    return kernel_cache.cache_directory() / BACKGROUND_LOCK
+    return (directory or kernel_cache.cache_directory()) / name
 
 
-def _try_lock(held: list = None):
+@contextlib.contextmanager
+def _gate(directory: Path | None = None):
+    """The block runs holding BACKGROUND_GATE: no other process tests, takes or names the
+    background compile's lock meanwhile.  (Others hold it for a moment only, so this waits for
+    it; a gate file that cannot be opened leaves the block ungated.)  The lock is released
+    explicitly: a process forked within the block shares the descriptor's lock until it closes
+    its copy."""
+    try:
+        descriptor = os.open(_lock_path(BACKGROUND_GATE, directory), os.O_RDWR | os.O_CREAT,
+                             0o644)
+    except OSError:
+        yield
+        return
+    try:
+        fcntl.flock(descriptor, fcntl.LOCK_EX)
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            fcntl.flock(descriptor, fcntl.LOCK_UN)
+        os.close(descriptor)
+
+
+def _try_lock(held: list = None, directory: Path | None = None):
     """A descriptor of the lock file holding its lock, or None where another process holds
     it (then True is appended to ``held``) or it cannot be opened (nothing appended)."""
     try:
-        descriptor = os.open(_lock_path(), os.O_RDWR | os.O_CREAT, 0o644)
+        descriptor = os.open(_lock_path(BACKGROUND_LOCK, directory), os.O_RDWR | os.O_CREAT,
+                             0o644)
     except OSError:
         return None
     try:
@@ -204,11 +232,32 @@ def background_running() -> bool:
     if fcntl is None:
         return False
     held = []
-    descriptor = _try_lock(held)
-    if descriptor is None:
-        return bool(held)
-    os.close(descriptor)  # (releases the lock just taken)
-    return False
+    with _gate():  # (a test of its own would make another process's test or start fail)
+        descriptor = _try_lock(held)
+        if descriptor is not None:
+            os.close(descriptor)  # (releases the lock just taken)
+    return bool(held)
+
+
+def background_pid(directory: Path | None = None) -> int | None:
+    """The process id of the background compile running for this build (also its session's
+    and process group's: it leads a session of its own), read while it holds the lock; None
+    where none runs, or where it is ending (it empties the file after its solve).  The id is
+    written, within the gate, before the lock can be seen held: never empty or a former
+    compile's for a running one.  ``directory``: the build's cache directory (default this
+    process's, symblade.kernel_cache.cache_directory)."""
+    if fcntl is None:
+        return None
+    held = []
+    with _gate(directory):
+        descriptor = _try_lock(held, directory)
+        if descriptor is not None:
+            os.close(descriptor)
+        if not held:
+            return None
+        with contextlib.suppress(OSError, ValueError):
+            return int(_lock_path(BACKGROUND_LOCK, directory).read_text().strip())
+    return None
 
 
 def wait_for_background(timeout: float = BACKGROUND_TIME_LIMIT) -> bool:
@@ -240,24 +289,26 @@ def _background_compiling(solve_arguments: dict) -> bool:
             return True
         if _BACKGROUND:
             return False
-        return start_background(solve_arguments)
+        # (not started: another process may have started one since the test above)
+        return start_background(solve_arguments) or background_running()
 
 
 def start_background(solve_arguments: dict) -> bool:
     """Start the background compile of ``solve(**solve_arguments)`` holding the lock (a fork of
     this process on Linux with no other thread running, else a new interpreter); whether it
     was started (False also when another process holds the lock)."""
-    lock = _try_lock()
-    if lock is None:
-        return False
-    try:  # the background process holds the lock through its own copy of the descriptor
-        process = _forked_background(solve_arguments) if _can_fork() else \
-            _background_interpreter(solve_arguments, lock)
-        if process is not None:  # (its process id in the lock file, for whoever must stop it)
-            os.ftruncate(lock, 0)
-            os.write(lock, f"{process.pid}\n".encode())
-    finally:
-        os.close(lock)
+    with _gate():  # (the process id written before another process can see the lock held)
+        lock = _try_lock()
+        if lock is None:
+            return False
+        try:  # the background process holds the lock through its own copy of the descriptor
+            process = _forked_background(solve_arguments) if _can_fork() else \
+                _background_interpreter(solve_arguments, lock)
+            if process is not None:  # (its process id, for whoever must stop it: background_pid)
+                os.ftruncate(lock, 0)
+                os.write(lock, f"{process.pid}\n".encode())
+        finally:
+            os.close(lock)
     if process is None:
         return False
     _BACKGROUND.append(process)
@@ -271,6 +322,7 @@ def _forked_background(solve_arguments: dict):
         return _ForkedHelper(pid)
     code = 1
     try:
+        _close_inherited(BACKGROUND_GATE)  # (the gate is its parent's, released by it)
         os.setsid()  # (no signal of this process's terminal reaches it)
         for number in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
             signal.signal(number, signal.SIG_DFL)
@@ -407,12 +459,13 @@ def _inherited_descriptors():
         yield descriptor, status, target
 
 
-def _close_background_lock() -> None:
-    """Close this (forked) process's descriptors of BACKGROUND_LOCK: a helper forked by a
-    background compile would otherwise hold the lock after that compile has been killed, and
-    every small solve would run uncompiled until the helper ends."""
+def _close_inherited(*names) -> None:
+    """Close this (forked) process's descriptors of the files ``names`` of the cache directory
+    (default BACKGROUND_LOCK and BACKGROUND_GATE): a helper forked by a background compile
+    would otherwise hold the lock after that compile has been killed, and every small solve
+    would run uncompiled until the helper ends."""
     for descriptor, _, target in list(_inherited_descriptors()):
-        if os.path.basename(target) == BACKGROUND_LOCK:
+        if os.path.basename(target) in (names or (BACKGROUND_LOCK, BACKGROUND_GATE)):
             os.close(descriptor)
 
 
@@ -430,10 +483,11 @@ def _close_inherited_pipes(devnull: int) -> None:
 def _clear_lock_owner() -> None:
     """Empty the lock file this background compile holds (its process id, written by
     start_background, names no process once it has ended)."""
-    for descriptor, _, target in list(_inherited_descriptors()):
-        if os.path.basename(target) == BACKGROUND_LOCK:
-            with contextlib.suppress(OSError):
-                os.ftruncate(descriptor, 0)
+    with _gate():
+        for descriptor, _, target in list(_inherited_descriptors()):
+            if os.path.basename(target) == BACKGROUND_LOCK:
+                with contextlib.suppress(OSError):
+                    os.ftruncate(descriptor, 0)
 
 
 def _forked_helper(solve_arguments: dict):
@@ -449,7 +503,7 @@ def _forked_helper(solve_arguments: dict):
     try:  # the helper: nothing of it reaches this process's streams
         for number in (signal.SIGTERM, signal.SIGINT):  # (stop_helpers must be able to end it)
             signal.signal(number, signal.SIG_DFL)
-        _close_background_lock()
+        _close_inherited()
         devnull = os.open(os.devnull, os.O_RDWR)
         for stream in range(3):
             os.dup2(devnull, stream)
