@@ -21,10 +21,13 @@ loaded from the cache), one line "compiling kernels (once) ..." is written to st
 the command line always, by the library when standard error is a terminal).
 
 Interpreted solves: within ``interpreted()`` (a context variable, so per thread), a call of one
-of symblade's compiled functions that finds no compiled version for its argument types runs its
-Python function (``py_func``, or the stand-in STAND_IN gives for it) instead of compiling it:
-the same algorithm, no compilation, and nothing of the process's modules changed, so that other
-threads compile and run compiled code as usual (symblade.analysis.parallel_compile).
+of symblade's compiled functions that finds no compiled version for its argument types loads it
+from the cache where the cache holds it (written meanwhile by a background compile: a load
+costs milliseconds, and the function then runs compiled), and otherwise runs its Python
+function (``py_func``, or the stand-in STAND_IN gives for it) instead of compiling it: the same
+algorithm, no compilation, and nothing of the process's modules changed, so that other threads
+compile and run compiled code as usual (symblade.analysis.parallel_compile).  A function whose
+cache directory has not changed since its last miss is not looked up again.
 ``run_as_python(sources)`` does the same in every thread of the process for the functions of
 some source files only (and for a function called with one of them as an argument), every
 other function compiling or loading from the cache as usual.
@@ -166,9 +169,10 @@ def _guarded_load(original):
             return original(self, sig, target_context)
         try:
             index = Path(self._cache_path) / f"{self._impl.filename_base}.nbi"
-            seen = _stamp(index) if WAIT_FOR_ENTRY[0] is not None else None
+            waits = WAIT_FOR_ENTRY[0] is not None and not _INTERPRETED.get()  # (else: Python)
+            seen = _stamp(index) if waits else None
             loaded = original(self, sig, target_context)
-            if loaded is None and WAIT_FOR_ENTRY[0] is not None:
+            if loaded is None and waits:
                 written = False
                 while loaded is None and WAIT_FOR_ENTRY[0](self._py_func):
                     time.sleep(0.02)  # another process is compiling it: read its index anew
@@ -222,16 +226,83 @@ _INTERPRETED = contextvars.ContextVar("symblade_interpreted", default=False)
 STAND_IN: list = [lambda py_func: py_func]
 
 
+_FROM_CACHE = contextvars.ContextVar("symblade_interpreted_from_cache", default=True)
+
+
 @contextlib.contextmanager
-def interpreted(selected=None):
+def interpreted(selected=None, from_cache: bool = True):
     """Within the block, on this thread, symblade's compiled functions that have no compiled
-    version for a call run as Python (STAND_IN) instead of compiling: all of them, or those
-    whose Python function ``selected(py_func)`` is true (the others compile as usual)."""
+    version for a call are loaded from the cache where it holds them (``from_cache``), else
+    run as Python (STAND_IN) instead of compiling: all of them, or those whose Python function
+    ``selected(py_func)`` is true (the others compile as usual)."""
     token = _INTERPRETED.set(selected or True)
+    cache_token = _FROM_CACHE.set(from_cache)
     try:
         yield
     finally:
+        _FROM_CACHE.reset(cache_token)
         _INTERPRETED.reset(token)
+
+
+# Per function, its cache directory's stamp at its last miss there (_load_cached)
+_MISSED: dict = {}
+# The mark of a function loaded from the cache by an interpreted call (an attribute of its
+# dispatcher, which it lives and dies with)
+_LOADED_MARK = "_symblade_loaded_while_interpreted"
+# A cache directory changed less than this long ago [ns] may change again within the same tick
+# of the file system's clock (a few milliseconds), unseen by its stamp: its functions are looked
+# up at every call meanwhile.  (An entry missed so stays missed until the directory changes
+# again: the function then runs as Python, as without the cache.)
+_SETTLED_NS = 100_000_000
+
+
+def loaded_while_interpreted(dispatcher) -> bool:
+    """An interpreted call loaded ``dispatcher`` from the cache (it then runs compiled, though
+    no solve of this process has compiled or loaded it as such)."""
+    return getattr(dispatcher, _LOADED_MARK, False)
+
+
+def _directory_stamp(path: str):
+    """The modification time [ns] of a cache directory (a file written or renamed there moves
+    it), None where there is none or it changed too recently to be trusted."""
+    try:
+        changed = os.stat(path).st_mtime_ns
+    except OSError:
+        return "missing"
+    return changed if time.time_ns() - changed > _SETTLED_NS else None
+
+
+def _load_cached(dispatcher, args):
+    """The compiled version of ``dispatcher`` for ``args`` loaded from the cache, as Numba's
+    Dispatcher.compile loads it (added to its overloads), or None where the cache has none."""
+    cache = dispatcher._cache
+    path = getattr(cache, "_cache_path", None)
+    if path is None:
+        return None
+    stamp = _directory_stamp(path)
+    if stamp is not None and _MISSED.get(dispatcher) == stamp:
+        return None  # (nothing written there since the last miss: the cheap test first)
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.dispatcher import OmittedArg
+
+    if any(isinstance(a, OmittedArg) for a in args):
+        return None
+    signature = tuple(dispatcher.typeof_pyval(a) for a in args)
+    with global_compiler_lock:
+        existing = dispatcher.overloads.get(signature)
+        if existing is not None:
+            return existing.entry_point
+        loaded = cache.load_overload(signature, dispatcher.targetctx)
+        if loaded is None:
+            _MISSED[dispatcher] = stamp
+            return None
+        dispatcher._cache_hits[signature] += 1
+        if not loaded.objectmode:
+            dispatcher.targetctx.insert_user_function(loaded.entry_point, loaded.fndesc,
+                                                      [loaded.library])
+        dispatcher.add_overload(loaded)
+    setattr(dispatcher, _LOADED_MARK, True)
+    return loaded.entry_point
 
 
 def is_interpreted() -> bool:
@@ -272,15 +343,19 @@ def _runs_as_python(dispatcher, args) -> bool:
 
 def _interpreting_compile(original):
     """Dispatcher._compile_for_args (what a call without a matching compiled version runs;
-    Numba calls what it returns) that, within ``interpreted()`` or for the functions of
-    ``run_as_python``, returns the Python stand-in of symblade's functions instead of
-    compiling them."""
+    Numba calls what it returns) that, within ``interpreted()``, loads symblade's functions
+    from the cache where it holds them, and otherwise, and for the functions of
+    ``run_as_python``, returns their Python stand-in instead of compiling them."""
 
     def compile_for_args(self, *args, **kws):
         selected = _INTERPRETED.get()
-        as_python = selected is True or (selected and selected(self.py_func)) or \
-            _runs_as_python(self, args)
-        if as_python and is_symblade_source(self.py_func.__code__.co_filename):
+        interpreted_call = selected is True or (selected and selected(self.py_func))
+        if (interpreted_call or _runs_as_python(self, args)) and \
+                is_symblade_source(self.py_func.__code__.co_filename):
+            if interpreted_call and _FROM_CACHE.get() and not kws:
+                loaded = _load_cached(self, args)
+                if loaded is not None:
+                    return loaded
             return STAND_IN[0](self.py_func)
         return original(self, *args, **kws)
 

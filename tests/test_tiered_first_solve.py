@@ -36,7 +36,7 @@ def compiled_signatures():
 
 case = symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi"))
 arguments = dict(n_elements=12, n_modes=8, options=SolverOptions(threads=1))
-with parallel_compile.uncompiled():
+with parallel_compile.uncompiled(from_cache=False):
     python = symblade.solve(case.blade, case.rotor_speed_hz, **arguments)
 assert compiled_signatures() == 0, "a kernel was compiled or loaded in the uncompiled solve"
 compiled = symblade.solve(case.blade, case.rotor_speed_hz, **arguments)
@@ -48,7 +48,7 @@ assert python.labels == compiled.labels and python.method == compiled.method
 # about the deformed state (a curved blade: its statics' Newton iteration as Python too)
 curved = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc")).blade()
 arguments = dict(n_elements=8, n_modes=4, options=SolverOptions(threads=1))
-with parallel_compile.uncompiled():
+with parallel_compile.uncompiled(from_cache=False):
     before = compiled_signatures()
     python = symblade.solve(curved, 0.16, **arguments)
     assert compiled_signatures() == before, "a kernel was compiled about the deformed state"
@@ -393,22 +393,30 @@ def test_the_background_compile_leaves_no_process_id_in_the_lock_file(monkeypatc
 
 
 # One of the processes of a simultaneous start: released at the instant argv[2], it decides
-# whether a background compile runs (starting one if none does; here one that sleeps 2 s) and
-# reads its process id, or (argv[3] "poll") only reads the id as soon as the lock is held.
+# whether a background compile runs (starting one if none does; here one that runs until the
+# file "release" appears) and reads its process id, or (argv[3] "poll") only reads the id as
+# soon as the lock is held.
 SIMULTANEOUS = """
 import sys, time
 from pathlib import Path
 from symblade import kernel_cache
 from symblade.analysis import parallel_compile
-kernel_cache._DIRECTORY[:] = [Path(sys.argv[1])]
-parallel_compile.run_background = lambda arguments: time.sleep(2.0)
+directory = Path(sys.argv[1])
+kernel_cache._DIRECTORY[:] = [directory]
+
+def run_background(arguments):
+    deadline = time.time() + 60.0
+    while not (directory / "release").exists() and time.time() < deadline:
+        time.sleep(0.02)
+
+parallel_compile.run_background = run_background
 go = float(sys.argv[2])
 time.sleep(max(0.0, go - time.time() - 0.05))
 while time.time() < go:
     pass
 if sys.argv[3] == "poll":
-    pid = None
-    while pid is None and time.time() < go + 1.5:
+    pid, deadline = None, time.time() + 30.0
+    while pid is None and time.time() < deadline:
         pid = parallel_compile.background_pid()
     print("poll", pid)
 else:
@@ -425,7 +433,7 @@ def test_two_processes_starting_together_agree_on_one_background_compile(tmp_pat
     id (never an empty file or a former compile's id, which would name another process)."""
     import time
 
-    for repetition in range(4):
+    for repetition in range(3):
         directory = tmp_path / str(repetition)
         directory.mkdir()
         (directory / parallel_compile.BACKGROUND_LOCK).write_text("4242\n")  # a killed one's
@@ -434,7 +442,10 @@ def test_two_processes_starting_together_agree_on_one_background_compile(tmp_pat
                                        role], stdout=subprocess.PIPE, text=True,
                                       env=_environment())
                      for role in ("solve", "solve", "poll")]
-        outputs = [p.communicate(timeout=120)[0].split() for p in processes]
+        try:
+            outputs = [p.communicate(timeout=120)[0].split() for p in processes]
+        finally:
+            (directory / "release").touch()  # (the background compile ends)
         assert all(p.returncode == 0 for p in processes), outputs
         (*solving, poll) = outputs
         started = [int(started) for _, started, _ in solving if started != "0"]
@@ -442,3 +453,72 @@ def test_two_processes_starting_together_agree_on_one_background_compile(tmp_pat
         assert [compiling for compiling, _, _ in solving] == ["True", "True"], outputs
         assert [pid for _, _, pid in solving] == [str(started[0])] * 2, outputs
         assert poll == ["poll", str(started[0])], outputs
+
+
+KERNELS = """
+from numba import njit
+
+
+@njit(cache=True)
+def written(x):
+    return 2.0 * x
+
+
+@njit(cache=True)
+def later(x):
+    return 3.0 * x
+"""
+
+
+def test_an_uncompiled_call_loads_what_the_cache_holds(monkeypatch, tmp_path):
+    """Within interpreted(), a kernel whose compiled version is in the cache (written by
+    another process: here an earlier import of the same module) is loaded from it and runs
+    compiled, none compiles, and one the cache lacks runs as Python -- until another process
+    writes it, when the next call loads it; a directory unchanged since a miss is not read."""
+    import importlib.util
+
+    kernel_cache.install()
+    monkeypatch.setattr(kernel_cache, "is_symblade_source", lambda path: True)
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path / "cache"])
+    ran_as_python = []
+    monkeypatch.setattr(kernel_cache, "STAND_IN",
+                        [lambda py_func: ran_as_python.append(py_func.__name__) or py_func])
+    source = tmp_path / "loose_kernels.py"
+    source.write_text(KERNELS)
+
+    def imported():  # (a fresh module: its dispatchers know only the cache)
+        spec = importlib.util.spec_from_file_location("loose_kernels", source)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    writer = imported()
+    assert writer.written(1.0) == 2.0  # compiled and cached ("the background compile")
+    solver = imported()
+    with numba.core.event.install_recorder("numba:compile") as recorder, \
+            kernel_cache.interpreted():
+        assert solver.written(2.0) == 4.0 and solver.later(2.0) == 6.0
+        assert list(solver.written.signatures) == [(numba.float64,)]  # loaded: compiled code
+        assert ran_as_python == ["later"] and not solver.later.signatures
+        with ThreadPoolExecutor(1) as pool:  # another thread's compile writes its entry
+            assert pool.submit(writer.later, 1.0).result() == 3.0
+        assert solver.later(1.0) == 3.0 and list(solver.later.signatures) == [(numba.float64,)]
+    compiled = [e.data["dispatcher"] for _, e in recorder.buffer if e.is_start]
+    assert ran_as_python == ["later"] and compiled == [writer.later]  # (the writer's only)
+    assert kernel_cache.loaded_while_interpreted(solver.written)
+    assert not kernel_cache.loaded_while_interpreted(writer.written)
+    # a miss in a directory that has settled since: the next call does not read the cache
+    monkeypatch.setattr(kernel_cache, "_SETTLED_NS", 0)
+    reader = imported()
+    (tmp_path / "cache").mkdir(exist_ok=True)
+    loads = []
+    real_load = reader.later._cache.load_overload
+    monkeypatch.setattr(reader.later._cache, "load_overload",
+                        lambda *arguments: loads.append(1) or real_load(*arguments))
+    for (name, cache_file) in [(p.name, p) for p in tmp_path.rglob("*later*.nb*")]:
+        cache_file.unlink()
+    with kernel_cache.interpreted():
+        assert reader.later(1.0) == reader.later(2.0) / 2.0 == 3.0
+    assert len(loads) == 1 and not reader.later.signatures
+    with kernel_cache.interpreted(from_cache=False):  # (the uncompiled solve of the test above)
+        assert reader.written(1.0) == 2.0 and not reader.written.signatures

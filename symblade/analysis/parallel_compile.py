@@ -15,10 +15,11 @@ INTERPRETED_DOFS degrees of freedom (first_solve), it
   lock file's process id is written before anyone can see the lock held (background_pid).  Numba
   writes each cache file whole (a temporary file, then renamed), so a background compile killed
   at any moment leaves no broken entry (an index without its data file reads as missing);
-- runs this solve uncompiled: every symblade kernel as its Python function
-  (symblade.kernel_cache.interpreted; the generated element quadrature as NumPy products,
-  python_stand_in), on one thread (Python holds the GIL), the same algorithm: the results agree
-  with the compiled solve's to rounding.  One note line says so.
+- runs this solve uncompiled: every symblade kernel that the cache does not hold (yet) as its
+  Python function (symblade.kernel_cache.interpreted; the generated element quadrature as NumPy
+  products, python_stand_in), those it holds loaded from it and compiled, on one thread
+  (Python holds the GIL), the same algorithm: the results agree with the compiled solve's to
+  rounding.  One note line says so.
 
 A later solve of the same process runs compiled once the background compile has filled the
 cache, uncompiled again while it runs (if small), and as below otherwise.  Being a per-thread
@@ -124,9 +125,13 @@ def _solver_kernels_cached(deformed: bool = False) -> bool:
 
 def _solver_kernels_loaded(deformed: bool = False) -> bool:
     """This process runs the solve's kernels compiled already (``_marker_kernel`` has a
-    compiled version: an earlier solve compiled or loaded them), so that an uncompiled mode
-    would change nothing but its thread count."""
-    return bool(_marker_kernel(deformed).signatures)
+    compiled version: an earlier solve compiled or loaded them, not an uncompiled solve that
+    found it in the cache, which may hold some of the kernels only), so that an uncompiled
+    mode would change nothing but its thread count."""
+    from .. import kernel_cache
+
+    marker = _marker_kernel(deformed)
+    return bool(marker.signatures) and not kernel_cache.loaded_while_interpreted(marker)
 
 
 def _shared_cache() -> bool:
@@ -163,13 +168,14 @@ def first_solve(solve_arguments: dict, n_dofs: int, deformed: bool = False):
 
 
 @contextlib.contextmanager
-def uncompiled():
-    """Within the block, on this thread, symblade's kernels that are not compiled yet run as
-    Python (python_stand_in), none is compiled."""
+def uncompiled(from_cache: bool = True):
+    """Within the block, on this thread, symblade's kernels that are not compiled yet are
+    loaded from the kernel cache where it holds them (``from_cache``: a background compile may
+    have written some), else run as Python (python_stand_in); none is compiled."""
     from .. import kernel_cache
 
     kernel_cache.STAND_IN[0] = python_stand_in
-    with kernel_cache.interpreted():
+    with kernel_cache.interpreted(from_cache=from_cache):
         yield
 
 
