@@ -1,5 +1,6 @@
 """Nested iteration: prolongation of coarse-mesh modes and their block Krylov refinement."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -201,3 +202,8 @@ def test_a_damped_fine_mesh_computes_no_coarse_modes(monkeypatch):
     assert np.array_equal(result.eigenvalues, plain.eigenvalues)
     omega = 2 * math.pi * result.natural_frequencies_hz
     np.testing.assert_allclose(result.damping_ratios, alpha / (2 * omega), rtol=1e-9)
+    monkeypatch.setattr(modal, "declares_damping", lambda: False)  # the shipped theory
+    monkeypatch.setattr(modal, "declared_damping_matrix", lambda matrices, omega: None)
+    solved.clear()  # and a blade's structural damping (Blade.damping): no coarse solve either
+    structural = dataclasses.replace(blade, damping=symblade.Damping.rayleigh(mass=alpha))
+    assert modal.solve(structural, 0.0, 256, 4, options=nested).damped and solved == [256]
