@@ -264,7 +264,7 @@ def loaded_while_interpreted(dispatcher) -> bool:
 
 def _directory_stamp(path: str):
     """The modification time [ns] of a cache directory (a file written or renamed there moves
-    it), None where there is none or it changed too recently to be trusted."""
+    it), "missing" where there is none, None where it changed too recently to be trusted."""
     try:
         changed = os.stat(path).st_mtime_ns
     except OSError:

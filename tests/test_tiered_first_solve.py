@@ -510,12 +510,11 @@ def test_an_uncompiled_call_loads_what_the_cache_holds(monkeypatch, tmp_path):
     # a miss in a directory that has settled since: the next call does not read the cache
     monkeypatch.setattr(kernel_cache, "_SETTLED_NS", 0)
     reader = imported()
-    (tmp_path / "cache").mkdir(exist_ok=True)
     loads = []
     real_load = reader.later._cache.load_overload
     monkeypatch.setattr(reader.later._cache, "load_overload",
                         lambda *arguments: loads.append(1) or real_load(*arguments))
-    for (name, cache_file) in [(p.name, p) for p in tmp_path.rglob("*later*.nb*")]:
+    for cache_file in list(tmp_path.rglob("*later*.nb*")):  # (the entry gone again)
         cache_file.unlink()
     with kernel_cache.interpreted():
         assert reader.later(1.0) == reader.later(2.0) / 2.0 == 3.0

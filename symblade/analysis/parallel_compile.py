@@ -195,9 +195,9 @@ def _lock_path(name: str = BACKGROUND_LOCK, directory: Path | None = None) -> Pa
 def _gate(directory: Path | None = None):
     """The block runs holding BACKGROUND_GATE: no other process tests, takes or names the
     background compile's lock meanwhile.  (Others hold it for a moment only, so this waits for
-    it; a gate file that cannot be opened leaves the block ungated.)  The lock is released
-    explicitly: a process forked within the block shares the descriptor's lock until it closes
-    its copy."""
+    it; a gate file that cannot be opened or locked leaves the block ungated.)  The lock is
+    released explicitly: a process forked within the block shares the descriptor's lock until
+    it closes its copy."""
     try:
         descriptor = os.open(_lock_path(BACKGROUND_GATE, directory), os.O_RDWR | os.O_CREAT,
                              0o644)
@@ -205,7 +205,8 @@ def _gate(directory: Path | None = None):
         yield
         return
     try:
-        fcntl.flock(descriptor, fcntl.LOCK_EX)
+        with contextlib.suppress(OSError):
+            fcntl.flock(descriptor, fcntl.LOCK_EX)
         yield
     finally:
         with contextlib.suppress(OSError):
