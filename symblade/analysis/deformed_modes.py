@@ -235,14 +235,16 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
     full[1:] = vectors.reshape(-1, 6, vectors.shape[1])
     index = 2 * np.arange(statics.n_elements)[:, None] + np.arange(3)[None, :]
     element_values = full[index].reshape(statics.n_elements, 1, fem_statics.ELEMENT_VALUES, -1)
-    # real and imaginary parts apart: real matrix products, Re de^H P de = a^T P a + b^T P b
-    increments = [jacobians @ part for part in (element_values.real, element_values.imag)]
+    # real and imaginary parts apart, side by side: real matrix products, Re de^H P de = a^T P a
+    # + b^T P b
+    n_modes = vectors.shape[1]
+    increment = jacobians @ np.concatenate([element_values.real, element_values.imag], axis=-1)
     weights = statics.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
     parts = kind_parts(statics) if model.kind_parts is None else model.kind_parts
-    energies = np.empty((vectors.shape[1], len(COMPONENTS)))
+    energies = np.empty((n_modes, len(COMPONENTS)))
     for k in range(len(COMPONENTS)):
-        energies[:, k] = sum(np.einsum("eq,eqim->m", weights, increment * (parts[k] @ increment))
-                             for increment in increments)
+        both = np.einsum("eq,eqim->m", weights, increment * (parts[k] @ increment))
+        energies[:, k] = both[:n_modes] + both[n_modes:]
     return energies
 
 
@@ -311,14 +313,13 @@ def result_of_pairs(blade, rotor_speed_hz: float, system, pairs, damped: bool):
 
     M, G, K, equilibrium, model, nodes = system
     n_elements = model.statics.n_elements
-    transformation = fem_deformed.local_transformations(model.statics, nodes,
-                                                        model.offsets)[1:]  # free nodes
+    maps = fem_deformed.local_transformations_and_inverses(model.statics, nodes, model.offsets)
+    transformation, inverse = (part[1:] for part in maps)  # the free nodes'
     n_free = pairs.vectors.shape[0]
     local = np.einsum("nij,njm->nim", transformation,
                       pairs.vectors.reshape(-1, 6, pairs.vectors.shape[1])).reshape(n_free, -1)
     # K in the local coordinates y = A q: A^-T K A^-1 (block diagonal A keeps the band)
-    stiffness_local = BandMatrix(fem_deformed.transformed_upper(K.upper,
-                                                                np.linalg.inv(transformation)))
+    stiffness_local = BandMatrix(fem_deformed.transformed_upper(K.upper, inverse))
     components = np.tile(np.array(_LOCAL_COMPONENTS), n_free // 6)
     shares = modes.combined_shares(kind_energies(model, nodes, pairs.vectors),
                                    modes.quadratic_form(K, pairs.vectors),

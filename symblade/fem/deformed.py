@@ -10,8 +10,6 @@ consecutive values), returned as symblade.linalg.banded.BandMatrix.
 """
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from ..kernel_cache import njit
@@ -105,6 +103,16 @@ def local_transformations(model: fem_statics.StaticModel, nodes: np.ndarray,
     delta theta = T delta c, blade frame).  At S the shear strains of a classic section are the slopes of d_S less the
     rotations, so the stiffness energy of the penalty falls in the lag and flap blocks.
     ``offsets``: the model's section_offsets, if at hand (they do not depend on the state)."""
+    return local_transformations_and_inverses(model, nodes, offsets)[0]
+
+
+def local_transformations_and_inverses(model: fem_statics.StaticModel, nodes: np.ndarray,
+                                       offsets: np.ndarray | None = None):
+    """(local_transformations, their inverses), both (n_nodes, 6, 6).  The map is ``O F``: F =
+    diag((R A)^T, (R A)^T T) and O the section_offsets, the identity plus couplings of the
+    displacements to the rotations only (rows 0-2, columns 3-5), whose square is zero; so its
+    inverse is ``F^-1 O^-1`` with ``F^-1 = diag(R A, T^-1 R A)`` (R A a rotation) and ``O^-1 =
+    2 I - O``, T^-1 the transpose of the kernel's T^-T (no general 6 x 6 inverse)."""
     statics = kernels.statics_module()
     gibbs = np.ascontiguousarray(nodes[:, 3:])
     rotations = fem_statics.rotation_matrices(gibbs)
@@ -117,14 +125,19 @@ def local_transformations(model: fem_statics.StaticModel, nodes: np.ndarray,
         column = np.empty((n, 3))
         statics.nodal_moments(gibbs, forces, column)
         inverse_transpose[:, :, k] = column
-    variation = np.linalg.inv(np.transpose(inverse_transpose, (0, 2, 1)))  # T
+    inverse_variation = np.transpose(inverse_transpose, (0, 2, 1))  # T^-1
+    variation = np.linalg.inv(inverse_variation)  # T
     if model.blade.axis is not None:
         rotations = rotations @ model.axis_frames
+    transposed = np.transpose(rotations, (0, 2, 1))
     frames = np.zeros((n, 6, 6))
-    frames[:, :3, :3] = np.transpose(rotations, (0, 2, 1))
-    frames[:, 3:, 3:] = np.transpose(rotations, (0, 2, 1)) @ variation
+    frames[:, :3, :3] = transposed
+    frames[:, 3:, 3:] = transposed @ variation
+    inverse_frames = np.zeros((n, 6, 6))
+    inverse_frames[:, :3, :3] = rotations
+    inverse_frames[:, 3:, 3:] = inverse_variation @ rotations
     offsets = section_offsets(model) if offsets is None else offsets
-    return offsets @ frames
+    return offsets @ frames, inverse_frames @ (2.0 * np.eye(6) - offsets)
 
 
 def section_offsets(model: fem_statics.StaticModel) -> np.ndarray:
@@ -156,35 +169,42 @@ def transformed_upper(upper: np.ndarray, inverse: np.ndarray) -> np.ndarray:
     band of K on the free values (half-width 17), ``inverse`` (n_free_nodes, 6, 6) the blocks
     of A^-1.  An element couples nodes at most two apart, so K's node blocks K_ij (j - i = 0, 1,
     2) carry all of it and transform one by one, A_i^-T K_ij A_j^-1: the band is kept."""
-    n_nodes = inverse.shape[0]
     out = np.zeros_like(upper)
-    for d, (rows, columns, keep, kept_rows, kept_columns) in enumerate(_block_indices(n_nodes)):
-        block = upper[rows, columns]
-        local = np.swapaxes(inverse[:n_nodes - d], 1, 2) @ block @ inverse[d:]
-        out[kept_rows, kept_columns] = local[keep]
+    _transformed_blocks(np.ascontiguousarray(upper), np.ascontiguousarray(inverse), out)
     return out
 
 
-@functools.lru_cache(maxsize=8)
-def _block_indices(n_nodes: int) -> tuple:
-    """Per block distance d = 0, 1, 2 (transformed_upper): the band's (rows, columns) of the
-    node blocks K_i,i+d (the diagonal block's lower half mirrored from its upper), the mask of
-    the entries on or above the diagonal and their band (rows, columns)."""
-    a = np.arange(6)[:, None]
-    b = np.arange(6)[None, :]
-    out = []
-    for d in range(3):
-        shape = (n_nodes - d, 6, 6)
-        rows = np.broadcast_to(6 * np.arange(n_nodes - d)[:, None, None] + a, shape)
-        shift = np.broadcast_to(6 * d + b - a, shape)
-        if d == 0:
-            lower = shift < 0
-            gather = (np.where(lower, rows + shift, rows), np.abs(shift))
-        else:
-            gather = (rows, shift)
-        keep = shift >= 0
-        indices = (*gather, keep, rows[keep], shift[keep])
-        for array in indices:
-            array.flags.writeable = False
-        out.append(indices)
-    return tuple(out)
+@njit(cache=True)
+def _transformed_blocks(upper, inverse, out):
+    """transformed_upper's node blocks: K_ij read from the upper band (the diagonal block's
+    lower half mirrored from its upper), A_i^-T K_ij A_j^-1 written back on and above the
+    diagonal."""
+    n_nodes = inverse.shape[0]
+    block = np.empty((6, 6))
+    left = np.empty((6, 6))
+    for i in range(n_nodes):
+        for d in range(3):
+            j = i + d
+            if j >= n_nodes:
+                break
+            for a in range(6):
+                for b in range(6):
+                    shift = 6 * d + b - a
+                    if shift >= 0:
+                        block[a, b] = upper[6 * i + a, shift]
+                    else:
+                        block[a, b] = upper[6 * i + b, -shift]
+            for a in range(6):  # A_i^-T K_ij
+                for b in range(6):
+                    value = 0.0
+                    for k in range(6):
+                        value += inverse[i, k, a] * block[k, b]
+                    left[a, b] = value
+            for a in range(6):  # (A_i^-T K_ij) A_j^-1, on and above the diagonal
+                for b in range(6):
+                    shift = 6 * d + b - a
+                    if shift >= 0:
+                        value = 0.0
+                        for k in range(6):
+                            value += left[a, k] * inverse[j, k, b]
+                        out[6 * i + a, shift] = value
