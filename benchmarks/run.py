@@ -989,7 +989,9 @@ DEFORMED_PARTS = (
     ("deformed.py", "tangent_stiffness", "tangent stiffness K_T"),
     ("deformed.py", "inertia_matrices", "mass and Coriolis matrices"),
     ("gyroscopic.py", "solve_gyroscopic", "eigen-solve"),
-    ("deformed.py", "local_transformations", "labels' coordinates"),
+    ("mixed_tangent.py", "__init__", "  its mixed tangent's build (K_0, band LU)"),
+    ("deformed_modes.py", "result_of_pairs", "shapes, energy shares and labels (all)"),
+    ("deformed.py", "local_transformations_and_inverses", "  labels' coordinates and inverses"),
     ("modes.py", "participation", "energy shares"),
     ("modes.py", "label_modes", "labels"),
     ("fan.py", "modal_assurance", "MAC"))
