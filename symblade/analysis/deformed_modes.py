@@ -316,8 +316,9 @@ def result_of_pairs(blade, rotor_speed_hz: float, system, pairs, damped: bool):
     maps = fem_deformed.local_transformations_and_inverses(model.statics, nodes, model.offsets)
     transformation, inverse = (part[1:] for part in maps)  # the free nodes'
     n_free = pairs.vectors.shape[0]
-    local = np.einsum("nij,njm->nim", transformation,
-                      pairs.vectors.reshape(-1, 6, pairs.vectors.shape[1])).reshape(n_free, -1)
+    # (a batched matrix product: numpy's einsum of real by complex blocks took 8 times as long)
+    local = (transformation @ pairs.vectors.reshape(-1, 6, pairs.vectors.shape[1])).reshape(
+        n_free, -1)
     # K in the local coordinates y = A q: A^-T K A^-1 (block diagonal A keeps the band)
     stiffness_local = BandMatrix(fem_deformed.transformed_upper(K.upper, inverse))
     components = np.tile(np.array(_LOCAL_COMPONENTS), n_free // 6)
