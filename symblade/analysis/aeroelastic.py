@@ -49,7 +49,7 @@ from ..aero.sections import Aerodynamics
 from ..errors import InputError, NotConverged, NotPositiveDefinite
 from ..fem import aerodynamics as fem_aerodynamics
 from ..fem import steady_state as root_steady
-from ..linalg import gyroscopic, state_space, threads
+from ..linalg import gyroscopic, rational_kernels, state_space, threads
 from ..linalg.options import resolve
 
 UNSTEADY_MODELS = ("finite-state", "quasi-steady")
@@ -658,11 +658,12 @@ class RationalProblem:
         self.angles, self.angle_rates = (
             sps.csr_matrix((part, angles.indices, angles.indptr), shape=angles.shape)
             for part in (angles.data.real, angles.data.imag))
-        # the rows of M, D, K, A_g, A_r as one complex matrix and H's as another: one
-        # product each per evaluation, no real-to-complex conversion of their values in it
-        self.rows = sps.vstack([*structure, self.angles, self.angle_rates], format="csr",
-                               dtype=complex)
-        self.force_rows = sps.csr_matrix(self.forces, dtype=complex)
+        # the rows of M, D, K, A_g, A_r as one matrix and H's as another: one compiled
+        # product each per evaluation (rational_kernels)
+        self.rows = rational_kernels.RealRows(sps.vstack([*structure, self.angles,
+                                                          self.angle_rates], format="csr"))
+        self.force_rows = rational_kernels.RealRows(self.forces)
+        self.force_columns = rational_kernels.RealRows(self.forces.T)
         # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
         # each entry of A_g's and A_r's row p
         points = self.rates.size
@@ -673,7 +674,8 @@ class RationalProblem:
         angle_entry = self.angles.indptr[force_points[force_entry]] + within
         wake_rows, wake_columns = self.forces.indices[force_entry], self.angles.indices[angle_entry]
         # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill), its
-        # entry (i, j) at row kl + ku + i - j, column j
+        # entry (i, j) at row kl + ku + i - j, column j, in Fortran order (zgbtrf's own, no
+        # copy on the call)
         entries = [X.tocoo() for X in structure]
         offsets = np.concatenate([*(X.row - X.col for X in entries), wake_rows - wake_columns])
         self.lower = int(np.max(offsets, initial=0))
@@ -682,20 +684,21 @@ class RationalProblem:
         self.band_shape = (height, n)
 
         def flat(rows, columns):
-            return (self.lower + self.upper + rows - columns) * n + columns
+            return (self.lower + self.upper + rows - columns) + height * columns
 
-        # T's band values of M, D, K as rows, and of H diag(phi) A_g and H diag(phi) A_r as one
-        # complex (band, 2 points) matrix times (phi, lambda phi) (duplicate entries summed by
-        # the product)
-        self.structure = np.array([np.bincount(flat(X.row, X.col), weights=X.data,
-                                               minlength=height * n) for X in entries])
-        positions, at = flat(wake_rows, wake_columns), force_points[force_entry]
+        # M, D, K's values at their band positions (each once) and the wake term's entries
+        # H[i, p] A_g[p, j], H[i, p] A_r[p, j] at theirs with their point p
+        values = np.array([np.bincount(flat(X.row, X.col), weights=X.data,
+                                       minlength=height * n) for X in entries])
+        self.positions = np.flatnonzero(np.any(values != 0.0, axis=0))
+        self.structure = np.ascontiguousarray(values[:, self.positions])
         force_values = self.forces.data[force_entry]
-        self.wake_band = sps.csr_matrix(
-            (np.concatenate([force_values * X.data[angle_entry]
-                             for X in (self.angles, self.angle_rates)]).astype(complex),
-             (np.concatenate([positions, positions]), np.concatenate([at, at + points]))),
-            shape=(height * n, 2 * points))
+        self.wake_positions = flat(wake_rows, wake_columns).astype(np.int64)
+        self.wake_points = force_points[force_entry].astype(np.int64)
+        self.wake_angles, self.wake_angle_rates = (
+            np.ascontiguousarray(force_values * X.data[angle_entry])
+            for X in (self.angles, self.angle_rates))
+        self.jones = np.array([self.a1, self.b1, self.a2, self.b2])
 
     def factor(self, value):
         """A solver of T(lambda) X = B (a function of B, by columns): the band LU factor of T
@@ -703,12 +706,17 @@ class RationalProblem:
         exactly singular."""
         factor, solve = scipy.linalg.lapack.get_lapack_funcs(("gbtrf", "gbtrs"),
                                                              dtype=complex)
-        band = self._data(value).reshape(self.band_shape)
+        band = self.band(value)
         lu, pivots, info = factor(band, self.lower, self.upper, overwrite_ab=True)
         if info > 0:
             raise NotPositiveDefinite(f"T(lambda) of the rational eigenproblem is singular at "
                                       f"lambda = {value:.6g}")
-        return lambda loads: solve(lu, self.lower, self.upper, loads, pivots)[0]
+
+        def solver(loads):
+            return solve(lu, self.lower, self.upper, np.asfortranarray(loads), pivots,
+                         overwrite_b=True)[0]
+
+        return solver
 
     def weights(self, value):
         """(phi, phi') of (R1) at the points, times ``lag`` (1: the finite-state model; 0 the
@@ -721,11 +729,15 @@ class RationalProblem:
             self.a2 * poles[1] / (value + poles[1])**2
         return self.lag * phi, self.lag * slope
 
-    def _data(self, value):
-        phi, _ = self.weights(value)
-        powers = np.array([value**2, value, 1.0])
-        structure = powers.real @ self.structure + 1j * (powers.imag @ self.structure)
-        return structure + self.wake_band @ np.concatenate([phi, value * phi])
+    def band(self, value) -> np.ndarray:
+        """T(``value``) on LAPACK's band storage of a band LU (``band_shape``, Fortran order):
+        one compiled pass (rational_kernels.rational_band)."""
+        out = np.zeros(self.band_shape[::-1], dtype=complex).T
+        rational_kernels.rational_band(complex(value), float(self.lag), self.jones, self.rates,
+                                       self.positions, *self.structure, self.wake_positions,
+                                       self.wake_points, self.wake_angles,
+                                       self.wake_angle_rates, out.T.reshape(-1))
+        return out
 
     def evaluate(self, value, q) -> tuple:
         """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q as the rows of
@@ -767,7 +779,7 @@ class RationalProblem:
         """``rayleigh_start`` of m pairs at once (``values`` (m,), ``q`` (n, m), the rows of
         ``c`` (m, n) their normalisations): the products with q as one of m columns."""
         products = self.rows @ q
-        forces = (self.force_rows.T @ c.T).T
+        forces = (self.force_columns @ c.T).T
         return [self._scalar_root(complex(value), products[:, k], c[k], forces[k])
                 for k, value in enumerate(values)]
 
@@ -792,13 +804,17 @@ class RationalProblem:
                 return root
         return value
 
-    def states(self, value, q) -> np.ndarray:
-        """The first-order vector x = (q, lambda q, z_1, z_2) of ``finite_state_system`` for the
-        pair (lambda, q): z_k = alpha / (lambda + beta_k S)."""
-        scaled = q / self.scaling
-        alpha = self.angles @ scaled + value * (self.angle_rates @ scaled)
-        return np.concatenate([q, value * q, alpha / (value + self.b1 * self.rates),
-                               alpha / (value + self.b2 * self.rates)])
+    def states(self, values, q) -> np.ndarray:
+        """The first-order vectors x = (q, lambda q, z_1, z_2) of ``finite_state_system`` of
+        the pairs (``values`` (m,), the columns of ``q`` (n, m)): z_k = alpha / (lambda +
+        beta_k S)."""
+        scaled = q / self.scaling[:, None]
+        products = self.rows @ scaled
+        n, p = self.n, self.rates.size
+        alpha = products[3 * n:3 * n + p] + values * products[3 * n + p:]
+        rates = self.rates[:, None]
+        return np.concatenate([q, values * q, alpha / (values + self.b1 * rates),
+                               alpha / (values + self.b2 * rates)])
 
 
 def rational_modes(M, D, K, wake, n_modes: int, options=None):
@@ -855,7 +871,7 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     gaps = np.abs(values[:, None] - values[None, :]) + np.diag(np.full(values.size, np.inf))
     if np.any(gaps <= 1e-6 * np.abs(values)[:, None]):
         return None  # two quasi-steady modes led to one mode
-    x = np.array([problem.states(v, q[:, k]) for k, v in enumerate(values)]).T
+    x = problem.states(values, q)
     if np.any(_wake_roots(values, x, wake, problem.n, complete=False)):
         return None
     order = np.argsort(np.abs(values), kind="stable")[:n_modes]
