@@ -58,6 +58,7 @@ NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproble
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
 SEED_TOLERANCE = 1e-2  # the quasi-steady starts' Ritz pairs: residuals at most its square
+SEED_GROWTH = 0.5  # the starts' Arnoldi process: extended by half its steps a check
 LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
 
 
@@ -700,13 +701,14 @@ class RationalProblem:
             for X in (self.angles, self.angle_rates))
         self.jones = np.array([self.a1, self.b1, self.a2, self.b2])
 
-    def factor(self, value):
-        """A solver of T(lambda) X = B (a function of B, by columns): the band LU factor of T
-        with partial pivoting (LAPACK zgbtrf, zgbtrs); NotPositiveDefinite where T(lambda) is
-        exactly singular."""
+    def factor(self, value, storage=None):
+        """A solver of T(lambda) X = B (a function of B, by columns; its ``storage`` the band
+        array it holds): the band LU factor of T with partial pivoting (LAPACK zgbtrf,
+        zgbtrs), overwriting ``storage`` (a solver's, no longer used; else a new array);
+        NotPositiveDefinite where T(lambda) is exactly singular."""
         factor, solve = scipy.linalg.lapack.get_lapack_funcs(("gbtrf", "gbtrs"),
                                                              dtype=complex)
-        band = self.band(value)
+        band = self.band(value, storage)
         lu, pivots, info = factor(band, self.lower, self.upper, overwrite_ab=True)
         if info > 0:
             raise NotPositiveDefinite(f"T(lambda) of the rational eigenproblem is singular at "
@@ -716,6 +718,7 @@ class RationalProblem:
             return solve(lu, self.lower, self.upper, np.asfortranarray(loads), pivots,
                          overwrite_b=True)[0]
 
+        solver.storage = band
         return solver
 
     def weights(self, value):
@@ -729,10 +732,11 @@ class RationalProblem:
             self.a2 * poles[1] / (value + poles[1])**2
         return self.lag * phi, self.lag * slope
 
-    def band(self, value) -> np.ndarray:
-        """T(``value``) on LAPACK's band storage of a band LU (``band_shape``, Fortran order):
-        one compiled pass (rational_kernels.rational_band)."""
-        out = np.zeros(self.band_shape[::-1], dtype=complex).T
+    def band(self, value, storage=None) -> np.ndarray:
+        """T(``value``) on LAPACK's band storage of a band LU (``band_shape``, Fortran order),
+        in ``storage`` if given (overwritten; a new array is a page-faulting allocation of
+        some 0.5 MB a factor): one compiled pass (rational_kernels.rational_band)."""
+        out = np.empty(self.band_shape[::-1], dtype=complex).T if storage is None else storage
         rational_kernels.rational_band(complex(value), float(self.lag), self.jones, self.rates,
                                        self.positions, *self.structure, self.wake_positions,
                                        self.wake_points, self.wake_angles,
@@ -775,34 +779,39 @@ class RationalProblem:
         found within SEED_DISTANCE |value|."""
         return self.rayleigh_starts(np.array([value]), q[:, None], c[None, :])[0]
 
-    def rayleigh_starts(self, values, q, c) -> list:
+    def rayleigh_starts(self, values, q, c) -> np.ndarray:
         """``rayleigh_start`` of m pairs at once (``values`` (m,), ``q`` (n, m), the rows of
-        ``c`` (m, n) their normalisations): the products with q as one of m columns."""
-        products = self.rows @ q
-        forces = (self.force_columns @ c.T).T
-        return [self._scalar_root(complex(value), products[:, k], c[k], forces[k])
-                for k, value in enumerate(values)]
-
-    def _scalar_root(self, value, products, c, forces) -> complex:
-        """``rayleigh_start``'s scalar Newton iteration from the products of T's rows with q
-        and c^H H (``forces``)."""
+        ``c`` (m, n) their normalisations): the products with q as one of m columns, the
+        scalar Newton iterations side by side (each pair's own, stopped where it converges or
+        leaves SEED_DISTANCE |value|)."""
         n, p = self.n, self.rates.size
-        mass, velocity, stiffness = (c @ products[k * n:(k + 1) * n] for k in range(3))
+        values = np.array(values, dtype=complex)
+        products = self.rows @ q
+        forces = (self.force_columns @ c.T).T  # c^H H, (m, points)
+        mass, velocity, stiffness = (np.einsum("ij,ji->i", c, products[k * n:(k + 1) * n])
+                                     for k in range(3))
         angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
-        root = value
+        roots, found = values.copy(), np.zeros(values.size, dtype=bool)
+        active = np.arange(values.size)
         for _ in range(NEWTON_STEPS):
+            root = roots[active]
             phi, slope = self.weights(root)
-            alpha = angles + root * angle_rates
-            function = root**2 * mass + root * velocity + stiffness + forces @ (phi * alpha)
-            derivative = 2.0 * root * mass + velocity + \
-                forces @ (slope * alpha + phi * angle_rates)
+            alpha = angles[:, active] + root * angle_rates[:, active]
+            function = root**2 * mass[active] + root * velocity[active] + stiffness[active] + \
+                np.einsum("ip,pi->i", forces[active], phi * alpha)
+            derivative = 2.0 * root * mass[active] + velocity[active] + np.einsum(
+                "ip,pi->i", forces[active], slope * alpha + phi * angle_rates[:, active])
             step = -function / derivative
-            root += step
-            if not np.isfinite(root) or abs(root - value) > SEED_DISTANCE * abs(value):
-                return value
-            if abs(step) <= 1e-10 * abs(root):
-                return root
-        return value
+            root = root + step
+            roots[active] = root
+            far = ~np.isfinite(root) | (np.abs(root - values[active])
+                                        > SEED_DISTANCE * np.abs(values[active]))
+            close = ~far & (np.abs(step) <= 1e-10 * np.abs(root))
+            found[active[close]] = True
+            active = active[~(far | close)]
+            if not active.size:
+                break
+        return np.where(found, roots, values)
 
     def states(self, values, q) -> np.ndarray:
         """The first-order vectors x = (q, lambda q, z_1, z_2) of ``finite_state_system`` of
@@ -844,7 +853,8 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
         seeds = state_space.solve_state_space(sps.csr_matrix(M), sps.csr_matrix(D),
                                               sps.csc_matrix(K), n_modes + extra, None,
                                               seed_options,
-                                              first_steps=2 * (n_modes + extra) + 12)
+                                              first_steps=2 * (n_modes + extra) + 12,
+                                              growth=SEED_GROWTH)
     except (NotConverged, NotPositiveDefinite):
         return None
     problem = RationalProblem(M, D, K, wake)
@@ -889,6 +899,7 @@ def _newton(problem, values, q, c, tol) -> list:
     m = values.size
     residual, previous_step = np.full(m, np.inf), np.full(m, np.inf)
     solves, pairs, active = [None] * m, [None] * m, np.arange(m)
+    spare = [None] * m  # the band array of a mode's factor renewed, for its next one
     terms, derivative = problem.evaluate(values, q)
     functions = terms.sum(axis=0)
     for _ in range(NEWTON_STEPS):
@@ -896,7 +907,7 @@ def _newton(problem, values, q, c, tol) -> list:
         for j, k in enumerate(active):
             try:
                 if solves[k] is None:
-                    solves[k] = problem.factor(values[k])
+                    solves[k] = problem.factor(values[k], spare[k])
                 u, r = solves[k](np.column_stack([derivative[:, j], functions[:, j]])).T
             except NotPositiveDefinite:  # no step to certify the pair by
                 failed[j] = True
@@ -908,7 +919,7 @@ def _newton(problem, values, q, c, tol) -> list:
             values[k] += step
             # a step that did not shrink tenfold: the factor is renewed at the new lambda
             if abs(step) > 0.1 * previous_step[k]:
-                solves[k] = None
+                spare[k], solves[k] = solves[k].storage, None
             previous_step[k] = abs(step)
         active, steps = active[~failed], steps[~failed]
         if not active.size:

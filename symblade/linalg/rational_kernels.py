@@ -17,11 +17,12 @@ import numpy as np
 @numba.njit(cache=True, nogil=True)
 def rational_band(value, lag, jones, rates, positions, mass, velocity, stiffness,
                   wake_positions, wake_points, wake_angles, wake_angle_rates, out):
-    """out (flat, complex, zeroed) += T(value)'s entries: lambda^2 M + lambda D + K at
+    """out (flat, complex) = T(value)'s entries: lambda^2 M + lambda D + K at
     ``positions`` (each once), and phi_p(lambda) (H A_g + lambda H A_r)_p at ``wake_positions``
     (``wake_points`` their points p, duplicates summed); ``jones`` (A_1, beta_1, A_2, beta_2),
     ``rates`` the points' S_p, ``lag`` the factor of phi."""
     square = value * value
+    out[:] = 0.0
     for e in range(positions.size):
         out[positions[e]] += square * mass[e] + value * velocity[e] + stiffness[e]
     a1, b1, a2, b2 = jones[0], jones[1], jones[2], jones[3]

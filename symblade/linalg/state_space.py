@@ -262,13 +262,13 @@ def select(mu: np.ndarray, vectors: np.ndarray, n_modes: int):
 
 def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver | None = None,
                       options: SolverOptions | None = None,
-                      first_steps: int | None = None) -> ComplexEigenpairs:
+                      first_steps: int | None = None, growth: float = 0.0) -> ComplexEigenpairs:
     """The n_modes eigenvalues of smallest |lambda| of M q'' + D q' + K q = 0 and their modes
     (module docstring).  ``D``, ``M``: matrices or objects with ``@`` (vectors); ``K``: the
     stiffness, factorised unless ``stiffness_solver`` (solves with K) is given; ``options.tol``:
     the Ritz pairs' residuals are at most tol^2 relative (``arnoldi``), the eigenvalues then
     agree with the dense companion form to about 1e-10 relative on a blade; ``first_steps``:
-    the Arnoldi process's first size (``arnoldi``)."""
+    the Arnoldi process's first size and ``growth`` its extension a check (``arnoldi``)."""
     options = resolve(options)
     n = K.shape[0]
     if stiffness_solver is None:
@@ -291,7 +291,7 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         return np.concatenate([-solution, x[:n]])
 
     values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options,
-                                first_steps=first_steps), n_modes)
+                                first_steps=first_steps, growth=growth), n_modes)
     values = 1.0 / values
     order = np.argsort(np.abs(values), kind="stable")
     values, q = values[order], q[:n, order]
@@ -313,7 +313,8 @@ def _combination(rows: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
 
 
 def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=None,
-            limit: int | None = None, start=None, first_steps: int | None = None):
+            limit: int | None = None, start=None, first_steps: int | None = None,
+            growth: float = 0.0):
     """(mu, x): the ``wanted`` eigenvalues of largest |mu| of the linear ``operator`` (a function
     of a vector of ``size``) and their eigenvectors, by an Arnoldi process with classical
     Gram-Schmidt, repeated where it cancels (Daniel, Gragg, Kaufman and Stewart's criterion),
@@ -324,7 +325,9 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     norm), ``wanted`` of them once they are all there, each converged at a residual of at most
     tol^2 |mu| or ROUNDING_FLOOR times the largest |mu|; ``limit``: the most Arnoldi steps
     (default max(4 wanted + 40, 200)); ``first_steps``: the steps before the first check
-    (default 2 wanted + 28; then 8 more a check).  Written out rather than ARPACK's: its eigenvector
+    (default 2 wanted + 28; then 8 more a check, or ``growth`` times the steps taken where that
+    is more: each check is an eigen-solve of the Hessenberg matrix, dearer than the Arnoldi
+    steps a larger extension may take beyond the fewest needed).  Written out rather than ARPACK's: its eigenvector
     extraction (dneupd) spends most of a small solve in multi-threaded BLAS calls on tiny
     matrices."""
     tolerance = options.tol**2
@@ -373,4 +376,6 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
                                f"{steps} Arnoldi steps ({best.size} of {wanted} wanted Ritz "
                                f"pairs, largest relative residual {worst:.3g})")
-        target = min(limit, steps + 8)
+        # an even extension: an odd space may hold a lone real Ritz value among the wanted,
+        # not yet converged (the conjugate pairs' Ritz values come in pairs)
+        target = min(limit, steps + max(8, 2 * int(growth * steps / 2)))
