@@ -650,35 +650,45 @@ class RationalProblem:
         # on the coordinates q = S u, S = diag(K)^-1/2: the displacements' and the rotations'
         # stiffnesses (orders of magnitude apart on a fine mesh) brought to one, so that the
         # LU solves and the residuals keep their digits
-        self.scaling = scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
-        structure = [_scaled(X, scaling, scaling) for X in (M, D, K)]
-        self.forces = _scaled(forces, scaling, np.ones(self.rates.size)).tocsc()
+        self.scaling = scaling = 1.0 / np.sqrt(np.abs(K.diagonal()))
+        # each matrix's entries once, scaled (no scipy.sparse matrix built per scaling)
+        entries = []
+        for X in (M, D, K):
+            X = X.tocoo()
+            entries.append((X.row, X.col, X.data * scaling[X.row] * scaling[X.col]))
+        forces = sps.csc_matrix(forces, copy=True)
+        forces.sum_duplicates()
+        forces.data = forces.data * scaling[forces.indices]
         # A_g and A_r on one pattern (the real and imaginary parts of A_g + i A_r)
-        angles = _scaled(angles + 1j * angle_rates, np.ones(self.rates.size), scaling)
+        angles = sps.csr_matrix(angles + 1j * angle_rates)
         angles.sum_duplicates()
-        self.angles, self.angle_rates = (
-            sps.csr_matrix((part, angles.indices, angles.indptr), shape=angles.shape)
-            for part in (angles.data.real, angles.data.imag))
+        angles.data = angles.data * scaling[angles.indices]
+        points = self.rates.size
+        angle_rows = np.repeat(np.arange(points), np.diff(angles.indptr))
         # the rows of M, D, K, A_g, A_r as one matrix and H's as another: one compiled
         # product each per evaluation (rational_kernels)
-        self.rows = rational_kernels.RealRows(sps.vstack([*structure, self.angles,
-                                                          self.angle_rates], format="csr"))
-        self.force_rows = rational_kernels.RealRows(self.forces)
-        self.force_columns = rational_kernels.RealRows(self.forces.T)
+        self.rows = rational_kernels.RealRows(sps.csr_matrix(
+            (np.concatenate([*(values for _, _, values in entries), angles.data.real,
+                             angles.data.imag]),
+             (np.concatenate([*(rows + k * n for k, (rows, _, _) in enumerate(entries)),
+                              angle_rows + 3 * n, angle_rows + 3 * n + points]),
+              np.concatenate([*(columns for _, columns, _ in entries), angles.indices,
+                              angles.indices]))), shape=(3 * n + 2 * points, n)))
+        self.force_rows = rational_kernels.RealRows(forces)
+        self.force_columns = rational_kernels.RealRows(forces.T)
         # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
         # each entry of A_g's and A_r's row p
-        points = self.rates.size
-        force_points = np.repeat(np.arange(points), np.diff(self.forces.indptr))
-        repeats = np.diff(self.angles.indptr)[force_points]
-        force_entry = np.repeat(np.arange(self.forces.nnz), repeats)
+        force_points = np.repeat(np.arange(points), np.diff(forces.indptr))
+        repeats = np.diff(angles.indptr)[force_points]
+        force_entry = np.repeat(np.arange(forces.nnz), repeats)
         within = np.arange(force_entry.size) - np.repeat(np.cumsum(repeats) - repeats, repeats)
-        angle_entry = self.angles.indptr[force_points[force_entry]] + within
-        wake_rows, wake_columns = self.forces.indices[force_entry], self.angles.indices[angle_entry]
+        angle_entry = angles.indptr[force_points[force_entry]] + within
+        wake_rows, wake_columns = forces.indices[force_entry], angles.indices[angle_entry]
         # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill), its
         # entry (i, j) at row kl + ku + i - j, column j, in Fortran order (zgbtrf's own, no
         # copy on the call)
-        entries = [X.tocoo() for X in structure]
-        offsets = np.concatenate([*(X.row - X.col for X in entries), wake_rows - wake_columns])
+        offsets = np.concatenate([*(rows - columns for rows, columns, _ in entries),
+                                  wake_rows - wake_columns])
         self.lower = int(np.max(offsets, initial=0))
         self.upper = int(np.max(-offsets, initial=0))
         height = 2 * self.lower + self.upper + 1
@@ -689,16 +699,15 @@ class RationalProblem:
 
         # M, D, K's values at their band positions (each once) and the wake term's entries
         # H[i, p] A_g[p, j], H[i, p] A_r[p, j] at theirs with their point p
-        values = np.array([np.bincount(flat(X.row, X.col), weights=X.data,
-                                       minlength=height * n) for X in entries])
+        values = np.array([np.bincount(flat(rows, columns), weights=data, minlength=height * n)
+                           for rows, columns, data in entries])
         self.positions = np.flatnonzero(np.any(values != 0.0, axis=0))
         self.structure = np.ascontiguousarray(values[:, self.positions])
-        force_values = self.forces.data[force_entry]
+        products = forces.data[force_entry] * angles.data[angle_entry]
         self.wake_positions = flat(wake_rows, wake_columns).astype(np.int64)
         self.wake_points = force_points[force_entry].astype(np.int64)
-        self.wake_angles, self.wake_angle_rates = (
-            np.ascontiguousarray(force_values * X.data[angle_entry])
-            for X in (self.angles, self.angle_rates))
+        self.wake_angles = np.ascontiguousarray(products.real)
+        self.wake_angle_rates = np.ascontiguousarray(products.imag)
         self.jones = np.array([self.a1, self.b1, self.a2, self.b2])
 
     def factor(self, value, storage=None):
@@ -908,7 +917,7 @@ def _newton(problem, values, q, c, tol) -> list:
             try:
                 if solves[k] is None:
                     solves[k] = problem.factor(values[k], spare[k])
-                u, r = solves[k](np.column_stack([derivative[:, j], functions[:, j]])).T
+                u, r = solves[k](np.array([derivative[:, j], functions[:, j]]).T).T
             except NotPositiveDefinite:  # no step to certify the pair by
                 failed[j] = True
                 continue
@@ -956,14 +965,6 @@ def _continued(problem, value, q, c, tol):
     finally:
         problem.lag = 1.0
     return pair
-
-
-def _scaled(X, rows, columns):
-    """diag(rows) X diag(columns) as scipy.sparse CSR."""
-    X = sps.csr_matrix(X)
-    row = np.repeat(np.arange(X.shape[0]), np.diff(X.indptr))
-    return sps.csr_matrix((X.data * rows[row] * columns[X.indices], X.indices, X.indptr),
-                          shape=X.shape)
 
 
 def krylov_start(vectors) -> np.ndarray:

@@ -30,11 +30,19 @@ WAKE_POINTS_PER_ELEMENT = 3  # the wake states' points per element, by default (
 
 def wake_rule(n_points: int) -> tuple:
     """(points, weights): the ``n_points``-point Gauss rule on [0, 1], the wake states' points
-    in an element."""
+    in an element (read-only arrays, kept per rule)."""
     if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
         raise InputError(f"wake_points must be a whole number of at least 1, got {n_points!r}")
-    points, weights = np.polynomial.legendre.leggauss(int(n_points))
-    return 0.5 * (points + 1.0), 0.5 * weights
+    return _gauss_rule(int(n_points))
+
+
+@functools.lru_cache(maxsize=16)
+def _gauss_rule(n_points: int) -> tuple:
+    points, weights = np.polynomial.legendre.leggauss(n_points)
+    rule = 0.5 * (points + 1.0), 0.5 * weights
+    for array in rule:
+        array.flags.writeable = False
+    return rule
 
 
 def _module():
