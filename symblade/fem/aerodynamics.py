@@ -249,12 +249,15 @@ def wake_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, root_
     by_dofs = np.einsum("epkf,pfd->epkd", vectors, shape_values).reshape(x.size, -1, n)
     forces = (np.tile(weights, n_elements) * h)[:, None] * by_dofs[:, 0]
     angles, angle_rates = by_dofs[:, 1], by_dofs[:, 2]
-    rows = np.repeat(np.arange(x.size), n)
-    columns = np.repeat(dof_map, points.size, axis=0).ravel()
+    columns = np.repeat(dof_map, points.size, axis=0)
     kept = columns >= 0
+    # each point's row holds its element's free degrees of freedom, each once: the CSR
+    # arrays directly
+    indptr = np.concatenate([[0], np.cumsum(np.count_nonzero(kept, axis=1))]).astype(np.int32)
+    indices = columns[kept].astype(np.int32)
 
-    def sparse(values):
-        return sps.csr_matrix((values.ravel()[kept], (rows[kept], columns[kept])),
+    def sparse(values):  # each its own index arrays (scipy.sparse may sort them in place)
+        return sps.csr_matrix((values[kept], indices.copy(), indptr.copy()),
                               shape=(x.size, n_global))
 
     return sparse(forces).T.tocsr(), sparse(angles), sparse(angle_rates), rates
