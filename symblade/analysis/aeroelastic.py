@@ -651,11 +651,14 @@ class RationalProblem:
         # stiffnesses (orders of magnitude apart on a fine mesh) brought to one, so that the
         # LU solves and the residuals keep their digits
         self.scaling = scaling = 1.0 / np.sqrt(np.abs(K.diagonal()))
-        # each matrix's entries once, scaled (no scipy.sparse matrix built per scaling)
+        # each matrix's entries once, scaled (no scipy.sparse matrix built per scaling), its
+        # explicit zeros left out (a band by diagonals holds them; they would widen T's band)
         entries = []
         for X in (M, D, K):
             X = X.tocoo()
-            entries.append((X.row, X.col, X.data * scaling[X.row] * scaling[X.col]))
+            kept = X.data != 0.0
+            rows, columns = X.row[kept], X.col[kept]
+            entries.append((rows, columns, X.data[kept] * scaling[rows] * scaling[columns]))
         forces = sps.csc_matrix(forces, copy=True)
         forces.sum_duplicates()
         forces.data = forces.data * scaling[forces.indices]
@@ -683,6 +686,11 @@ class RationalProblem:
         force_entry = np.repeat(np.arange(forces.nnz), repeats)
         within = np.arange(force_entry.size) - np.repeat(np.cumsum(repeats) - repeats, repeats)
         angle_entry = angles.indptr[force_points[force_entry]] + within
+        # an explicit zero of H or A (an element's degree of freedom that a point's lift or
+        # angle does not reach) adds nothing to T: left out, so that it does not widen the band
+        products = forces.data[force_entry] * angles.data[angle_entry]
+        kept = products != 0.0
+        force_entry, angle_entry, products = force_entry[kept], angle_entry[kept], products[kept]
         wake_rows, wake_columns = forces.indices[force_entry], angles.indices[angle_entry]
         # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill), its
         # entry (i, j) at row kl + ku + i - j, column j, in Fortran order (zgbtrf's own, no
@@ -703,7 +711,6 @@ class RationalProblem:
                            for rows, columns, data in entries])
         self.positions = np.flatnonzero(np.any(values != 0.0, axis=0))
         self.structure = np.ascontiguousarray(values[:, self.positions])
-        products = forces.data[force_entry] * angles.data[angle_entry]
         self.wake_positions = flat(wake_rows, wake_columns).astype(np.int64)
         self.wake_points = force_points[force_entry].astype(np.int64)
         self.wake_angles = np.ascontiguousarray(products.real)
