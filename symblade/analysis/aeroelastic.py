@@ -638,8 +638,9 @@ class RationalProblem:
     approximation), T'(lambda) = 2 lambda M + D + H diag(phi') (A_g + lambda A_r)
     + H diag(phi) A_r, phi_p' = sum_k A_k beta_k S_p / (lambda + beta_k S_p)^2.  H, A_g, A_r
     hold one element's degrees of freedom per point, so T keeps the structure's band; its
-    values are assembled on one pattern (those of H diag(phi) A as a matrix times phi) and
-    factorised as a band."""
+    values at a lambda are one compiled pass over the band entries of M, D, K and the points'
+    entries of H A_g and H A_r (symblade.linalg.rational_kernels), factorised as a band, and
+    its products with q one compiled sparse product of the rows of M, D, K, A_g, A_r."""
 
     def __init__(self, M, D, K, wake):
         forces, angles, angle_rates, rates = wake
@@ -650,12 +651,12 @@ class RationalProblem:
         # on the coordinates q = S u, S = diag(K)^-1/2: the displacements' and the rotations'
         # stiffnesses (orders of magnitude apart on a fine mesh) brought to one, so that the
         # LU solves and the residuals keep their digits
-        self.scaling = scaling = 1.0 / np.sqrt(np.abs(K.diagonal()))
+        self.scaling = scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
         # each matrix's entries once, scaled (no scipy.sparse matrix built per scaling), its
         # explicit zeros left out (a band by diagonals holds them; they would widen T's band)
         entries = []
         for X in (M, D, K):
-            X = X.tocoo()
+            X = sps.coo_matrix(X)
             kept = X.data != 0.0
             rows, columns = X.row[kept], X.col[kept]
             entries.append((rows, columns, X.data[kept] * scaling[rows] * scaling[columns]))
