@@ -744,9 +744,10 @@ class RationalProblem:
         (points, m) arrays."""
         rates = self.rates if np.ndim(value) == 0 else self.rates[:, None]
         poles = (self.b1 * rates, self.b2 * rates)
-        phi = self.a1 * value / (value + poles[0]) + self.a2 * value / (value + poles[1])
-        slope = self.a1 * poles[0] / (value + poles[0])**2 + \
-            self.a2 * poles[1] / (value + poles[1])**2
+        # one division per pole and point (complex divisions dominate the cost)
+        first, second = 1.0 / (value + poles[0]), 1.0 / (value + poles[1])
+        phi = value * (self.a1 * first + self.a2 * second)
+        slope = self.a1 * poles[0] * first**2 + self.a2 * poles[1] * second**2
         return self.lag * phi, self.lag * slope
 
     def band(self, value, storage=None) -> np.ndarray:
