@@ -49,7 +49,7 @@ from ..aero.sections import Aerodynamics
 from ..errors import InputError, NotConverged, NotPositiveDefinite
 from ..fem import aerodynamics as fem_aerodynamics
 from ..fem import steady_state as root_steady
-from ..linalg import gyroscopic, state_space, threads
+from ..linalg import gyroscopic, rational_kernels, state_space, threads
 from ..linalg.options import resolve
 
 UNSTEADY_MODELS = ("finite-state", "quasi-steady")
@@ -58,6 +58,7 @@ NEWTON_STEPS = 20  # the most Newton steps of a mode of the rational eigenproble
 ROUNDING_BOUND = 1e-8  # the largest relative residual of a certified mode of (R1)
 SEED_DISTANCE = 0.5  # how far, relative to |lambda|, a mode of (R1) may lie from its start
 SEED_TOLERANCE = 1e-2  # the quasi-steady starts' Ritz pairs: residuals at most its square
+SEED_GROWTH = 0.5  # the starts' Arnoldi process: extended by half its steps a check
 LAG_STEPS = (0.25, 0.5, 0.75, 1.0)  # the wake's lag by fractions, a mode followed from its start
 
 
@@ -637,8 +638,9 @@ class RationalProblem:
     approximation), T'(lambda) = 2 lambda M + D + H diag(phi') (A_g + lambda A_r)
     + H diag(phi) A_r, phi_p' = sum_k A_k beta_k S_p / (lambda + beta_k S_p)^2.  H, A_g, A_r
     hold one element's degrees of freedom per point, so T keeps the structure's band; its
-    values are assembled on one pattern (those of H diag(phi) A as a matrix times phi) and
-    factorised as a band."""
+    values at a lambda are one compiled pass over the band entries of M, D, K and the points'
+    entries of H A_g and H A_r (symblade.linalg.rational_kernels), factorised as a band, and
+    its products with q one compiled sparse product of the rows of M, D, K, A_g, A_r."""
 
     def __init__(self, M, D, K, wake):
         forces, angles, angle_rates, rates = wake
@@ -650,65 +652,91 @@ class RationalProblem:
         # stiffnesses (orders of magnitude apart on a fine mesh) brought to one, so that the
         # LU solves and the residuals keep their digits
         self.scaling = scaling = 1.0 / np.sqrt(np.abs(sps.csr_matrix(K).diagonal()))
-        structure = [_scaled(X, scaling, scaling) for X in (M, D, K)]
-        self.forces = _scaled(forces, scaling, np.ones(self.rates.size)).tocsc()
+        # each matrix's entries once, scaled (no scipy.sparse matrix built per scaling), its
+        # explicit zeros left out (a band by diagonals holds them; they would widen T's band)
+        entries = []
+        for X in (M, D, K):
+            X = sps.coo_matrix(X)
+            kept = X.data != 0.0
+            rows, columns = X.row[kept], X.col[kept]
+            entries.append((rows, columns, X.data[kept] * scaling[rows] * scaling[columns]))
+        forces = sps.csc_matrix(forces, copy=True)
+        forces.sum_duplicates()
+        forces.data = forces.data * scaling[forces.indices]
         # A_g and A_r on one pattern (the real and imaginary parts of A_g + i A_r)
-        angles = _scaled(angles + 1j * angle_rates, np.ones(self.rates.size), scaling)
+        angles = sps.csr_matrix(angles + 1j * angle_rates)
         angles.sum_duplicates()
-        self.angles, self.angle_rates = (
-            sps.csr_matrix((part, angles.indices, angles.indptr), shape=angles.shape)
-            for part in (angles.data.real, angles.data.imag))
-        # the rows of M, D, K, A_g, A_r as one complex matrix and H's as another: one
-        # product each per evaluation, no real-to-complex conversion of their values in it
-        self.rows = sps.vstack([*structure, self.angles, self.angle_rates], format="csr",
-                               dtype=complex)
-        self.force_rows = sps.csr_matrix(self.forces, dtype=complex)
+        angles.data = angles.data * scaling[angles.indices]
+        points = self.rates.size
+        angle_rows = np.repeat(np.arange(points), np.diff(angles.indptr))
+        # the rows of M, D, K, A_g, A_r as one matrix and H's as another: one compiled
+        # product each per evaluation (rational_kernels)
+        self.rows = rational_kernels.RealRows(sps.csr_matrix(
+            (np.concatenate([*(values for _, _, values in entries), angles.data.real,
+                             angles.data.imag]),
+             (np.concatenate([*(rows + k * n for k, (rows, _, _) in enumerate(entries)),
+                              angle_rows + 3 * n, angle_rows + 3 * n + points]),
+              np.concatenate([*(columns for _, columns, _ in entries), angles.indices,
+                              angles.indices]))), shape=(3 * n + 2 * points, n)))
+        self.force_rows = rational_kernels.RealRows(forces)
+        self.force_columns = rational_kernels.RealRows(forces.T)
         # the outer products H[:, p] A[p, :] of every point: each entry of H's column p with
         # each entry of A_g's and A_r's row p
-        points = self.rates.size
-        force_points = np.repeat(np.arange(points), np.diff(self.forces.indptr))
-        repeats = np.diff(self.angles.indptr)[force_points]
-        force_entry = np.repeat(np.arange(self.forces.nnz), repeats)
+        force_points = np.repeat(np.arange(points), np.diff(forces.indptr))
+        repeats = np.diff(angles.indptr)[force_points]
+        force_entry = np.repeat(np.arange(forces.nnz), repeats)
         within = np.arange(force_entry.size) - np.repeat(np.cumsum(repeats) - repeats, repeats)
-        angle_entry = self.angles.indptr[force_points[force_entry]] + within
-        wake_rows, wake_columns = self.forces.indices[force_entry], self.angles.indices[angle_entry]
+        angle_entry = angles.indptr[force_points[force_entry]] + within
+        # an explicit zero of H or A (an element's degree of freedom that a point's lift or
+        # angle does not reach) adds nothing to T: left out, so that it does not widen the band
+        products = forces.data[force_entry] * angles.data[angle_entry]
+        kept = products != 0.0
+        force_entry, angle_entry, products = force_entry[kept], angle_entry[kept], products[kept]
+        wake_rows, wake_columns = forces.indices[force_entry], angles.indices[angle_entry]
         # T's band (LAPACK's storage of a band LU: kl extra rows for the pivots' fill), its
-        # entry (i, j) at row kl + ku + i - j, column j
-        entries = [X.tocoo() for X in structure]
-        offsets = np.concatenate([*(X.row - X.col for X in entries), wake_rows - wake_columns])
+        # entry (i, j) at row kl + ku + i - j, column j, in Fortran order (zgbtrf's own, no
+        # copy on the call)
+        offsets = np.concatenate([*(rows - columns for rows, columns, _ in entries),
+                                  wake_rows - wake_columns])
         self.lower = int(np.max(offsets, initial=0))
         self.upper = int(np.max(-offsets, initial=0))
         height = 2 * self.lower + self.upper + 1
         self.band_shape = (height, n)
 
         def flat(rows, columns):
-            return (self.lower + self.upper + rows - columns) * n + columns
+            return (self.lower + self.upper + rows - columns) + height * columns
 
-        # T's band values of M, D, K as rows, and of H diag(phi) A_g and H diag(phi) A_r as one
-        # complex (band, 2 points) matrix times (phi, lambda phi) (duplicate entries summed by
-        # the product)
-        self.structure = np.array([np.bincount(flat(X.row, X.col), weights=X.data,
-                                               minlength=height * n) for X in entries])
-        positions, at = flat(wake_rows, wake_columns), force_points[force_entry]
-        force_values = self.forces.data[force_entry]
-        self.wake_band = sps.csr_matrix(
-            (np.concatenate([force_values * X.data[angle_entry]
-                             for X in (self.angles, self.angle_rates)]).astype(complex),
-             (np.concatenate([positions, positions]), np.concatenate([at, at + points]))),
-            shape=(height * n, 2 * points))
+        # M, D, K's values at their band positions (each once) and the wake term's entries
+        # H[i, p] A_g[p, j], H[i, p] A_r[p, j] at theirs with their point p
+        values = np.array([np.bincount(flat(rows, columns), weights=data, minlength=height * n)
+                           for rows, columns, data in entries])
+        self.positions = np.flatnonzero(np.any(values != 0.0, axis=0))
+        self.structure = np.ascontiguousarray(values[:, self.positions])
+        self.wake_positions = flat(wake_rows, wake_columns).astype(np.int64)
+        self.wake_points = force_points[force_entry].astype(np.int64)
+        self.wake_angles = np.ascontiguousarray(products.real)
+        self.wake_angle_rates = np.ascontiguousarray(products.imag)
+        self.jones = np.array([self.a1, self.b1, self.a2, self.b2])
 
-    def factor(self, value):
-        """A solver of T(lambda) X = B (a function of B, by columns): the band LU factor of T
-        with partial pivoting (LAPACK zgbtrf, zgbtrs); NotPositiveDefinite where T(lambda) is
-        exactly singular."""
+    def factor(self, value, storage=None):
+        """A solver of T(lambda) X = B (a function of B, by columns; its ``storage`` the band
+        array it holds): the band LU factor of T with partial pivoting (LAPACK zgbtrf,
+        zgbtrs), overwriting ``storage`` (a solver's, no longer used; else a new array);
+        NotPositiveDefinite where T(lambda) is exactly singular."""
         factor, solve = scipy.linalg.lapack.get_lapack_funcs(("gbtrf", "gbtrs"),
                                                              dtype=complex)
-        band = self._data(value).reshape(self.band_shape)
+        band = self.band(value, storage)
         lu, pivots, info = factor(band, self.lower, self.upper, overwrite_ab=True)
         if info > 0:
             raise NotPositiveDefinite(f"T(lambda) of the rational eigenproblem is singular at "
                                       f"lambda = {value:.6g}")
-        return lambda loads: solve(lu, self.lower, self.upper, loads, pivots)[0]
+
+        def solver(loads):
+            return solve(lu, self.lower, self.upper, np.asfortranarray(loads), pivots,
+                         overwrite_b=True)[0]
+
+        solver.storage = band
+        return solver
 
     def weights(self, value):
         """(phi, phi') of (R1) at the points, times ``lag`` (1: the finite-state model; 0 the
@@ -716,16 +744,22 @@ class RationalProblem:
         (points, m) arrays."""
         rates = self.rates if np.ndim(value) == 0 else self.rates[:, None]
         poles = (self.b1 * rates, self.b2 * rates)
-        phi = self.a1 * value / (value + poles[0]) + self.a2 * value / (value + poles[1])
-        slope = self.a1 * poles[0] / (value + poles[0])**2 + \
-            self.a2 * poles[1] / (value + poles[1])**2
+        # one division per pole and point (complex divisions dominate the cost)
+        first, second = 1.0 / (value + poles[0]), 1.0 / (value + poles[1])
+        phi = value * (self.a1 * first + self.a2 * second)
+        slope = self.a1 * poles[0] * first**2 + self.a2 * poles[1] * second**2
         return self.lag * phi, self.lag * slope
 
-    def _data(self, value):
-        phi, _ = self.weights(value)
-        powers = np.array([value**2, value, 1.0])
-        structure = powers.real @ self.structure + 1j * (powers.imag @ self.structure)
-        return structure + self.wake_band @ np.concatenate([phi, value * phi])
+    def band(self, value, storage=None) -> np.ndarray:
+        """T(``value``) on LAPACK's band storage of a band LU (``band_shape``, Fortran order),
+        in ``storage`` if given (overwritten; a new array is a page-faulting allocation of
+        some 0.5 MB a factor): one compiled pass (rational_kernels.rational_band)."""
+        out = np.empty(self.band_shape[::-1], dtype=complex).T if storage is None else storage
+        rational_kernels.rational_band(complex(value), float(self.lag), self.jones, self.rates,
+                                       self.positions, *self.structure, self.wake_positions,
+                                       self.wake_points, self.wake_angles,
+                                       self.wake_angle_rates, out.T.reshape(-1))
+        return out
 
     def evaluate(self, value, q) -> tuple:
         """(the terms lambda^2 M q, lambda D q, K q, H phi alpha of T(lambda) q as the rows of
@@ -763,42 +797,51 @@ class RationalProblem:
         found within SEED_DISTANCE |value|."""
         return self.rayleigh_starts(np.array([value]), q[:, None], c[None, :])[0]
 
-    def rayleigh_starts(self, values, q, c) -> list:
+    def rayleigh_starts(self, values, q, c) -> np.ndarray:
         """``rayleigh_start`` of m pairs at once (``values`` (m,), ``q`` (n, m), the rows of
-        ``c`` (m, n) their normalisations): the products with q as one of m columns."""
-        products = self.rows @ q
-        forces = (self.force_rows.T @ c.T).T
-        return [self._scalar_root(complex(value), products[:, k], c[k], forces[k])
-                for k, value in enumerate(values)]
-
-    def _scalar_root(self, value, products, c, forces) -> complex:
-        """``rayleigh_start``'s scalar Newton iteration from the products of T's rows with q
-        and c^H H (``forces``)."""
+        ``c`` (m, n) their normalisations): the products with q as one of m columns, the
+        scalar Newton iterations side by side (each pair's own, stopped where it converges or
+        leaves SEED_DISTANCE |value|)."""
         n, p = self.n, self.rates.size
-        mass, velocity, stiffness = (c @ products[k * n:(k + 1) * n] for k in range(3))
+        values = np.array(values, dtype=complex)
+        products = self.rows @ q
+        forces = (self.force_columns @ c.T).T  # c^H H, (m, points)
+        mass, velocity, stiffness = (np.einsum("ij,ji->i", c, products[k * n:(k + 1) * n])
+                                     for k in range(3))
         angles, angle_rates = products[3 * n:3 * n + p], products[3 * n + p:]
-        root = value
+        roots, found = values.copy(), np.zeros(values.size, dtype=bool)
+        active = np.arange(values.size)
         for _ in range(NEWTON_STEPS):
+            root = roots[active]
             phi, slope = self.weights(root)
-            alpha = angles + root * angle_rates
-            function = root**2 * mass + root * velocity + stiffness + forces @ (phi * alpha)
-            derivative = 2.0 * root * mass + velocity + \
-                forces @ (slope * alpha + phi * angle_rates)
+            alpha = angles[:, active] + root * angle_rates[:, active]
+            function = root**2 * mass[active] + root * velocity[active] + stiffness[active] + \
+                np.einsum("ip,pi->i", forces[active], phi * alpha)
+            derivative = 2.0 * root * mass[active] + velocity[active] + np.einsum(
+                "ip,pi->i", forces[active], slope * alpha + phi * angle_rates[:, active])
             step = -function / derivative
-            root += step
-            if not np.isfinite(root) or abs(root - value) > SEED_DISTANCE * abs(value):
-                return value
-            if abs(step) <= 1e-10 * abs(root):
-                return root
-        return value
+            root = root + step
+            roots[active] = root
+            far = ~np.isfinite(root) | (np.abs(root - values[active])
+                                        > SEED_DISTANCE * np.abs(values[active]))
+            close = ~far & (np.abs(step) <= 1e-10 * np.abs(root))
+            found[active[close]] = True
+            active = active[~(far | close)]
+            if not active.size:
+                break
+        return np.where(found, roots, values)
 
-    def states(self, value, q) -> np.ndarray:
-        """The first-order vector x = (q, lambda q, z_1, z_2) of ``finite_state_system`` for the
-        pair (lambda, q): z_k = alpha / (lambda + beta_k S)."""
-        scaled = q / self.scaling
-        alpha = self.angles @ scaled + value * (self.angle_rates @ scaled)
-        return np.concatenate([q, value * q, alpha / (value + self.b1 * self.rates),
-                               alpha / (value + self.b2 * self.rates)])
+    def states(self, values, q) -> np.ndarray:
+        """The first-order vectors x = (q, lambda q, z_1, z_2) of ``finite_state_system`` of
+        the pairs (``values`` (m,), the columns of ``q`` (n, m)): z_k = alpha / (lambda +
+        beta_k S)."""
+        scaled = q / self.scaling[:, None]
+        products = self.rows @ scaled
+        n, p = self.n, self.rates.size
+        alpha = products[3 * n:3 * n + p] + values * products[3 * n + p:]
+        rates = self.rates[:, None]
+        return np.concatenate([q, values * q, alpha / (values + self.b1 * rates),
+                               alpha / (values + self.b2 * rates)])
 
 
 def rational_modes(M, D, K, wake, n_modes: int, options=None):
@@ -828,7 +871,8 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
         seeds = state_space.solve_state_space(sps.csr_matrix(M), sps.csr_matrix(D),
                                               sps.csc_matrix(K), n_modes + extra, None,
                                               seed_options,
-                                              first_steps=2 * (n_modes + extra) + 12)
+                                              first_steps=2 * (n_modes + extra) + 12,
+                                              growth=SEED_GROWTH)
     except (NotConverged, NotPositiveDefinite):
         return None
     problem = RationalProblem(M, D, K, wake)
@@ -855,7 +899,7 @@ def rational_modes(M, D, K, wake, n_modes: int, options=None):
     gaps = np.abs(values[:, None] - values[None, :]) + np.diag(np.full(values.size, np.inf))
     if np.any(gaps <= 1e-6 * np.abs(values)[:, None]):
         return None  # two quasi-steady modes led to one mode
-    x = np.array([problem.states(v, q[:, k]) for k, v in enumerate(values)]).T
+    x = problem.states(values, q)
     if np.any(_wake_roots(values, x, wake, problem.n, complete=False)):
         return None
     order = np.argsort(np.abs(values), kind="stable")[:n_modes]
@@ -873,6 +917,7 @@ def _newton(problem, values, q, c, tol) -> list:
     m = values.size
     residual, previous_step = np.full(m, np.inf), np.full(m, np.inf)
     solves, pairs, active = [None] * m, [None] * m, np.arange(m)
+    spare = [None] * m  # the band array of a mode's factor renewed, for its next one
     terms, derivative = problem.evaluate(values, q)
     functions = terms.sum(axis=0)
     for _ in range(NEWTON_STEPS):
@@ -880,8 +925,8 @@ def _newton(problem, values, q, c, tol) -> list:
         for j, k in enumerate(active):
             try:
                 if solves[k] is None:
-                    solves[k] = problem.factor(values[k])
-                u, r = solves[k](np.column_stack([derivative[:, j], functions[:, j]])).T
+                    solves[k] = problem.factor(values[k], spare[k])
+                u, r = solves[k](np.array([derivative[:, j], functions[:, j]]).T).T
             except NotPositiveDefinite:  # no step to certify the pair by
                 failed[j] = True
                 continue
@@ -892,7 +937,7 @@ def _newton(problem, values, q, c, tol) -> list:
             values[k] += step
             # a step that did not shrink tenfold: the factor is renewed at the new lambda
             if abs(step) > 0.1 * previous_step[k]:
-                solves[k] = None
+                spare[k], solves[k] = solves[k].storage, None
             previous_step[k] = abs(step)
         active, steps = active[~failed], steps[~failed]
         if not active.size:
@@ -929,14 +974,6 @@ def _continued(problem, value, q, c, tol):
     finally:
         problem.lag = 1.0
     return pair
-
-
-def _scaled(X, rows, columns):
-    """diag(rows) X diag(columns) as scipy.sparse CSR."""
-    X = sps.csr_matrix(X)
-    row = np.repeat(np.arange(X.shape[0]), np.diff(X.indptr))
-    return sps.csr_matrix((X.data * rows[row] * columns[X.indices], X.indices, X.indptr),
-                          shape=X.shape)
 
 
 def krylov_start(vectors) -> np.ndarray:

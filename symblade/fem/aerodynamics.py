@@ -30,11 +30,19 @@ WAKE_POINTS_PER_ELEMENT = 3  # the wake states' points per element, by default (
 
 def wake_rule(n_points: int) -> tuple:
     """(points, weights): the ``n_points``-point Gauss rule on [0, 1], the wake states' points
-    in an element."""
+    in an element (read-only arrays, kept per rule)."""
     if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 1:
         raise InputError(f"wake_points must be a whole number of at least 1, got {n_points!r}")
-    points, weights = np.polynomial.legendre.leggauss(int(n_points))
-    return 0.5 * (points + 1.0), 0.5 * weights
+    return _gauss_rule(int(n_points))
+
+
+@functools.lru_cache(maxsize=16)
+def _gauss_rule(n_points: int) -> tuple:
+    points, weights = np.polynomial.legendre.leggauss(n_points)
+    rule = 0.5 * (points + 1.0), 0.5 * weights
+    for array in rule:
+        array.flags.writeable = False
+    return rule
 
 
 def _module():
@@ -241,12 +249,15 @@ def wake_matrices(blade: Blade, aerodynamics, n_elements: int, order: int, root_
     by_dofs = np.einsum("epkf,pfd->epkd", vectors, shape_values).reshape(x.size, -1, n)
     forces = (np.tile(weights, n_elements) * h)[:, None] * by_dofs[:, 0]
     angles, angle_rates = by_dofs[:, 1], by_dofs[:, 2]
-    rows = np.repeat(np.arange(x.size), n)
-    columns = np.repeat(dof_map, points.size, axis=0).ravel()
+    columns = np.repeat(dof_map, points.size, axis=0)
     kept = columns >= 0
+    # each point's row holds its element's free degrees of freedom, each once: the CSR
+    # arrays directly
+    indptr = np.concatenate([[0], np.cumsum(np.count_nonzero(kept, axis=1))]).astype(np.int32)
+    indices = columns[kept].astype(np.int32)
 
-    def sparse(values):
-        return sps.csr_matrix((values.ravel()[kept], (rows[kept], columns[kept])),
+    def sparse(values):  # each its own index arrays (scipy.sparse may sort them in place)
+        return sps.csr_matrix((values[kept], indices.copy(), indptr.copy()),
                               shape=(x.size, n_global))
 
     return sparse(forces).T.tocsr(), sparse(angles), sparse(angle_rates), rates
