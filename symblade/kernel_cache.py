@@ -244,7 +244,8 @@ def interpreted(selected=None, from_cache: bool = True):
         _INTERPRETED.reset(token)
 
 
-# Per function, its cache directory's stamp at its last miss there (_load_cached)
+# Per function and argument types, its cache directory's stamp at its last miss there
+# (_load_cached)
 _MISSED: dict = {}
 # The mark of a function loaded from the cache by an interpreted call (an attribute of its
 # dispatcher, which it lives and dies with)
@@ -279,22 +280,24 @@ def _load_cached(dispatcher, args):
     path = getattr(cache, "_cache_path", None)
     if path is None:
         return None
-    stamp = _directory_stamp(path)
-    if stamp is not None and _MISSED.get(dispatcher) == stamp:
-        return None  # (nothing written there since the last miss: the cheap test first)
     from numba.core.compiler_lock import global_compiler_lock
     from numba.core.dispatcher import OmittedArg
 
     if any(isinstance(a, OmittedArg) for a in args):
         return None
     signature = tuple(dispatcher.typeof_pyval(a) for a in args)
+    # (per argument types: a miss of one says nothing of another the cache may hold)
+    missed = (dispatcher, signature)
+    stamp = _directory_stamp(path)
+    if stamp is not None and _MISSED.get(missed) == stamp:
+        return None  # (nothing written there since the last miss)
     with global_compiler_lock:
         existing = dispatcher.overloads.get(signature)
         if existing is not None:
             return existing.entry_point
         loaded = cache.load_overload(signature, dispatcher.targetctx)
         if loaded is None:
-            _MISSED[dispatcher] = stamp
+            _MISSED[missed] = stamp
             return None
         dispatcher._cache_hits[signature] += 1
         if not loaded.objectmode:

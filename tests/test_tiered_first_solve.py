@@ -521,3 +521,36 @@ def test_an_uncompiled_call_loads_what_the_cache_holds(monkeypatch, tmp_path):
     assert len(loads) == 1 and not reader.later.signatures
     with kernel_cache.interpreted(from_cache=False):  # (the uncompiled solve of the test above)
         assert reader.written(1.0) == 2.0 and not reader.written.signatures
+
+
+def test_a_miss_for_some_argument_types_does_not_hide_others_the_cache_holds(monkeypatch,
+                                                                             tmp_path):
+    """Within interpreted(), a kernel the cache holds for float arguments but not for integer
+    ones: the integer call runs as Python, and the float call after it, in the same settled
+    directory, still loads its compiled version (a miss is one argument types', not the
+    function's)."""
+    import importlib.util
+
+    kernel_cache.install()
+    monkeypatch.setattr(kernel_cache, "is_symblade_source", lambda path: True)
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path / "cache"])
+    monkeypatch.setattr(kernel_cache, "_SETTLED_NS", 0)
+    ran_as_python = []
+    monkeypatch.setattr(kernel_cache, "STAND_IN",
+                        [lambda py_func: ran_as_python.append(py_func.__name__) or py_func])
+    source = tmp_path / "typed_kernels.py"
+    source.write_text(KERNELS)
+
+    def imported():
+        spec = importlib.util.spec_from_file_location("typed_kernels", source)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    assert imported().written(1.0) == 2.0  # cached for float64 only
+    solver = imported()
+    with kernel_cache.interpreted():
+        assert solver.written(1) == 2 and ran_as_python == ["written"]  # int64: not cached
+        assert solver.written(2.0) == 4.0
+    assert ran_as_python == ["written"]
+    assert list(solver.written.signatures) == [(numba.float64,)]
