@@ -392,38 +392,47 @@ def test_the_background_compile_leaves_no_process_id_in_the_lock_file(monkeypatc
         os.close(lock)
 
 
-# One of the processes of a simultaneous start: released at the instant argv[2], it decides
-# whether a background compile runs (starting one if none does; here one that runs until the
-# file "release" appears) and reads its process id, or (argv[3] "poll") only reads the id as
-# soon as the lock is held.
+# One of the processes of a simultaneous start, once per cache directory of argv[1] (one
+# repetition each, imported once): released at the instant argv[2] (and REPETITION_GAP seconds
+# later for each next directory), it decides whether a background compile runs (starting one if
+# none does; here one that runs until all three processes have decided, or the file "release"
+# appears) and reads its process id, or (argv[3] "poll") only reads the id as soon as the lock
+# is held; then it leaves a file "decided-<pid>" in the directory.
 SIMULTANEOUS = """
-import sys, time
+import os, sys, time
 from pathlib import Path
 from symblade import kernel_cache
 from symblade.analysis import parallel_compile
-directory = Path(sys.argv[1])
-kernel_cache._DIRECTORY[:] = [directory]
+directory = None
 
 def run_background(arguments):
     deadline = time.time() + 60.0
-    while not (directory / "release").exists() and time.time() < deadline:
+    while len(list(directory.glob("decided-*"))) < 3 and \\
+            not (directory / "release").exists() and time.time() < deadline:
         time.sleep(0.02)
 
 parallel_compile.run_background = run_background
-go = float(sys.argv[2])
-time.sleep(max(0.0, go - time.time() - 0.05))
-while time.time() < go:
-    pass
-if sys.argv[3] == "poll":
-    pid, deadline = None, time.time() + 30.0
-    while pid is None and time.time() < deadline:
-        pid = parallel_compile.background_pid()
-    print("poll", pid)
-else:
-    compiling = parallel_compile._background_compiling({})
-    started = parallel_compile._BACKGROUND[0].pid if parallel_compile._BACKGROUND else 0
-    print(compiling, started, parallel_compile.background_pid())
+for repetition, name in enumerate(sys.argv[1].split(os.pathsep)):
+    directory = Path(name)
+    kernel_cache._DIRECTORY[:] = [directory]
+    parallel_compile._BACKGROUND.clear()  # (the former repetition's, in another directory)
+    go = float(sys.argv[2]) + REPETITION_GAP * repetition
+    time.sleep(max(0.0, go - time.time() - 0.05))
+    while time.time() < go:
+        pass
+    if sys.argv[3] == "poll":
+        pid, deadline = None, time.time() + 30.0
+        while pid is None and time.time() < deadline:
+            pid = parallel_compile.background_pid()
+        print("poll", pid)
+    else:
+        compiling = parallel_compile._background_compiling({})
+        started = parallel_compile._BACKGROUND[0].pid if parallel_compile._BACKGROUND else 0
+        print(compiling, started, parallel_compile.background_pid())
+    sys.stdout.flush()
+    (directory / f"decided-{os.getpid()}").touch()
 """
+REPETITION_GAP = 0.3  # [s]
 
 
 def test_two_processes_starting_together_agree_on_one_background_compile(tmp_path):
@@ -433,21 +442,25 @@ def test_two_processes_starting_together_agree_on_one_background_compile(tmp_pat
     id (never an empty file or a former compile's id, which would name another process)."""
     import time
 
-    for repetition in range(3):
-        directory = tmp_path / str(repetition)
+    directories = [tmp_path / str(repetition) for repetition in range(3)]
+    for directory in directories:
         directory.mkdir()
         (directory / parallel_compile.BACKGROUND_LOCK).write_text("4242\n")  # a killed one's
-        go = str(time.time() + 1.5)
-        processes = [subprocess.Popen([sys.executable, "-c", SIMULTANEOUS, str(directory), go,
-                                       role], stdout=subprocess.PIPE, text=True,
-                                      env=_environment())
-                     for role in ("solve", "solve", "poll")]
-        try:
-            outputs = [p.communicate(timeout=120)[0].split() for p in processes]
-        finally:
-            (directory / "release").touch()  # (the background compile ends)
-        assert all(p.returncode == 0 for p in processes), outputs
-        (*solving, poll) = outputs
+    go = str(time.time() + 1.5)
+    script = SIMULTANEOUS.replace("REPETITION_GAP", repr(REPETITION_GAP))
+    processes = [subprocess.Popen([sys.executable, "-c", script,
+                                   os.pathsep.join(map(str, directories)), go, role],
+                                  stdout=subprocess.PIPE, text=True, env=_environment())
+                 for role in ("solve", "solve", "poll")]
+    try:
+        outputs = [p.communicate(timeout=120)[0].splitlines() for p in processes]
+    finally:
+        for directory in directories:
+            (directory / "release").touch()  # (the background compiles end)
+    assert all(p.returncode == 0 for p in processes), outputs
+    assert all(len(lines) == len(directories) for lines in outputs), outputs
+    for repetition in range(len(directories)):
+        (*solving, poll) = [lines[repetition].split() for lines in outputs]
         started = [int(started) for _, started, _ in solving if started != "0"]
         assert len(started) == 1, outputs
         assert [compiling for compiling, _, _ in solving] == ["True", "True"], outputs
