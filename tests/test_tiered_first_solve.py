@@ -567,3 +567,29 @@ def test_a_miss_for_some_argument_types_does_not_hide_others_the_cache_holds(mon
         assert solver.written(2.0) == 4.0
     assert ran_as_python == ["written"]
     assert list(solver.written.signatures) == [(numba.float64,)]
+
+
+def test_testing_the_lock_leaves_no_copy_of_its_descriptor_holding_it(monkeypatch, tmp_path):
+    """background_running and background_pid take the lock to test it: a copy of the
+    descriptor that took it (a process forked meanwhile by another thread, here a dup) does
+    not keep it held after the test, so that no background compile is seen running for as
+    long as that copy lives."""
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    copies = []
+    taken = parallel_compile._try_lock
+
+    def copied(*arguments, **options):
+        descriptor = taken(*arguments, **options)
+        if descriptor is not None:
+            copies.append(os.dup(descriptor))
+        return descriptor
+
+    monkeypatch.setattr(parallel_compile, "_try_lock", copied)
+    try:
+        for test in (parallel_compile.background_running, parallel_compile.background_pid):
+            assert not test() and not test() and len(copies) == 2
+            while copies:
+                os.close(copies.pop())
+    finally:
+        while copies:
+            os.close(copies.pop())

@@ -209,9 +209,16 @@ def _gate(directory: Path | None = None):
             fcntl.flock(descriptor, fcntl.LOCK_EX)
         yield
     finally:
-        with contextlib.suppress(OSError):
-            fcntl.flock(descriptor, fcntl.LOCK_UN)
-        os.close(descriptor)
+        _release(descriptor)
+
+
+def _release(descriptor: int) -> None:
+    """Unlock and close a lock's descriptor: unlocked explicitly, since a process forked
+    meanwhile (by another thread, e.g. a worker pool's) shares the descriptor's lock until it
+    closes its copy, and would hold the lock as long as it lives."""
+    with contextlib.suppress(OSError):
+        fcntl.flock(descriptor, fcntl.LOCK_UN)
+    os.close(descriptor)
 
 
 def _try_lock(held: list = None, directory: Path | None = None):
@@ -242,7 +249,7 @@ def background_running() -> bool:
     with _gate():  # (a test of its own would make another process's test or start fail)
         descriptor = _try_lock(held)
         if descriptor is not None:
-            os.close(descriptor)  # (releases the lock just taken)
+            _release(descriptor)  # (the lock just taken)
     return bool(held)
 
 
@@ -259,7 +266,7 @@ def background_pid(directory: Path | None = None) -> int | None:
     with _gate(directory):
         descriptor = _try_lock(held, directory)
         if descriptor is not None:
-            os.close(descriptor)
+            _release(descriptor)
         if not held:
             return None
         with contextlib.suppress(OSError, ValueError):
