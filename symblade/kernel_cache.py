@@ -27,7 +27,8 @@ costs milliseconds, and the function then runs compiled), and otherwise runs its
 function (``py_func``, or the stand-in STAND_IN gives for it) instead of compiling it: the same
 algorithm, no compilation, and nothing of the process's modules changed, so that other threads
 compile and run compiled code as usual (symblade.analysis.parallel_compile).  A function whose
-cache directory has not changed since its last miss is not looked up again.
+cache directory has not changed since its last miss for the same argument types is not looked
+up again for them.
 ``run_as_python(sources)`` does the same in every thread of the process for the functions of
 some source files only (and for a function called with one of them as an argument), every
 other function compiling or loading from the cache as usual.
@@ -244,7 +245,8 @@ def interpreted(selected=None, from_cache: bool = True):
         _INTERPRETED.reset(token)
 
 
-# Per function, its cache directory's stamp at its last miss there (_load_cached)
+# Per function and argument types, its cache directory's stamp at its last miss there
+# (_load_cached)
 _MISSED: dict = {}
 # The mark of a function loaded from the cache by an interpreted call (an attribute of its
 # dispatcher, which it lives and dies with)
@@ -279,22 +281,24 @@ def _load_cached(dispatcher, args):
     path = getattr(cache, "_cache_path", None)
     if path is None:
         return None
-    stamp = _directory_stamp(path)
-    if stamp is not None and _MISSED.get(dispatcher) == stamp:
-        return None  # (nothing written there since the last miss: the cheap test first)
     from numba.core.compiler_lock import global_compiler_lock
     from numba.core.dispatcher import OmittedArg
 
     if any(isinstance(a, OmittedArg) for a in args):
         return None
     signature = tuple(dispatcher.typeof_pyval(a) for a in args)
+    # (per argument types: a miss of one says nothing of another the cache may hold)
+    missed = (dispatcher, signature)
+    stamp = _directory_stamp(path)
+    if stamp is not None and _MISSED.get(missed) == stamp:
+        return None  # (nothing written there since the last miss)
     with global_compiler_lock:
         existing = dispatcher.overloads.get(signature)
         if existing is not None:
             return existing.entry_point
         loaded = cache.load_overload(signature, dispatcher.targetctx)
         if loaded is None:
-            _MISSED[dispatcher] = stamp
+            _MISSED[missed] = stamp
             return None
         dispatcher._cache_hits[signature] += 1
         if not loaded.objectmode:
