@@ -41,8 +41,6 @@ def test_the_closed_form_inverses_are_the_maps_inverses(deformed_state):
     model, nodes, _ = deformed_state
     maps, inverses = fem_deformed.local_transformations_and_inverses(model.statics, nodes,
                                                                       model.offsets)
-    assert np.array_equal(maps, fem_deformed.local_transformations(model.statics, nodes,
-                                                                   model.offsets))
     assert np.abs(nodes[:, 3:]).max() > 0.1  # sections turned: R and T are not the identity
     assert np.allclose(inverses, np.linalg.inv(maps), rtol=0.0, atol=1e-13)
 

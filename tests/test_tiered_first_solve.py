@@ -593,3 +593,24 @@ def test_testing_the_lock_leaves_no_copy_of_its_descriptor_holding_it(monkeypatc
     finally:
         while copies:
             os.close(copies.pop())
+
+
+def test_a_gate_held_too_long_leaves_the_block_ungated(monkeypatch, tmp_path):
+    """A process stopped while it holds the gate (a debugger, a suspended job) delays the
+    others' tests of the lock by GATE_WAIT at most: then they run ungated."""
+    import fcntl
+    import time
+
+    monkeypatch.setattr(kernel_cache, "_DIRECTORY", [tmp_path])
+    monkeypatch.setattr(parallel_compile, "GATE_WAIT", 0.2)
+    holder = os.open(tmp_path / parallel_compile.BACKGROUND_GATE, os.O_RDWR | os.O_CREAT)
+    try:
+        fcntl.flock(holder, fcntl.LOCK_EX)  # (another open file: it blocks this process too)
+        start = time.monotonic()
+        assert not parallel_compile.background_running()
+        assert 0.2 <= time.monotonic() - start < 5.0
+    finally:
+        os.close(holder)
+    start = time.monotonic()
+    assert not parallel_compile.background_running()
+    assert time.monotonic() - start < 0.2  # the gate free: no wait

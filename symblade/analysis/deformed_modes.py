@@ -14,13 +14,14 @@ scaled strains (the same section constants as the linear element's, symblade.fem
 element's C, about a deformed one it also holds the scaled static strains' geometric term, small
 with them.  It is solved by the sparse state-space solver (symblade.linalg.state_space).
 
-Labels: a mode's nodal increments are turned into the straight element's components in the
-axes of the deformed section (without pitch, symblade.fem.deformed.local_transformations): the
-axial displacement of the tension centre (elongation), the lag and flap displacements of the
-shear centre with the rotations about z (lag) and y (flap), the rotation about x (torsion); the
-shapes are those components, the slopes taken as the rotations.  The shares are the strain
-energy per centred strain (``kind_energies``) and the rest of K_T's energy, where positive,
-split by the diagonal blocks of K_T in those coordinates (symblade.analysis.modes).
+Labels: a mode's nodal increments are turned into the straight element's components in the axes
+of the deformed section (without pitch,
+symblade.fem.deformed.local_transformations_and_inverses): the axial displacement of the
+tension centre (elongation), the lag and flap displacements of the shear centre with the
+rotations about z (lag) and y (flap), the rotation about x (torsion); the shapes are those
+components, the slopes taken as the rotations.  The shares are the strain energy per centred
+strain (``kind_energies``) and the rest of K_T's energy, where positive, split by the diagonal
+blocks of K_T in those coordinates (symblade.analysis.modes).
 """
 from __future__ import annotations
 

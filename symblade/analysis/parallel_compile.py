@@ -88,8 +88,9 @@ INTERPRETED_DOFS = 1500
 # 1000 values as Python, where compiling its kernels costs some 35 s of CPU in one process
 INTERPRETED_DEFORMED_VALUES = 2000
 BACKGROUND_LOCK = "background-compile.lock"  # in the build's cache directory
-# Held (blocking, for a moment) around every test, start and reading of BACKGROUND_LOCK
+# Held (for a moment) around every test, start and reading of BACKGROUND_LOCK
 BACKGROUND_GATE = "background-compile.gate"
+GATE_WAIT = 10.0  # seconds: the longest wait for the gate, then the block runs ungated
 BACKGROUND_TIME_LIMIT = 900  # seconds
 INTERPRETED_NOTE = ("symblade: this solve runs uncompiled while the kernels compile in the "
                     "background (once) ...")
@@ -195,7 +196,9 @@ def _lock_path(name: str = BACKGROUND_LOCK, directory: Path | None = None) -> Pa
 def _gate(directory: Path | None = None):
     """The block runs holding BACKGROUND_GATE: no other process tests, takes or names the
     background compile's lock meanwhile.  (Others hold it for a moment only, so this waits for
-    it; a gate file that cannot be opened or locked leaves the block ungated.)  The lock is
+    it, at most GATE_WAIT seconds: a process stopped within its block (a debugger, a suspended
+    job) must not stop the others' first solves; a gate file that cannot be opened or locked,
+    or not within that time, leaves the block ungated.)  The lock is
     released explicitly: a process forked within the block shares the descriptor's lock until
     it closes its copy."""
     try:
@@ -205,8 +208,17 @@ def _gate(directory: Path | None = None):
         yield
         return
     try:
-        with contextlib.suppress(OSError):
-            fcntl.flock(descriptor, fcntl.LOCK_EX)
+        deadline = time.monotonic() + GATE_WAIT
+        while True:
+            try:
+                fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if time.monotonic() > deadline:
+                    break
+                time.sleep(0.002)
+            except OSError:
+                break
         yield
     finally:
         _release(descriptor)

@@ -92,27 +92,26 @@ def general_to_upper(band: np.ndarray) -> np.ndarray:
     return upper
 
 
-def local_transformations(model: fem_statics.StaticModel, nodes: np.ndarray,
-                          offsets: np.ndarray | None = None) -> np.ndarray:
-    """(n_nodes, 6, 6): per node the map from increments (dx, dc) of its values to the straight
+def local_transformations_and_inverses(model: fem_statics.StaticModel, nodes: np.ndarray,
+                                       offsets: np.ndarray | None = None):
+    """(the local transformations, their inverses), both (n_nodes, 6, 6).
+
+    The local transformation of a node maps increments (dx, dc) of its values to the straight
     element's components in the axes of the deformed section without its pitch and twist, ``R
     A`` (A the untwisted axis frame, symblade.fem.axis; the identity for a straight blade): the
     axial displacement of the tension centre N, the lag and flap displacements of the shear
-    centre S, and the rotation vector, ``d_P = (R A)^T dx + theta x Q_x(twist + pitch) r_P`` with
-    ``theta = (R A)^T T(c) dc``, R and T of the node's Gibbs parameters (symblade.theory.statics:
-    delta theta = T delta c, blade frame).  At S the shear strains of a classic section are the slopes of d_S less the
-    rotations, so the stiffness energy of the penalty falls in the lag and flap blocks.
-    ``offsets``: the model's section_offsets, if at hand (they do not depend on the state)."""
-    return local_transformations_and_inverses(model, nodes, offsets)[0]
+    centre S, and the rotation vector, ``d_P = (R A)^T dx + theta x Q_x(twist + pitch) r_P``
+    with ``theta = (R A)^T T(c) dc``, R and T of the node's Gibbs parameters
+    (symblade.theory.statics: delta theta = T delta c, blade frame).  At S the shear strains of
+    a classic section are the slopes of d_S less the rotations, so the stiffness energy of the
+    penalty falls in the lag and flap blocks.  ``offsets``: the model's section_offsets, if at
+    hand (they do not depend on the state).
 
-
-def local_transformations_and_inverses(model: fem_statics.StaticModel, nodes: np.ndarray,
-                                       offsets: np.ndarray | None = None):
-    """(local_transformations, their inverses), both (n_nodes, 6, 6).  The map is ``O F``: F =
-    diag((R A)^T, (R A)^T T) and O the section_offsets, the identity plus couplings of the
-    displacements to the rotations only (rows 0-2, columns 3-5), whose square is zero; so its
-    inverse is ``F^-1 O^-1`` with ``F^-1 = diag(R A, T^-1 R A)`` (R A a rotation) and ``O^-1 =
-    2 I - O``, T^-1 the transpose of the kernel's T^-T (no general 6 x 6 inverse)."""
+    The map is ``O F``: F = diag((R A)^T, (R A)^T T) and O the section_offsets, the identity
+    plus couplings of the displacements to the rotations only (rows 0-2, columns 3-5), whose
+    square is zero; so its inverse is ``F^-1 O^-1`` with ``F^-1 = diag(R A, T^-1 R A)`` (R A a
+    rotation) and ``O^-1 = 2 I - O``, T^-1 the transpose of the kernel's T^-T (no general 6 x 6
+    inverse)."""
     statics = kernels.statics_module()
     gibbs = np.ascontiguousarray(nodes[:, 3:])
     rotations = fem_statics.rotation_matrices(gibbs)
@@ -142,7 +141,7 @@ def local_transformations_and_inverses(model: fem_statics.StaticModel, nodes: np
 
 def section_offsets(model: fem_statics.StaticModel) -> np.ndarray:
     """(n_nodes, 6, 6): per node the map from (displacement of B, rotation) in the section's
-    axes to the components of local_transformations: rows 0 at the tension centre N, rows 1
+    axes to the components of the local transformations: rows 0 at the tension centre N, rows 1
     and 2 at the shear centre S (``d_P = d_B + theta x Q_x(twist + pitch) r_P``), the rotation
     unchanged.  The sections at the nodes as the statics interpolate them (all nodes at once,
     symblade.fem.statics.gauss_point_sections)."""
