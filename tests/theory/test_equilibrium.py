@@ -6,6 +6,8 @@ from symblade.theory import interpolation as interp
 from symblade.theory import kinematics as kin
 from symblade.theory.element import element_cutting_forces, outboard_force, outboard_moment, radius_start
 
+from exact_integral import polynomial_integral
+
 
 # a general section (offsets, pitch, precone) with exact rational constants keeps the integral
 # exact and fast; the motion stays symbolic
@@ -38,7 +40,7 @@ def test_first_order_energy_vanishes_with_the_derived_cutting_forces():
     station.update(zip([*energies.cutting_force, *energies.cutting_moment], cutting))
     station = {k: v.xreplace(SECTION) if hasattr(v, "xreplace") else v for k, v in station.items()}
     density = energies.first_order_residual().xreplace(station).xreplace(fields).xreplace(SECTION)
-    total = sp.expand(sp.integrate(sp.expand(density) * length, (xi, 0, 1)))
+    total = sp.expand(polynomial_integral(density * length, xi, 0, 1))  # a polynomial in xi
     at = {length: sp.Rational(8), radius_start: sp.Rational(13, 10)}
     for coefficient in (total.coeff(ai) for ai in a):  # each motion separately
         terms = sp.Add.make_args(sp.expand(coefficient.xreplace(at)))

@@ -14,6 +14,8 @@ import sympy as sp
 from symblade.theory import document, energies
 from symblade.theory import kinematics as kin
 
+from exact_integral import polynomial_integral
+
 x = sp.Symbol("x", real=True)
 FIELDS = {name: sp.Function(name)(x) for name in ("u", "v", "w", "phi")}
 MASS = sp.Function("m")(x)
@@ -135,7 +137,7 @@ def test_the_boundary_terms_vanish_on_a_clamped_uniform_blade(potential, printed
     """The span integrals themselves agree for a uniform blade clamped at the hub radius,
     free at the tip, with the cutting forces integrated from the free tip and polynomial fields
     that satisfy the clamped root's conditions (exact rational section constants, a pitch with
-    cos = 3/5, to keep the integration cheap)."""
+    cos = 3/5, to keep the integration cheap; the polynomials integrated term by term, exactly)."""
     density, _ = potential
     R = sp.Rational
     hub, tip = R(1, 2), R(3)
@@ -156,14 +158,15 @@ def test_the_boundary_terms_vanish_on_a_clamped_uniform_blade(potential, printed
               w: root**2 * (a[4] + a[5] * x), phi: root * (a[6] + a[7] * x)}
     s = sp.Symbol("s", real=True)
     f, m_s = ([numeric(c) for c in load] for load in _loads())
-    force = [sp.integrate(c.subs(x, s), (s, x, tip)) for c in f]
+    force = [polynomial_integral(c.subs(x, s), s, x, tip) for c in f]
     e1_cross_force = [0, -force[2], force[1]]
-    moment = [sp.integrate((e1_cross_force[i] + m_s[i]).subs(x, s), (s, x, tip)) for i in range(3)]
+    moment = [polynomial_integral((e1_cross_force[i] + m_s[i]).subs(x, s), s, x, tip)
+              for i in range(3)]
     cutting = dict(zip(CUTTING.values(), (*force, *moment)))
 
     def span_integral(expr):
         expr = numeric(expr).subs(cutting).subs(fields).doit()
-        return sp.integrate(sp.expand(expr), (x, hub, tip))
+        return polynomial_integral(expr, x, hub, tip)
 
     assert sp.expand(span_integral(density) - span_integral(sum(printed.values()))) == 0
     # and a boundary claim that could fail: without the clamped root's slope conditions the
