@@ -84,10 +84,6 @@ def theory_loads():
     steady = sp.Matrix([*(force_c[0] + force_n[0]), *moment0])
     first = sp.Matrix([*(force_c[1] + force_n[1]), *moment1])
     variables = (*FIELDS, *RATES, *ACCELERATIONS)
-    # the first-order parts are linear in the variables: a column of their Jacobian is their
-    # value at a unit of its variable, the others zero (no symbolic differentiation)
-    unit = lambda x: {y: int(y == x) for y in variables}
-    jacobian = sp.Matrix([[entry.xreplace(unit(x)) for x in variables] for entry in first])
     frame = sp.Matrix.hstack(e1, kin.in_blade_frame((1, 0)), kin.in_blade_frame((0, 1)))
     # the wake states' coupling (A9): the angle of attack per field and per rate, the lift's
     # generalised forces per radian as the force at B and the moment about B (Q_phi, -Q_dw,
@@ -101,9 +97,18 @@ def theory_loads():
                            response[rows[5]]],
                           [wake["wake_rate"], 0, 0, 0, 0, 0]])
     steady_velocity = sp.lambdify(PARAMETERS, velocity, "numpy")
-    loads = [sp.lambdify((*PARAMETERS, theory.steady_chordwise, theory.steady_normal),
-                         expression.xreplace(at_offsets), "numpy", cse=True)
-             for expression in (steady, jacobian, coupling)]
+    arguments = (*PARAMETERS, theory.steady_chordwise, theory.steady_normal)
+    steady_of, coupling_of = (sp.lambdify(arguments, expression.xreplace(at_offsets), "numpy",
+                                          cse=True) for expression in (steady, coupling))
+    first_of = sp.lambdify((*arguments, *variables), first.xreplace(at_offsets), "numpy",
+                           cse=True)
+    # the first-order parts are linear in the variables: a column of their Jacobian is their
+    # value at a unit of its variable, the others zero (no symbolic differentiation, and no
+    # symbolic substitution per column: the same values, evaluated)
+    units = np.eye(len(variables))
+
+    def jacobian_of(*arguments):
+        return np.column_stack([np.ravel(first_of(*arguments, *unit)) for unit in units])
 
     def evaluated(function):
         def at(*parameters):
@@ -111,7 +116,8 @@ def theory_loads():
             return np.array(function(*parameters, *w), dtype=float)
         return at
 
-    return (*map(evaluated, loads), sp.lambdify(kin.pitch, frame, "numpy"))
+    return (*map(evaluated, (steady_of, jacobian_of, coupling_of)),
+            sp.lambdify(kin.pitch, frame, "numpy"))
 
 
 def _sample(rng):
