@@ -24,9 +24,9 @@ def test_the_rate_free_part_is_minus_the_centrifugal_potential():
     """Omega^2 T_0 = 1/2 Omega^2 int rho |n x X|^2 dA = -(S4)."""
     rate_free = inertia.centrifugal_part().subs(inertia.rotor_speed, 1)
     potential = statics.centrifugal_potential_density().subs(statics.rotor_speed_squared, 1)
-    for seed in range(3):
+    for seed in range(3):  # (xreplace: every key a symbol; subs' matching cost the most)
         values = _values(seed)
-        assert abs(float(rate_free.subs(values) + potential.subs(values))) < 1e-12
+        assert abs(float(rate_free.xreplace(values) + potential.xreplace(values))) < 1e-12
 
 
 def test_the_section_integral_equals_four_lumped_points():
@@ -49,6 +49,6 @@ def test_the_section_integral_equals_four_lumped_points():
                   for k in range(2) for sign in (1.0, -1.0)]
         lumped = 0.0
         for p in points:
-            v = velocity.subs(values).subs({eta: p[0], zeta: p[1]})
+            v = velocity.xreplace({**values, eta: p[0], zeta: p[1]})
             lumped += 0.5 * (m / 4) * float(v.dot(v))
-        assert abs(float(energy.subs(values)) - lumped) < 1e-10 * abs(lumped)
+        assert abs(float(energy.xreplace(values)) - lumped) < 1e-10 * abs(lumped)
