@@ -107,8 +107,8 @@ def theory_loads():
     # symbolic substitution per column: the same values, evaluated)
     units = np.eye(len(variables))
 
-    def jacobian_of(*arguments):
-        return np.column_stack([np.ravel(first_of(*arguments, *unit)) for unit in units])
+    def jacobian_of(*values):
+        return np.column_stack([np.ravel(first_of(*values, *unit)) for unit in units])
 
     def evaluated(function):
         def at(*parameters):
