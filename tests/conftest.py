@@ -105,8 +105,6 @@ class BackgroundJobs:
             return self._queue.pop(waited[0] if waited else 0)
 
     def _work(self, helper: bool) -> None:
-        if not helper:
-            _yield_the_cores()
         while (job := self._next(helper)) is not None:
             name, call = job
             future = self.futures[name]
@@ -138,23 +136,6 @@ class BackgroundJobs:
             self._queue.clear()
         for thread in self._threads:
             thread.join()
-
-
-# The niceness the background jobs' threads add to theirs (Linux: a thread's, inherited by the
-# processes it starts), so that the test process and PRECOMPILE, which every test outside
-# BESIDE_PRECOMPILE waits for, take the cores first: the jobs' results are waited for only by
-# the tests that run last, and they take what the two leave (measured: with the jobs at the
-# same priority, the six processes of the run's first minutes each got a third of a core and
-# PRECOMPILE ended at about 2/3 of the run, the test process waiting for it meanwhile).  The
-# helper thread, started while the test process waits for a job, keeps the usual priority.
-BACKGROUND_NICENESS = 10
-
-
-def _yield_the_cores() -> None:
-    if sys.platform.startswith("linux"):
-        thread = threading.get_native_id()
-        os.setpriority(os.PRIO_PROCESS, thread,
-                       os.getpriority(os.PRIO_PROCESS, thread) + BACKGROUND_NICENESS)
 
 
 class _Job:
