@@ -301,6 +301,30 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
     return ComplexEigenpairs(values, normalised(q, M), method)
 
 
+@numba.njit(cache=True, nogil=True)
+def orthogonalised(basis, j, w, hessenberg):
+    """Arnoldi step j's classical Gram-Schmidt: w minus its projection on the Krylov rows
+    ``basis[:j + 1]``, a second pass only where the first cancelled most of w (Daniel, Gragg,
+    Kaufman and Stewart's criterion, ||w_after|| <= ||w_before|| / sqrt 2); the projections
+    added to ``hessenberg[:j + 1, j]``, w overwritten; returns ||w||.  One compiled call instead
+    of a dozen numpy calls a step, with numpy's BLAS calls (a dot product for the first row,
+    as numpy's matmul takes, then matrix-vector products), so the same sums to the bit."""
+    rows = basis[:j + 1]
+    norm = np.sqrt(np.dot(w, w))
+    for _ in range(2):
+        if j == 0:
+            coefficients = np.array([np.dot(rows[0], w)])
+        else:
+            coefficients = np.dot(rows, w)
+        w -= np.dot(coefficients, rows)
+        for i in range(j + 1):
+            hessenberg[i, j] += coefficients[i]
+        norm, previous = np.sqrt(np.dot(w, w)), norm
+        if norm > 0.7071 * previous:
+            break
+    return norm
+
+
 def _combination(rows: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
     """rows.T @ coefficients for real rows and complex coefficients as one real product of
     the coefficients' real and imaginary parts side by side (the same sums as the complex
@@ -340,15 +364,8 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     steps, target = 0, min(limit, first_steps or 2 * wanted + 28)
     while True:
         for j in range(steps, target):
-            w = operator(basis[j])
-            norm = np.linalg.norm(w)
-            for _ in range(2):  # again only where the first pass cancelled most of w (DGKS)
-                coefficients = basis[:j + 1] @ w
-                w -= coefficients @ basis[:j + 1]
-                hessenberg[:j + 1, j] += coefficients
-                norm, previous = np.linalg.norm(w), norm
-                if norm > 0.7071 * previous:
-                    break
+            w = np.ascontiguousarray(operator(basis[j]), dtype=float)
+            norm = orthogonalised(basis, j, w, hessenberg)
             hessenberg[j + 1, j] = norm
             if norm == 0.0:  # an invariant subspace: its Ritz pairs are exact
                 target = j + 1
