@@ -554,11 +554,21 @@ class _VelocityMatrix:
         self.bands = BandOperator(bands)
         self.shape = self.bands.shape
 
-    def __matmul__(self, x):
-        total = self.bands @ x
+    @property
+    def band_part(self):
+        """The band parts' sum (symblade.linalg.state_space pairs its product with M's)."""
+        return self.bands
+
+    def remainder(self, x):
+        """The strain damping's product (None without): D x = band_part @ x + remainder(x)."""
+        total = None
         for part in self.strain:
-            total = total + part.strain_times(x)
+            total = part.strain_times(x) if total is None else total + part.strain_times(x)
         return total
+
+    def __matmul__(self, x):
+        rest = self.remainder(x)
+        return self.bands @ x if rest is None else self.bands @ x + rest
 
     def toarray(self):
         return self.bands.toarray() + sum(part.strain.toarray() for part in self.strain)

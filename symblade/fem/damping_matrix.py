@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numba
 import numpy as np
@@ -59,6 +60,11 @@ class DampingMatrix:
     def shape(self) -> tuple:
         return self.mass.shape
 
+    @cached_property
+    def root_index(self) -> np.ndarray:
+        """``root_free`` as the compiled product's int64 array (built once, not every step)."""
+        return np.array(self.root_free, dtype=np.int64)
+
     def __matmul__(self, x):
         """C x for a vector or block of columns (real or complex), the strain part in
         deformation coordinates."""
@@ -70,8 +76,7 @@ class DampingMatrix:
         x = np.asarray(x)
         if x.ndim == 1 and x.dtype == np.float64:
             out = np.empty_like(x)
-            deformation_product_vector(self.clamped, self.lengths,
-                                       np.array(self.root_free, dtype=np.int64), x, out)
+            deformation_product_vector(self.clamped, self.lengths, self.root_index, x, out)
             return out
         return deformation_product(self.clamped, self.lengths, self.root_free, x)
 

@@ -78,6 +78,21 @@ def fused_band_product(mass, velocity, lower, x, out):
 
 
 @numba.njit(cache=True, nogil=True)
+def paired_band_product(mass_upper, mass_lower, velocity_upper, velocity_lower, x, rest,
+                        mass_part, out):
+    """out = M x[n:] + (D x[:n] + rest) for M and D in ``band_product``'s storage (``rest``
+    of size 0 for none; ``mass_part`` a workspace of size n): the state-space step's load in
+    one compiled call, each product summed as ``band_product`` sums it."""
+    n = out.size
+    band_product(velocity_upper, velocity_lower, x[:n], out)
+    for i in range(rest.size):
+        out[i] += rest[i]
+    band_product(mass_upper, mass_lower, x[n:], mass_part)
+    for i in range(n):
+        out[i] += mass_part[i]
+
+
+@numba.njit(cache=True, nogil=True)
 def band_lu_solve(factor, pivots, lower, scaling, load, out):
     """out = S A^-1 S load from LAPACK's band LU of S A S (dgbtrf's ``factor`` with ``lower``
     sub-diagonals, its 0-based ``pivots``; S = diag(``scaling``)): dgbtrs's row interchanges and
@@ -131,6 +146,24 @@ def _fused_load(M, D):
 
     def load(x, out):
         fused_band_product(mass, velocity, lower, x, out)
+
+    return load
+
+
+def _paired_load(M, D):
+    """x -> M x[n:] + D x[:n] by one compiled call (``paired_band_product``) where M is a
+    BandMatrix and D has a ``band_part`` (a BandOperator) and a ``remainder`` (x -> the rest
+    of D x, a full strain damping's product; None where D is all band), else None."""
+    band = getattr(D, "band_part", None)
+    if not (isinstance(M, BandMatrix) and isinstance(band, BandOperator)):
+        return None
+    mass = BandOperator([M])
+    none, mass_part = np.empty(0), np.empty(M.shape[0])
+
+    def load(x, out):
+        rest = D.remainder(x[:out.size])
+        paired_band_product(mass.upper, mass.lower, band.upper, band.lower, x,
+                            none if rest is None else rest, mass_part, out)
 
     return load
 
@@ -276,7 +309,7 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         method = f"sparse-state-space-{kind}"
     else:
         method = "sparse-state-space"
-    fused = _fused_load(M, D)
+    fused = _fused_load(M, D) or _paired_load(M, D)
     mass = _product(BandOperator([M]) if isinstance(M, BandMatrix) else M)
     velocity = _product(D)
     load, solution = np.empty(n), np.empty(n)
