@@ -78,16 +78,38 @@ def fused_band_product(mass, velocity, lower, x, out):
 
 
 @numba.njit(cache=True, nogil=True)
+def add_band_product(upper, lower, x, out):
+    """out += A x for ``band_product``'s A stored by diagonals (``upper[d, i] = A[i, i + d]``,
+    ``lower[d, i] = A[i + d, i]``): each row's terms added in ``band_product``'s order (the
+    super-diagonals, then the sub-diagonals, each outward), so the same sums to the bit, but
+    a diagonal at a time (a contiguous loop that vectorises, not one latency-bound chain a
+    row)."""
+    width, n = upper.shape
+    for d in range(min(width, n)):
+        # slices, so that the loop's indices start at zero (no wraparound test to vectorise)
+        diagonal, source, target = upper[d, :n - d], x[d:], out[:n - d]
+        for i in range(n - d):
+            target[i] += diagonal[i] * source[i]
+    for d in range(1, min(width, n)):
+        diagonal, source, target = lower[d, :n - d], x[:n - d], out[d:]
+        for i in range(n - d):
+            target[i] += diagonal[i] * source[i]
+
+
+@numba.njit(cache=True, nogil=True)
 def paired_band_product(mass_upper, mass_lower, velocity_upper, velocity_lower, x, rest,
                         mass_part, out):
-    """out = M x[n:] + (D x[:n] + rest) for M and D in ``band_product``'s storage (``rest``
-    of size 0 for none; ``mass_part`` a workspace of size n): the state-space step's load in
-    one compiled call, each product summed as ``band_product`` sums it."""
+    """out = M x[n:] + (D x[:n] + rest) for M and D by diagonals (``add_band_product``;
+    ``rest`` of size 0 for none, ``mass_part`` a workspace of size n): the state-space step's
+    load in one compiled call, each sum as ``BandOperator``'s product and the additions in the
+    order of ``M @ x2 + (D @ x1 + rest)``."""
     n = out.size
-    band_product(velocity_upper, velocity_lower, x[:n], out)
+    out[:] = 0.0
+    add_band_product(velocity_upper, velocity_lower, x[:n], out)
     for i in range(rest.size):
         out[i] += rest[i]
-    band_product(mass_upper, mass_lower, x[n:], mass_part)
+    mass_part[:] = 0.0
+    add_band_product(mass_upper, mass_lower, x[n:], mass_part)
     for i in range(n):
         out[i] += mass_part[i]
 
@@ -158,12 +180,13 @@ def _paired_load(M, D):
     if not (isinstance(M, BandMatrix) and isinstance(band, BandOperator)):
         return None
     mass = BandOperator([M])
+    diagonals = [np.ascontiguousarray(X.T) for X in (mass.upper, mass.lower, band.upper,
+                                                      band.lower)]
     none, mass_part = np.empty(0), np.empty(M.shape[0])
 
     def load(x, out):
         rest = D.remainder(x[:out.size])
-        paired_band_product(mass.upper, mass.lower, band.upper, band.lower, x,
-                            none if rest is None else rest, mass_part, out)
+        paired_band_product(*diagonals, x, none if rest is None else rest, mass_part, out)
 
     return load
 
