@@ -1,7 +1,9 @@
 """The band pieces of the aeroelastic solve against dense computations written out here: the
 non-symmetric stiffness's band LU (symblade.linalg.state_space.band_lu_solver) against
 numpy.linalg.solve, the state-space step's fused band product against the two sparse
-products, the Arnoldi process's real-by-complex combination against the complex product, and
+products, the damped step's paired band load against the dense products and (bit for bit)
+the row-wise band products, the compiled Gram-Schmidt step against the classical one written
+out with numpy, the Arnoldi process's real-by-complex combination against the complex product, and
 the aerodynamic matrices' global assembly on the cached mesh pattern against a loop over the
 elements' entries."""
 import numpy as np
@@ -15,6 +17,7 @@ from symblade.fem import aerodynamics
 from symblade.fem.assembly import element_dof_map
 from symblade.fem.blade import PRINCETON
 from symblade.linalg import state_space
+from symblade.linalg.banded import BandMatrix
 
 
 def _band(n, lower, upper, rng, scales=None):
@@ -104,6 +107,69 @@ def test_the_fused_band_product_is_the_two_products():
     assert np.abs(out - expected).max() <= 1e-13 * np.abs(expected).max()
     # an operand without a band (a function of a vector): the solver's own products
     assert state_space._fused_load(M, aeroelastic._Operator(lambda v: D @ v, n)) is None
+
+
+class _BandPlusRest:
+    """A velocity operator with a band part and a full remainder (as a damped blade's)."""
+
+    def __init__(self, band, rest):
+        self.band_part, self.rest = band, rest
+
+    def remainder(self, x):
+        return self.rest @ x
+
+
+def test_the_paired_band_load_is_the_products_summed_in_the_same_order():
+    rng = np.random.default_rng(7)
+    n = 80
+    symmetric = _band(n, 5, 5, rng)
+    M = BandMatrix(np.array([np.r_[np.diag(symmetric, d), np.zeros(d)] for d in range(6)]).T)
+    skew = np.triu(rng.standard_normal((n, n)), 1) * (np.abs(np.subtract.outer(
+        np.arange(n), np.arange(n))) <= 3)
+    G = BandMatrix(np.array([np.r_[np.diag(skew, d), np.zeros(d)] for d in range(4)]).T,
+                   skew=True)
+    band = state_space.BandOperator([G, M])
+    rest = rng.standard_normal((n, n))
+    x, out = rng.standard_normal(2 * n), np.empty(n)
+    state_space._paired_load(M, _BandPlusRest(band, rest))(x, out)
+    dense_mass = np.triu(symmetric, 0) * (np.subtract.outer(np.arange(n), np.arange(n)) >= -5)
+    dense_mass = dense_mass + np.triu(dense_mass, 1).T
+    expected = dense_mass @ x[n:] + (skew - skew.T + dense_mass + rest) @ x[:n]
+    assert np.abs(out - expected).max() <= 1e-13 * np.abs(expected).max()
+    # the same sums as the row-wise band products: M @ x2 + (D_band @ x1 + rest x1), bit for bit
+    rows = state_space.BandOperator([M]) @ x[n:] + (band @ x[:n] + rest @ x[:n])
+    assert np.array_equal(out, rows)
+    # an all-band D (no remainder) and a D without a band part
+    band_only = _BandPlusRest(band, None)
+    band_only.remainder = lambda v: None
+    state_space._paired_load(M, band_only)(x, out)
+    assert np.array_equal(out, state_space.BandOperator([M]) @ x[n:] + band @ x[:n])
+    assert state_space._paired_load(M, aeroelastic._Operator(lambda v: v, n)) is None
+
+
+def test_the_compiled_gram_schmidt_step_is_the_classical_one_written_out():
+    rng = np.random.default_rng(8)
+    size, steps = 60, 12
+    basis, _ = np.linalg.qr(rng.standard_normal((size, steps)))
+    basis = np.ascontiguousarray(basis.T)
+    for j, w in ((0, rng.standard_normal(size)), (steps - 1, rng.standard_normal(size)),
+                 (steps - 1, basis[:steps].T @ rng.standard_normal(steps)
+                  + 1e-6 * rng.standard_normal(size))):  # the last cancels: a second pass
+        hessenberg = np.zeros((steps + 1, steps))
+        expected_w, expected_column = w.copy(), np.zeros(j + 1)
+        norm = np.linalg.norm(expected_w)
+        for _ in range(2):
+            coefficients = basis[:j + 1] @ expected_w
+            expected_w -= coefficients @ basis[:j + 1]
+            expected_column += coefficients
+            norm, previous = np.linalg.norm(expected_w), norm
+            if norm > 0.7071 * previous:
+                break
+        w = w.copy()
+        assert state_space.orthogonalised(basis, j, w, hessenberg) == norm
+        assert np.array_equal(w, expected_w)
+        assert np.array_equal(hessenberg[:j + 1, j], expected_column)
+        assert np.abs(basis[:j + 1] @ w).max() <= 1e-13 * np.linalg.norm(w)
 
 
 def test_the_ritz_vectors_combination_is_the_complex_product():
