@@ -698,8 +698,7 @@ class RationalProblem:
         # copy on the call)
         offsets = np.concatenate([*(rows - columns for rows, columns, _ in entries),
                                   wake_rows - wake_columns])
-        self.lower = int(np.max(offsets, initial=0))
-        self.upper = int(np.max(-offsets, initial=0))
+        self.lower, self.upper = state_space.offset_limits(offsets)
         height = 2 * self.lower + self.upper + 1
         self.band_shape = (height, n)
 

@@ -236,7 +236,11 @@ def _entries(matrix) -> tuple:
 def band_limits(matrix) -> tuple:
     """(sub-, super-diagonals) of a scipy.sparse matrix: the widths of its band."""
     rows, columns, _ = _entries(matrix)
-    offsets = rows - columns
+    return offset_limits(rows - columns)
+
+
+def offset_limits(offsets: np.ndarray) -> tuple:
+    """(sub-, super-diagonals) of the band holding entries at ``offsets`` = row - column."""
     return int(max(offsets.max(initial=0), 0)), int(max(-offsets.min(initial=0), 0))
 
 
