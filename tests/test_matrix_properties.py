@@ -103,3 +103,37 @@ def test_zero_offsets_give_the_symmetric_matrices_exactly():
         stiffness_fourth_moments=symmetric_blade.section.stiffness_fourth_moments)), 8)
     for name in ("Ks", "Kf", "Kg", "Dg", "Ms"):
         assert np.array_equal(getattr(symmetric, name).upper, getattr(zeroed, name).upper), name
+
+
+@pytest.mark.parametrize("uniform", [True, False])
+def test_element_matrices_in_chunks_are_the_full_layouts_leading_blocks(uniform):
+    """The rigid-in-shear element matrices, computed kernels.ELEMENT_CHUNK elements at a time
+    (a mesh of several chunks, the last one partial), are the leading blocks of the full
+    layout computed at once, bit for bit."""
+    from symblade.fem import assembly, quadrature, sections
+
+    n_elements = 2 * kernels.ELEMENT_CHUNK + 37
+    blade = symblade.princeton_blade("IV")
+    size = len(assembly.element_dof_names(3, False))
+    if uniform:
+        table = element_parameter_table(blade, n_elements)
+        whole, chunked = (kernels.element_matrices(3, table, s) for s in (None, size))
+    else:
+        tip = dataclasses.replace(blade.section, EI_flap=0.5 * blade.section.EI_flap,
+                                  mass_per_length=0.7 * blade.section.mass_per_length)
+        table = symblade.SectionTable((0.0, blade.length), (blade.section, tip))
+        stations, values = sections.table_values(table)
+        whole, chunked = (quadrature.element_matrices(stations, values, 0.0, blade.length,
+                                                      n_elements, 3, size=s)
+                          for s in (None, size))
+    assert whole.shape[-1] > size and chunked.shape[-1] == size
+    assert np.array_equal(chunked, whole[..., :size, :size])
+
+
+def test_assembled_matrices_hold_no_view_of_the_element_matrices():
+    """The stiffness parts the matrices keep are arrays of their own: a view would keep the
+    whole mesh's element matrices alive as long as the matrices."""
+    m = assemble(symblade.princeton_blade("IV"), 16)
+    for parts in (m.deformation_stiffness, m.nodal_stiffness):
+        for value in parts.values():
+            assert value.base is None

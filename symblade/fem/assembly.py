@@ -342,14 +342,12 @@ def element_matrices(blade: Blade, n_elements: int, order: int) -> np.ndarray:
     _check_elements(n_elements)
     check_straight(blade, "the linear element")
     kernels.element_module(order)  # validates the order
-    if blade.uniform:
-        element = kernels.element_matrices(order, element_parameter_table(blade, n_elements))
-    else:
-        stations, values = sections.table_values(blade.section, blade.precone_deg)
-        element = quadrature.element_matrices(stations, values, blade.hub_radius, blade.length,
-                                              n_elements, order, tip_resultants(blade))
     n = len(element_dof_names(order, sections.blade_shear_flexible(blade)))
-    return element if n == element.shape[-1] else np.ascontiguousarray(element[..., :n, :n])
+    if blade.uniform:
+        return kernels.element_matrices(order, element_parameter_table(blade, n_elements), n)
+    stations, values = sections.table_values(blade.section, blade.precone_deg)
+    return quadrature.element_matrices(stations, values, blade.hub_radius, blade.length,
+                                       n_elements, order, tip_resultants(blade), size=n)
 
 
 def _stiffness_parts(terms, element, outputs, tip, root) -> tuple:
@@ -357,18 +355,26 @@ def _stiffness_parts(terms, element, outputs, tip, root) -> tuple:
     the nodal stiffness of elements, tip and root (symblade.fem.deformation), from STIFFNESS_PARTS."""
     parts = kernels.declarations().STIFFNESS_PARTS
     deformation, nodal = {}, {}
+    inner = (slice(None), slice(NODE_DOFS, None), slice(NODE_DOFS, None))
     for name, part in parts.items():
         whole = element[:, outputs.index(name)]
         if part == "nodal":
             nodal[name] = whole
         elif part == "deformation":
-            deformation[name] = whole[:, NODE_DOFS:, NODE_DOFS:]
+            deformation[name] = whole[inner]
         else:
             nodal_part = element[:, outputs.index(f"{name}_nodal")]
             nodal[name] = nodal_part
-            deformation[name] = (whole - nodal_part)[:, NODE_DOFS:, NODE_DOFS:]
-    return (_by_power(terms, "stiffness", deformation), _by_power(terms, "stiffness", nodal),
+            deformation[name] = whole[inner] - nodal_part[inner]
+    return (_owned(_by_power(terms, "stiffness", deformation)),
+            _owned(_by_power(terms, "stiffness", nodal)),
             _by_power(terms, "stiffness", tip), _by_power(terms, "stiffness", root))
+
+
+def _owned(parts: dict) -> dict:
+    """``parts`` with every view (of the element matrices) copied: a view would keep the whole
+    mesh's element array alive for as long as the matrices live."""
+    return {power: value if value.base is None else value.copy() for power, value in parts.items()}
 
 
 def assemble(blade: Blade, n_elements: int = 64, order: int = 3) -> BladeMatrices:

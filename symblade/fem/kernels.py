@@ -172,14 +172,40 @@ def table(columns: tuple, values: dict, rows: int) -> np.ndarray:
     return out
 
 
-def element_matrices(order: int, parameters: np.ndarray) -> np.ndarray:
+def element_matrices(order: int, parameters: np.ndarray, size: int | None = None) -> np.ndarray:
     """(n_elements, outputs, n, n) element matrices (OUTPUTS of the declarations) for rows of
-    element parameters (columns ELEMENT_PARAMETERS)."""
+    element parameters (columns ELEMENT_PARAMETERS); ``size``: only the leading size x size
+    block of each (the element without its shear strains; see leading_blocks)."""
     module = element_module(order)
     parameters = np.ascontiguousarray(parameters, dtype=np.float64)
-    out = np.empty((parameters.shape[0], len(declarations().OUTPUTS), module.N_DOFS,
-                    module.N_DOFS))
-    module.element_matrices_batch(parameters, out)
+    return leading_blocks(lambda first, stop, out: module.element_matrices_batch(
+        parameters[first:stop], out), parameters.shape[0], module.N_DOFS, size)
+
+
+# Elements computed at a time where only a leading block of their matrices is kept: the kernels
+# write the full layout, which for a whole fine mesh would be held beside the kept part (a
+# sixteen-thousand-element mesh's full layout is 370 MB).
+ELEMENT_CHUNK = 1024
+
+
+def leading_blocks(fill, n_elements: int, n_dofs: int, size: int | None = None) -> np.ndarray:
+    """(n_elements, outputs, size, size): the leading size x size block of the element matrices
+    (outputs, n_dofs, n_dofs) that ``fill(first, stop, out)`` writes into ``out`` for the
+    elements first..stop-1; ELEMENT_CHUNK elements at a time through one scratch array when
+    size < n_dofs, all at once into the result otherwise (size None: n_dofs)."""
+    outputs = len(declarations().OUTPUTS)
+    size = n_dofs if size is None else size
+    if size == n_dofs:
+        out = np.empty((n_elements, outputs, n_dofs, n_dofs))
+        fill(0, n_elements, out)
+        return out
+    out = np.empty((n_elements, outputs, size, size))
+    scratch = np.empty((min(n_elements, ELEMENT_CHUNK), outputs, n_dofs, n_dofs))
+    for first in range(0, n_elements, ELEMENT_CHUNK):
+        stop = min(first + ELEMENT_CHUNK, n_elements)
+        part = scratch[:stop - first]  # (a leading slice: C order, as the kernels take it)
+        fill(first, stop, part)
+        out[first:stop] = part[..., :size, :size]
     return out
 
 

@@ -142,11 +142,12 @@ def twist_rate(stations, values, x) -> np.ndarray:
 
 
 def element_matrices(stations, values, hub_radius, length, n_elements, order, tip=None,
-                     transform=None) -> np.ndarray:
+                     transform=None, size=None) -> np.ndarray:
     """(n_elements, outputs, n, n) element matrices of a span-varying blade; ``values``: the
     sections' values at the stations, by name (symblade.fem.sections.table_values);
     ``transform``: a function of the kernel constants at the quadrature points (by name)
-    returning the ones to integrate (the damping's scaled stiffness, symblade.fem.damping)."""
+    returning the ones to integrate (the damping's scaled stiffness, symblade.fem.damping);
+    ``size``: only the leading size x size block of each (kernels.leading_blocks)."""
     module = kernels.station_module()
     n_dofs = kernels.element_module(order).N_DOFS
     h = length / n_elements
@@ -161,9 +162,8 @@ def element_matrices(stations, values, hub_radius, length, n_elements, order, ti
         points = transform(points)
     columns = kernels.declarations().STATION_PARAMETERS
     parameters = kernels.table(columns, points, x.size).reshape(n_elements, POINTS.size, -1)
-    out = np.empty((n_elements, len(kernels.declarations().OUTPUTS), n_dofs, n_dofs))
-    module.element_quadrature(parameters, WEIGHTS, shape_values, h, out)
-    return out
+    return kernels.leading_blocks(lambda first, stop, out: module.element_quadrature(
+        parameters[first:stop], WEIGHTS, shape_values, h, out), n_elements, n_dofs, size)
 
 
 # the cutting forces at a station, per Omega^2, as the station kernels name them

@@ -171,7 +171,11 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes:
         residual = np.sqrt(np.maximum(np.einsum("ij,ij->j", ends.conj(),
                                                 0.5 * (gram + gram.T) @ ends).real, 0.0))
         if values.size == n_modes and values[-1] > 0 and np.all(residual <= tol * values):
-            return values, _ritz_vectors(blocks, offsets, vectors, p.shape[0])
+            n = p.shape[0]
+            del p, z, a  # the modes need only the basis' a parts: fine meshes' memory
+            parts = [block[2] for block in blocks]
+            blocks.clear()
+            return values, _ritz_vectors(parts, offsets, vectors, n)
         previous, worst = worst, np.max(residual / np.abs(values))
         left = max_blocks - len(blocks)
         # the residuals fall about geometrically from block to block
@@ -180,11 +184,8 @@ def refine_modes(solve_stiffness, gyroscopic, mass_factor, start_block, n_modes:
             raise NotConverged(f"block Krylov refinement: {n_modes} modes not converged in "
                                f"{len(blocks)} blocks (largest residual / value {worst:.2e}, "
                                f"tolerance {tol:.1e}, at most {max_blocks} blocks)")
-        following, coupling = _next_block(blocks, couplings, (p, z, a), 1e-12 * values[0],
-                                          solve_stiffness)
+        _next_block(blocks, couplings, (p, z, a), 1e-12 * values[0], solve_stiffness)
         del p, z, a
-        couplings[last + 1, last] = coupling
-        blocks.append(following)
 
 
 def _first_block(p, z, solve_stiffness):
@@ -208,20 +209,21 @@ def _ritz_pairs(couplings, offsets, n_modes):
     return values[order], vectors[:, order]
 
 
-def _ritz_vectors(blocks, offsets, vectors, n):
-    """The modes a = V_a s (n, n_modes) complex, by real products: no complex copy of a."""
+def _ritz_vectors(parts, offsets, vectors, n):
+    """The modes a = V_a s (n, n_modes) complex from the a parts of the basis' blocks, by real
+    products: no complex copy of a."""
     ritz = np.zeros((n, vectors.shape[1]), dtype=complex)
-    for block, start in zip(blocks, offsets):
-        part = vectors[start:start + block[2].shape[1]]
-        ritz.real += block[2] @ part.real
-        ritz.imag += block[2] @ part.imag
+    for part, start in zip(parts, offsets):
+        coefficients = vectors[start:start + part.shape[1]]
+        ritz.real += part @ coefficients.real
+        ritz.imag += part @ coefficients.imag
     return ritz
 
 
 def _next_block(blocks, couplings, image, floor, solve_stiffness):
-    """(X_{last+1}, R): the part ``image`` = (p, z, a) of C X_last outside the basis made
-    orthonormal; its arrays are overwritten and the second pass's coefficients added to
-    ``couplings``."""
+    """Appends X_{last+1} to ``blocks``: the part ``image`` = (p, z, a) of C X_last outside the
+    basis made orthonormal (its arrays are overwritten); the second pass's coefficients are
+    added to ``couplings``, and R = couplings[last + 1, last] set."""
     last = len(blocks) - 1
     # the second pass makes the new block orthogonal to rounding; what it removes is tiny, so a
     # follows along without another solve
@@ -231,4 +233,5 @@ def _next_block(blocks, couplings, image, floor, solve_stiffness):
     following, coupling = _orthonormalise(image, 0.5 * (gram + gram.T), floor, solve_stiffness)
     if following[0].shape[1] == 0:
         raise NotConverged("block Krylov refinement: the Krylov space is exhausted")
-    return following, coupling
+    couplings[last + 1, last] = coupling
+    blocks.append(following)
