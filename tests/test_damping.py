@@ -13,6 +13,7 @@ import pytest
 import symblade
 from symblade.analysis.modal import log_decrements
 from symblade.fem.assembly import assemble
+from symblade.fem import damping_matrix as damping_matrix_module
 from symblade.fem.damping_matrix import damping_matrix
 
 HTC = symblade.data_path("DTU_10MW_RWT.htc")
@@ -140,6 +141,24 @@ def test_the_strain_damping_product_in_deformation_coordinates_is_the_band_produ
     block = rng.standard_normal((matrices.n_dofs, 3)) + 1j * rng.standard_normal((matrices.n_dofs, 3))
     assert np.abs(damping.strain_times(block) - damping.strain.toarray() @ block).max() < \
         1e-12 * np.abs(damping.strain.toarray() @ block).max()
+
+
+def test_the_strain_damping_is_kept_by_value_and_a_changed_damping_builds_its_own():
+    blade = damped(symblade.princeton_blade("IV"), symblade.Damping.hawc2(stiffness=(4e-4, 1e-4,
+                                                                                     2e-5)))
+    matrices = assemble(blade, 6, 3)
+    kept = damping_matrix(blade, matrices)
+    again = damping_matrix(damped(symblade.princeton_blade("IV"), symblade.Damping.hawc2(
+        stiffness=(4e-4, 1e-4, 2e-5))), matrices)
+    assert again.clamped is kept.clamped and again.strain.upper is kept.strain.upper
+    stiffer = damped(blade, symblade.Damping.hawc2(stiffness=(8e-4, 1e-4, 2e-5)))
+    other = damping_matrix(stiffer, matrices)
+    assert other.clamped is not kept.clamped
+    assert not np.allclose(other.strain.upper, kept.strain.upper)
+    damping_matrix_module.STRAIN_PARTS.clear()
+    fresh = damping_matrix(stiffer, matrices)
+    np.testing.assert_array_equal(fresh.clamped, other.clamped)
+    np.testing.assert_array_equal(fresh.strain.upper, other.strain.upper)
 
 
 def test_the_modes_about_the_deformed_state_carry_the_damping():

@@ -3,11 +3,12 @@ non-symmetric stiffness's band LU (symblade.linalg.state_space.band_lu_solver) a
 numpy.linalg.solve, the state-space step's fused band product against the two sparse
 products, the damped step's paired band load against the dense products and (bit for bit)
 the row-wise band products, the compiled Gram-Schmidt step against the classical one written
-out with numpy, the Arnoldi process's real-by-complex combination against the complex product, and
-the aerodynamic matrices' global assembly on the cached mesh pattern against a loop over the
+out with numpy, the Arnoldi process's real-by-complex combination against the complex product, the
+wanted Ritz vectors by inverse iteration against numpy's eig, and the aerodynamic matrices' global assembly on the cached mesh pattern against a loop over the
 elements' entries."""
 import numpy as np
 import pytest
+import scipy.linalg
 import scipy.sparse as sps
 
 import symblade
@@ -180,6 +181,69 @@ def test_the_ritz_vectors_combination_is_the_complex_product():
         expected = rows.T.astype(complex) @ y
         assert np.abs(state_space._combination(rows, y) - expected).max() <= \
             1e-14 * np.abs(expected).max()
+
+
+def test_the_wanted_ritz_vectors_by_inverse_iteration_are_eigs_vectors():
+    """A real Hessenberg matrix with conjugate pairs and real eigenvalues, and one whose first
+    columns ask for row interchanges (small diagonal): each wanted vector y is eig's up to its
+    phase, H y = theta y to rounding, and the Ritz values are eig's bit for bit."""
+    rng = np.random.default_rng(4)
+    for diagonal in (1.0, 1e-3):
+        hessenberg = np.triu(rng.standard_normal((40, 40)), -1)
+        hessenberg[np.diag_indices(40)] *= diagonal
+        theta, best, y = state_space.ritz_pairs(hessenberg, 12)
+        reference, vectors = np.linalg.eig(hessenberg)
+        assert np.array_equal(theta, reference)
+        assert np.any(theta[best].imag != 0.0) and np.any(theta[best].imag == 0.0)
+        expected = vectors[:, best]
+        phase = np.sum(expected.conj() * y, axis=0)
+        assert np.allclose(np.abs(phase), 1.0, rtol=0, atol=1e-10)
+        assert np.abs(y - expected * phase).max() < 1e-10
+        assert np.abs(hessenberg @ y - y * theta[best]).max() < \
+            100 * np.finfo(float).eps * np.linalg.norm(hessenberg)
+        pairs = np.flatnonzero(theta[best][1:] == theta[best][:-1].conj()) + 1
+        assert pairs.size and np.array_equal(y[:, pairs], y[:, pairs - 1].conj())
+
+
+def test_the_ritz_vectors_of_a_real_spectrum_by_inverse_iteration():
+    rng = np.random.default_rng(7)
+    off = rng.standard_normal(29)
+    hessenberg = np.diag(rng.standard_normal(30)) + np.diag(off, 1) + np.diag(off, -1)
+    theta, best, y = state_space.ritz_pairs(hessenberg, 8)
+    assert theta.dtype == float and np.array_equal(theta, np.linalg.eigvals(hessenberg))
+    assert np.abs(hessenberg @ y - y * theta[best]).max() < \
+        100 * np.finfo(float).eps * np.linalg.norm(hessenberg)
+
+
+def test_the_ritz_pairs_of_a_large_hessenberg_matrix_are_eigs_to_rounding():
+    """Past some 150 rows eigvals and eig part ways in the last bits; the wanted pairs of a
+    200-row Hessenberg matrix with conjugate pairs and real eigenvalues (orthogonally similar
+    to a block diagonal one: its eigenvalues well conditioned) are eig's to rounding."""
+    rng = np.random.default_rng(11)
+    size = 200
+    block = np.zeros((size, size))
+    for start in range(0, 120, 2):
+        real, imaginary = rng.uniform(0.5, 3.0), rng.uniform(0.1, 2.0)
+        block[start:start + 2, start:start + 2] = [[real, imaginary], [-imaginary, real]]
+    block[120:, 120:] = np.diag(rng.uniform(-3.0, 3.0, size - 120))
+    rotation = np.linalg.qr(rng.standard_normal((size, size)))[0]
+    hessenberg = scipy.linalg.hessenberg(rotation @ block @ rotation.T)
+    theta, best, y = state_space.ritz_pairs(hessenberg, 40)
+    reference = np.linalg.eig(hessenberg)[0]
+    assert np.abs(np.sort_complex(theta) - np.sort_complex(reference)).max() < \
+        1e-12 * np.abs(reference).max()
+    assert np.any(theta[best].imag != 0.0) and np.any(theta[best].imag == 0.0)
+    assert np.abs(hessenberg @ y - y * theta[best]).max() < \
+        100 * np.finfo(float).eps * np.linalg.norm(hessenberg)
+
+
+def test_ritz_vectors_left_unconverged_by_inverse_iteration_are_taken_from_eig(monkeypatch):
+    rng = np.random.default_rng(5)
+    hessenberg = np.triu(rng.standard_normal((20, 20)), -1)
+    monkeypatch.setattr(state_space, "hessenberg_eigenvectors",
+                        lambda matrix, shifts, vectors: np.nan)
+    theta, best, y = state_space.ritz_pairs(hessenberg, 6)
+    assert np.array_equal(y, np.linalg.eig(hessenberg)[1][:, best])
 
 
 @pytest.fixture(scope="module")

@@ -14,6 +14,7 @@ from ..linalg.banded import BandMatrix, scatter_elements
 from . import assembly, kernels, quadrature, sections
 from .damping import blade_damping
 from .matrix_section import centring
+from .value_cache import ValueCache
 
 NODE = 6
 
@@ -163,12 +164,32 @@ def deformation_product_vector(clamped, lengths, root_index, q, out):
             inboard[c] = q[start + bubbles + c]
 
 
+# The strain part of a blade's damping on a mesh, kept by value (symblade.fem.value_cache): the
+# damped solves of one blade and mesh at any speed share it, as they share the assembly
+# (symblade.analysis.guards.ASSEMBLED); its consumers only read it.  At most 64 MB of parts are
+# kept (a 4096-element mesh's is 8.5 MB), the least recently used dropped first.
+STRAIN_PARTS = ValueCache(8, max_bytes=64 << 20,
+                          weight=lambda part: sum(array.nbytes for array in part))
+
+
 def damping_matrix(blade, matrices) -> DampingMatrix | None:
     """The damping of ``blade`` (Blade.damping) on the mesh of ``matrices`` (its BladeMatrices,
     switched as they are solved), None without damping or with all coefficients zero."""
     damping = blade_damping(blade)
     if damping is None:
         return None
+    strain, band = STRAIN_PARTS.get(
+        (blade, matrices.n_elements, matrices.order, matrices.root_free,
+         matrices.shear_flexible, matrices.Ks.upper.shape),
+        lambda: _strain_part(blade, damping, matrices))
+    return DampingMatrix(alpha=damping.mass_coefficient, mass=matrices.mass(),
+                         strain=BandMatrix(band), clamped=strain,
+                         lengths=np.diff(matrices.node_positions), root_free=matrices.root_free)
+
+
+def _strain_part(blade, damping, matrices) -> tuple:
+    """(the elements' strain damping clamped at their inboard node, the assembled band's upper
+    part) of ``blade`` on the mesh of ``matrices``."""
     coefficients = damping.strain_coefficients()
     n, order = matrices.n_elements, matrices.order
     if blade.uniform:
@@ -191,6 +212,4 @@ def damping_matrix(blade, matrices) -> DampingMatrix | None:
     dof_map = assembly.element_dof_map(n, order, matrices.root_free, matrices.shear_flexible)
     band = np.zeros_like(matrices.Ks.upper)
     scatter_elements(strain, dof_map, 1.0, band)
-    return DampingMatrix(alpha=damping.mass_coefficient, mass=matrices.mass(),
-                         strain=BandMatrix(band), clamped=np.ascontiguousarray(strain[:, NODE:, NODE:]),
-                         lengths=np.diff(matrices.node_positions), root_free=matrices.root_free)
+    return np.ascontiguousarray(strain[:, NODE:, NODE:]), band

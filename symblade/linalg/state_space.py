@@ -36,6 +36,10 @@ from .options import SolverOptions, resolve
 # the residual below which a Ritz pair of a chosen (not the largest) mu counts as converged,
 # relative to the largest |mu|: a hundred times the rounding of double precision
 ROUNDING_FLOOR = 100.0 * np.finfo(float).eps
+# the largest residual ||H y - theta y|| / ||H||_F of a Ritz vector's coefficients y by inverse
+# iteration (``hessenberg_eigenvectors``; some 1e-13 on a blade's Krylov process): ten thousand
+# times the rounding of double precision, past which dgeev's own vectors are taken
+VECTOR_RESIDUAL = 1e4 * np.finfo(float).eps
 
 
 @dataclass(frozen=True)
@@ -312,12 +316,12 @@ def normalised(q: np.ndarray, M) -> np.ndarray:
     return q * (np.abs(largest) / largest / norms)
 
 
-def select(mu: np.ndarray, vectors: np.ndarray, n_modes: int):
-    """One of each conjugate pair of mu = 1 / lambda (Im lambda >= 0, i.e. Im mu <= 0; real
-    eigenvalues, overdamped motions, each count), the n_modes of largest |mu|: (mu, vectors)."""
+def select(mu: np.ndarray, n_modes: int) -> np.ndarray:
+    """The indices of one of each conjugate pair of mu = 1 / lambda (Im lambda >= 0, i.e.
+    Im mu <= 0; real eigenvalues, overdamped motions, each count), the n_modes of largest
+    |mu|."""
     keep = np.where(mu.imag <= 1e-9 * np.abs(mu))[0]
-    keep = keep[np.argsort(-np.abs(mu[keep]), kind="stable")][:n_modes]
-    return mu[keep], vectors[:, keep]
+    return keep[np.argsort(-np.abs(mu[keep]), kind="stable")][:n_modes]
 
 
 def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver | None = None,
@@ -337,9 +341,13 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
     else:
         method = "sparse-state-space"
     fused = _fused_load(M, D) or _paired_load(M, D)
-    mass = _product(BandOperator([M]) if isinstance(M, BandMatrix) else M)
-    velocity = _product(D)
-    load, solution = np.empty(n), np.empty(n)
+    if fused is None:
+        mass = _product(BandOperator([M]) if isinstance(M, BandMatrix) else M)
+        velocity = _product(D)
+    # T x is written into one array, which the Arnoldi process copies into its basis before
+    # the next step
+    load, image = np.empty(n), np.empty(2 * n)
+    solution = image[:n]
 
     def step(x):
         x = np.asarray(x, dtype=float).ravel()
@@ -348,13 +356,16 @@ def solve_state_space(M, D, K, n_modes: int, stiffness_solver: StiffnessSolver |
         else:
             fused(x, load)
         stiffness_solver.vector(load, solution)
-        return np.concatenate([-solution, x[:n]])
+        np.negative(solution, out=solution)
+        image[n:] = x[:n]
+        return image
 
-    values, q = select(*arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options,
-                                first_steps=first_steps, growth=growth), n_modes)
+    values, q = arnoldi(step, 2 * n, min(2 * n_modes + 2, 2 * n - 2), options,
+                        first_steps=first_steps, growth=growth,
+                        keep=lambda mu: select(mu, n_modes), components=n)
     values = 1.0 / values
     order = np.argsort(np.abs(values), kind="stable")
-    values, q = values[order], q[:n, order]
+    values, q = values[order], q[:, order]
     if values.size < n_modes:
         raise NotConverged(f"the sparse state-space eigen-solver found {values.size} modes, "
                            f"{n_modes} were asked for")
@@ -385,6 +396,101 @@ def orthogonalised(basis, j, w, hessenberg):
     return norm
 
 
+@numba.njit(cache=True, nogil=True)
+def hessenberg_eigenvectors(hessenberg, shifts, vectors):
+    """vectors[:, i]: the unit eigenvector of the upper Hessenberg matrix for its eigenvalue
+    ``shifts[i]``, by inverse iteration (LAPACK's dlaein: the LU factor of H - shift I with
+    adjacent row interchanges, its pivots kept above eps ||H||, a solve with U from the vector
+    of ones, then one with L U); a shift that is the conjugate of the one before takes the
+    conjugate vector.  The Krylov process wants a few of a hundred vectors, which dgeev would
+    all compute from the Schur form.  Returns the largest residual ||H y - shift y|| relative
+    to ||H||_F (the caller's check that each vector is one)."""
+    k = hessenberg.shape[0]
+    scale = np.sqrt(np.sum(hessenberg * hessenberg))
+    floor = np.finfo(np.float64).eps * scale
+    upper = np.zeros((k, k), dtype=np.complex128)
+    multipliers = np.empty(k, dtype=np.complex128)
+    swapped = np.zeros(k, dtype=np.bool_)
+    carry = np.empty(k, dtype=np.complex128)  # row j of H - shift I as the elimination leaves it
+    x = np.empty(k, dtype=np.complex128)
+    worst = 0.0
+    for i in range(shifts.size):
+        shift = shifts[i]
+        if i > 0 and shift.imag != 0.0 and shift == np.conj(shifts[i - 1]):
+            for r in range(k):
+                vectors[r, i] = np.conj(vectors[r, i - 1])
+            continue
+        for c in range(k):
+            carry[c] = hessenberg[0, c]
+        carry[0] -= shift
+        for j in range(k - 1):
+            below, pivot = hessenberg[j + 1, j], carry[j]
+            swapped[j] = abs(below) > abs(pivot.real) + abs(pivot.imag)
+            if swapped[j]:  # row j + 1 of H - shift I is U's row j, the carried row goes on
+                upper[j, j] = below if abs(below) >= floor else floor
+                for c in range(j + 1, k):
+                    upper[j, c] = hessenberg[j + 1, c]
+                upper[j, j + 1] -= shift
+                multiplier = pivot / upper[j, j]
+                for c in range(j + 1, k):
+                    carry[c] -= multiplier * upper[j, c]
+            else:
+                for c in range(j, k):
+                    upper[j, c] = carry[c]
+                if abs(pivot.real) + abs(pivot.imag) < floor:
+                    upper[j, j] = floor
+                multiplier = below / upper[j, j]
+                for c in range(j + 1, k):
+                    carry[c] = hessenberg[j + 1, c] - multiplier * upper[j, c]
+                carry[j + 1] -= shift
+            multipliers[j] = multiplier
+        last = carry[k - 1]
+        upper[k - 1, k - 1] = last if abs(last.real) + abs(last.imag) >= floor else floor
+        for r in range(k):
+            x[r] = 1.0
+        for sweep in range(2):
+            if sweep == 1:
+                for j in range(k - 1):
+                    if swapped[j]:
+                        x[j], x[j + 1] = x[j + 1], x[j] - multipliers[j] * x[j + 1]
+                    else:
+                        x[j + 1] -= multipliers[j] * x[j]
+            for r in range(k - 1, -1, -1):
+                total = x[r]
+                for c in range(r + 1, k):
+                    total -= upper[r, c] * x[c]
+                x[r] = total / upper[r, r]
+            norm = np.sqrt(np.sum(x.real**2 + x.imag**2))
+            for r in range(k):
+                x[r] /= norm
+        residual = 0.0
+        for r in range(k):
+            total = -shift * x[r]
+            for c in range(max(0, r - 1), k):
+                total += hessenberg[r, c] * x[c]
+            residual += total.real**2 + total.imag**2
+        worst = max(worst, np.sqrt(residual))
+        for r in range(k):
+            vectors[r, i] = x[r]
+    return worst / scale
+
+
+def ritz_pairs(hessenberg: np.ndarray, wanted: int) -> tuple:
+    """(theta, best, y): the eigenvalues theta of the Hessenberg matrix (numpy's eigvals: dgeev's
+    balanced QR algorithm without the Schur vectors, the same values bit for bit as numpy's eig
+    below some 150 rows; past that its aggressive early deflation takes other sums, and the
+    values are eig's to rounding), the indices ``best`` of
+    the ``wanted`` of largest |theta|, and their unit eigenvectors y (``hessenberg_eigenvectors``,
+    else, where inverse iteration leaves a residual above VECTOR_RESIDUAL, numpy's eig)."""
+    theta = np.linalg.eigvals(hessenberg)
+    best = np.argsort(-np.abs(theta), kind="stable")[:wanted]
+    y = np.empty((hessenberg.shape[0], best.size), dtype=complex)
+    shifts = theta[best].astype(complex)  # (eigvals returns real values where all are real)
+    if not hessenberg_eigenvectors(hessenberg, shifts, y) <= VECTOR_RESIDUAL:
+        y = np.linalg.eig(hessenberg)[1][:, best]
+    return theta, best, y
+
+
 def _combination(rows: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
     """rows.T @ coefficients for real rows and complex coefficients as one real product of
     the coefficients' real and imaginary parts side by side (the same sums as the complex
@@ -398,9 +504,10 @@ def _combination(rows: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
 
 def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=None,
             limit: int | None = None, start=None, first_steps: int | None = None,
-            growth: float = 0.0):
+            growth: float = 0.0, keep=None, components: int | None = None):
     """(mu, x): the ``wanted`` eigenvalues of largest |mu| of the linear ``operator`` (a function
-    of a vector of ``size``) and their eigenvectors, by an Arnoldi process with classical
+    of a vector of ``size``; its result may be an array of its own that the next call
+    overwrites) and their eigenvectors, by an Arnoldi process with classical
     Gram-Schmidt, repeated where it cancels (Daniel, Gragg, Kaufman and Stewart's criterion),
     extended until every wanted Ritz pair's residual is at most tol^2 |mu| (``options.tol``);
     deterministic (a fixed start vector, or ``start``).  ``choose(theta, ritz, residual)``, if
@@ -411,7 +518,10 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     (default max(4 wanted + 40, 200)); ``first_steps``: the steps before the first check
     (default 2 wanted + 28; then 8 more a check, or ``growth`` times the steps taken where that
     is more: each check is an eigen-solve of the Hessenberg matrix, dearer than the Arnoldi
-    steps a larger extension may take beyond the fewest needed).  Written out rather than ARPACK's: its eigenvector
+    steps a larger extension may take beyond the fewest needed); ``keep(mu)``: the indices
+    of the converged wanted mu whose eigenvectors are returned (default all), and
+    ``components``: how many leading components of them (default all), so that no Ritz vector
+    is formed in full that the caller drops.  Written out rather than ARPACK's: its eigenvector
     extraction (dneupd) spends most of a small solve in multi-threaded BLAS calls on tiny
     matrices."""
     tolerance = options.tol**2
@@ -430,16 +540,17 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             if norm == 0.0:  # an invariant subspace: its Ritz pairs are exact
                 target = j + 1
                 break
-            basis[j + 1] = w / norm
+            np.divide(w, norm, out=basis[j + 1])
         steps = target
-        theta, y = np.linalg.eig(hessenberg[:steps, :steps])
-        residuals = np.abs(hessenberg[steps, steps - 1] * y[steps - 1])
-        if choose is None:
-            best = np.argsort(-np.abs(theta), kind="stable")[:wanted]
+        if choose is None:  # only the wanted pairs' vectors
+            theta, best, wanted_y = ritz_pairs(hessenberg[:steps, :steps], wanted)
         else:
+            theta, y = np.linalg.eig(hessenberg[:steps, :steps])
+            residuals = np.abs(hessenberg[steps, steps - 1] * y[steps - 1])
             best = np.asarray(choose(theta, lambda k: _combination(basis[:steps], y[:, k]),
                                      residuals), dtype=int)
-        residual = residuals[best]
+            wanted_y = y[:, best]
+        residual = np.abs(hessenberg[steps, steps - 1] * wanted_y[steps - 1])
         complete = best.size == wanted
         bound = tolerance * np.abs(theta[best])
         if choose is not None:
@@ -447,7 +558,9 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             # bounds every residual
             bound = np.maximum(bound, ROUNDING_FLOOR * np.max(np.abs(theta)))
         if (complete and np.all(residual <= bound)) or steps == size:
-            return theta[best], _combination(basis[:steps], y[:, best])
+            kept = np.arange(best.size) if keep is None else keep(theta[best])
+            return theta[best[kept]], _combination(basis[:steps, :components],
+                                                   wanted_y[:, kept])
         if steps >= limit:
             worst = np.max(residual / bound, initial=0.0) * tolerance
             raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
