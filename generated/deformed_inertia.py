@@ -9,13 +9,13 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': 'f5e71f8ee31e',
+ 'codegen/__init__.py': '548c40244ac4',
  'theory/beam_energies.py': '72127244cfed',
  'theory/deformed_inertia.py': 'd71ca93744fc',
  'theory/kinematics.py': '73c8a8fcff6e',
  'theory/parameters.py': 'd2c0d2d8cc0f',
  'theory/statics.py': 'abd237607513'}
-BODY_HASH = "8ea5f75ab3db44da"
+BODY_HASH = "6fffe5a718df5155"
 # ---- generated body ----
 CONFIGURATION = ('x_B', 'y_B', 'z_B', 'c_x', 'c_y', 'c_z')
 INERTIA_PARAMETERS = ('frame_11', 'frame_12', 'frame_13', 'frame_21', 'frame_22', 'frame_23', 'frame_31', 'frame_32', 'frame_33', 'precone', 'hub_radius', 'mass_per_length', 'eta_M', 'zeta_M', 'mass_inertia_flap', 'mass_inertia_lag', 'mass_product_of_inertia')
@@ -293,19 +293,24 @@ def element_inertia(nodes, lengths, parameters, mass, gyroscopic):
     configuration = np.empty(6)
     m = np.empty((6, 6))
     g = np.empty((6, 6))
-    b = np.zeros((6, 18))
     for e in range(lengths.size):
         mass[e, :, :] = 0.0
         gyroscopic[e, :, :] = 0.0
         for q in range(MASS_GAUSS_WEIGHTS.size):
             configuration[:] = 0.0
-            b[:, :] = 0.0
             for a in range(3):
                 value = MASS_SHAPE_VALUES[q, a]
                 for k in range(6):
                     configuration[k] += value * nodes[2 * e + a, k]
-                    b[k, 6 * a + k] = value
             point_inertia(configuration, parameters[e, q], m, g)
             weight = MASS_GAUSS_WEIGHTS[q] * lengths[e]
-            mass[e] += weight * (b.T @ m @ b)
-            gyroscopic[e] += weight * (b.T @ g @ b)
+            # N = (N_0 I, N_1 I, N_2 I): the block of nodes (a, b) of N^T m N is N_a m N_b
+            for a in range(3):
+                left = MASS_SHAPE_VALUES[q, a]
+                for b in range(3):
+                    right = MASS_SHAPE_VALUES[q, b]
+                    for k in range(6):
+                        for l in range(6):
+                            mass[e, 6 * a + k, 6 * b + l] += weight * (left * m[k, l] * right)
+                            gyroscopic[e, 6 * a + k, 6 * b + l] += \
+                                weight * (left * g[k, l] * right)

@@ -9,13 +9,13 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '7d26e98ecd6d',
+ 'codegen/__init__.py': '447df6d43ce4',
  'theory/beam_energies.py': '1ac81a47a036',
  'theory/kinematics.py': '030286e28da6',
  'theory/memo.py': 'd0ddc6c18569',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/statics.py': '9c4aaebe0b3c'}
-BODY_HASH = "cb0be0da1b52484d"
+BODY_HASH = "da31c563487658ff"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')
 STATION_PARAMETERS = ('frame_11', 'frame_12', 'frame_13', 'frame_21', 'frame_22', 'frame_23', 'frame_31', 'frame_32', 'frame_33', 'dx0_B', 'dy0_B', 'dz0_B', 'twist_rate', 'precone', 'hub_radius', 'rotor_speed_squared', 'mass_per_length', 'eta_M', 'zeta_M', 'mass_inertia_flap', 'mass_inertia_lag', 'mass_product_of_inertia', 'g_x', 'g_y', 'g_z', 'f_x', 'f_y', 'f_z', 'C_11', 'C_12', 'C_13', 'C_14', 'C_15', 'C_16', 'C_22', 'C_23', 'C_24', 'C_25', 'C_26', 'C_33', 'C_34', 'C_35', 'C_36', 'C_44', 'C_45', 'C_46', 'C_55', 'C_56', 'C_66', 'x0_B', 'y0_B', 'z0_B', 'Ep2', 'Ep2_eta', 'Ep2_zeta', 'Ep4', 'eta_S', 'zeta_S')
@@ -1429,17 +1429,55 @@ def _element_fields(nodes, e, q, length, out):
 
 
 @njit(cache=True)
-def _field_matrix(q, length, out):
-    """B (12, 18): fields at Gauss point q = B @ (the element's three nodes' values)."""
-    out[:, :] = 0.0
+def _field_rows(q, length, h, out):
+    """out (18, n) = B^T h for h (12, n), B (12, 18) the fields at Gauss point q from the
+    element's three nodes' values (_element_fields): element value 6 a + 3 m + k enters
+    field 6 m + k by node a's shape value and field 6 m + k + 3 by its slope, so each row
+    of B^T h is two rows of h (the zeros of B multiplied out would only add zeros)."""
     for a in range(3):
         value = SHAPE_VALUES[q, a]
         slope = SHAPE_SLOPES[q, a] / length
-        for k in range(3):
-            out[k, 6 * a + k] = value
-            out[3 + k, 6 * a + k] = slope
-            out[6 + k, 6 * a + 3 + k] = value
-            out[9 + k, 6 * a + 3 + k] = slope
+        for m in range(2):
+            for k in range(3):
+                field = 6 * m + k
+                row = 6 * a + 3 * m + k
+                for j in range(h.shape[1]):
+                    out[row, j] = value * h[field, j] + slope * h[field + 3, j]
+
+
+@njit(cache=True)
+def _field_columns(q, length, h, out):
+    """out (n, 18) = h B for h (n, 12), B of _field_rows: each column two columns of h."""
+    for a in range(3):
+        value = SHAPE_VALUES[q, a]
+        slope = SHAPE_SLOPES[q, a] / length
+        for m in range(2):
+            for k in range(3):
+                field = 6 * m + k
+                column = 6 * a + 3 * m + k
+                for i in range(h.shape[0]):
+                    out[i, column] = h[i, field] * value + h[i, field + 3] * slope
+
+
+@njit(cache=True)
+def _add_field_form(q, length, weight, h, rows, out):
+    """out (18, 18) += weight B^T h B for a symmetric h (12, 12), B of _field_rows: the
+    upper triangle, mirrored (so that the sum is symmetric to the last bit); rows (18, 12)
+    is a work array."""
+    _field_rows(q, length, h, rows)
+    for a in range(3):
+        value = SHAPE_VALUES[q, a]
+        slope = SHAPE_SLOPES[q, a] / length
+        for m in range(2):
+            for k in range(3):
+                field = 6 * m + k
+                column = 6 * a + 3 * m + k
+                for row in range(column):
+                    entry = weight * (rows[row, field] * value + rows[row, field + 3] * slope)
+                    out[row, column] += entry
+                    out[column, row] += entry
+                out[column, column] += weight * (rows[column, field] * value
+                                                 + rows[column, field + 3] * slope)
 
 
 @njit(cache=True)
@@ -1450,18 +1488,19 @@ def element_potentials(nodes, lengths, parameters, energy, gradient, hessian):
     fields = np.empty(12)
     g = np.empty(12)
     h = np.empty((12, 12))
-    b = np.empty((12, 18))
+    rows = np.empty((18, 12))
     for e in range(lengths.size):
         energy[e] = 0.0
         gradient[e, :] = 0.0
         hessian[e, :, :] = 0.0
         for q in range(GAUSS_WEIGHTS.size):
             _element_fields(nodes, e, q, lengths[e], fields)
-            _field_matrix(q, lengths[e], b)
             weight = GAUSS_WEIGHTS[q] * lengths[e]
             energy[e] += weight * point_potential(fields, parameters[e, q], g, h)
-            gradient[e] += weight * (b.T @ g)
-            hessian[e] += weight * (b.T @ h @ b)
+            _field_rows(q, lengths[e], g.reshape((12, 1)), rows[:, :1])
+            for i in range(18):
+                gradient[e, i] += weight * rows[i, 0]
+            _add_field_form(q, lengths[e], weight, h, rows, hessian[e])
 
 
 @njit(cache=True)
@@ -2065,29 +2104,26 @@ def element_strains(nodes, lengths, parameters, strains, jacobians):
     """strains[e, q] (6) and jacobians[e, q] (6, 18): e and de/d(element values) at
     Gauss point q of element e."""
     fields = np.empty(12)
-    b = np.empty((12, 18))
     j = np.empty((6, 12))
     for e in range(lengths.size):
         for q in range(GAUSS_WEIGHTS.size):
             _element_fields(nodes, e, q, lengths[e], fields)
-            _field_matrix(q, lengths[e], b)
             point_strains(fields, parameters[e, q], strains[e, q], j)
-            jacobians[e, q] = j @ b
+            _field_columns(q, lengths[e], j, jacobians[e, q])
 
 
 @njit(cache=True)
 def element_strain_curvature(nodes, lengths, parameters, weights, out):
     """out[e] (18, 18) = sum_q w_q L B^T (sum_i weights[e, q, i] d2 e_i) B."""
     fields = np.empty(12)
-    b = np.empty((12, 18))
     h = np.empty((12, 12))
+    rows = np.empty((18, 12))
     for e in range(lengths.size):
         out[e, :, :] = 0.0
         for q in range(GAUSS_WEIGHTS.size):
             _element_fields(nodes, e, q, lengths[e], fields)
-            _field_matrix(q, lengths[e], b)
             point_strain_curvature(fields, parameters[e, q], weights[e, q], h)
-            out[e] += (GAUSS_WEIGHTS[q] * lengths[e]) * (b.T @ h @ b)
+            _add_field_form(q, lengths[e], GAUSS_WEIGHTS[q] * lengths[e], h, rows, out[e])
 
 
 @njit(cache=True)

@@ -63,8 +63,11 @@ def test_a_failed_warm_start_steps_the_load_on_and_is_recorded():
 
 def test_the_secant_start_of_two_equilibria_converges_sooner_to_the_same_state():
     """Blade IV at 6 Hz, 16 elements: Newton's method from the secant extrapolation in Omega^2
-    of the 5.8 and 5.9 Hz equilibria (``equilibrium_of(..., before=)``) takes fewer iterations
-    than from the 5.9 Hz one alone (measured 2 against 3) and finds the cold equilibrium."""
+    of the 5.8 and 5.9 Hz equilibria (``equilibrium_of(..., before=)``) reaches the residual's
+    noise in one iteration, where the first from the 5.9 Hz one alone leaves a residual of some
+    1e2 N (measured 6.4e-2 N against 1.1e2 N), and finds the cold equilibrium.  The iterations
+    after that are at the noise (how many the stopping test takes there, 2 or 3 in all, turns on
+    the residual's last bits), so their count is compared only as at most the warm start's."""
     blade = symblade.princeton_blade("IV")
     model = fem_statics.build_model(blade, 16)
     before, initial = (equilibrium_of(model, _centrifugal(s)) for s in (5.8, 5.9))
@@ -72,7 +75,8 @@ def test_the_secant_start_of_two_equilibria_converges_sooner_to_the_same_state()
     warm = equilibrium_of(model, _centrifugal(6.0), initial=initial)
     secant = equilibrium_of(model, _centrifugal(6.0), initial=initial, before=before)
     assert secant.warm_start and secant.converged_steps == (True,)
-    assert secant.iterations < warm.iterations
+    assert secant.iterations <= warm.iterations
+    assert secant.residual_norms[0][1] < 1e-2 * warm.residual_norms[0][1]
     assert np.abs(secant.node_positions - cold.node_positions).max() < 1e-9 * blade.length
     assert np.abs(secant.rotations - cold.rotations).max() < 1e-9
 

@@ -383,6 +383,46 @@ def test_the_helpers_quadrature_is_the_generated_one():
     assert np.abs(compiled).max() > 0
 
 
+def test_the_uncompiled_statics_products_are_the_compiled_ones():
+    """An uncompiled deformed solve runs the generated statics' field-matrix products and the
+    deformed inertia's element matrices as NumPy products (python_stand_in): the same values as
+    the compiled kernels (to rounding), so that its Newton path and modes are the compiled
+    ones."""
+    from symblade.analysis import parallel_compile
+    from symblade.fem import deformed, kernels
+    from symblade.fem import statics as fem_statics
+
+    statics, inertia = kernels.statics_module(), kernels.deformed_inertia_module()
+    rng = np.random.default_rng(5)
+    h = rng.standard_normal((12, 12))
+    h += h.T
+    rows = np.empty((18, 12))
+    for name, arguments, shape in (("_field_rows", (1, 0.7, h), (18, 12)),
+                                   ("_field_columns", (0, 0.7, h[:6]), (6, 18)),
+                                   ("_add_field_form", (1, 0.7, 0.35, h, rows), (18, 18))):
+        kernel = getattr(statics, name)
+        compiled, numpy = np.ones(shape), np.ones(shape)
+        kernel(*arguments, compiled)
+        stand_in = parallel_compile.python_stand_in(kernel.py_func)
+        assert stand_in is not kernel.py_func
+        stand_in(*arguments, numpy)
+        assert np.allclose(numpy, compiled, rtol=0, atol=1e-14 * np.abs(compiled).max())
+        assert np.abs(compiled - 1.0).max() > 1.0
+    model = fem_statics.build_model(symblade.princeton_blade("IV"), 3)
+    nodes = model.reference_nodes()
+    nodes[1:] += 0.1 * rng.standard_normal(nodes[1:].shape)
+    table = deformed.inertia_table(model)
+    compiled, numpy = (np.empty((3, 18, 18)) for _ in range(2))
+    compiled_g, numpy_g = (np.empty((3, 18, 18)) for _ in range(2))
+    inertia.element_inertia(nodes, model.lengths, table, compiled, compiled_g)
+    stand_in = parallel_compile.python_stand_in(inertia.element_inertia.py_func)
+    assert stand_in is not inertia.element_inertia.py_func
+    stand_in(nodes, model.lengths, table, numpy, numpy_g)
+    for got, want in ((numpy, compiled), (numpy_g, compiled_g)):
+        assert np.allclose(got, want, rtol=0, atol=1e-14 * np.abs(want).max())
+        assert np.abs(want).max() > 0
+
+
 def test_the_helper_runs_a_solve_with_python_station_kernels(tmp_path):
     """The helper process itself (warm cache: it compiles nothing here): it reads its arguments,
     deletes their file and runs the solve with the generated kernels as Python."""

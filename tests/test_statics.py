@@ -416,6 +416,108 @@ def test_tangent_is_the_derivative_of_the_residual():
     assert np.abs(skew).max() < 1e-12 * np.abs(tangent).max()
 
 
+def _field_matrix(statics, q, length):
+    """B (12, 18): the fields (x, x', c, c') at Gauss point q from the element's three nodes'
+    values (x, c), written out: node a's shape value and slope on each component."""
+    b = np.zeros((12, 18))
+    for a in range(3):
+        for m in range(2):  # positions, rotation parameters
+            for k in range(3):
+                b[6 * m + k, 6 * a + 3 * m + k] = statics.SHAPE_VALUES[q, a]
+                b[6 * m + 3 + k, 6 * a + 3 * m + k] = statics.SHAPE_SLOPES[q, a] / length
+    return b
+
+
+def test_the_element_kernels_are_the_gauss_rule_of_the_point_kernels():
+    """The element kernels (which apply the field matrix by its structure) against the point
+    kernels carried to the element's values by B written out: sum_q w_q h B^T g and
+    B^T H B of the potential and of the strains' curvature, J B of the strains; and the
+    deformed inertia's element matrices against N^T m N with N = (N_0 I, N_1 I, N_2 I)."""
+    from symblade.fem import deformed
+
+    model, loads, nodes = _loaded_model([300.0, -900.0, 400.0])
+    statics = fem_statics.kernels.statics_module()
+    table = model.loaded_table(loads, 1.0)
+    n = model.n_elements
+    energy, gradient, hessian = np.empty(n), np.empty((n, 18)), np.empty((n, 18, 18))
+    statics.element_potentials(nodes, model.lengths, table, energy, gradient, hessian)
+    strains, jacobians = np.empty((n, 2, 6)), np.empty((n, 2, 6, 18))
+    statics.element_strains(nodes, model.lengths, table, strains, jacobians)
+    weights = np.random.default_rng(3).standard_normal((n, 2, 6))
+    curvature = np.empty((n, 18, 18))
+    statics.element_strain_curvature(nodes, model.lengths, table, weights, curvature)
+    g, h, c = np.empty(12), np.empty((12, 12)), np.empty((12, 12))
+    point_strains, point_jacobian = np.empty(6), np.empty((6, 12))
+    for e in range(n):
+        values = nodes[2 * e:2 * e + 3].ravel()
+        expected = [0.0, np.zeros(18), np.zeros((18, 18)), np.zeros((18, 18))]
+        for q in range(2):
+            b = _field_matrix(statics, q, model.lengths[e])
+            fields = b @ values
+            weight = statics.GAUSS_WEIGHTS[q] * model.lengths[e]
+            expected[0] += weight * statics.point_potential(fields, table[e, q], g, h)
+            expected[1] += weight * (b.T @ g)
+            expected[2] += weight * (b.T @ h @ b)
+            statics.point_strain_curvature(fields, table[e, q], weights[e, q], c)
+            expected[3] += weight * (b.T @ c @ b)
+            statics.point_strains(fields, table[e, q], point_strains, point_jacobian)
+            np.testing.assert_allclose(strains[e, q], point_strains, rtol=0,
+                                       atol=1e-14 * np.abs(point_strains).max())
+            np.testing.assert_allclose(jacobians[e, q], point_jacobian @ b, rtol=0,
+                                       atol=1e-14 * np.abs(jacobians[e, q]).max())
+        for got, want in zip((energy[e], gradient[e], hessian[e], curvature[e]), expected):
+            np.testing.assert_allclose(got, want, rtol=0, atol=1e-13 * np.abs(want).max())
+    inertia = fem_statics.kernels.deformed_inertia_module()
+    parameters = deformed.inertia_table(model)
+    mass, gyroscopic = np.empty((n, 18, 18)), np.empty((n, 18, 18))
+    inertia.element_inertia(nodes, model.lengths, parameters, mass, gyroscopic)
+    m, r = np.empty((6, 6)), np.empty((6, 6))
+    for e in range(n):
+        want_mass, want_gyroscopic = np.zeros((18, 18)), np.zeros((18, 18))
+        for q in range(inertia.MASS_GAUSS_WEIGHTS.size):
+            shape = np.hstack([value * np.eye(6) for value in inertia.MASS_SHAPE_VALUES[q]])
+            inertia.point_inertia(shape @ nodes[2 * e:2 * e + 3].ravel(), parameters[e, q], m, r)
+            weight = inertia.MASS_GAUSS_WEIGHTS[q] * model.lengths[e]
+            want_mass += weight * (shape.T @ m @ shape)
+            want_gyroscopic += weight * (shape.T @ r @ shape)
+        np.testing.assert_allclose(mass[e], want_mass, rtol=0, atol=1e-14 * np.abs(want_mass).max())
+        np.testing.assert_allclose(gyroscopic[e], want_gyroscopic, rtol=0,
+                                   atol=1e-14 * np.abs(want_gyroscopic).max())
+
+
+def test_the_field_matrix_the_element_kernels_apply_is_the_theorys_layout():
+    """The element kernels apply B by a fixed structure (_element_fields, _field_rows,
+    _field_columns, _add_field_form: each value of a node enters one field by its shape value
+    and one by its slope; the deformed inertia takes a node's values as its CONFIGURATION).
+    That structure is the one read off the theory's symbols: which of statics.FIELDS is which
+    position or rotation parameter or the slope of one, a node's values (x, c), three nodes; so
+    that a theory reordering or adding fields fails here rather than giving wrong tangents."""
+    from symblade.theory import deformed_inertia
+    from symblade.theory import statics as theory
+
+    statics = fem_statics.kernels.statics_module()
+    node_values = (*theory.position, *theory.gibbs)  # a node's values as the model stores them
+    n = len(node_values)
+    assert tuple(deformed_inertia.CONFIGURATION) == node_values
+    assert theory.NODE_VALUES == n and len(theory.NODE_XI) == 3
+    slope_of = dict(zip((*theory.position_slope, *theory.gibbs_slope), node_values))
+    length = 0.7
+    nodes = np.random.default_rng(7).standard_normal((3, n))
+    fields = np.empty(len(theory.FIELDS))
+    for q in range(statics.GAUSS_WEIGHTS.size):
+        want = np.zeros((len(theory.FIELDS), 3 * n))
+        for i, field in enumerate(theory.FIELDS):
+            if field in slope_of:
+                want[i, node_values.index(slope_of[field])::n] = statics.SHAPE_SLOPES[q] / length
+            else:
+                want[i, node_values.index(field)::n] = statics.SHAPE_VALUES[q]
+        b = np.empty_like(want)
+        statics._field_columns(q, length, np.eye(len(theory.FIELDS)), b)
+        assert np.array_equal(b, want)
+        statics._element_fields(nodes, 0, q, length, fields)
+        np.testing.assert_allclose(fields, want @ nodes.ravel(), rtol=0, atol=1e-14)
+
+
 def test_without_a_tip_moment_the_residual_is_the_gradient_of_the_energy():
     """Conservative loads: the residual is the gradient of the potential energy and the
     tangent is symmetric (to round-off)."""

@@ -16,10 +16,10 @@ INTERPRETED_DOFS degrees of freedom (first_solve), it
   writes each cache file whole (a temporary file, then renamed), so a background compile killed
   at any moment leaves no broken entry (an index without its data file reads as missing);
 - runs this solve uncompiled: every symblade kernel that the cache does not hold (yet) as its
-  Python function (symblade.kernel_cache.interpreted; the generated element quadrature as NumPy
-  products, python_stand_in), those it holds loaded from it and compiled, on one thread
-  (Python holds the GIL), the same algorithm: the results agree with the compiled solve's to
-  rounding.  One note line says so.
+  Python function (symblade.kernel_cache.interpreted; the generated element quadrature, the
+  statics' field-matrix products and the deformed inertia as NumPy products, python_stand_in),
+  those it holds loaded from it and compiled, on one thread (Python holds the GIL), the same
+  algorithm: the results agree with the compiled solve's to rounding.  One note line says so.
 
 A later solve of the same process runs compiled once the background compile has filled the
 cache, uncompiled again while it runs (if small), and as below otherwise.  Being a per-thread
@@ -646,17 +646,76 @@ def _numpy_quadrature(module):
     return element_quadrature
 
 
+def _numpy_field_products(module):
+    """The generated statics' products with the field matrix B (``_field_rows``,
+    ``_field_columns``, ``_add_field_form``, which the compiled kernels apply by B's structure)
+    as NumPy products with B written out: equal to rounding, and as Python a few matrix products
+    instead of loops over B's entries."""
+    import numpy as np
+
+    columns = np.arange(18)  # element value 6 a + 3 m + k: node a, field 6 m + k
+    node = columns // 6
+    field = 6 * ((columns % 6) // 3) + columns % 3
+
+    def field_matrix(q, length):
+        b = np.zeros((12, 18))
+        b[field, columns] = module.SHAPE_VALUES[q, node]
+        b[field + 3, columns] = module.SHAPE_SLOPES[q, node] / length
+        return b
+
+    def _field_rows(q, length, h, out):
+        out[:] = field_matrix(q, length).T @ h
+
+    def _field_columns(q, length, h, out):
+        out[:] = h @ field_matrix(q, length)
+
+    def _add_field_form(q, length, weight, h, rows, out):
+        b = field_matrix(q, length)
+        out += weight * (b.T @ h @ b)
+
+    return {"_field_rows": _field_rows, "_field_columns": _field_columns,
+            "_add_field_form": _add_field_form}
+
+
+def _numpy_inertia(module):
+    """The generated deformed inertia's ``element_inertia`` as NumPy products, N^T m N with
+    N = (N_0 I, N_1 I, N_2 I) (the same products, in NumPy's order: equal to rounding)."""
+    import numpy as np
+
+    point_inertia = module.point_inertia
+
+    def element_inertia(nodes, lengths, parameters, mass, gyroscopic):
+        m, g = np.empty((6, 6)), np.empty((6, 6))
+        mass[:] = 0.0
+        gyroscopic[:] = 0.0
+        for e in range(lengths.size):
+            for q in range(module.MASS_GAUSS_WEIGHTS.size):
+                shape = np.kron(module.MASS_SHAPE_VALUES[q][None, :], np.eye(6))  # (6, 18)
+                point_inertia(shape @ nodes[2 * e:2 * e + 3].ravel(), parameters[e, q], m, g)
+                weight = module.MASS_GAUSS_WEIGHTS[q] * lengths[e]
+                mass[e] += weight * (shape.T @ m @ shape)
+                gyroscopic[e] += weight * (shape.T @ g @ shape)
+
+    return element_inertia
+
+
+# the generated kernels an uncompiled call runs as NumPy products: name -> the stand-in of a
+# module's kernel of that name
+_NUMPY_STAND_INS = {"element_quadrature": _numpy_quadrature, "element_inertia": _numpy_inertia,
+                    **{name: (lambda module, name=name: _numpy_field_products(module)[name])
+                       for name in ("_field_rows", "_field_columns", "_add_field_form")}}
 _STAND_INS: dict = {}
 
 
 def python_stand_in(py_func):
     """What an uncompiled call of ``py_func`` runs (symblade.kernel_cache.STAND_IN): the
-    generated element quadrature as NumPy products, any other function itself."""
-    if py_func.__name__ == "element_quadrature" and \
-            py_func.__module__.startswith("symblade.generated."):
+    generated element quadrature, the statics' field-matrix products and the deformed inertia's
+    element matrices as NumPy products (_NUMPY_STAND_INS), any other function itself."""
+    build = _NUMPY_STAND_INS.get(py_func.__name__)
+    if build is not None and py_func.__module__.startswith("symblade.generated."):
         stand_in = _STAND_INS.get(py_func)
         if stand_in is None:
-            stand_in = _STAND_INS[py_func] = _numpy_quadrature(sys.modules[py_func.__module__])
+            stand_in = _STAND_INS[py_func] = build(sys.modules[py_func.__module__])
         return stand_in
     return py_func
 
