@@ -21,9 +21,23 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 # a background compile that would outlive its test (tests/test_tiered_first_solve.py unsets it
 # where it tests that)
 os.environ["SYMBLADE_BACKGROUND_COMPILE"] = "0"
+# The suite's kernels compile at LLVM optimisation level 1 (Numba's NUMBA_OPT, default 3) unless
+# the environment sets a level, set before Numba loads (the processes the suite starts inherit
+# it): on an empty kernel cache PRECOMPILE compiles for some 300 s of CPU, 12 % less at level 1
+# (LLVM's passes are cheaper; Numba's typing is not), with the same results bit for bit (without
+# fast-math no level reorders a floating-point operation) and no slower kernels
+# (docs/performance.md, "Test suite").
+os.environ.setdefault("NUMBA_OPT", "1")
 
 import symblade  # noqa: E402
 from symblade import kernel_cache  # noqa: E402
+
+# ... into a kernel cache of the suite's own, beside the user's (the processes it starts
+# inherit it too): Numba's cache entries do not record the level they were compiled at, so the
+# user's solves never load a kernel the suite compiled, nor the suite one compiled at another level
+os.environ[kernel_cache.ENVIRONMENT_VARIABLE] = str(
+    kernel_cache.cache_root() / f"tests-optimisation-level-{os.environ['NUMBA_OPT']}")
+
 from symblade.analysis import parallel_compile  # noqa: E402
 from symblade.theory import memo  # noqa: E402
 from symblade.reports.paper import seed_tables  # noqa: E402

@@ -27,22 +27,13 @@ from symblade.theory import kinematics as kin
 ROOT = Path(__file__).resolve().parents[1]
 # tests/conftest.py's PRECOMPILED: the file that exists once PRECOMPILE has ended
 PRECOMPILED = "SYMBLADE_TESTS_PRECOMPILED"
-# LLVM's optimisation level for the kernels a copy's interpreters compile (Numba's NUMBA_OPT,
-# default 3), unless the environment sets it: the kernels the theory change rewrote run as
-# Python (PRELUDE), so what compiles there are the hand-written kernels the seeded cache lacks
-# (all of them in a run of this module alone on an empty kernel cache); at level 1 kernels
-# compile in about a fifth less CPU than at level 3 (docs/performance.md, "Test suite") with
-# the same results bit for bit (without fast-math no level reorders a floating-point
-# operation) and about the same run time.  The copies' entries stay in their own cache
-# directories (named for their theory hashes): no kernel of this package is compiled so.
-COPY_NUMBA_OPT = "1"
 
 
 class Copy:
     """A copy of the package (theory, generated kernels) run in fresh interpreters."""
 
     def __init__(self, path: Path, environment: dict):
-        self.path, self.environment = path, {"NUMBA_OPT": COPY_NUMBA_OPT, **environment}
+        self.path, self.environment = path, environment
         shutil.copytree(ROOT / "symblade", path / "symblade")
         shutil.copytree(ROOT / "generated", path / "generated")
         shutil.copy2(ROOT / "pyproject.toml", path / "pyproject.toml")
