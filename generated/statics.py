@@ -9,13 +9,13 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '447df6d43ce4',
+ 'codegen/__init__.py': 'b716ef8d4802',
  'theory/beam_energies.py': '1ac81a47a036',
  'theory/kinematics.py': '030286e28da6',
  'theory/memo.py': 'd0ddc6c18569',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/statics.py': '9c4aaebe0b3c'}
-BODY_HASH = "da31c563487658ff"
+BODY_HASH = "f1c9991593bd31f6"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')
 STATION_PARAMETERS = ('frame_11', 'frame_12', 'frame_13', 'frame_21', 'frame_22', 'frame_23', 'frame_31', 'frame_32', 'frame_33', 'dx0_B', 'dy0_B', 'dz0_B', 'twist_rate', 'precone', 'hub_radius', 'rotor_speed_squared', 'mass_per_length', 'eta_M', 'zeta_M', 'mass_inertia_flap', 'mass_inertia_lag', 'mass_product_of_inertia', 'g_x', 'g_y', 'g_z', 'f_x', 'f_y', 'f_z', 'C_11', 'C_12', 'C_13', 'C_14', 'C_15', 'C_16', 'C_22', 'C_23', 'C_24', 'C_25', 'C_26', 'C_33', 'C_34', 'C_35', 'C_36', 'C_44', 'C_45', 'C_46', 'C_55', 'C_56', 'C_66', 'x0_B', 'y0_B', 'z0_B', 'Ep2', 'Ep2_eta', 'Ep2_zeta', 'Ep4', 'eta_S', 'zeta_S')
@@ -1446,20 +1446,6 @@ def _field_rows(q, length, h, out):
 
 
 @njit(cache=True)
-def _field_columns(q, length, h, out):
-    """out (n, 18) = h B for h (n, 12), B of _field_rows: each column two columns of h."""
-    for a in range(3):
-        value = SHAPE_VALUES[q, a]
-        slope = SHAPE_SLOPES[q, a] / length
-        for m in range(2):
-            for k in range(3):
-                field = 6 * m + k
-                column = 6 * a + 3 * m + k
-                for i in range(h.shape[0]):
-                    out[i, column] = h[i, field] * value + h[i, field + 3] * slope
-
-
-@njit(cache=True)
 def _add_field_form(q, length, weight, h, rows, out):
     """out (18, 18) += weight B^T h B for a symmetric h (12, 12), B of _field_rows: the
     upper triangle, mirrored (so that the sum is symmetric to the last bit); rows (18, 12)
@@ -2109,7 +2095,7 @@ def element_strains(nodes, lengths, parameters, strains, jacobians):
         for q in range(GAUSS_WEIGHTS.size):
             _element_fields(nodes, e, q, lengths[e], fields)
             point_strains(fields, parameters[e, q], strains[e, q], j)
-            _field_columns(q, lengths[e], j, jacobians[e, q])
+            _field_rows(q, lengths[e], j.T, jacobians[e, q].T)  # h B = (B^T h^T)^T
 
 
 @njit(cache=True)

@@ -398,7 +398,7 @@ def test_the_uncompiled_statics_products_are_the_compiled_ones():
     h += h.T
     rows = np.empty((18, 12))
     for name, arguments, shape in (("_field_rows", (1, 0.7, h), (18, 12)),
-                                   ("_field_columns", (0, 0.7, h[:6]), (6, 18)),
+                                   ("_field_rows", (0, 0.7, h[:6].T), (18, 6)),  # a transposed view
                                    ("_add_field_form", (1, 0.7, 0.35, h, rows), (18, 18))):
         kernel = getattr(statics, name)
         compiled, numpy = np.ones(shape), np.ones(shape)

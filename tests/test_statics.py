@@ -487,7 +487,7 @@ def test_the_element_kernels_are_the_gauss_rule_of_the_point_kernels():
 
 def test_the_field_matrix_the_element_kernels_apply_is_the_theorys_layout():
     """The element kernels apply B by a fixed structure (_element_fields, _field_rows,
-    _field_columns, _add_field_form: each value of a node enters one field by its shape value
+    _add_field_form: each value of a node enters one field by its shape value
     and one by its slope; the deformed inertia takes a node's values as its CONFIGURATION).
     That structure is the one read off the theory's symbols: which of statics.FIELDS is which
     position or rotation parameter or the slope of one, a node's values (x, c), three nodes; so
@@ -511,9 +511,9 @@ def test_the_field_matrix_the_element_kernels_apply_is_the_theorys_layout():
                 want[i, node_values.index(slope_of[field])::n] = statics.SHAPE_SLOPES[q] / length
             else:
                 want[i, node_values.index(field)::n] = statics.SHAPE_VALUES[q]
-        b = np.empty_like(want)
-        statics._field_columns(q, length, np.eye(len(theory.FIELDS)), b)
-        assert np.array_equal(b, want)
+        transposed = np.empty_like(want.T)
+        statics._field_rows(q, length, np.eye(len(theory.FIELDS)), transposed)
+        assert np.array_equal(transposed.T, want)
         statics._element_fields(nodes, 0, q, length, fields)
         np.testing.assert_allclose(fields, want @ nodes.ravel(), rtol=0, atol=1e-14)
 

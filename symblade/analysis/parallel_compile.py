@@ -648,7 +648,7 @@ def _numpy_quadrature(module):
 
 def _numpy_field_products(module):
     """The generated statics' products with the field matrix B (``_field_rows``,
-    ``_field_columns``, ``_add_field_form``, which the compiled kernels apply by B's structure)
+    ``_add_field_form``, which the compiled kernels apply by B's structure)
     as NumPy products with B written out: equal to rounding, and as Python a few matrix products
     instead of loops over B's entries."""
     import numpy as np
@@ -666,15 +666,11 @@ def _numpy_field_products(module):
     def _field_rows(q, length, h, out):
         out[:] = field_matrix(q, length).T @ h
 
-    def _field_columns(q, length, h, out):
-        out[:] = h @ field_matrix(q, length)
-
     def _add_field_form(q, length, weight, h, rows, out):
         b = field_matrix(q, length)
         out += weight * (b.T @ h @ b)
 
-    return {"_field_rows": _field_rows, "_field_columns": _field_columns,
-            "_add_field_form": _add_field_form}
+    return {"_field_rows": _field_rows, "_add_field_form": _add_field_form}
 
 
 def _numpy_inertia(module):
@@ -703,7 +699,7 @@ def _numpy_inertia(module):
 # module's kernel of that name
 _NUMPY_STAND_INS = {"element_quadrature": _numpy_quadrature, "element_inertia": _numpy_inertia,
                     **{name: (lambda module, name=name: _numpy_field_products(module)[name])
-                       for name in ("_field_rows", "_field_columns", "_add_field_form")}}
+                       for name in ("_field_rows", "_add_field_form")}}
 _STAND_INS: dict = {}
 
 
