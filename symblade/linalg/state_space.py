@@ -40,6 +40,10 @@ ROUNDING_FLOOR = 100.0 * np.finfo(float).eps
 # iteration (``hessenberg_eigenvectors``; some 1e-13 on a blade's Krylov process): ten thousand
 # times the rounding of double precision, past which dgeev's own vectors are taken
 VECTOR_RESIDUAL = 1e4 * np.finfo(float).eps
+# the Krylov-Schur restarts (``arnoldi``) past which the eigen-solver gives up: each keeps half
+# the Arnoldi basis beyond the wanted pairs, a dozen suffice where the wanted eigenvalues are
+# near a cluster of others
+MAX_RESTARTS = 50
 
 
 @dataclass(frozen=True)
@@ -532,6 +536,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
         start = np.random.default_rng(0).standard_normal(size)
     basis[0] = start / np.linalg.norm(start)
     steps, target = 0, min(limit, first_steps or 2 * wanted + 28)
+    restarts = 0
     while True:
         for j in range(steps, target):
             w = np.ascontiguousarray(operator(basis[j]), dtype=float)
@@ -542,7 +547,11 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
                 break
             np.divide(w, norm, out=basis[j + 1])
         steps = target
-        if choose is None:  # only the wanted pairs' vectors
+        if choose is None and restarts:  # a restarted H is no longer Hessenberg
+            theta, y = np.linalg.eig(hessenberg[:steps, :steps])
+            best = np.argsort(-np.abs(theta), kind="stable")[:wanted]
+            wanted_y = y[:, best]
+        elif choose is None:  # only the wanted pairs' vectors
             theta, best, wanted_y = ritz_pairs(hessenberg[:steps, :steps], wanted)
         else:
             theta, y = np.linalg.eig(hessenberg[:steps, :steps])
@@ -563,9 +572,56 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
                                                    wanted_y[:, kept])
         if steps >= limit:
             worst = np.max(residual / bound, initial=0.0) * tolerance
-            raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
-                               f"{steps} Arnoldi steps ({best.size} of {wanted} wanted Ritz "
-                               f"pairs, largest relative residual {worst:.3g})")
+            if choose is not None or restarts == MAX_RESTARTS:
+                raise NotConverged(
+                    f"the sparse state-space eigen-solver did not converge in {steps} Arnoldi "
+                    f"steps{f' and {restarts} restarts' if restarts else ''} ({best.size} of "
+                    f"{wanted} wanted Ritz pairs, largest relative residual {worst:.3g})")
+            steps = krylov_schur_restart(basis, hessenberg, steps,
+                                         wanted + (limit - wanted) // 2)
+            restarts += 1
+            # after a restart, one check a full basis: each is a dense eigen-solve of H
+            target = limit
+            continue
         # an even extension: an odd space may hold a lone real Ritz value among the wanted,
         # not yet converged (the conjugate pairs' Ritz values come in pairs)
         target = min(limit, steps + max(8, 2 * int(growth * steps / 2)))
+
+
+def schur_block_eigenvalues(schur_form: np.ndarray) -> np.ndarray:
+    """The eigenvalues of a real Schur form in its diagonal order, a 2 x 2 block's pair from
+    its entries (LAPACK's standardised block [[a, b], [c, a]], b c < 0: a +- i sqrt(-b c))."""
+    values = np.diag(schur_form).astype(complex)
+    for i in np.flatnonzero(np.diag(schur_form, -1)):
+        imaginary = np.sqrt(abs(schur_form[i, i + 1] * schur_form[i + 1, i]))
+        values[i] = 0.5 * (schur_form[i, i] + schur_form[i + 1, i + 1]) + 1j * imaginary
+        values[i + 1] = np.conj(values[i])
+    return values
+
+
+def krylov_schur_restart(basis: np.ndarray, hessenberg: np.ndarray, steps: int,
+                         kept: int) -> int:
+    """Stewart's Krylov-Schur restart (SIAM J. Matrix Anal. Appl. 23, 2002) of the Arnoldi
+    relation ``A V_m = V_m H_m + h v_{m+1} e_m^T`` (m = ``steps``, V the rows of ``basis``):
+    with the real Schur form H_m = Z T Z^T reordered (dtrsen) so that its ``kept`` eigenvalues
+    of largest |mu| lead (a conjugate pair whole, so some one more), the relation
+    ``A V_m Z_k = V_m Z_k T_k + v_{m+1} (h Z[m - 1, :k])`` of k columns is kept, in place:
+    ``basis[:k]`` = (V_m Z_k)^T, ``basis[k]`` = v_{m+1}, ``hessenberg[:k + 1, :k]`` the
+    Schur block over the row h Z[m - 1, :k].  Returns k, the size the Arnoldi process goes on
+    from; NotConverged where the reordering fails (eigenvalues too close to swap)."""
+    schur_form, vectors = scipy.linalg.schur(hessenberg[:steps, :steps], output="real")
+    magnitude = np.abs(schur_block_eigenvalues(schur_form))
+    cut = np.sort(magnitude)[::-1][kept - 1]
+    schur_form, vectors, _, _, k, _, _, info = scipy.linalg.lapack.dtrsen(
+        (magnitude >= cut).astype(np.int32), schur_form, vectors, job="N")
+    if info != 0:
+        raise NotConverged(f"the sparse state-space eigen-solver could not restart: the "
+                           f"reordering of the Schur form of its {steps} Arnoldi steps failed "
+                           f"(dtrsen info {info})")
+    coupling = hessenberg[steps, steps - 1] * vectors[steps - 1, :k]
+    basis[:k] = vectors[:, :k].T @ basis[:steps]
+    basis[k] = basis[steps]
+    hessenberg[:] = 0.0
+    hessenberg[:k, :k] = np.triu(schur_form[:k, :k], -1)
+    hessenberg[k, :k] = coupling
+    return k
