@@ -41,9 +41,12 @@ ROUNDING_FLOOR = 100.0 * np.finfo(float).eps
 # times the rounding of double precision, past which dgeev's own vectors are taken
 VECTOR_RESIDUAL = 1e4 * np.finfo(float).eps
 # the Krylov-Schur restarts (``arnoldi``) past which the eigen-solver gives up: each keeps half
-# the Arnoldi basis beyond the wanted pairs, a dozen suffice where the wanted eigenvalues are
-# near a cluster of others
-MAX_RESTARTS = 50
+# the Arnoldi basis beyond the wanted pairs; one suffices where the wanted eigenvalues neighbour
+# the DTU 10 MW blade's cluster of overdamped roots
+MAX_RESTARTS = 20
+# the restarts in a row that do not halve the largest unconverged residual, past which the
+# wanted pairs are taken to stagnate (members of a cluster too tight for one Krylov vector)
+STALLED_RESTARTS = 3
 
 
 @dataclass(frozen=True)
@@ -518,8 +521,12 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     given, names the wanted Ritz pairs instead of the largest |mu|: the indices into the Ritz
     values theta (``ritz(indices)`` gives their vectors, ``residual`` every pair's residual
     norm), ``wanted`` of them once they are all there, each converged at a residual of at most
-    tol^2 |mu| or ROUNDING_FLOOR times the largest |mu|; ``limit``: the most Arnoldi steps
-    (default max(4 wanted + 40, 200)); ``first_steps``: the steps before the first check
+    tol^2 |mu| or ROUNDING_FLOOR times the largest |mu|; ``limit``: the size of the Krylov
+    space (default max(4 wanted + 40, 200)), past which (``choose`` not given) it is restarted
+    (``krylov_schur_restart``, keeping the Ritz pairs of largest |mu|: the wanted and half the
+    rest) and extended to ``limit`` again, with a wanted pair that ``keep`` drops converged
+    once its Ritz value plus residual lies below the kept |mu|; NotConverged after
+    MAX_RESTARTS restarts, or STALLED_RESTARTS in a row without progress; ``first_steps``: the steps before the first check
     (default 2 wanted + 28; then 8 more a check, or ``growth`` times the steps taken where that
     is more: each check is an eigen-solve of the Hessenberg matrix, dearer than the Arnoldi
     steps a larger extension may take beyond the fewest needed); ``keep(mu)``: the indices
@@ -536,7 +543,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
         start = np.random.default_rng(0).standard_normal(size)
     basis[0] = start / np.linalg.norm(start)
     steps, target = 0, min(limit, first_steps or 2 * wanted + 28)
-    restarts = 0
+    restarts, stalled, least = 0, 0, np.inf
     while True:
         for j in range(steps, target):
             w = np.ascontiguousarray(operator(basis[j]), dtype=float)
@@ -566,17 +573,30 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             # chosen pairs may lie far below the largest |mu|, whose rounding (eps |mu|_max)
             # bounds every residual
             bound = np.maximum(bound, ROUNDING_FLOOR * np.max(np.abs(theta)))
-        if (complete and np.all(residual <= bound)) or steps == size:
-            kept = np.arange(best.size) if keep is None else keep(theta[best])
+        kept = np.arange(best.size) if keep is None else keep(theta[best])
+        converged = residual <= bound
+        if restarts and complete:
+            # a wanted pair that is not returned guards only that none lies above the returned
+            # ones: its Ritz value, moved by its residual, below the smallest returned |mu|
+            guards = np.setdiff1d(np.arange(best.size), kept)
+            floor = np.min(np.abs(theta[best[kept]]), initial=np.inf)
+            converged[guards] |= np.abs(theta[best[guards]]) + residual[guards] < floor
+        if (complete and np.all(converged)) or steps == size:
             return theta[best[kept]], _combination(basis[:steps, :components],
                                                    wanted_y[:, kept])
         if steps >= limit:
-            worst = np.max(residual / bound, initial=0.0) * tolerance
-            if choose is not None or restarts == MAX_RESTARTS:
+            worst = np.max(np.where(converged, 0.0, residual / bound), initial=0.0) * tolerance
+            stalled = stalled + 1 if restarts and worst > 0.5 * least else 0
+            least = min(least, worst)
+            if choose is not None or restarts == MAX_RESTARTS or stalled == STALLED_RESTARTS:
+                stall = (f", {stalled} restarts without progress: the wanted eigenvalues reach "
+                         f"into a cluster too close to resolve; ask for fewer modes"
+                         if stalled == STALLED_RESTARTS else "")
                 raise NotConverged(
                     f"the sparse state-space eigen-solver did not converge in {steps} Arnoldi "
                     f"steps{f' and {restarts} restarts' if restarts else ''} ({best.size} of "
-                    f"{wanted} wanted Ritz pairs, largest relative residual {worst:.3g})")
+                    f"{wanted} wanted Ritz pairs, largest relative residual {worst:.3g}"
+                    f"{stall})")
             steps = krylov_schur_restart(basis, hessenberg, steps,
                                          wanted + (limit - wanted) // 2)
             restarts += 1
