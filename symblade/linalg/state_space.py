@@ -13,8 +13,10 @@ factorised once (for a blade, the solves in deformation coordinates of symblade.
 which keep their digits on fine meshes; else a band Cholesky factor where K is symmetric
 positive definite, else LAPACK's band LU where K is banded, else a sparse LU), and the products
 keep the band structure (M x_2 + D x_1 one compiled pass where both are banded), so a step
-costs O(n b).  An Arnoldi process in real arithmetic (``arnoldi``) finds both members of each
-conjugate pair; one of each (Im lambda >= 0) is kept.  The dense reference is
+costs O(n b).  An Arnoldi process in real arithmetic (``arnoldi``, restarted by Stewart's
+Krylov-Schur method where one Krylov space of its limit does not converge: wanted modes beside
+a cluster of overdamped roots) finds both members of each conjugate pair; one of each
+(Im lambda >= 0) is kept.  The dense reference is
 symblade.linalg.gyroscopic.solve_general.
 """
 from __future__ import annotations
