@@ -529,9 +529,10 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     rest) and extended to ``limit`` again, with a wanted pair that ``keep`` drops converged
     once its Ritz value plus residual lies below the kept |mu|; NotConverged after
     MAX_RESTARTS restarts, or STALLED_RESTARTS in a row without progress; ``first_steps``:
-    the steps before the first check (default 2 wanted + 28; then 8 more a check, or ``growth`` times the steps taken where that
-    is more: each check is an eigen-solve of the Hessenberg matrix, dearer than the Arnoldi
-    steps a larger extension may take beyond the fewest needed); ``keep(mu)``: the indices
+    the steps before the first check (default 2 wanted + 28; then 8 more a check, or
+    ``growth`` times the steps taken where that is more: each check is an eigen-solve of the
+    Hessenberg matrix, dearer than the Arnoldi steps a larger extension may take beyond the
+    fewest needed); ``keep(mu)``: the indices
     of the converged wanted mu whose eigenvectors are returned (default all), and
     ``components``: how many leading components of them (default all), so that no Ritz vector
     is formed in full that the caller drops.  Written out rather than ARPACK's: its eigenvector
