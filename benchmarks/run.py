@@ -1193,6 +1193,14 @@ def bench_damping(run: Run):
     say(f"    4096 elements, 6 modes, damped: {fmt_time(t_fine)} ({fine.method})")
     run.rows.append(("(k') damped solve, 4096 el., 6 modes", fmt_time(t_fine), "-", "-",
                      fine.method, "-", None))
+    # the htc's damping puts a cluster of overdamped roots just above the 42nd mode: the
+    # state-space Arnoldi process converges there only once restarted
+    dtu = symblade.read_hawc2_htc(symblade.data_path("DTU_10MW_RWT.htc")).blade()
+    t_many, _, many = timed(lambda: symblade.solve(dtu, 0.0, 128, 42), 1, warmup=0)
+    say(f"    DTU 10 MW (htc damping) at rest, 128 elements, 42 modes: {fmt_time(t_many)} "
+        f"({many.method})")
+    run.rows.append(("(k'') DTU 10 MW htc damping at rest, 128 el., 42 modes", fmt_time(t_many),
+                     "-", "-", "beside the cluster of overdamped roots", "-", None))
 
 
 # The users' blades: DTU 10 MW from its htc (curved c2_def axis), IEA 15 MW from WindIO (curved
