@@ -43,8 +43,8 @@ ROUNDING_FLOOR = 100.0 * np.finfo(float).eps
 # times the rounding of double precision, past which dgeev's own vectors are taken
 VECTOR_RESIDUAL = 1e4 * np.finfo(float).eps
 # the Krylov-Schur restarts (``arnoldi``) past which the eigen-solver gives up: each keeps half
-# the Arnoldi basis beyond the wanted pairs; one suffices where the wanted eigenvalues neighbour
-# the DTU 10 MW blade's cluster of overdamped roots
+# the Arnoldi basis beyond the wanted pairs; one to four suffice where the wanted eigenvalues
+# neighbour the DTU 10 MW blade's cluster of overdamped roots
 MAX_RESTARTS = 20
 # the restarts in a row that do not halve the largest unconverged residual, past which the
 # wanted pairs are taken to stagnate (members of a cluster too tight for one Krylov vector)
