@@ -13,8 +13,10 @@ factorised once (for a blade, the solves in deformation coordinates of symblade.
 which keep their digits on fine meshes; else a band Cholesky factor where K is symmetric
 positive definite, else LAPACK's band LU where K is banded, else a sparse LU), and the products
 keep the band structure (M x_2 + D x_1 one compiled pass where both are banded), so a step
-costs O(n b).  An Arnoldi process in real arithmetic (``arnoldi``) finds both members of each
-conjugate pair; one of each (Im lambda >= 0) is kept.  The dense reference is
+costs O(n b).  An Arnoldi process in real arithmetic (``arnoldi``, restarted by Stewart's
+Krylov-Schur method where one Krylov space of its limit does not converge: wanted modes beside
+a cluster of overdamped roots) finds both members of each conjugate pair; one of each
+(Im lambda >= 0) is kept.  The dense reference is
 symblade.linalg.gyroscopic.solve_general.
 """
 from __future__ import annotations
@@ -40,6 +42,13 @@ ROUNDING_FLOOR = 100.0 * np.finfo(float).eps
 # iteration (``hessenberg_eigenvectors``; some 1e-13 on a blade's Krylov process): ten thousand
 # times the rounding of double precision, past which dgeev's own vectors are taken
 VECTOR_RESIDUAL = 1e4 * np.finfo(float).eps
+# the Krylov-Schur restarts (``arnoldi``) past which the eigen-solver gives up: each keeps half
+# the Arnoldi basis beyond the wanted pairs; one to four suffice where the wanted eigenvalues
+# neighbour the DTU 10 MW blade's cluster of overdamped roots
+MAX_RESTARTS = 20
+# the restarts in a row that do not halve the largest unconverged residual, past which the
+# wanted pairs are taken to stagnate (members of a cluster too tight for one Krylov vector)
+STALLED_RESTARTS = 3
 
 
 @dataclass(frozen=True)
@@ -514,11 +523,16 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
     given, names the wanted Ritz pairs instead of the largest |mu|: the indices into the Ritz
     values theta (``ritz(indices)`` gives their vectors, ``residual`` every pair's residual
     norm), ``wanted`` of them once they are all there, each converged at a residual of at most
-    tol^2 |mu| or ROUNDING_FLOOR times the largest |mu|; ``limit``: the most Arnoldi steps
-    (default max(4 wanted + 40, 200)); ``first_steps``: the steps before the first check
-    (default 2 wanted + 28; then 8 more a check, or ``growth`` times the steps taken where that
-    is more: each check is an eigen-solve of the Hessenberg matrix, dearer than the Arnoldi
-    steps a larger extension may take beyond the fewest needed); ``keep(mu)``: the indices
+    tol^2 |mu| or ROUNDING_FLOOR times the largest |mu|; ``limit``: the size of the Krylov
+    space (default max(4 wanted + 40, 200)), past which (``choose`` not given) it is restarted
+    (``krylov_schur_restart``, keeping the Ritz pairs of largest |mu|: the wanted and half the
+    rest) and extended to ``limit`` again, with a wanted pair that ``keep`` drops converged
+    once its Ritz value plus residual lies below the kept |mu|; NotConverged after
+    MAX_RESTARTS restarts, or STALLED_RESTARTS in a row without progress; ``first_steps``:
+    the steps before the first check (default 2 wanted + 28; then 8 more a check, or
+    ``growth`` times the steps taken where that is more: each check is an eigen-solve of the
+    Hessenberg matrix, dearer than the Arnoldi steps a larger extension may take beyond the
+    fewest needed); ``keep(mu)``: the indices
     of the converged wanted mu whose eigenvectors are returned (default all), and
     ``components``: how many leading components of them (default all), so that no Ritz vector
     is formed in full that the caller drops.  Written out rather than ARPACK's: its eigenvector
@@ -532,6 +546,7 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
         start = np.random.default_rng(0).standard_normal(size)
     basis[0] = start / np.linalg.norm(start)
     steps, target = 0, min(limit, first_steps or 2 * wanted + 28)
+    restarts, stalled, least = 0, 0, np.inf
     while True:
         for j in range(steps, target):
             w = np.ascontiguousarray(operator(basis[j]), dtype=float)
@@ -542,7 +557,11 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
                 break
             np.divide(w, norm, out=basis[j + 1])
         steps = target
-        if choose is None:  # only the wanted pairs' vectors
+        if choose is None and restarts:  # a restarted H is no longer Hessenberg
+            theta, y = np.linalg.eig(hessenberg[:steps, :steps])
+            best = np.argsort(-np.abs(theta), kind="stable")[:wanted]
+            wanted_y = y[:, best]
+        elif choose is None:  # only the wanted pairs' vectors
             theta, best, wanted_y = ritz_pairs(hessenberg[:steps, :steps], wanted)
         else:
             theta, y = np.linalg.eig(hessenberg[:steps, :steps])
@@ -557,15 +576,75 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             # chosen pairs may lie far below the largest |mu|, whose rounding (eps |mu|_max)
             # bounds every residual
             bound = np.maximum(bound, ROUNDING_FLOOR * np.max(np.abs(theta)))
-        if (complete and np.all(residual <= bound)) or steps == size:
-            kept = np.arange(best.size) if keep is None else keep(theta[best])
+        kept = np.arange(best.size) if keep is None else keep(theta[best])
+        converged = residual <= bound
+        if restarts and complete:
+            # a wanted pair that is not returned guards only that none lies above the returned
+            # ones: its Ritz value, moved by its residual, below the smallest returned |mu|
+            guards = np.setdiff1d(np.arange(best.size), kept)
+            floor = np.min(np.abs(theta[best[kept]]), initial=np.inf)
+            converged[guards] |= np.abs(theta[best[guards]]) + residual[guards] < floor
+        if (complete and np.all(converged)) or steps == size:
             return theta[best[kept]], _combination(basis[:steps, :components],
                                                    wanted_y[:, kept])
         if steps >= limit:
-            worst = np.max(residual / bound, initial=0.0) * tolerance
-            raise NotConverged(f"the sparse state-space eigen-solver did not converge in "
-                               f"{steps} Arnoldi steps ({best.size} of {wanted} wanted Ritz "
-                               f"pairs, largest relative residual {worst:.3g})")
+            worst = np.max(np.where(converged, 0.0, residual / bound), initial=0.0) * tolerance
+            stalled = stalled + 1 if restarts and worst > 0.5 * least else 0
+            least = min(least, worst)
+            if choose is not None or restarts == MAX_RESTARTS or stalled == STALLED_RESTARTS:
+                stall = (f", {stalled} restarts without progress: the wanted eigenvalues reach "
+                         f"into a cluster too close to resolve; ask for fewer modes"
+                         if stalled == STALLED_RESTARTS else "")
+                raise NotConverged(
+                    f"the sparse state-space eigen-solver did not converge in {steps} Arnoldi "
+                    f"steps{f' and {restarts} restarts' if restarts else ''} ({best.size} of "
+                    f"{wanted} wanted Ritz pairs, largest relative residual {worst:.3g}"
+                    f"{stall})")
+            steps = krylov_schur_restart(basis, hessenberg, steps,
+                                         wanted + (limit - wanted) // 2)
+            restarts += 1
+            # after a restart, one check a full basis: each is a dense eigen-solve of H
+            target = limit
+            continue
         # an even extension: an odd space may hold a lone real Ritz value among the wanted,
         # not yet converged (the conjugate pairs' Ritz values come in pairs)
         target = min(limit, steps + max(8, 2 * int(growth * steps / 2)))
+
+
+def schur_block_eigenvalues(schur_form: np.ndarray) -> np.ndarray:
+    """The eigenvalues of a real Schur form in its diagonal order, a 2 x 2 block's pair from
+    its entries (LAPACK's standardised block [[a, b], [c, a]], b c < 0: a +- i sqrt(-b c))."""
+    values = np.diag(schur_form).astype(complex)
+    for i in np.flatnonzero(np.diag(schur_form, -1)):
+        imaginary = np.sqrt(abs(schur_form[i, i + 1] * schur_form[i + 1, i]))
+        values[i] = 0.5 * (schur_form[i, i] + schur_form[i + 1, i + 1]) + 1j * imaginary
+        values[i + 1] = np.conj(values[i])
+    return values
+
+
+def krylov_schur_restart(basis: np.ndarray, hessenberg: np.ndarray, steps: int,
+                         kept: int) -> int:
+    """Stewart's Krylov-Schur restart (SIAM J. Matrix Anal. Appl. 23, 2002) of the Arnoldi
+    relation ``A V_m = V_m H_m + h v_{m+1} e_m^T`` (m = ``steps``, V the rows of ``basis``):
+    with the real Schur form H_m = Z T Z^T reordered (dtrsen) so that its ``kept`` eigenvalues
+    of largest |mu| lead (a conjugate pair whole, so some one more), the relation
+    ``A V_m Z_k = V_m Z_k T_k + v_{m+1} (h Z[m - 1, :k])`` of k columns is kept, in place:
+    ``basis[:k]`` = (V_m Z_k)^T, ``basis[k]`` = v_{m+1}, ``hessenberg[:k + 1, :k]`` the
+    Schur block over the row h Z[m - 1, :k].  Returns k, the size the Arnoldi process goes on
+    from; NotConverged where the reordering fails (eigenvalues too close to swap)."""
+    schur_form, vectors = scipy.linalg.schur(hessenberg[:steps, :steps], output="real")
+    magnitude = np.abs(schur_block_eigenvalues(schur_form))
+    cut = np.sort(magnitude)[::-1][kept - 1]
+    schur_form, vectors, _, _, k, _, _, info = scipy.linalg.lapack.dtrsen(
+        (magnitude >= cut).astype(np.int32), schur_form, vectors, job="N")
+    if info != 0:
+        raise NotConverged(f"the sparse state-space eigen-solver could not restart: the "
+                           f"reordering of the Schur form of its {steps} Arnoldi steps failed "
+                           f"(dtrsen info {info})")
+    coupling = hessenberg[steps, steps - 1] * vectors[steps - 1, :k]
+    basis[:k] = vectors[:, :k].T @ basis[:steps]
+    basis[k] = basis[steps]
+    hessenberg[:] = 0.0
+    hessenberg[:k, :k] = np.triu(schur_form[:k, :k], -1)
+    hessenberg[k, :k] = coupling
+    return k
