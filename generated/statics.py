@@ -9,7 +9,7 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': 'b716ef8d4802',
+ 'codegen/__init__.py': '9e300317f014',
  'theory/beam_energies.py': '1ac81a47a036',
  'theory/kinematics.py': '030286e28da6',
  'theory/memo.py': 'd0ddc6c18569',

@@ -427,6 +427,19 @@ def _unpack(names, array: str) -> list:
     return [f"    {name} = {array}[{k}]" for k, name in enumerate(names)]
 
 
+def _field_matrix_loop(index: str) -> list:
+    """The generated loop over the field matrix B's structure at Gauss point q: element value
+    ``index`` = 6 a + 3 m + k enters field 6 m + k by node a's shape value and field 6 m + k + 3
+    by its slope (the head of _field_rows and _add_field_form)."""
+    return ["    for a in range(3):",
+            "        value = SHAPE_VALUES[q, a]",
+            "        slope = SHAPE_SLOPES[q, a] / length",
+            "        for m in range(2):",
+            "            for k in range(3):",
+            "                field = 6 * m + k",
+            f"                {index} = 6 * a + 3 * m + k"]
+
+
 def statics_module_source(inputs: dict) -> str:
     """Kernels of the geometrically exact statics (symblade.theory.statics).
 
@@ -494,13 +507,7 @@ def statics_module_source(inputs: dict) -> str:
               "    element's three nodes' values (_element_fields): element value 6 a + 3 m + k enters",
               "    field 6 m + k by node a's shape value and field 6 m + k + 3 by its slope, so each row",
               '    of B^T h is two rows of h (the zeros of B multiplied out would only add zeros)."""',
-              "    for a in range(3):",
-              "        value = SHAPE_VALUES[q, a]",
-              "        slope = SHAPE_SLOPES[q, a] / length",
-              "        for m in range(2):",
-              "            for k in range(3):",
-              "                field = 6 * m + k",
-              "                row = 6 * a + 3 * m + k",
+              *_field_matrix_loop("row"),
               "                for j in range(h.shape[1]):",
               "                    out[row, j] = value * h[field, j] + slope * h[field + 3, j]",
               "\n\n@njit(cache=True)",
@@ -509,13 +516,7 @@ def statics_module_source(inputs: dict) -> str:
               "    upper triangle, mirrored (so that the sum is symmetric to the last bit); rows (18, 12)",
               '    is a work array."""',
               "    _field_rows(q, length, h, rows)",
-              "    for a in range(3):",
-              "        value = SHAPE_VALUES[q, a]",
-              "        slope = SHAPE_SLOPES[q, a] / length",
-              "        for m in range(2):",
-              "            for k in range(3):",
-              "                field = 6 * m + k",
-              "                column = 6 * a + 3 * m + k",
+              *_field_matrix_loop("column"),
               "                for row in range(column):",
               "                    entry = weight * (rows[row, field] * value + rows[row, field + 3] * slope)",
               "                    out[row, column] += entry",
