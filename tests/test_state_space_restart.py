@@ -36,17 +36,22 @@ def test_an_operator_with_no_dominant_eigenvalues_still_raises_not_converged():
         state_space.arnoldi(lambda x: rotation @ x, size, 20, SolverOptions(), limit=60)
 
 
-def test_a_guard_pair_inside_a_tight_cluster_need_not_converge_after_a_restart():
-    # a symmetric operator of known eigenvalues: 30 well apart, then 200 within 2e-8 relative
-    # of each other just below, into which the two guard pairs beyond the 30 kept reach; no
-    # Ritz vector in that cluster gets a residual under its spread, far above tol^2
+def _separated_then_cluster(size=400, modes=30):
+    """(matrix, its eigenvalues of largest magnitude): a symmetric operator of known
+    eigenvalues, ``modes`` well apart, then 200 within 2e-8 relative of each other just below;
+    no Ritz vector in that cluster gets a residual under its spread, far above tol^2."""
     rng = np.random.default_rng(5)
-    size, modes = 400, 30
     separated = 1.0 / (1.0 + np.arange(modes))
     cluster = 0.9 / modes * (1.0 - 1e-10 * np.arange(200))
     rest = rng.uniform(-0.01, 0.01, size - modes - cluster.size)
     rotation, _ = np.linalg.qr(rng.standard_normal((size, size)))
-    matrix = rotation @ np.diag(np.concatenate([separated, cluster, rest])) @ rotation.T
+    return rotation @ np.diag(np.concatenate([separated, cluster, rest])) @ rotation.T, separated
+
+
+def test_a_guard_pair_inside_a_tight_cluster_need_not_converge_after_a_restart():
+    # the two guard pairs beyond the 30 kept reach into the cluster
+    size, modes = 400, 30
+    matrix, separated = _separated_then_cluster(size, modes)
     mu, vectors = state_space.arnoldi(
         lambda x: matrix @ x, size, modes + 2, SolverOptions(), limit=100,
         keep=lambda mu: np.argsort(-np.abs(mu), kind="stable")[:modes])
@@ -55,3 +60,13 @@ def test_a_guard_pair_inside_a_tight_cluster_need_not_converge_after_a_restart()
     np.testing.assert_array_less(np.abs(mu.imag), 1e-12)
     residuals = np.linalg.norm(matrix @ vectors - vectors * mu, axis=0)
     np.testing.assert_array_less(residuals / np.abs(mu), 1e-12)
+
+
+def test_modes_asked_into_a_tight_cluster_name_how_many_converged_below_it():
+    # two kept modes inside the cluster: they cannot converge, and the error names the 30
+    # below it
+    size, modes = 400, 30
+    matrix, _ = _separated_then_cluster(size, modes)
+    with pytest.raises(symblade.NotConverged, match=r"ask for at most 30 modes"):
+        state_space.arnoldi(lambda x: matrix @ x, size, modes + 4, SolverOptions(), limit=100,
+                            keep=lambda mu: np.argsort(-np.abs(mu), kind="stable")[:modes + 2])

@@ -593,7 +593,8 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
             least = min(least, worst)
             if choose is not None or restarts == MAX_RESTARTS or stalled == STALLED_RESTARTS:
                 stall = (f", {stalled} restarts without progress: the wanted eigenvalues reach "
-                         f"into a cluster too close to resolve; ask for fewer modes"
+                         f"into a cluster too close to resolve; ask for "
+                         f"{_fewer_modes(converged[kept]) if keep is not None else 'fewer modes'}"
                          if stalled == STALLED_RESTARTS else "")
                 raise NotConverged(
                     f"the sparse state-space eigen-solver did not converge in {steps} Arnoldi "
@@ -609,6 +610,13 @@ def arnoldi(operator, size: int, wanted: int, options: SolverOptions, choose=Non
         # an even extension: an odd space may hold a lone real Ritz value among the wanted,
         # not yet converged (the conjugate pairs' Ritz values come in pairs)
         target = min(limit, steps + max(8, 2 * int(growth * steps / 2)))
+
+
+def _fewer_modes(converged: np.ndarray) -> str:
+    """How many modes to ask for where the kept ones (``converged``: theirs, smallest |lambda|
+    first) do not all converge: as many as converged before the first that did not."""
+    below = int(np.argmin(converged)) if not np.all(converged) else converged.size
+    return f"at most {below} modes (those converged)" if below else "fewer modes"
 
 
 def schur_block_eigenvalues(schur_form: np.ndarray) -> np.ndarray:
