@@ -137,6 +137,105 @@ def test_table_csv_and_figure(section, tmp_path):
     assert len(figure.axes) == 2
 
 
+
+def with_a_neutral_mode(eigenvalue):
+    """section_solver with one more mode of the given eigenvalue [1/s] at every speed, its shape
+    a third coordinate of its own (a rotor's lightly damped lag mode beside the section)."""
+    def solve(*args, **kwargs):
+        result = section_solver(*args, **kwargs)
+        n = result.mode_shapes.shape[1]
+        shapes = np.zeros((len(result.eigenvalues) + 1, n + 1), dtype=complex)
+        shapes[:-1, :n] = result.mode_shapes
+        shapes[-1, n] = 1.0
+        return SimpleNamespace(eigenvalues=np.append(result.eigenvalues, eigenvalue),
+                               mode_shapes=shapes, labels=result.labels + ["neutral"])
+    return solve
+
+
+def test_a_neutral_mode_beside_the_flutter_leaves_the_crossing_and_its_frequency(section):
+    """A mode barely damped at every speed (zeta 1e-8, as a rotor's lag modes in hover) keeps
+    the largest damping margin below the crossing: the search finds the same crossing, and the
+    frequency and branch reported are those of the mode that goes unstable, not the neutral
+    one's."""
+    speeds = np.linspace(0.05, 1.5, 25)
+    alone = symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
+                                      solver=section_solver, tolerance=1e-3)
+    neutral = 5.0 * (-1e-8 + 1j)
+    beside = symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
+                                       solver=with_a_neutral_mode(neutral), tolerance=1e-3)
+    assert beside.found and beside.speed == pytest.approx(alone.speed, abs=2e-3)
+    assert beside.label == alone.label != "neutral"
+    assert beside.frequency_hz == pytest.approx(alone.frequency_hz, rel=1e-3)
+    assert abs(beside.frequency_hz - abs(neutral) / (2 * math.pi)) > 0.1 * beside.frequency_hz
+
+
+def test_divergence_names_the_branch_that_collapses_not_the_lowest_frequency():
+    """A neutral mode below the divergent one in frequency: the branch named is the one whose
+    frequency collapses (real eigenvalues past the crossing, one of them through zero; the
+    tracking may give the branch either)."""
+    model = oracle.typical_section(**AFT)
+    _, divergence = oracle.steady_closed_form(**AFT)
+    speeds = np.array([0.5, 0.8, 1.1, 1.4]) * divergence
+    found = symblade.divergence_boundary(model, "steady", speeds, air_density=1.0,
+                                         solver=with_a_neutral_mode(1e-3 * (-1e-5 + 1j)))
+    assert found.found and found.speed == pytest.approx(divergence, rel=2e-4)
+    k = np.searchsorted(speeds, found.speed)
+    collapsed = [j for j, value in enumerate(found.eigenvalues[k])
+                 if abs(value.imag) <= 1e-9 * abs(value)]
+    assert found.label != "neutral" and collapsed == [found.branch]
+
+
+def test_a_mode_that_takes_a_lost_branchs_place_is_no_crossing(section):
+    """Above 0.5 m/s the last of the solved modes is another one (as a lag mode entering the
+    n_modes of smallest |lambda| on a rotor): of a shape of its own and slightly unstable.  The
+    branch of the mode it replaces is lost there (NaN), not followed onto it, so no crossing is
+    read from one mode's damping to the other's."""
+    def swapping(*args, flow_speed=0.0, **kwargs):
+        result = section_solver(*args, flow_speed=flow_speed, **kwargs)
+        n = result.mode_shapes.shape[1]
+        shapes = np.zeros((len(result.eigenvalues) + 1, n + 2), dtype=complex)
+        shapes[:-1, :n] = result.mode_shapes
+        entered = flow_speed >= 0.5
+        shapes[-1, n + entered] = 1.0
+        extra = 3.0 * (1e-4 + 1j) if entered else 3.0 * (-3e-3 + 1j)
+        return SimpleNamespace(eigenvalues=np.append(result.eigenvalues, extra),
+                               mode_shapes=shapes, labels=result.labels + ["extra"])
+
+    found = symblade.flutter_boundary(section, "quasi-steady", np.linspace(0.05, 0.9, 10),
+                                      air_density=1.0, solver=swapping)
+    assert not found.found and "stays damped" in found.reason
+    column = found.labels.index("extra")
+    lost = np.isnan(found.eigenvalues[:, column])
+    assert np.array_equal(lost, found.parameter >= 0.5)
+    assert np.all(np.isnan(found.mac[found.parameter[1:] >= 0.5, column]))
+
+def test_a_refinement_solve_that_fails_is_repeated_then_named(section):
+    """A refinement solve that does not converge (as one at a singular stiffness) is repeated
+    halfway to the bracket's middle; one that fails there too ends the search with the bracket
+    reached and the tolerance to ask for."""
+    expected = oracle.quasi_steady_hurwitz_flutter(section, 1.0, np.linspace(0.05, 1.5, 200))
+    speeds = np.linspace(0.05, 1.5, 25)
+    failed = []
+
+    def failing_near(width, always):
+        def solve(*args, flow_speed=0.0, **kwargs):
+            if abs(flow_speed - expected) < width and flow_speed not in speeds:
+                failed.append(flow_speed)
+                if always or len(failed) == 1:
+                    raise symblade.NotConverged("the test's solve fails here")
+            return section_solver(*args, flow_speed=flow_speed, **kwargs)
+        return solve
+
+    found = symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
+                                      solver=failing_near(1e-2, False), tolerance=1e-7)
+    assert found.found and found.speed == pytest.approx(expected, abs=2e-7)
+    assert len(failed) > 1
+    failed.clear()
+    with pytest.raises(symblade.NotConverged, match=r"inside the bracket \[.*ask for a tolerance"):
+        symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
+                                  solver=failing_near(0.1, True), tolerance=1e-7)
+    assert len(failed) == 2
+
 @pytest.mark.parametrize("arguments, message", [
     (dict(speeds=[1.0]), "at least two"),
     (dict(speeds=[2.0, 1.0]), "strictly increasing"),

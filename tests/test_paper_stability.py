@@ -32,7 +32,10 @@ def test_mass_balance_stable_with_the_centre_of_gravity_ahead_of_A(balance):
 
 def test_mass_balance_boundary_falls_as_the_centre_of_gravity_moves_aft(balance):
     """From A through B to a quarter chord aft of B the flutter rotor speed falls strictly, and
-    each crossing is one: damped at the sweep's point below it, unstable at the one above."""
+    each crossing is one: damped at the sweep's point below it, unstable at the one above; the
+    frequency reported is the crossing branch's (between its frequencies at those points, give
+    or take a fifth where the coalescing pair's frequencies move), not that of one of the
+    nearly neutral lag modes (damped by the drag alone)."""
     speeds = [balance[offset].rotor_speed_hz for offset in OFFSETS[1:]]
     assert all(balance[offset].found for offset in OFFSETS[1:]), \
         [balance[offset].reason for offset in OFFSETS[1:]]
@@ -41,7 +44,8 @@ def test_mass_balance_boundary_falls_as_the_centre_of_gravity_moves_aft(balance)
         boundary = balance[offset]
         k = np.searchsorted(SPEEDS_HZ, boundary.rotor_speed_hz)
         assert not boundary.unstable[k - 1, boundary.branch]
-        assert boundary.frequency_hz > 0
+        branch = boundary.frequencies_hz[k - 1:k + 1, boundary.branch]
+        assert 0.8 * branch.min() < boundary.frequency_hz < 1.2 * branch.max()
 
 
 def test_finite_state_lag_modes_of_the_unpitched_blade_in_hover_are_structural():
@@ -89,3 +93,17 @@ def test_stability_command_refuses_bad_input(tmp_path, capsys):
     assert main(["stability", "--out", str(tmp_path), "--climb", "-5"]) == 2
     assert "--climb zero or positive, got" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())  # refused before anything is solved or written
+
+
+def test_the_stability_page_carries_what_the_code_gives_for_case_I():
+    """docs/validation-stability.md (written by `symblade stability` with its defaults) holds
+    the rows the code gives today for case I in hover: a page left stale by a change of the
+    aerodynamics or of the search fails here."""
+    from pathlib import Path
+
+    page = Path(__file__).resolve().parents[1] / "docs" / "validation-stability.md"
+    boundaries = report.case_boundaries(cases=("I",), flows={"hover": 0.0})
+    rows = [line for line in report.stability_markdown(boundaries, []).splitlines()
+            if line.startswith("| I | hover |")]
+    assert len(rows) == 1
+    assert rows[0] in page.read_text().splitlines()

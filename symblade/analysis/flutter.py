@@ -10,7 +10,11 @@ flow speed, and tracks the structural branches from speed to speed by an optimal
 MAC_ij = |a_i^H b_j|^2 / (|a_i|^2 |b_j|^2) between the complex mode shapes of branch i at the
 previous speed and mode j at the current one (symblade.analysis.fan.modal_assurance), the second
 term the eigenvalues' continuity: near a flutter coalescence the two modes' shapes grow alike
-and the eigenvalues tell them apart.  Each branch is named by its label at the first speed.  A
+and the eigenvalues tell them apart.  An assignment of MAC below ``LOST_MAC`` is no match: the
+branch's mode has left the n_modes solved (a mode of another shape entered them in its place)
+and the branch is NaN at that speed until a mode of its last shape returns, so that no
+crossing is read from one mode's damping to another's.  Each branch is named by its label at
+the first speed.  A
 fixed wing's flow-speed sweep assembles its matrices once and scales them (the aerodynamic
 matrices as rho U^2, rho U, rho: symblade.analysis.aeroelastic.AeroelasticSystem.at_flow_speed).
 
@@ -29,10 +33,18 @@ The bracketing interval is refined by the Illinois variant of regula falsi (Dowe
 BIT 11, 1971, 168-174), with a solve at each new point, until the bracket is narrower than
 ``tolerance``: on d (divergence), or (flutter) on the largest -zeta - NEUTRAL_DAMPING among the
 modes of the branches still damped at the bracket's lower end (past a coalescence the two
-merged branches share frequency and shape, and either may carry the unstable root); the
-reported point is one more solve at the last secant point, so that its frequency belongs to
-its speed.  A branch already unstable at the first speed is no crossing; a sweep without a
-crossing gives ``found=False`` with the reason, never the end of the range.
+merged branches share frequency and shape, and either may carry the unstable root; that
+largest value crosses zero where the first of them does).  The reported point is one more
+solve at the last secant point, so that its frequency belongs to its speed; the mode reported
+there is the one that goes unstable: the mode followed (by the assignment's cost) from the
+unstable mode at the bracket's upper end, not the least damped one at the point, which on a
+rotor may be a neutral lag mode.  The branch named for a divergence is the tracked branch
+whose shape below the crossing is nearest (MAC) the real mode through zero above it.  A
+refinement solve that does not converge (the shift-invert solve about zero meets a stiffness
+within rounding of singular at the divergence itself) is repeated once halfway to the
+bracket's middle, then NotConverged names the bracket reached.  A branch already unstable at
+the first speed is no crossing; a sweep without a crossing gives ``found=False`` with the
+reason, never the end of the range.
 """
 from __future__ import annotations
 
@@ -54,6 +66,10 @@ FREQUENCY_FLOOR = 1e-6
 NEUTRAL_DAMPING = 1e-9
 DEFAULT_RELATIVE_TOLERANCE = 1e-4
 MAX_REFINEMENTS = 100
+# a branch whose assigned mode shares less than this MAC with its shape at the speed before has
+# left the solved modes (another mode entered the n_modes of smallest |lambda| in its place):
+# it is lost there (NaN), not followed onto that mode, and found again where its shape returns
+LOST_MAC = 0.1
 
 
 @dataclass
@@ -67,7 +83,7 @@ class StabilityBoundary:
     branch that goes unstable; else these are None and ``reason`` says why.  The sweep, one
     row per requested value of the parameter: ``frequencies_hz``, ``natural_frequencies_hz``,
     ``damping_ratios``, ``eigenvalues`` (n_values, n_branches) per tracked branch named
-    ``labels``; ``unstable`` marks the points of negative damping (kept, not dropped);
+    ``labels``, NaN where the branch is lost (module docstring); ``unstable`` marks the points of negative damping (kept, not dropped);
     ``mac`` (n_values - 1, n_branches) the tracking's MAC between neighbouring values.
     ``refinements``: the (parameter, eigenvalue or margin) of each solve of the refinement;
     ``branch``: the column of the branch that goes unstable (of the collapsing one for a
@@ -266,12 +282,13 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
             return end[2][0]
 
         def end_at(point, state):
+            # (point, state, (margin, its mode's column in state, its branch))
             column, _ = _match(reference, state)
-            best = (-math.inf, None)
+            best = (-math.inf, None, None)
             for j in np.flatnonzero(damped & (column >= 0)):
                 value = state[0][column[j]]
                 if _complex(value) and _flutter_margin(value) > best[0]:
-                    best = (_flutter_margin(value), column[j])
+                    best = (_flutter_margin(value), column[j], int(j))
             return (point, state, best)
 
         def evaluate(point):
@@ -293,18 +310,18 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
 
         ends = [(low, history[k], None), (high, history[k + 1], None)]
 
-    crossing = _illinois(ends, margin, evaluate, width)
-    if kind == "flutter" and crossing[2][1] is None:
-        crossing = ends[1] if margin(ends[1]) >= 0 else crossing  # no complex mode left there
-    point, state, column = crossing
+    crossing, unstable = _illinois(ends, margin, evaluate, width)
+    point, state, _ = crossing
     if kind == "flutter":
-        frequency = abs(state[0][column[1]].imag) / (2 * math.pi)
-        label = labels[branch]
+        # the mode that goes unstable, at the upper end (its margin non-negative) and followed
+        # to the reported point
+        _, column, branch = unstable[2]
+        mode = _followed(unstable[1], column, state)
+        frequency = abs(state[0][mode].imag) / (2 * math.pi)
     else:
         frequency = 0.0
-        # the branch whose frequency collapses: the lowest |lambda| before the crossing
-        branch = int(np.nanargmin(np.abs(eigenvalues[k])))
-        label = labels[branch]
+        branch = _collapsing_branch(_reference(history[:k + 1], columns[:k + 1]), unstable[1])
+    label = labels[branch]
     at = {"speed": float(point), "rotor_speed_hz": fixed.get("rotor_speed_hz")} \
         if swept == "flow_speed" else {"speed": fixed["flow_speed"], "rotor_speed_hz": float(point)}
     return StabilityBoundary(found=True, reason="", frequency_hz=float(frequency), label=label,
@@ -371,6 +388,8 @@ def _match(reference, current):
             (np.abs(ref_values)[:, None] + np.abs(values)[None, :])
     cost = (1.0 - np.nan_to_num(mac)) + np.nan_to_num(distance, nan=1.0)
     rows, cols = linear_sum_assignment(cost)
+    kept = mac[rows, cols] >= LOST_MAC
+    rows, cols = rows[kept], cols[kept]
     column = np.full(len(ref_values), -1)
     column[rows] = cols
     matched = np.full(len(ref_values), np.nan)
@@ -431,21 +450,22 @@ def _no_crossing_reason(kind, values, swept, eigenvalues, history) -> str:
 
 def _illinois(ends, margin, evaluate, width):
     """Shrink the bracket [a, b] (margin(a) < 0 <= margin(b)) to ``width`` by the Illinois
-    method; the end with the non-negative margin is the answer (the first unstable point)."""
+    method: (the crossing, one more solve inside the last bracket (_interpolated), or b where
+    its margin is zero; b, the last bracket's end with the non-negative margin)."""
     a, b = ends
     fa, fb = margin(a), margin(b)
     if fb == 0.0:
-        return b
+        return b, b
     side = 0
     for _ in range(MAX_REFINEMENTS):
         if b[0] - a[0] <= width:
-            return _interpolated(a, b, fa, fb, evaluate)
+            return _interpolated(a, b, fa, fb, evaluate), b
         point = (a[0] * fb - b[0] * fa) / (fb - fa)
         # keep the new point inside, off the ends: a secant sliding to one end is bisected
         lo, hi = a[0] + 0.05 * (b[0] - a[0]), b[0] - 0.05 * (b[0] - a[0])
         if not lo <= point <= hi:
             point = 0.5 * (a[0] + b[0])
-        c = evaluate(point)
+        c = _inside(evaluate, point, a[0], b[0])
         fc = margin(c)
         if fc < 0:
             a, fa = c, fc
@@ -467,4 +487,38 @@ def _interpolated(a, b, fa, fb, evaluate):
     if fb == 0.0:
         return b
     point = (a[0] * fb - b[0] * fa) / (fb - fa) if fb != fa else 0.5 * (a[0] + b[0])
-    return evaluate(min(max(point, a[0]), b[0]))
+    return _inside(evaluate, min(max(point, a[0]), b[0]), a[0], b[0])
+
+
+def _inside(evaluate, point, low, high):
+    """evaluate(point) inside the bracket [low, high]; a solve that does not converge there is
+    repeated once halfway to the bracket's middle (module docstring)."""
+    try:
+        return evaluate(point)
+    except NotConverged as first:
+        moved = 0.5 * (point + 0.5 * (low + high))
+        try:
+            return evaluate(moved)
+        except NotConverged:
+            raise NotConverged(
+                f"stability boundary: the solves at {point:.9g} and {moved:.9g}, inside the "
+                f"bracket [{low:.9g}, {high:.9g}] (width {high - low:.3g}), did not converge "
+                f"({first}); the crossing is bracketed that far: ask for a tolerance above "
+                f"{high - low:.3g}") from first
+
+
+def _followed(state, column, other) -> int:
+    """The column among ``other``'s modes of mode ``column`` of ``state`` (each state:
+    eigenvalues, shapes as columns, labels), by the tracking's cost (_match)."""
+    reference = (state[0][[column]], state[1][:, [column]])
+    return int(_match(reference, other)[0][0])
+
+
+def _collapsing_branch(reference, diverged) -> int:
+    """The branch whose ``reference`` shape (per branch: eigenvalue, shape, below the crossing)
+    is nearest (MAC) the mode of ``diverged`` (a state past it) with the largest divergence
+    margin: the real eigenvalue through zero."""
+    values, shapes = diverged[0], diverged[1]
+    mode = int(np.argmax([-abs(e) if _complex(e) else e.real for e in values]))
+    mac = modal_assurance(reference[1], shapes[:, [mode]])[:, 0]
+    return int(np.nanargmax(mac))
