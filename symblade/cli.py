@@ -49,11 +49,12 @@ OPTION_NAMES = {"rotor_speeds_hz": "--start/--to/--steps", "rotor_speed_hz": "--
 
 def _error(command, error, names=None) -> int:
     """One line on stderr, naming the command line's options rather than Python arguments
-    (``names``: a command's own options for some of them)."""
+    (``names``: a command's own options for some of them); a field of an object (``Blade.length``,
+    ``blade.length`` of a file) keeps its name."""
     import re
 
     names = {**OPTION_NAMES, **(names or {})}
-    message = re.sub(r"\b(" + "|".join(names) + r")\b(?=( must|=| =|\)|\| must))",
+    message = re.sub(r"(?<!\.)\b(" + "|".join(names) + r")\b(?=( must|=| =|\)|\| must))",
                      lambda m: names[m.group(1)], str(error))
     print(f"symblade {command}: {message}", file=sys.stderr)
     return 2

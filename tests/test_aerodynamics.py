@@ -83,6 +83,10 @@ def test_thin_airfoil():
         symblade.Aerodynamics.thin_airfoil(0.0)
     with pytest.raises(symblade.InputError, match="lift_slope"):
         symblade.Aerodynamics.thin_airfoil(1.0, lift_slope=float("nan"))
+    with pytest.raises(symblade.InputError, match=r"lift_slope must be positive .*-6.28"):
+        symblade.Aerodynamics.thin_airfoil(1.0, lift_slope=-6.28)
+    with pytest.raises(symblade.InputError, match="drag must not be negative, got -0.1"):
+        symblade.Aerodynamics.thin_airfoil(1.0, drag=-0.1)
 
 
 def test_aerodynamics_refuses_bad_tables():

@@ -44,6 +44,12 @@ def test_errors_name_options(tmp_path, capsys):
     assert "--steps" in capsys.readouterr().err
     assert main(["modes", str(symblade.data_path(DATA["hawc2"])), "--set", "1", "9"]) == 2
     assert "no set #1 $9" in capsys.readouterr().err
+    # a field of the file keeps its name: it is no option
+    flat = tmp_path / "flat.toml"
+    flat.write_text(symblade.data_path(DATA["toml"]).read_text().replace(
+        "length = 8.0", "length = 0.0", 1))
+    assert main(["modes", str(flat)]) == 2
+    assert "Blade.length must be positive, got 0.0" in capsys.readouterr().err
     unknown = tmp_path / "blade.xyz"
     unknown.write_text("1 2 3\n")
     assert main(["fan", str(unknown)]) == 2

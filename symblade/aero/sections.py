@@ -153,6 +153,11 @@ class Aerodynamics:
                     not math.isfinite(value):
                 raise InputError(f"Aerodynamics.thin_airfoil: {name} must be a finite number, "
                                  f"got {value!r}")
+        if lift_slope <= 0:
+            raise InputError("Aerodynamics.thin_airfoil: lift_slope must be positive [1/rad], "
+                             f"got {lift_slope!r}")
+        if drag < 0:
+            raise InputError(f"Aerodynamics.thin_airfoil: drag must not be negative, got {drag!r}")
         angles = np.linspace(-180.0, 180.0, THIN_AIRFOIL_ANGLES)
         lift = 0.5 * lift_slope * np.sin(2.0 * np.radians(angles - zero_lift_angle_deg))
         span = np.array([0.0]) if length is None else np.array([0.0, float(length)])

@@ -750,6 +750,11 @@ if __name__ == "__main__":
 
     if sys.argv[1:] == ["--wait"]:  # (for scripts: wait for a background compile to end)
         sys.exit(0 if _module.wait_for_background() else 1)
+    if len(sys.argv) < 2 or not Path(sys.argv[-1]).is_file():  # (a solve's own call: a file)
+        print("usage: python -m symblade.analysis.parallel_compile --wait  (wait until a "
+              "background compile of the kernels has ended; exit 1 if it failed)",
+              file=sys.stderr)
+        sys.exit(0 if sys.argv[1:] in (["--help"], ["-h"]) else 2)
     _arguments = Path(sys.argv[-1])
     _solve_arguments = pickle.loads(_arguments.read_bytes())
     _arguments.unlink()
