@@ -1231,14 +1231,16 @@ def bench_user_blades(run: Run):
                           run.repeats)
     say(f"    the paper blade {BLADE_CASE} at {SPEED_HZ:g} Hz, {USER_MODES} modes: "
         f"{fmt_time(t_paper)}")
-    targets = {"DTU": 20e-3, "IEA": 30e-3}
+    # the limits: DTU at most 20 ms; IEA at most 30 ms and 3.5x the paper blade's solve
+    targets = {"DTU": (20e-3, None), "IEA": (30e-3, 3.5)}
     times = {}
     for name, (blade, rpm) in user_blades().items():
         t_solve, runs, result = timed(lambda: symblade.solve(blade, rpm / 60.0, USER_ELEMENTS,
                                                              USER_MODES), run.repeats)
         times[name] = t_solve
         steady = result.equilibrium
-        target = targets[name.split()[0]]
+        target, ratio_limit = targets[name.split()[0]]
+        ratio = t_solve / t_paper
         say(f"    {name} at {rpm:g} rpm: {fmt_time(t_solve)} (min {fmt_time(min(runs))}; "
             f"{t_solve / t_paper:.2f}x the paper blade; steady state "
             f"{len(steady.load_factors)} load steps, {steady.iterations} Newton iterations); "
@@ -1246,18 +1248,24 @@ def bench_user_blades(run: Run):
         run.rows.append((f"(l) {name}, {rpm:g} rpm, {USER_ELEMENTS} el., {USER_MODES} modes, "
                          "warm", fmt_time(t_solve), f"the paper blade {BLADE_CASE}, "
                          f"{USER_MODES} modes", fmt_time(t_paper),
-                         f"{t_solve / t_paper:.2f}x the paper blade; the steady state kept "
+                         f"{ratio:.2f}x the paper blade; the steady state kept "
                          f"by value ({steady.iterations} Newton iterations on the first solve)",
-                         f"<= {fmt_time(target)}", t_solve <= target))
+                         f"<= {fmt_time(target)}" + (f" and <= {ratio_limit:g}x the paper blade"
+                                                     if ratio_limit else ""),
+                         t_solve <= target and (ratio_limit is None or ratio <= ratio_limit)))
         t_fresh, runs, _ = timed(afresh(lambda: symblade.solve(blade, rpm / 60.0, USER_ELEMENTS,
                                                                 USER_MODES)), run.repeats)
         say(f"    {name}, the steady state solved afresh each time: {fmt_time(t_fresh)} (min "
             f"{fmt_time(min(runs))}; {t_fresh / t_paper:.2f}x the paper blade)")
+        fresh_ratio = t_fresh / t_paper
         run.rows.append((f"(l) the same, its steady state solved afresh (Newton's method from "
                          "the straight blade)", fmt_time(t_fresh), f"the paper blade "
                          f"{BLADE_CASE}, {USER_MODES} modes", fmt_time(t_paper),
-                         f"{t_fresh / t_paper:.2f}x the paper blade; {steady.iterations} Newton "
-                         "iterations", "-", None))
+                         f"{fresh_ratio:.2f}x the paper blade; {steady.iterations} Newton "
+                         "iterations", f"<= {fmt_time(target)}" + (
+                             f" and <= {ratio_limit:g}x the paper blade" if ratio_limit else ""),
+                         t_fresh <= target and (ratio_limit is None
+                                                or fresh_ratio <= ratio_limit)))
     iea_name = next(name for name in times if name.startswith("IEA"))
     try:
         from pybmodes.models import RotatingBlade
@@ -1303,15 +1311,16 @@ def bench_user_campbell(run: Run):
             f"{len(result.rotor_speeds_hz)} speeds solved, {iterations} Newton iterations)")
         say(f"    the same, its steady states solved afresh: {fmt_time(t_fresh)} (min "
             f"{fmt_time(min(fresh_runs))})")
-        met = t_fan < 0.2 if name.startswith("DTU") else None
+        judged = name.startswith("DTU")  # (the limit is the DTU blade's)
         run.rows.append((f"(m) {name}, {CAMPBELL_SPEEDS}-speed Campbell diagram (0-12 rpm), "
                          f"{USER_ELEMENTS} el., {USER_MODES} branches, repeated", fmt_time(t_fan),
                          "-", "-", f"{fmt_time(t_fan / len(result.rotor_speeds_hz))} a speed; "
                          f"steady states kept ({iterations} Newton iterations on the first)",
-                         "< 0.2 s" if met is not None else "-", met))
+                         "< 0.2 s" if judged else "-", t_fan < 0.2 if judged else None))
         run.rows.append(("(m) the same, its steady states solved afresh", fmt_time(t_fresh),
                          "-", "-", f"{fmt_time(t_fresh / len(result.rotor_speeds_hz))} a speed; "
-                         f"{iterations} Newton iterations", "-", None))
+                         f"{iterations} Newton iterations", "< 0.2 s" if judged else "-",
+                         t_fresh < 0.2 if judged else None))
 
 
 # every item by name, in the order of a full run (bench_profile closes it)
