@@ -14,9 +14,9 @@ and the eigenvalues tell them apart.  An assignment of MAC below ``LOST_MAC`` is
 branch's mode has left the n_modes solved (a mode of another shape entered them in its place)
 and the branch is NaN at that speed until a mode of its last shape returns, so that no
 crossing is read from one mode's damping to another's.  Each branch is named by its label at
-the first speed.  A
-fixed wing's flow-speed sweep assembles its matrices once and scales them (the aerodynamic
-matrices as rho U^2, rho U, rho: symblade.analysis.aeroelastic.AeroelasticSystem.at_flow_speed).
+the first speed.  A fixed wing's flow-speed sweep assembles its matrices once and scales them
+(the aerodynamic matrices as rho U^2, rho U, rho:
+symblade.analysis.aeroelastic.AeroelasticSystem.at_flow_speed).
 
 Crossings, between two neighbouring speeds of the sweep:
 
@@ -83,8 +83,9 @@ class StabilityBoundary:
     branch that goes unstable; else these are None and ``reason`` says why.  The sweep, one
     row per requested value of the parameter: ``frequencies_hz``, ``natural_frequencies_hz``,
     ``damping_ratios``, ``eigenvalues`` (n_values, n_branches) per tracked branch named
-    ``labels``, NaN where the branch is lost (module docstring); ``unstable`` marks the points of negative damping (kept, not dropped);
-    ``mac`` (n_values - 1, n_branches) the tracking's MAC between neighbouring values.
+    ``labels``, NaN where the branch is lost (module docstring); ``unstable`` marks the points
+    of negative damping (kept, not dropped); ``mac`` (n_values - 1, n_branches) the tracking's
+    MAC between neighbouring values.
     ``refinements``: the (parameter, eigenvalue or margin) of each solve of the refinement;
     ``branch``: the column of the branch that goes unstable (of the collapsing one for a
     divergence).
@@ -317,6 +318,8 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
         # to the reported point
         _, column, branch = unstable[2]
         mode = _followed(unstable[1], column, state)
+        if mode < 0:  # no mode of its shape at the reported point: the upper end reported
+            point, state, mode = unstable[0], unstable[1], column
         frequency = abs(state[0][mode].imag) / (2 * math.pi)
     else:
         frequency = 0.0
@@ -509,7 +512,8 @@ def _inside(evaluate, point, low, high):
 
 def _followed(state, column, other) -> int:
     """The column among ``other``'s modes of mode ``column`` of ``state`` (each state:
-    eigenvalues, shapes as columns, labels), by the tracking's cost (_match)."""
+    eigenvalues, shapes as columns, labels), by the tracking's cost (_match); -1 if none shares
+    LOST_MAC with it."""
     reference = (state[0][[column]], state[1][:, [column]])
     return int(_match(reference, other)[0][0])
 
