@@ -209,12 +209,17 @@ def test_the_validation_document_carries_the_oracle_numbers(goland_oracle):
 
 @pytest.mark.parametrize("reading", oracle.INERTIA_READINGS)
 def test_goland_finite_state_matches_the_assumed_modes_oracle(goland_oracle, reading):
+    """Like for like, the oracle's Jones states on its assumed modes: within 1e-4 (5e-6 and
+    3e-6 on 8 elements, the two discretisations' difference); Theodorsen's exact lift deficiency,
+    which Jones' two poles approximate: within 1.5 % and 2 %."""
     expected = goland_oracle[(reading, GOLAND_RHO)]
     found = goland_flutter(reading)
     assert found.found, found.reason
+    omega = 2 * math.pi * found.frequency_hz
+    assert found.speed == pytest.approx(expected["jones_speed"], rel=1e-4)
+    assert omega == pytest.approx(expected["jones_omega"], rel=1e-4)
     assert found.speed == pytest.approx(expected["theodorsen_speed"], rel=0.015)
-    assert 2 * math.pi * found.frequency_hz == pytest.approx(expected["theodorsen_omega"],
-                                                             rel=0.02)
+    assert omega == pytest.approx(expected["theodorsen_omega"], rel=0.02)
 
 
 def test_goland_quasi_steady_matches_the_oracle(goland_oracle):
