@@ -162,12 +162,14 @@ def test_uniform_wing_divergence_matches_the_closed_form(unsteady):
     q_divergence = math.pi ** 2 * wing["torsion_stiffness"] / (
         4 * wing["span"] ** 2 * e * wing["chord"] * 2 * math.pi)
     expected = math.sqrt(2 * q_divergence / GOLAND_RHO)
-    found = symblade.divergence_boundary(blade, aerodynamics, np.linspace(0.8, 1.2, 5) * expected,
+    # (a grid that does not hold the expected speed: the crossing is found, not a grid point)
+    found = symblade.divergence_boundary(blade, aerodynamics,
+                                         np.linspace(0.83, 1.23, 5) * expected,
                                          air_density=GOLAND_RHO, n_elements=16, n_modes=4,
                                          unsteady=unsteady)
     assert found.found, found.reason
     assert found.frequency_hz == 0.0
-    assert found.speed == pytest.approx(expected, rel=0.005)
+    assert (found.speed / expected) ** 2 == pytest.approx(1.0, rel=0.005)  # q within 0.5 %
     assert "Flap" in found.label
 
 
