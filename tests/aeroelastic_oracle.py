@@ -442,18 +442,25 @@ def main(argv=None) -> None:
 
     from symblade.reports import flutter as report
 
-    path = (argv if argv is not None else sys.argv[1:])[0]
+    from pathlib import Path
+
+    path = Path((argv if argv is not None else sys.argv[1:])[0])
     rows = goland_rows()
+    figure = None
     try:
         import symblade
 
         symblade.aeroelastic_solve  # noqa: B018 - present only with the aerodynamic theory
         ours = report.symblade_rows()
         convergence = report.convergence_rows()
+        figure = Path("figures") / "goland-flutter.png"
+        (path.parent / figure).parent.mkdir(exist_ok=True)
+        report.sweep_figure(path.parent / figure)
     except AttributeError:
         ours = convergence = None
     with open(path, "w") as handle:
-        handle.write(report.validation_markdown(rows, ours, reading_note(rows), convergence))
+        handle.write(report.validation_markdown(rows, ours, reading_note(rows), convergence,
+                                                figure and figure.as_posix()))
 
 
 if __name__ == "__main__":

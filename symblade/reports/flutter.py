@@ -117,6 +117,21 @@ def goland_flutter(reading: str = "elastic axis", air_density: float = GOLAND["a
                             **solve_options)
 
 
+SWEEP_FIGURE_SPEEDS = tuple(float(v) for v in np.arange(50.0, 201.0, 10.0))  # m/s
+SWEEP_FIGURE_NOTE = ("8.64 kg m about the elastic axis, 1.02 kg/m^3, finite-state, 16 "
+                     "elements, 4 branches, 50 to 200 m/s in steps of 10 m/s")
+
+
+def sweep_figure(path) -> None:
+    """The V-g and V-f figure of the Goland wing's flutter sweep (SWEEP_FIGURE_NOTE), as PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    found = goland_flutter("elastic axis", GOLAND["air_density"], SWEEP_FIGURE_SPEEDS,
+                           n_elements=16)
+    found.plot(title="Goland wing").savefig(path, dpi=110)
+
+
 def symblade_rows(densities=(GOLAND["air_density"], 1.225), n_elements: int = 32,
                   unsteady: str = "finite-state") -> list:
     """One row per (reading, density): symblade's flutter speed [m/s] and frequency [rad/s]."""
@@ -198,12 +213,13 @@ def _number(value, digits=2):
 
 
 def validation_markdown(oracle_rows: list, symblade_rows_=None, sources_note: str = "",
-                        convergence=None) -> str:
+                        convergence=None, figure: str | None = None) -> str:
     """docs/validation-flutter.md: the published values, the independent assumed-modes oracle
     (``oracle_rows``: dicts with reading, air_density, inertia, theodorsen_speed,
     theodorsen_omega, jones_speed, jones_omega, quasi_steady_speed) and symblade's (rows of
-    ``symblade_rows``; None: not computed, said in the table) and, given ``convergence`` (as
-    ``convergence_rows``), the flutter speed's convergence."""
+    ``symblade_rows``; None: not computed, said in the table), given ``convergence`` (as
+    ``convergence_rows``) the flutter speed's convergence, and given ``figure`` (its path
+    relative to the page) the figure of ``sweep_figure``."""
     lines = ["# Validation: flutter of the Goland wing", "",
              "Written by `PYTHONPATH=. python tests/aeroelastic_oracle.py docs/validation-flutter.md` "
              "(the oracle's numbers from tests/aeroelastic_oracle.py, symblade's from "
@@ -243,5 +259,10 @@ def validation_markdown(oracle_rows: list, symblade_rows_=None, sources_note: st
         lines += ["", sources_note]
     if convergence is not None:
         lines += [""] + convergence_markdown(convergence)
+    if figure:
+        lines += ["", "## Damping and frequency against the flight speed", "",
+                  f"symblade's sweep of the Goland wing ({SWEEP_FIGURE_NOTE}); unstable points in "
+                  "red, the refined crossing dashed (`StabilityBoundary.plot`):", "",
+                  f"![goland-flutter]({figure})"]
     lines += ["", SOURCES]
     return "\n".join(lines) + "\n"
