@@ -93,6 +93,14 @@ def test_a_broken_htc_names_file_line_and_block(tmp_path, old, new, expected):
         symblade.read_hawc2_htc(path)
 
 
+def test_a_file_of_another_kind_is_said_not_to_be_an_htc_file(tmp_path):
+    path = tmp_path / "blade.htc"
+    path.write_text("====== BModes v3.00 Main Input File ======\nblade\n")
+    with pytest.raises(HTCFileError, match=r"blade\.htc:1 .*not a HAWC2 htc file\? its first "
+                                           "command must end with ';', got '====== BModes"):
+        symblade.read_hawc2_htc(path)
+
+
 def test_an_unclosed_block_and_an_unknown_body_are_named(tmp_path):
     path = tmp_path / "model.htc"
     path.write_text(HTC.read_text().replace("end new_htc_structure;", ";"))

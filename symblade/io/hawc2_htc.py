@@ -109,7 +109,10 @@ def _parse(path: Path) -> _Block:
         command, separator, _ = stripped.partition(";")
         where = f"{path}:{number} (in block {stack[-1].name!r})"
         if not separator:
-            raise HTCFileError(f"{where}: a command must end with ';', got {stripped!r}")
+            first = len(stack) == 1 and not root.commands and not root.blocks
+            raise HTCFileError(f"{where}: "
+                               + ("not a HAWC2 htc file? its first " if first else "a ")
+                               + f"command must end with ';', got {stripped!r}")
         tokens = command.split()
         if not tokens:
             continue
