@@ -59,6 +59,16 @@ def test_public_coefficients_function():
     assert set(coefficients["fit"]) == {"BldFl1Sh", "BldFl2Sh", "BldEdgSh"}
 
 
+def test_a_mesh_too_coarse_for_the_fit_is_refused():
+    """Four free coefficients need four nodes between root and tip: on three elements the
+    least-squares fit would be exact on any shape (residual 0, MAC 1) and say nothing."""
+    blade = symblade.read_elastodyn(symblade.data_path(IEA15), length=LENGTH)
+    with pytest.raises(symblade.InputError, match="needs at least 4 nodes between root and tip, "
+                                                  r"the mesh has 2 \(3 elements\)"):
+        symblade.elastodyn_coefficients(blade, n_elements=3, n_modes=6)
+    assert len(symblade.elastodyn_coefficients(blade, n_elements=5, n_modes=6)["BldFl1Sh"]) == 5
+
+
 def test_torsion_and_axial_defaults_do_not_matter(iea15, monkeypatch):
     _, _, result = iea15
     monkeypatch.setattr(elastodyn, "TORSION_FACTOR", 10 * elastodyn.TORSION_FACTOR)

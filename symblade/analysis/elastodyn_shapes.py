@@ -131,6 +131,11 @@ def principal_shapes(result: ModalResult, mode: int) -> tuple:
 def fit_mode(result: ModalResult, mode: int, direction: str, name: str = "") -> ShapeFit:
     """The ElastoDyn polynomial of one mode about its flap or edge principal axis."""
     x, flap, edge = principal_shapes(result, mode)
+    free = len(POWERS) - 1  # the coefficients besides the one the sum fixes
+    if x.size - 2 < free:  # the root holds no equation, the tip the sum's
+        raise InputError(f"the fit of ElastoDyn's {len(POWERS)} shape coefficients ({free} free, "
+                         f"their sum 1) needs at least {free} nodes between root and tip, the "
+                         f"mesh has {x.size - 2} ({x.size - 1} elements): use more elements")
     main, other = (flap, edge) if direction == "flap" else (edge, flap)
     tip = main[-1]
     if abs(tip) <= 1e-12 * np.abs(main).max():
