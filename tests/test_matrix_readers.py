@@ -443,7 +443,9 @@ def test_windio_errors_name_file_line_and_path(tmp_path, windio_data):
     bad.write_text(v1)
     with pytest.raises(WindIOFileError, match=r"bad.yaml:341: components.blade.elastic_properties_mb"
                                               r".six_x_six.stiff_matrix.values\[0\] must hold 21 "
-                                              r"numbers"):
+                                              r"numbers \(the upper triangle of a 6 x 6 matrix, row "
+                                              r"by row: K11, K12, \.\.\., K16, K22, \.\.\., K66\), "
+                                              r"got 20"):
         read_windio_sections(bad)
     bad.write_text("components: [a\n")
     with pytest.raises(WindIOFileError, match=r"bad.yaml:2: not valid YAML"):

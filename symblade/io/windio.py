@@ -68,6 +68,9 @@ V2 = ("components", "blade", "structure", "elastic_properties")
 INERTIA_FIELDS = ("mass", "cm_x", "cm_y", "i_edge", "i_flap", "i_plr", "i_cp")
 YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?\Z")
 
+# what a 6 x 6 section matrix of a station holds
+TRIANGLE = "the upper triangle of a 6 x 6 matrix, row by row: K11, K12, ..., K16, K22, ..., K66"
+
 
 
 def _finite(value) -> bool:
@@ -183,13 +186,12 @@ class _Document:
             node = node[key]
         return node
 
-    def numbers(self, keys, length=None) -> np.ndarray:
+    def numbers(self, keys, length=None, what="one per grid point") -> np.ndarray:
         values = self.get(keys)
         if not isinstance(values, list):
             raise self.error(keys, f"must be a list of numbers, got {values!r}")
         if length is not None and len(values) != length:
-            raise self.error(keys, f"must hold {length} numbers (one per grid point), got "
-                                   f"{len(values)}")
+            raise self.error(keys, f"must hold {length} numbers ({what}), got {len(values)}")
         out = np.zeros(len(values))
         for i, value in enumerate(values):
             if isinstance(value, str) and YAML12_FLOAT.match(value.strip()):
@@ -233,7 +235,8 @@ def _matrices_v1(doc: _Document, base) -> tuple:
         if not isinstance(rows, list) or len(rows) != len(grid):
             raise doc.error(keys, f"must hold one list of 21 numbers per grid point "
                                   f"({len(grid)}), got {len(rows) if isinstance(rows, list) else rows!r}")
-        out.append([from_upper_triangle(doc.numbers((*keys, i), 21)) for i in range(len(grid))])
+        out.append([from_upper_triangle(doc.numbers((*keys, i), 21, TRIANGLE))
+                    for i in range(len(grid))])
     keys = [((*base, "stiff_matrix", "values", i), (*base, "inertia_matrix", "values", i))
             for i in range(len(grid))]
     return grid, out[0], out[1], keys
