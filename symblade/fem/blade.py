@@ -104,7 +104,9 @@ def _section_doc() -> str:
              "symblade/theory/parameters.py), in the unpitched section frame (eta chordwise, zeta",
              "flapwise), offsets from the pitch axis; angles in degrees.", ""]
     for constant in kernels.declarations().SECTION_CONSTANTS:
-        default = "required" if constant["default"] is None else f"default {constant['default']}"
+        value = constant["default"]
+        default = "required" if value is None else \
+            f"default {value[0] if len(value) == 1 else tuple(value)}"
         lines.append(f"``{constant['name']}`` [{constant['unit']}]: {constant['description']} "
                      f"({default})")
     return "\n".join(lines)
