@@ -137,18 +137,19 @@ def test_table_csv_and_figure(section, tmp_path):
     assert len(figure.axes) == 2
 
 
-
-def with_a_neutral_mode(eigenvalue):
-    """section_solver with one more mode of the given eigenvalue [1/s] at every speed, its shape
-    a third coordinate of its own (a rotor's lightly damped lag mode beside the section)."""
-    def solve(*args, **kwargs):
-        result = section_solver(*args, **kwargs)
+def with_an_extra_mode(mode):
+    """section_solver with one more mode: ``mode(flow_speed)`` gives its eigenvalue [1/s] and
+    which of two coordinates of its own is its shape (a rotor's lightly damped lag mode beside
+    the section, or a mode entering the solved ones in another's place), labelled "extra"."""
+    def solve(*args, flow_speed=0.0, **kwargs):
+        result = section_solver(*args, flow_speed=flow_speed, **kwargs)
+        eigenvalue, coordinate = mode(flow_speed)
         n = result.mode_shapes.shape[1]
-        shapes = np.zeros((len(result.eigenvalues) + 1, n + 1), dtype=complex)
+        shapes = np.zeros((len(result.eigenvalues) + 1, n + 2), dtype=complex)
         shapes[:-1, :n] = result.mode_shapes
-        shapes[-1, n] = 1.0
+        shapes[-1, n + coordinate] = 1.0
         return SimpleNamespace(eigenvalues=np.append(result.eigenvalues, eigenvalue),
-                               mode_shapes=shapes, labels=result.labels + ["neutral"])
+                               mode_shapes=shapes, labels=result.labels + ["extra"])
     return solve
 
 
@@ -162,9 +163,10 @@ def test_a_neutral_mode_beside_the_flutter_leaves_the_crossing_and_its_frequency
                                       solver=section_solver, tolerance=1e-3)
     neutral = 5.0 * (-1e-8 + 1j)
     beside = symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
-                                       solver=with_a_neutral_mode(neutral), tolerance=1e-3)
+                                       solver=with_an_extra_mode(lambda speed: (neutral, 0)),
+                                       tolerance=1e-3)
     assert beside.found and beside.speed == pytest.approx(alone.speed, abs=2e-3)
-    assert beside.label == alone.label != "neutral"
+    assert beside.label == alone.label != "extra"
     assert beside.frequency_hz == pytest.approx(alone.frequency_hz, rel=1e-3)
     assert abs(beside.frequency_hz - abs(neutral) / (2 * math.pi)) > 0.1 * beside.frequency_hz
 
@@ -176,13 +178,14 @@ def test_divergence_names_the_branch_that_collapses_not_the_lowest_frequency():
     model = oracle.typical_section(**AFT)
     _, divergence = oracle.steady_closed_form(**AFT)
     speeds = np.array([0.5, 0.8, 1.1, 1.4]) * divergence
+    neutral = 1e-3 * (-1e-5 + 1j)
     found = symblade.divergence_boundary(model, "steady", speeds, air_density=1.0,
-                                         solver=with_a_neutral_mode(1e-3 * (-1e-5 + 1j)))
+                                         solver=with_an_extra_mode(lambda speed: (neutral, 0)))
     assert found.found and found.speed == pytest.approx(divergence, rel=2e-4)
     k = np.searchsorted(speeds, found.speed)
     collapsed = [j for j, value in enumerate(found.eigenvalues[k])
                  if abs(value.imag) <= 1e-9 * abs(value)]
-    assert found.label != "neutral" and collapsed == [found.branch]
+    assert found.label != "extra" and collapsed == [found.branch]
 
 
 def test_a_mode_that_takes_a_lost_branchs_place_is_no_crossing(section):
@@ -190,24 +193,17 @@ def test_a_mode_that_takes_a_lost_branchs_place_is_no_crossing(section):
     n_modes of smallest |lambda| on a rotor): of a shape of its own and slightly unstable.  The
     branch of the mode it replaces is lost there (NaN), not followed onto it, so no crossing is
     read from one mode's damping to the other's."""
-    def swapping(*args, flow_speed=0.0, **kwargs):
-        result = section_solver(*args, flow_speed=flow_speed, **kwargs)
-        n = result.mode_shapes.shape[1]
-        shapes = np.zeros((len(result.eigenvalues) + 1, n + 2), dtype=complex)
-        shapes[:-1, :n] = result.mode_shapes
-        entered = flow_speed >= 0.5
-        shapes[-1, n + entered] = 1.0
-        extra = 3.0 * (1e-4 + 1j) if entered else 3.0 * (-3e-3 + 1j)
-        return SimpleNamespace(eigenvalues=np.append(result.eigenvalues, extra),
-                               mode_shapes=shapes, labels=result.labels + ["extra"])
+    def swapping(speed):
+        return (3.0 * (1e-4 + 1j), 1) if speed >= 0.5 else (3.0 * (-3e-3 + 1j), 0)
 
     found = symblade.flutter_boundary(section, "quasi-steady", np.linspace(0.05, 0.9, 10),
-                                      air_density=1.0, solver=swapping)
+                                      air_density=1.0, solver=with_an_extra_mode(swapping))
     assert not found.found and "stays damped" in found.reason
     column = found.labels.index("extra")
     lost = np.isnan(found.eigenvalues[:, column])
     assert np.array_equal(lost, found.parameter >= 0.5)
     assert np.all(np.isnan(found.mac[found.parameter[1:] >= 0.5, column]))
+
 
 def test_a_refinement_solve_that_fails_is_repeated_then_named(section):
     """A refinement solve that does not converge (as one at a singular stiffness) is repeated
@@ -235,6 +231,7 @@ def test_a_refinement_solve_that_fails_is_repeated_then_named(section):
         symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
                                   solver=failing_near(0.1, True), tolerance=1e-7)
     assert len(failed) == 2
+
 
 @pytest.mark.parametrize("arguments, message", [
     (dict(speeds=[1.0]), "at least two"),
