@@ -16,8 +16,9 @@ import scipy.linalg
 
 import symblade
 from symblade.analysis import deformed_modes
-from symblade.analysis import guards
+from symblade.analysis import guards, modal, modes
 from symblade.fem import statics as fem_statics
+from symblade.linalg.banded import BandMatrix
 
 
 def _relative(a, b):
@@ -202,3 +203,132 @@ def test_the_two_linearisations_part_as_the_square_of_the_offsets():
     assert moving.sum() >= 2
     ratio = (double - stretch)[moving] / (small - stretch)[moving]
     assert np.all((ratio > 3.3) & (ratio < 4.7))
+
+
+# --- energy shares: the rest of the tangent (centrifugal terms, steady stress) is split by its
+# own diagonal blocks, as the straight element splits its K(Omega) - K(0); the strain energy by
+# kind (symblade.analysis.modes)
+
+def _test01():
+    return symblade.read_bmodes(symblade.data_path("Test01_nonunif_blade.bmi")).blade
+
+
+def _blade(name):
+    return _test01() if name == "Test01" else symblade.princeton_blade(name)
+
+
+def _deformed_parts(blade, speed, n_elements, n_modes):
+    """(result, strain, rest, potential) of the modes about the deformed state: the kind
+    energies, the rest's diagonal blocks (deformed_modes.energy_parts) and q^H K_T q."""
+    system = deformed_modes.system_matrices(blade, speed, n_elements)
+    stiffness, model, nodes = system[2], system[4], system[5]
+    result = deformed_modes.modal_result(blade, speed, n_modes, "auto", system)
+    strain, rest = deformed_modes.energy_parts(model, nodes, stiffness, result.vectors)
+    return result, strain, rest, modes.quadratic_form(stiffness, result.vectors)
+
+
+@pytest.mark.parametrize("name", ["IV", "Test01"])
+def test_at_rest_the_tangent_is_its_material_part(name):
+    """0 Hz, straight and unloaded: K_T is the strain energy's Hessian without stress, the
+    material part J^T C J whose energy the kinds split, entry by entry to round-off; so the
+    rest's blocks vanish and the shares are the kind energies' (blade IV: offsets and 15 deg
+    pitch; Test01: twisted, offsets).  The whole K_T's own blocks there gave the first flap mode
+    of Test01 0.50 torsion, of blade II 0.35 lag."""
+    blade = _blade(name)
+    system = deformed_modes.system_matrices(blade, 0.0, 16)
+    stiffness, model, nodes = system[2], system[4], system[5]
+    material = deformed_modes.material_stiffness(model, nodes)
+    # measured 1.2e-16 and 1.8e-16 of the largest entry (the shear penalty's)
+    assert np.abs(stiffness.upper - material.upper).max() < 1e-13 * np.abs(stiffness.upper).max()
+    result, strain, rest, potential = _deformed_parts(blade, 0.0, 16, 4)
+    # the round-off of the penalty's entries in q^H R q: measured 2e-6 and 8e-6 of the
+    # potential, the shares 1e-7 from the kinds'
+    assert np.abs(rest).max(axis=1).max() < 1e-4 * potential.min()
+    np.testing.assert_allclose(result.participation, strain / strain.sum(axis=1)[:, None],
+                               atol=1e-5)
+
+
+@pytest.mark.parametrize("name, speed", [("II", 1.0), ("Test01", 0.5)])
+def test_the_rest_is_split_as_the_straight_element_splits_its_rotation_part(name, speed):
+    """At a low rotor speed (small steady deflection) the rest of K_T (K_T less its material
+    part: the centrifugal terms and the steady stress on the second-order strains) is the
+    straight element's rotation part K(Omega) - K(0), and its diagonal blocks over the same
+    components (the lag and flap displacements of S with their rotations, the twist, the axial
+    displacement of N, in the unpitched and untwisted section axes) split it alike, for a
+    pitched (II, 15 deg) and a twisted blade with offsets (Test01).  Measured within 2.9e-4
+    (II at 1 Hz, the rest 4-70 % of the modes' potential energy; Test01 at 0.5 Hz, 2-22 %),
+    growing with the steady deflection as the speed squared (7e-5 and 9e-5 at half those
+    speeds, 5e-3 for Test01 at 1 Hz); held to 2e-3.  The whole K_T's blocks, which split the
+    rest before, are 0.24 off here (II, first flap mode at 1 Hz: 0.75 flap against 0.99)."""
+    blade = _blade(name)
+    deformed, strain, rest, potential = _deformed_parts(blade, speed, 32, 4)
+    assert np.all(potential - strain.sum(axis=1) > 0.02 * potential)  # a rest to split
+    rest = np.clip(rest, 0.0, None)
+    straight = symblade.solve(blade, speed, 32, 4)
+    matrices = guards.checked_assemble(blade, 32, modal.DEFAULT_ORDER)
+    rotation = BandMatrix(matrices.stiffness(2.0 * math.pi * speed).upper
+                          - matrices.stiffness(0.0).upper)
+    assert deformed.labels == straight.labels
+    np.testing.assert_allclose(rest / rest.sum(axis=1)[:, None],
+                               modes.participation(straight.vectors, rotation,
+                                                   matrices.dof_components), atol=2e-3)
+
+
+def test_test01_flap_modes_take_no_torsion_share_under_rotation():
+    """BModes Test01 (twisted, offsets), the first four modes up to its 1 Hz: the torsion
+    shares stay those of the straight element, as the shapes do.  The whole K_T's diagonal
+    blocks, which split the rest before, gave the first flap mode 0.036, 0.111, 0.244 torsion
+    at 0.25, 0.5, 1 Hz (the straight element 0.0016-0.0006).  Measured within 0.0014 on the
+    first flap mode (at rest too: the two elements' own difference) and below 0.01 on all
+    four; held to 0.003 and 0.02."""
+    blade = _test01()
+    torsion = modes.COMPONENTS.index("torsion")
+    for speed in (0.0, 0.25, 0.5, 1.0):
+        straight = symblade.solve(blade, speed, 32, 4)
+        deformed = symblade.solve(blade, speed, 32, 4, equilibrium="deformed")
+        assert deformed.labels == straight.labels == ("1. Flap", "1. Lag", "2. Flap", "2. Lag")
+        assert abs(deformed.participation[0, torsion]
+                   - straight.participation[0, torsion]) < 3e-3, speed
+        assert deformed.participation[:, torsion].max() < 0.02, speed
+
+
+def test_pitched_blade_flap_mode_shares_agree_with_the_straight_element_under_rotation():
+    """Princeton blade II (15 deg pitch, no offsets) at 6 Hz: the first flap mode's potential
+    energy is 95 % centrifugal stiffening, which both elements now split by the diagonal blocks
+    of the same operator; they part on the other 5 %, its strain energy, which the deformed
+    path splits by the section's own centred strains (a pure flap mode at rest: 1.0 flap) and
+    the straight element by its diagonal blocks (0.65 flap, the pitched section's bending
+    counted in the lag block too).  Measured 0.010 apart (0.973 and 0.983 flap); held to
+    that strain fraction.  The whole K_T's blocks gave 0.638 flap, 0.362 lag."""
+    blade = symblade.princeton_blade("II")
+    straight = symblade.solve(blade, 6.0, 32, 4)
+    system = deformed_modes.system_matrices(blade, 6.0, 32)
+    deformed = deformed_modes.modal_result(blade, 6.0, 4, "auto", system)
+    assert deformed.labels == straight.labels
+    flap = deformed.labels.index("1. Flap")
+    vector = deformed.vectors[:, [flap]]
+    fraction = (deformed_modes.kind_energies(system[4], system[5], vector).sum()
+                / modes.quadratic_form(system[2], vector)[0])
+    assert fraction < 0.06
+    np.testing.assert_allclose(deformed.participation[flap], straight.participation[flap],
+                               atol=fraction)
+    lag = deformed.labels.index("1. Lag")  # measured 0.003 apart
+    np.testing.assert_allclose(deformed.participation[lag], straight.participation[lag],
+                               atol=0.01)
+
+
+def test_case_iii_modes_are_named_as_the_deformed_multibody_chain_names_them():
+    """Blade III at 6 Hz (offsets; the steady state deflects 1.9 m): symblade.mbs's chain about
+    its own deformed equilibrium, labelled by the diagonal blocks of its joint coordinates'
+    stiffness (flap and lag rotations, torsion, elongation), names the first ten modes as the
+    elements do.  With the rest of K_T split by K_T's own blocks the elements named seven of
+    them differently (2. Lag, 2. Tors, 3. Tors, 4. Tors, 5. Flap, 5. Tors, 6. Tors)."""
+    from symblade.mbs import chain
+
+    blade = symblade.princeton_blade("III")
+    multibody = chain.solve(blade, 6.0, 64, 10, reference="deformed")
+    deformed = symblade.solve(blade, 6.0, 16, 10, equilibrium="deformed")
+    # the same modes: 16 elements within 5e-4 of the chain's extrapolation (docs/statics.md);
+    # the 64-body chain itself within 1e-2
+    assert np.abs(deformed.frequencies_hz / multibody.frequencies_hz - 1).max() < 1e-2
+    assert deformed.labels == tuple(multibody.labels)

@@ -19,9 +19,10 @@ of the deformed section (without pitch,
 symblade.fem.deformed.local_transformations_and_inverses): the axial displacement of the
 tension centre (elongation), the lag and flap displacements of the shear centre with the
 rotations about z (lag) and y (flap), the rotation about x (torsion); the shapes are those
-components, the slopes taken as the rotations.  The shares are the strain energy per centred
-strain (``kind_energies``) and the rest of K_T's energy, where positive, split by the diagonal
-blocks of K_T in those coordinates (symblade.analysis.modes).
+components, the slopes taken as the rotations.  A kind's share is its strain energy per centred
+strain (``kind_energies``) plus its diagonal block, in those coordinates, of the rest of K_T
+(K_T less its material part: the centrifugal terms and the steady stress on the second-order
+strains; ``energy_parts``), normalised (symblade.analysis.modes.combined_shares).
 """
 from __future__ import annotations
 
@@ -219,6 +220,18 @@ def kind_parts(statics: fem_statics.StaticModel) -> np.ndarray:
     return np.array([kind_stiffness(statics.stiffness, *centres, kind) for kind in COMPONENTS])
 
 
+def _strain_jacobians(statics: fem_statics.StaticModel, nodes: np.ndarray):
+    """(J, w): the theory's strain Jacobian de = J dq at the Gauss points about the state
+    ``nodes`` (n_elements, Gauss points, 6, element values; symblade.theory.statics, generated
+    element_strains) and the Gauss rule's weights (n_elements, Gauss points)."""
+    shape = statics.gauss_span.shape
+    strains, jacobians = np.empty(shape + (6,)), np.empty(shape + (6, fem_statics.ELEMENT_VALUES))
+    kernels.statics_module().element_strains(np.ascontiguousarray(nodes), statics.lengths,
+                                             statics.table, strains, jacobians)
+    weights = statics.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
+    return jacobians, weights
+
+
 def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     """(n_modes, 4) twice the strain energy of each kind (flap, lag, torsion, elongation) of
     the mode columns ``vectors`` (free values) about the state ``nodes``: the increments'
@@ -226,12 +239,10 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
     (symblade.theory.statics, generated element_strains), in the kind's part of the
     stiffness (symblade.fem.sections.kind_stiffness): the Gauss rule's sum of
     Re de^H (S^T D S) de.  The stress of the steady state on the second-order strains (the
-    centrifugal stiffening) is no strain energy of the motion and stays out."""
+    centrifugal stiffening) is no strain energy of the motion and stays out: the kinds sum to
+    the mode's energy in material_stiffness."""
     statics = model.statics
-    shape = statics.gauss_span.shape
-    strains, jacobians = np.empty(shape + (6,)), np.empty(shape + (6, fem_statics.ELEMENT_VALUES))
-    kernels.statics_module().element_strains(np.ascontiguousarray(nodes), statics.lengths,
-                                             statics.table, strains, jacobians)
+    jacobians, weights = _strain_jacobians(statics, nodes)
     full = np.zeros((statics.n_nodes, 6, vectors.shape[1]), dtype=complex)
     full[1:] = vectors.reshape(-1, 6, vectors.shape[1])
     index = 2 * np.arange(statics.n_elements)[:, None] + np.arange(3)[None, :]
@@ -240,13 +251,27 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
     # + b^T P b
     n_modes = vectors.shape[1]
     increment = jacobians @ np.concatenate([element_values.real, element_values.imag], axis=-1)
-    weights = statics.lengths[:, None] * kernels.statics_module().GAUSS_WEIGHTS[None, :]
     parts = kind_parts(statics) if model.kind_parts is None else model.kind_parts
     energies = np.empty((n_modes, len(COMPONENTS)))
     for k in range(len(COMPONENTS)):
         both = np.einsum("eq,eqim->m", weights, increment * (parts[k] @ increment))
         energies[:, k] = both[:n_modes] + both[n_modes:]
     return energies
+
+
+def material_stiffness(model: ModalModel, nodes: np.ndarray) -> BandMatrix:
+    """The material part of K_T about the state ``nodes``: the Gauss rule's sum of J^T C J (J
+    the strain Jacobian, C the section stiffness, the shear penalty's included), the strain
+    energy's Hessian less the steady stress's term on the second-order strains; a mode's
+    energy in it is the sum of its kind_energies.  K_T less it is the rest: the centrifugal
+    potential's Hessian and that stress term (the centrifugal stiffening), zero at rest."""
+    statics = model.statics
+    jacobians, weights = _strain_jacobians(statics, nodes)
+    elements = np.einsum("eq,eqab->eab", weights,
+                         np.swapaxes(jacobians, -1, -2) @ (statics.stiffness @ jacobians))
+    upper = np.empty((6 * (statics.n_nodes - 1), fem_statics.HALF_BAND + 1))
+    fem_deformed.scatter_upper(np.ascontiguousarray(elements), upper)
+    return BandMatrix(upper)
 
 
 def centrifugal_loads(rotor_speed_hz: float) -> fem_statics.StaticLoads:
@@ -306,6 +331,40 @@ def modal_result(blade, rotor_speed_hz: float, n_modes: int, method: str, system
                            damping is not None or stiffness is not None)
 
 
+def local_components(maps, vectors: np.ndarray) -> np.ndarray:
+    """The mode columns ``vectors`` (free values) as the local components of the labels (module
+    docstring), ordered as _LOCAL_COMPONENTS at every free node; ``maps``: the nodes'
+    symblade.fem.deformed.local_transformations_and_inverses."""
+    transformation = maps[0][1:]  # the free nodes'
+    # (a batched matrix product: numpy's einsum of real by complex blocks took 8 times as long)
+    return (transformation @ vectors.reshape(-1, 6, vectors.shape[1])).reshape(vectors.shape)
+
+
+def energy_parts(model: ModalModel, nodes: np.ndarray, stiffness: BandMatrix,
+                 vectors: np.ndarray, maps=None) -> tuple:
+    """(strain, rest), each (n_modes, 4) by kind (flap, lag, torsion, elongation), of the mode
+    columns ``vectors`` about ``nodes`` in K_T = ``stiffness``: the kind_energies and, of the
+    rest R = K_T less its material_stiffness (the centrifugal terms, the steady stress on the
+    second-order strains), the diagonal block of each kind in the local components: R's energy
+    in the mode's components of that kind alone.  Not K_T's own blocks: those of the material
+    part count a pitched or twisted section's bending, and the shear penalty, in blocks whose
+    couplings cancel them (Princeton blade II at rest: a pure flap mode 0.65 flap, 0.35 lag;
+    BModes Test01: its first flap mode 0.50 torsion).  About the straight blade R is the
+    straight element's K(Omega) - K(0), whose diagonal blocks split it alike
+    (tests/test_deformed_modes.py).  ``maps``: the nodes'
+    symblade.fem.deformed.local_transformations_and_inverses, if at hand."""
+    if maps is None:
+        maps = fem_deformed.local_transformations_and_inverses(model.statics, nodes,
+                                                               model.offsets)
+    rest = stiffness.upper - material_stiffness(model, nodes).upper
+    # R in the local coordinates y = A q: A^-T R A^-1 (block diagonal A keeps the band)
+    rest_local = BandMatrix(fem_deformed.transformed_upper(rest, maps[1][1:]))
+    components = np.tile(np.array(_LOCAL_COMPONENTS), vectors.shape[0] // 6)
+    return (kind_energies(model, nodes, vectors),
+            modes.diagonal_block_energies(local_components(maps, vectors), rest_local,
+                                          components))
+
+
 def result_of_pairs(blade, rotor_speed_hz: float, system, pairs, damped: bool):
     """The ModalResult of the eigen-pairs ``pairs`` of the system_matrices ``system``: shapes
     in the deformed sections' axes and labels (module docstring); ``damped``: frequencies,
@@ -315,17 +374,8 @@ def result_of_pairs(blade, rotor_speed_hz: float, system, pairs, damped: bool):
     M, G, K, equilibrium, model, nodes = system
     n_elements = model.statics.n_elements
     maps = fem_deformed.local_transformations_and_inverses(model.statics, nodes, model.offsets)
-    transformation, inverse = (part[1:] for part in maps)  # the free nodes'
-    n_free = pairs.vectors.shape[0]
-    # (a batched matrix product: numpy's einsum of real by complex blocks took 8 times as long)
-    local = (transformation @ pairs.vectors.reshape(-1, 6, pairs.vectors.shape[1])).reshape(
-        n_free, -1)
-    # K in the local coordinates y = A q: A^-T K A^-1 (block diagonal A keeps the band)
-    stiffness_local = BandMatrix(fem_deformed.transformed_upper(K.upper, inverse))
-    components = np.tile(np.array(_LOCAL_COMPONENTS), n_free // 6)
-    shares = modes.combined_shares(kind_energies(model, nodes, pairs.vectors),
-                                   modes.quadratic_form(K, pairs.vectors),
-                                   modes.participation(local, stiffness_local, components))
+    local = local_components(maps, pairs.vectors)
+    shares = modes.combined_shares(*energy_parts(model, nodes, K, pairs.vectors, maps))
     per_node = local.T.reshape(local.shape[1], -1, 6)
     shapes = np.zeros((local.shape[1], model.statics.n_nodes, 6), dtype=complex)
     # NODAL_COMPONENTS: axial, lag, lag slope, flap, flap slope, twist (the slopes as the

@@ -25,8 +25,13 @@ length is 1/2 e_c^T C_c e_c with C_c the centred stiffness; a kind's part is 1/2
 (symblade.fem.sections.strain_energy_part): its diagonal block and half of every cross term with
 another kind. A classic section's C_c is diag(EA, GA_lag, GA_flap, GJ, EI_flap, EI_lag). The
 rest of the potential energy (the centrifugal terms and the stress of the steady state on the
-second-order strains) is no strain energy; where it is positive it is split as the diagonal
-blocks split it (``combined_shares``). At rest there is no such rest.
+second-order strains) is no strain energy: it is the rest of K, K less its material part, and a
+kind's part of it is that rest's diagonal block over the kind's components, as on the straight
+element (where that rest is K(Omega) - K(0)); a kind's share is the sum of its two parts
+(``combined_shares``). At rest there is no such rest. The blocks of the material part itself
+would count the bending of a pitched or twisted section, whose flap-lag product stiffness
+couples them, in both the flap and the lag block (and, with the sections' offsets and the
+shear penalty, in the torsion block); its strain energy is split by kind instead.
 
 Labels "k. Kind": the kind is the dominant share.  The ordinal k is counted from the shape as
 engineers count it: one plus the number of zero crossings along the span of the kind's own
@@ -58,33 +63,41 @@ def quadratic_form(stiffness: BandMatrix, vectors: np.ndarray) -> np.ndarray:
                           np.ascontiguousarray(vectors, dtype=complex))[:, 0]
 
 
-def combined_shares(strain: np.ndarray, potential: np.ndarray,
-                    block_shares: np.ndarray) -> np.ndarray:
-    """(n_modes, 4) shares of each mode's potential energy ``potential`` (q^H K q): its strain
-    energy by kind ``strain`` (n_modes, 4, the same factor) and the rest, where positive,
-    split by ``block_shares`` (the diagonal blocks' shares, ``participation``); a mode with
-    neither takes ``block_shares``."""
-    rest = np.clip(potential - strain.sum(axis=1), 0.0, None)
-    energies = np.clip(strain, 0.0, None) + rest[:, None] * block_shares
+def combined_shares(strain: np.ndarray, rest: np.ndarray) -> np.ndarray:
+    """(n_modes, 4) shares of each mode's potential energy (q^H K_T q): per kind its strain
+    energy ``strain`` (n_modes, 4, kind_energies) plus its diagonal block of the rest of K_T
+    (``rest``, n_modes, 4, diagonal_block_energies of K_T less its material part: the
+    centrifugal terms and the steady stress on the second-order strains), a negative sum
+    counted as none, normalised; a mode without a positive sum takes its strain energy's
+    shares."""
+    energies = np.clip(strain + rest, 0.0, None)
+    strain = np.clip(strain, 0.0, None)
+    empty = ~(energies.sum(axis=1) > 0.0)
+    energies[empty] = strain[empty]
     total = energies.sum(axis=1)
-    empty = ~(total > 0.0)
-    shares = energies / np.where(empty, 1.0, total)[:, None]
-    shares[empty] = block_shares[empty]
-    return shares
+    return energies / np.where(total > 0.0, total, 1.0)[:, None]
+
+
+def diagonal_block_energies(vectors: np.ndarray, stiffness, dof_components: np.ndarray
+                            ) -> np.ndarray:
+    """(n_modes, 4) Re q^H A q of each mode column of ``vectors`` restricted to the diagonal
+    block of each kind (flap, lag, torsion, elongation); ``stiffness`` A and
+    ``dof_components``: see participation."""
+    band = stiffness if isinstance(stiffness, BandMatrix) else BandMatrix.from_matrix(stiffness,
+                                                                                     skew=False)
+    return block_energies(band.upper, np.asarray(dof_components, dtype=np.int64),
+                          len(COMPONENTS), np.ascontiguousarray(vectors, dtype=complex))
 
 
 def participation(vectors: np.ndarray, stiffness, dof_components: np.ndarray) -> np.ndarray:
-    """(n_modes, 4) energy shares (flap, lag, torsion, elongation) of each mode.
+    """(n_modes, 4) energy shares (flap, lag, torsion, elongation) of each mode: its diagonal
+    blocks' energies (diagonal_block_energies), the negative ones counted as none, normalised.
 
     ``stiffness`` is the matrix whose diagonal blocks measure the energy (K(Omega) in solve), a
     symblade.linalg.banded.BandMatrix or any matrix scipy.sparse accepts; ``dof_components`` the index
     into COMPONENTS of every degree of freedom.
     """
-    band = stiffness if isinstance(stiffness, BandMatrix) else BandMatrix.from_matrix(stiffness,
-                                                                                     skew=False)
-    shares = block_energies(band.upper, np.asarray(dof_components, dtype=np.int64),
-                            len(COMPONENTS), np.ascontiguousarray(vectors, dtype=complex))
-    shares = np.clip(shares, 0.0, None)
+    shares = np.clip(diagonal_block_energies(vectors, stiffness, dof_components), 0.0, None)
     return shares / shares.sum(axis=1, keepdims=True)
 
 

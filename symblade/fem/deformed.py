@@ -31,7 +31,7 @@ def inertia_table(model: fem_statics.StaticModel) -> np.ndarray:
 
 
 @njit(cache=True)
-def _scatter_upper(element, out):
+def scatter_upper(element, out):
     """Element matrices (n_elements, 18, 18) -> the upper band out[i, d] = A[i, i + d] of the
     free values (the clamped root node's six values dropped)."""
     out[:, :] = 0.0
@@ -60,8 +60,8 @@ def inertia_matrices(model: fem_statics.StaticModel, nodes: np.ndarray,
     n_free = 6 * (model.n_nodes - 1)
     upper_mass = np.empty((n_free, fem_statics.HALF_BAND + 1))
     upper_gyroscopic = np.empty_like(upper_mass)
-    _scatter_upper(mass, upper_mass)
-    _scatter_upper(gyroscopic, upper_gyroscopic)
+    scatter_upper(mass, upper_mass)
+    scatter_upper(gyroscopic, upper_gyroscopic)
     if model.tip_parameters is not None:  # the tip body on the tip node's six values
         body_mass, body_gyroscopic = np.empty((6, 6)), np.empty((6, 6))
         kernels.deformed_tip_module().tip_inertia(np.ascontiguousarray(nodes[-1]),
