@@ -2,7 +2,7 @@
 import csv
 import subprocess
 import sys
-
+from pathlib import Path
 
 from symblade.reports import paper
 from symblade.cli import main
@@ -50,7 +50,14 @@ def test_paper_command_writes_csv_and_report(tmp_path):
     for row in rows:
         if row["table"] == "12":
             assert abs(float(row["symblade_64_vs_gyrblad_64_pct"])) < 0.75
-    assert "Table 12" in (tmp_path / "report.md").read_text()
+    report = (tmp_path / "report.md").read_text()
+    assert "Table 12" in report
+    # docs/validation.md (the command's --validation-doc on all tables) holds these two tables
+    # as today's code gives them
+    validation = (Path(__file__).resolve().parents[1] / "docs" / "validation.md").read_text()
+    for table in (12, 6):
+        section = report.split(f"## Table {table}:")[1].split("\n#")[0]
+        assert section in validation, table
 
 
 def test_paper_command_rejects_unknown_tables(tmp_path, capsys):

@@ -230,8 +230,9 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
               "pitch distribution; "
               "test_symmetries.py::test_propeller_moment_follows_the_pitch |",
               "| the tension's work on the fibres' helices (trapeze term) | U_strain: "
-              "Gamma_x0 Ep2 phi'^2 / 2 = N k_A^2 phi'^2 / 2 (the helical fibres' energy, "
-              "deformed-state paths, sections with pre-twist moments only: **not for these "
+              "Gamma_x0 Ep2 phi'^2 / 2 = N k_A^2 phi'^2 / 2 (the helical fibres' energy about "
+              "the steady state, on the deformed-state paths and in the linear element's "
+              "pre-stress, sections with pre-twist moments only: **not for these "
               "sections**) | a rotating strip's torsion (test_pretwist.py); its Rayleigh "
               "quotient (below) against HAWCStab2 |", "",
               f"- **First torsion, straight: the tension's work on the fibres' helices "
@@ -240,14 +241,18 @@ def stiffening_markdown(at_rest_reference, rotating_reference) -> list:
                   "the centrifugal tension working on it stiffens the torsion by "
                   "N k_A^2 phi'^2 / 2 (k_A the E-weighted polar radius of gyration about the "
                   "shear centre): the cubic part of the helical fibres' energy "
-                  "(symblade.theory.beam_energies (B2)), which the deformed-state paths carry "
-                  "where the sections give pre-twist moments, and the DTU's HAWC2 st gives "
+                  "(symblade.theory.beam_energies (B2)), which the deformed-state paths and "
+                  "the linear element's pre-stress carry where the sections give pre-twist "
+                  "moments, and the DTU's HAWC2 st gives "
                   "none. Its Rayleigh quotient on the straightened blade's torsion mode "
                   f"(`dtu_stiffening.tension_twist_quotient`, an upper estimate) is "
                   f"{trapeze:+.2f}, HAWCStab2's coefficient less symblade's straightened one "
                   f"{reference[torsion] - straight_torsion:+.2f}: HAWCStab2 models the term, "
                   "symblade on these sections does not (+0.09 % of the torsion frequency at "
-                  "10 rpm). The paper's cases (GYRBLAD, SIMPACK) are reproduced without it.",
+                  "10 rpm). The paper's symmetric blades I and II carry it (the rectangle's "
+                  "stiffness moments; +1.0 % on the first torsion at 6 Hz, which GYRBLAD and "
+                  "SIMPACK leave out: docs/validation.md, Table 8), its offset blades III and "
+                  "IV do not (no stiffness moments, as in GYRBLAD's model).",
               "- **First torsion, curved: a fall with the pre-bend.** The straight blade on "
               "either path (linear element, or `equilibrium=\"deformed\"`) keeps its torsion "
               "within 0.01 % from 0 to 10 rpm; the curved blade loses "

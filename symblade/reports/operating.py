@@ -229,14 +229,18 @@ def rewrite(path: Path, begin: str, end: str, lines: list) -> None:
     path.write_text(text[:start] + "\n" + "\n".join(lines) + "\n" + text[stop:])
 
 
+def tables() -> tuple:
+    """((begin marker, end marker, the table's lines), ...) of docs/aerodynamics.md."""
+    return ((OPERATING_BEGIN, OPERATING_END, operating_markdown(operating_points())),
+            (HOVER_BEGIN, HOVER_END, hover_markdown()),
+            (MODES_BEGIN, MODES_END, rated_modes_markdown()),
+            (HOVER_MODES_BEGIN, HOVER_MODES_END, hover_modes_markdown()),
+            (SWEEP_MODES_BEGIN, SWEEP_MODES_END, operating_modes_markdown()))
+
+
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
-    tables = ((OPERATING_BEGIN, OPERATING_END, operating_markdown(operating_points())),
-              (HOVER_BEGIN, HOVER_END, hover_markdown()),
-              (MODES_BEGIN, MODES_END, rated_modes_markdown()),
-              (HOVER_MODES_BEGIN, HOVER_MODES_END, hover_modes_markdown()),
-              (SWEEP_MODES_BEGIN, SWEEP_MODES_END, operating_modes_markdown()))
-    for begin, end, lines in tables:
+    for begin, end, lines in tables():
         if argv:
             rewrite(Path(argv[0]), begin, end, lines)
         else:
