@@ -1231,7 +1231,7 @@ def bench_user_blades(run: Run):
                           run.repeats)
     say(f"    the paper blade {BLADE_CASE} at {SPEED_HZ:g} Hz, {USER_MODES} modes: "
         f"{fmt_time(t_paper)}")
-    # the limits: DTU at most 20 ms; IEA at most 30 ms and 3.5x the paper blade's solve
+    # the targets: DTU at most 20 ms; IEA at most 30 ms and 3.5x the paper blade's solve
     targets = {"DTU": (20e-3, None), "IEA": (30e-3, 3.5)}
     times = {}
     for name, (blade, rpm) in user_blades().items():
@@ -1311,7 +1311,7 @@ def bench_user_campbell(run: Run):
             f"{len(result.rotor_speeds_hz)} speeds solved, {iterations} Newton iterations)")
         say(f"    the same, its steady states solved afresh: {fmt_time(t_fresh)} (min "
             f"{fmt_time(min(fresh_runs))})")
-        judged = name.startswith("DTU")  # (the limit is the DTU blade's)
+        judged = name.startswith("DTU")  # (the 0.2 s target is the DTU blade's)
         run.rows.append((f"(m) {name}, {CAMPBELL_SPEEDS}-speed Campbell diagram (0-12 rpm), "
                          f"{USER_ELEMENTS} el., {USER_MODES} branches, repeated", fmt_time(t_fan),
                          "-", "-", f"{fmt_time(t_fan / len(result.rotor_speeds_hz))} a speed; "

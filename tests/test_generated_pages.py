@@ -19,5 +19,4 @@ def test_the_aerodynamics_tables_are_what_the_operating_report_writes():
 
     text = (DOCS / "aerodynamics.md").read_text()
     for begin, end, lines in operating.tables():
-        start, stop = text.index(begin) + len(begin), text.index(end)
-        assert text[start:stop] == "\n" + "\n".join(lines) + "\n", begin
+        assert operating.rewritten(text, begin, end, lines) == text, begin

@@ -232,7 +232,8 @@ def _strain_jacobians(statics: fem_statics.StaticModel, nodes: np.ndarray):
     return jacobians, weights
 
 
-def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray,
+                  jacobians=None) -> np.ndarray:
     """(n_modes, 4) twice the strain energy of each kind (flap, lag, torsion, elongation) of
     the mode columns ``vectors`` (free values) about the state ``nodes``: the increments'
     strains at the Gauss points, de = J dq with J the theory's strain Jacobian there
@@ -240,9 +241,10 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
     stiffness (symblade.fem.sections.kind_stiffness): the Gauss rule's sum of
     Re de^H (S^T D S) de.  The stress of the steady state on the second-order strains (the
     centrifugal stiffening) is no strain energy of the motion and stays out: the kinds sum to
-    the mode's energy in material_stiffness."""
+    the mode's energy in material_stiffness.  ``jacobians``: _strain_jacobians about ``nodes``,
+    if at hand."""
     statics = model.statics
-    jacobians, weights = _strain_jacobians(statics, nodes)
+    jacobians, weights = jacobians or _strain_jacobians(statics, nodes)
     full = np.zeros((statics.n_nodes, 6, vectors.shape[1]), dtype=complex)
     full[1:] = vectors.reshape(-1, 6, vectors.shape[1])
     index = 2 * np.arange(statics.n_elements)[:, None] + np.arange(3)[None, :]
@@ -259,14 +261,15 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray) -> 
     return energies
 
 
-def material_stiffness(model: ModalModel, nodes: np.ndarray) -> BandMatrix:
+def material_stiffness(model: ModalModel, nodes: np.ndarray, jacobians=None) -> BandMatrix:
     """The material part of K_T about the state ``nodes``: the Gauss rule's sum of J^T C J (J
     the strain Jacobian, C the section stiffness, the shear penalty's included), the strain
     energy's Hessian less the steady stress's term on the second-order strains; a mode's
     energy in it is the sum of its kind_energies.  K_T less it is the rest: the centrifugal
-    potential's Hessian and that stress term (the centrifugal stiffening), zero at rest."""
+    potential's Hessian and that stress term (the centrifugal stiffening), zero at rest.
+    ``jacobians``: _strain_jacobians about ``nodes``, if at hand."""
     statics = model.statics
-    jacobians, weights = _strain_jacobians(statics, nodes)
+    jacobians, weights = jacobians or _strain_jacobians(statics, nodes)
     elements = np.einsum("eq,eqab->eab", weights,
                          np.swapaxes(jacobians, -1, -2) @ (statics.stiffness @ jacobians))
     upper = np.empty((6 * (statics.n_nodes - 1), fem_statics.HALF_BAND + 1))
@@ -356,11 +359,12 @@ def energy_parts(model: ModalModel, nodes: np.ndarray, stiffness: BandMatrix,
     if maps is None:
         maps = fem_deformed.local_transformations_and_inverses(model.statics, nodes,
                                                                model.offsets)
-    rest = stiffness.upper - material_stiffness(model, nodes).upper
+    jacobians = _strain_jacobians(model.statics, nodes)  # (both parts' strains)
+    rest = stiffness.upper - material_stiffness(model, nodes, jacobians).upper
     # R in the local coordinates y = A q: A^-T R A^-1 (block diagonal A keeps the band)
     rest_local = BandMatrix(fem_deformed.transformed_upper(rest, maps[1][1:]))
     components = np.tile(np.array(_LOCAL_COMPONENTS), vectors.shape[0] // 6)
-    return (kind_energies(model, nodes, vectors),
+    return (kind_energies(model, nodes, vectors, jacobians),
             modes.diagonal_block_energies(local_components(maps, vectors), rest_local,
                                           components))
 

@@ -222,11 +222,15 @@ def operating_modes_markdown(n_elements: int = 64, n_modes: int = 10) -> list:
     return lines
 
 
+def rewritten(text: str, begin: str, end: str, lines: list) -> str:
+    """``text`` with what lies between the markers ``begin`` and ``end`` replaced by ``lines``."""
+    start, stop = text.index(begin) + len(begin), text.index(end)
+    return text[:start] + "\n" + "\n".join(lines) + "\n" + text[stop:]
+
+
 def rewrite(path: Path, begin: str, end: str, lines: list) -> None:
     """Replace the text between the markers ``begin`` and ``end`` of ``path`` by ``lines``."""
-    text = path.read_text()
-    start, stop = text.index(begin) + len(begin), text.index(end)
-    path.write_text(text[:start] + "\n" + "\n".join(lines) + "\n" + text[stop:])
+    path.write_text(rewritten(path.read_text(), begin, end, lines))
 
 
 def tables() -> tuple:
