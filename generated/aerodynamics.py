@@ -9,12 +9,12 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '28a9a2740b02',
+ 'codegen/__init__.py': '401242ec12d7',
  'theory/aerodynamics.py': '634ea009fc94',
  'theory/energies.py': 'd9613b241ef2',
  'theory/kinematics.py': 'af3b8c64c2eb',
  'theory/parameters.py': '81dc83ed25f3'}
-BODY_HASH = "4a0d3e7bb1fb6653"
+BODY_HASH = "2ffcb48654e7771b"
 # ---- generated body ----
 N_FIELDS = 14
 AERO_PARAMETERS = ('pitch', 'eta_S', 'zeta_S', 'eta_N', 'zeta_N', 'precone', 'radius', 'rotor_speed', 'axial_flow', 'freestream', 'air_density', 'chord', 'eta_A', 'zeta_A', 'lift_slope', 'zero_lift_angle', 'drag_coefficient', 'moment_coefficient')
@@ -43,7 +43,7 @@ TERMS = ({'name': 'Ka',
 OUTPUTS = ('Ka', 'Da', 'Kn', 'Dn', 'Mn')
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def density_matrices(pitch, eta_S, zeta_S, eta_N, zeta_N, precone, radius, rotor_speed, axial_flow, freestream, air_density, chord, eta_A, zeta_A, lift_slope, zero_lift_angle, drag_coefficient, moment_coefficient, out):
     """out[k] (k over OUTPUTS): aerodynamic densities over the field vector g
     (N_FIELDS), per unit span: the generalised forces are -(K g + C g' + M g'')."""
@@ -1550,7 +1550,7 @@ def density_matrices(pitch, eta_S, zeta_S, eta_N, zeta_N, precone, radius, rotor
     out[4, 8, 8] = -a_Mn_0d3372836a*a_Mn_66d053f005 - a_Mn_0d3372836a*a_Mn_b03d6804fb*eta_S + a_Mn_14855149c9*a_Mn_66d053f005*eta_S - a_Mn_3169cf747d*a_Mn_49171838a8 + a_Mn_3169cf747d*a_Mn_58acc22bd3*a_Mn_71963d4598 + (0.03125)*a_Mn_347d10f5cc*a_Mn_738298188e*a_Mn_b14f365bd9 - a_Mn_49171838a8*a_Mn_e61de6e545 - a_Mn_4ca629568d*a_Mn_c0bd5e00c6*a_Mn_e61de6e545 - a_Mn_4ca629568d*a_Mn_f80149beda + a_Mn_58acc22bd3*a_Mn_f80149beda + a_Mn_65b1a4725f*a_Mn_893d8ff9bb + a_Mn_6e2e9b07bb*a_Mn_71963d4598 + a_Mn_6e2e9b07bb*a_Mn_c0bd5e00c6 + a_Mn_71963d4598*a_Mn_7db2720532 + a_Mn_71963d4598*a_Mn_903fc0b949 + (0.0078125)*a_Mn_738298188e + a_Mn_7db2720532*a_Mn_c0bd5e00c6 + a_Mn_893d8ff9bb*a_Mn_ddc543a275 + a_Mn_903fc0b949*a_Mn_c0bd5e00c6
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def density_matrices_batch(parameters, out):
     """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (OUTPUTS, N_FIELDS,
     N_FIELDS): density_matrices at every point in one compiled call."""
@@ -1559,7 +1559,7 @@ def density_matrices_batch(parameters, out):
         density_matrices(row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9], row[10], row[11], row[12], row[13], row[14], row[15], row[16], row[17], out[p])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_quadrature(parameters, weights, shape_values, length, out):
     """out[e, k] = L sum_q w_q B_q^T D_k B_q with D = density_matrices at row
     parameters[e, q] (columns AERO_PARAMETERS) and B_q = shape_values[q]
@@ -1593,7 +1593,7 @@ WAGNER_JONES = ((0.165, 0.0455), (0.335, 0.3))
 WAKE_VECTORS = ('lift_response', 'angle_fields', 'angle_rates')
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def wake_coupling(pitch, eta_S, zeta_S, eta_N, zeta_N, precone, radius, rotor_speed, axial_flow, freestream, air_density, chord, eta_A, zeta_A, lift_slope, zero_lift_angle, drag_coefficient, moment_coefficient, out):
     """out[k] (k over WAKE_VECTORS) over the field vector g: the generalised forces per
     radian of circulatory angle of attack, and the angle of attack's coefficients of g
@@ -1671,7 +1671,7 @@ def wake_coupling(pitch, eta_S, zeta_S, eta_N, zeta_N, precone, radius, rotor_sp
     return rate
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def wake_coupling_batch(parameters, out, rates):
     """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (WAKE_VECTORS,
     N_FIELDS) and rates[p]: wake_coupling at every point in one compiled call."""

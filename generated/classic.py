@@ -9,13 +9,13 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': 'c8f1de64a1af',
+ 'codegen/__init__.py': '52ed313b9bbc',
  'theory/classic.py': 'adbad6579c06',
  'theory/kinematics.py': '358909f532ab',
  'theory/parameters.py': 'f4ab7edb5784'}
-BODY_HASH = "2afb88c761c63e3b"
+BODY_HASH = "126fa7f5ef6739f6"
 # ---- generated body ----
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def kernel_constants(mass_per_length, EA, EI_flap, EI_lag, GJ, mass_inertia_flap, mass_inertia_lag, eta_M, zeta_M, eta_N, zeta_N, eta_S, zeta_S, pitch, E3_eee, E3_eez, E3_ezz, E3_zzz, E4_eeee, E4_eeez, E4_eezz, E4_ezzz, E4_zzzz, GA_flap, GA_lag, out):
     """out[:] = the kernel constants (KERNEL_PARAMETERS of symblade.generated.parameters)
     of a classic section (SECTION_PARAMETERS)."""
@@ -85,7 +85,7 @@ def kernel_constants(mass_per_length, EA, EI_flap, EI_lag, GJ, mass_inertia_flap
     out[35] = pitch
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def kernel_constants_batch(parameters, out):
     """out[i] = kernel_constants of row parameters[i] (columns SECTION_PARAMETERS)."""
     for i in range(parameters.shape[0]):

@@ -9,19 +9,19 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '7749c34ed7f2',
+ 'codegen/__init__.py': '761ecb4a199b',
  'theory/beam_energies.py': '1006b8dc314f',
  'theory/element.py': '3e23ecb2b33e',
  'theory/energies.py': 'd67fc62160a8',
  'theory/interpolation.py': 'b95d5627cc26',
  'theory/kinematics.py': '2d06cb79cfa5',
  'theory/parameters.py': '81dc83ed25f3'}
-BODY_HASH = "53c3bdd1d471d25f"
+BODY_HASH = "5dde9c330c7b3d9b"
 # ---- generated body ----
 RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_cutting_forces(xi, length, radius_start, C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, outboard_N_x, outboard_Q_y, outboard_Q_z, outboard_M_x, outboard_M_y, outboard_M_z, steady_strain_axial_0, steady_strain_shear_eta_0, steady_strain_shear_zeta_0, steady_strain_twist_0, steady_strain_curvature_eta_0, steady_strain_curvature_zeta_0, steady_strain_axial_1, steady_strain_shear_eta_1, steady_strain_shear_zeta_1, steady_strain_twist_1, steady_strain_curvature_eta_1, steady_strain_curvature_zeta_1, steady_strain_axial_2, steady_strain_shear_eta_2, steady_strain_shear_zeta_2, steady_strain_twist_2, steady_strain_curvature_eta_2, steady_strain_curvature_zeta_2, steady_strain_axial_3, steady_strain_shear_eta_3, steady_strain_shear_zeta_3, steady_strain_twist_3, steady_strain_curvature_eta_3, steady_strain_curvature_zeta_3, out):
     """out[:] = resultants at local coordinate xi (0 = element start, 1 = end)."""
     c_5145dbed2d = length**2*mass_per_length
@@ -138,7 +138,7 @@ def element_cutting_forces(xi, length, radius_start, C11, C12, C13, C14, C15, C1
     out[5] = -c_0557de8298*c_1d709de30c + c_0557de8298*c_58bc01c6d6 - c_0557de8298*c_5fde282b9d - c_0557de8298*c_7f243b6c70 + c_0557de8298*c_7fb9d04804 - c_0557de8298*c_b39a7f3069 + c_0557de8298*c_f105d58f94 + c_0557de8298*c_f81798955d + c_11e0269455*xi - c_11e0269455 + c_17e6a5e1c0*c_253aab4927 - c_17e6a5e1c0*c_4cb628ed19 - c_1989892e12*xi + c_1989892e12 + c_19df8de9cf*c_fe6b0715e2 - c_1d709de30c*c_253aab4927 + c_1d709de30c*c_4cb628ed19 + c_1d709de30c*c_d799302438 + c_253aab4927*c_58bc01c6d6 - c_253aab4927*c_5fde282b9d + c_253aab4927*c_7fb9d04804 - c_253aab4927*c_b39a7f3069 - c_253aab4927*c_df31337cd0 + c_253aab4927*c_f105d58f94 - c_4433089df7*xi + c_4433089df7 - c_4cb628ed19*c_58bc01c6d6 + c_4cb628ed19*c_5fde282b9d - c_4cb628ed19*c_7fb9d04804 + c_4cb628ed19*c_b39a7f3069 + c_4cb628ed19*c_df31337cd0 - c_4cb628ed19*c_f105d58f94 - c_58bc01c6d6*c_d799302438 - c_5987436770*c_731c7b98eb + c_5987436770*c_93bc077dfc + c_5fde282b9d*c_d799302438 - c_7baa6f1aee*xi + c_7baa6f1aee + c_7c43e0bfc9*c_df882887c1 + c_7f243b6c70*c_d799302438 - c_7fb9d04804*c_d799302438 - c_9cca048d6e*c_df882887c1 + c_9d91252624*c_df882887c1 + c_b39a7f3069*c_d799302438 + c_c8e3853f1a*xi - c_c8e3853f1a - c_cd0eb79f07*xi + c_cd0eb79f07 + c_d6d1f5e6c5*xi - c_d6d1f5e6c5 - c_d799302438*c_f105d58f94 - c_d799302438*c_f81798955d - c_da86bfe3f9*c_df882887c1 - c_ddd8a3801a*xi + c_ddd8a3801a + c_e024e025c9*xi - c_e024e025c9 - c_e2fff4d2c7*c_fe6b0715e2 + outboard_M_z
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def fill_outboard_resultants(parameters, tip):
     """Fill the columns outboard_* of parameters (rows: elements root to tip) from the tip
     inwards: the last element's are tip, element e's are element_cutting_forces of element
@@ -151,7 +151,7 @@ def fill_outboard_resultants(parameters, tip):
         element_cutting_forces(0.0, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], p[38], p[39], p[40], p[41], p[42], p[43], p[44], p[45], p[46], p[47], p[48], p[49], p[50], p[51], p[52], p[53], p[54], p[55], p[56], p[57], p[58], p[59], p[60], p[61], p[62], p[63], p[64], p[65], p[66], p[67], p[68], outboard)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_cutting_forces_batch(xi, parameters, out):
     """out[e] = element_cutting_forces at xi of row e of parameters (columns
     ELEMENT_PARAMETERS)."""

@@ -9,13 +9,13 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '548c40244ac4',
+ 'codegen/__init__.py': 'a56d12618031',
  'theory/beam_energies.py': '72127244cfed',
  'theory/deformed_inertia.py': 'd71ca93744fc',
  'theory/kinematics.py': '73c8a8fcff6e',
  'theory/parameters.py': 'd2c0d2d8cc0f',
  'theory/statics.py': 'abd237607513'}
-BODY_HASH = "6fffe5a718df5155"
+BODY_HASH = "0108b0a6943d7407"
 # ---- generated body ----
 CONFIGURATION = ('x_B', 'y_B', 'z_B', 'c_x', 'c_y', 'c_z')
 INERTIA_PARAMETERS = ('frame_11', 'frame_12', 'frame_13', 'frame_21', 'frame_22', 'frame_23', 'frame_31', 'frame_32', 'frame_33', 'precone', 'hub_radius', 'mass_per_length', 'eta_M', 'zeta_M', 'mass_inertia_flap', 'mass_inertia_lag', 'mass_product_of_inertia')
@@ -24,7 +24,7 @@ MASS_GAUSS_WEIGHTS = np.array([0.2777777777777778, 0.4444444444444444, 0.2777777
 MASS_SHAPE_VALUES = np.array([[0.6872983346207417, 0.4, -0.08729833462074169], [0.0, 1.0, 0.0], [-0.08729833462074169, 0.4, 0.6872983346207417]])  # [point, node]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def point_inertia(configuration, parameters, mass, gyroscopic):
     """mass[:, :] (D3) and gyroscopic[:, :] (D4, per unit rotor speed) in CONFIGURATION
     at a station; parameters: a row of INERTIA_PARAMETERS."""
@@ -285,7 +285,7 @@ def point_inertia(configuration, parameters, mass, gyroscopic):
             gyroscopic[i, j] = -gyroscopic[j, i]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_inertia(nodes, lengths, parameters, mass, gyroscopic):
     """Element e: mass[e] and gyroscopic[e] (18, 18, the latter per unit rotor speed)
     by the three-point rule, from nodes (n_nodes, 6: x, y, z, c_x, c_y, c_z), lengths

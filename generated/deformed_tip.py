@@ -9,20 +9,20 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '544cf14445ec',
+ 'codegen/__init__.py': '5c6a9011eeff',
  'theory/deformed_inertia.py': 'e04a20f6ddf4',
  'theory/deformed_tip.py': 'e6a2071aad3d',
  'theory/kinematics.py': '82bb207a174e',
  'theory/parameters.py': '81dc83ed25f3',
  'theory/statics.py': '6426df577c81',
  'theory/tip.py': '42395c0ac12a'}
-BODY_HASH = "0022d96b1b2e6a05"
+BODY_HASH = "e6dbed71e35add79"
 # ---- generated body ----
 CONFIGURATION = ('x_B', 'y_B', 'z_B', 'c_x', 'c_y', 'c_z')
 TIP_PARAMETERS = ('tip_mass', 'tip_axial', 'tip_eta', 'tip_zeta', 'tip_Ixx', 'tip_Iyy', 'tip_Izz', 'tip_Ixy', 'tip_Ixz', 'tip_Iyz', 'frame_11', 'frame_12', 'frame_13', 'frame_21', 'frame_22', 'frame_23', 'frame_31', 'frame_32', 'frame_33', 'precone', 'hub_radius', 'rotor_speed_squared', 'g_x', 'g_y', 'g_z')
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def tip_potential(configuration, parameters, gradient, hessian):
     """The body's potential (returned), gradient[:] and hessian[:, :] in CONFIGURATION;
     parameters: TIP_PARAMETERS."""
@@ -697,7 +697,7 @@ def tip_potential(configuration, parameters, gradient, hessian):
     return energy
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def tip_inertia(configuration, parameters, mass, gyroscopic):
     """mass[:, :] and gyroscopic[:, :] (per unit rotor speed) of the body in
     CONFIGURATION; parameters: TIP_PARAMETERS."""

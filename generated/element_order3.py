@@ -9,7 +9,7 @@ from numba import njit
 
 INPUTS = {'arguments': '(3,)',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '7b61c8ee1a2d',
+ 'codegen/__init__.py': '3d602771b037',
  'theory/beam_energies.py': 'b4cac825d69b',
  'theory/element.py': '8675a31b1854',
  'theory/energies.py': '0951a6a71418',
@@ -19,14 +19,14 @@ INPUTS = {'arguments': '(3,)',
  'theory/memo.py': 'd0ddc6c18569',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/polynomial.py': '846ba8a6524a'}
-BODY_HASH = "2c8a235b26632c58"
+BODY_HASH = "a8c6feef9b6b9223"
 # ---- generated body ----
 ORDER = 3
 DOF_NAMES = ('u_a', 'v_a', 'dv_a', 'w_a', 'dw_a', 'phi_a', 'u_b', 'v_b', 'dv_b', 'w_b', 'dw_b', 'phi_b', 'u_2', 'u_3', 'phi_2', 'phi_3', 'gamma_y_0', 'gamma_y_1', 'gamma_z_0', 'gamma_z_1')
 N_DOFS = 20
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_matrices(length, radius_start, C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, outboard_N_x, outboard_Q_y, outboard_Q_z, outboard_M_x, outboard_M_y, outboard_M_z, steady_strain_axial_0, steady_strain_shear_eta_0, steady_strain_shear_zeta_0, steady_strain_twist_0, steady_strain_curvature_eta_0, steady_strain_curvature_zeta_0, steady_strain_axial_1, steady_strain_shear_eta_1, steady_strain_shear_zeta_1, steady_strain_twist_1, steady_strain_curvature_eta_1, steady_strain_curvature_zeta_1, steady_strain_axial_2, steady_strain_shear_eta_2, steady_strain_shear_zeta_2, steady_strain_twist_2, steady_strain_curvature_eta_2, steady_strain_curvature_zeta_2, steady_strain_axial_3, steady_strain_shear_eta_3, steady_strain_shear_zeta_3, steady_strain_twist_3, steady_strain_curvature_eta_3, steady_strain_curvature_zeta_3, out):
     """Fill out[k] (k over OUTPUTS of symblade.generated.parameters) with the element
     matrices, each per its power of Omega."""
@@ -3015,7 +3015,7 @@ def element_matrices(length, radius_start, C11, C12, C13, C14, C15, C16, C22, C2
     out[6, 19, 19] = -0.3*Kg_dw_ddw_1 - 0.3*Kg_dw_ddw_2 + (0.3)*Kg_dw_dw_0*length + (0.15)*Kg_dw_dw_1*length + (0.08571428571428572)*Kg_dw_dw_2*length - 0.5*Kg_dw_gamma_z_0*length - 0.3*Kg_dw_gamma_z_1*length - 0.2*Kg_dw_gamma_z_2*length
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_matrices_batch(parameters, out):
     """Row e of parameters (columns ELEMENT_PARAMETERS) -> out[e] (outputs, N_DOFS,
     N_DOFS)."""

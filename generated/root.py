@@ -9,15 +9,15 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': 'cc532d7301d9',
+ 'codegen/__init__.py': 'de24b4f58924',
  'theory/parameters.py': '81dc83ed25f3',
  'theory/root.py': '3a3ef8091b78'}
-BODY_HASH = "9944999a67ebc243"
+BODY_HASH = "7e9af13152e12d6d"
 # ---- generated body ----
 MATRIX_NAMES = ('Ks',)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def root_matrices(root_spring_axial, root_spring_lag, root_spring_flap, root_spring_torsion, root_spring_lag_rotation, root_spring_flap_rotation, out):
     """out[k] (k over MATRIX_NAMES): 6x6 nodal matrices, each per its power of Omega."""
     out[:] = 0.0

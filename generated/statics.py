@@ -9,13 +9,13 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '9e300317f014',
+ 'codegen/__init__.py': '67b8a18bacc2',
  'theory/beam_energies.py': '1ac81a47a036',
  'theory/kinematics.py': '030286e28da6',
  'theory/memo.py': 'd0ddc6c18569',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/statics.py': '9c4aaebe0b3c'}
-BODY_HASH = "f1c9991593bd31f6"
+BODY_HASH = "8ef297c15f238ecf"
 # ---- generated body ----
 FIELDS = ('x_B', 'y_B', 'z_B', 'dx_B', 'dy_B', 'dz_B', 'c_x', 'c_y', 'c_z', 'dc_x', 'dc_y', 'dc_z')
 STATION_PARAMETERS = ('frame_11', 'frame_12', 'frame_13', 'frame_21', 'frame_22', 'frame_23', 'frame_31', 'frame_32', 'frame_33', 'dx0_B', 'dy0_B', 'dz0_B', 'twist_rate', 'precone', 'hub_radius', 'rotor_speed_squared', 'mass_per_length', 'eta_M', 'zeta_M', 'mass_inertia_flap', 'mass_inertia_lag', 'mass_product_of_inertia', 'g_x', 'g_y', 'g_z', 'f_x', 'f_y', 'f_z', 'C_11', 'C_12', 'C_13', 'C_14', 'C_15', 'C_16', 'C_22', 'C_23', 'C_24', 'C_25', 'C_26', 'C_33', 'C_34', 'C_35', 'C_36', 'C_44', 'C_45', 'C_46', 'C_55', 'C_56', 'C_66', 'x0_B', 'y0_B', 'z0_B', 'Ep2', 'Ep2_eta', 'Ep2_zeta', 'Ep4', 'eta_S', 'zeta_S')
@@ -27,7 +27,7 @@ SHAPE_VALUES = np.array([[0.45534180126147955, 0.6666666666666666, -0.1220084679
 SHAPE_SLOPES = np.array([[-2.1547005383792515, 2.309401076758503, -0.15470053837925152], [0.15470053837925152, -2.309401076758503, 2.1547005383792515]])  # d/dxi, [Gauss point, node]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def point_potential(fields, parameters, gradient, hessian):
     """Potential density at a station (returned), gradient[:] and hessian[:, :] in
     FIELDS; parameters: a row of STATION_PARAMETERS."""
@@ -1249,7 +1249,7 @@ def point_potential(fields, parameters, gradient, hessian):
     return density
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def point_resultants(fields, parameters, out):
     """out[:6] = (n, m) in the blade frame, out[6:] = dU/de in the section frame."""
     x_B = fields[0]
@@ -1413,7 +1413,7 @@ def point_resultants(fields, parameters, out):
     out[11] = r_49df585a0b
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _element_fields(nodes, e, q, length, out):
     """The 12 fields at Gauss point q of element e (nodes 2e, 2e+1, 2e+2)."""
     out[:] = 0.0
@@ -1428,7 +1428,7 @@ def _element_fields(nodes, e, q, length, out):
             out[9 + k] += slope * node[3 + k]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _field_rows(q, length, h, out):
     """out (18, n) = B^T h for h (12, n), B (12, 18) the fields at Gauss point q from the
     element's three nodes' values (_element_fields): element value 6 a + 3 m + k enters
@@ -1445,7 +1445,7 @@ def _field_rows(q, length, h, out):
                     out[row, j] = value * h[field, j] + slope * h[field + 3, j]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _add_field_form(q, length, weight, h, rows, out):
     """out (18, 18) += weight B^T h B for a symmetric h (12, 12), B of _field_rows: the
     upper triangle, mirrored (so that the sum is symmetric to the last bit); rows (18, 12)
@@ -1466,7 +1466,7 @@ def _add_field_form(q, length, weight, h, rows, out):
                                                  + rows[column, field + 3] * slope)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_potentials(nodes, lengths, parameters, energy, gradient, hessian):
     """Element e: energy[e], gradient[e] (18) and hessian[e] (18, 18) of the potential by
     the Gauss rule, from nodes (n_nodes, 6: x, y, z, c_x, c_y, c_z), lengths (n_elements)
@@ -1489,7 +1489,7 @@ def element_potentials(nodes, lengths, parameters, energy, gradient, hessian):
             _add_field_form(q, lengths[e], weight, h, rows, hessian[e])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_resultants(nodes, lengths, parameters, out):
     """out[e, q] (12): point_resultants at Gauss point q of element e."""
     fields = np.empty(12)
@@ -1499,7 +1499,7 @@ def element_resultants(nodes, lengths, parameters, out):
             point_resultants(fields, parameters[e, q], out[e, q])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def point_strains(fields, parameters, strains, jacobian):
     """strains[:] = e (section frame), jacobian[:, :] = de/dFIELDS (6, 12)."""
     x_B = fields[0]
@@ -1712,7 +1712,7 @@ def point_strains(fields, parameters, strains, jacobian):
     jacobian[5, 11] = e_1d7ea4d127*e_fcc316399b - e_c04e28b890*e_e45f6febac + 4*e_e38857236f
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def point_strain_curvature(fields, parameters, weights, out):
     """out (12, 12) = sum_i weights[i] d2 e_i / dFIELDS^2."""
     x_B = fields[0]
@@ -2085,7 +2085,7 @@ def point_strain_curvature(fields, parameters, weights, out):
             out[i, j] = out[j, i]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_strains(nodes, lengths, parameters, strains, jacobians):
     """strains[e, q] (6) and jacobians[e, q] (6, 18): e and de/d(element values) at
     Gauss point q of element e."""
@@ -2098,7 +2098,7 @@ def element_strains(nodes, lengths, parameters, strains, jacobians):
             _field_rows(q, lengths[e], j.T, jacobians[e, q].T)  # h B = (B^T h^T)^T
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_strain_curvature(nodes, lengths, parameters, weights, out):
     """out[e] (18, 18) = sum_q w_q L B^T (sum_i weights[e, q, i] d2 e_i) B."""
     fields = np.empty(12)
@@ -2112,7 +2112,7 @@ def element_strain_curvature(nodes, lengths, parameters, weights, out):
             _add_field_form(q, lengths[e], GAUSS_WEIGHTS[q] * lengths[e], h, rows, out[e])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def dead_moment_load(c_x, c_y, c_z, M_x, M_y, M_z, load, jacobian):
     """load[:] = T(c)^T M, the generalised force of the dead moment M on c;
     jacobian[:, :] = its derivative in c."""
@@ -2147,7 +2147,7 @@ def dead_moment_load(c_x, c_y, c_z, M_x, M_y, M_z, load, jacobian):
     jacobian[2, 2] = -c_z*m_6f63ba77d3
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def nodal_moments(gibbs, forces, out):
     """out[k] = T(c_k)^-T forces[k]: the moments (blade frame) of generalised forces on the
     rotation parameters gibbs[k] (rows: nodes)."""
@@ -2169,7 +2169,7 @@ def nodal_moments(gibbs, forces, out):
         out[k, 2] = t_964ce42819*(t_673d2bb19d - t_c04e28b890) + t_a6e482bc78*(c_z**2 + 4) + t_f4067cead1*(t_82651a086a + t_fcc316399b)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rotation_matrices(gibbs, out):
     """out[k] (3, 3) = R(c_k) of the rotation parameters gibbs[k] (rows: nodes)."""
     for k in range(gibbs.shape[0]):

@@ -9,7 +9,7 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': '6952a054827a',
+ 'codegen/__init__.py': 'd6a85df5a043',
  'theory/beam_energies.py': 'b4cac825d69b',
  'theory/element.py': '425175da4693',
  'theory/energies.py': '8e1fde737884',
@@ -18,12 +18,12 @@ INPUTS = {'arguments': '()',
  'theory/kinematics.py': '9b8eb1ea4f8c',
  'theory/parameters.py': 'b73c135ce6bc',
  'theory/polynomial.py': '846ba8a6524a'}
-BODY_HASH = "f0caceee2c7570d7"
+BODY_HASH = "45f154039327780d"
 # ---- generated body ----
 N_FIELDS = 14
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, twist_rate, radius, N_x, Q_y, Q_z, M_x, M_y, M_z, steady_strain_axial, steady_strain_shear_eta, steady_strain_shear_zeta, steady_strain_twist, steady_strain_curvature_eta, steady_strain_curvature_zeta, out):
     """out[k] (k over OUTPUTS): energy densities over the field vector g (N_FIELDS),
     each per its power of Omega."""
@@ -725,7 +725,7 @@ def density_matrices(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[6, 12, 8] = Q_y
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def element_quadrature(parameters, weights, shape_values, length, out):
     """out[e, k] = L sum_q w_q B_q^T D_k B_q, the Gauss rule for element e's matrices with
     D = density_matrices at row parameters[e, q] (columns STATION_PARAMETERS) and
@@ -755,7 +755,7 @@ def element_quadrature(parameters, weights, shape_values, length, out):
                         out[e, k, i, j] += scale * total
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def centrifugal_load(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33, C34, C35, C36, C44, C45, C46, C55, C56, C66, Ep2, Ep2_eta, Ep2_zeta, Ep4, mass_per_length, eta_M, zeta_M, mass_inertia_flap, mass_inertia_lag, mass_product_of_inertia, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, radius, out):
     """out[:3] force, out[3:] moment about S, per unit span and Omega^2."""
     c_afeb8ad0f3 = math.sin(precone)
@@ -803,7 +803,7 @@ def centrifugal_load(C11, C12, C13, C14, C15, C16, C22, C23, C24, C25, C26, C33,
     out[5] = c_19fe3e01cb*c_df882887c1 + c_214644222d*c_8401948576 - c_214644222d*c_9e7fcac2fb - c_214644222d*mass_inertia_flap + c_214644222d*mass_inertia_lag + c_70758993c9*zeta_M - c_70758993c9*zeta_S - c_76eb653be3*eta_M + c_76eb653be3*eta_S - c_b81d2ae6e4*c_c4fcffc142 - c_b81d2ae6e4*mass_product_of_inertia + c_c4f9a17568*c_c4fcffc142 + c_c4f9a17568*mass_product_of_inertia - c_cb17932f81*c_df882887c1*eta_S - c_d120949e7c*zeta_M + c_d120949e7c*zeta_S - c_d33b769c04*c_df882887c1 + c_df882887c1*c_f18695c562 + c_ff443e2c54*eta_M - c_ff443e2c54*eta_S
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def centrifugal_load_batch(parameters, out):
     """out[i] = centrifugal_load at row parameters[i] (columns LOAD_PARAMETERS)."""
     for i in range(parameters.shape[0]):
@@ -811,7 +811,7 @@ def centrifugal_load_batch(parameters, out):
         centrifugal_load(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22], p[23], p[24], p[25], p[26], p[27], p[28], p[29], p[30], p[31], p[32], p[33], p[34], p[35], p[36], p[37], out[i])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def shape_functions_order1(xi, length, out):
     """out (14, 16): the field vector g = out @ q_element at xi."""
     out[:] = 0.0
@@ -869,7 +869,7 @@ def shape_functions_order1(xi, length, out):
     out[13, 15] = 1/length
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def shape_functions_order2(xi, length, out):
     """out (14, 18): the field vector g = out @ q_element at xi."""
     out[:] = 0.0
@@ -931,7 +931,7 @@ def shape_functions_order2(xi, length, out):
     out[13, 17] = 1/length
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def shape_functions_order3(xi, length, out):
     """out (14, 20): the field vector g = out @ q_element at xi."""
     out[:] = 0.0

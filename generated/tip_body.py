@@ -9,18 +9,18 @@ from numba import njit
 
 INPUTS = {'arguments': '()',
  'sympy': '1.14.0',
- 'codegen/__init__.py': 'd26e2acee9a3',
+ 'codegen/__init__.py': '22304929d984',
  'theory/energies.py': '9cccc26520ca',
  'theory/kinematics.py': 'dbdd6cddc02c',
  'theory/parameters.py': '81dc83ed25f3',
  'theory/polynomial.py': '5c357f1c7628',
  'theory/tip.py': '969ca1964da0'}
-BODY_HASH = "c53b6e8d58d8162c"
+BODY_HASH = "7f017b353e50a31b"
 # ---- generated body ----
 MATRIX_NAMES = ('Ms', 'Dg', 'Kf')
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def tip_body_matrices(tip_mass, tip_axial, tip_eta, tip_zeta, tip_Ixx, tip_Iyy, tip_Izz, tip_Ixy, tip_Ixz, tip_Iyz, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, tip_radius, out):
     """out[k] (k over MATRIX_NAMES): 6x6 nodal matrices, each per its power of Omega."""
     out[:] = 0.0
@@ -543,7 +543,7 @@ def tip_body_matrices(tip_mass, tip_axial, tip_eta, tip_zeta, tip_Ixx, tip_Iyy, 
     out[2, 5, 5] = 3*eta_S*t_Kf_10c3af0726*t_Kf_3aaf5b0835*t_Kf_ffbb894657*tip_mass*tip_zeta + eta_S*t_Kf_10c3af0726*t_Kf_8efdb1b3f9*tip_eta*tip_mass + 3*eta_S*t_Kf_3aaf5b0835*t_Kf_6abc50d47b*t_Kf_ce70aa1d68*t_Kf_ffbb894657*tip_mass*tip_zeta + 4*eta_S*t_Kf_3aaf5b0835*t_Kf_6abc50d47b*t_Kf_ffbb894657*tip_mass*zeta_S + eta_S*t_Kf_3aaf5b0835*t_Kf_92a5ebb333*t_Kf_e21c3cd61e*tip_axial*tip_mass + eta_S*t_Kf_3aaf5b0835*t_Kf_92a5ebb333*t_Kf_e21c3cd61e*tip_mass*tip_radius + eta_S*t_Kf_3aaf5b0835*t_Kf_afeb8ad0f3*t_Kf_fb4ca702ba*tip_axial*tip_mass + eta_S*t_Kf_3aaf5b0835*t_Kf_afeb8ad0f3*t_Kf_fb4ca702ba*tip_mass*tip_radius + 4*eta_S*t_Kf_4307ce5f2a*t_Kf_6abc50d47b*tip_eta*tip_mass - eta_S*t_Kf_4c8a92c46a*zeta_S + eta_S*t_Kf_6abc50d47b*t_Kf_8efdb1b3f9*t_Kf_ce70aa1d68*tip_eta*tip_mass - eta_S*t_Kf_a3fcd01b20*t_Kf_eecf310655 + t_Kf_10c3af0726*t_Kf_32d4630047*t_Kf_8efdb1b3f9*tip_mass + 3*t_Kf_10c3af0726*t_Kf_3aaf5b0835*t_Kf_ffbb894657*tip_eta*tip_mass*zeta_S - t_Kf_10c3af0726*t_Kf_3d97151106 + t_Kf_10c3af0726*t_Kf_4307ce5f2a*t_Kf_65b1a4725f*tip_mass + t_Kf_10c3af0726*t_Kf_4307ce5f2a*t_Kf_f5da7499e9*tip_mass - t_Kf_10c3af0726*t_Kf_4307ce5f2a*tip_Iyy + t_Kf_10c3af0726*t_Kf_4307ce5f2a*tip_Izz + t_Kf_10c3af0726*t_Kf_4307ce5f2a*tip_mass*tip_zeta*zeta_S + t_Kf_10c3af0726*t_Kf_8efdb1b3f9*t_Kf_e8a896caf9*tip_mass + t_Kf_10c3af0726*t_Kf_8efdb1b3f9*tip_Iyy - t_Kf_10c3af0726*t_Kf_8efdb1b3f9*tip_Izz - 2*t_Kf_2ae6e15a01 + 2*t_Kf_32d4630047*t_Kf_4307ce5f2a*t_Kf_6abc50d47b*tip_mass - t_Kf_32d4630047*t_Kf_db565f9c9a - 2*t_Kf_364ced95c2*t_Kf_500a4f9b91 - t_Kf_364ced95c2*t_Kf_6abc50d47b*t_Kf_8042a378b0 + 3*t_Kf_3aaf5b0835*t_Kf_6abc50d47b*t_Kf_ce70aa1d68*t_Kf_ffbb894657*tip_eta*tip_mass*zeta_S + 8*t_Kf_3aaf5b0835*t_Kf_6abc50d47b*t_Kf_ffbb894657*tip_Iyz + 8*t_Kf_3aaf5b0835*t_Kf_6abc50d47b*t_Kf_ffbb894657*tip_eta*tip_mass*tip_zeta + 2*t_Kf_3aaf5b0835*t_Kf_92a5ebb333*t_Kf_afeb8ad0f3*tip_eta*tip_mass*tip_radius - t_Kf_3d97151106*t_Kf_47e197350b + t_Kf_4307ce5f2a*t_Kf_65b1a4725f*t_Kf_6abc50d47b*t_Kf_ce70aa1d68*tip_mass + t_Kf_4307ce5f2a*t_Kf_65b1a4725f*tip_mass + t_Kf_4307ce5f2a*t_Kf_6abc50d47b*t_Kf_ce70aa1d68*tip_Izz + t_Kf_4307ce5f2a*t_Kf_6abc50d47b*t_Kf_ce70aa1d68*tip_mass*tip_zeta*zeta_S + 2*t_Kf_4307ce5f2a*t_Kf_6abc50d47b*tip_Iyy + t_Kf_4307ce5f2a*t_Kf_e8a896caf9*tip_mass - t_Kf_452f921adc*t_Kf_ea3b9d262d - t_Kf_47b4783f2e*t_Kf_f2906f8697 - t_Kf_4d535501e0 - t_Kf_506dbbf156 - t_Kf_51da7506b2*t_Kf_f5da7499e9 - t_Kf_53f7c0e35f - t_Kf_5de06947ba - t_Kf_61836f6caf - t_Kf_65b1a4725f*t_Kf_78e61e5fb0 + t_Kf_65b1a4725f*t_Kf_8efdb1b3f9*tip_mass - t_Kf_6abc50d47b*t_Kf_7a27770150*t_Kf_e0e71b5657 + t_Kf_6abc50d47b*t_Kf_8efdb1b3f9*t_Kf_ce70aa1d68*t_Kf_e8a896caf9*tip_mass + t_Kf_6abc50d47b*t_Kf_8efdb1b3f9*t_Kf_ce70aa1d68*tip_Iyy + 2*t_Kf_6abc50d47b*t_Kf_8efdb1b3f9*t_Kf_f5da7499e9*tip_mass + 2*t_Kf_6abc50d47b*t_Kf_8efdb1b3f9*tip_Izz + 4*t_Kf_6abc50d47b*t_Kf_8efdb1b3f9*tip_mass*tip_zeta*zeta_S - t_Kf_6abc50d47b*t_Kf_b88c60db51 - t_Kf_6abc50d47b*t_Kf_ce0ec7af66 - t_Kf_71af07bfad - t_Kf_7263b31d8d - t_Kf_77ee7f2e35 - 2*t_Kf_7a27770150*t_Kf_f8d628e519 - t_Kf_7e5aa98510 - t_Kf_86fee688d6 + t_Kf_8efdb1b3f9*t_Kf_e8a896caf9*tip_mass - t_Kf_926ece5de8*t_Kf_dbf031149a - t_Kf_926ece5de8*t_Kf_f7875fa4be + 2*t_Kf_92a5ebb333*t_Kf_afeb8ad0f3*t_Kf_ffbb894657*tip_mass*tip_radius*tip_zeta + t_Kf_92a5ebb333*t_Kf_e21c3cd61e*t_Kf_ffbb894657*tip_axial*tip_mass*zeta_S + t_Kf_92a5ebb333*t_Kf_e21c3cd61e*t_Kf_ffbb894657*tip_mass*tip_radius*zeta_S - t_Kf_9b96c15e66 - t_Kf_9c7503e132 - t_Kf_9ce7a56010 - t_Kf_a6f39972eb + t_Kf_afeb8ad0f3*t_Kf_fb4ca702ba*t_Kf_ffbb894657*tip_axial*tip_mass*zeta_S + t_Kf_afeb8ad0f3*t_Kf_fb4ca702ba*t_Kf_ffbb894657*tip_mass*tip_radius*zeta_S - t_Kf_c31e6d4da9*t_Kf_f2906f8697 - t_Kf_c3f2405b11 - t_Kf_cc1ee19477 - t_Kf_d4ee2fa017*t_Kf_ea3b9d262d - 2*t_Kf_e58df69937 - t_Kf_e8a896caf9*t_Kf_f5a3e92676
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def tip_load(tip_mass, tip_axial, tip_eta, tip_zeta, tip_Ixx, tip_Iyy, tip_Izz, tip_Ixy, tip_Ixz, tip_Iyz, eta_N, zeta_N, eta_S, zeta_S, pitch, precone, tip_radius, out):
     """out: (N, Q_y, Q_z, M_x, M_y, M_z) of the body per Omega^2, moments about S."""
     c_afeb8ad0f3 = math.sin(precone)

@@ -1,6 +1,6 @@
 """The bridge from the SymPy theory to the Numba kernels in ``generated/`` (and docs/theory.md).
 
-Every kernel is a plain ``@numba.njit(cache=True)`` function whose arguments are named by the
+Every kernel is a plain ``@numba.njit(cache=True, nogil=True)`` function whose arguments are named by the
 theory's declarations (symblade.theory.parameters, .element, .tip, .root): nothing
 section-specific is baked in, and the numeric layers build their tables by these names.
 
@@ -45,6 +45,8 @@ from .inputs import generator_inputs
 
 PACKAGE_ROOT = Path(__file__).resolve().parents[1]
 COMMAND = "symblade generate"
+# every kernel releases the GIL: the solves of a fan run on threads side by side
+KERNEL_DECORATOR = "@njit(cache=True, nogil=True)"
 
 
 def default_docs_directory() -> Path | None:
@@ -237,7 +239,7 @@ def element_module_source(order: int, inputs: dict) -> str:
     values = [theory.coefficients[s] for s in coefficient_symbols]
     check_symbols(values, ELEMENT_PARAMETERS, f"element kernel, order {order}")
     lines = [f"ORDER = {order}", f"DOF_NAMES = {tuple(theory.dof_names)!r}",
-             f"N_DOFS = {len(theory.dof_names)}\n\n", "@njit(cache=True)",
+             f"N_DOFS = {len(theory.dof_names)}\n\n", KERNEL_DECORATOR,
              f"def element_matrices({_names(ELEMENT_PARAMETERS)}, out):",
              '    """Fill out[k] (k over OUTPUTS of symblade.generated.parameters) with the element',
              '    matrices, each per its power of Omega."""',
@@ -250,7 +252,7 @@ def element_module_source(order: int, inputs: dict) -> str:
     lines.append("    # element integrals")
     lines.append("    out[:] = 0.0")
     lines += _entry_assignments({n: theory.matrices[n] for n in outputs}, printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def element_matrices_batch(parameters, out):",
               '    """Row e of parameters (columns ELEMENT_PARAMETERS) -> out[e] (outputs, N_DOFS,',
               '    N_DOFS)."""',
@@ -267,12 +269,12 @@ def cutting_forces_module_source(inputs: dict) -> str:
     printer = _printer()
     first = ELEMENT_PARAMETERS.index(outboard_force[0])  # the six outboard_* columns
     lines = ["RESULTANTS = ('N_x', 'Q_y', 'Q_z', 'M_x', 'M_y', 'M_z')\n\n",
-             "@njit(cache=True)",
+             KERNEL_DECORATOR,
              f"def element_cutting_forces(xi, {_names(ELEMENT_PARAMETERS)}, out):",
              '    """out[:] = resultants at local coordinate xi (0 = element start, 1 = end)."""']
     lines += _scoped_assignments([("c_", [(f"out[{i}]", f) for i, f in enumerate(forces)])],
                                  printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def fill_outboard_resultants(parameters, tip):",
               '    """Fill the columns outboard_* of parameters (rows: elements root to tip) from the tip',
               "    inwards: the last element's are tip, element e's are element_cutting_forces of element",
@@ -283,7 +285,7 @@ def cutting_forces_module_source(inputs: dict) -> str:
               "        p = parameters[e]",
               f"        p[{first}:{first + 6}] = outboard",
               f"        element_cutting_forces(0.0, {_columns('p', len(ELEMENT_PARAMETERS))}, outboard)",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def element_cutting_forces_batch(xi, parameters, out):",
               '    """out[e] = element_cutting_forces at xi of row e of parameters (columns',
               '    ELEMENT_PARAMETERS)."""',
@@ -308,13 +310,13 @@ def station_module_source(inputs: dict) -> str:
     check_symbols([e for d in densities.values() for e in d], STATION_PARAMETERS,
                   "station density matrices")
     n_outputs, n_fields = len(densities), len(kin.FIELDS)
-    lines = [f"N_FIELDS = {n_fields}\n\n", "@njit(cache=True)",
+    lines = [f"N_FIELDS = {n_fields}\n\n", KERNEL_DECORATOR,
              f"def density_matrices({_names(STATION_PARAMETERS)}, out):",
              '    """out[k] (k over OUTPUTS): energy densities over the field vector g (N_FIELDS),',
              '    each per its power of Omega."""',
              "    out[:] = 0.0"]
     lines += _scoped_assignments(_matrix_scopes(densities, "d"), printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def element_quadrature(parameters, weights, shape_values, length, out):",
               '    """out[e, k] = L sum_q w_q B_q^T D_k B_q, the Gauss rule for element e\'s matrices with',
               "    D = density_matrices at row parameters[e, q] (columns STATION_PARAMETERS) and",
@@ -322,12 +324,12 @@ def station_module_source(inputs: dict) -> str:
     lines += _quadrature_loop_lines(n_outputs, n_fields, len(STATION_PARAMETERS))
     force, moment = energies.centrifugal_load()
     check_symbols([*force, *moment], LOAD_PARAMETERS, "centrifugal load")
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               f"def centrifugal_load({_names(LOAD_PARAMETERS)}, out):",
               '    """out[:3] force, out[3:] moment about S, per unit span and Omega^2."""']
     lines += _scoped_assignments([("c_", [(f"out[{i}]", f)
                                           for i, f in enumerate([*force, *moment])])], printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def centrifugal_load_batch(parameters, out):",
               '    """out[i] = centrifugal_load at row parameters[i] (columns LOAD_PARAMETERS)."""',
               "    for i in range(parameters.shape[0]):",
@@ -335,7 +337,7 @@ def station_module_source(inputs: dict) -> str:
               f"        centrifugal_load({_columns('p', len(LOAD_PARAMETERS))}, out[i])"]
     for order in interp.ORDERS:
         shape = interp.field_interpolation(order)
-        lines += ["\n\n@njit(cache=True)",
+        lines += ["\n\n" + KERNEL_DECORATOR,
                   f"def shape_functions_order{order}(xi, length, out):",
                   f'    """out {shape.shape}: the field vector g = out @ q_element at xi."""',
                   "    out[:] = 0.0"]
@@ -385,14 +387,14 @@ def _point_module_source(description, function, arguments, matrices, load, input
     """Kernels of a point term on one node's (u, v, dv, w, dw, phi): its matrices (and load)."""
     printer = _printer()
     check_symbols([e for m in matrices.values() for e in m], arguments, description)
-    lines = [f"MATRIX_NAMES = {tuple(matrices)!r}\n\n", "@njit(cache=True)",
+    lines = [f"MATRIX_NAMES = {tuple(matrices)!r}\n\n", KERNEL_DECORATOR,
              f"def {function}({_names(arguments)}, out):",
              '    """out[k] (k over MATRIX_NAMES): 6x6 nodal matrices, each per its power of Omega."""',
              "    out[:] = 0.0"]
     lines += _scoped_assignments(_matrix_scopes(matrices, "t"), printer)
     if load is not None:
         check_symbols(load, arguments, f"{description}: load")
-        lines += ["\n\n@njit(cache=True)", f"def tip_load({_names(arguments)}, out):",
+        lines += ["\n\n" + KERNEL_DECORATOR, f"def tip_load({_names(arguments)}, out):",
                   '    """out: (N, Q_y, Q_z, M_x, M_y, M_z) of the body per Omega^2, moments about S."""']
         lines += _scoped_assignments([("c_", [(f"out[{i}]", f) for i, f in enumerate(load)])],
                                      printer)
@@ -406,13 +408,13 @@ def classic_module_source(inputs: dict) -> str:
     values = classic.kernel_constants()
     targets = classic.kernel_constant_symbols()
     check_symbols([values[t] for t in targets], arguments, "classic section")
-    lines = ["@njit(cache=True)",
+    lines = [KERNEL_DECORATOR,
              f"def kernel_constants({_names(arguments)}, out):",
              '    """out[:] = the kernel constants (KERNEL_PARAMETERS of symblade.generated.parameters)',
              '    of a classic section (SECTION_PARAMETERS)."""', "    out[:] = 0.0"]
     lines += _scoped_assignments([("k_", [(f"out[{i}]", values[t]) for i, t in enumerate(targets)])],
                                  printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def kernel_constants_batch(parameters, out):",
               '    """out[i] = kernel_constants of row parameters[i] (columns SECTION_PARAMETERS)."""',
               "    for i in range(parameters.shape[0]):",
@@ -469,7 +471,7 @@ def statics_module_source(inputs: dict) -> str:
              f"GAUSS_WEIGHTS = np.array({[float(w) for w in weights]!r})",
              f"SHAPE_VALUES = {constant(values)}  # [Gauss point, node]",
              f"SHAPE_SLOPES = {constant(slopes)}  # d/dxi, [Gauss point, node]\n\n",
-             "@njit(cache=True)",
+             KERNEL_DECORATOR,
              "def point_potential(fields, parameters, gradient, hessian):",
              '    """Potential density at a station (returned), gradient[:] and hessian[:, :] in',
              '    FIELDS; parameters: a row of STATION_PARAMETERS."""']
@@ -482,13 +484,13 @@ def statics_module_source(inputs: dict) -> str:
               "            hessian[i, j] = hessian[j, i]", "    return density"]
     resultants = statics.stress_resultants()
     check_symbols(resultants, allowed, "statics resultants")
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def point_resultants(fields, parameters, out):",
               '    """out[:6] = (n, m) in the blade frame, out[6:] = dU/de in the section frame."""']
     lines += _unpack(fields, "fields") + _unpack(station, "parameters")
     lines += _scoped_assignments([("r_", [(f"out[{i}]", r) for i, r in enumerate(resultants)])],
                                  printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def _element_fields(nodes, e, q, length, out):",
               '    """The 12 fields at Gauss point q of element e (nodes 2e, 2e+1, 2e+2)."""',
               "    out[:] = 0.0",
@@ -501,7 +503,7 @@ def statics_module_source(inputs: dict) -> str:
               "            out[3 + k] += slope * node[k]",
               "            out[6 + k] += value * node[3 + k]",
               "            out[9 + k] += slope * node[3 + k]",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def _field_rows(q, length, h, out):",
               '    """out (18, n) = B^T h for h (12, n), B (12, 18) the fields at Gauss point q from the',
               "    element's three nodes' values (_element_fields): element value 6 a + 3 m + k enters",
@@ -510,7 +512,7 @@ def statics_module_source(inputs: dict) -> str:
               *_field_matrix_loop("row"),
               "                for j in range(h.shape[1]):",
               "                    out[row, j] = value * h[field, j] + slope * h[field + 3, j]",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def _add_field_form(q, length, weight, h, rows, out):",
               '    """out (18, 18) += weight B^T h B for a symmetric h (12, 12), B of _field_rows: the',
               "    upper triangle, mirrored (so that the sum is symmetric to the last bit); rows (18, 12)",
@@ -523,7 +525,7 @@ def statics_module_source(inputs: dict) -> str:
               "                    out[column, row] += entry",
               "                out[column, column] += weight * (rows[column, field] * value",
               "                                                 + rows[column, field + 3] * slope)",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def element_potentials(nodes, lengths, parameters, energy, gradient, hessian):",
               '    """Element e: energy[e], gradient[e] (18) and hessian[e] (18, 18) of the potential by',
               "    the Gauss rule, from nodes (n_nodes, 6: x, y, z, c_x, c_y, c_z), lengths (n_elements)",
@@ -544,7 +546,7 @@ def statics_module_source(inputs: dict) -> str:
               "            for i in range(18):",
               "                gradient[e, i] += weight * rows[i, 0]",
               "            _add_field_form(q, lengths[e], weight, h, rows, hessian[e])",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def element_resultants(nodes, lengths, parameters, out):",
               '    """out[e, q] (12): point_resultants at Gauss point q of element e."""',
               f"    fields = np.empty({n_fields})",
@@ -556,7 +558,7 @@ def statics_module_source(inputs: dict) -> str:
     weights_names = [str(s) for s in statics.strain_weights]
     check_symbols([*strains, *strain_jacobian], allowed, "statics strains")
     check_symbols(curvature.values(), (*allowed, *statics.strain_weights), "strain curvature")
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def point_strains(fields, parameters, strains, jacobian):",
               '    """strains[:] = e (section frame), jacobian[:, :] = de/dFIELDS (6, 12)."""']
     lines += _unpack(fields, "fields") + _unpack(station, "parameters")
@@ -565,7 +567,7 @@ def statics_module_source(inputs: dict) -> str:
         [("e_", [(f"strains[{i}]", v) for i, v in enumerate(strains)]
           + [(f"jacobian[{i}, {j}]", strain_jacobian[i, j]) for i in range(6)
              for j in range(n_fields)])], printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def point_strain_curvature(fields, parameters, weights, out):",
               '    """out (12, 12) = sum_i weights[i] d2 e_i / dFIELDS^2."""']
     lines += _unpack(fields, "fields") + _unpack(station, "parameters")
@@ -574,7 +576,7 @@ def statics_module_source(inputs: dict) -> str:
                                           for (i, j), h in curvature.items()])], printer)
     lines += [f"    for i in range({n_fields}):", "        for j in range(i):",
               "            out[i, j] = out[j, i]",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def element_strains(nodes, lengths, parameters, strains, jacobians):",
               '    """strains[e, q] (6) and jacobians[e, q] (6, 18): e and de/d(element values) at',
               '    Gauss point q of element e."""',
@@ -585,7 +587,7 @@ def statics_module_source(inputs: dict) -> str:
               "            _element_fields(nodes, e, q, lengths[e], fields)",
               "            point_strains(fields, parameters[e, q], strains[e, q], j)",
               "            _field_rows(q, lengths[e], j.T, jacobians[e, q].T)  # h B = (B^T h^T)^T",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def element_strain_curvature(nodes, lengths, parameters, weights, out):",
               '    """out[e] (18, 18) = sum_q w_q L B^T (sum_i weights[e, q, i] d2 e_i) B."""',
               f"    fields = np.empty({n_fields})",
@@ -600,7 +602,7 @@ def statics_module_source(inputs: dict) -> str:
     load, jacobian = statics.dead_moment_load()
     moment_arguments = (*statics.gibbs, *statics.tip_moment)
     check_symbols([*load, *jacobian], moment_arguments, "dead moment load")
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               f"def dead_moment_load({_names(moment_arguments)}, load, jacobian):",
               '    """load[:] = T(c)^T M, the generalised force of the dead moment M on c;',
               '    jacobian[:, :] = its derivative in c."""']
@@ -610,7 +612,7 @@ def statics_module_source(inputs: dict) -> str:
         printer)
     to_moment = statics.moment_of_generalised_force()
     check_symbols(to_moment, statics.gibbs, "moment of a generalised force")
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def nodal_moments(gibbs, forces, out):",
               '    """out[k] = T(c_k)^-T forces[k]: the moments (blade frame) of generalised forces on the',
               '    rotation parameters gibbs[k] (rows: nodes)."""',
@@ -621,7 +623,7 @@ def statics_module_source(inputs: dict) -> str:
                                        for j in range(3)), sp.S.Zero)) for i in range(3)])],
         printer, indent="        ")
     rotation = statics.gibbs_rotation()
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def rotation_matrices(gibbs, out):",
               '    """out[k] (3, 3) = R(c_k) of the rotation parameters gibbs[k] (rows: nodes)."""',
               "    for k in range(gibbs.shape[0]):",
@@ -656,7 +658,7 @@ def deformed_inertia_module_source(inputs: dict) -> str:
              f"MASS_GAUSS_WEIGHTS = np.array({[float(w) for w in weights]!r})",
              "MASS_SHAPE_VALUES = np.array("
              + repr([[float(v) for v in row] for row in values]) + ")  # [point, node]\n\n",
-             "@njit(cache=True)",
+             KERNEL_DECORATOR,
              "def point_inertia(configuration, parameters, mass, gyroscopic):",
              '    """mass[:, :] (D3) and gyroscopic[:, :] (D4, per unit rotor speed) in CONFIGURATION',
              '    at a station; parameters: a row of INERTIA_PARAMETERS."""']
@@ -669,7 +671,7 @@ def deformed_inertia_module_source(inputs: dict) -> str:
     lines += [f"    for i in range({n}):", "        for j in range(i):",
               "            mass[i, j] = mass[j, i]",
               "            gyroscopic[i, j] = -gyroscopic[j, i]",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def element_inertia(nodes, lengths, parameters, mass, gyroscopic):",
               '    """Element e: mass[e] and gyroscopic[e] (18, 18, the latter per unit rotor speed)',
               "    by the three-point rule, from nodes (n_nodes, 6: x, y, z, c_x, c_y, c_z), lengths",
@@ -716,7 +718,7 @@ def deformed_tip_module_source(inputs: dict) -> str:
     n = len(configuration)
     lines = [f"CONFIGURATION = {tuple(configuration)!r}",
              f"TIP_PARAMETERS = {tuple(arguments)!r}\n\n",
-             "@njit(cache=True)",
+             KERNEL_DECORATOR,
              "def tip_potential(configuration, parameters, gradient, hessian):",
              '    """The body\'s potential (returned), gradient[:] and hessian[:, :] in CONFIGURATION;',
              '    parameters: TIP_PARAMETERS."""']
@@ -727,7 +729,7 @@ def deformed_tip_module_source(inputs: dict) -> str:
     lines += _scoped_assignments([("p_", pairs)], printer)
     lines += [f"    for i in range({n}):", "        for j in range(i):",
               "            hessian[i, j] = hessian[j, i]", "    return energy",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def tip_inertia(configuration, parameters, mass, gyroscopic):",
               '    """mass[:, :] and gyroscopic[:, :] (per unit rotor speed) of the body in',
               '    CONFIGURATION; parameters: TIP_PARAMETERS."""']
@@ -760,7 +762,7 @@ def aerodynamics_module_source(inputs: dict) -> str:
     lines = [f"N_FIELDS = {n_fields}",
              f"AERO_PARAMETERS = {tuple(str(p) for p in arguments)!r}",
              f"TERMS = {pprint.pformat(terms, width=100, sort_dicts=False)}",
-             f"OUTPUTS = {tuple(densities)!r}\n\n", "@njit(cache=True)",
+             f"OUTPUTS = {tuple(densities)!r}\n\n", KERNEL_DECORATOR,
              f"def density_matrices({_names(arguments)}, out):",
              '    """out[k] (k over OUTPUTS): aerodynamic densities over the field vector g',
              '    (N_FIELDS), per unit span: the generalised forces are -(K g + C g\' + M g\'\')."""',
@@ -768,14 +770,14 @@ def aerodynamics_module_source(inputs: dict) -> str:
     lines += _scoped_assignments([("s_", [(str(name), value) for name, value in steady.items()])],
                                  printer)
     lines += _scoped_assignments(_matrix_scopes(densities, "a"), printer)
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def density_matrices_batch(parameters, out):",
               '    """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (OUTPUTS, N_FIELDS,',
               '    N_FIELDS): density_matrices at every point in one compiled call."""',
               "    for p in range(parameters.shape[0]):",
               "        row = parameters[p]",
               f"        density_matrices({_columns('row', len(arguments))}, out[p])"]
-    lines += ["\n\n@njit(cache=True)",
+    lines += ["\n\n" + KERNEL_DECORATOR,
               "def element_quadrature(parameters, weights, shape_values, length, out):",
               '    """out[e, k] = L sum_q w_q B_q^T D_k B_q with D = density_matrices at row',
               "    parameters[e, q] (columns AERO_PARAMETERS) and B_q = shape_values[q]",
@@ -787,7 +789,7 @@ def aerodynamics_module_source(inputs: dict) -> str:
                   (*arguments, *steady), "aerodynamic wake coupling")
     wagner = tuple((float(a), float(b)) for a, b in aerodynamics.WAGNER_JONES)
     lines += ["\n\nWAGNER_JONES = " + repr(wagner),
-              f"WAKE_VECTORS = {vectors!r}\n\n", "@njit(cache=True)",
+              f"WAKE_VECTORS = {vectors!r}\n\n", KERNEL_DECORATOR,
               f"def wake_coupling({_names(arguments)}, out):",
               '    """out[k] (k over WAKE_VECTORS) over the field vector g: the generalised forces per',
               "    radian of circulatory angle of attack, and the angle of attack's coefficients of g",
@@ -799,7 +801,7 @@ def aerodynamics_module_source(inputs: dict) -> str:
              for i in range(n_fields)] + [("rate", wake["wake_rate"])]
     lines += _scoped_assignments([("w_", pairs)], printer)
     lines += ["    return rate",
-              "\n\n@njit(cache=True)",
+              "\n\n" + KERNEL_DECORATOR,
               "def wake_coupling_batch(parameters, out, rates):",
               '    """Row p of parameters (columns AERO_PARAMETERS) -> out[p] (WAKE_VECTORS,',
               '    N_FIELDS) and rates[p]: wake_coupling at every point in one compiled call."""',
