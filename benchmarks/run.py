@@ -1392,7 +1392,10 @@ def _kept_sections(path: pathlib.Path) -> tuple:
     for start, end in zip(starts, starts[1:]):
         if not lines[start].startswith(WRITTEN_SECTIONS):
             headings.append(lines[start])
-            kept += [""] + lines[start:end]
+            section = lines[start:end]
+            while not section[-1].strip():  # (one blank line between sections, not one more a run)
+                section.pop()
+            kept += [""] + section
     return tuple(headings), kept
 
 
