@@ -220,6 +220,11 @@ def _fan(args) -> int:
             raise ValueError(f"--steps must be at least 2 and --to above --start, got --start "
                              f"{args.start:g} --to {to} --steps {args.steps}")
         tower = parse_frequencies(args.tower, "--tower")
+        if any(k < 1 for k in args.orders):  # (before the fan is solved)
+            raise ValueError(f"--orders must be positive integers, got "
+                             f"{' '.join(map(str, args.orders))}")
+        if args.start < 0:
+            raise ValueError(f"--start must be a rotor speed >= 0 [{unit}], got {args.start:g}")
         blade = _read(args).blade
         if args.to is None and args.rated:
             args.to = TOP_OVER_OPERATING * args.rated

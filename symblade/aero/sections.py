@@ -95,6 +95,15 @@ class Aerodynamics:
             raise InputError(f"Aerodynamics: chord must be positive, got chord[{k}] = "
                              f"{chord[k]!r}")
         center = _array("aerodynamic_center", self.aerodynamic_center, (n, 2))
+        # B lies within the section, so a point of the chord lies within a chord of it
+        away = np.any(np.abs(center) > chord[:, None], axis=1)
+        if np.any(away):
+            k = int(np.flatnonzero(away)[0])
+            raise InputError(f"{self.source}: aerodynamic_center[{k}] = ({center[k, 0]:g}, "
+                             f"{center[k, 1]:g}) m lies more than a chord ({chord[k]:g} m) "
+                             f"from the pitch axis at "
+                             f"span {span[k]:g} m (a length in chords or per cent given as "
+                             "metres?)")
         thickness = _array("relative_thickness", self.relative_thickness, (n,))
         angles = _array("angle_deg", self.angle_deg)
         if angles.ndim != 1 or angles.size < 2:
@@ -115,6 +124,11 @@ class Aerodynamics:
         shape = (tables.size, angles.size)
         coefficients = {name: _array(name, getattr(self, name), shape)
                         for name in ("lift", "drag", "moment")}
+        if np.any(coefficients["drag"] < 0.0):
+            k, j = (int(i[0]) for i in np.nonzero(coefficients["drag"] < 0.0))
+            raise InputError(f"{self.source}: drag must not be negative, got drag[{k}, {j}] = "
+                             f"{coefficients['drag'][k, j]:g} at {angles[j]:g} deg (polar of "
+                             f"{tables[k]:g} % thickness)")
         outside = (thickness < tables[0] * (1 - 1e-9)) | (thickness > tables[-1] * (1 + 1e-9))
         if np.any(outside):
             k = int(np.flatnonzero(outside)[0])

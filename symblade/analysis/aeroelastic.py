@@ -161,6 +161,14 @@ class AeroelasticSystem:
     # of the flow speed (``_first_order_powers``), built on the first scaling
     scaled_parts: dict = field(default_factory=dict, compare=False, repr=False)
 
+    @property
+    def rigid(self) -> bool:
+        """A rigid mode is possible: at rotor speed 0 a root direction free without a spring
+        (a hinge) has no stiffness, centrifugal or elastic."""
+        root = self.blade.root
+        return self.rotor_speed_hz == 0.0 and any(getattr(root, name) == 0.0
+                                                  for name in root.free)
+
     def at_flow_speed(self, flow_speed: float) -> "AeroelasticSystem":
         """The same wing at another freestream ``flow_speed`` [m/s], without assembling again:
         with the rotor at rest the freestream U is the only speed of the strips, and the steady
@@ -207,6 +215,7 @@ class AeroelasticSystem:
         ``finite_state_modes``, whose wake roots met on the way are ``state_eigenvalues``."""
         options = resolve(options)
         matrices, blade = self.matrices, self.blade
+        guards.check_mode_count(blade, matrices.n_elements, n_modes, matrices.order)
         mass = self.mass + self.aerodynamic.get("mass", 0.0 * self.mass)
         stiffness = (self.stiffness + self.aerodynamic.get("stiffness", 0.0 * self.mass)).tocsc()
         velocity, aero_damping = self.velocity, self.aerodynamic.get("damping")
@@ -241,11 +250,15 @@ class AeroelasticSystem:
                         finite_state_modes(mass, velocity_matrix, stiffness, self.wake,
                                            n_modes, options, start=start,
                                            system=first_order_system)
-            elif 2 * n <= 4 * n_modes + 20:
+            elif 2 * n <= 4 * n_modes + 20 or self.rigid:
+                reason = ("a root hinge without a spring at rotor speed 0 leaves a rigid mode "
+                          "(a singular stiffness), which the dense companion form solves"
+                          if self.rigid else "a small aeroelastic system is solved by the dense "
+                          "companion form")
                 pairs = gyroscopic.solve_general(mass.toarray(), dense_velocity(),
                                                  stiffness.toarray(), n_modes, options,
-                                                 reason="a small aeroelastic system is solved "
-                                                 "by the dense companion form")
+                                                 reason=reason,
+                                                 rigid_possible=bool(matrices.root_free) or None)
                 eigenvalues, vectors, method = pairs.eigenvalues, pairs.vectors, pairs.method
             else:
                 if velocity.strain:  # the strain damping is full: its own product
@@ -291,6 +304,9 @@ def aeroelastic_system(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_sp
     """The matrices of (E1) (an AeroelasticSystem; its ``modes`` solve them), arguments as
     symblade.aeroelastic_solve (each checked here)."""
     speed = check_arguments(blade, rotor_speed_hz, n_elements, n_modes, order, "auto", True)
+    if speed < 0.0:  # (the sections' lift and drag take the sense of rotation as given)
+        raise InputError(f"rotor_speed_hz must not be negative with aerodynamics (the blade "
+                         f"moves leading edge first), got {rotor_speed_hz!r}")
     if not isinstance(aerodynamics, Aerodynamics):
         raise InputError(f"aerodynamics must be a symblade.Aerodynamics, got "
                          f"{type(aerodynamics).__name__}")
@@ -305,7 +321,7 @@ def aeroelastic_system(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_sp
     fem_aerodynamics.wake_rule(wake_points)  # refused here, before the assembly
     if steady_state is not None:
         check_state_flow(steady_state, aerodynamics, flow_speed, air_density)
-        aeroelastic_modes.check_state(steady_state, speed, n_elements)
+        aeroelastic_modes.check_state(steady_state, speed, n_elements, blade)
         if wake_points != fem_aerodynamics.WAKE_POINTS_PER_ELEMENT:
             raise InputError(f"wake_points={wake_points!r}: about a steady state the wake states "
                              "sit at the loaded nodes; leave wake_points at its default")
@@ -386,6 +402,10 @@ def solve_about_state(state, n_modes: int, unsteady: str, apparent_mass: bool,
         state, apparent_mass)
     velocity = _VelocityMatrix(velocity_parts)
     n = stiffness.shape[0]
+    if n_modes > n:
+        raise InputError(f"n_modes must be between 1 and {n} (the free nodal values of the "
+                         f"steady state's {state.equilibrium.n_elements} elements), got "
+                         f"{n_modes!r}")
     state_eigenvalues = np.zeros(0, dtype=complex)
     with threads.budget(options.threads):
         if unsteady == "finite-state" and wake[3].size:
@@ -401,7 +421,8 @@ def solve_about_state(state, n_modes: int, unsteady: str, apparent_mass: bool,
             pairs = gyroscopic.solve_general(mass.toarray(), velocity.toarray()
                                              + aero_damping.toarray(), stiffness.toarray(),
                                              n_modes, options, reason="a small aeroelastic "
-                                             "system is solved by the dense companion form")
+                                             "system is solved by the dense companion form",
+                                             rigid_possible=False)  # (a clamped root)
             eigenvalues, vectors, method = pairs.eigenvalues, pairs.vectors, pairs.method
         else:
             operator = _Operator(lambda x: velocity @ x + aero_damping @ x, n)

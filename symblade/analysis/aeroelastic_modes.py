@@ -39,7 +39,7 @@ import numpy as np
 import scipy.sparse as sps
 
 from . import deformed_modes
-from .rotor import RotorSteadyState, chord_frames
+from .rotor import RotorSteadyState, chord_frames, pitched_blade
 from .statics import _distributed, equilibrium_nodes, equilibrium_of
 
 from ..aero import section_motion
@@ -47,6 +47,7 @@ from ..aero.section_loads import HeldInflow
 from ..errors import InputError
 from ..fem import deformed as fem_deformed
 from ..fem import statics as fem_statics
+from ..fem import value_cache
 from ..fem.load_stiffness import (COMPLEX_STEP, band_to_sparse, gibbs_rotations, load_matrix,
                                   load_stiffness)
 from ..linalg.banded import BandMatrix
@@ -69,7 +70,11 @@ def held_inflow(state: RotorSteadyState, span: np.ndarray) -> HeldInflow:
         density=state.air_density, hub=blade.hub_radius * np.array([1.0, 0.0, 0.0]))
 
 
-def check_state(state, rotor_speed_hz: float, n_elements: int) -> None:
+def check_state(state, rotor_speed_hz: float, n_elements: int, blade=None) -> None:
+    """The steady state ``state`` given to a solve of ``blade`` at the rotor speed [Hz] on
+    ``n_elements``: refused (InputError, naming what differs) unless it is a RotorSteadyState
+    of that speed and mesh, and of that blade (by value: steady_state.blade itself, or the blade
+    it was pitched from)."""
     if not isinstance(state, RotorSteadyState):
         raise InputError(f"steady_state must be a symblade RotorSteadyState "
                          f"(symblade.rotor_steady_state), got {type(state).__name__}")
@@ -82,6 +87,13 @@ def check_state(state, rotor_speed_hz: float, n_elements: int) -> None:
     if n_elements != state.equilibrium.n_elements:
         raise InputError(f"n_elements={n_elements!r}: the modes about a steady state use its "
                          f"mesh, {state.equilibrium.n_elements} elements")
+    if blade is not None and value_cache.digest((state.blade,)) not in (
+            value_cache.digest((blade,)),
+            value_cache.digest((pitched_blade(blade, state.pitch_deg),))):
+        before = (f" nor that blade before its pitch of {state.pitch_deg:g} deg"
+                  if state.pitch_deg else "")
+        raise InputError(f"blade is not the blade steady_state was solved for "
+                         f"(steady_state.blade){before}: solve the steady state of this blade")
 
 
 def follower_loads(rotations0: np.ndarray, force: np.ndarray, moment: np.ndarray):

@@ -39,7 +39,11 @@ class Crossing:
 
 
 def _orders(orders) -> tuple:
-    values = tuple(orders)
+    try:
+        values = tuple(orders)
+    except TypeError:
+        raise InputError(f"orders must be a sequence of positive integers (e.g. (1, 2, 3)), "
+                         f"got {orders!r}") from None
     for k in values:
         if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
             raise InputError(f"excitation orders must be positive integers, got {k!r}")
@@ -68,6 +72,9 @@ def branch_crossings(speeds_hz, frequencies_hz, order: int, branch: str = "") ->
 
 def campbell_crossings(fan, orders=WIND_ORDERS) -> list:
     """Every crossing of the fan's tracked branches with the orders, sorted by rotor speed."""
+    if not all(hasattr(fan, name) for name in ("labels", "rotor_speeds_hz", "frequencies_hz")):
+        raise InputError(f"fan must be a symblade.FanDiagram (symblade.fan_diagram), got "
+                         f"{type(fan).__name__}")
     found = []
     for k in _orders(orders):
         for j, label in enumerate(fan.labels):

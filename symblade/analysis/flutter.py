@@ -270,6 +270,12 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
     k, branch = bracket
     low, high = values[k], values[k + 1]
     width = tolerance if tolerance is not None else DEFAULT_RELATIVE_TOLERANCE * max(high, 1e-300)
+    if width >= high - low:
+        # unrefined, the bracket's upper end may hold more unstable branches than the one
+        # that crosses first, and the mode named would be any of them
+        raise InputError(f"tolerance={tolerance!r} is not below the width of the bracket "
+                         f"[{low:.6g}, {high:.6g}] of the first crossing ({high - low:.6g}): "
+                         "give a smaller tolerance")
     boundary["tolerance"] = width
     refinements = []
     if kind == "flutter":

@@ -234,6 +234,18 @@ def check_system(M, G, K, rotor_speed_hz: float) -> None:
                              "scale with each other")
 
 
+def check_centrifugal_scale(matrices: BladeMatrices, rotor_speed_hz: float, stiffness) -> None:
+    """The elastic stiffness K(0) must survive the rounding of the centrifugal terms in
+    ``stiffness`` = K(Omega): refused where its largest diagonal entry falls below eps times
+    theirs, at speeds beyond any rotor's (the frequencies would be those of a string)."""
+    elastic = np.abs(matrices.stiffness(0.0).upper[:, 0]).max()
+    centrifugal = np.abs(stiffness.upper[:, 0] - matrices.stiffness(0.0).upper[:, 0]).max()
+    if centrifugal * np.finfo(float).eps > elastic:
+        raise InputError(f"rotor_speed_hz={rotor_speed_hz!r} is out of range: its centrifugal "
+                         f"stiffness ({centrifugal:.3g}) is beyond double precision's resolution "
+                         f"of the elastic stiffness ({elastic:.3g})")
+
+
 def check_frequencies(frequencies_hz, what: str) -> None:
     if not np.all(np.isfinite(frequencies_hz)):
         raise InputError(f"{what}: the eigen-solver returned frequencies that are not finite "

@@ -191,11 +191,11 @@ def log_decrements(damping_ratios) -> np.ndarray:
 
 def frequencies_of(eigenvalues) -> tuple:
     """(damped frequencies Im / 2 pi [Hz], natural frequencies |lambda| / 2 pi [Hz], damping
-    ratios -Re / |lambda|) of eigenvalues lambda [1/s]."""
+    ratios -Re / |lambda|, 0 for a rigid mode's lambda = 0) of eigenvalues lambda [1/s]."""
     eigenvalues = np.asarray(eigenvalues, dtype=complex)
     magnitude = np.abs(eigenvalues)
-    return (np.abs(eigenvalues.imag) / (2.0 * math.pi), magnitude / (2.0 * math.pi),
-            -eigenvalues.real / magnitude)
+    ratios = -eigenvalues.real / np.where(magnitude > 0.0, magnitude, 1.0)
+    return np.abs(eigenvalues.imag) / (2.0 * math.pi), magnitude / (2.0 * math.pi), ratios
 
 
 def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bool = True,
@@ -212,7 +212,10 @@ def system_matrices(matrices: BladeMatrices, rotor_speed_hz: float, coriolis: bo
     damping = declared_damping_matrix(matrices, omega) if declared_damping else None
     if damping is not None:
         gyroscopic = gyroscopic.toarray() + damping.toarray()
-    return matrices.mass(), gyroscopic, matrices.stiffness(omega)
+    stiffness = matrices.stiffness(omega)
+    if omega != 0.0:
+        guards.check_centrifugal_scale(matrices, rotor_speed_hz, stiffness)
+    return matrices.mass(), gyroscopic, stiffness
 
 
 def declared_damping_matrix(matrices: BladeMatrices, omega: float) -> BandMatrix | None:
@@ -386,10 +389,7 @@ def _solve_about_steady_state(blade, speed, n_elements, n_modes, method, corioli
     if not rotary_inertia:
         raise InputError("rotary_inertia=False is not available about a steady state (the "
                          "geometrically exact element has no switch for the rotary inertia)")
-    aeroelastic_modes.check_state(steady_state, speed, n_elements)
-    if not math.isclose(blade.length, steady_state.blade.length, rel_tol=1e-6):
-        raise InputError(f"steady_state was solved for a blade of length "
-                         f"{steady_state.blade.length:g} m, blade has {blade.length:g} m")
+    aeroelastic_modes.check_state(steady_state, speed, n_elements, blade)
     check_deformed_arguments(steady_state.blade, n_elements, n_modes, method, memory_limit)
     guards.check_speed(speed)
     return aeroelastic_modes.solve_about_steady_state(steady_state, speed, int(n_elements),

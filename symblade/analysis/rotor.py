@@ -203,6 +203,11 @@ def rotor_steady_state(blade: Blade, aerodynamics: Aerodynamics, rotor_speed_hz:
             n_elements < 1:
         raise InputError(f"rotor_steady_state: n_elements must be a positive integer, got "
                          f"{n_elements!r}")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) or \
+            max_iterations < 1:
+        raise InputError(f"rotor_steady_state: max_iterations must be a positive integer, got "
+                         f"{max_iterations!r}")
+    _number("tolerance", tolerance, positive=True)
     aerodynamics.check_covers(blade.length)
     fem_statics.check_blade(blade)
     solved = pitched_blade(blade, pitch)

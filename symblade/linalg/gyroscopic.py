@@ -239,11 +239,13 @@ def _dense(matrix) -> np.ndarray:
 
 
 def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, reason: str = "",
-                  memory_limit=None) -> Eigenpairs:
+                  memory_limit=None, rigid_possible: bool | None = None) -> Eigenpairs:
     """Companion linearisation and a general dense eigen-solver (any K), up to
     ``options.general_dense_dofs`` degrees of freedom (its memory grows as n^2, its time as
     n^3) and within ``memory_limit`` (symblade.linalg.resources); ``reason``: why it is used,
-    for its error."""
+    for its error.  ``rigid_possible``: whether a rigid mode (a zero eigenvalue) can exist,
+    False for a clamped blade; None: wherever the symmetric part of K is not positive
+    definite (classify_eigenvalues)."""
     n = K.shape[0]
     limit = resolve(options).general_dense_dofs
     reason = reason or "the general dense eigen-solver was called"
@@ -267,7 +269,7 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
     # a zero eigenvalue (a rigid mode) needs a singular K: with a Cholesky factor of K none is
     # rounded to zero, since the normwise rounding bound of a badly scaled pencil (a deformed
     # blade's tangent holding its stiff strains' penalty) can exceed its lowest |lambda|
-    singular_possible = not _positive_definite(Ks)
+    singular_possible = not _positive_definite(Ks) if rigid_possible is None else rigid_possible
     del Ms, Gs, Ks
     values, left, right = sla.eig(a, b, left=True, right=True)
     nearest = np.argsort(np.abs(values))[:4 * n_modes + 4]  # both of each conjugate pair

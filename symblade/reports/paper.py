@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from importlib import resources
 
 import numpy as np
@@ -189,11 +190,16 @@ def write_csv(rows, path) -> None:
 
 
 def _fmt(value, digits=4):
-    return "" if value is None else f"{value:.{digits}f}"
+    """A table entry: empty where the table has no value, "n/c" where an extrapolation has no
+    limit (symblade.extrapolate: the differences do not shrink)."""
+    if value is None:
+        return ""
+    return "n/c" if math.isnan(value) else f"{value:.{digits}f}"
 
 
 def _max_abs(rows, column, exclude=lambda r: False):
-    values = [abs(r[column]) for r in rows if r.get(column) is not None and not exclude(r)]
+    values = [abs(r[column]) for r in rows if r.get(column) is not None and not exclude(r)
+              and not math.isnan(r[column])]
     return max(values) if values else None
 
 
@@ -343,11 +349,17 @@ def validation_markdown(rows) -> str:
                     f"{_fmt(relative_difference_pct(r['mbs_extrap'], r['symblade_256']), 3)} |")
             stats = ", ".join(f"{n} bodies {_max_abs(table_rows, f'mbs_{n}_vs_simpack_{n}_pct'):.3f} %"
                               for n in MBS_BODIES)
+            extrapolated = [r for r in table_rows if not math.isnan(r["mbs_extrap"])]
             to_fem = max(abs(relative_difference_pct(r["mbs_extrap"], r["symblade_256"]))
-                         for r in table_rows)
+                         for r in extrapolated)
+            unconverged = ", ".join(f"{r['mode']} ({r['label']})" for r in table_rows
+                                    if math.isnan(r["mbs_extrap"]))
             lines += ["", f"Largest |symblade MBS / SIMPACK - 1|: {stats}. Largest |MBS extrap. / "
                           f"FEM-256 - 1|: {to_fem:.3f} %. Largest |FEM-256 / SIMPACK extrap. - 1|: "
-                          f"{_max_abs(table_rows, 'symblade_256_vs_simpack_extrap_pct'):.3f} %.", ""]
+                          f"{_max_abs(table_rows, 'symblade_256_vs_simpack_extrap_pct'):.3f} %."
+                          + (f" n/c (mode {unconverged}): the chain's differences from 32 to 64 "
+                             "and 64 to 128 bodies do not shrink, so the homogeneous extrapolation "
+                             "has no limit (symblade.extrapolate)." if unconverged else ""), ""]
         lines += [(TABLE_NOTES[_note_key(first)] if table >= 7 else MBS_NOTES[_note_key(first)]), ""]
         if table >= 7:
             lines += _label_notes(table_rows)

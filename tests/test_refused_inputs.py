@@ -1,0 +1,139 @@
+"""Arguments that gave another blade's modes, spurious modes or a confident wrong number are
+refused by name, and the paths that gave them now agree with the ones that did not."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import symblade
+from symblade import InputError
+from symblade.reports.flutter import goland_wing
+from symblade.reports.paper_stability import paper_aerodynamics
+
+N = 8  # elements: these are checks of the paths, not of convergence
+
+
+@pytest.fixture(scope="module")
+def hover_state():
+    """Blade I in hover at 6 Hz on a drag-free thin airfoil, its collective up by 2 deg (pitch
+    toward feather -2 deg)."""
+    aerodynamics = symblade.Aerodynamics.thin_airfoil(0.2, (0.05, 0.0))
+    return symblade.rotor_steady_state(symblade.princeton_blade("I"), aerodynamics, 6.0,
+                                       pitch_deg=-2.0, n_elements=N, n_blades=4), aerodynamics
+
+
+def test_a_steady_state_of_another_blade_is_refused(hover_state):
+    state, aerodynamics = hover_state
+    other = symblade.princeton_blade("IV")
+    with pytest.raises(InputError, match="not the blade steady_state was solved for"):
+        symblade.aeroelastic_solve(other, aerodynamics, 6.0, n_elements=N, n_modes=4,
+                                   steady_state=state)
+    with pytest.raises(InputError, match="not the blade steady_state was solved for"):
+        symblade.solve(other, 6.0, n_elements=N, n_modes=4, steady_state=state)
+    # the blade the state was pitched from, and the state's own pitched blade, are the same
+    given = symblade.aeroelastic_solve(symblade.princeton_blade("I"), aerodynamics, 6.0,
+                                       n_elements=N, n_modes=4, steady_state=state)
+    own = symblade.aeroelastic_solve(state.blade, aerodynamics, 6.0, n_elements=N, n_modes=4,
+                                     steady_state=state)
+    np.testing.assert_array_equal(given.eigenvalues, own.eigenvalues)
+
+
+def test_the_dense_modes_about_a_steady_state_are_the_sparse_ones(hover_state):
+    """42 modes take the sparse state-space solver, 44 the dense companion form, which rounded
+    the penalty's stiff modes to rigid zeros (with NaN damping) and put them first."""
+    state, aerodynamics = hover_state
+    sparse, dense = (symblade.aeroelastic_solve(state.blade, aerodynamics, 6.0, n_elements=N,
+                                                n_modes=n, unsteady="quasi-steady",
+                                                steady_state=state) for n in (42, 44))
+    assert sparse.method.startswith("sparse") and dense.method == "general-dense"
+    # the same modes (measured within 4e-8, the two solvers' rounding of the steady state's
+    # penalty-scaled tangent), where the rigid zeros were off by all of their frequency
+    np.testing.assert_allclose(dense.frequencies_hz[:10], sparse.frequencies_hz[:10], rtol=1e-6)
+    assert np.all(np.isfinite(dense.damping_ratios))
+    assert dense.labels[:10] == sparse.labels[:10]
+
+
+def test_a_hinged_blade_at_rest_has_its_rigid_and_elastic_modes():
+    """A flap hinge without a spring at rotor speed 0 has a rigid mode: its singular stiffness
+    gave the sparse state-space solver near-zero spurious modes only.  Without air the modes
+    are the structure's (symblade.solve, dense there too)."""
+    hinged = dataclasses.replace(symblade.princeton_blade("IV"), root=symblade.Root.hinge(flap=True))
+    aeroelastic = symblade.aeroelastic_solve(hinged, paper_aerodynamics(), 0.0, n_elements=N,
+                                             n_modes=4, air_density=0.0)
+    structural = symblade.solve(hinged, 0.0, N, 4)
+    assert aeroelastic.frequencies_hz[0] == 0.0 and aeroelastic.damping_ratios[0] == 0.0
+    np.testing.assert_allclose(aeroelastic.frequencies_hz[1:], structural.frequencies_hz[1:],
+                               rtol=1e-6)
+    assert aeroelastic.labels[1:] == structural.labels[1:]
+
+
+def test_aeroelastic_arguments_out_of_range_are_refused():
+    blade = symblade.princeton_blade("IV")
+    with pytest.raises(InputError, match=r"n_modes must be between 1 and 80 .* got 500"):
+        symblade.aeroelastic_solve(blade, paper_aerodynamics(), 6.0, n_elements=N, n_modes=500,
+                                   unsteady="quasi-steady")
+    with pytest.raises(InputError, match="rotor_speed_hz must not be negative"):
+        symblade.aeroelastic_solve(blade, paper_aerodynamics(), -6.0, n_elements=N, n_modes=4)
+    with pytest.raises(InputError, match="rotor_speed_hz=1e\\+100 is out of range"):
+        symblade.aeroelastic_solve(blade, paper_aerodynamics(), 1e100, n_elements=N, n_modes=4,
+                                   unsteady="quasi-steady")
+    with pytest.raises(InputError, match="rotor_speed_hz=1e\\+20 is out of range"):
+        symblade.solve(blade, 1e20, N, 4)
+
+
+def test_an_aerodynamic_centre_outside_the_section_and_a_negative_drag_are_refused():
+    with pytest.raises(InputError, match=r"aerodynamic_center\[0\] = \(25, 0\) m lies more "
+                                         r"than a chord \(0.2 m\)"):
+        symblade.Aerodynamics.thin_airfoil(0.2, (25.0, 0.0))
+    section = symblade.Aerodynamics.thin_airfoil(0.2, (0.05, 0.0))
+    with pytest.raises(InputError, match=r"drag must not be negative, got drag\[0, 0\] = -1"):
+        dataclasses.replace(section, drag=section.drag - 1.0)
+
+
+def test_a_tolerance_wider_than_the_bracket_is_refused():
+    """Unrefined, the bracket [100, 200] m/s holds the torsion branch that crosses first and a
+    flap branch unstable at 200 m/s too: the flap one was named."""
+    wing, aerodynamics = goland_wing()
+    boundary = symblade.flutter_boundary(wing, aerodynamics, [100.0, 200.0], n_elements=N,
+                                         n_modes=4, air_density=1.02)
+    assert boundary.label == "1. Tors"
+    with pytest.raises(InputError, match=r"tolerance=101.0 is not below the width of the "
+                                         r"bracket \[100, 200\]"):
+        symblade.flutter_boundary(wing, aerodynamics, [100.0, 200.0], n_elements=N, n_modes=4,
+                                  air_density=1.02, tolerance=101.0)
+
+
+def test_extrapolate_gives_no_limit_where_the_errors_do_not_shrink():
+    assert math.isnan(symblade.extrapolate(1.0, 2.0, 4.0))  # diverging
+    assert math.isnan(symblade.extrapolate(1.0, 1.00000001, 1.00000002))  # within rounding
+    assert symblade.extrapolate(2.0, 1.2, 1.04) == pytest.approx(1.0)
+    for bad in ((True, 2, 3), ("1", "2", "3")):
+        with pytest.raises(InputError, match="extrapolate takes real numbers"):
+            symblade.extrapolate(*bad)
+
+
+def test_coupling_controls_and_crossing_orders_are_refused_by_name(hover_state):
+    _, aerodynamics = hover_state
+    blade = symblade.princeton_blade("I")
+    for keywords, message in (({"max_iterations": 0}, "max_iterations must be a positive"),
+                              ({"tolerance": math.nan}, "tolerance must be a finite number"),
+                              ({"tolerance": -1.0}, "tolerance must be positive")):
+        with pytest.raises(InputError, match=message):
+            symblade.rotor_steady_state(blade, aerodynamics, 6.0, n_elements=N, n_blades=4,
+                                        **keywords)
+    fan = symblade.fan_diagram(blade, [0.0, 1.0, 2.0], N, 2, progress=False)
+    with pytest.raises(InputError, match="orders must be a sequence of positive integers"):
+        symblade.campbell_crossings(fan, orders=3)
+    with pytest.raises(InputError, match="fan must be a symblade.FanDiagram"):
+        symblade.campbell_crossings(None)
+
+
+def test_the_fan_command_refuses_bad_orders_before_solving(capsys):
+    from symblade.cli import main
+
+    path = symblade.data_path("princeton_I.toml")
+    assert main(["fan", str(path), "--orders", "0", "--elements", str(N)]) == 2
+    assert "--orders must be positive integers, got 0" in capsys.readouterr().err
+    assert main(["fan", str(path), "--start", "-5", "--elements", str(N)]) == 2
+    assert "--start must be a rotor speed >= 0" in capsys.readouterr().err
