@@ -258,7 +258,7 @@ class AeroelasticSystem:
                 pairs = gyroscopic.solve_general(mass.toarray(), dense_velocity(),
                                                  stiffness.toarray(), n_modes, options,
                                                  reason=reason,
-                                                 rigid_possible=bool(matrices.root_free) or None)
+                                                 rigid_possible=self.rigid or None)
                 eigenvalues, vectors, method = pairs.eigenvalues, pairs.vectors, pairs.method
             else:
                 if velocity.strain:  # the strain damping is full: its own product

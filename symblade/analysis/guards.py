@@ -238,8 +238,8 @@ def check_centrifugal_scale(matrices: BladeMatrices, rotor_speed_hz: float, stif
     """The elastic stiffness K(0) must survive the rounding of the centrifugal terms in
     ``stiffness`` = K(Omega): refused where its largest diagonal entry falls below eps times
     theirs, at speeds beyond any rotor's (the frequencies would be those of a string)."""
-    elastic = np.abs(matrices.stiffness(0.0).upper[:, 0]).max()
-    centrifugal = np.abs(stiffness.upper[:, 0] - matrices.stiffness(0.0).upper[:, 0]).max()
+    at_rest = matrices.stiffness(0.0).upper[:, 0]
+    elastic, centrifugal = np.abs(at_rest).max(), np.abs(stiffness.upper[:, 0] - at_rest).max()
     if centrifugal * np.finfo(float).eps > elastic:
         raise InputError(f"rotor_speed_hz={rotor_speed_hz!r} is out of range: its centrifugal "
                          f"stiffness ({centrifugal:.3g}) is beyond double precision's resolution "
