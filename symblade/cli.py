@@ -44,7 +44,8 @@ def _generate(args) -> int:
 OPTION_NAMES = {"rotor_speeds_hz": "--start/--to/--steps", "rotor_speed_hz": "--rotor-speed",
                 "n_elements": "--elements", "n_modes": "--modes", "mac_threshold": "--mac-threshold",
                 "threads": "--threads", "order": "--order", "length": "--length",
-                "main_set": "--set MAIN", "sub_set": "--set SUB", "primary": "--primary"}
+                "main_set": "--set MAIN", "sub_set": "--set SUB", "primary": "--primary",
+                "hub_radius": "--hub-radius", "hawc2_set": "--set"}
 
 
 def _error(command, error, names=None) -> int:

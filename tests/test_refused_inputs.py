@@ -137,3 +137,17 @@ def test_the_fan_command_refuses_bad_orders_before_solving(capsys):
     assert "--orders must be positive integers, got 0" in capsys.readouterr().err
     assert main(["fan", str(path), "--start", "-5", "--elements", str(N)]) == 2
     assert "--start must be a rotor speed >= 0" in capsys.readouterr().err
+
+
+def test_file_options_a_format_does_not_take_are_refused_not_dropped():
+    """--length, --hub-radius and --set on a file that gives its own were ignored in silence."""
+    from symblade.io.formats import read_blade_file
+
+    toml = symblade.data_path("princeton_I.toml")
+    with pytest.raises(InputError, match=r"length=-3.0 and hub_radius=1.0 do not apply to a "
+                                         r"symblade TOML file"):
+        read_blade_file(toml, length=-3.0, hub_radius=1.0)
+    with pytest.raises(InputError, match=r"hawc2_set=\(1, 2\) does not apply to a HAWC2 model"):
+        read_blade_file(symblade.data_path("DTU_10MW_RWT.htc"), hawc2_set=(1, 2))
+    with pytest.raises(InputError, match="hub_radius must be a finite length >= 0"):
+        read_blade_file(symblade.data_path("IEA-15-240-RWT.yaml"), hub_radius=math.nan)

@@ -25,6 +25,7 @@ Anything else is refused with one error that lists the formats.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -40,6 +41,12 @@ FORMAT_NAMES = {"toml": "symblade TOML", "bmodes": "BModes main input", "htc": "
                 "hawc2": "HAWC2 structural (st)", "elastodyn": "ElastoDyn blade",
                 "elastodyn_main": "main ElastoDyn", "beamdyn": "BeamDyn blade",
                 "beamdyn_primary": "BeamDyn primary input", "windio": "WindIO turbine"}
+# The options of read_blade_file each format takes (the others are refused, not dropped).
+FORMAT_OPTIONS = {"toml": (), "bmodes": (), "htc": ("hub_radius",), "hawc2": ("hawc2_set",),
+                  "elastodyn": ("length", "hub_radius"),
+                  "elastodyn_main": ("length", "hub_radius"),
+                  "beamdyn": ("length", "hub_radius"), "beamdyn_primary": ("length", "hub_radius"),
+                  "windio": ("hub_radius",)}
 DESCRIPTION = ("symblade TOML (.toml), BModes main input (.bmi), HAWC2 model file (.htc), HAWC2 "
                "structural file, classic or FPM (.st, or .dat with #n/$k sets), ElastoDyn blade "
                "file (.dat with NBlInpSt and BlFract), main ElastoDyn file (TipRad, HubRad, "
@@ -118,6 +125,19 @@ def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None,
     if primary is not None and kind != "beamdyn":
         raise InputError(f"{path}: primary={str(primary)!r} is the primary input file of a "
                          f"BeamDyn blade file; this is a {FORMAT_NAMES[kind]} file")
+    given = {"hawc2_set": None if tuple(hawc2_set) == (1, 1) else tuple(hawc2_set),
+             "length": length, "hub_radius": hub_radius}
+    unused = [f"{name}={value!r}" for name, value in given.items()
+              if value is not None and name not in FORMAT_OPTIONS[kind]]
+    if unused:  # (not to be dropped in silence: the file's own values would be used)
+        raise InputError(f"{path}: {' and '.join(unused)} "
+                         f"{'does' if len(unused) == 1 else 'do'} not apply to a "
+                         f"{FORMAT_NAMES[kind]} file (it gives its own)")
+    if length is not None and not (math.isfinite(length) and length > 0.0):
+        raise InputError(f"{path}: length must be a finite length > 0 [m], got {length!r}")
+    if hub_radius is not None and not (math.isfinite(hub_radius) and hub_radius >= 0.0):
+        raise InputError(f"{path}: hub_radius must be a finite length >= 0 [m], got "
+                         f"{hub_radius!r}")
     if kind == "toml":
         from .blade_toml import read_blade
 
@@ -130,9 +150,6 @@ def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None,
     if kind == "htc":
         from .hawc2_htc import read_hawc2_htc
 
-        if tuple(hawc2_set) != (1, 1) or length is not None:
-            raise InputError(f"{path}: a HAWC2 model file names its st set and its length "
-                             "(c2_def); --set and --length do not apply")
         blade = read_hawc2_htc(path).blade()
         if hub_radius is not None:
             blade = replace(blade, hub_radius=hub_radius)
