@@ -151,3 +151,14 @@ def test_file_options_a_format_does_not_take_are_refused_not_dropped():
         read_blade_file(symblade.data_path("DTU_10MW_RWT.htc"), hawc2_set=(1, 2))
     with pytest.raises(InputError, match="hub_radius must be a finite length >= 0"):
         read_blade_file(symblade.data_path("IEA-15-240-RWT.yaml"), hub_radius=math.nan)
+
+
+def test_a_sweeps_method_and_the_bem_switches_are_refused_up_front(hover_state):
+    _, aerodynamics = hover_state
+    with pytest.raises(InputError, match="method must be one of auto, sparse, dense, general, "
+                                         "got 'denes'"):
+        symblade.sweep({"I": symblade.princeton_blade("I")}, [0.0, 1.0], n_elements=N,
+                       n_modes=2, method="denes")
+    with pytest.raises(InputError, match="tip_loss must be True or False, got 'yes'"):
+        symblade.rotor_steady_state(symblade.princeton_blade("I"), aerodynamics, 6.0,
+                                    n_elements=N, n_blades=4, tip_loss="yes")

@@ -203,6 +203,10 @@ def rotor_steady_state(blade: Blade, aerodynamics: Aerodynamics, rotor_speed_hz:
             n_elements < 1:
         raise InputError(f"rotor_steady_state: n_elements must be a positive integer, got "
                          f"{n_elements!r}")
+    for name, value in (("tip_loss", tip_loss), ("hub_loss", hub_loss),
+                        ("high_induction", high_induction)):
+        if not isinstance(value, (bool, np.bool_)):
+            raise InputError(f"rotor_steady_state: {name} must be True or False, got {value!r}")
     if isinstance(max_iterations, bool) or not isinstance(max_iterations, numbers.Integral) or \
             max_iterations < 1:
         raise InputError(f"rotor_steady_state: max_iterations must be a positive integer, got "

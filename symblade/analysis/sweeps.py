@@ -28,7 +28,7 @@ from ..errors import InputError, SymbladeError, SymbladeWarning
 from ..fem.blade import Blade
 from .modes import COMPONENTS
 from ..linalg.options import resolve
-from .modal import resolve_equilibrium, solve
+from .modal import METHODS, resolve_equilibrium, solve
 from .progress import progress_bar
 
 SHARE_COLUMNS = tuple(f"share_{c}" for c in COMPONENTS)  # flap, lag, torsion, elongation
@@ -458,6 +458,9 @@ def sweep(blades, rotor_speeds_hz, n_elements: int = 64, n_modes: int = 18, exec
         if name not in _EXTRA_OPTIONS:
             raise InputError(f"unknown solve option {name!r} (symblade.solve accepts "
                              f"{', '.join(_EXTRA_OPTIONS)} besides n_elements and n_modes)")
+    if solve_options.get("method", "auto") not in METHODS:  # (refused once, not at every point)
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got "
+                         f"{solve_options['method']!r}")
     defaults.update(solve_options)
     if options is not None:
         defaults["options"] = resolve(options)
