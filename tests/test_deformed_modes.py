@@ -294,12 +294,11 @@ def test_test01_flap_modes_take_no_torsion_share_under_rotation():
 
 def test_pitched_blade_flap_mode_shares_agree_with_the_straight_element_under_rotation():
     """Princeton blade II (15 deg pitch, no offsets) at 6 Hz: the first flap mode's potential
-    energy is 95 % centrifugal stiffening, which both elements now split by the diagonal blocks
-    of the same operator; they part on the other 5 %, its strain energy, which the deformed
-    path splits by the section's own centred strains (a pure flap mode at rest: 1.0 flap) and
-    the straight element by its diagonal blocks (0.65 flap, the pitched section's bending
-    counted in the lag block too).  Measured 0.010 apart (0.973 and 0.983 flap); held to
-    that strain fraction.  The whole K_T's blocks gave 0.638 flap, 0.362 lag."""
+    energy is 95 % centrifugal stiffening, which both elements split by the diagonal blocks of
+    the same operator, and 5 % strain energy, which both split by the section's own centred
+    strains (a pure flap mode at rest: 1.0 flap; the straight element's blade-frame blocks
+    gave 0.65).  Measured 4e-4 apart (0.9725 and 0.9729 flap); held to that strain fraction.
+    The whole K_T's blocks gave 0.638 flap, 0.362 lag."""
     blade = symblade.princeton_blade("II")
     straight = symblade.solve(blade, 6.0, 32, 4)
     system = deformed_modes.system_matrices(blade, 6.0, 32)

@@ -49,6 +49,7 @@ from ..aero.sections import Aerodynamics
 from ..errors import InputError, NotConverged, NotPositiveDefinite
 from ..fem import aerodynamics as fem_aerodynamics
 from ..fem import steady_state as root_steady
+from ..fem.kind_stiffness import kind_stiffness_matrices
 from ..linalg import gyroscopic, rational_kernels, state_space, threads
 from ..linalg.options import resolve
 
@@ -280,7 +281,8 @@ class AeroelasticSystem:
         index = matrices.nodal_indices
         padded = np.vstack([vectors, np.zeros((1, vectors.shape[1]))])
         shapes = padded[index].transpose(2, 0, 1)
-        shares = modes.participation(vectors, self.structural_stiffness, matrices.dof_components)
+        shares = modes.participation(vectors, self.structural_stiffness, matrices.dof_components,
+                                     kind_stiffness_matrices(matrices))
         labels, sources = modes.label_modes(shares, shapes, matrices.node_positions,
                                             not matrices.shear_flexible)
         result = ModalResult(blade=blade, rotor_speed_hz=self.rotor_speed_hz,

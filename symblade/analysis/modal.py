@@ -13,6 +13,7 @@ from ..errors import InputError, NotPositiveDefinite, SymbladeWarning
 from ..fem import kernels, prolongation
 from ..fem import steady_state as root_steady  # the hinged root's steady angles
 from ..fem.assembly import BladeMatrices
+from ..fem.kind_stiffness import kind_stiffness_matrices
 from ..fem.blade import Blade
 from ..fem.damping import blade_damping
 from ..fem.damping_matrix import DampingMatrix
@@ -524,7 +525,8 @@ def solve_matrices(matrices: BladeMatrices, blade: Blade, rotor_speed_hz: float,
     index = matrices.nodal_indices
     padded = np.vstack([pairs.vectors, np.zeros((1, pairs.vectors.shape[1]))])
     shapes = padded[index].transpose(2, 0, 1)  # root row index -1 -> zeros
-    shares = modes.participation(pairs.vectors, K, matrices.dof_components)
+    shares = modes.participation(pairs.vectors, K, matrices.dof_components,
+                                 kind_stiffness_matrices(matrices))
     labels, sources = modes.label_modes(shares, shapes, matrices.node_positions,
                                         not matrices.shear_flexible)
     if eigenvalues is None:

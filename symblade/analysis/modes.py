@@ -89,14 +89,28 @@ def diagonal_block_energies(vectors: np.ndarray, stiffness, dof_components: np.n
                           len(COMPONENTS), np.ascontiguousarray(vectors, dtype=complex))
 
 
-def participation(vectors: np.ndarray, stiffness, dof_components: np.ndarray) -> np.ndarray:
+def participation(vectors: np.ndarray, stiffness, dof_components: np.ndarray,
+                  kinds=None) -> np.ndarray:
     """(n_modes, 4) energy shares (flap, lag, torsion, elongation) of each mode: its diagonal
     blocks' energies (diagonal_block_energies), the negative ones counted as none, normalised.
 
     ``stiffness`` is the matrix whose diagonal blocks measure the energy (K(Omega) in solve), a
     symblade.linalg.banded.BandMatrix or any matrix scipy.sparse accepts; ``dof_components`` the index
-    into COMPONENTS of every degree of freedom.
+    into COMPONENTS of every degree of freedom.  ``kinds``: the strain energy's parts by kind
+    (BandMatrix, in the order of COMPONENTS; symblade.fem.kind_stiffness): each mode's strain
+    energy is then split by them, in the section's own strains, and only the rest of
+    ``stiffness`` (the centrifugal terms, the helical fibres') by its diagonal blocks
+    (combined_shares), as about the deformed state; the diagonal blocks of the whole count a
+    pitched or twisted section's bending in both bending blocks (Princeton blade II at rest:
+    its pure first flap mode 0.65 flap, 0.35 lag).
     """
+    if kinds is not None:
+        band = stiffness if isinstance(stiffness, BandMatrix) else \
+            BandMatrix.from_matrix(stiffness, skew=False)
+        vectors = np.ascontiguousarray(vectors, dtype=complex)
+        strain = np.stack([quadratic_form(part, vectors) for part in kinds], axis=1)
+        rest = BandMatrix(band.upper - sum(part.upper for part in kinds))
+        return combined_shares(strain, diagonal_block_energies(vectors, rest, dof_components))
     shares = np.clip(diagonal_block_energies(vectors, stiffness, dof_components), 0.0, None)
     return shares / shares.sum(axis=1, keepdims=True)
 

@@ -11,6 +11,7 @@ import scipy.sparse as sps
 from ..errors import NotPositiveDefinite
 from ..fem.assembly import BladeMatrices, NODE_DOFS, element_dof_map
 from ..fem.deformation import transport
+from ..fem.kind_stiffness import kind_stiffness_matrices
 from ..fem.stiffness import deformation_solver
 from ..linalg.banded import BandMatrix, scatter_elements
 from ..linalg.reduced_basis import ProjectedSystem, certify, mass_orthonormal, projected_modes
@@ -250,7 +251,8 @@ def modal_result(matrices: BladeMatrices, blade, speed, omega, vectors, stiffnes
     index = matrices.nodal_indices
     padded = np.vstack([vectors, np.zeros((1, vectors.shape[1]))])
     shapes = padded[index].transpose(2, 0, 1)  # root row index -1 -> zeros
-    shares = modes.participation(vectors, stiffness, matrices.dof_components)
+    shares = modes.participation(vectors, stiffness, matrices.dof_components,
+                                 kind_stiffness_matrices(matrices))
     labels, sources = modes.label_modes(shares, shapes, matrices.node_positions,
                                         not matrices.shear_flexible)
     return ModalResult(blade=blade, rotor_speed_hz=float(speed), n_elements=matrices.n_elements,

@@ -44,6 +44,7 @@ class BladeMatrices:
     tip_stiffness: dict
     root_stiffness: dict
     shear_flexible: bool = False  # the elements carry transverse shear strains (Timoshenko)
+    blade: Blade | None = None  # the blade assembled (None: matrices given by elements)
 
     def __getattr__(self, name):
         matrices = self.__dict__.get("matrices", {})
@@ -394,9 +395,10 @@ def assemble(blade: Blade, n_elements: int = 64, order: int = 3) -> BladeMatrice
         nodal = np.zeros((len(module.MATRIX_NAMES), NODE_DOFS, NODE_DOFS))
         module.root_matrices(*root_parameters(blade), nodal)
         points["root"] = dict(zip(module.MATRIX_NAMES, nodal))
-    return from_elements(element, order, np.linspace(0.0, blade.length, n_elements + 1),
-                         root_free, points.get("tip", {}), points.get("root", {}),
-                         sections.blade_shear_flexible(blade))
+    matrices = from_elements(element, order, np.linspace(0.0, blade.length, n_elements + 1),
+                             root_free, points.get("tip", {}), points.get("root", {}),
+                             sections.blade_shear_flexible(blade))
+    return replace(matrices, blade=blade)
 
 
 def from_elements(element: np.ndarray, order: int, node_positions: np.ndarray,
