@@ -162,3 +162,10 @@ def test_a_sweeps_method_and_the_bem_switches_are_refused_up_front(hover_state):
     with pytest.raises(InputError, match="tip_loss must be True or False, got 'yes'"):
         symblade.rotor_steady_state(symblade.princeton_blade("I"), aerodynamics, 6.0,
                                     n_elements=N, n_blades=4, tip_loss="yes")
+
+
+def test_an_unknown_option_of_a_stability_boundary_is_named():
+    wing, aerodynamics = goland_wing()
+    with pytest.raises(InputError, match=r"unknown option\(s\) 'bogus': "
+                                         r"symblade.aeroelastic_solve takes .*n_elements"):
+        symblade.flutter_boundary(wing, aerodynamics, [100.0, 200.0], n_elements=N, bogus=1)

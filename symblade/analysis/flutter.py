@@ -49,6 +49,7 @@ reason, never the end of the range.
 from __future__ import annotations
 
 import csv
+import inspect
 import math
 import numbers
 from dataclasses import dataclass, field
@@ -230,6 +231,15 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
         tolerance = _number("tolerance", tolerance)
         if tolerance <= 0:
             raise InputError(f"tolerance must be positive, got {tolerance!r}")
+    if solver is None:  # the options pass on to symblade.aeroelastic_solve: named there
+        from .aeroelastic import aeroelastic_solve
+
+        taken = set(inspect.signature(aeroelastic_solve).parameters) - {
+            "blade", "aerodynamics", "rotor_speed_hz", "flow_speed", "air_density"}
+        unknown = sorted(set(solve_options) - taken)
+        if unknown:
+            raise InputError(f"unknown option(s) {', '.join(map(repr, unknown))}: "
+                             f"symblade.aeroelastic_solve takes {', '.join(sorted(taken))}")
     if solver is None and swept == "flow_speed" and fixed["rotor_speed_hz"] == 0.0:
         solver = _fixed_wing_solver(blade, aerodynamics, density, values[-1], solve_options)
     elif solver is None:  # the aeroelastic solve, loaded when a sweep needs it
