@@ -297,7 +297,7 @@ def test_pitched_blade_flap_mode_shares_agree_with_the_straight_element_under_ro
     energy is 95 % centrifugal stiffening, which both elements split by the diagonal blocks of
     the same operator, and 5 % strain energy, which both split by the section's own centred
     strains (a pure flap mode at rest: 1.0 flap; the straight element's blade-frame blocks
-    gave 0.65).  Measured 4e-4 apart (0.9725 and 0.9729 flap); held to that strain fraction.
+    give 0.65).  Measured 4e-4 apart (0.9725 and 0.9729 flap); held to that strain fraction.
     The whole K_T's blocks gave 0.638 flap, 0.362 lag."""
     blade = symblade.princeton_blade("II")
     straight = symblade.solve(blade, 6.0, 32, 4)

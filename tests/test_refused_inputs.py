@@ -1,5 +1,5 @@
-"""Arguments that gave another blade's modes, spurious modes or a confident wrong number are
-refused by name, and the paths that gave them now agree with the ones that did not."""
+"""Arguments that would give another blade's modes, spurious modes or a confident wrong number
+are refused by name, and the solver paths that could give them agree with the others."""
 import dataclasses
 import math
 
@@ -40,24 +40,25 @@ def test_a_steady_state_of_another_blade_is_refused(hover_state):
 
 
 def test_the_dense_modes_about_a_steady_state_are_the_sparse_ones(hover_state):
-    """42 modes take the sparse state-space solver, 44 the dense companion form, which rounded
-    the penalty's stiff modes to rigid zeros (with NaN damping) and put them first."""
+    """42 modes take the sparse state-space solver, 44 the dense companion form, whose rounding
+    test must not take the penalty's stiff modes for rigid zeros (with NaN damping, first) on a
+    clamped blade."""
     state, aerodynamics = hover_state
     sparse, dense = (symblade.aeroelastic_solve(state.blade, aerodynamics, 6.0, n_elements=N,
                                                 n_modes=n, unsteady="quasi-steady",
                                                 steady_state=state) for n in (42, 44))
     assert sparse.method.startswith("sparse") and dense.method == "general-dense"
     # the same modes (measured within 4e-8, the two solvers' rounding of the steady state's
-    # penalty-scaled tangent), where the rigid zeros were off by all of their frequency
+    # penalty-scaled tangent), where a rigid zero would be off by all of its frequency
     np.testing.assert_allclose(dense.frequencies_hz[:10], sparse.frequencies_hz[:10], rtol=1e-6)
     assert np.all(np.isfinite(dense.damping_ratios))
     assert dense.labels[:10] == sparse.labels[:10]
 
 
 def test_a_hinged_blade_at_rest_has_its_rigid_and_elastic_modes():
-    """A flap hinge without a spring at rotor speed 0 has a rigid mode: its singular stiffness
-    gave the sparse state-space solver near-zero spurious modes only.  Without air the modes
-    are the structure's (symblade.solve, dense there too)."""
+    """A flap hinge without a spring at rotor speed 0 has a rigid mode: its stiffness is
+    singular, which the sparse state-space solver would factorise into near-zero spurious
+    modes.  Without air the modes are the structure's (symblade.solve, dense there too)."""
     hinged = dataclasses.replace(symblade.princeton_blade("IV"), root=symblade.Root.hinge(flap=True))
     aeroelastic = symblade.aeroelastic_solve(hinged, paper_aerodynamics(), 0.0, n_elements=N,
                                              n_modes=4, air_density=0.0)
@@ -93,7 +94,7 @@ def test_an_aerodynamic_centre_outside_the_section_and_a_negative_drag_are_refus
 
 def test_a_tolerance_wider_than_the_bracket_is_refused():
     """Unrefined, the bracket [100, 200] m/s holds the torsion branch that crosses first and a
-    flap branch unstable at 200 m/s too: the flap one was named."""
+    flap branch unstable at 200 m/s too, which would be named."""
     wing, aerodynamics = goland_wing()
     boundary = symblade.flutter_boundary(wing, aerodynamics, [100.0, 200.0], n_elements=N,
                                          n_modes=4, air_density=1.02)
@@ -140,7 +141,8 @@ def test_the_fan_command_refuses_bad_orders_before_solving(capsys):
 
 
 def test_file_options_a_format_does_not_take_are_refused_not_dropped():
-    """--length, --hub-radius and --set on a file that gives its own were ignored in silence."""
+    """--length, --hub-radius and --set on a file that gives its own are not dropped in
+    silence."""
     from symblade.io.formats import read_blade_file
 
     toml = symblade.data_path("princeton_I.toml")

@@ -291,10 +291,11 @@ def _check_elements(n_elements) -> None:
         raise InputError(f"n_elements must be a positive integer, got {n_elements!r}")
 
 
-def element_parameter_table(blade: Blade, n_elements: int) -> np.ndarray:
+def element_parameter_table(blade: Blade, n_elements: int, transform=None) -> np.ndarray:
     """Kernel parameters of every element (columns ELEMENT_PARAMETERS), with the outboard
     cutting-force resultants per Omega^2, carried from the tip inwards (a uniform blade has a
-    straight shear-centre line: the moment moves without transfer)."""
+    straight shear-centre line: the moment moves without transfer); ``transform``: see
+    element_matrices."""
     _check_elements(n_elements)
     if not blade.uniform:
         raise InputError("element_parameter_table is for uniform blades; span-varying blades "
@@ -304,9 +305,15 @@ def element_parameter_table(blade: Blade, n_elements: int) -> np.ndarray:
                   radius_start=blade.hub_radius + length * np.arange(n_elements),
                   **{name: 0.0 for name in OUTBOARD})
     values.update({name: 0.0 for name in steady_strain_columns()})
-    table = kernels.table(kernels.declarations().ELEMENT_PARAMETERS, values, n_elements)
+    columns = kernels.declarations().ELEMENT_PARAMETERS
+    table = kernels.table(columns, values, n_elements)
     kernels.fill_outboard_resultants(table, tip_resultants(blade))
     fill_steady_strains(table, values)
+    if transform is not None:  # the loads and steady strains stay the section's own
+        loaded = [columns.index(name) for name in (*OUTBOARD, *steady_strain_columns())]
+        transformed = kernels.table(columns, transform(values), n_elements)
+        transformed[:, loaded] = table[:, loaded]
+        table = transformed
     return table
 
 
@@ -336,19 +343,23 @@ OUTBOARD = ("outboard_N_x", "outboard_Q_y", "outboard_Q_z", "outboard_M_x", "out
             "outboard_M_z")
 
 
-def element_matrices(blade: Blade, n_elements: int, order: int) -> np.ndarray:
+def element_matrices(blade: Blade, n_elements: int, order: int, transform=None) -> np.ndarray:
     """(n_elements, outputs, n, n): closed-form kernels for a uniform blade, quadrature
     otherwise (outputs: OUTPUTS of the declarations); the shear strains left out where the
-    sections are rigid in shear."""
+    sections are rigid in shear.  ``transform``: a function of the kernel constants (by name)
+    returning the ones to take instead (another stiffness, symblade.fem.damping_matrix and
+    symblade.fem.kind_stiffness)."""
     _check_elements(n_elements)
     check_straight(blade, "the linear element")
     kernels.element_module(order)  # validates the order
     n = len(element_dof_names(order, sections.blade_shear_flexible(blade)))
     if blade.uniform:
-        return kernels.element_matrices(order, element_parameter_table(blade, n_elements), n)
+        return kernels.element_matrices(order, element_parameter_table(blade, n_elements,
+                                                                       transform), n)
     stations, values = sections.table_values(blade.section, blade.precone_deg)
     return quadrature.element_matrices(stations, values, blade.hub_radius, blade.length,
-                                       n_elements, order, tip_resultants(blade), size=n)
+                                       n_elements, order, tip_resultants(blade),
+                                       transform=transform, size=n)
 
 
 def _stiffness_parts(terms, element, outputs, tip, root) -> tuple:

@@ -11,7 +11,7 @@ import numba
 import numpy as np
 
 from ..linalg.banded import BandMatrix, scatter_elements
-from . import assembly, kernels, quadrature, sections
+from . import assembly, kernels, sections
 from .damping import blade_damping
 from .matrix_section import centring
 from .value_cache import ValueCache
@@ -192,23 +192,9 @@ def _strain_part(blade, damping, matrices) -> tuple:
     part) of ``blade`` on the mesh of ``matrices``."""
     coefficients = damping.strain_coefficients()
     n, order = matrices.n_elements, matrices.order
-    if blade.uniform:
-        values = dict(sections.kernel_values(blade.section, blade.precone_deg),
-                      length=blade.length / n,
-                      radius_start=blade.hub_radius + blade.length / n * np.arange(n),
-                      **{name: 0.0 for name in (*assembly.OUTBOARD,
-                                                *assembly.steady_strain_columns())})
-        table = kernels.table(kernels.declarations().ELEMENT_PARAMETERS,
-                              damped_constants(values, coefficients), n)
-        element = kernels.element_matrices(order, table)
-    else:
-        stations, values = sections.table_values(blade.section, blade.precone_deg)
-        element = quadrature.element_matrices(
-            stations, values, blade.hub_radius, blade.length, n, order,
-            transform=lambda points: damped_constants(points, coefficients))
-    size = len(assembly.element_dof_names(order, matrices.shear_flexible))
-    strain = np.ascontiguousarray(element[:, kernels.declarations().OUTPUTS.index("Ks"),
-                                          :size, :size])
+    element = assembly.element_matrices(blade, n, order,
+                                        lambda values: damped_constants(values, coefficients))
+    strain = np.ascontiguousarray(element[:, kernels.declarations().OUTPUTS.index("Ks")])
     dof_map = assembly.element_dof_map(n, order, matrices.root_free, matrices.shear_flexible)
     band = np.zeros_like(matrices.Ks.upper)
     scatter_elements(strain, dof_map, 1.0, band)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..linalg.banded import BandMatrix, scatter_elements
-from . import assembly, kernels, quadrature, sections
+from . import assembly, kernels, sections
 from .dofs import COMPONENTS
 from .value_cache import ValueCache
 
@@ -64,26 +64,11 @@ def kind_stiffness_matrices(matrices) -> tuple | None:
 
 def _strain_band(blade, matrices, kind: str | None) -> np.ndarray:
     """The upper band of the generated Ks with kind_constants(..., kind)."""
-    n, order = matrices.n_elements, matrices.order
-    if blade.uniform:
-        values = dict(sections.kernel_values(blade.section, blade.precone_deg),
-                      length=blade.length / n,
-                      radius_start=blade.hub_radius + blade.length / n * np.arange(n),
-                      **{name: 0.0 for name in (*assembly.OUTBOARD,
-                                                *assembly.steady_strain_columns())})
-        table = kernels.table(kernels.declarations().ELEMENT_PARAMETERS,
-                              kind_constants(values, kind), n)
-        element = kernels.element_matrices(order, table)
-    else:
-        stations, values = sections.table_values(blade.section, blade.precone_deg)
-        element = quadrature.element_matrices(stations, values, blade.hub_radius, blade.length,
-                                              n, order,
-                                              transform=lambda points: kind_constants(points, kind))
-    size = len(assembly.element_dof_names(order, matrices.shear_flexible))
-    # (laid out as symblade.fem.assembly.from_elements passes its elements: one kernel signature)
-    element = np.ascontiguousarray(element[..., :size, :size])
+    element = assembly.element_matrices(blade, matrices.n_elements, matrices.order,
+                                        lambda values: kind_constants(values, kind))
     band = np.zeros_like(matrices.Ks.upper)
     scatter_elements(element[:, kernels.declarations().OUTPUTS.index("Ks")],
-                     assembly.element_dof_map(n, order, matrices.root_free,
-                                              matrices.shear_flexible), 1.0, band)
+                     assembly.element_dof_map(matrices.n_elements, matrices.order,
+                                              matrices.root_free, matrices.shear_flexible),
+                     1.0, band)
     return band
