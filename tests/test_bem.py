@@ -372,3 +372,39 @@ def test_a_coned_rotor_sees_the_axial_flow_normal_to_its_blade():
         assert -solved.axial_induced[k] / wind == pytest.approx(a, rel=1e-6)
         r = span[k] * math.cos(cone)
         assert -solved.tangential_induced[k] / (omega * r) == pytest.approx(a_prime, rel=1e-6)
+
+
+@pytest.fixture(scope="module")
+def paper_hover():
+    """The paper's blade I (rooted on the rotor axis) with a thin airfoil of drag 0.01 whose
+    aerodynamic centre lies a quarter chord ahead of the pitch axis: the root station's A is
+    off the axis by that offset but sweeps no annulus (its e1 is normal to e_r)."""
+    return symblade.princeton_blade("I"), symblade.Aerodynamics.thin_airfoil(
+        0.2, (0.05, 0.0), drag=0.01)
+
+
+def test_a_rotor_rooted_on_its_axis_hovers_alike_at_opposite_pitches(paper_hover):
+    """The symmetric airfoil at +-8 deg: the thrust changes sign, the power, the induced
+    speeds and the mirrored angles of attack stay (the root station without momentum
+    balance, the start of the inflow along the thrust's reaction)."""
+    blade, aero = paper_hover
+    down, up = (symblade.rotor_steady_state(blade, aero, 6.0, pitch_deg=pitch, n_blades=4,
+                                            n_elements=8) for pitch in (-8.0, 8.0))
+    assert down.thrust_n > 1e4
+    assert up.thrust_n == pytest.approx(-down.thrust_n, rel=1e-8)
+    assert up.power_w == pytest.approx(down.power_w, rel=1e-8)
+    np.testing.assert_allclose(up.stations.axial_induced_velocity,
+                               -down.stations.axial_induced_velocity, rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(up.stations.tangential_induced_velocity,
+                               down.stations.tangential_induced_velocity, rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(up.stations.angle_of_attack_deg.iloc[1:],
+                               -down.stations.angle_of_attack_deg.iloc[1:], atol=1e-7)
+    assert down.stations.lift.iloc[0] == 0.0  # the root station: the loads' limit
+
+
+def test_a_hover_without_thrust_says_why_it_has_no_steady_state(paper_hover):
+    """At zero pitch the symmetric airfoil makes no thrust, and momentum theory has no swirl
+    for its drag's torque: refused with the reason."""
+    blade, aero = paper_hover
+    with pytest.raises(symblade.NotConverged, match="makes no thrust.*drag's torque"):
+        symblade.rotor_steady_state(blade, aero, 6.0, n_blades=4, n_elements=8)

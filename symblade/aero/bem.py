@@ -24,9 +24,10 @@ sin phi)), hub: the same with (r - R_hub) / R_hub, phi = atan(|V + w| / |Omega r
     B f . a   = -4 pi rho r (dr/ds) F |V + w| w,                                       (B3)
     B f . e_t = -4 pi rho r (dr/ds) F |V + w| u_t.                                     (B4)
 
-At the tip (r = R, and at the hub radius with the hub loss) F vanishes, and a station on the
-rotor axis (r = 0) meets no air: the loads there are their limit, zero, and the induced
-velocities reported are the neighbouring station's.
+At the tip (r = R, and at the hub radius with the hub loss) F vanishes, and a station that
+sweeps no annulus (r dr/ds = 0: on the rotor axis, or a blade rooted on the axis whose A is off
+its pitch axis, r then the offset and e1 . e_r = 0) has no momentum balance: the loads there
+are their limit, zero, and the induced velocities reported are the neighbouring station's.
 
 For a wind turbine (V > 0, axial induction a = -w / V) the thrust side of (B3), 4 F a (1 - a)
 in thrust-coefficient form, is replaced above a = 0.4 by Buhl's high-induction correction
@@ -113,17 +114,20 @@ class _Problem:
         self.e_eta, self.e_zeta = geometry.frames[:, :, 1], geometry.frames[:, :, 2]
         self.dr_ds = np.einsum("ij,ij->i", self.e1, e_r)
         self.annulus = 4.0 * math.pi * density * self.r * self.dr_ds
+        # a station that sweeps no annulus has no momentum balance (B3), (B4): its only
+        # solutions are loads of zero, W = 0 with drag (the air turning with the blade)
+        no_annulus = np.abs(self.annulus) <= EDGE * float(np.abs(self.annulus).max())
         speed = math.hypot(wind_speed, rotor_speed * float(self.r.max()))
         self.velocity_scale = max(speed, 1e-3)
         # the stations where Prandtl's factor vanishes whatever the flow: no equations there
-        self.edge = on_axis.copy()  # a station on the rotor axis meets no air
+        self.edge = on_axis | no_annulus  # no air met, or no annulus swept
         if tip_loss:
             self.edge |= self.r >= geometry.tip_radius * (1.0 - EDGE)
         if hub_loss and geometry.hub_radius > 0.0:
             self.edge |= self.r <= geometry.hub_radius * (1.0 + EDGE)
         if np.all(self.edge):
             raise NotConverged("BEM: every station lies at the tip or hub radius (where the "
-                               "loss factor vanishes) or on the rotor axis")
+                               "loss factor vanishes) or sweeps no annulus")
         self.force_scale = n_blades * 0.5 * density * (wind_speed**2 + (rotor_speed * self.r)**2
                                                       + 1e-6) * geometry.chord
 
@@ -190,6 +194,18 @@ class _Problem:
         return residual, s
 
 
+def _thrustless_hover(problem, state, k) -> str:
+    """The reason a hover station has no steady state where the flow through its annulus has
+    all but vanished ('' elsewhere): (B4) balances the section's torque by the swirl that this
+    flow carries, and in hover it vanishes with the thrust (B3)."""
+    if problem.V != 0.0 or not state["axial_flow"][k] <= 1e-3 * problem.omega * problem.r[k]:
+        return ""
+    return ("; in hover this station makes no thrust: the swirl that balances its drag's "
+            "torque in momentum theory (B4) is carried by the flow through the disc, which "
+            "vanishes with the thrust (B3), so there is no steady state (a pitch that makes "
+            "thrust, or a section without drag, has one)")
+
+
 def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_speed: float,
               density: float, n_blades: int, tip_loss: bool = True, hub_loss: bool = False,
               high_induction: bool = True, initial=None,
@@ -201,10 +217,17 @@ def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_spee
     problem = _Problem(geometry, sections, rotor_speed, wind_speed, density, n_blades,
                        tip_loss, hub_loss, high_induction)
     n = problem.r.size
-    if initial is None:  # a third of the wind; in hover and climb a small downward inflow
-        w = np.full(n, -wind_speed / 3.0) if wind_speed > 0.0 else \
-            -0.05 * problem.omega * problem.r - 1e-3 * problem.velocity_scale
+    if initial is None:  # a third of the wind; in hover and climb a small inflow
         u = np.zeros(n)
+        if wind_speed > 0.0:
+            w = np.full(n, -wind_speed / 3.0)
+        else:
+            w = -0.05 * problem.omega * problem.r - 1e-3 * problem.velocity_scale
+            if wind_speed == 0.0:
+                # in hover along the thrust's reaction (B3): the steps may not take the flow
+                # through the disc past zero, so a start of the wrong sign never gets there
+                thrust = problem.state(np.zeros(n), u)["force"] @ geometry.rotor_axis
+                w = np.where(thrust < 0.0, -w, w)
     else:
         w, u = (np.array(v, dtype=float) for v in initial)
     h = 1e-7 * problem.velocity_scale
@@ -247,7 +270,7 @@ def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_spee
                 f"BEM not converged: Newton's method stalled with relative residual "
                 f"{norm[k]:.3g} (tolerance {tolerance:g}) at the station {k} of radius "
                 f"{problem.r[k]:.4g} m (angle of attack {math.degrees(state['alpha'][k]):.2f} "
-                f"deg)")
+                f"deg){_thrustless_hover(problem, state, k)}")
     if np.any(problem.edge):
         inner = np.flatnonzero(~problem.edge)
         nearest = inner[np.abs(np.arange(n)[:, None] - inner[None, :]).argmin(axis=1)]
