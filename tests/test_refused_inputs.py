@@ -81,6 +81,11 @@ def test_aeroelastic_arguments_out_of_range_are_refused():
                                    unsteady="quasi-steady")
     with pytest.raises(InputError, match="rotor_speed_hz=1e\\+20 is out of range"):
         symblade.solve(blade, 1e20, N, 4)
+    # dynamic pressures that overflow: named, not a singular system from the solver
+    for flow in ({"flow_speed": 1e300}, {"air_density": 1e150, "flow_speed": 1e100}):
+        with pytest.raises(InputError, match="aerodynamic loads overflow: air_density="):
+            symblade.aeroelastic_solve(blade, paper_aerodynamics(), 6.0, n_elements=N,
+                                       n_modes=4, **flow)
 
 
 def test_an_aerodynamic_centre_outside_the_section_and_a_negative_drag_are_refused():
