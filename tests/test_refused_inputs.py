@@ -51,7 +51,12 @@ def test_the_dense_modes_about_a_steady_state_are_the_sparse_ones(hover_state):
     # the same modes (measured within 4e-8, the two solvers' rounding of the steady state's
     # penalty-scaled tangent), where a rigid zero would be off by all of its frequency
     np.testing.assert_allclose(dense.frequencies_hz[:10], sparse.frequencies_hz[:10], rtol=1e-6)
-    assert np.all(np.isfinite(dense.damping_ratios))
+    # and the same damping: the aerodynamic system is not conservative, so no real part is
+    # taken for rounding (the dense path's normwise bound had set the first lag mode's 3.2e-4,
+    # and the seventh flap mode's 2.5e-3, to zero; measured 1.6e-8 apart now)
+    np.testing.assert_allclose(dense.damping_ratios[:12], sparse.damping_ratios[:12], rtol=0,
+                               atol=1e-7)
+    assert sparse.damping_ratios[0] > 3e-4
     assert dense.labels[:10] == sparse.labels[:10]
 
 

@@ -200,6 +200,10 @@ def test_rounding_of_a_growth_rate_is_relative_to_the_problem_not_to_lambda():
     assert out[0] == 0.0  # rigid: 1e-15 is rounding next to |a|, though Re is 10 |Im|
     assert out[1] == 5.0j  # neutral
     assert out[2] == values[2] and out[3] == values[3] and out[4] == values[4]
+    # a system that is not conservative (damped, aerodynamic) has no neutral rounding: its
+    # real parts are its motion's
+    kept = classify_eigenvalues(values, eye, eye, np.diag(values), eye, neutral_possible=False)
+    assert kept[0] == 0.0 and np.array_equal(kept[1:], values[1:])
 
 
 def test_growth_warning_names_the_rate():

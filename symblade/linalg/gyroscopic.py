@@ -270,11 +270,16 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
     # rounded to zero, since the normwise rounding bound of a badly scaled pencil (a deformed
     # blade's tangent holding its stiff strains' penalty) can exceed its lowest |lambda|
     singular_possible = not _positive_definite(Ks) if rigid_possible is None else rigid_possible
+    # a neutral oscillation is a conservative system's (M, K symmetric, G skew): with damping
+    # or aerodynamic loads a real part below the normwise rounding bound is still the motion's
+    # (the bound of a penalty-scaled pencil exceeds a lag mode's damping of 3e-4 by far)
+    conservative = np.array_equal(M, M.T) and np.array_equal(G, -G.T) and np.array_equal(K, K.T)
     del Ms, Gs, Ks
     values, left, right = sla.eig(a, b, left=True, right=True)
     nearest = np.argsort(np.abs(values))[:4 * n_modes + 4]  # both of each conjugate pair
     cleaned = classify_eigenvalues(values[nearest], left[:, nearest], right[:, nearest], a, b,
-                                   zero_possible=singular_possible)
+                                   zero_possible=singular_possible,
+                                   neutral_possible=conservative)
     raw = values[nearest]
     # keep one of each conjugate pair: Im(lambda) >= 0, both of a real pair (growing and
     # decaying); a rigid mode is a double zero (q = p, q = p t), its two roundings one mode
@@ -307,12 +312,14 @@ def _positive_definite(matrix: np.ndarray) -> bool:
     return True
 
 
-def classify_eigenvalues(values, left, right, a, b, zero_possible: bool = True) -> np.ndarray:
+def classify_eigenvalues(values, left, right, a, b, zero_possible: bool = True,
+                         neutral_possible: bool = True) -> np.ndarray:
     """The eigenvalues of the pencil ``lambda b x = a x`` with their rounding removed: 0 where
     |lambda| is within ROUNDING_SAFETY times its rounding bound (a rigid, neutral mode; never
     where ``zero_possible`` is False),
-    i |Im(lambda)| where |Re(lambda)| is, or is below 1e-8 |lambda| (a neutral oscillation), else
-    lambda (growing or decaying).
+    i |Im(lambda)| where |Re(lambda)| is, or is below 1e-8 |lambda| (a neutral oscillation; only
+    where ``neutral_possible``: a conservative system's, whose eigenvalues are imaginary but for
+    its instabilities), else lambda (growing or decaying).
 
     The bound is the first-order perturbation of a simple eigenvalue under a backward error of
     eps times the pencil's (Frobenius) norms: ``eps (|a| + |lambda| |b|) |x| |y| / |y^H b x|``
@@ -327,8 +334,9 @@ def classify_eigenvalues(values, left, right, a, b, zero_possible: bool = True) 
         bound = ROUNDING_SAFETY * eps * (size_a + np.abs(values) * size_b) * condition
     bound = np.where(np.isfinite(bound), bound, np.inf)
     out = values.astype(complex)
-    neutral = np.abs(out.real) <= np.maximum(bound, 1e-8 * np.abs(out))
-    out[neutral] = 1j * np.abs(out[neutral].imag)
+    if neutral_possible:
+        neutral = np.abs(out.real) <= np.maximum(bound, 1e-8 * np.abs(out))
+        out[neutral] = 1j * np.abs(out[neutral].imag)
     if zero_possible:
         out[np.isfinite(values) & (np.abs(values) <= bound)] = 0.0
     return out
