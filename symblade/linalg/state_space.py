@@ -59,20 +59,6 @@ class ComplexEigenpairs:
 
 
 @numba.njit(cache=True, nogil=True)
-def band_product(upper, lower, x, out):
-    """out = A x for the band matrix A with ``A[i, i + d] = upper[i, d]`` (d >= 0) and
-    ``A[i + d, i] = lower[i, d]`` (d >= 1)."""
-    n, width = upper.shape
-    for i in range(n):
-        total = 0.0
-        for d in range(min(width, n - i)):
-            total += upper[i, d] * x[i + d]
-        for d in range(1, min(width, i + 1)):
-            total += lower[i - d, d] * x[i - d]
-        out[i] = total
-
-
-@numba.njit(cache=True, nogil=True)
 def fused_band_product(mass, velocity, lower, x, out):
     """out = M x[n:] + D x[:n] for M and D on one general band by diagonals, diagonal k holding
     ``A[i, i + k - lower]`` at column i (``band_diagonals``): the state-space step's load in
@@ -92,11 +78,10 @@ def fused_band_product(mass, velocity, lower, x, out):
 
 @numba.njit(cache=True, nogil=True)
 def add_band_product(upper, lower, x, out):
-    """out += A x for ``band_product``'s A stored by diagonals (``upper[d, i] = A[i, i + d]``,
-    ``lower[d, i] = A[i + d, i]``): each row's terms added in ``band_product``'s order (the
-    super-diagonals, then the sub-diagonals, each outward), so the same sums to the bit, but
-    a diagonal at a time (a contiguous loop that vectorises, not one latency-bound chain a
-    row)."""
+    """out += A x for the band matrix A stored by diagonals (``upper[d, i] = A[i, i + d]``,
+    d >= 0, ``lower[d, i] = A[i + d, i]``, d >= 1): each row's terms added in the order of the
+    super-diagonals, then the sub-diagonals, each outward, a diagonal at a time (a contiguous
+    loop that vectorises, not one latency-bound chain a row)."""
     width, n = upper.shape
     for d in range(min(width, n)):
         # slices, so that the loop's indices start at zero (no wraparound test to vectorise)
@@ -193,8 +178,7 @@ def _paired_load(M, D):
     if not (isinstance(M, BandMatrix) and isinstance(band, BandOperator)):
         return None
     mass = BandOperator([M])
-    diagonals = [np.ascontiguousarray(X.T) for X in (mass.upper, mass.lower, band.upper,
-                                                      band.lower)]
+    diagonals = [*mass.diagonals, *band.diagonals]
     none, mass_part = np.empty(0), np.empty(M.shape[0])
 
     def load(x, out):
@@ -218,12 +202,14 @@ class BandOperator:
             self.upper[:, :w] += term.upper
             self.lower[:, :w] += term.sign * term.upper
         self.shape = (n, n)
+        # by diagonals (add_band_product's layout)
+        self.diagonals = tuple(np.ascontiguousarray(X.T) for X in (self.upper, self.lower))
 
     def __matmul__(self, x):
         x = np.asarray(x)
         if x.ndim == 1 and x.dtype == np.float64:
-            out = np.empty_like(x)
-            band_product(self.upper, self.lower, x, out)
+            out = np.zeros_like(x)
+            add_band_product(*self.diagonals, x, out)
             return out
         return sum(term @ x for term in self.terms)
 
