@@ -593,14 +593,18 @@ def _stability(args) -> int:
     unknown = sorted(set(args.cases) - set(paper_stability.CASES))
     if unknown:
         return _error("stability", f"--cases must be among I II III IV, got {unknown[0]!r}")
-    if args.steps < 2 or not args.to > args.start >= 0 or args.elements < 1 or \
-            args.modes < 1 or not args.tolerance > 0 or not args.climb >= 0:
-        return _error("stability", f"--steps must be at least 2, --to above --start >= 0, "
-                                   f"--elements, --modes, --tolerance positive and --climb "
-                                   f"zero or positive, got --steps {args.steps} --start "
-                                   f"{args.start} --to {args.to} --elements {args.elements} "
-                                   f"--modes {args.modes} --tolerance {args.tolerance} --climb "
-                                   f"{args.climb}")
+    checks = [(args.steps >= 2, f"--steps must be at least 2, got {args.steps}"),
+              (args.start >= 0, f"--start must be a rotor speed >= 0 [Hz], got {args.start}"),
+              (args.to > args.start, f"--to must be above --start ({args.start}), got {args.to}"),
+              (args.elements >= 1, f"--elements must be positive, got {args.elements}"),
+              (args.modes >= 1, f"--modes must be positive, got {args.modes}"),
+              (args.tolerance > 0, f"--tolerance must be positive [Hz], got {args.tolerance}"),
+              (args.climb >= 0, f"--climb must be a climb speed >= 0 [m/s], got {args.climb}"),
+              (all(math.isfinite(v) for v in args.gravity_offsets),
+               f"--gravity-offsets must be finite [chords], got {args.gravity_offsets}")]
+    failed = next((message for holds, message in checks if not holds), None)
+    if failed is not None:  # (a NaN fails its comparison, and is named)
+        return _error("stability", failed)
     from .fem.blade import PRINCETON
 
     flows = {"hover": 0.0}

@@ -88,10 +88,16 @@ def test_stability_command_writes_its_files(tmp_path, capsys):
 def test_stability_command_refuses_bad_input(tmp_path, capsys):
     assert main(["stability", "--out", str(tmp_path), "--cases", "V"]) == 2
     assert "--cases must be among I II III IV, got 'V'" in capsys.readouterr().err
-    assert main(["stability", "--out", str(tmp_path), "--steps", "1"]) == 2
-    assert "--steps must be at least 2" in capsys.readouterr().err
-    assert main(["stability", "--out", str(tmp_path), "--climb", "-5"]) == 2
-    assert "--climb zero or positive, got" in capsys.readouterr().err
+    # each bad number named alone
+    for arguments, message in [(["--steps", "1"], "--steps must be at least 2, got 1"),
+                               (["--start", "3", "--to", "2"],
+                                "--to must be above --start (3.0), got 2.0"),
+                               (["--tolerance", "nan"], "--tolerance must be positive [Hz], got nan"),
+                               (["--climb", "-5"], "--climb must be a climb speed >= 0 [m/s], got -5.0"),
+                               (["--gravity-offsets", "0.1", "inf"],
+                                "--gravity-offsets must be finite")]:
+        assert main(["stability", "--out", str(tmp_path), *arguments]) == 2
+        assert message in capsys.readouterr().err
     assert not any(tmp_path.iterdir())  # refused before anything is solved or written
 
 
