@@ -277,9 +277,10 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
     del Ms, Gs, Ks
     values, left, right = sla.eig(a, b, left=True, right=True)
     nearest = np.argsort(np.abs(values))[:4 * n_modes + 4]  # both of each conjugate pair
+    bounds = rounding_bounds(values[nearest], left[:, nearest], right[:, nearest], a, b)
     cleaned = classify_eigenvalues(values[nearest], left[:, nearest], right[:, nearest], a, b,
                                    zero_possible=singular_possible,
-                                   neutral_possible=conservative)
+                                   neutral_possible=conservative, bounds=bounds)
     raw = values[nearest]
     # keep one of each conjugate pair: Im(lambda) >= 0, both of a real pair (growing and
     # decaying); a rigid mode is a double zero (q = p, q = p t), its two roundings one mode
@@ -288,7 +289,9 @@ def solve_general(M, G, K, n_modes: int, options: SolverOptions | None = None, r
     chosen = np.concatenate([rigid[:(rigid.size + 1) // 2], moving])
     chosen = chosen[np.argsort(np.abs(cleaned[chosen]), kind="stable")][:n_modes]
     lambdas = cleaned[chosen]
-    growing = lambdas.real > 0.0
+    # growth worth a warning: beyond rounding (a conservative system's real parts within it
+    # are already gone; a damped or aerodynamic one keeps them, as its damping ratios say)
+    growing = lambdas.real > (0.0 if conservative else bounds[chosen])
     if np.any(growing):  # |lambda| alone would hide that the motion grows
         worst = lambdas[growing][np.argmax(lambdas[growing].real)]
         warnings.warn(f"unstable: {int(growing.sum())} of the {len(lambdas)} lowest modes grow "
@@ -312,27 +315,33 @@ def _positive_definite(matrix: np.ndarray) -> bool:
     return True
 
 
-def classify_eigenvalues(values, left, right, a, b, zero_possible: bool = True,
-                         neutral_possible: bool = True) -> np.ndarray:
-    """The eigenvalues of the pencil ``lambda b x = a x`` with their rounding removed: 0 where
-    |lambda| is within ROUNDING_SAFETY times its rounding bound (a rigid, neutral mode; never
-    where ``zero_possible`` is False),
-    i |Im(lambda)| where |Re(lambda)| is, or is below 1e-8 |lambda| (a neutral oscillation; only
-    where ``neutral_possible``: a conservative system's, whose eigenvalues are imaginary but for
-    its instabilities), else lambda (growing or decaying).
-
-    The bound is the first-order perturbation of a simple eigenvalue under a backward error of
-    eps times the pencil's (Frobenius) norms: ``eps (|a| + |lambda| |b|) |x| |y| / |y^H b x|``
-    with the right and left eigenvectors x, y (Higham and Higham 1998); it is relative to the
-    problem's scale, not to |lambda|, so near zero (a hinge's rigid mode) it does not shrink with
-    lambda, and a double zero (|y^H b x| -> 0) is recognised by its unbounded condition."""
+def rounding_bounds(values, left, right, a, b) -> np.ndarray:
+    """ROUNDING_SAFETY times the first-order perturbation of each simple eigenvalue of the
+    pencil ``lambda b x = a x`` under a backward error of eps times the pencil's (Frobenius)
+    norms: ``eps (|a| + |lambda| |b|) |x| |y| / |y^H b x|`` with the right and left eigenvectors
+    x, y (Higham and Higham 1998); inf where the condition is unbounded (a double zero)."""
     eps = np.finfo(float).eps
     size_a, size_b = np.linalg.norm(a), np.linalg.norm(b)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         product = np.abs(np.einsum("ij,ij->j", left.conj(), b @ right))
         condition = np.linalg.norm(left, axis=0) * np.linalg.norm(right, axis=0) / product
         bound = ROUNDING_SAFETY * eps * (size_a + np.abs(values) * size_b) * condition
-    bound = np.where(np.isfinite(bound), bound, np.inf)
+    return np.where(np.isfinite(bound), bound, np.inf)
+
+
+def classify_eigenvalues(values, left, right, a, b, zero_possible: bool = True,
+                         neutral_possible: bool = True, bounds=None) -> np.ndarray:
+    """The eigenvalues of the pencil ``lambda b x = a x`` with their rounding removed: 0 where
+    |lambda| is within its rounding bound (``rounding_bounds``, or ``bounds`` given; a rigid,
+    neutral mode; never where ``zero_possible`` is False),
+    i |Im(lambda)| where |Re(lambda)| is, or is below 1e-8 |lambda| (a neutral oscillation; only
+    where ``neutral_possible``: a conservative system's, whose eigenvalues are imaginary but for
+    its instabilities), else lambda (growing or decaying).
+
+    The bound is relative to the problem's scale, not to |lambda|, so near zero (a hinge's rigid
+    mode) it does not shrink with lambda, and a double zero (|y^H b x| -> 0) is recognised by
+    its unbounded condition."""
+    bound = rounding_bounds(values, left, right, a, b) if bounds is None else bounds
     out = values.astype(complex)
     if neutral_possible:
         neutral = np.abs(out.real) <= np.maximum(bound, 1e-8 * np.abs(out))
