@@ -62,6 +62,22 @@ def test_bmodes_errors_name_file_line_and_field(tmp_path):
         read_bmodes(tmp_path / "missing.bmi")
 
 
+def test_bmodes_negative_values_are_values_not_comment_lines(tmp_path):
+    """A line starting with "-" is a divider only where it is not a number: a negative pitch,
+    precone or rotor speed is read, and every field after it stays on its own line."""
+    (tmp_path / "blade_sec_props.dat").write_text(data_path("blade_sec_props.dat").read_text())
+    path = tmp_path / "negative.bmi"
+    path.write_text(BMI.read_text().replace("0.        precone", "-2.5      precone")
+                    .replace("0.        bl_thp", "-5.       bl_thp"))
+    case = read_bmodes(path)
+    assert case.blade.precone_deg == -2.5 and case.rotor_speed_hz == pytest.approx(1.0)
+    # the pitch is each section's bl_thp + str_tw: 5 deg less than the file's own
+    original = read_bmodes(BMI).blade.section.sections
+    assert [s.pitch_deg for s in case.blade.section.sections] == pytest.approx(
+        [s.pitch_deg - 5.0 for s in original])
+    assert case.element_locations == read_bmodes(BMI).element_locations
+
+
 def test_hawc2_st_file_is_read_as_a_straight_blade():
     blade = read_hawc2_st(ST)
     assert blade.length == pytest.approx(86.366) and len(blade.section.stations) == 51

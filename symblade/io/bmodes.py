@@ -58,6 +58,18 @@ MAIN_FIELDS = ("echo", "beam_type", "rot_rpm", "rpm_mult", "radius", "hub_rad", 
 COMMENT_STARTS = ("-", "=", "*", "Property", "Distance", "END")
 
 
+def _is_comment(token: str) -> bool:
+    """Whether a line starting with ``token`` is a comment: it starts as one (a divider of
+    dashes, a heading) and is not a number (a negative value starts with "-" too)."""
+    if not token.startswith(COMMENT_STARTS):
+        return False
+    try:
+        float(token.replace("D", "E").replace("d", "e"))
+    except ValueError:
+        return True
+    return False
+
+
 class BModesFileError(InputFileError):
     """A BModes input or section file symblade cannot read."""
 
@@ -165,7 +177,7 @@ def _main_fields(path, lines):
     while number < len(lines):
         tokens = lines[number].split()
         number += 1
-        if not tokens or tokens[0].startswith(COMMENT_STARTS):
+        if not tokens or _is_comment(tokens[0]):
             continue
         values[name], line_of[name] = (quoted_field(lines[number - 1], name)
                                        if name == "sec_props_file" else tokens[0]), number
@@ -291,7 +303,7 @@ def _element_locations(path, lines, start, count):
     tokens = []
     for number in range(start, len(lines)):
         words = lines[number].split()
-        if words and not words[0].startswith(COMMENT_STARTS):
+        if words and not _is_comment(words[0]):
             tokens += [(number + 1, w) for w in words]
         if len(tokens) >= count + 1:
             break
