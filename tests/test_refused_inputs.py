@@ -150,6 +150,17 @@ def test_the_fan_command_refuses_bad_orders_before_solving(capsys):
     assert "--start must be a rotor speed >= 0" in capsys.readouterr().err
 
 
+def test_an_axis_that_folds_back_is_refused():
+    """Rows out of order fold the axis back: its arc length would count a span twice (a 12 m
+    blade from an 8 m axis)."""
+    with pytest.raises(InputError, match=r"turns by 180.0 deg \(90 or more folds it back\) at "
+                                         r"row 1"):
+        symblade.ReferenceAxis([[0, 0, 0], [4, 0, 0], [2, 0, 0], [8, 0, 0]])
+    with pytest.raises(InputError, match="turns by 90.0 deg"):
+        symblade.ReferenceAxis([[0, 0, 0], [4, 0, 0], [4, 0, 1], [4, 0, 0]])
+    assert symblade.ReferenceAxis([[0, 0, 0], [4, 0, 0.1], [8, 0, 0.4]]).length > 8.0
+
+
 def test_file_options_a_format_does_not_take_are_refused_not_dropped():
     """--length, --hub-radius and --set on a file that gives its own are not dropped in
     silence."""

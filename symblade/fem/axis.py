@@ -84,6 +84,18 @@ class ReferenceAxis:
             raise InputError(f"ReferenceAxis.points: rows {close[0]} and {close[0] + 1} coincide "
                              f"({points[close[0] + 1].tolist()!r}); consecutive points must be "
                              "distinct")
+        # a turn through a right angle or more between neighbouring chords folds the axis back
+        # on itself (rows out of order): its arc length would count a span twice
+        segments = np.diff(points, axis=0) / chords[:, None]
+        turns = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", segments[:-1], segments[1:]),
+                                             -1.0, 1.0)))
+        folded = np.flatnonzero(turns >= 90.0)
+        if folded.size:
+            k = folded[0] + 1
+            raise InputError(f"ReferenceAxis.points: the axis turns by {turns[k - 1]:.1f} deg "
+                             f"(90 or more folds it back) at row {k} ({points[k].tolist()!r} between "
+                             f"{points[k - 1].tolist()!r} and {points[k + 1].tolist()!r}): the "
+                             "points must run from the root to the tip")
         if self.twist_deg is None:
             twist = np.zeros(points.shape[0])
         else:
