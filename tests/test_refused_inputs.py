@@ -150,6 +150,23 @@ def test_the_fan_command_refuses_bad_orders_before_solving(capsys):
     assert "--start must be a rotor speed >= 0" in capsys.readouterr().err
 
 
+def test_a_readers_numeric_option_must_be_a_number():
+    """True is no length: it read as a 1 m blade (7251 Hz), as a 1 m hub radius."""
+    from symblade.io.formats import read_blade_file
+
+    elastodyn = symblade.data_path("IEA-15-240-RWT_ElastoDyn_blade.dat")
+    for call in (lambda: symblade.read_elastodyn(elastodyn, length=True),
+                 lambda: read_blade_file(elastodyn, length=True),
+                 lambda: symblade.read_elastodyn(elastodyn, length=117.0, hub_radius="3"),
+                 lambda: symblade.read_windio(symblade.data_path("IEA-15-240-RWT.yaml"),
+                                              hub_radius=True)):
+        with pytest.raises(InputError, match="must be a number, got"):
+            call()
+    with pytest.raises(InputError, match="hawc2_set must be .main set, sub set., two positive "
+                                         "integers, got 5"):
+        read_blade_file(symblade.data_path("DTU_10MW_RWT_Blade_st.dat"), hawc2_set=5)
+
+
 def test_an_axis_that_folds_back_is_refused():
     """Rows out of order fold the axis back: its arc length would count a span twice (a 12 m
     blade from an 8 m axis)."""

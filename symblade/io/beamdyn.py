@@ -52,7 +52,7 @@ from ..fem.axis import ReferenceAxis
 from .section_matrices import (StationSections, asymmetric_entry, iec_reference_axis,
                                matrix_section, not_positive_definite, relabelled,
                                signed_permutation)
-from .text import fortran_number, named_file, quoted_field, read_text_lines
+from .text import fortran_number, given_numbers, named_file, quoted_field, read_text_lines
 
 # BeamDyn's strains and velocities in its order, as (index, sign) of symblade's
 BEAMDYN_FROM_SYMBLADE = signed_permutation([(2, 1), (1, -1), (0, 1), (5, 1), (4, -1), (3, 1)])
@@ -282,6 +282,7 @@ def read_beamdyn(path, length: float | None = None, primary=None, hub_radius: fl
     long.  With a primary file, ``length`` may be given only as the axis' arc length (within
     0.01 %, the digits of the key points); ``hub_radius`` [m]."""
     path = Path(path)
+    given_numbers(path, length=length, hub_radius=hub_radius)
     axis = _primary_of(path, primary)
     if axis is None:
         table = read_beamdyn_sections(path, length=length)

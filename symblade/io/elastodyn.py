@@ -37,7 +37,7 @@ from pathlib import Path
 
 from ..errors import InputFileError
 from ..fem.blade import Blade, Section, SectionTable
-from .text import fortran_number, named_file, quoted_field, read_text_lines
+from .text import fortran_number, given_numbers, named_file, quoted_field, read_text_lines
 
 COLUMNS = ("BlFract", "PitchAxis", "StrcTwst", "BMassDen", "FlpStff", "EdgStff")
 ADJUSTMENTS = ("AdjBlMs", "AdjFlSt", "AdjEdSt")
@@ -235,6 +235,7 @@ def read_elastodyn(path, length: float | None = None, hub_radius: float | None =
     blade file that names it; without one, ``length`` is required (hub radius and precone 0).
     """
     path = Path(path)
+    given_numbers(path, length=length, hub_radius=hub_radius, precone_deg=precone_deg)
     rows = read_properties(path)
     lines = _read_lines(path)
     labelled = _labelled(lines)

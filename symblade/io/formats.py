@@ -26,6 +26,7 @@ Anything else is refused with one error that lists the formats.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -33,6 +34,7 @@ from ..errors import InputError, InputFileError
 from ..fem.blade import Blade
 from .beamdyn import looks_like_beamdyn_blade, looks_like_beamdyn_primary
 from .elastodyn import looks_like_elastodyn_main
+from .text import given_numbers
 
 FORMATS = ("toml", "bmodes", "htc", "hawc2", "elastodyn", "elastodyn_main", "beamdyn",
            "beamdyn_primary", "windio")
@@ -125,6 +127,11 @@ def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None,
     if primary is not None and kind != "beamdyn":
         raise InputError(f"{path}: primary={str(primary)!r} is the primary input file of a "
                          f"BeamDyn blade file; this is a {FORMAT_NAMES[kind]} file")
+    if not (isinstance(hawc2_set, (tuple, list)) and len(hawc2_set) == 2 and all(
+            isinstance(k, numbers.Integral) and not isinstance(k, bool) and k >= 1
+            for k in hawc2_set)):
+        raise InputError(f"{path}: hawc2_set must be (main set, sub set), two positive integers, "
+                         f"got {hawc2_set!r}")
     given = {"hawc2_set": None if tuple(hawc2_set) == (1, 1) else tuple(hawc2_set),
              "length": length, "hub_radius": hub_radius}
     unused = [f"{name}={value!r}" for name, value in given.items()
@@ -133,6 +140,7 @@ def read_blade_file(path, hawc2_set=(1, 1), length=None, hub_radius=None,
         raise InputError(f"{path}: {' and '.join(unused)} "
                          f"{'does' if len(unused) == 1 else 'do'} not apply to a "
                          f"{FORMAT_NAMES[kind]} file (it gives its own)")
+    given_numbers(path, length=length, hub_radius=hub_radius)
     if length is not None and not (math.isfinite(length) and length > 0.0):
         raise InputError(f"{path}: length must be a finite length > 0 [m], got {length!r}")
     if hub_radius is not None and not (math.isfinite(hub_radius) and hub_radius >= 0.0):

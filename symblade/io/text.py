@@ -3,7 +3,10 @@ be read becomes the reader's InputFileError naming the file, and quoted fields a
 from __future__ import annotations
 
 import math
+import numbers
 from pathlib import Path
+
+from ..errors import InputError
 
 
 def read_text(path: Path, error_type, kind: str) -> str:
@@ -69,3 +72,11 @@ def named_file(path: Path, line: int, label: str, name: str, error_type) -> Path
             return candidate
     raise error_type(f"{path}:{line}: {label} names {name!r}, which is neither at "
                      f"{path.parent / name} nor beside {path.name}")
+
+
+def given_numbers(path, **given) -> None:
+    """Refuse a reader's numeric option (``name=value``, None: not given) that is not a number:
+    a bool would read as 0 or 1 m (True as a length), a string as nothing."""
+    for name, value in given.items():
+        if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
+            raise InputError(f"{path}: {name} must be a number, got {value!r}")

@@ -61,7 +61,7 @@ from .beamdyn import BEAMDYN_FROM_SYMBLADE
 from .section_matrices import (StationSections, UPPER_NAMES, from_upper_triangle,
                                iec_reference_axis, matrix_section, not_positive_definite,
                                relabelled)
-from .text import read_text
+from .text import given_numbers, read_text
 
 V1 = ("components", "blade", "elastic_properties_mb", "six_x_six")
 V2 = ("components", "blade", "structure", "elastic_properties")
@@ -365,6 +365,7 @@ def read_windio(path, hub_radius: float | None = None,
                 precone_deg: float | None = None) -> WindIOBlade:
     """The blade of a WindIO file along its curved reference axis, with the twist on the axis
     (module docstring); ``hub_radius`` [m] and ``precone_deg`` [deg] default to the file's hub."""
+    given_numbers(path, hub_radius=hub_radius, precone_deg=precone_deg)
     doc = _Document(Path(path))
     table, at_grid, axis, twist, version = _sections(doc)
     hub, cone = _hub(doc, version, hub_radius, precone_deg)
