@@ -239,3 +239,11 @@ def test_steady_state_results_file(dtu_states, tmp_path):
     path.write_text("\n".join(lines[:-3]) + "\n")
     with pytest.raises(symblade.InputFileError, match="126 station rows, line 1 declares 129"):
         symblade.read_steady_state_csv(path)
+    # rows swapped or repeated: refused, naming the line; a byte-order mark is no field
+    for rows in (lines[:4] + [lines[5], lines[4]] + lines[6:], lines[:5] + [lines[4]] + lines[6:]):
+        path.write_text("\n".join(rows) + "\n")
+        with pytest.raises(symblade.InputFileError, match=r"steady.csv:6: span .* after .*: the "
+                                                           r"stations must increase"):
+            symblade.read_steady_state_csv(path)
+    path.write_text("\ufeff" + "\n".join(lines) + "\n", encoding="utf-8")
+    assert symblade.read_steady_state_csv(path)["stations"].equals(state.stations)

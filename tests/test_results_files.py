@@ -146,6 +146,12 @@ N_STATIONS = 9  # 8 elements
      r"line 1: n_modes missing or not an integer"),
     (lambda lines: [lines[0].replace("kind=fem", "kind=multibody")] + lines[1:],
      r"line 2: header .* does not match a multibody modes file \(the header of a fem result\)"),
+    (lambda lines: [lines[0].replace("n_modes=4", "n_modes=99999999999999")] + lines[1:],
+     r"holds 4 of the 99999999999999 modes"),  # (at once: no list of the missing ones)
+    (lambda lines: [lines[0].replace("rotor_speed_hz=", "rotor_speed_hz=nan#")] + lines[1:],
+     r"line 1: rotor_speed_hz must be a finite number"),
+    (lambda lines: lines[:5] + [lines[5].rsplit(",", 1)[0] + ",nan\n"] + lines[6:],
+     r"line 6: the station and the mode shape's values must be finite"),
     (lambda lines: lines[1:2], r"no rows after the header"),
     (lambda lines: [], r"empty file"),
 ])

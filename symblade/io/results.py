@@ -19,6 +19,7 @@ a corrupted or truncated NetCDF file.
 from __future__ import annotations
 
 import csv
+import math
 
 import numpy as np
 
@@ -256,6 +257,14 @@ def _read_metadata(path, line: str) -> dict:
             raise InputFileError(f"{path}: line 1: {key} missing or not an integer") from None
         if metadata[key] < 1:
             raise InputFileError(f"{path}: line 1: {key} must be positive, got {metadata[key]}")
+    if "rotor_speed_hz" in metadata:
+        try:
+            speed = float(metadata["rotor_speed_hz"])
+        except ValueError:
+            speed = math.nan
+        if not math.isfinite(speed):
+            raise InputFileError(f"{path}: line 1: rotor_speed_hz must be a finite number, got "
+                                 f"{metadata['rotor_speed_hz']!r}")
     return metadata
 
 
@@ -317,6 +326,9 @@ def read_modes_csv(path) -> dict:
             values = [float(v) for v in row[6:]]
         except ValueError as error:
             raise InputFileError(f"{path}: line {number}: {error}") from None
+        if not all(math.isfinite(v) for v in (station, *values)):
+            raise InputFileError(f"{path}: line {number}: the station and the mode shape's "
+                                 f"values must be finite, got {row[5:]}")
         if mode < 1 or ("n_modes" in metadata and mode > metadata["n_modes"]):
             limit = f" (the file declares {metadata['n_modes']} modes)" if metadata else ""
             raise InputFileError(f"{path}: line {number}: mode {mode} out of range{limit}")
@@ -333,12 +345,12 @@ def read_modes_csv(path) -> dict:
     if not per_mode:
         raise InputFileError(f"{path}: no rows after the header")
     n_modes = metadata.get("n_modes", max(per_mode))
-    missing = [k for k in range(1, n_modes + 1) if k not in per_mode]
-    if missing:
+    if len(per_mode) != n_modes:  # (every mode read lies in 1 .. n_modes: one is missing)
+        first = next(k for k in range(1, n_modes + 1) if k not in per_mode)
+        more = n_modes - len(per_mode) > 1
         raise InputFileError(f"{path}: holds {len(per_mode)} of the {n_modes} modes "
                              f"{'its first line declares' if metadata else 'numbered'} (missing "
-                             f"mode {missing[0]}{' and more' if len(missing) > 1 else ''}; a "
-                             "truncated file?)")
+                             f"mode {first}{' and more' if more else ''}; a truncated file?)")
     stations = sorted(set().union(*(entry[2] for entry in per_mode.values())))
     n_stations = metadata.get("n_stations", len(stations))
     if len(stations) != n_stations:

@@ -47,7 +47,7 @@ def read_steady_state_csv(path) -> dict:
     from ..analysis.rotor import STATION_COLUMNS
 
     try:
-        with open(path, newline="") as handle:
+        with open(path, newline="", encoding="utf-8-sig") as handle:  # a BOM is no field
             lines = handle.read().splitlines()
     except (OSError, UnicodeDecodeError) as error:
         raise InputFileError(f"{path}: cannot read ({error})") from None
@@ -82,6 +82,10 @@ def read_steady_state_csv(path) -> dict:
             raise InputFileError(f"{path}:{number}: every field must be a number") from None
         if not all(math.isfinite(v) for v in values):
             raise InputFileError(f"{path}:{number}: every field must be finite")
+        if table and not values[0] > table[-1][0]:  # (STATION_COLUMNS starts with the span)
+            raise InputFileError(f"{path}:{number}: span {row[0]} after {table[-1][0]!r}: the "
+                                 "stations must increase from the root (rows swapped or "
+                                 "repeated?)")
         table.append(values)
     if len(table) != totals["n_stations"]:
         raise InputFileError(f"{path}: {len(table)} station rows, line 1 declares "
