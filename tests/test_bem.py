@@ -262,6 +262,9 @@ def test_rotor_steady_state_refuses_bad_arguments(stiff_blade):
     short = linear_polar([0.0, 30.0], 1.0)
     with pytest.raises(symblade.InputError, match="cover span 0 .. 30 m"):
         symblade.rotor_steady_state(stiff_blade, short, 0.5, wind_speed=8.0)
+    with pytest.raises(symblade.InputError, match=r"rotor_steady_state with n_elements=1000000: "
+                                                  r".* need about .* of memory"):
+        symblade.rotor_steady_state(stiff_blade, aero, 0.5, n_blades=3, n_elements=10**6)
 
 
 def test_an_ideally_twisted_hovering_rotor_has_uniform_inflow_and_a_figure_of_merit_of_one(

@@ -273,7 +273,12 @@ def solve_bem(geometry: StationGeometry, sections, rotor_speed: float, wind_spee
                 f"deg){_thrustless_hover(problem, state, k)}")
     if np.any(problem.edge):
         inner = np.flatnonzero(~problem.edge)
-        nearest = inner[np.abs(np.arange(n)[:, None] - inner[None, :]).argmin(axis=1)]
+        # each station's nearest inner one, the lower on a tie
+        above = np.minimum(np.searchsorted(inner, np.arange(n)), inner.size - 1)
+        below = inner[np.maximum(above - 1, 0)]
+        above = inner[above]
+        nearest = np.where(np.abs(below - np.arange(n)) <= np.abs(above - np.arange(n)), below,
+                           above)
         w, u = w[nearest], u[nearest]
         state = problem.residual(w, u)[1]
         for name in ("q", "force"):

@@ -121,14 +121,15 @@ def _limit_text(budget: float) -> str:
             f"{resources.MEMORY_FRACTION:g} of the physical memory)")
 
 
-def check_statics_resources(n_elements: int, memory_limit=None) -> resources.Estimate:
+def check_statics_resources(n_elements: int, memory_limit=None,
+                            caller: str = "static_equilibrium") -> resources.Estimate:
     """The estimated cost of static_equilibrium on ``n_elements`` elements, or an InputError
-    stating it and the memory limit when it exceeds it."""
+    stating it and the memory limit when it exceeds it (``caller``: the function named)."""
     cost = statics_estimate(n_elements)
     budget = resources.memory_limit(memory_limit)
     if cost.bytes > budget:
         raise InputError(
-            f"static_equilibrium with n_elements={n_elements}: the geometrically exact statics of "
+            f"{caller} with n_elements={n_elements}: the geometrically exact statics of "
             f"{cost.n_dofs} values need about {resources.format_bytes(cost.bytes)} of memory and "
             f"{resources.format_seconds(cost.seconds)} per Newton iteration, more than "
             f"{_limit_text(budget)}; use fewer elements")

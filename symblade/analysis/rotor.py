@@ -40,6 +40,7 @@ from ..errors import InputError, NotConverged
 from ..fem import statics as fem_statics
 from ..fem.axis import ReferenceAxis, pitch_rotations, section_frames
 from ..fem.blade import Blade, SectionTable, with_pitch
+from . import guards
 from .statics import StaticEquilibrium, _distributed, equilibrium_of
 
 COUPLING_TOLERANCE = 1e-8
@@ -212,6 +213,7 @@ def rotor_steady_state(blade: Blade, aerodynamics: Aerodynamics, rotor_speed_hz:
         raise InputError(f"rotor_steady_state: max_iterations must be a positive integer, got "
                          f"{max_iterations!r}")
     _number("tolerance", tolerance, positive=True)
+    guards.check_statics_resources(int(n_elements), caller="rotor_steady_state")
     aerodynamics.check_covers(blade.length)
     fem_statics.check_blade(blade)
     solved = pitched_blade(blade, pitch)
