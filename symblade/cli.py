@@ -244,7 +244,8 @@ def _fan(args) -> int:
                           equilibrium=args.equilibrium, progress=True)
         crossings = campbell_crossings(fan, args.orders)
     except (ValueError, SymbladeError) as error:
-        return _error("fan", error)
+        # (a speed out of range is one of --start .. --to, in Hz)
+        return _error("fan", error, {"rotor_speed_hz": "the rotor speed [Hz] of --start .. --to"})
     refined = int((~fan.requested).sum())
     print(f"{len(fan.labels)} branches over {len(fan.rotor_speeds_hz)} speeds ({refined} inserted "
           f"by refinement), {EQUILIBRIUM_TEXT[fan.equilibrium_kind]}; least MAC between steps "
@@ -554,6 +555,9 @@ def _paper(args) -> int:
 def _paper_files(args) -> int:
     from .reports import paper
 
+    if args.fan_steps < 2:
+        return _error("paper", f"--fan-steps must be at least 2 (rotor speeds of the fan "
+                               f"figures), got {args.fan_steps}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = paper.seed_tables()
@@ -632,7 +636,11 @@ def _stability(args) -> int:
         relative = Path(os.path.relpath(out, doc.parent))
         for name in sorted(p.name for p in out.glob("*.png")):
             markdown = markdown.replace(f"]({name})", f"]({(relative / name).as_posix()})")
-        doc.write_text(markdown)
+        try:
+            doc.write_text(markdown)
+        except OSError as error:
+            print(_output_error("stability", doc, error), file=sys.stderr)
+            return 2
         print(f"wrote {doc}")
     print(f"wrote {out / 'paper-stability.md'} and the sweeps in {seconds:.0f} s")
     return 0
@@ -645,7 +653,10 @@ def _blades(args) -> int:
 
     if args.rpm is not None and not (math.isfinite(args.rpm) and args.rpm >= 0):
         return _error("blades", f"--rpm must be a finite rotor speed >= 0 [rpm], got {args.rpm!r}")
-    markdown = blades_markdown(0.0 if args.rpm is None else args.rpm / 60.0)
+    try:
+        markdown = blades_markdown(0.0 if args.rpm is None else args.rpm / 60.0)
+    except SymbladeError as error:  # e.g. no steady state at an absurd speed
+        return _error("blades", error)
 
     def write():  # a regenerated document: replacing the previous one is the point
         with atomic_output(args.out, overwrite=True) as temporary:

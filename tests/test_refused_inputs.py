@@ -148,6 +148,11 @@ def test_the_fan_command_refuses_bad_orders_before_solving(capsys):
     assert "--orders must be positive integers, got 0" in capsys.readouterr().err
     assert main(["fan", str(path), "--start", "-5", "--elements", str(N)]) == 2
     assert "--start must be a rotor speed >= 0" in capsys.readouterr().err
+    assert main(["fan", str(path), "--to", "1e12", "--steps", "2", "--elements", str(N)]) == 2
+    assert "the rotor speed [Hz] of --start .. --to=1000000000000.0 is out of range" in \
+        capsys.readouterr().err
+    assert main(["paper", "--fan-steps", "-1", "--out", "unused"]) == 2  # (before any table)
+    assert "--fan-steps must be at least 2" in capsys.readouterr().err
 
 
 def test_a_readers_numeric_option_must_be_a_number():
