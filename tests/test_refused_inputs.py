@@ -86,6 +86,12 @@ def test_aeroelastic_arguments_out_of_range_are_refused():
                                    unsteady="quasi-steady")
     with pytest.raises(InputError, match="rotor_speed_hz=1e\\+20 is out of range"):
         symblade.solve(blade, 1e20, N, 4)
+    # a million Hz: the bending degrees of freedom lose their elastic stiffness to rounding
+    # (K(Omega) was no longer positive definite: zero frequencies); 1e5 Hz still resolves them
+    with pytest.raises(InputError, match="rotor_speed_hz=1000000.0 is out of range: .* of a "
+                                         "degree of freedom below double precision's"):
+        symblade.solve(symblade.princeton_blade("I"), 1e6, N, 4)
+    assert np.all(symblade.solve(symblade.princeton_blade("I"), 1e5, N, 4).frequencies_hz > 8e3)
     # dynamic pressures that overflow: named, not a singular system from the solver
     for flow in ({"flow_speed": 1e300}, {"air_density": 1e150, "flow_speed": 1e100}):
         with pytest.raises(InputError, match="aerodynamic loads overflow: air_density="):

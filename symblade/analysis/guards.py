@@ -235,16 +235,29 @@ def check_system(M, G, K, rotor_speed_hz: float) -> None:
                              "scale with each other")
 
 
+# The elastic stiffness of a degree of freedom keeps at least this relative resolution against
+# its centrifugal part: below it K(Omega)'s rounding reaches the lowest modes' own stiffness
+CENTRIFUGAL_RESOLUTION = 1e-6
+
+
 def check_centrifugal_scale(matrices: BladeMatrices, rotor_speed_hz: float, stiffness) -> None:
     """The elastic stiffness K(0) must survive the rounding of the centrifugal terms in
-    ``stiffness`` = K(Omega): refused where its largest diagonal entry falls below eps times
-    theirs, at speeds beyond any rotor's (the frequencies would be those of a string)."""
-    at_rest = matrices.stiffness(0.0).upper[:, 0]
-    elastic, centrifugal = np.abs(at_rest).max(), np.abs(stiffness.upper[:, 0] - at_rest).max()
-    if centrifugal * np.finfo(float).eps > elastic:
+    ``stiffness`` = K(Omega), degree of freedom by degree of freedom: refused where eps times a
+    diagonal entry's centrifugal part exceeds CENTRIFUGAL_RESOLUTION of its elastic part, at
+    speeds beyond any rotor's (the paper blade from about 4e5 Hz, where K(Omega) rounded lost
+    its positive definiteness and the lowest frequencies came out as zeros)."""
+    at_rest = np.abs(matrices.stiffness(0.0).upper[:, 0])
+    centrifugal = np.abs(stiffness.upper[:, 0] - matrices.stiffness(0.0).upper[:, 0])
+    elastic = at_rest > 0.0
+    if not np.any(elastic):
+        return
+    ratio = centrifugal[elastic] / at_rest[elastic]
+    k = int(np.argmax(ratio))
+    if ratio[k] * np.finfo(float).eps > CENTRIFUGAL_RESOLUTION:
         raise InputError(f"rotor_speed_hz={rotor_speed_hz!r} is out of range: its centrifugal "
-                         f"stiffness ({centrifugal:.3g}) is beyond double precision's resolution "
-                         f"of the elastic stiffness ({elastic:.3g})")
+                         f"stiffness ({centrifugal[elastic][k]:.3g}) leaves the elastic one "
+                         f"({at_rest[elastic][k]:.3g}) of a degree of freedom below double "
+                         f"precision's resolution ({ratio[k]:.3g} times it)")
 
 
 def check_frequencies(frequencies_hz, what: str) -> None:
