@@ -78,6 +78,24 @@ def test_bmodes_negative_values_are_values_not_comment_lines(tmp_path):
     assert case.element_locations == read_bmodes(BMI).element_locations
 
 
+def test_fortran_exponents_and_a_spaced_marker_read_as_the_files_themselves(tmp_path):
+    """HAWC2 reads its st file with Fortran's list-directed input, so 1.0D+03 is a number there;
+    BeamDyn's DISTRIBUTED PROPERTIES marker is found whatever the white space between its
+    words.  Each edited copy gives the original's blade."""
+    st = tmp_path / "blade_st.dat"
+    st.write_text(ST.read_text().replace("E+", "D+").replace("E-", "D-"))
+    assert read_hawc2_st(st).section == read_hawc2_st(ST).section
+    blade_file = data_path("IEA-15-240-RWT_BeamDyn_blade.dat")
+    spaced = tmp_path / blade_file.name  # beside a copy of its primary file
+    spaced.write_text(blade_file.read_text().replace("DISTRIBUTED PROPERTIES",
+                                                     "DISTRIBUTED\t  PROPERTIES"))
+    primary = data_path("IEA-15-240-RWT_BeamDyn.dat")
+    (tmp_path / primary.name).write_text(primary.read_text())
+    assert symblade.read_beamdyn(spaced) == symblade.read_beamdyn(blade_file)
+    with pytest.raises(symblade.InputFileError, match="no-folder.*cannot read"):
+        symblade.read_beamdyn(tmp_path / "no-folder" / "blade.dat", length=117.0)
+
+
 def test_hawc2_st_file_is_read_as_a_straight_blade():
     blade = read_hawc2_st(ST)
     assert blade.length == pytest.approx(86.366) and len(blade.section.stations) == 51

@@ -75,7 +75,10 @@ def _positive_definite(name: str, matrix: np.ndarray) -> None:
     for i, d in enumerate(diagonal):
         if d <= 0:
             raise InputError(f"MatrixSection.{name}[{i}, {i}] must be positive, got {d!r}")
-    scaled = matrix / np.sqrt(np.outer(diagonal, diagonal))
+    # (by the square roots one at a time: their outer product under- or overflows for entries
+    # near 1e-200 or 1e200)
+    root = 1.0 / np.sqrt(diagonal)
+    scaled = root[:, None] * matrix * root[None, :]
     eigenvalues, vectors = np.linalg.eigh(scaled)
     if eigenvalues[0] <= 1e-12:
         worst = int(np.argmax(np.abs(vectors[:, 0])))

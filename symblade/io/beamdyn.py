@@ -59,6 +59,11 @@ BEAMDYN_FROM_SYMBLADE = signed_permutation([(2, 1), (1, -1), (0, 1), (5, 1), (4,
 MARKER = "DISTRIBUTED PROPERTIES"
 
 
+def _has_marker(text: str) -> bool:
+    """Whether ``text`` holds MARKER, in any case and with any white space between its words."""
+    return MARKER in " ".join(text.upper().split())
+
+
 class BeamDynFileError(InputFileError):
     """A BeamDyn blade or primary input file symblade cannot read."""
 
@@ -75,7 +80,7 @@ def _labelled(lines) -> dict:
 
 def looks_like_beamdyn_blade(text: str) -> bool:
     """True if the text reads like a BeamDyn blade input file (its station count and properties)."""
-    return "station_total" in text and MARKER in text.upper()
+    return "station_total" in text and _has_marker(text)
 
 
 def _number(path, line, name, token) -> float:
@@ -118,7 +123,7 @@ def read_beamdyn_stations(path) -> list:
     count = _number(path, line, "station_total", token)
     if count != int(count) or count < 2:
         raise BeamDynFileError(f"{path}:{line}: station_total must be an integer >= 2, got {token!r}")
-    start = next((n for n, text in enumerate(lines, 1) if MARKER in text.upper()), None)
+    start = next((n for n, text in enumerate(lines, 1) if _has_marker(text)), None)
     if start is None:
         raise BeamDynFileError(f"{path}: no '{MARKER}' line before the stations")
     rows = [(n, text.split()) for n, text in enumerate(lines[start:], start + 1) if text.split()]
@@ -212,7 +217,11 @@ def primary_blade_file(path) -> Path:
 
 def _primary_beside(path: Path):
     """A BeamDyn primary input file in the blade file's folder whose BldFile names it, else None."""
-    for candidate in sorted(path.parent.iterdir()):
+    try:
+        candidates = sorted(path.parent.iterdir())
+    except OSError as error:  # (a folder that does not exist, or cannot be listed)
+        raise BeamDynFileError(f"{path}: cannot read ({error.strerror or error})") from None
+    for candidate in candidates:
         if candidate == path or not candidate.is_file() or candidate.suffix.lower() not in (
                 ".dat", ".inp", ".txt"):
             continue

@@ -62,7 +62,7 @@ from ..fem.blade import Blade, Section
 from .section_matrices import (StationSections, UPPER_NAMES, from_upper_triangle, matrix_section,
                                moved_to_pitch_axis, not_positive_definite, relabelled,
                                rigid_slice_mass, signed_permutation)
-from .text import read_text_lines
+from .text import fortran_number, read_text_lines
 
 COLUMNS = ("r", "m", "x_cg", "y_cg", "ri_x", "ri_y", "x_sh", "y_sh", "E", "G", "I_x", "I_y",
            "I_p", "k_x", "k_y", "A", "pitch", "x_e", "y_e")
@@ -133,14 +133,9 @@ def read_st_sets(path) -> dict:
                     raise HAWC2FileError(f"{path}:{number}: {len(columns)} columns expected "
                                          f"({kind}: {', '.join(columns)}), got {len(values)}")
                 row = {"layout": kind}
-                for name, token in zip(columns, values):
-                    try:
-                        row[name] = float(token)
-                    except ValueError:
-                        raise HAWC2FileError(f"{path}:{number}: column {name} must be a number, "
-                                             f"got {token!r}") from None
-                    if not math.isfinite(row[name]):
-                        raise HAWC2FileError(f"{path}:{number}: column {name} must be finite, got {token!r}")
+                for name, token in zip(columns, values):  # (Fortran's 1.0D+03 included)
+                    row[name] = fortran_number(path, number, f"column {name}", token,
+                                               HAWC2FileError)
                 rows.append((number, row))
             sets[main, sub] = rows
         elif main is not None and _header_layout(tokens):
