@@ -283,6 +283,11 @@ def test_beamdyn_primary_file_gives_length_and_twist(tmp_path):
     shutil.copy(BEAMDYN, alone / BEAMDYN.name)
     with pytest.raises(BeamDynFileError, match="does not hold the blade length"):
         read_beamdyn_sections(alone / BEAMDYN.name)
+    # a kp_total short of the table's rows read the axis short of its tip, in silence
+    primary.write_text(primary.read_text().replace("3   kp_total", "2   kp_total"))
+    with pytest.raises(BeamDynFileError, match=r"primary.dat:11: kp_total = 2 key points "
+                                               r"announced \(line 5\), but the table goes on"):
+        read_beamdyn_sections(blade_file, primary=primary)
 
 
 def test_beamdyn_errors_name_file_line_and_entry(tmp_path):

@@ -190,11 +190,26 @@ def read_primary_axis(path) -> ReferenceAxis:
         values = [_number(path, number, name, t) for name, t in zip(names, tokens)]
         points.append(values[:3])
         twists.append(values[3])
+    after = header + 2 + int(count)
+    if after <= len(lines) and _numeric_row(lines[after - 1], 4):
+        raise BeamDynFileError(f"{path}:{after}: kp_total = {int(count)} key points announced "
+                               f"(line {line}), but the table goes on with another one: "
+                               f"{lines[after - 1].strip()!r}")
     try:
         return iec_reference_axis(points, twists)
     except InputError as error:
         raise BeamDynFileError(f"{path}:{header + 2}: the key points (kp_xr, kp_yr, kp_zr) are "
                                f"no reference axis: {error}") from None
+
+
+def _numeric_row(text: str, count: int) -> bool:
+    """Whether ``text`` is ``count`` numbers (Fortran's 1.0D+03 form included) and nothing else."""
+    tokens = text.split()
+    try:
+        return len(tokens) == count and all(
+            math.isfinite(float(t.replace("D", "E").replace("d", "e"))) for t in tokens)
+    except ValueError:
+        return False
 
 
 def looks_like_beamdyn_primary(text: str) -> bool:
