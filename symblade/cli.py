@@ -109,7 +109,7 @@ def _modes(args) -> int:
     if args.netcdf:
         outputs.append((args.netcdf, lambda: results.write_netcdf(results.modes_dataset(result),
                                                                   args.netcdf, args.force)))
-    return _write_outputs("modes", outputs)
+    return _write_outputs("modes", outputs, inputs=[args.blade])
 
 
 def _output_error(command, path, error) -> str:
@@ -123,9 +123,23 @@ def _output_error(command, path, error) -> str:
     return f"symblade {command}: cannot write {path}: {error}"
 
 
-def _write_outputs(command, outputs) -> int:
+def _write_outputs(command, outputs, inputs=()) -> int:
     """Run each (path, write); a failure is one line on stderr and exit code 2, the other files
-    are still written."""
+    are still written.  A path given twice, or naming one of the command's ``inputs`` (its blade
+    file), is refused before anything is written (with --force the second output would replace
+    the first, or the input)."""
+    def same(a, b) -> bool:
+        return Path(a).resolve() == Path(b).resolve()
+
+    for k, (path, _) in enumerate(outputs):
+        if any(same(path, given) for given in inputs):
+            reason = "the input file"
+        elif any(same(path, other) for other, _ in outputs[:k]):
+            reason = "given for two outputs"
+        else:
+            continue
+        print(f"symblade {command}: {path} is {reason}; nothing written", file=sys.stderr)
+        return 2
     status = 0
     for path, write in outputs:
         try:
@@ -299,7 +313,7 @@ def _fan(args) -> int:
                 write_crossings_csv(crossings, temporary)
 
         outputs.append((args.crossings, write_crossings))
-    return _write_outputs("fan", outputs)
+    return _write_outputs("fan", outputs, inputs=[args.blade])
 
 
 def parse_frequencies(text, option) -> list:

@@ -92,3 +92,20 @@ def test_no_traceback_from_the_installed_command(tmp_path):
                           capture_output=True, text=True)
     assert done.returncode == 2 and "1. Lag" in done.stdout
     assert one_line(done.stderr) == f"symblade modes: cannot write {missing}: No such file or directory"
+
+
+def test_an_output_that_is_the_input_or_another_output_is_refused(tmp_path, capsys):
+    """Even with --force: the blade file would be replaced by the results, or the first output
+    by the second."""
+    blade = tmp_path / "blade.toml"
+    blade.write_text(example_blade_path("II").read_text())
+    modes = [MODES[0], str(blade), *MODES[2:]]
+    assert main([*modes, "--csv", str(blade), "--force"]) == 2
+    assert one_line(capsys.readouterr().err) == \
+        f"symblade modes: {blade} is the input file; nothing written"
+    assert blade.read_text() == example_blade_path("II").read_text()
+    both = tmp_path / "out.file"
+    assert main([*modes, "--csv", str(both), "--netcdf", str(both), "--force"]) == 2
+    assert one_line(capsys.readouterr().err) == \
+        f"symblade modes: {both} is given for two outputs; nothing written"
+    assert not both.exists()
