@@ -60,6 +60,19 @@ def test_bmodes_errors_name_file_line_and_field(tmp_path):
         read_bmodes(bad)
     with pytest.raises(BModesFileError, match="cannot read"):
         read_bmodes(tmp_path / "missing.bmi")
+    (tmp_path / "blade_sec_props.dat").write_text(props)
+    locations = "0.  0.08  0.16  0.24  0.32  0.40  0.48  0.56  0.64  0.72  0.80  0.90   1.0"
+    for changed, message in ((locations.replace("0.24", "0.16"), r"bad.bmi:48: el_loc must "
+                                                                  r"increase, got 0.16 after 0.16"),
+                             (locations.replace("1.0", "0.95"), r"bad.bmi:48: the last el_loc "
+                                                                  r"must be 1, got 0.95"),
+                             (locations.replace("0.  ", "0.1 "), r"the first el_loc must be 0")):
+        bad.write_text(text.replace(locations, changed))
+        with pytest.raises(BModesFileError, match=message):
+            read_bmodes(bad)
+    bad.write_text(text.replace("12        nselt", "0         nselt"))
+    with pytest.raises(BModesFileError, match=r"bad.bmi:46: nselt must be a positive integer"):
+        read_bmodes(bad)
 
 
 def test_bmodes_negative_values_are_values_not_comment_lines(tmp_path):

@@ -162,6 +162,9 @@ def read_bmodes(bmi_path, strict: bool = False) -> BModesInput:
                   precone_deg=numeric["precone"])
     rpm = numeric["rot_rpm"] * numeric["rpm_mult"]
     title = lines[1].strip() if len(lines) > 1 else ""
+    if numeric["nselt"] != int(numeric["nselt"]) or numeric["nselt"] < 1:
+        raise BModesFileError(f"{path}:{line_of['nselt']}: nselt must be a positive integer, got "
+                              f"{values['nselt']}")
     locations = _element_locations(path, lines, number, int(numeric["nselt"]))
     return BModesInput(blade=blade, rotor_speed_hz=rpm / 60.0, title=title, values=values,
                        element_locations=tuple(x * flexible for x in locations))
@@ -309,4 +312,15 @@ def _element_locations(path, lines, start, count):
             break
     if len(tokens) < count + 1:
         raise BModesFileError(f"{path}: el_loc needs {count + 1} values, found {len(tokens)}")
-    return [_number(path, n, "el_loc", w) for n, w in tokens[:count + 1]]
+    tokens = tokens[:count + 1]
+    locations = [_number(path, n, "el_loc", w) for n, w in tokens]
+    # the element boundaries as fractions of the flexible length, from the root to the tip
+    for end, (index, expected) in (("first", (0, 0.0)), ("last", (-1, 1.0))):
+        if locations[index] != expected:
+            raise BModesFileError(f"{path}:{tokens[index][0]}: the {end} el_loc must be "
+                                  f"{expected:g}, got {tokens[index][1]}")
+    for k in range(1, len(locations)):
+        if not locations[k] > locations[k - 1]:
+            raise BModesFileError(f"{path}:{tokens[k][0]}: el_loc must increase, got "
+                                  f"{tokens[k][1]} after {tokens[k - 1][1]}")
+    return locations
