@@ -92,8 +92,10 @@ def test_stability_command_refuses_bad_input(tmp_path, capsys):
     for arguments, message in [(["--steps", "1"], "--steps must be at least 2, got 1"),
                                (["--start", "3", "--to", "2"],
                                 "--to must be above --start (3.0), got 2.0"),
-                               (["--tolerance", "nan"], "--tolerance must be positive [Hz], got nan"),
-                               (["--climb", "-5"], "--climb must be a climb speed >= 0 [m/s], got -5.0"),
+                               (["--tolerance", "nan"],
+                                "--tolerance must be positive [Hz], got nan"),
+                               (["--climb", "-5"],
+                                "--climb must be a climb speed >= 0 [m/s], got -5.0"),
                                (["--gravity-offsets", "0.1", "inf"],
                                 "--gravity-offsets must be finite")]:
         assert main(["stability", "--out", str(tmp_path), *arguments]) == 2

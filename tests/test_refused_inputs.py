@@ -87,11 +87,15 @@ def test_aeroelastic_arguments_out_of_range_are_refused():
     with pytest.raises(InputError, match="rotor_speed_hz=1e\\+20 is out of range"):
         symblade.solve(blade, 1e20, N, 4)
     # a million Hz: the bending degrees of freedom lose their elastic stiffness to rounding
-    # (K(Omega) was no longer positive definite: zero frequencies); 1e5 Hz still resolves them
+    # (zero frequencies came out); 1e5 Hz still resolves them, past the blade's centrifugal
+    # divergence in elongation (its axial frequency some 300 Hz: a growing mode, warned of)
     with pytest.raises(InputError, match="rotor_speed_hz=1000000.0 is out of range: .* of a "
                                          "degree of freedom below double precision's"):
         symblade.solve(symblade.princeton_blade("I"), 1e6, N, 4)
-    assert np.all(symblade.solve(symblade.princeton_blade("I"), 1e5, N, 4).frequencies_hz > 8e3)
+    with pytest.warns(symblade.SymbladeWarning) as caught:
+        fast = symblade.solve(symblade.princeton_blade("I"), 1e5, N, 4)
+    assert any("unstable: 2 of the 4 lowest modes grow" in str(w.message) for w in caught)
+    assert np.all(fast.frequencies_hz > 8e3)
     # dynamic pressures that overflow: named, not a singular system from the solver
     for flow in ({"flow_speed": 1e300}, {"air_density": 1e150, "flow_speed": 1e100}):
         with pytest.raises(InputError, match="aerodynamic loads overflow: air_density="):

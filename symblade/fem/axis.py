@@ -93,9 +93,10 @@ class ReferenceAxis:
         if folded.size:
             k = folded[0] + 1
             raise InputError(f"ReferenceAxis.points: the axis turns by {turns[k - 1]:.1f} deg "
-                             f"(90 or more folds it back) at row {k} ({points[k].tolist()!r} between "
-                             f"{points[k - 1].tolist()!r} and {points[k + 1].tolist()!r}): the "
-                             "points must run from the root to the tip")
+                             f"(90 or more folds it back) at row {k} ({points[k].tolist()!r} "
+                             f"between {points[k - 1].tolist()!r} and "
+                             f"{points[k + 1].tolist()!r}): the points must run from the root to "
+                             "the tip")
         if self.twist_deg is None:
             twist = np.zeros(points.shape[0])
         else:
