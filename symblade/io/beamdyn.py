@@ -52,7 +52,8 @@ from ..fem.axis import ReferenceAxis
 from .section_matrices import (StationSections, asymmetric_entry, iec_reference_axis,
                                matrix_section, not_positive_definite, relabelled,
                                signed_permutation)
-from .text import fortran_number, given_numbers, named_file, quoted_field, read_text_lines
+from .text import (fortran_number, given_numbers, is_fortran_number, named_file, quoted_field,
+                   read_text_lines)
 
 # BeamDyn's strains and velocities in its order, as (index, sign) of symblade's
 BEAMDYN_FROM_SYMBLADE = signed_permutation([(2, 1), (1, -1), (0, 1), (5, 1), (4, -1), (3, 1)])
@@ -205,11 +206,7 @@ def read_primary_axis(path) -> ReferenceAxis:
 def _numeric_row(text: str, count: int) -> bool:
     """Whether ``text`` is ``count`` numbers (Fortran's 1.0D+03 form included) and nothing else."""
     tokens = text.split()
-    try:
-        return len(tokens) == count and all(
-            math.isfinite(float(t.replace("D", "E").replace("d", "e"))) for t in tokens)
-    except ValueError:
-        return False
+    return len(tokens) == count and all(is_fortran_number(t) for t in tokens)
 
 
 def looks_like_beamdyn_primary(text: str) -> bool:

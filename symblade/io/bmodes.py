@@ -39,7 +39,7 @@ from pathlib import Path
 
 from ..fem.blade import Blade, Section, SectionTable, TipMass
 from ..errors import InputError, InputFileError, SymbladeWarning
-from .text import fortran_number, quoted_field, read_text_lines
+from .text import fortran_number, is_fortran_number, quoted_field, read_text_lines
 
 SECTION_COLUMNS = ("sec_loc", "str_tw", "tw_iner", "mass_den", "flp_iner", "edge_iner",
                    "flp_stff", "edge_stff", "tor_stff", "axial_stff", "cg_offst", "sc_offst",
@@ -61,13 +61,7 @@ COMMENT_STARTS = ("-", "=", "*", "Property", "Distance", "END")
 def _is_comment(token: str) -> bool:
     """Whether a line starting with ``token`` is a comment: it starts as one (a divider of
     dashes, a heading) and is not a number (a negative value starts with "-" too)."""
-    if not token.startswith(COMMENT_STARTS):
-        return False
-    try:
-        float(token.replace("D", "E").replace("d", "e"))
-    except ValueError:
-        return True
-    return False
+    return token.startswith(COMMENT_STARTS) and not is_fortran_number(token)
 
 
 class BModesFileError(InputFileError):

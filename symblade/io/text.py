@@ -50,11 +50,26 @@ def quoted_field(line: str, label: str = "") -> str:
     return text.split()[0] if text.split() else ""
 
 
+def _fortran_float(token: str) -> float:
+    """float() of a number as Fortran writes it (``1.5D+03`` included); ValueError else."""
+    return float(token.replace("D", "E").replace("d", "e"))
+
+
+def is_fortran_number(token: str) -> bool:
+    """Whether ``token`` reads as a number as Fortran writes it (``1.5D+03``; inf and nan
+    included: whether they may stand there is the reader's check, fortran_number's)."""
+    try:
+        _fortran_float(token)
+    except ValueError:
+        return False
+    return True
+
+
 def fortran_number(path, line, name: str, token: str, error_type) -> float:
     """A finite number written as Fortran input files write them (``1.5D+03`` included); else
     error_type naming file, line and field."""
     try:
-        value = float(token.replace("D", "E").replace("d", "e"))
+        value = _fortran_float(token)
     except ValueError:
         raise error_type(f"{path}:{line}: {name} must be a number, got {token!r}") from None
     if not math.isfinite(value):
