@@ -343,7 +343,8 @@ def aeroelastic_system(blade, aerodynamics, rotor_speed_hz: float = 0.0, flow_sp
             steady, aerodynamics, matrices.n_elements, matrices.order, matrices.root_free,
             matrices.shear_flexible, omega, *flows(speed, flow_speed), air_density, wake_points)
     parts = [*aero.values(), *([] if wake is None else wake[:3])]
-    if not all(np.all(np.isfinite(sps.csr_matrix(part).data)) for part in parts):
+    if not all(np.all(np.isfinite(part.data if sps.issparse(part) else np.asarray(part)))
+               for part in parts):
         raise InputError(f"the aerodynamic loads overflow: air_density={air_density!r} kg/m^3 "
                          f"with flow_speed={flow_speed!r} m/s and rotor_speed_hz="
                          f"{rotor_speed_hz!r} give dynamic pressures beyond floating point")

@@ -246,8 +246,8 @@ def check_centrifugal_scale(matrices: BladeMatrices, rotor_speed_hz: float, stif
     diagonal entry's centrifugal part exceeds CENTRIFUGAL_RESOLUTION of its elastic part, at
     speeds beyond any rotor's (the paper blade from about 4e5 Hz, where K(Omega) rounded lost
     its positive definiteness and the lowest frequencies came out as zeros)."""
-    at_rest = np.abs(matrices.stiffness(0.0).upper[:, 0])
-    centrifugal = np.abs(stiffness.upper[:, 0] - matrices.stiffness(0.0).upper[:, 0])
+    diagonal = matrices.stiffness(0.0).upper[:, 0]
+    at_rest, centrifugal = np.abs(diagonal), np.abs(stiffness.upper[:, 0] - diagonal)
     elastic = at_rest > 0.0
     if not np.any(elastic):
         return

@@ -53,13 +53,19 @@ def kind_stiffness_matrices(matrices) -> tuple | None:
     blade = matrices.blade
     if blade is None:
         return None
+    kept = matrices.__dict__.get("_kind_parts")  # the solves of one assembly: no digest again
+    if kept is not None:
+        return kept
+
     def build():
         # Ks is affine in C: a kind's part is its Ks less the one without any section stiffness
         rest = _strain_band(blade, matrices, None)
         return tuple(BandMatrix(_strain_band(blade, matrices, kind) - rest) for kind in COMPONENTS)
 
-    return PARTS.get((blade, matrices.n_elements, matrices.order, matrices.root_free,
+    kept = PARTS.get((blade, matrices.n_elements, matrices.order, matrices.root_free,
                       matrices.shear_flexible, matrices.Ks.upper.shape), build)
+    matrices.__dict__["_kind_parts"] = kept
+    return kept
 
 
 def _strain_band(blade, matrices, kind: str | None) -> np.ndarray:
