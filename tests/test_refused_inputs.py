@@ -180,6 +180,12 @@ def test_a_readers_numeric_option_must_be_a_number():
     with pytest.raises(InputError, match="hawc2_set must be .main set, sub set., two positive "
                                          "integers, got 5"):
         read_blade_file(symblade.data_path("DTU_10MW_RWT_Blade_st.dat"), hawc2_set=5)
+    # a bool is an int to Python: True, True would have read set 1 1
+    st = symblade.data_path("DTU_10MW_RWT_Blade_st.dat")
+    for main_set, sub_set, name in ((True, True, "main_set"), (1, 1.0, "sub_set"),
+                                    (0, 1, "main_set")):
+        with pytest.raises(InputError, match=f"{name} must be a positive integer, got"):
+            symblade.read_hawc2_st(st, main_set, sub_set)
 
 
 def test_an_axis_that_folds_back_is_refused():

@@ -53,11 +53,12 @@ Frames and signs mapped:
 from __future__ import annotations
 
 import math
+import numbers
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputFileError
+from ..errors import InputError, InputFileError
 from ..fem.blade import Blade, Section
 from .section_matrices import (StationSections, UPPER_NAMES, from_upper_triangle, matrix_section,
                                moved_to_pitch_axis, not_positive_definite, relabelled,
@@ -218,6 +219,10 @@ def read_hawc2_sections(path, main_set: int = 1, sub_set: int = 1) -> StationSec
     """The stations of one set of an st file [m from r of its first row] and their sections:
     symblade.Section for a classic set, symblade.MatrixSection for an FPM set."""
     path = Path(path)
+    for name, number in (("main_set", main_set), ("sub_set", sub_set)):
+        # a bool is an int to Python: True would read set 1
+        if isinstance(number, bool) or not isinstance(number, numbers.Integral) or number < 1:
+            raise InputError(f"{path}: {name} must be a positive integer, got {number!r}")
     sets = read_st_sets(path)
     if (main_set, sub_set) not in sets:
         available = ", ".join(f"#{m} ${s}" for m, s in sorted(sets))
