@@ -210,7 +210,8 @@ def _rpm_option(parser, container, example: str, default_text: str, help_text: s
 def _fan(args) -> int:
     import numpy as np
 
-    from .analysis.fan import fan_diagram
+    from .analysis.fan import check_fan_size, fan_diagram
+    from .analysis.modal import resolve_equilibrium
     from .analysis.campbell import campbell_crossings, write_crossings_csv
 
     from .reports.blade_report import TOP_OVER_OPERATING
@@ -252,6 +253,9 @@ def _fan(args) -> int:
             if not args.to > args.start:
                 raise ValueError(f"--start {args.start:g} {unit} is above the default --to "
                                  f"{args.to:.4g} {unit}: give --to")
+        # (before the speeds are allocated: --steps 1e9 would take 8 GB for them alone)
+        check_fan_size(blade, args.steps, args.elements, args.modes, args.order,
+                       resolve_equilibrium(blade, args.equilibrium) == "deformed")
         speeds = np.linspace(args.start, args.to, args.steps) / scale
         fan = fan_diagram(blade, speeds, args.elements, args.modes, order=args.order,
                           mac_threshold=args.mac_threshold, threads=args.threads,

@@ -42,6 +42,10 @@ def test_errors_name_options(tmp_path, capsys):
     assert "--elements must be" in err and "n_elements" not in err
     assert main(["fan", str(symblade.data_path(DATA["toml"])), "--steps", "1"]) == 2
     assert "--steps" in capsys.readouterr().err
+    # refused before the speeds are allocated (8 GB) or any is solved
+    assert main(["fan", str(symblade.data_path(DATA["toml"])), "--steps", "1000000000",
+                 "--to", "7"]) == 2
+    assert "a fan diagram of 1000000000 rotor speeds keeps" in capsys.readouterr().err
     assert main(["modes", str(symblade.data_path(DATA["hawc2"])), "--set", "1", "9"]) == 2
     assert "no set #1 $9" in capsys.readouterr().err
     # a field of the file keeps its name: it is no option

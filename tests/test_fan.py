@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import symblade
+from symblade.errors import InputError
 from symblade.cli import main
 from symblade.analysis.fan import fan_diagram, figure_label, modal_assurance
 from symblade.io.blade_toml import example_blade_path
@@ -121,6 +122,16 @@ def test_fan_command_writes_plot_and_csv(tmp_path, capsys):
 def test_bad_speeds_are_rejected():
     with pytest.raises(ValueError, match="strictly increasing"):
         fan_diagram(symblade.princeton_blade("I"), [0.0, 2.0, 1.0], 8, 3)
+
+
+def test_a_fan_whose_results_do_not_fit_is_refused_before_solving(monkeypatch):
+    """The results' memory (FAN_COPIES_PER_SPEED copies of the modes a speed) against the
+    limit: 1000 speeds of 11 modes on 8 elements keep about 28 MB."""
+    monkeypatch.setenv("SYMBLADE_MEMORY_LIMIT", "2M")
+    with pytest.raises(InputError, match="a fan diagram of 1000 rotor speeds keeps 11 modes of "
+                                         "80 degrees of freedom at each, about 26.9 MiB, more "
+                                         "than the memory limit of 2 MiB"):
+        fan_diagram(symblade.princeton_blade("I"), np.linspace(0.0, 6.0, 1000), 8, 7)
 
 
 def test_fan_diagram_is_public():

@@ -223,12 +223,7 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
         raise InputError(f"threads must be a positive integer, got {threads!r}")
     if not isinstance(method, str) or method not in FAN_METHODS:
         raise InputError(f"method must be one of {', '.join(FAN_METHODS)}, got {method!r}")
-    if deformed:
-        n_solve = min(n_modes + SPARE_MODES, check_deformed_arguments(blade, n_elements, n_modes))
-    else:
-        n_solve = min(n_modes + SPARE_MODES,
-                      guards.check_mode_count(blade, n_elements, n_modes, order))
-        guards.check_resources(blade, n_elements, n_solve, order, "auto")
+    n_solve = check_fan_size(blade, speeds.size, n_elements, n_modes, order, deformed)
     guards.check_speed(float(np.max(np.abs(speeds))))
     pool = thread_budget.executor(threads) if threads > 1 else None
     reduced = None
@@ -257,6 +252,22 @@ def fan_diagram(blade: Blade, rotor_speeds_hz, n_elements: int = 64, n_modes: in
             np.full(len(columns), np.nan) for s, columns in zip(fan.rotor_speeds_hz,
                                                                 fan.columns)])
     return fan
+
+
+def check_fan_size(blade: Blade, n_speeds: int, n_elements: int, n_modes: int, order: int,
+                   deformed: bool) -> int:
+    """The modes solved at each speed (``n_modes`` and SPARE_MODES), once the mesh holds them
+    and a speed's solve and the fan's ``n_speeds`` results fit the memory limit
+    (symblade.analysis.guards); an InputError otherwise, before anything is solved."""
+    if deformed:
+        n_free = check_deformed_arguments(blade, n_elements, n_modes)
+    else:
+        n_free = guards.check_mode_count(blade, n_elements, n_modes, order)
+    n_solve = min(n_modes + SPARE_MODES, n_free)
+    if not deformed:
+        guards.check_resources(blade, n_elements, n_solve, order, "auto")
+    guards.check_fan_resources(n_speeds, n_free, n_solve)
+    return n_solve
 
 
 def _undeformed_solves(blade, speeds, n_elements, n_solve, order, options, pool, method):

@@ -34,6 +34,10 @@ STATICS_BYTES_PER_ELEMENT = 32768.0
 STATICS_SECONDS_PER_ELEMENT = 7e-5
 # free values per element of the statics mesh (two free nodes of six values)
 STATICS_VALUES_PER_ELEMENT = 12
+# Memory a fan diagram keeps per speed, in copies of the complex mode vectors (16 n_dofs bytes a
+# mode): the vectors, the nodal shapes, the tracking's weighted vectors; measured 284 kB a speed
+# for blade IV (640 DOFs, 17 modes solved, 80 speeds), 1.6 copies, rounded up.
+FAN_COPIES_PER_SPEED = 2.0
 
 
 def n_dofs(blade: Blade, n_elements: int, order: int) -> int:
@@ -115,9 +119,10 @@ def statics_estimate(n_elements: int) -> resources.Estimate:
                               STATICS_SECONDS_PER_ELEMENT * n_elements)
 
 
-def _limit_text(budget: float) -> str:
-    return (f"the memory limit of {resources.format_bytes(budget)} (argument memory_limit, "
-            f"environment variable {resources.ENVIRONMENT}, default "
+def _limit_text(budget: float, argument: bool = True) -> str:
+    return (f"the memory limit of {resources.format_bytes(budget)} ("
+            + ("argument memory_limit, " if argument else "")
+            + f"environment variable {resources.ENVIRONMENT}, default "
             f"{resources.MEMORY_FRACTION:g} of the physical memory)")
 
 
@@ -156,6 +161,22 @@ def check_deformed_resources(n_elements: int, n_modes: int, method: str,
             f", together about {resources.format_bytes(total.bytes)}, more than "
             f"{_limit_text(budget)}; use fewer elements or modes")
     return total
+
+
+def check_fan_resources(n_speeds: int, n_dofs_: int, n_modes: int) -> resources.Estimate:
+    """The estimated memory of a fan diagram's results (``n_speeds`` speeds, ``n_modes``
+    modes of ``n_dofs_`` degrees of freedom each, FAN_COPIES_PER_SPEED), or an InputError
+    stating it and the memory limit when it exceeds it (before any speed is solved or the
+    speeds allocated)."""
+    kept = resources.Estimate("fan", int(n_dofs_), FAN_COPIES_PER_SPEED * 16.0 * n_modes
+                              * n_dofs_ * float(n_speeds), 0.0)
+    budget = resources.memory_limit()
+    if kept.bytes > budget:
+        raise InputError(f"a fan diagram of {n_speeds} rotor speeds keeps {n_modes} modes of "
+                         f"{n_dofs_} degrees of freedom at each, about "
+                         f"{resources.format_bytes(kept.bytes)}, more than "
+                         f"{_limit_text(budget, argument=False)}; use fewer speeds")
+    return kept
 
 
 @contextlib.contextmanager
