@@ -188,6 +188,25 @@ def test_a_readers_numeric_option_must_be_a_number():
             symblade.read_hawc2_st(st, main_set, sub_set)
 
 
+def test_angles_of_many_turns_are_refused(hover_state):
+    """A pitch of 1e20 deg held only its last digits as an angle (it differed from 1e20 % 360):
+    beyond ANGLE_LIMIT_DEG (278 turns) a pitch or twist is refused, naming it."""
+    _, aerodynamics = hover_state
+    blade = symblade.princeton_blade("IV")
+    section = blade.section
+    for call, name in (
+            (lambda: dataclasses.replace(section, pitch_deg=1e20), "Section.pitch_deg"),
+            (lambda: symblade.MatrixSection(np.eye(6), np.eye(6), pitch_deg=-2e5),
+             "MatrixSection.pitch_deg"),
+            (lambda: symblade.ReferenceAxis([[0, 0, 0], [8, 0, 0]], twist_deg=[0, 1e6]),
+             "ReferenceAxis.twist_deg"),
+            (lambda: symblade.rotor_steady_state(blade, aerodynamics, 6.0, pitch_deg=3e5),
+             "rotor_steady_state: pitch_deg")):
+        with pytest.raises(InputError, match=f"{name} must lie within \\+-100000 deg, got"):
+            call()
+    assert dataclasses.replace(section, pitch_deg=-1e5).pitch_deg == -1e5
+
+
 def test_an_axis_that_folds_back_is_refused():
     """Rows out of order fold the axis back: its arc length would count a span twice (a 12 m
     blade from an 8 m axis)."""

@@ -38,6 +38,7 @@ from ..aero.bem import BEMSolution, StationGeometry, solve_bem
 from ..aero.sections import Aerodynamics
 from ..errors import InputError, NotConverged
 from ..fem import statics as fem_statics
+from ..fem.angles import check_angles
 from ..fem.axis import ReferenceAxis, pitch_rotations, section_frames
 from ..fem.blade import Blade, SectionTable, with_pitch
 from . import guards
@@ -189,6 +190,7 @@ def rotor_steady_state(blade: Blade, aerodynamics: Aerodynamics, rotor_speed_hz:
     speed_hz = _number("rotor_speed_hz", rotor_speed_hz)
     wind = _number("wind_speed", wind_speed)
     pitch = _number("pitch_deg", pitch_deg)
+    check_angles("rotor_steady_state: pitch_deg", pitch)
     density = _number("air_density", air_density, positive=True)
     if speed_hz <= 0.0:
         raise InputError(f"rotor_steady_state: rotor_speed_hz must be positive (the BEM of a "

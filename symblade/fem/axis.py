@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from ..errors import InputError
+from .angles import check_angles
 
 _GAUSS_POINTS, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
 
@@ -114,6 +115,7 @@ class ReferenceAxis:
             if not np.all(np.isfinite(twist)):
                 raise InputError(f"ReferenceAxis.twist_deg must be finite, got "
                                  f"{twist.tolist()!r}")
+            check_angles("ReferenceAxis.twist_deg", twist)
         parameter = np.concatenate([[0.0], np.cumsum(chords)])
         object.__setattr__(self, "points", points)
         object.__setattr__(self, "twist_deg", twist)

@@ -18,6 +18,7 @@ import numpy as np
 from . import kernels
 from .axis import ReferenceAxis
 from .damping import Damping
+from .angles import check_angles
 from .matrix_section import MatrixSection
 from ..errors import InputError
 
@@ -53,6 +54,8 @@ def _checked(owner: str, constant: dict, value):
             raise InputError(f"{owner}.{name} must be {what} "
                              f"({', '.join(constant['components'])}), got {value!r}")
         values = tuple(_finite(owner, name, v) for v in value)
+    if constant["degrees"]:
+        check_angles(f"{owner}.{name}", values)
     if rule == "positive" and min(values) <= 0:
         raise InputError(f"{owner}.{name} must be positive, got {value!r}")
     if rule == "nonnegative" and min(values) < 0:

@@ -32,6 +32,7 @@ import warnings
 import numpy as np
 
 from ..errors import InputError, SymbladeWarning
+from .angles import check_angles
 
 STRAINS = ("axial", "shear_eta", "shear_zeta", "twist", "curvature_eta", "curvature_zeta")
 MOTIONS = ("translation_x", "translation_eta", "translation_zeta",
@@ -147,6 +148,7 @@ class MatrixSection:
             finite = False
         if not finite:
             raise InputError(f"MatrixSection.pitch_deg must be a finite number, got {pitch_deg!r}")
+        check_angles("MatrixSection.pitch_deg", pitch_deg)
         set_ = object.__setattr__
         set_(self, "stiffness", _matrix("stiffness", stiffness))
         mass = _matrix("mass", mass)
