@@ -147,6 +147,20 @@ def test_fpm_and_classic_files_map_to_the_same_section():
             -plain.mass_per_length * dy * dz, rel=1e-9, abs=1e-9)
 
 
+def test_a_classic_radius_of_gyration_below_the_offset_names_its_columns(tmp_path):
+    """ri_x, ri_y are about the elastic centre: shorter than the centre of gravity's distance
+    from it they would give negative section inertias, and the error names the columns."""
+    lines = symblade.data_path("DTU_10MW_RWT_Blade_st.dat").read_text().splitlines()
+    values = lines[6].split()  # line 7
+    lines[6] = "\t".join(values[:2] + ["1.0E+03"] + values[3:])  # x_cg 1 km
+    bad = tmp_path / "bad_st.dat"
+    bad.write_text("\n".join(lines))
+    with pytest.raises(HAWC2FileError, match=r"bad_st.dat:7: column ri_y = 1.76496296044 m, the "
+                                             r"radius of gyration about the elastic centre, is "
+                                             r"less than the centre of gravity's distance 1000 m"):
+        read_hawc2_sections(bad)
+
+
 def test_fpm_errors_name_file_line_and_column(tmp_path):
     lines = FPM.read_text().splitlines()
     bad = tmp_path / "bad_FPM.st"
@@ -406,6 +420,12 @@ def test_windio_2_layout_reads_as_the_1_layout(tmp_path, windio, windio_data):
     data["assembly"] = {"rotor_orientation": "Downwind"}
     path.write_text(yaml.safe_dump(data))
     assert symblade.read_windio(path).blade.precone_deg == pytest.approx(4.0)
+    # the file's field is named, not the blade's precone_deg derived from it
+    data["components"]["hub"]["cone_angle"] = 1e6
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(WindIOFileError, match=r"components.hub.cone_angle.*must lie within "
+                                             r"\+-90 deg, got 1000000.0 deg"):
+        symblade.read_windio(path)
 
 
 def test_windio_numbers_as_yaml_1_2_reads_them(tmp_path, windio):

@@ -67,7 +67,18 @@ def test_main_deck_in_another_folder(tmp_path):
                                              r"'elsewhere/none.dat'"):
         read_blade_file(deck)
     deck.write_text(deck.read_text().replace("50.0   TipRad", "1.0   TipRad"))
-    with pytest.raises(InputFileError, match="TipRad must exceed HubRad"):
+    with pytest.raises(InputFileError, match="turbine_ElastoDyn.dat:4: TipRad must exceed HubRad"):
+        elastodyn.read_elastodyn_main(deck)
+    # each field's own line
+    deck.write_text(deck.read_text().replace("1.0   TipRad", "50.0   TipRad").replace(
+        "2.0   HubRad", "-2.0   HubRad"))
+    with pytest.raises(InputFileError, match="turbine_ElastoDyn.dat:5: HubRad must be >= 0, got "
+                                             "-2.0"):
+        elastodyn.read_elastodyn_main(deck)
+    deck.write_text(deck.read_text().replace("-2.0   HubRad", "2.0   HubRad").replace(
+        "2.5   PreCone(1)", "1e6   PreCone(1)"))
+    with pytest.raises(InputFileError, match=r"turbine_ElastoDyn.dat:6: PreCone\(1\) must lie "
+                                             r"within \+-90 deg, got 1000000.0"):
         elastodyn.read_elastodyn_main(deck)
 
 

@@ -160,10 +160,20 @@ def _main_file_geometry(path: Path):
             hub = _number(candidate, labelled["HubRad"][0], "HubRad", labelled["HubRad"][1])
         except KeyError:
             continue
-        cone = labelled.get("PreCone(1)")
-        precone = _number(candidate, cone[0], "PreCone(1)", cone[1]) if cone else 0.0
-        return tip - hub, hub, precone
+        return tip - hub, hub, _precone(candidate, labelled)
     return None
+
+
+def _precone(path, labelled) -> float:
+    """PreCone(1) [deg] of a main ElastoDyn file's labelled lines (0 where it has none)."""
+    if "PreCone(1)" not in labelled:
+        return 0.0
+    line, token = labelled["PreCone(1)"]
+    cone = _number(path, line, "PreCone(1)", token)
+    if not abs(cone) <= 90.0:  # (named here: the blade's precone_deg is derived)
+        raise ElastoDynFileError(f"{path}:{line}: PreCone(1) must lie within +-90 deg, got "
+                                 f"{cone!r}")
+    return cone
 
 
 MAIN_FIELDS = ("TipRad", "HubRad")
@@ -212,18 +222,22 @@ def read_elastodyn_main(path) -> ElastoDynMain:
     lines = _read_lines(path)
     labelled = _labelled(lines)
     values = {}
-    for name in (*MAIN_FIELDS, "PreCone(1)", "RotSpeed"):
+    for name in (*MAIN_FIELDS, "RotSpeed"):
         if name in labelled:
             line, token = labelled[name]
             values[name] = _number(path, line, name, token)
         elif name in MAIN_FIELDS:
             raise ElastoDynFileError(f"{path}: no {name} line; not a main ElastoDyn input file?")
-    if not values["HubRad"] >= 0 or not values["TipRad"] > values["HubRad"]:
-        raise ElastoDynFileError(f"{path}:{labelled['TipRad'][0]}: TipRad must exceed HubRad >= 0 "
+    if not values["HubRad"] >= 0:
+        raise ElastoDynFileError(f"{path}:{labelled['HubRad'][0]}: HubRad must be >= 0, got "
+                                 f"{values['HubRad']!r}")
+    if not values["TipRad"] > values["HubRad"]:
+        raise ElastoDynFileError(f"{path}:{labelled['TipRad'][0]}: TipRad must exceed HubRad "
                                  f"(the blade length is TipRad - HubRad), got TipRad "
                                  f"{values['TipRad']!r}, HubRad {values['HubRad']!r}")
+    precone = _precone(path, labelled)
     return ElastoDynMain(path, _blade_file_of(path, lines), values["TipRad"], values["HubRad"],
-                         values.get("PreCone(1)", 0.0), values.get("RotSpeed"))
+                         precone, values.get("RotSpeed"))
 
 
 def read_elastodyn(path, length: float | None = None, hub_radius: float | None = None,

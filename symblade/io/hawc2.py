@@ -175,6 +175,14 @@ def _classic_section(row) -> Section:
     shear = _principal(row["x_sh"], row["y_sh"], pitch)
     elastic = _principal(row["x_e"], row["y_e"], pitch)
     dy, dz = gravity[0] - elastic[0], gravity[1] - elastic[1]
+    # the radii of gyration are about the elastic centre: at least the centre of gravity's
+    # distance from it (named by the columns, not by the derived section inertias)
+    for name, radius, distance in (("ri_x", row["ri_x"], dz), ("ri_y", row["ri_y"], dy)):
+        if radius * radius < distance * distance:
+            raise ValueError(f"column {name} = {radius!r} m, the radius of gyration about the "
+                             f"elastic centre, is less than the centre of gravity's distance "
+                             f"{abs(distance):.6g} m from it in that direction (columns x_cg, "
+                             f"y_cg, x_e, y_e, pitch)")
     flap = row["m"] * (row["ri_x"] * row["ri_x"] - dz * dz)
     lag = row["m"] * (row["ri_y"] * row["ri_y"] - dy * dy)
     return Section(mass_per_length=row["m"], EA=row["E"] * row["A"],

@@ -352,6 +352,9 @@ def _hub(doc: _Document, version: str, hub_radius, precone_deg):
             if not _finite(cone):
                 raise doc.error((*hub, "cone_angle"), f"must be a number, got {cone!r}")
             cone = math.degrees(cone) if version == "1" else cone
+            if not abs(cone) <= 90.0:  # (named here: the blade's precone_deg is derived)
+                raise doc.error((*hub, "cone_angle"), f"must lie within +-90 deg, got "
+                                                      f"{cone!r} deg")
             orientation = doc.get(("assembly", "rotor_orientation")) \
                 if doc.has(("assembly", "rotor_orientation")) else "Upwind"
             if str(orientation).lower() not in ("upwind", "downwind"):
