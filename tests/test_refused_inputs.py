@@ -207,6 +207,24 @@ def test_angles_of_many_turns_are_refused(hover_state):
     assert dataclasses.replace(section, pitch_deg=-1e5).pitch_deg == -1e5
 
 
+def test_a_blade_too_slender_for_the_statics_is_refused():
+    """A 1e8 m blade (L^2 EA / EI = 4.8e19) had zero frequencies about its deformed state and a
+    false buckling warning; the straight path carries it: its first flap frequency is the
+    Euler-Bernoulli cantilever's (the rotary inertia's share gone at this slenderness)."""
+    blade = dataclasses.replace(symblade.princeton_blade("I"), length=1e8)
+    with pytest.raises(InputError, match=r"Blade.length = 100000000.0 m: L\^2 EA / EI = 4.8e\+19 "
+                                         r"\(EA 7.173e\+08 N, EI 1.494e\+05 N m\^2\), beyond"):
+        symblade.solve(blade, 0.0, N, 2, equilibrium="deformed")
+    with pytest.raises(InputError, match="beyond the 1e\\+15 the geometrically exact statics"):
+        symblade.static_equilibrium(blade, 0.0, N)
+    section = blade.section
+    cantilever = 1.8751040687**2 / (2 * math.pi * 1e8**2) * math.sqrt(
+        section.EI_flap / section.mass_per_length)
+    # (8 elements: 2.1e-6 above it; approx's default absolute 1e-12 Hz would pass anything)
+    assert symblade.solve(blade, 0.0, N, 1).frequencies_hz[0] == pytest.approx(
+        cantilever, rel=1e-5, abs=0.0)
+
+
 def test_an_axis_that_folds_back_is_refused():
     """Rows out of order fold the axis back: its arc length would count a span twice (a 12 m
     blade from an 8 m axis)."""

@@ -286,6 +286,7 @@ def _build_model(blade: Blade, n_elements: int, shear_penalty: float | None) -> 
     table, values = station_table(blade, gauss_span, columns, shear_penalty)
     stiffnesses = np.empty((n_elements, statics.GAUSS_POINTS.size, 6, 6))
     stiffnesses[:] = sections.stiffness_of(values)
+    check_slenderness(length, stiffnesses)
     for i in range(6):
         for j in range(i, 6):
             table[..., index[f"C_{i + 1}{j + 1}"]] = stiffnesses[:, :, i, j]
@@ -953,6 +954,31 @@ def resultants(model: StaticModel, nodes: np.ndarray, loads: StaticLoads) -> np.
         out[a:a + 2 * model.n_elements:2] += values  # element e's node a is node 2e + a
         count[a:a + 2 * model.n_elements:2] += 1.0
     return out / count[:, None]
+
+
+# The most L^2 EA / EI (the blade's length, the largest axial and the smallest bending
+# stiffness of its points) the statics resolve: on its nodal positions and rotations the
+# axial and the bending energies of a stretch of blade differ by that factor.  Measured on the
+# paper's blade I at rest (its frequencies about the deformed state against the straight
+# blade's, scaled in length only): within the meshes' discretisation difference (2.4e-7 on 64
+# to 4096 elements, 8e-5 on 16) up to 9.7e14 on 64, 1024 and 4096 elements and 4.8e15 on 64
+# and 256; 110 % off at 9.4e15 on 64 elements, 89 % at 1.2e17 on 16.  The paper's blade has
+# 3.1e5, DTU 10 MW about 1e9.
+SLENDERNESS_LIMIT = 1e15
+
+
+def check_slenderness(length: float, stiffnesses: np.ndarray) -> None:
+    """InputError where L^2 EA / EI of the blade (``length`` [m], the section stiffnesses
+    (..., 6, 6) at its points) exceeds SLENDERNESS_LIMIT (a blade some 1000 km long)."""
+    axial = float(stiffnesses[..., 0, 0].max())
+    bending = float(np.minimum(stiffnesses[..., 4, 4], stiffnesses[..., 5, 5]).min())
+    slenderness = length * length * (axial / bending)
+    if not slenderness <= SLENDERNESS_LIMIT:
+        raise InputError(f"Blade.length = {length!r} m: L^2 EA / EI = {slenderness:.3g} (EA "
+                         f"{axial:.4g} N, EI {bending:.4g} N m^2), beyond the "
+                         f"{SLENDERNESS_LIMIT:g} the geometrically exact statics resolve in "
+                         "double precision; a straight blade's modes about the undeformed "
+                         "state (equilibrium='undeformed', in deformation coordinates) carry it")
 
 
 def check_blade(blade: Blade) -> None:
