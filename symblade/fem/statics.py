@@ -963,13 +963,13 @@ def resultants(model: StaticModel, nodes: np.ndarray, loads: StaticLoads) -> np.
 # blade's, scaled in length only): within the meshes' discretisation difference (2.4e-7 on 64
 # to 4096 elements, 8e-5 on 16) up to 9.7e14 on 64, 1024 and 4096 elements and 4.8e15 on 64
 # and 256; 110 % off at 9.4e15 on 64 elements, 89 % at 1.2e17 on 16.  The paper's blade has
-# 3.1e5, DTU 10 MW about 1e9.
+# 3.1e5, BModes' Test01 4.4e7, DTU 10 MW 7.5e7, IEA 15 MW 2.5e8.
 SLENDERNESS_LIMIT = 1e15
 
 
 def check_slenderness(length: float, stiffnesses: np.ndarray) -> None:
     """InputError where L^2 EA / EI of the blade (``length`` [m], the section stiffnesses
-    (..., 6, 6) at its points) exceeds SLENDERNESS_LIMIT (a blade some 1000 km long)."""
+    (..., 6, 6) at its points) exceeds SLENDERNESS_LIMIT (the paper's blade 460 km long)."""
     axial = float(stiffnesses[..., 0, 0].max())
     bending = float(np.minimum(stiffnesses[..., 4, 4], stiffnesses[..., 5, 5]).min())
     slenderness = length * length * (axial / bending)
