@@ -83,15 +83,19 @@ def test_quarter_circle_out_of_plane_load_is_castiglianos():
 def test_quarter_circle_in_plane_loads_are_castiglianos():
     stiffness = diagonal_stiffness()
     p, r, ei, ga = LOAD, RADIUS, EI_LAG, GA_LAG
+
+    def exact(value):  # (approx's default absolute 1e-12 would dominate these millimetres)
+        return pytest.approx(value, rel=1e-10, abs=0.0)
+
     u, th = tip_in_root_frame(stiffness, (p, 0.0, 0.0))  # radial at the tip
-    assert u[0] == pytest.approx(p * r * math.pi / 4 * (r**2 / ei + 1 / EA + 1 / ga), rel=1e-10)
-    assert u[1] == pytest.approx(p * r * (-r**2 / ei + 1 / EA - 1 / ga) / 2, rel=1e-10)
-    assert th[2] == pytest.approx(-p * r**2 / ei, rel=1e-10)
+    assert u[0] == exact(p * r * math.pi / 4 * (r**2 / ei + 1 / EA + 1 / ga))
+    assert u[1] == exact(p * r * (-r**2 / ei + 1 / EA - 1 / ga) / 2)
+    assert th[2] == exact(-p * r**2 / ei)
     u, th = tip_in_root_frame(stiffness, (0.0, p, 0.0))  # tangential at the tip
-    assert u[1] == pytest.approx(
-        p * r * ((3 * math.pi / 4 - 2) * r**2 / ei + math.pi / 4 * (1 / EA + 1 / ga)), rel=1e-10)
-    assert u[0] == pytest.approx(p * r * (-r**2 / ei + 1 / EA - 1 / ga) / 2, rel=1e-10)
-    assert th[2] == pytest.approx(p * r**2 * (math.pi / 2 - 1) / ei, rel=1e-10)
+    assert u[1] == exact(
+        p * r * ((3 * math.pi / 4 - 2) * r**2 / ei + math.pi / 4 * (1 / EA + 1 / ga)))
+    assert u[0] == exact(p * r * (-r**2 / ei + 1 / EA - 1 / ga) / 2)
+    assert th[2] == exact(p * r**2 * (math.pi / 2 - 1) / ei)
     # the inextensible Euler-Bernoulli arc: pi P R^3 / (4 EI), (3 pi / 4 - 2) P R^3 / EI
     rigid = diagonal_stiffness(EA * 1e8, (GA_LAG * 1e8, GA_FLAP * 1e8))
     assert tip_in_root_frame(rigid, (p, 0.0, 0.0))[0][0] == pytest.approx(
