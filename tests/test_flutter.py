@@ -2,6 +2,7 @@
 the tracking and the refinement, with the eigen-solve injected (``solver=``): the typical
 section of tests/aeroelastic_oracle.py, whose crossings are known independently (closed forms,
 the Hurwitz criterion of the characteristic polynomial)."""
+import dataclasses
 import math
 from types import SimpleNamespace
 
@@ -169,6 +170,16 @@ def test_a_neutral_mode_beside_the_flutter_leaves_the_crossing_and_its_frequency
     assert beside.label == alone.label != "extra"
     assert beside.frequency_hz == pytest.approx(alone.frequency_hz, rel=1e-3)
     assert abs(beside.frequency_hz - abs(neutral) / (2 * math.pi)) > 0.1 * beside.frequency_hz
+    assert beside.reason == ""
+    # the same mode slightly unstable throughout: the crossing stays, its reason names the mode
+    growing = symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
+                                        solver=with_an_extra_mode(lambda speed: (5.0 * (1e-6 + 1j),
+                                                                                 0)),
+                                        tolerance=1e-3)
+    assert growing.found and growing.speed == pytest.approx(alone.speed, abs=2e-3)
+    assert growing.label == alone.label
+    assert growing.reason == ("already unstable at the first value, 0.05 m/s: extra (zeta "
+                              "-1e-06); the crossing found is the first of a mode damped below it")
 
 
 def test_divergence_names_the_branch_that_collapses_not_the_lowest_frequency():
@@ -198,11 +209,57 @@ def test_a_mode_that_takes_a_lost_branchs_place_is_no_crossing(section):
 
     found = symblade.flutter_boundary(section, "quasi-steady", np.linspace(0.05, 0.9, 10),
                                       air_density=1.0, solver=with_an_extra_mode(swapping))
-    assert not found.found and "stays damped" in found.reason
+    assert not found.found and "stays damped" not in found.reason
+    assert "modes are unstable at 0.522222, 0.616667, 0.711111, 0.805556, 0.9 m/s, but none " \
+           "continues a damped mode" in found.reason
+    assert "between 0.427778 and 0.522222 m/s a mode the coarse step" in found.reason
     column = found.labels.index("extra")
     lost = np.isnan(found.eigenvalues[:, column])
     assert np.array_equal(lost, found.parameter >= 0.5)
     assert np.all(np.isnan(found.mac[found.parameter[1:] >= 0.5, column]))
+
+
+def test_a_branch_the_coarse_step_loses_is_found_crossing_in_between(section):
+    """A mode whose shape turns by 80 deg between the sweep's two speeds (MAC 0.03: the step
+    loses its branch) while its damping passes through zero at 0.6 m/s: the crossing is found
+    and refined there (where its shape is followed), not reported as "stays damped"; with
+    twelve speeds the same crossing is found on the branch followed."""
+    def turning(*args, flow_speed=0.0, **kwargs):
+        result = section_solver(*args, flow_speed=flow_speed, **kwargs)
+        angle = 0.5 * math.pi * flow_speed / 0.9
+        n = result.mode_shapes.shape[1]
+        shapes = np.zeros((len(result.eigenvalues) + 1, n + 2), dtype=complex)
+        shapes[:-1, :n] = result.mode_shapes
+        shapes[-1, n:] = math.cos(angle), math.sin(angle)
+        eigenvalue = 3.0 * (0.01 * (flow_speed - 0.6) + 1j)
+        return SimpleNamespace(eigenvalues=np.append(result.eigenvalues, eigenvalue),
+                               mode_shapes=shapes, labels=result.labels + ["turning"])
+
+    coarse = symblade.flutter_boundary(section, "quasi-steady", [0.05, 0.9], air_density=1.0,
+                                       solver=turning, tolerance=1e-6)
+    assert np.isnan(coarse.eigenvalues[1, coarse.labels.index("turning")])  # lost
+    assert coarse.found and coarse.speed == pytest.approx(0.6, abs=1e-6)
+    # (at the crossing its shape is again within LOST_MAC of the one at 0.05 m/s: its branch)
+    assert coarse.label == "turning" and coarse.branch == coarse.labels.index("turning")
+    finer = symblade.flutter_boundary(section, "quasi-steady", np.linspace(0.05, 0.9, 12),
+                                      air_density=1.0, solver=turning, tolerance=1e-6)
+    assert finer.speed == pytest.approx(0.6, abs=1e-6)
+    assert finer.label == "turning" and finer.branch == finer.labels.index("turning")
+
+
+def test_a_rotor_mode_lost_between_two_speeds_is_found_crossing():
+    """Blade I with its centre of gravity 5 cm behind the pitch axis, A 5 cm ahead, in hover:
+    a flap mode goes unstable at 7.852 Hz, its shape changing too much between 4 and 8 Hz for
+    the branch to be followed; the sweep [4, 8] finds the crossing that finer sweeps find
+    (it had said every branch stays damped)."""
+    blade = symblade.princeton_blade("I")
+    blade = dataclasses.replace(blade, section=dataclasses.replace(
+        blade.section, center_of_gravity=(-0.05, 0.0)))
+    aerodynamics = symblade.Aerodynamics.thin_airfoil(0.2, (0.05, 0.0), drag=0.01)
+    found = symblade.flutter_boundary(blade, aerodynamics, rotor_speeds_hz=[4.0, 8.0],
+                                      n_elements=16, n_modes=8)
+    assert found.found and found.rotor_speed_hz == pytest.approx(7.8521, abs=1e-3)
+    assert found.frequency_hz == pytest.approx(14.531, abs=1e-2)
 
 
 def test_a_refinement_solve_that_fails_is_repeated_then_named(section):

@@ -23,7 +23,12 @@ Crossings, between two neighbouring speeds of the sweep:
 * flutter: a tracked branch with a complex eigenvalue (damped frequency above
   ``FREQUENCY_FLOOR`` of its natural frequency at both ends) whose damping ratio
   zeta = -Re(lambda)/|lambda| goes from at least -``NEUTRAL_DAMPING`` to below it (rounding
-  leaves an undamped structure's roots real parts of either sign);
+  leaves an undamped structure's roots real parts of either sign); or a complex mode unstable
+  at the upper speed that continues (by the assignment's cost) none unstable at the lower one:
+  a branch the step lost (its shape changed beyond LOST_MAC between coarse speeds) or a mode
+  new to the solved ones.  Such a bracket is kept only if, refined, the unstable mode at its
+  upper end continues a damped one at its lower end (across the narrow bracket the modes are
+  followed reliably); else the search goes on, and the result's reason says where;
 * divergence: the margin d(V) = max over the modes of [Re(lambda) for a real eigenvalue,
   -|lambda| for a complex one] goes from negative to non-negative: a frequency collapsing to
   zero and a real eigenvalue leaving through the origin.  d is continuous through a static
@@ -43,8 +48,9 @@ whose shape below the crossing is nearest (MAC) the real mode through zero above
 refinement solve that does not converge (the shift-invert solve about zero meets a stiffness
 within rounding of singular at the divergence itself) is repeated once halfway to the
 bracket's middle, then NotConverged names the bracket reached.  A branch already unstable at
-the first speed is no crossing; a sweep without a crossing gives ``found=False`` with the
-reason, never the end of the range.
+the first speed is no crossing, and a found crossing's reason names every such branch with its
+damping ratio; a sweep without a crossing gives ``found=False`` with the reason, never the end
+of the range.
 """
 from __future__ import annotations
 
@@ -81,7 +87,10 @@ class StabilityBoundary:
     "rotor_speed_hz" (``parameter`` in Hz).  When ``found``: ``speed`` the flow speed [m/s] and
     ``rotor_speed_hz`` the rotor speed [Hz] at the crossing (one of them the fixed one),
     ``frequency_hz`` the branch's damped frequency there (0 for a divergence), ``label`` the
-    branch that goes unstable; else these are None and ``reason`` says why.  The sweep, one
+    branch that goes unstable (for a mode none of the tracked branches leads to, its own label
+    at the crossing), and ``reason`` what the crossing leaves out (branches already unstable at
+    the first value; brackets found to be no crossing), empty if nothing; else these are None
+    and ``reason`` says why.  The sweep, one
     row per requested value of the parameter: ``frequencies_hz``, ``natural_frequencies_hz``,
     ``damping_ratios``, ``eigenvalues`` (n_values, n_branches) per tracked branch named
     ``labels``, NaN where the branch is lost (module docstring); ``unstable`` marks the points
@@ -89,7 +98,7 @@ class StabilityBoundary:
     MAC between neighbouring values.
     ``refinements``: the (parameter, eigenvalue or margin) of each solve of the refinement;
     ``branch``: the column of the branch that goes unstable (of the collapsing one for a
-    divergence).
+    divergence; None for a mode none of the tracked branches leads to).
     """
 
     kind: str
@@ -270,14 +279,53 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
 
     boundary = dict(kind=kind, swept=swept, parameter=values, labels=labels,
                     eigenvalues=eigenvalues, mac=mac, tolerance=math.nan)
-    bracket = _first_flutter(eigenvalues) if kind == "flutter" else \
-        _first_divergence([h[0] for h in history])
-    if bracket is None:
-        return StabilityBoundary(found=False, reason=_no_crossing_reason(kind, values, swept,
-                                                                         eigenvalues, history),
-                                 speed=None, rotor_speed_hz=None, frequency_hz=None, label=None,
-                                 **boundary)
-    k, branch = bracket
+    brackets = _flutter_brackets(eigenvalues, history) if kind == "flutter" else \
+        _divergence_brackets([h[0] for h in history])
+    refuted = []  # flutter brackets whose refined crossing was a mode lost to the tracking
+    for k in brackets:
+        found = _refined(kind, k, values, history, columns, labels, fixed, swept, tolerance,
+                         solve, boundary)
+        if found is not None:
+            found.reason = "; ".join(filter(None, [_unstable_at_start(found, swept),
+                                                   refuted and _refuted_text(refuted, swept)]))
+            return found
+        refuted.append((values[k], values[k + 1]))
+    reason = _no_crossing_reason(kind, values, swept, eigenvalues, history)
+    if refuted:
+        reason += "; " + _refuted_text(refuted, swept)
+    return StabilityBoundary(found=False, reason=reason, speed=None, rotor_speed_hz=None,
+                             frequency_hz=None, label=None, **boundary)
+
+
+def _unstable_at_start(found, swept) -> str:
+    """What a found crossing leaves out: the branches already unstable at the sweep's first
+    value (no crossing of theirs is sought there), with their damping ratios."""
+    if found.kind != "flutter":
+        return ""
+    first = found.eigenvalues[0]
+    unit = "m/s" if swept == "flow_speed" else "Hz"
+    already = [f"{found.labels[j]} (zeta {found.damping_ratios[0, j]:.3g})"
+               for j in range(first.size) if not np.isnan(first[j]) and _complex(first[j])
+               and _flutter_margin(first[j]) >= 0]
+    if not already:
+        return ""
+    return (f"already unstable at the first value, {found.parameter[0]:.6g} {unit}: "
+            f"{', '.join(already)}; the crossing found is the first of a mode damped below it")
+
+
+def _refuted_text(refuted, swept) -> str:
+    unit = "m/s" if swept == "flow_speed" else "Hz"
+    return ("between " + ", ".join(f"{a:.6g} and {b:.6g} {unit}" for a, b in refuted)
+            + " a mode the coarse step did not follow from a damped one is unstable above; "
+            "refined, it continues no damped mode: no crossing there")
+
+
+def _refined(kind, k, values, history, columns, labels, fixed, swept, tolerance, solve,
+             boundary):
+    """The StabilityBoundary of the crossing bracketed by the sweep's values k and k + 1,
+    refined (module docstring); None where a flutter bracket's refined upper end holds no
+    mode that continues a damped one at its lower end (the bracket came from a mode whose
+    continuation the coarse step lost, already unstable below)."""
     low, high = values[k], values[k + 1]
     width = tolerance if tolerance is not None else DEFAULT_RELATIVE_TOLERANCE * max(high, 1e-300)
     if width >= high - low:
@@ -286,27 +334,20 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
         raise InputError(f"tolerance={tolerance!r} is not below the width of the bracket "
                          f"[{low:.6g}, {high:.6g}] of the first crossing ({high - low:.6g}): "
                          "give a smaller tolerance")
-    boundary["tolerance"] = width
+    boundary = dict(boundary, tolerance=width)
     refinements = []
     if kind == "flutter":
         # past a coalescence the two merged branches share frequency and shape: the margin is
-        # the largest over the modes of the branches still damped at the bracket's lower end,
-        # whichever of the two the assignment gives the unstable root
-        reference = _reference(history[:k + 1], columns[:k + 1])
-        damped = np.array([_flutter_margin(e) < 0 for e in reference[0]])
+        # the largest over the modes that do not continue one unstable at the bracket's lower
+        # end, whichever of the two the assignment gives the unstable root
+        lower = history[k]
 
         def margin(end):
             return end[2][0]
 
         def end_at(point, state):
-            # (point, state, (margin, its mode's column in state, its branch))
-            column, _ = _match(reference, state)
-            best = (-math.inf, None, None)
-            for j in np.flatnonzero(damped & (column >= 0)):
-                value = state[0][column[j]]
-                if _complex(value) and _flutter_margin(value) > best[0]:
-                    best = (_flutter_margin(value), column[j], int(j))
-            return (point, state, best)
+            # (point, state, (margin, its mode's column in state))
+            return (point, state, _unstable_mode(lower, state))
 
         def evaluate(point):
             end = end_at(point, solve(point))
@@ -327,20 +368,29 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
 
         ends = [(low, history[k], None), (high, history[k + 1], None)]
 
-    crossing, unstable = _illinois(ends, margin, evaluate, width)
+    crossing, unstable, damped = _illinois(ends, margin, evaluate, width)
     point, state, _ = crossing
     if kind == "flutter":
         # the mode that goes unstable, at the upper end (its margin non-negative) and followed
-        # to the reported point
-        _, column, branch = unstable[2]
+        # to the reported point; its branch the tracked one it continues (None: a mode none
+        # of the branches leads to, named by its own label)
+        _, column = unstable[2]
+        # across the refined bracket the modes are followed reliably: the unstable one must
+        # continue a damped mode at its lower end
+        before = _followed(unstable[1], column, damped[1])
+        if before < 0 or _flutter_margin(damped[1][0][before]) >= 0:
+            return None
+        tracked, _ = _match(_reference(history[:k + 1], columns[:k + 1]), unstable[1])
+        branch = next((int(j) for j in np.flatnonzero(tracked == column)), None)
         mode = _followed(unstable[1], column, state)
         if mode < 0:  # no mode of its shape at the reported point: the upper end reported
             point, state, mode = unstable[0], unstable[1], column
         frequency = abs(state[0][mode].imag) / (2 * math.pi)
+        label = labels[branch] if branch is not None else state[2][mode]
     else:
         frequency = 0.0
         branch = _collapsing_branch(_reference(history[:k + 1], columns[:k + 1]), unstable[1])
-    label = labels[branch]
+        label = labels[branch]
     at = {"speed": float(point), "rotor_speed_hz": fixed.get("rotor_speed_hz")} \
         if swept == "flow_speed" else {"speed": fixed["flow_speed"], "rotor_speed_hz": float(point)}
     return StabilityBoundary(found=True, reason="", frequency_hz=float(frequency), label=label,
@@ -420,17 +470,36 @@ def _complex(eigenvalue) -> bool:
     return abs(eigenvalue.imag) > FREQUENCY_FLOOR * abs(eigenvalue)
 
 
-def _first_flutter(eigenvalues):
-    """(k, branch): the first interval [k, k + 1] where a complex branch's real part goes from
-    negative to non-negative (the lowest branch of that interval on a tie)."""
+def _flutter_brackets(eigenvalues, history):
+    """The intervals k ([k, k + 1]) in order where a complex branch's real part goes from
+    negative to non-negative, or where a mode that continues none unstable at k
+    (``_unstable_mode``: a branch lost between the two speeds, its shape changed beyond
+    LOST_MAC, or a mode new to the solved ones) is unstable at k + 1."""
     for k in range(len(eigenvalues) - 1):
-        for j in np.argsort(np.abs(eigenvalues[k])):
-            a, b = eigenvalues[k, j], eigenvalues[k + 1, j]
-            if np.isnan(a) or np.isnan(b) or not (_complex(a) and _complex(b)):
-                continue
-            if _flutter_margin(a) < 0 <= _flutter_margin(b):
-                return k, int(j)
-    return None
+        tracked = any(
+            not (np.isnan(a) or np.isnan(b)) and _complex(a) and _complex(b)
+            and _flutter_margin(a) < 0 <= _flutter_margin(b)
+            for a, b in zip(eigenvalues[k], eigenvalues[k + 1]))
+        if tracked or _unstable_mode(history[k], history[k])[0] < 0 <= \
+                _unstable_mode(history[k], history[k + 1])[0]:
+            yield k
+
+
+def _unstable_mode(lower, state):
+    """(margin, column): the largest flutter margin among the complex modes of ``state`` that
+    do not continue (by the tracking's assignment, _match) a mode unstable at the speed
+    ``lower`` (each state: eigenvalues, shapes as columns, labels), and that mode's column;
+    (-inf, None) where there is none.  At ``lower`` itself it is negative: its unstable modes
+    are their own continuation."""
+    values = lower[0]
+    unstable = np.array([_complex(e) and _flutter_margin(e) >= 0 for e in values])
+    continued = _match((values[unstable], lower[1][:, unstable]), state)[0]
+    excluded = set(continued[continued >= 0].tolist())
+    best = (-math.inf, None)
+    for m, value in enumerate(state[0]):
+        if m not in excluded and _complex(value) and _flutter_margin(value) > best[0]:
+            best = (_flutter_margin(value), m)
+    return best
 
 
 def _flutter_margin(eigenvalue) -> float:
@@ -443,12 +512,14 @@ def _divergence_margin(eigenvalues) -> float:
     return float(max(-abs(e) if _complex(e) else e.real for e in eigenvalues))
 
 
-def _first_divergence(solved):
+def _divergence_brackets(solved):
+    """The first interval k ([k, k + 1]) where the divergence margin goes from negative to
+    non-negative (one at most: past it the blade has diverged)."""
     margins = [_divergence_margin(e) for e in solved]
     for k in range(len(margins) - 1):
         if margins[k] < 0 <= margins[k + 1]:
-            return k, None
-    return None
+            yield k
+            return
 
 
 def _no_crossing_reason(kind, values, swept, eigenvalues, history) -> str:
@@ -460,6 +531,13 @@ def _no_crossing_reason(kind, values, swept, eigenvalues, history) -> str:
         if unstable:
             return (f"no flutter crossing from {span}: already unstable at the first value, "
                     f"{values[0]:.6g} {unit} (a boundary below the range)")
+        later = [f"{value:.6g}" for value, state in zip(values, history)
+                 if any(_complex(e) and _flutter_margin(e) >= 0 for e in state[0])]
+        if later:  # (_flutter_brackets found none of them following a damped mode)
+            return (f"no flutter crossing from {span}: modes are unstable at "
+                    f"{', '.join(later)} {unit}, but none continues a damped mode (each "
+                    "continues one unstable below it or entered the solved modes unstable: "
+                    "more n_modes would show where it crossed)")
         return f"no flutter crossing from {span}: every complex branch stays damped"
     if _divergence_margin(history[0][0]) >= 0:
         return (f"no divergence crossing from {span}: already diverged at the first value, "
@@ -470,15 +548,16 @@ def _no_crossing_reason(kind, values, swept, eigenvalues, history) -> str:
 def _illinois(ends, margin, evaluate, width):
     """Shrink the bracket [a, b] (margin(a) < 0 <= margin(b)) to ``width`` by the Illinois
     method: (the crossing, one more solve inside the last bracket (_interpolated), or b where
-    its margin is zero; b, the last bracket's end with the non-negative margin)."""
+    its margin is zero; b, the last bracket's end with the non-negative margin; a, its end
+    with the negative one)."""
     a, b = ends
     fa, fb = margin(a), margin(b)
     if fb == 0.0:
-        return b, b
+        return b, b, a
     side = 0
     for _ in range(MAX_REFINEMENTS):
         if b[0] - a[0] <= width:
-            return _interpolated(a, b, fa, fb, evaluate), b
+            return _interpolated(a, b, fa, fb, evaluate), b, a
         point = (a[0] * fb - b[0] * fa) / (fb - fa)
         # keep the new point inside, off the ends: a secant sliding to one end is bisected
         lo, hi = a[0] + 0.05 * (b[0] - a[0]), b[0] - 0.05 * (b[0] - a[0])

@@ -149,10 +149,11 @@ def _crossing(boundary) -> str:
     text = (f"{boundary.rotor_speed_hz:.4g} Hz ({60 * boundary.rotor_speed_hz:.0f} rpm, tip "
             f"Mach {tip_mach(boundary.rotor_speed_hz):.2f})")
     if boundary.kind == "flutter":
-        lowest = np.nanmin(boundary.damping_ratios[:, boundary.branch])
-        text += (f", {boundary.frequency_hz:.4g} Hz, {boundary.label}, its damping down to "
-                 f"{100 * lowest:+.3g} % over the sweep")
-        return text
+        text += f", {boundary.frequency_hz:.4g} Hz, {boundary.label}"
+        if boundary.branch is not None:  # (a tracked branch)
+            lowest = np.nanmin(boundary.damping_ratios[:, boundary.branch])
+            text += f", its damping down to {100 * lowest:+.3g} % over the sweep"
+        return text + (f" ({boundary.reason})" if boundary.reason else "")
     return f"{text}, {boundary.label}"
 
 
