@@ -152,8 +152,9 @@ def _moved_section(section, torsion: float, shift: np.ndarray, where: str):
         return section if torsion == 0.0 else with_pitch(
             section, section.pitch_deg + math.degrees(torsion))
     if isinstance(section, MatrixSection):
-        raise InputError(f"{where}: the steady state of the root moves the blade by "
-                         f"{shift.round(9).tolist()} m (lag, flap) in its turned frame, and a "
+        # (no distance named: the first motion met may be a Newton probe's, not the state's)
+        raise InputError(f"{where}: the steady state of the root (its lag or torsion free) "
+                         "moves the blade's points in its turned frame, and a "
                          "MatrixSection cannot be moved (its 6x6 matrices refer to the pitch "
                          "axis); give classic sections (symblade.Section) or clamp the root's "
                          "lag and torsion (Root.hinge(lag=False))")
