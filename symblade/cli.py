@@ -627,8 +627,14 @@ def _stability(args) -> int:
     failed = next((message for holds, message in checks if not holds), None)
     if failed is not None:  # (a NaN fails its comparison, and is named)
         return _error("stability", failed)
-    from .fem.blade import PRINCETON
+    from .analysis.flutter import check_sweep_size
+    from .fem.blade import PRINCETON, princeton_blade
 
+    try:  # (before the speeds are allocated)
+        check_sweep_size(princeton_blade("I"), args.steps,
+                         dict(n_elements=args.elements, n_modes=args.modes))
+    except SymbladeError as error:
+        return _error("stability", error)
     flows = {"hover": 0.0}
     if args.climb:
         flows[f"climb {args.climb:g} m/s"] = -args.climb

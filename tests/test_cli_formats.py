@@ -46,6 +46,12 @@ def test_errors_name_options(tmp_path, capsys):
     assert main(["fan", str(symblade.data_path(DATA["toml"])), "--steps", "1000000000",
                  "--to", "7"]) == 2
     assert "a fan diagram of 1000000000 rotor speeds keeps" in capsys.readouterr().err
+    assert main(["report", str(symblade.data_path(DATA["toml"])), "--steps", "1000000000",
+                 "--out", str(tmp_path / "report")]) == 2
+    assert "a fan diagram of 1000000000 rotor speeds keeps" in capsys.readouterr().err
+    assert not (tmp_path / "report").exists()
+    assert main(["stability", "--steps", "1000000000", "--out", str(tmp_path / "sweeps")]) == 2
+    assert "a stability sweep of 1000000000 values keeps" in capsys.readouterr().err
     assert main(["modes", str(symblade.data_path(DATA["hawc2"])), "--set", "1", "9"]) == 2
     assert "no set #1 $9" in capsys.readouterr().err
     # a field of the file keeps its name: it is no option

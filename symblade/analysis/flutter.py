@@ -202,6 +202,26 @@ def divergence_boundary(blade, aerodynamics, speeds=None, rotor_speed_hz=0.0, ai
                      rotor_speeds_hz, flow_speed, tolerance, solver, solve_options)
 
 
+def check_sweep_size(blade, n_values: int, solve_options: dict) -> None:
+    """InputError where the modes a sweep of ``n_values`` aeroelastic solves keeps (their
+    shapes at every value, as a fan's: guards.check_fan_resources) do not fit the memory limit;
+    options of symblade.aeroelastic_solve that are not valid counts are left to it to name."""
+    from ..fem.blade import Blade
+    from . import guards
+    from .aeroelastic import aeroelastic_solve
+
+    defaults = inspect.signature(aeroelastic_solve).parameters
+    counts = [solve_options.get(name, defaults[name].default)
+              for name in ("n_elements", "n_modes", "order")]
+    if not isinstance(blade, Blade) or not all(
+            isinstance(c, numbers.Integral) and not isinstance(c, bool) and c >= 1
+            for c in counts):
+        return
+    n_elements, n_modes, order = counts
+    guards.check_fan_resources(n_values, guards.n_dofs(blade, n_elements, order), n_modes,
+                               "a stability sweep of {} values")
+
+
 def _sweep_values(name, values) -> np.ndarray:
     try:
         array = np.asarray(values, dtype=float)
@@ -249,6 +269,8 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
         if unknown:
             raise InputError(f"unknown option(s) {', '.join(map(repr, unknown))}: "
                              f"symblade.aeroelastic_solve takes {', '.join(sorted(taken))}")
+    if solver is None:
+        check_sweep_size(blade, values.size, solve_options)
     if solver is None and swept == "flow_speed" and fixed["rotor_speed_hz"] == 0.0:
         solver = _fixed_wing_solver(blade, aerodynamics, density, values[-1], solve_options)
     elif solver is None:  # the aeroelastic solve, loaded when a sweep needs it

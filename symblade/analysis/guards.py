@@ -163,16 +163,18 @@ def check_deformed_resources(n_elements: int, n_modes: int, method: str,
     return total
 
 
-def check_fan_resources(n_speeds: int, n_dofs_: int, n_modes: int) -> resources.Estimate:
-    """The estimated memory of a fan diagram's results (``n_speeds`` speeds, ``n_modes``
-    modes of ``n_dofs_`` degrees of freedom each, FAN_COPIES_PER_SPEED), or an InputError
-    stating it and the memory limit when it exceeds it (before any speed is solved or the
-    speeds allocated)."""
+def check_fan_resources(n_speeds: int, n_dofs_: int, n_modes: int,
+                        what: str = "a fan diagram of {} rotor speeds") -> resources.Estimate:
+    """The estimated memory of a sweep's results (``n_speeds`` speeds, ``n_modes`` modes of
+    ``n_dofs_`` degrees of freedom each, FAN_COPIES_PER_SPEED: a fan diagram's, a stability
+    boundary's sweep), or an InputError stating it and the memory limit when it exceeds it
+    (before any speed is solved or the speeds allocated; ``what``: the sweep, its count as
+    {})."""
     kept = resources.Estimate("fan", int(n_dofs_), FAN_COPIES_PER_SPEED * 16.0 * n_modes
                               * n_dofs_ * float(n_speeds), 0.0)
     budget = resources.memory_limit()
     if kept.bytes > budget:
-        raise InputError(f"a fan diagram of {n_speeds} rotor speeds keeps {n_modes} modes of "
+        raise InputError(f"{what.format(n_speeds)} keeps {n_modes} modes of "
                          f"{n_dofs_} degrees of freedom at each, about "
                          f"{resources.format_bytes(kept.bytes)}, more than "
                          f"{_limit_text(budget, argument=False)}; use fewer speeds")

@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.campbell import campbell_crossings
-from ..analysis.fan import fan_diagram
-from ..analysis.modal import solve
+from ..analysis.fan import check_fan_size, fan_diagram
+from ..analysis.modal import DEFAULT_ORDER, resolve_equilibrium, solve
 from ..errors import InputError, SymbladeError
 from ..files import ResultsFileExists, atomic_output
 from ..io.formats import FORMAT_NAMES
@@ -288,12 +288,15 @@ def write_blade_report(blade_file, name: str, out, settings: ReportSettings = Re
     if not settings.rotor_speed_hz >= 0:
         raise InputError(f"rotor_speed_hz must be zero or positive, got "
                          f"{settings.rotor_speed_hz!r}")
+    blade = blade_file.blade
+    # (before the speeds are allocated, anything solved or the folder made)
+    check_fan_size(blade, settings.steps, settings.n_elements, settings.n_modes, DEFAULT_ORDER,
+                   resolve_equilibrium(blade, settings.equilibrium) == "deformed")
     out = Path(out)
     existing = [out / n for n in report_file_names(settings) if (out / n).exists()]
     if existing and not overwrite:
         raise ResultsFileExists(f"{existing[0]} exists; pass overwrite=True to replace it")
     out.mkdir(parents=True, exist_ok=True)
-    blade = blade_file.blade
     solves = dict(n_elements=settings.n_elements, n_modes=settings.n_modes,
                   equilibrium=settings.equilibrium)
     result = solve(blade, settings.rotor_speed_hz, **solves)
