@@ -212,7 +212,8 @@ def test_a_mode_that_takes_a_lost_branchs_place_is_no_crossing(section):
     assert not found.found and "stays damped" not in found.reason
     assert "modes are unstable at 0.522222, 0.616667, 0.711111, 0.805556, 0.9 m/s, but none " \
            "continues a damped mode" in found.reason
-    assert "between 0.427778 and 0.522222 m/s a mode the coarse step" in found.reason
+    assert "between 0.427778 and 0.522222 m/s a mode outside the tracked branches is unstable " \
+           "above; refined, it continues no damped mode" in found.reason
     column = found.labels.index("extra")
     lost = np.isnan(found.eigenvalues[:, column])
     assert np.array_equal(lost, found.parameter >= 0.5)
@@ -247,6 +248,59 @@ def test_a_branch_the_coarse_step_loses_is_found_crossing_in_between(section):
     assert finer.label == "turning" and finer.branch == finer.labels.index("turning")
 
 
+def test_the_branch_that_crosses_is_refined_beside_one_that_turns_stable():
+    """Two modes whose shapes turn by 45 deg over one step: A unstable at the first speed and
+    damped at the second, B the other way, its damping through zero at 1.94286 m/s.  The
+    refinement follows the tracked branches (a separate assignment of the unstable mode took A
+    to B's mode, and reported the range's end on A)."""
+    def solver(*args, flow_speed=0.0, **kwargs):
+        p = flow_speed - 1.0
+        turn = math.pi / 4 * p
+        a = [math.cos(turn), 0.0, math.sin(turn)]
+        b = [math.sin(turn), math.cos(turn), 0.0]
+        values = [3 * (1e-3 + 1j) + p * (3.6 * (-1e-2 + 1j) - 3 * (1e-3 + 1j)),
+                  5 * (-1e-2 + 1j) + p * (3.03 * (1e-3 + 1j) - 5 * (-1e-2 + 1j))]
+        return SimpleNamespace(eigenvalues=np.array(values),
+                               mode_shapes=np.array([a, b], dtype=complex), labels=["A", "B"])
+
+    found = symblade.flutter_boundary(None, None, [1.0, 2.0], air_density=1.0, solver=solver,
+                                      tolerance=1e-6)
+    crossing = 1.0 + 0.05 / (0.05 + 3.03e-3)  # B's real part through zero
+    assert found.found and found.speed == pytest.approx(crossing, abs=1e-6)
+    assert (found.label, found.branch) == ("B", 1)
+
+
+def test_a_mode_entering_unstable_near_another_is_no_crossing(section):
+    """Above 0.5 m/s a slightly unstable mode takes a lost mode's place, sharing MAC 0.2 with
+    the section's first mode and 2 % above its frequency: across the refined bracket it
+    continues no damped mode (MAC 0.9 at least), so the crossing found is the section's."""
+    def solver(model, aerodynamics, flow_speed=0.0, **kwargs):
+        values, shapes = model.structural_modes(1.0, flow_speed, aerodynamics)
+        n = shapes.shape[1]
+        out = np.zeros((len(values) + 1, n + 2), dtype=complex)
+        out[:-1, :n] = shapes
+        first = int(np.argmin(np.abs(values)))
+        if flow_speed >= 0.5:
+            out[-1, :n] = math.sqrt(0.2) * shapes[first] / np.linalg.norm(shapes[first])
+            out[-1, n + 1] = math.sqrt(0.8)
+            extra = complex(1e-4 * abs(values[first]), 1.02 * abs(values[first].imag))
+        else:
+            out[-1, n] = 1.0
+            extra = 3.0 * (-3e-3 + 1j)
+        return SimpleNamespace(eigenvalues=np.append(values, extra), mode_shapes=out,
+                               labels=[f"{k + 1}. mode" for k in range(len(values))] + ["extra"])
+
+    speeds = np.linspace(0.05, 1.5, 25)
+    alone = symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
+                                      solver=section_solver, tolerance=1e-4)
+    found = symblade.flutter_boundary(section, "quasi-steady", speeds, air_density=1.0,
+                                      solver=solver, tolerance=1e-4)
+    assert found.found and found.speed == pytest.approx(alone.speed, abs=1e-4)
+    assert found.label == alone.label
+    assert found.reason.startswith("between 0.472917 and 0.533333 m/s a mode outside the "
+                                   "tracked branches is unstable above")
+
+
 def test_a_rotor_mode_lost_between_two_speeds_is_found_crossing():
     """Blade I with its centre of gravity 5 cm behind the pitch axis, A 5 cm ahead, in hover:
     a flap mode goes unstable at 7.852 Hz, its shape changing too much between 4 and 8 Hz for
@@ -260,6 +314,8 @@ def test_a_rotor_mode_lost_between_two_speeds_is_found_crossing():
                                       n_elements=16, n_modes=8)
     assert found.found and found.rotor_speed_hz == pytest.approx(7.8521, abs=1e-3)
     assert found.frequency_hz == pytest.approx(14.531, abs=1e-2)
+    # named by its own label at the crossing, marked: no tracked branch leads to it
+    assert (found.branch, found.label) == (None, "1. Flap (its label there; no tracked branch)")
 
 
 def test_a_refinement_solve_that_fails_is_repeated_then_named(section):

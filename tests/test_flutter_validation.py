@@ -279,6 +279,7 @@ def test_goland_flutter_speed_converges_at_the_elements_rate():
 def test_goland_sweep_marks_the_unstable_points():
     found = goland_flutter("elastic axis")
     branch = found.branch
+    assert branch is not None  # (None would index every branch)
     below = found.parameter < found.speed
     assert not found.unstable[below, branch].any()
     assert found.unstable[np.argmax(found.parameter > found.speed), branch]

@@ -43,6 +43,7 @@ def test_mass_balance_boundary_falls_as_the_centre_of_gravity_moves_aft(balance)
     for offset in OFFSETS[1:]:
         boundary = balance[offset]
         k = np.searchsorted(SPEEDS_HZ, boundary.rotor_speed_hz)
+        assert boundary.branch is not None  # (None would index every branch)
         assert not boundary.unstable[k - 1, boundary.branch]
         branch = boundary.frequencies_hz[k - 1:k + 1, boundary.branch]
         assert 0.8 * branch.min() < boundary.frequency_hz < 1.2 * branch.max()

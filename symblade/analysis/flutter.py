@@ -23,12 +23,13 @@ Crossings, between two neighbouring speeds of the sweep:
 * flutter: a tracked branch with a complex eigenvalue (damped frequency above
   ``FREQUENCY_FLOOR`` of its natural frequency at both ends) whose damping ratio
   zeta = -Re(lambda)/|lambda| goes from at least -``NEUTRAL_DAMPING`` to below it (rounding
-  leaves an undamped structure's roots real parts of either sign); or a complex mode unstable
-  at the upper speed that continues (by the assignment's cost) none unstable at the lower one:
-  a branch the step lost (its shape changed beyond LOST_MAC between coarse speeds) or a mode
-  new to the solved ones.  Such a bracket is kept only if, refined, the unstable mode at its
-  upper end continues a damped one at its lower end (across the narrow bracket the modes are
-  followed reliably); else the search goes on, and the result's reason says where;
+  leaves an undamped structure's roots real parts of either sign); where no branch crosses
+  in the interval, the modes that the assignment gives no branch (a branch's mode whose shape
+  the step changed beyond LOST_MAC, or a mode new to the solved ones) going from all damped to
+  one unstable.  Such an untracked bracket is kept only if, refined, its unstable mode
+  continues a damped one across the narrow bracket (the joint assignment of all modes, at a
+  MAC of at least CONTINUITY_MAC); else (a mode that entered the solved ones unstable) the
+  search goes on, and the result's reason says where;
 * divergence: the margin d(V) = max over the modes of [Re(lambda) for a real eigenvalue,
   -|lambda| for a complex one] goes from negative to non-negative: a frequency collapsing to
   zero and a real eigenvalue leaving through the origin.  d is continuous through a static
@@ -39,7 +40,8 @@ BIT 11, 1971, 168-174), with a solve at each new point, until the bracket is nar
 ``tolerance``: on d (divergence), or (flutter) on the largest -zeta - NEUTRAL_DAMPING among the
 modes of the branches still damped at the bracket's lower end (past a coalescence the two
 merged branches share frequency and shape, and either may carry the unstable root; that
-largest value crosses zero where the first of them does).  The reported point is one more
+largest value crosses zero where the first of them does), for an untracked bracket among those
+modes no branch takes.  The reported point is one more
 solve at the last secant point, so that its frequency belongs to its speed; the mode reported
 there is the one that goes unstable: the mode followed (by the assignment's cost) from the
 unstable mode at the bracket's upper end, not the least damped one at the point, which on a
@@ -77,6 +79,9 @@ MAX_REFINEMENTS = 100
 # left the solved modes (another mode entered the n_modes of smallest |lambda| in its place):
 # it is lost there (NaN), not followed onto that mode, and found again where its shape returns
 LOST_MAC = 0.1
+# a mode outside the tracked branches continues a damped one across a refined bracket only at
+# least this alike (a mode entering the solved ones keeps nothing of the one it replaces)
+CONTINUITY_MAC = 0.9
 
 
 @dataclass
@@ -87,10 +92,10 @@ class StabilityBoundary:
     "rotor_speed_hz" (``parameter`` in Hz).  When ``found``: ``speed`` the flow speed [m/s] and
     ``rotor_speed_hz`` the rotor speed [Hz] at the crossing (one of them the fixed one),
     ``frequency_hz`` the branch's damped frequency there (0 for a divergence), ``label`` the
-    branch that goes unstable (for a mode none of the tracked branches leads to, its own label
-    at the crossing), and ``reason`` what the crossing leaves out (branches already unstable at
-    the first value; brackets found to be no crossing), empty if nothing; else these are None
-    and ``reason`` says why.  The sweep, one
+    branch that goes unstable (for a mode no tracked branch leads to, its own label at the
+    crossing, marked so), and ``reason`` what the crossing leaves out (branches already
+    unstable at the first value; untracked brackets found to be no crossing), empty if
+    nothing; else these are None and ``reason`` says why.  The sweep, one
     row per requested value of the parameter: ``frequencies_hz``, ``natural_frequencies_hz``,
     ``damping_ratios``, ``eigenvalues`` (n_values, n_branches) per tracked branch named
     ``labels``, NaN where the branch is lost (module docstring); ``unstable`` marks the points
@@ -301,12 +306,12 @@ def _boundary(kind, blade, aerodynamics, speeds, rotor_speed_hz, air_density, ro
 
     boundary = dict(kind=kind, swept=swept, parameter=values, labels=labels,
                     eigenvalues=eigenvalues, mac=mac, tolerance=math.nan)
-    brackets = _flutter_brackets(eigenvalues, history) if kind == "flutter" else \
-        _divergence_brackets([h[0] for h in history])
-    refuted = []  # flutter brackets whose refined crossing was a mode lost to the tracking
-    for k in brackets:
-        found = _refined(kind, k, values, history, columns, labels, fixed, swept, tolerance,
-                         solve, boundary)
+    brackets = _flutter_brackets(eigenvalues, history, columns) if kind == "flutter" else \
+        ((k, True) for k in _divergence_brackets([h[0] for h in history]))
+    refuted = []  # untracked flutter brackets whose refined crossing was no continuation
+    for k, tracked in brackets:
+        found = _refined(kind, k, tracked, values, history, columns, labels, fixed, swept,
+                         tolerance, solve, boundary)
         if found is not None:
             found.reason = "; ".join(filter(None, [_unstable_at_start(found, swept),
                                                    refuted and _refuted_text(refuted, swept)]))
@@ -338,16 +343,16 @@ def _unstable_at_start(found, swept) -> str:
 def _refuted_text(refuted, swept) -> str:
     unit = "m/s" if swept == "flow_speed" else "Hz"
     return ("between " + ", ".join(f"{a:.6g} and {b:.6g} {unit}" for a, b in refuted)
-            + " a mode the coarse step did not follow from a damped one is unstable above; "
-            "refined, it continues no damped mode: no crossing there")
+            + " a mode outside the tracked branches is unstable above; refined, it continues "
+            f"no damped mode (MAC below {CONTINUITY_MAC:g} across the bracket): no crossing "
+            "found there")
 
 
-def _refined(kind, k, values, history, columns, labels, fixed, swept, tolerance, solve,
-             boundary):
+def _refined(kind, k, tracked, values, history, columns, labels, fixed, swept, tolerance,
+             solve, boundary):
     """The StabilityBoundary of the crossing bracketed by the sweep's values k and k + 1,
-    refined (module docstring); None where a flutter bracket's refined upper end holds no
-    mode that continues a damped one at its lower end (the bracket came from a mode whose
-    continuation the coarse step lost, already unstable below)."""
+    refined (module docstring); None where an untracked flutter bracket (``tracked`` False)
+    refines to no continuation of a damped mode."""
     low, high = values[k], values[k + 1]
     width = tolerance if tolerance is not None else DEFAULT_RELATIVE_TOLERANCE * max(high, 1e-300)
     if width >= high - low:
@@ -358,18 +363,30 @@ def _refined(kind, k, values, history, columns, labels, fixed, swept, tolerance,
                          "give a smaller tolerance")
     boundary = dict(boundary, tolerance=width)
     refinements = []
+    reference = _reference(history[:k + 1], columns[:k + 1])
     if kind == "flutter":
         # past a coalescence the two merged branches share frequency and shape: the margin is
-        # the largest over the modes that do not continue one unstable at the bracket's lower
-        # end, whichever of the two the assignment gives the unstable root
-        lower = history[k]
+        # the largest over the modes of the branches still damped at the bracket's lower end,
+        # whichever of the two the assignment gives the unstable root; for an untracked
+        # bracket over the modes no branch takes
+        damped = np.array([_flutter_margin(e) < 0 for e in reference[0]])
 
         def margin(end):
             return end[2][0]
 
         def end_at(point, state):
-            # (point, state, (margin, its mode's column in state))
-            return (point, state, _unstable_mode(lower, state))
+            # (point, state, (margin, its mode's column in state, its branch or None))
+            column, _ = _match(reference, state)
+            best = (-math.inf, None, None)
+            for j in np.flatnonzero(damped & (column >= 0)):
+                value = state[0][column[j]]
+                if _complex(value) and _flutter_margin(value) > best[0]:
+                    best = (_flutter_margin(value), column[j], int(j))
+            if not tracked:  # (a branch's mode may come back within LOST_MAC inside)
+                free = _untracked_margin(reference, state)
+                if free[0] > best[0]:
+                    best = (*free, None)
+            return (point, state, best)
 
         def evaluate(point):
             end = end_at(point, solve(point))
@@ -390,28 +407,23 @@ def _refined(kind, k, values, history, columns, labels, fixed, swept, tolerance,
 
         ends = [(low, history[k], None), (high, history[k + 1], None)]
 
-    crossing, unstable, damped = _illinois(ends, margin, evaluate, width)
+    crossing, unstable, damped_end = _illinois(ends, margin, evaluate, width)
     point, state, _ = crossing
     if kind == "flutter":
         # the mode that goes unstable, at the upper end (its margin non-negative) and followed
-        # to the reported point; its branch the tracked one it continues (None: a mode none
-        # of the branches leads to, named by its own label)
-        _, column = unstable[2]
-        # across the refined bracket the modes are followed reliably: the unstable one must
-        # continue a damped mode at its lower end
-        before = _followed(unstable[1], column, damped[1])
-        if before < 0 or _flutter_margin(damped[1][0][before]) >= 0:
+        # to the reported point
+        _, column, branch = unstable[2]
+        if branch is None and not _continues_damped(unstable[1], column, damped_end[1]):
             return None
-        tracked, _ = _match(_reference(history[:k + 1], columns[:k + 1]), unstable[1])
-        branch = next((int(j) for j in np.flatnonzero(tracked == column)), None)
         mode = _followed(unstable[1], column, state)
         if mode < 0:  # no mode of its shape at the reported point: the upper end reported
             point, state, mode = unstable[0], unstable[1], column
         frequency = abs(state[0][mode].imag) / (2 * math.pi)
-        label = labels[branch] if branch is not None else state[2][mode]
+        label = labels[branch] if branch is not None else \
+            f"{state[2][mode]} (its label there; no tracked branch)"
     else:
         frequency = 0.0
-        branch = _collapsing_branch(_reference(history[:k + 1], columns[:k + 1]), unstable[1])
+        branch = _collapsing_branch(reference, unstable[1])
         label = labels[branch]
     at = {"speed": float(point), "rotor_speed_hz": fixed.get("rotor_speed_hz")} \
         if swept == "flow_speed" else {"speed": fixed["flow_speed"], "rotor_speed_hz": float(point)}
@@ -492,36 +504,43 @@ def _complex(eigenvalue) -> bool:
     return abs(eigenvalue.imag) > FREQUENCY_FLOOR * abs(eigenvalue)
 
 
-def _flutter_brackets(eigenvalues, history):
-    """The intervals k ([k, k + 1]) in order where a complex branch's real part goes from
-    negative to non-negative, or where a mode that continues none unstable at k
-    (``_unstable_mode``: a branch lost between the two speeds, its shape changed beyond
-    LOST_MAC, or a mode new to the solved ones) is unstable at k + 1."""
+def _flutter_brackets(eigenvalues, history, columns):
+    """(k, tracked) in order: the intervals [k, k + 1] where a complex branch's real part goes
+    from negative to non-negative (tracked), else where the modes that no branch takes
+    (``_untracked_margin``: a branch's mode whose shape the step changed beyond LOST_MAC, or a
+    mode new to the solved ones) go from all damped to one unstable (untracked)."""
     for k in range(len(eigenvalues) - 1):
-        tracked = any(
-            not (np.isnan(a) or np.isnan(b)) and _complex(a) and _complex(b)
-            and _flutter_margin(a) < 0 <= _flutter_margin(b)
-            for a, b in zip(eigenvalues[k], eigenvalues[k + 1]))
-        if tracked or _unstable_mode(history[k], history[k])[0] < 0 <= \
-                _unstable_mode(history[k], history[k + 1])[0]:
-            yield k
+        if any(not (np.isnan(a) or np.isnan(b)) and _complex(a) and _complex(b)
+               and _flutter_margin(a) < 0 <= _flutter_margin(b)
+               for a, b in zip(eigenvalues[k], eigenvalues[k + 1])):
+            yield k, True
+            continue
+        reference = _reference(history[:k + 1], columns[:k + 1])
+        if _untracked_margin(reference, history[k])[0] < 0 <= \
+                _untracked_margin(reference, history[k + 1])[0]:
+            yield k, False
 
 
-def _unstable_mode(lower, state):
+def _untracked_margin(reference, state):
     """(margin, column): the largest flutter margin among the complex modes of ``state`` that
-    do not continue (by the tracking's assignment, _match) a mode unstable at the speed
-    ``lower`` (each state: eigenvalues, shapes as columns, labels), and that mode's column;
-    (-inf, None) where there is none.  At ``lower`` itself it is negative: its unstable modes
-    are their own continuation."""
-    values = lower[0]
-    unstable = np.array([_complex(e) and _flutter_margin(e) >= 0 for e in values])
-    continued = _match((values[unstable], lower[1][:, unstable]), state)[0]
-    excluded = set(continued[continued >= 0].tolist())
+    the tracking's assignment (_match) gives no branch of ``reference``, and that mode's
+    column; (-inf, None) where there is none."""
+    column, _ = _match(reference, state)
+    taken = set(column[column >= 0].tolist())
     best = (-math.inf, None)
     for m, value in enumerate(state[0]):
-        if m not in excluded and _complex(value) and _flutter_margin(value) > best[0]:
+        if m not in taken and _complex(value) and _flutter_margin(value) > best[0]:
             best = (_flutter_margin(value), m)
     return best
+
+
+def _continues_damped(state, column, lower) -> bool:
+    """Whether mode ``column`` of ``state`` continues a damped mode of ``lower`` (a speed just
+    below it): by the joint assignment of all of ``state``'s modes to ``lower``'s, at a MAC of
+    at least CONTINUITY_MAC."""
+    mapped, mac = _match(state[:2], lower)
+    return bool(mapped[column] >= 0 and mac[column] >= CONTINUITY_MAC
+                and _flutter_margin(lower[0][mapped[column]]) < 0)
 
 
 def _flutter_margin(eigenvalue) -> float:
@@ -580,8 +599,10 @@ def _illinois(ends, margin, evaluate, width):
     for _ in range(MAX_REFINEMENTS):
         if b[0] - a[0] <= width:
             return _interpolated(a, b, fa, fb, evaluate), b, a
-        point = (a[0] * fb - b[0] * fa) / (fb - fa)
+        with np.errstate(invalid="ignore"):  # (-inf: no mode free for an untracked margin)
+            point = (a[0] * fb - b[0] * fa) / (fb - fa)
         # keep the new point inside, off the ends: a secant sliding to one end is bisected
+        # (as is the NaN of an infinite margin)
         lo, hi = a[0] + 0.05 * (b[0] - a[0]), b[0] - 0.05 * (b[0] - a[0])
         if not lo <= point <= hi:
             point = 0.5 * (a[0] + b[0])
@@ -606,7 +627,10 @@ def _interpolated(a, b, fa, fb, evaluate):
     secant point, so that the reported frequency belongs to the reported speed."""
     if fb == 0.0:
         return b
-    point = (a[0] * fb - b[0] * fa) / (fb - fa) if fb != fa else 0.5 * (a[0] + b[0])
+    with np.errstate(invalid="ignore"):  # (an untracked margin is -inf where no mode is free)
+        point = (a[0] * fb - b[0] * fa) / (fb - fa) if fb != fa else math.nan
+    if not math.isfinite(point):
+        point = 0.5 * (a[0] + b[0])
     return _inside(evaluate, min(max(point, a[0]), b[0]), a[0], b[0])
 
 
