@@ -368,7 +368,7 @@ def _refined(kind, k, tracked, values, history, columns, labels, fixed, swept, t
         # past a coalescence the two merged branches share frequency and shape: the margin is
         # the largest over the modes of the branches still damped at the bracket's lower end,
         # whichever of the two the assignment gives the unstable root; for an untracked
-        # bracket over the modes no branch takes
+        # bracket over the modes no branch takes as well
         damped = np.array([_flutter_margin(e) < 0 for e in reference[0]])
 
         def margin(end):
