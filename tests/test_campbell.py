@@ -17,36 +17,42 @@ from symblade.reports.campbell_plot import plot_campbell  # noqa: E402
 
 def synthetic_fan():
     speeds = np.linspace(0.0, 1.0, 11)
-    linear = 1.0 + 0.5 * speeds  # meets 3P at n = 0.4 exactly, 6P at 1/5.5
-    stiffened = np.sqrt(0.8**2 + 2.0 * speeds**2)  # Southwell form: meets 3P at n = 0.8/sqrt(7)
+    linear = 1.0 + 0.5 * speeds  # meets 3P at n = 0.4 (a grid speed), 6P at 1/5.5
+    # Southwell's form: meets 3P at n = 0.8/sqrt(7), 6P at 0.8/sqrt(34)
+    stiffened = np.sqrt(0.8**2 + 2.0 * speeds**2)
     return SimpleNamespace(labels=["1. Flap", "1. Lag"], rotor_speeds_hz=speeds,
                            frequencies_hz=np.column_stack([linear, stiffened]))
 
 
-def test_linear_branch_crossing_is_exact():
-    found = branch_crossings(*(lambda f: (f.rotor_speeds_hz, f.frequencies_hz[:, 0]))(
-        synthetic_fan()), 3, "1. Flap")
+def test_southwell_branch_crossing_is_exact():
+    """f^2 = 0.64 + 2 n^2 (a branch stiffened by the rotation) meets 3P at n = 0.8 / sqrt(7):
+    the interpolation of f^2 linear in n^2 finds it exactly on the coarse grid."""
+    fan = synthetic_fan()
+    found = branch_crossings(fan.rotor_speeds_hz, fan.frequencies_hz[:, 1], 3, "1. Lag")
     assert len(found) == 1
-    assert math.isclose(found[0].rotor_speed_hz, 0.4, rel_tol=1e-12)
-    assert math.isclose(found[0].frequency_hz, 1.2, rel_tol=1e-12)
-    assert math.isclose(found[0].rpm, 24.0, rel_tol=1e-12)
+    assert math.isclose(found[0].rotor_speed_hz, 0.8 / math.sqrt(7.0), rel_tol=1e-12)
+    assert math.isclose(found[0].frequency_hz, 2.4 / math.sqrt(7.0), rel_tol=1e-12)
+    assert math.isclose(found[0].rpm, 48.0 / math.sqrt(7.0), rel_tol=1e-12)
 
 
-def test_curved_branch_crossing_converges_with_the_sampling():
-    exact = 0.8 / math.sqrt(7.0)
+def test_other_branch_crossings_converge_in_the_square_of_the_step():
+    """f = 1 + 0.5 n (no Southwell form) meets 6P at n = 1 / 5.5: second order in the step."""
     errors = []
     for count in (11, 41, 161):
         speeds = np.linspace(0.0, 1.0, count)
-        (c,) = branch_crossings(speeds, np.sqrt(0.64 + 2.0 * speeds**2), 3)
-        errors.append(abs(c.rotor_speed_hz - exact))
-    assert errors[-1] < 1e-4 and errors[0] / errors[-1] > 10  # converging with the step
+        (c,) = branch_crossings(speeds, 1.0 + 0.5 * speeds, 6)
+        errors.append(abs(c.rotor_speed_hz - 1 / 5.5))
+    assert errors[-1] < 1e-5
+    assert errors[0] / errors[1] > 10.0 and errors[1] / errors[2] > 10.0  # (steps 4x finer)
 
 
 def test_all_crossings_sorted_and_written(tmp_path):
     found = campbell_crossings(synthetic_fan(), orders=(3, 6))
     assert [(c.branch, c.order) for c in found] == [("1. Lag", 6), ("1. Flap", 6), ("1. Lag", 3),
                                                     ("1. Flap", 3)]
-    assert math.isclose(found[1].rotor_speed_hz, 1 / 5.5, rel_tol=1e-12)
+    # the Southwell branch's 6P crossing exactly, the linear branch's to its interpolation
+    assert math.isclose(found[0].rotor_speed_hz, 0.8 / math.sqrt(34.0), rel_tol=1e-12)
+    assert math.isclose(found[1].rotor_speed_hz, 1 / 5.5, rel_tol=3e-3)
     path = tmp_path / "crossings.csv"
     write_crossings_csv(found, path)
     lines = path.read_text().splitlines()

@@ -2,18 +2,24 @@
 
 A rotor turning at n [Hz] excites at the harmonics k n (k = 1, 2, ...: "1P", "2P", ...; 3P and 6P
 for a three-bladed wind turbine).  A branch f_j(n) of a FanDiagram crosses order k where
-g(n) = f_j(n) - k n changes sign; between two neighbouring speeds of the tracked branch (the
-refined speeds included) g is taken linear, so the crossing is
+g(n) = f_j(n) - k n changes sign (f, n >= 0: where h = f^2 - k^2 n^2 does); between two
+neighbouring speeds of the tracked branch (the refined speeds included) f^2 is taken linear in
+n^2, Southwell's form f^2 = f_0^2 + S n^2 of a branch stiffened by the rotation, so that h is
+linear in x = n^2 and the crossing is
 
-    n* = n_a + (n_b - n_a) g(n_a) / (g(n_a) - g(n_b)),   f* = k n*
+    x* = x_a + (x_b - x_a) h_a / (h_a - h_b),   n* = sqrt(x*),   f* = k n*
 
-(the secant root of g on the bracketing interval).  A speed where g is exactly zero is one
-crossing.  Speeds of zero frequency or the rest speed n = 0 never cross an order k >= 1 there
-(f = k n = 0 would need a rigid mode).
+(the secant root of h on the bracketing interval): exact on a Southwell branch, second order in
+the speed step on any other.  On the paper's blade IV (0 to 7 Hz, against 701 speeds) the
+crossings are within 0.64 % on 8 speeds and 0.035 % on 71, where g linear in n would put the
+first flap branch's, steepest from rest, 9 % to 20 % and 0.29 % late (docs/campbell.md).  A
+speed where g is exactly zero is one crossing.  Speeds of zero frequency or the rest speed n = 0 never cross
+an order k >= 1 there (f = k n = 0 would need a rigid mode).
 """
 from __future__ import annotations
 
 import csv
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,7 +69,10 @@ def branch_crossings(speeds_hz, frequencies_hz, order: int, branch: str = "") ->
         if ga == 0.0 and speeds[a] > 0.0:
             found.append(Crossing(branch, int(order), float(speeds[a]), float(values[a])))
         elif ga * gb < 0.0:
-            n = speeds[a] + (speeds[a + 1] - speeds[a]) * ga / (ga - gb)
+            xa, xb = speeds[a] ** 2, speeds[a + 1] ** 2
+            ha = values[a] ** 2 - order**2 * xa
+            hb = values[a + 1] ** 2 - order**2 * xb
+            n = math.sqrt(xa + (xb - xa) * ha / (ha - hb))
             found.append(Crossing(branch, int(order), float(n), float(order * n)))
     if len(speeds) and gap[-1] == 0.0 and speeds[-1] > 0.0:
         found.append(Crossing(branch, int(order), float(speeds[-1]), float(values[-1])))
