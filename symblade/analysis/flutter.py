@@ -329,15 +329,20 @@ def _unstable_at_start(found, swept) -> str:
     value (no crossing of theirs is sought there), with their damping ratios."""
     if found.kind != "flutter":
         return ""
-    first = found.eigenvalues[0]
     unit = "m/s" if swept == "flow_speed" else "Hz"
     already = [f"{found.labels[j]} (zeta {found.damping_ratios[0, j]:.3g})"
-               for j in range(first.size) if not np.isnan(first[j]) and _complex(first[j])
-               and _flutter_margin(first[j]) >= 0]
+               for j in _unstable_at_first(found.eigenvalues)]
     if not already:
         return ""
     return (f"already unstable at the first value, {found.parameter[0]:.6g} {unit}: "
             f"{', '.join(already)}; the crossing found is the first of a mode damped below it")
+
+
+def _unstable_at_first(eigenvalues) -> list:
+    """The tracked branches (columns of ``eigenvalues``, values x branches) complex and
+    unstable at the first value."""
+    return [j for j, value in enumerate(eigenvalues[0])
+            if not np.isnan(value) and _complex(value) and _flutter_margin(value) >= 0]
 
 
 def _refuted_text(refuted, swept) -> str:
@@ -567,9 +572,7 @@ def _no_crossing_reason(kind, values, swept, eigenvalues, history) -> str:
     unit = "m/s" if swept == "flow_speed" else "Hz"
     span = f"{values[0]:.6g} to {values[-1]:.6g} {unit}"
     if kind == "flutter":
-        unstable = [j for j in range(eigenvalues.shape[1])
-                    if _complex(eigenvalues[0, j]) and _flutter_margin(eigenvalues[0, j]) >= 0]
-        if unstable:
+        if _unstable_at_first(eigenvalues):
             return (f"no flutter crossing from {span}: already unstable at the first value, "
                     f"{values[0]:.6g} {unit} (a boundary below the range)")
         later = [f"{value:.6g}" for value, state in zip(values, history)
