@@ -383,6 +383,38 @@ def test_the_helpers_quadrature_is_the_generated_one():
     assert np.abs(compiled).max() > 0
 
 
+@pytest.mark.parametrize("module_name, batch, leading", [
+    *((f"element_order{order}", "element_matrices_batch", ()) for order in (1, 2, 3)),
+    ("cutting_forces", "element_cutting_forces_batch", (0.3,))])
+def test_an_uncompiled_batch_loop_is_the_compiled_one(module_name, batch, leading):
+    """An uncompiled call runs a generated batch loop (row e of the element parameters ->
+    out[e]) as one call of its kernel on the parameters' columns (python_stand_in): the compiled
+    loop's values to rounding, every entry of out written (it starts as garbage), over more
+    elements than the stand-in takes at a time and with angles (the pitch, the precone) that
+    differ between elements."""
+    from symblade.analysis import parallel_compile
+    from symblade.fem import kernels
+
+    module = kernels._module(module_name)
+    names = kernels.declarations().ELEMENT_PARAMETERS
+    rng = np.random.default_rng(11)
+    n_elements = parallel_compile._BATCH_CHUNK + 37
+    parameters = rng.uniform(0.5, 2.0, (n_elements, len(names)))
+    parameters[:, names.index("pitch")] = rng.uniform(-1.0, 1.0, n_elements)
+    shape = (n_elements, 6) if leading else (n_elements, len(kernels.declarations().OUTPUTS),
+                                             module.N_DOFS, module.N_DOFS)
+    compiled, numpy = np.empty(shape), np.full(shape, np.nan)
+    kernel = getattr(module, batch)
+    kernel(*leading, parameters, compiled)
+    stand_in = parallel_compile.python_stand_in(kernel.py_func)
+    assert stand_in is not kernel.py_func
+    stand_in(*leading, parameters, numpy)
+    scale = np.abs(compiled).reshape(n_elements, -1).max(axis=1)
+    assert np.all(scale > 0)
+    error = np.abs(numpy - compiled).reshape(n_elements, -1).max(axis=1)
+    assert np.all(error <= 1e-13 * scale), error.max()
+
+
 def test_the_uncompiled_statics_products_are_the_compiled_ones():
     """An uncompiled deformed solve runs the generated statics' field-matrix products and the
     deformed inertia's element matrices as NumPy products (python_stand_in): the same values as

@@ -166,13 +166,24 @@ Dispatcher._compile_for_args = _recording
 # argument types they were called with, short of compiling them: Numba's type inference of
 # each (the part of a compile that checks what the printer wrote: every name, function and
 # operation supported for those types; docs/performance.md, "Test suite"), {"typed": {kernel:
-# return type}, "errors": {kernel: error}}.  A kernel that calls another kernel (a batch loop)
-# is left out: typing it would compile that kernel.
+# return type}, "errors": {kernel: error}}.  A kernel that calls another kernel (a loop) is not
+# typed itself, which would compile the kernel it calls.  Run as Python, a batch loop (row e of
+# the parameters -> out[e]) calls its kernel once on the parameters' columns
+# (symblade.analysis.parallel_compile.BATCH_LOOPS): that kernel is typed for the arguments the
+# compiled loop passes it (the loop's leading arguments, a float of each parameter, out[e]).
 TYPE_INFERENCE = """
 from numba.core import compiler, typed_passes
 from numba.core.registry import cpu_target
 cpu_target.target_context.refresh()
 out = {"typed": {}, "errors": {}}
+for loop, loop_types in list(CALLED.items()):
+    kernel_name = parallel_compile.BATCH_LOOPS.get(loop.py_func.__name__)
+    if kernel_name is not None:
+        *leading, parameters, rows_out = loop_types
+        kernel = getattr(sys.modules[loop.py_func.__module__], kernel_name)
+        count = kernel.py_func.__code__.co_argcount - len(leading) - 1
+        CALLED.setdefault(kernel, (*leading, *[parameters.dtype] * count,
+                                   rows_out.copy(ndim=rows_out.ndim - 1)))
 for kernel, argument_types in CALLED.items():
     module = sys.modules[kernel.py_func.__module__]
     if any(isinstance(getattr(module, name, None), Dispatcher)

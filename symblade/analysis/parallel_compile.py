@@ -695,9 +695,63 @@ def _numpy_inertia(module):
     return element_inertia
 
 
+# elements a batch stand-in evaluates at a time (its temporaries: an array of that many values
+# for each line of the kernel)
+_BATCH_CHUNK = 1024
+
+
+def _elementwise_math():
+    """The math module's functions the generated kernels call, for arrays: the transcendental
+    ones element by element through the math module itself (the values of a scalar call; a
+    kernel calls them a few times an element), sqrt by NumPy (correctly rounded, as math's)."""
+    import math
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    def elementwise(function, n_arguments):
+        each = np.frompyfunc(function, n_arguments, 1)
+        return lambda *values: np.asarray(each(*values), dtype=np.float64)
+
+    return SimpleNamespace(pi=math.pi, sqrt=np.sqrt, cos=elementwise(math.cos, 1),
+                           sin=elementwise(math.sin, 1), atan2=elementwise(math.atan2, 2))
+
+
+def _numpy_batch(module, kernel_name: str):
+    """A generated batch loop (``parameters`` row e -> ``out[e]`` by the straight-line kernel
+    ``kernel_name``, after leading scalar arguments such as the cutting forces' xi) as one call
+    of that kernel's Python code on the parameters' columns: each line of the kernel one NumPy
+    operation over the elements, the loop's operations in its order (equal to rounding),
+    instead of every line interpreted once per element."""
+    from types import FunctionType
+
+    import numpy as np
+
+    scalar = getattr(module, kernel_name).py_func
+    on_columns = FunctionType(scalar.__code__, dict(scalar.__globals__, math=_elementwise_math()))
+
+    def batch(*arguments):
+        *leading, parameters, out = arguments
+        for first in range(0, parameters.shape[0], _BATCH_CHUNK):
+            stop = first + _BATCH_CHUNK
+            # the kernel writes out[k, i, j] for all the chunk's elements at once: a view with
+            # the element index last
+            on_columns(*leading, *np.ascontiguousarray(parameters[first:stop].T),
+                       np.moveaxis(out[first:stop], 0, -1))
+
+    return batch
+
+
+# the generated batch loops an uncompiled call runs as one call of their kernel on the
+# parameters' columns (_numpy_batch): loop -> kernel
+BATCH_LOOPS = {"element_matrices_batch": "element_matrices",
+               "element_cutting_forces_batch": "element_cutting_forces"}
+
 # the generated kernels an uncompiled call runs as NumPy products: name -> the stand-in of a
 # module's kernel of that name
 _NUMPY_STAND_INS = {"element_quadrature": _numpy_quadrature, "element_inertia": _numpy_inertia,
+                    **{loop: (lambda module, kernel=kernel: _numpy_batch(module, kernel))
+                       for loop, kernel in BATCH_LOOPS.items()},
                     **{name: (lambda module, name=name: _numpy_field_products(module)[name])
                        for name in ("_field_rows", "_add_field_form")}}
 _STAND_INS: dict = {}
