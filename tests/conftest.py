@@ -48,8 +48,8 @@ TESTS = Path(__file__).resolve().parent
 # run one after the other, the second of them ended the run)
 LONGEST = ("foundation_copy", "rayleigh_free_copy")
 
-# The niceness of the background jobs' own threads and processes: the test process and
-# PRECOMPILE take the cores first
+# The niceness the background jobs' own threads and processes add to the session's: the test
+# process and PRECOMPILE take the cores first
 BACKGROUND_NICENESS = 10
 
 # The variable that names, for the background jobs' processes, the file that exists once
@@ -123,9 +123,8 @@ class BackgroundJobs:
             return self._queue.pop(waited[0] if waited else 0)
 
     def _work(self, helper: bool) -> None:
-        if not helper and hasattr(os, "setpriority"):
-            # (Linux: this thread alone, and the processes it starts inherit it)
-            os.setpriority(os.PRIO_PROCESS, 0, BACKGROUND_NICENESS)
+        if not helper and hasattr(os, "nice"):
+            os.nice(BACKGROUND_NICENESS)  # (Linux: this thread alone; its processes inherit it)
         while (job := self._next(helper)) is not None:
             name, call = job
             future = self.futures[name]
