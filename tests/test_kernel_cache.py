@@ -1,5 +1,6 @@
 """The compiled-kernel cache: outside the package, per theory/Numba/Python build, configurable,
 a fallback where it cannot be written, and a broken entry discarded and compiled again."""
+import math
 import os
 import sys
 import warnings
@@ -413,6 +414,34 @@ def test_an_uncompiled_batch_loop_is_the_compiled_one(module_name, batch, leadin
     assert np.all(scale > 0)
     error = np.abs(numpy - compiled).reshape(n_elements, -1).max(axis=1)
     assert np.all(error <= 1e-13 * scale), error.max()
+
+
+def _branching_kernel(a, b, out):
+    out[:] = 0.0
+    out[0] = math.cos(a) * b
+    if a > 0.5:  # (a branch on a value: no array runs through it)
+        out[1] = b
+
+
+def _branching_loop(parameters, out):
+    for e in range(parameters.shape[0]):
+        _branching_kernel(parameters[e, 0], parameters[e, 1], out[e])
+
+
+def test_a_batch_loop_whose_kernel_branches_runs_as_its_loop():
+    """A kernel that does not run on arrays (a branch on a value) runs in its loop as Python:
+    the same values as the loop itself."""
+    from types import SimpleNamespace
+
+    from symblade.analysis import parallel_compile
+
+    module = SimpleNamespace(loop=SimpleNamespace(py_func=_branching_loop),
+                             kernel=SimpleNamespace(py_func=_branching_kernel))
+    parameters = np.random.default_rng(2).uniform(0.0, 1.0, (parallel_compile._BATCH_CHUNK + 3, 2))
+    expected, found = np.empty((parameters.shape[0], 2)), np.full((parameters.shape[0], 2), np.nan)
+    _branching_loop(parameters, expected)
+    parallel_compile._numpy_batch(module, "loop", "kernel")(parameters, found)
+    assert np.array_equal(found, expected) and np.any(expected[:, 1] > 0)
 
 
 def test_the_uncompiled_statics_products_are_the_compiled_ones():

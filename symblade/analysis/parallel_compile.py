@@ -700,44 +700,54 @@ def _numpy_inertia(module):
 _BATCH_CHUNK = 1024
 
 
-def _elementwise_math():
-    """The math module's functions the generated kernels call, for arrays: the transcendental
-    ones element by element through the math module itself (the values of a scalar call; a
-    kernel calls them a few times an element), sqrt by NumPy (correctly rounded, as math's)."""
-    import math
-    from types import SimpleNamespace
+class _ElementwiseMath:
+    """The math module for the generated kernels run on arrays: sqrt by NumPy (correctly
+    rounded, as math's), every other function element by element through the math module itself
+    (the values of a scalar call; a kernel calls them a few times an element), its constants as
+    they are."""
 
-    import numpy as np
+    def __init__(self):
+        import numpy as np
 
-    def elementwise(function, n_arguments):
-        each = np.frompyfunc(function, n_arguments, 1)
-        return lambda *values: np.asarray(each(*values), dtype=np.float64)
+        self.sqrt = np.sqrt
 
-    return SimpleNamespace(pi=math.pi, sqrt=np.sqrt, cos=elementwise(math.cos, 1),
-                           sin=elementwise(math.sin, 1), atan2=elementwise(math.atan2, 2))
+    def __getattr__(self, name):
+        import math
+
+        import numpy as np
+
+        value = getattr(math, name)
+        if callable(value):
+            value = np.vectorize(value, otypes=[np.float64])
+        setattr(self, name, value)
+        return value
 
 
-def _numpy_batch(module, kernel_name: str):
-    """A generated batch loop (``parameters`` row e -> ``out[e]`` by the straight-line kernel
-    ``kernel_name``, after leading scalar arguments such as the cutting forces' xi) as one call
-    of that kernel's Python code on the parameters' columns: each line of the kernel one NumPy
-    operation over the elements, the loop's operations in its order (equal to rounding),
-    instead of every line interpreted once per element."""
+def _numpy_batch(module, loop_name: str, kernel_name: str):
+    """A generated batch loop ``loop_name`` (``parameters`` row e -> ``out[e]`` by the
+    straight-line kernel ``kernel_name``, after leading scalar arguments such as the cutting
+    forces' xi) as one call of that kernel's Python code on the parameters' columns: each line
+    of the kernel one NumPy operation over the elements, the loop's operations in its order
+    (equal to rounding), instead of every line interpreted once per element.  A kernel that
+    does not run on arrays (a branch on a value, as a theory's piecewise term would print) runs
+    in the loop as Python."""
     from types import FunctionType
 
     import numpy as np
 
+    loop = getattr(module, loop_name).py_func
     scalar = getattr(module, kernel_name).py_func
-    on_columns = FunctionType(scalar.__code__, dict(scalar.__globals__, math=_elementwise_math()))
+    on_columns = FunctionType(scalar.__code__, dict(scalar.__globals__, math=_ElementwiseMath()))
 
     def batch(*arguments):
         *leading, parameters, out = arguments
         for first in range(0, parameters.shape[0], _BATCH_CHUNK):
             stop = first + _BATCH_CHUNK
-            # the kernel writes out[k, i, j] for all the chunk's elements at once: a view with
-            # the element index last
-            on_columns(*leading, *np.ascontiguousarray(parameters[first:stop].T),
-                       np.moveaxis(out[first:stop], 0, -1))
+            try:  # out[k, i, j] written for all the chunk's elements at once: the element last
+                on_columns(*leading, *np.ascontiguousarray(parameters[first:stop].T),
+                           np.moveaxis(out[first:stop], 0, -1))
+            except (TypeError, ValueError):  # (the truth value of an array: a branch)
+                loop(*leading, parameters[first:stop], out[first:stop])
 
     return batch
 
@@ -750,7 +760,8 @@ BATCH_LOOPS = {"element_matrices_batch": "element_matrices",
 # the generated kernels an uncompiled call runs as NumPy products: name -> the stand-in of a
 # module's kernel of that name
 _NUMPY_STAND_INS = {"element_quadrature": _numpy_quadrature, "element_inertia": _numpy_inertia,
-                    **{loop: (lambda module, kernel=kernel: _numpy_batch(module, kernel))
+                    **{loop: (lambda module, loop=loop, kernel=kernel:
+                              _numpy_batch(module, loop, kernel))
                        for loop, kernel in BATCH_LOOPS.items()},
                     **{name: (lambda module, name=name: _numpy_field_products(module)[name])
                        for name in ("_field_rows", "_add_field_form")}}
