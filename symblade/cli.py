@@ -260,7 +260,7 @@ def _fan(args) -> int:
         fan = fan_diagram(blade, speeds, args.elements, args.modes, order=args.order,
                           mac_threshold=args.mac_threshold, threads=args.threads,
                           equilibrium=args.equilibrium, progress=True)
-        crossings = campbell_crossings(fan, args.orders)
+        crossings = campbell_crossings(fan, args.orders, refine=args.refine_crossings)
     except (ValueError, SymbladeError) as error:
         # (a speed out of range is one of --start .. --to, in Hz)
         return _error("fan", error, {"rotor_speed_hz": "the rotor speed [Hz] of --start .. --to"})
@@ -946,6 +946,9 @@ def build_parser() -> argparse.ArgumentParser:
                           "(edge, the default) or on the lines themselves (inline)")
     fan.add_argument("--crossings", default=None,
                      help="write the crossings of branches and orders to this CSV file")
+    fan.add_argument("--refine-crossings", action="store_true",
+                     help="solve for each crossing's rotor speed (a few solves each) instead of "
+                          "interpolating it between the fan's speeds")
     fan.add_argument("--start", type=float, default=0.0, help="lowest rotor speed [Hz; rpm with --rpm] (default 0)")
     fan.add_argument("--to", type=float, default=None,
                      help="highest rotor speed [Hz; rpm with --rpm] (default: 1.25 x the rated "

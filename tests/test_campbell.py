@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import symblade  # noqa: E402
 from symblade.analysis.campbell import (branch_crossings, campbell_crossings,  # noqa: E402
                                         crossings_markdown, write_crossings_csv)
+from symblade.analysis.fan import modal_assurance  # noqa: E402
 from symblade.errors import InputError  # noqa: E402
 from symblade.reports.campbell_plot import plot_campbell  # noqa: E402
 
@@ -69,6 +70,58 @@ def test_no_crossing_at_rest_and_bad_orders():
     with pytest.raises(InputError, match="positive integers"):
         campbell_crossings(synthetic_fan(), orders=(0,))
     assert symblade.campbell_crossings is campbell_crossings
+
+
+@pytest.fixture(scope="module")
+def blade_iv_fans():
+    """Blade IV's fans of 8 and 15 speeds from rest to 7 Hz (32 elements, 8 branches)."""
+    blade = symblade.princeton_blade("IV")
+    return [symblade.fan_diagram(blade, np.linspace(0.0, 7.0, n), 32, 8, progress=False)
+            for n in (8, 15)]
+
+
+def test_refined_crossings_are_roots_of_the_solved_branch(blade_iv_fans):
+    """Refined, every crossing of the coarse fan is a speed where a solve there has the branch
+    (the mode whose shape is the fan's at the neighbouring speed) at order x speed within 1e-8;
+    the same from the finer fan within 1e-9, where the coarse fan's interpolated crossings are
+    off by up to 0.64 % (the first flap branch's 1P)."""
+    coarse, fine = blade_iv_fans
+    blade = coarse.blade
+    refined, interpolated = (campbell_crossings(coarse, (1, 2, 3), refine=value)
+                             for value in (True, False))
+    again = campbell_crossings(fine, (1, 2, 3), refine=True)
+    assert [(c.branch, c.order) for c in refined] == [(c.branch, c.order) for c in again]
+    assert len(refined) >= 6
+    moved = 0.0
+    for c, d, e in zip(refined, again, interpolated):
+        assert math.isclose(c.rotor_speed_hz, d.rotor_speed_hz, rel_tol=1e-9), (c, d)
+        moved = max(moved, abs(e.rotor_speed_hz / c.rotor_speed_hz - 1.0))
+        at = symblade.solve(blade, c.rotor_speed_hz, 32, 8)
+        below = int(np.searchsorted(coarse.rotor_speeds_hz, c.rotor_speed_hz)) - 1
+        column = coarse.labels.index(c.branch)
+        reference = coarse.results[below].vectors[:, [coarse.columns[below][column]]]
+        mac = modal_assurance(reference, at.vectors)[0]
+        frequency = at.frequencies_hz[int(np.argmax(mac))]
+        assert math.isclose(frequency, c.order * c.rotor_speed_hz, rel_tol=1e-8), (c, frequency)
+        assert c.frequency_hz == c.order * c.rotor_speed_hz
+    assert 5e-3 < moved < 7e-3  # (the refinement is not the interpolation)
+
+
+def test_a_refinement_out_of_steps_says_so(blade_iv_fans, monkeypatch):
+    from symblade.analysis import campbell
+
+    monkeypatch.setattr(campbell, "REFINE_ITERATIONS", 1)
+    with pytest.warns(symblade.SymbladeWarning, match="still above 1e-09 of it after 1 steps"):
+        campbell_crossings(blade_iv_fans[0], (1,), refine=True)
+
+
+def test_refine_refuses_bad_arguments(blade_iv_fans):
+    with pytest.raises(InputError, match="refine must be True or False"):
+        campbell_crossings(blade_iv_fans[0], (3,), refine="yes")
+    with pytest.raises(InputError, match="tolerance"):
+        campbell_crossings(blade_iv_fans[0], (3,), refine=True, tolerance=0.5)
+    with pytest.raises(InputError, match="must be a symblade.FanDiagram"):
+        campbell_crossings(synthetic_fan(), (3,), refine=True)
 
 
 @pytest.mark.parametrize("unit", ["rpm", "hz", "per-rev"])

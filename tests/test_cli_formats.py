@@ -84,6 +84,20 @@ def test_fan_campbell_options(tmp_path, capsys):
     assert lines[0] == "branch,order,rotor_speed_hz,rpm,frequency_hz"
     assert lines[1].startswith("1. Flap,6P,") and 6.0 < float(lines[1].split(",")[3]) < 6.8
     assert plot.stat().st_size > 0
+    # solved for instead of interpolated: about the deformed state of the curved blade, the
+    # first flap branch at 6P there (a solve at that speed)
+    refined = tmp_path / "refined.csv"
+    assert main(["fan", str(symblade.data_path(DATA["hawc2"])), "--rpm", "--to", "12",
+                 "--steps", "7", "--modes", "2", "--elements", "24", "--orders", "6",
+                 "--crossings", str(refined), "--refine-crossings"]) == 0
+    row = refined.read_text().splitlines()[1].split(",")
+    rpm = float(row[3])
+    assert row[:2] == ["1. Flap", "6P"] and rpm != float(lines[1].split(",")[3])
+    assert abs(rpm / float(lines[1].split(",")[3]) - 1.0) < 0.01
+    flap = symblade.solve(symblade.read_blade_file(symblade.data_path(DATA["hawc2"])).blade,
+                          rpm / 60.0, 24, 2)
+    assert flap.labels[0] == "1. Flap"
+    assert abs(flap.frequencies_hz[0] / (6.0 * rpm / 60.0) - 1.0) < 1e-8
 
 
 def test_elastodyn_command(tmp_path, capsys):
