@@ -48,6 +48,10 @@ TESTS = Path(__file__).resolve().parent
 # run one after the other, the second of them ended the run)
 LONGEST = ("foundation_copy", "rayleigh_free_copy")
 
+# The niceness the background jobs' own threads and processes add to the session's: the test
+# process and PRECOMPILE take the cores first
+BACKGROUND_NICENESS = 10
+
 # The variable that names, for the background jobs' processes, the file that exists once
 # PRECOMPILE has ended (set only in a run with PRECOMPILE): a job that copies the test process's
 # compiled kernels waits for it (tests/test_theory_changes.py, Copy.seed_kernel_cache).
@@ -119,6 +123,8 @@ class BackgroundJobs:
             return self._queue.pop(waited[0] if waited else 0)
 
     def _work(self, helper: bool) -> None:
+        if not helper and hasattr(os, "nice"):
+            os.nice(BACKGROUND_NICENESS)  # (Linux: this thread alone; its processes inherit it)
         while (job := self._next(helper)) is not None:
             name, call = job
             future = self.futures[name]
