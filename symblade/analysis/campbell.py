@@ -63,6 +63,16 @@ def _orders(orders) -> tuple:
     return values
 
 
+def _h(frequency, x, order):
+    """h = f^2 - k^2 x at x = n^2 (module docstring)."""
+    return frequency**2 - order**2 * x
+
+
+def _secant_root(xa, xb, ha, hb):
+    """The root x* of h linear in x between (xa, ha) and (xb, hb) (module docstring)."""
+    return xa + (xb - xa) * ha / (ha - hb)
+
+
 def branch_crossings(speeds_hz, frequencies_hz, order: int, branch: str = "") -> list:
     """Crossings of one sampled branch f(n) with the line f = order * n (module docstring)."""
     speeds = np.asarray(speeds_hz, dtype=float)
@@ -77,9 +87,8 @@ def branch_crossings(speeds_hz, frequencies_hz, order: int, branch: str = "") ->
             found.append(Crossing(branch, int(order), float(speeds[a]), float(values[a])))
         elif ga * gb < 0.0:
             xa, xb = speeds[a] ** 2, speeds[a + 1] ** 2
-            ha = values[a] ** 2 - order**2 * xa
-            hb = values[a + 1] ** 2 - order**2 * xb
-            n = math.sqrt(xa + (xb - xa) * ha / (ha - hb))
+            n = math.sqrt(_secant_root(xa, xb, _h(values[a], xa, order),
+                                       _h(values[a + 1], xb, order)))
             found.append(Crossing(branch, int(order), float(n), float(order * n)))
     if len(speeds) and gap[-1] == 0.0 and speeds[-1] > 0.0:
         found.append(Crossing(branch, int(order), float(speeds[-1]), float(values[-1])))
@@ -133,7 +142,7 @@ def refined_crossing(fan, branch: int, crossing: Crossing, tolerance: float = RE
     speeds, values = fan.rotor_speeds_hz, fan.frequencies_hz[:, branch]
     k = crossing.order
     above = np.flatnonzero(speeds > crossing.rotor_speed_hz)
-    if not above.size or speeds[above[0] - 1] == crossing.rotor_speed_hz or above[0] == 0:
+    if not above.size or above[0] == 0 or speeds[above[0] - 1] == crossing.rotor_speed_hz:
         return crossing
     upper = int(above[0])
     lower = upper - 1
@@ -143,15 +152,12 @@ def refined_crossing(fan, branch: int, crossing: Crossing, tolerance: float = RE
                     mac_threshold=fan.mac_threshold, progress=False, threads=1,
                     options=options, equilibrium=fan.equilibrium_kind)
 
-    def h_of(speed, frequency):
-        return frequency**2 - k**2 * speed**2
-
     x = [speeds[lower] ** 2, speeds[upper] ** 2]
-    h = [h_of(speeds[lower], values[lower]), h_of(speeds[upper], values[upper])]
+    h = [_h(values[lower], x[0], k), _h(values[upper], x[1], k)]
     n_star = math.nan
     kept_end = None  # the end kept in the last step (Illinois: its h is halved on a repeat)
     for _ in range(REFINE_ITERATIONS):
-        x_star = x[0] + (x[1] - x[0]) * h[0] / (h[0] - h[1])
+        x_star = _secant_root(x[0], x[1], h[0], h[1])
         previous, n_star = n_star, math.sqrt(x_star)
         if not speeds[lower] < n_star < speeds[upper]:  # (rounding at the bracket's end)
             n_star = previous
@@ -162,7 +168,7 @@ def refined_crossing(fan, branch: int, crossing: Crossing, tolerance: float = RE
         column = int(np.argmax(mac))
         if mac[column] < fan.mac_threshold or walk.rotor_speeds_hz[-1] != n_star:
             return crossing  # (the same solve at the start; a divergence before n_star)
-        h_star = h_of(n_star, float(walk.frequencies_hz[-1, column]))
+        h_star = _h(float(walk.frequencies_hz[-1, column]), x_star, k)
         if h_star == 0.0 or abs(n_star - previous) <= tolerance * n_star:
             break
         end = 0 if (h_star > 0.0) == (h[0] > 0.0) else 1
