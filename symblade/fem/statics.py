@@ -303,7 +303,7 @@ def _build_model(blade: Blade, n_elements: int, shear_penalty: float | None) -> 
                        positions, tip_parameters(blade), frames)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _scatter(gradient, hessian, out_gradient, out_band, out_root):
     """Element arrays -> the free values' gradient and general band (rows u + i - j, u = l =
     HALF_BAND), the clamped root node's gradient into out_root."""
@@ -365,15 +365,16 @@ def linearise(model: StaticModel, nodes: np.ndarray, table: np.ndarray, loads: S
     force = factor * loads.tip_force
     residual[-6:-3] -= force
     total -= float(force @ tip[:3])
-    moments = np.zeros((model.n_nodes, 3))
-    moments[-1] = factor * loads.tip_moment
-    if loads.nodal_moments is not None:
-        moments += factor * loads.nodal_moments
-    root[3:] -= moments[0]  # the clamped root node's rotation parameters are zero: T = I
-    loaded = np.flatnonzero(np.any(moments[1:] != 0.0, axis=1)) + 1
-    if loaded.size:
-        _dead_moments(statics.dead_moment_load, np.ascontiguousarray(nodes[:, 3:]), moments,
-                      loaded, residual, band)
+    if loads.nodal_moments is not None or np.any(loads.tip_moment):
+        moments = np.zeros((model.n_nodes, 3))
+        moments[-1] = factor * loads.tip_moment
+        if loads.nodal_moments is not None:
+            moments += factor * loads.nodal_moments
+        root[3:] -= moments[0]  # the clamped root node's rotation parameters are zero: T = I
+        loaded = np.flatnonzero(np.any(moments[1:] != 0.0, axis=1)) + 1
+        if loaded.size:
+            _dead_moments(statics.dead_moment_load, np.ascontiguousarray(nodes[:, 3:]), moments,
+                          loaded, residual, band)
     return Linearisation(residual, band, total, root)
 
 
@@ -401,7 +402,7 @@ def symmetric_upper_band(band: np.ndarray) -> np.ndarray:
     return upper
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _eigenvalues_below(upper, shift):
     """The number of eigenvalues of the symmetric band ``upper`` below ``shift``: the negative
     pivots of L D L^T = A - shift I (no pivoting; Sylvester's law of inertia, the Sturm count of
@@ -559,7 +560,7 @@ def equilibrium_resultants(model: StaticModel, jacobians: np.ndarray,
     return out.reshape(n, 2, 6)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _equilibrium_resultants(forces, load, out):
     """equilibrium_resultants' back substitution: ``forces`` (n, 18, 12) the elements'
     generalised forces per resultant, ``load`` (n, 12) the right-hand side per element."""
@@ -604,10 +605,11 @@ def _newton(model, nodes, loads, factor, scale, first=None):
     resultants = None
     previous_turn = math.inf  # the first increment is not compared
     shear = float(np.abs(model.stiffness[..., 1:3, 1:3]).max())
+    largest_gibbs = float(np.linalg.norm(nodes[:, 3:], axis=1).max())
     for _ in range(MAX_ITERATIONS + 1):
         # the residual's round-off: the shear strains R^T x' - e1 of sections turned by theta
         # carry eps sin(theta) of error, GA times it through the slopes 1/h, over n values
-        turned = math.sin(min(math.radians(float(rotation_angles_deg(nodes).max())), 0.5 * math.pi))
+        turned = math.sin(min(2.0 * math.atan(largest_gibbs / 2.0), 0.5 * math.pi))
         floor = ROUND_OFF_FLOOR * np.finfo(float).eps * shear * turned \
             / float(model.lengths.min()) * math.sqrt(n_free)
         state = first if first is not None and not step.residual_norms else \
@@ -670,7 +672,8 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         resultants = np.einsum("eqij,eqj->eqi", model.stiffness, linearised)
         nodes = _reintegrated(model, _with_free(nodes, _free(nodes) + increment), table,
                               linearised)
-        if float(np.linalg.norm(nodes[:, 3:], axis=1).max()) > GIBBS_LIMIT:
+        largest_gibbs = float(np.linalg.norm(nodes[:, 3:], axis=1).max())
+        if largest_gibbs > GIBBS_LIMIT:
             step.reason = "a rotation reached 180 deg, the end of the rotation parameters' range"
             return nodes, step
     return nodes, step  # not reached
@@ -701,26 +704,35 @@ def _reintegrated(model, nodes, table, linearised):
     strains = np.empty(shape + (6,))
     jacobians = np.empty(shape + (6, ELEMENT_VALUES))
     statics.element_strains(nodes, model.lengths, table, strains, jacobians)
-    stiffness = model.stiffness
-    coupled = np.einsum("eqij,eqj->eqi", stiffness[..., :3, 3:],
-                        strains[..., 3:] - linearised[..., 3:])
-    target = linearised[..., :3] - np.linalg.solve(stiffness[..., :3, :3],
-                                                   coupled[..., None])[..., 0]
-    _reintegrate_positions(nodes, strains, jacobians, np.ascontiguousarray(target))
+    _reintegrate_positions(nodes, strains, jacobians, model.stiffness,
+                           np.ascontiguousarray(linearised))
     return nodes
 
 
-@njit(cache=True)
-def _reintegrate_positions(nodes, strains, jacobians, target):
+@njit(cache=True, nogil=True)
+def _reintegrate_positions(nodes, strains, jacobians, stiffness, linearised):
     """_reintegrated's sweep from the root: per element the 6 x 6 system of its Gauss points'
-    Gamma in the middle and end node's position changes, the start node's change carried."""
+    Gamma in the middle and end node's position changes, the start node's change carried; the
+    targets Gamma_lin - C_GG^-1 C_Gk (kappa - kappa_lin) per Gauss point."""
     carried = np.zeros(3)
     system = np.empty((6, 6))
     right = np.empty(6)
+    coupled = np.empty(3)
+    target = np.empty((2, 3))
     for e in range(strains.shape[0]):
         for q in range(2):
             for i in range(3):
-                value = target[e, q, i] - strains[e, q, i]
+                value = 0.0
+                for k in range(3):
+                    value += stiffness[e, q, i, 3 + k] * (strains[e, q, 3 + k]
+                                                          - linearised[e, q, 3 + k])
+                coupled[i] = value
+            shift = np.linalg.solve(np.ascontiguousarray(stiffness[e, q, :3, :3]), coupled)
+            for i in range(3):
+                target[q, i] = linearised[e, q, i] - shift[i]
+        for q in range(2):
+            for i in range(3):
+                value = target[q, i] - strains[e, q, i]
                 for k in range(3):
                     value -= jacobians[e, q, i, k] * carried[k]
                     system[3 * q + i, k] = jacobians[e, q, i, 6 + k]
