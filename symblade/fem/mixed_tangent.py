@@ -40,7 +40,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.linalg.lapack as lapack
 
 from . import kernels, sections
 from . import statics as fem_statics
@@ -49,6 +48,7 @@ from .matrix_section import centring
 from .statics import equilibrium_resultants
 from .value_cache import ValueCache
 from ..kernel_cache import njit
+from ..linalg.band_lapack import band_lu_factor
 from ..linalg.gyroscopic import StiffnessSolver
 
 # the stiff strains in mixed form: the axial strain of the tension centre and the shear strains
@@ -285,11 +285,10 @@ class MixedTangent:
         band = np.empty((3 * HALF_BAND + 1, self.size), order="F")  # dgbtrf factorises in place
         _assemble(state.band, curvature, np.ascontiguousarray(projection @ jacobians),
                   compliance, self.index, fem_statics.HALF_BAND, HALF_BAND, band)
-        factor, self.pivots, info = lapack.dgbtrf(band, HALF_BAND, HALF_BAND,
-                                                  overwrite_ab=True)
+        self.pivots, info = band_lu_factor(band, HALF_BAND, HALF_BAND)
         if info != 0:
             raise np.linalg.LinAlgError(f"the mixed tangent is singular (pivot {info})")
-        self.factor = _packed(factor, HALF_BAND)
+        self.factor = _packed(band, HALF_BAND)
 
     def solve(self, load: np.ndarray) -> np.ndarray:
         """K_T^-1 load for a vector (n_free,) or columns (n_free, k)."""

@@ -21,9 +21,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg
-import scipy.linalg.lapack as lapack
 
 from ..kernel_cache import njit
+from ..linalg.band_lapack import band_cholesky_solve
 from . import kernels, quadrature, sections
 from .axis import section_frames
 from .blade import Blade, Section
@@ -508,7 +508,7 @@ def _tangent_solve(band: np.ndarray, right: np.ndarray, symmetric: bool) -> np.n
     definite (away from a stable equilibrium); that one, and an unsymmetric one, by the band LU
     with partial pivoting."""
     if symmetric:
-        _, solution, info = lapack.dpbsv(band[:HALF_BAND + 1], right)
+        solution, info = band_cholesky_solve(band[:HALF_BAND + 1], right)
         if info == 0:
             return solution
     return scipy.linalg.solve_banded((HALF_BAND, HALF_BAND), band, right, check_finite=False)
