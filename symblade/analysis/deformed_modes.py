@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -41,7 +42,7 @@ from ..fem.damping import blade_damping
 from ..fem.damping_matrix import damped_constants
 from ..fem.dofs import COMPONENTS
 from ..fem.sections import kind_stiffness
-from ..fem.value_cache import ValueCache
+from ..fem.value_cache import ValueCache, digest
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
 from ..linalg.options import resolve
@@ -79,6 +80,15 @@ class ModalModel:
     # the mixed tangent's speed-free parts (symblade.fem.mixed_tangent.speed_free_parts) for
     # sections rigid in shear, None otherwise
     mixed: fem_mixed.SpeedFreeParts | None = None
+
+    @cached_property
+    def inertia_key(self) -> tuple:
+        """All that symblade.fem.deformed.inertia_matrices reads of the model besides the state,
+        as one digest (symblade.fem.value_cache), taken once: a model is not changed in place."""
+        statics = self.statics
+        parts = (statics.n_elements, statics.lengths, statics.tip_parameters, self.inertia)
+        key = digest(parts)
+        return parts if key is None else (key,)
 
 
 # the modal models of the last few blades and meshes
@@ -136,8 +146,8 @@ def _inertia_matrices(model: ModalModel, nodes: np.ndarray):
     caller's own copies."""
     statics = model.statics
     mass, per_speed = INERTIA.get(
-        ("inertia", statics.n_elements, statics.lengths, statics.tip_parameters, model.inertia,
-         nodes), lambda: fem_deformed.inertia_matrices(statics, nodes, model.inertia))
+        ("inertia", *model.inertia_key, nodes),
+        lambda: fem_deformed.inertia_matrices(statics, nodes, model.inertia))
     return BandMatrix(mass.upper.copy()), BandMatrix(per_speed.upper.copy(), skew=per_speed.skew)
 
 

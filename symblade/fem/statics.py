@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg
@@ -27,7 +28,7 @@ from ..linalg.band_lapack import band_cholesky_solve
 from . import kernels, quadrature, sections
 from .axis import section_frames
 from .blade import Blade, Section
-from .value_cache import ValueCache
+from .value_cache import ValueCache, digest
 from ..errors import InputError, StaticsNotConverged, SymbladeError
 
 # Shear stiffness of a section rigid in shear [N]: GA = SHEAR_PENALTY max(EI_flap, EI_lag) /
@@ -174,6 +175,17 @@ class StaticModel:
     @property
     def n_nodes(self) -> int:
         return self.span.size
+
+    @cached_property
+    def value_key(self) -> tuple:
+        """All that Newton's method reads of the model (not the blade itself, whose pickling
+        costs more than these arrays'): the mesh, station table, section stiffness, undeformed
+        positions, tip body and blade length, as one digest (symblade.fem.value_cache), taken
+        once, since a model is not changed in place (build_model)."""
+        parts = (self.n_elements, self.lengths, self.table, self.stiffness,
+                 self.reference_positions, self.tip_parameters, self.blade.length)
+        key = digest(parts)
+        return parts if key is None else (key,)
 
     def reference_nodes(self) -> np.ndarray:
         """(n_nodes, 6): the undeformed configuration (positions, zero rotation parameters)."""
@@ -794,12 +806,9 @@ EQUILIBRIA = ValueCache(256, max_bytes=64 << 20, weight=_history_bytes)
 
 def _equilibrium_key(model: StaticModel, loads: StaticLoads, initial, initial_factor,
                      predicted) -> tuple:
-    """All that ``_solve`` reads: the mesh, station table, section stiffness, undeformed
-    positions, tip body and blade length of the model (not the blade itself, whose pickling
-    costs more than these arrays'), the loads and the starts."""
-    return ("equilibrium", model.n_elements, model.lengths, model.table, model.stiffness,
-            model.reference_positions, model.tip_parameters, model.blade.length, loads, initial,
-            initial_factor, predicted)
+    """All that ``_solve`` reads: the model's value (StaticModel.value_key), the loads and the
+    starts."""
+    return ("equilibrium", *model.value_key, loads, initial, initial_factor, predicted)
 
 
 def _copied(solution):
@@ -945,7 +954,9 @@ def proportional_factor(loads: StaticLoads, reference: StaticLoads) -> float | N
         return None
     k = int(np.argmax(np.abs(b)))
     factor = float(a[k] / b[k])
-    return factor if np.allclose(a, factor * b, rtol=1e-12, atol=0.0) else None
+    scaled = factor * b
+    # (np.allclose's test with atol 0, without its handling of infinities: the loads are finite)
+    return factor if bool(np.all(np.abs(a - scaled) <= 1e-12 * np.abs(scaled))) else None
 
 
 def resultants(model: StaticModel, nodes: np.ndarray, loads: StaticLoads) -> np.ndarray:
