@@ -222,9 +222,27 @@ def _discard_entries(cache) -> int:
 
 
 _INTERPRETED = contextvars.ContextVar("symblade_interpreted", default=False)
-# STAND_IN[0](py_func) -> the function run for it in an interpreted call (py_func itself, or an
+
+
+def python_twin(twin):
+    """Decorator, under ``@njit``: ``twin`` (the same arguments, the same results to rounding)
+    is what an interpreted call runs in place of the function's own Python code, which is
+    written for the compiler (loops a Python interpreter would take seconds over)."""
+    def attach(function):
+        function.python_twin = twin
+        return function
+    return attach
+
+
+def own_stand_in(py_func):
+    """The Python function an interpreted call of ``py_func`` runs: its python_twin, else
+    itself."""
+    return getattr(py_func, "python_twin", py_func)
+
+
+# STAND_IN[0](py_func) -> the function run for it in an interpreted call (own_stand_in, or an
 # equivalent that runs faster as Python: the element quadrature as NumPy products)
-STAND_IN: list = [lambda py_func: py_func]
+STAND_IN: list = [own_stand_in]
 
 
 _FROM_CACHE = contextvars.ContextVar("symblade_interpreted_from_cache", default=True)

@@ -534,3 +534,60 @@ def test_run_as_python_runs_the_named_files_functions_as_python_in_every_thread(
     assert twice(1.0) == 2.0 and plus_one_of(twice, 1.0) == 3.0
     assert not twice.signatures and not plus_one_of.signatures
     assert thrice(1.0) == 3.0 and thrice.signatures
+
+
+def test_a_kernels_python_twin_runs_uncompiled_with_the_compiled_sums():
+    """A hand-written kernel written for the compiler (loops over the modes' columns) runs as its
+    python_twin when uncompiled, in either stand-in (the kernel cache's own and the first
+    solve's): the kinds' strain energies of the modes about a steady state, the same sums to
+    rounding."""
+    from symblade.analysis import deformed_modes, parallel_compile
+
+    blade = symblade.princeton_blade("IV")
+    result = symblade.solve(blade, 6.0, 8, 6, equilibrium="deformed")
+    model = deformed_modes.modal_model(blade, 8)
+    nodes = deformed_modes.equilibrium_nodes(result.equilibrium)
+    jacobians, weights = deformed_modes._strain_jacobians(model.statics, nodes)
+    arguments = (jacobians, np.ascontiguousarray(weights), model.kind_parts,
+                 np.ascontiguousarray(result.vectors.real),
+                 np.ascontiguousarray(result.vectors.imag))
+    kernel = deformed_modes._kind_energies
+    twin = kernel_cache.own_stand_in(kernel.py_func)
+    assert twin is not kernel.py_func and parallel_compile.python_stand_in(kernel.py_func) is twin
+    compiled, numpy = np.full((6, 4), np.nan), np.full((6, 4), np.nan)
+    kernel(*arguments, compiled)
+    twin(*arguments, numpy)
+    assert np.all(compiled >= 0.0) and np.all(compiled.sum(axis=1) > 0.0)
+    assert np.allclose(numpy, compiled, rtol=0, atol=1e-10 * np.abs(compiled).max())
+
+
+def test_lapacks_band_routines_without_the_gil_are_scipys():
+    """symblade.linalg.band_lapack: dgbtrf and dpbsv called from compiled code give SciPy's
+    wrappers' factors and solutions bit for bit, and so do their Python twins (what an
+    uncompiled call runs)."""
+    from scipy.linalg import lapack
+
+    from symblade.linalg import band_lapack
+
+    rng = np.random.default_rng(11)
+    n, lower, upper = 40, 3, 2
+    band = np.asfortranarray(rng.standard_normal((2 * lower + upper + 1, n)))
+    band[lower + upper] += 10.0
+    factor, pivots, info = lapack.dgbtrf(band.copy(order="F"), lower, upper)
+    for function in (band_lapack.band_lu_factor, band_lapack.band_lu_factor.py_func):
+        mine = band.copy(order="F")
+        found, found_info = function(mine, lower, upper)
+        assert found_info == info == 0
+        assert np.array_equal(mine, factor) and np.array_equal(found, pivots)
+    kd = 4
+    rows = rng.standard_normal((kd + 1, n))
+    rows[kd] = np.abs(rows[kd]) + 3 * kd
+    right = rng.standard_normal(n)
+    _, solution, info = lapack.dpbsv(rows, right)
+    for function in (band_lapack.band_cholesky_solve, band_lapack.band_cholesky_solve.py_func):
+        kept = rows.copy(), right.copy()
+        found, found_info = function(rows, right)
+        assert found_info == info == 0 and np.array_equal(found, solution)
+        assert np.array_equal(rows, kept[0]) and np.array_equal(right, kept[1])
+    rows[kd, 7] = -1.0  # not positive definite
+    assert band_lapack.band_cholesky_solve(rows, right)[1] > 0

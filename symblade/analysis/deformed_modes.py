@@ -43,6 +43,7 @@ from ..fem.damping_matrix import damped_constants
 from ..fem.dofs import COMPONENTS
 from ..fem.sections import kind_stiffness
 from ..fem.value_cache import ValueCache, digest
+from ..kernel_cache import njit, python_twin
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
 from ..linalg.options import resolve
@@ -255,20 +256,69 @@ def kind_energies(model: ModalModel, nodes: np.ndarray, vectors: np.ndarray,
     if at hand."""
     statics = model.statics
     jacobians, weights = jacobians or _strain_jacobians(statics, nodes)
-    full = np.zeros((statics.n_nodes, 6, vectors.shape[1]), dtype=complex)
-    full[1:] = vectors.reshape(-1, 6, vectors.shape[1])
-    index = 2 * np.arange(statics.n_elements)[:, None] + np.arange(3)[None, :]
-    element_values = full[index].reshape(statics.n_elements, 1, fem_statics.ELEMENT_VALUES, -1)
-    # real and imaginary parts apart, side by side: real matrix products, Re de^H P de = a^T P a
-    # + b^T P b
-    n_modes = vectors.shape[1]
-    increment = jacobians @ np.concatenate([element_values.real, element_values.imag], axis=-1)
     parts = kind_parts(statics) if model.kind_parts is None else model.kind_parts
-    energies = np.empty((n_modes, len(COMPONENTS)))
-    for k in range(len(COMPONENTS)):
-        both = np.einsum("eq,eqim->m", weights, increment * (parts[k] @ increment))
-        energies[:, k] = both[:n_modes] + both[n_modes:]
+    energies = np.empty((vectors.shape[1], len(COMPONENTS)))
+    # real and imaginary parts apart: Re de^H P de = a^T P a + b^T P b
+    _kind_energies(np.ascontiguousarray(jacobians), np.ascontiguousarray(weights),
+                   np.ascontiguousarray(parts), np.ascontiguousarray(vectors.real),
+                   np.ascontiguousarray(vectors.imag), energies)
     return energies
+
+
+def _kind_energies_as_numpy(jacobians, weights, parts, real, imaginary, out):
+    """_kind_energies by batched NumPy products (its Python twin: the same sums, to rounding)."""
+    n_elements, n_modes = weights.shape[0], real.shape[1]
+    free = np.concatenate([real, imaginary], axis=1)
+    full = np.zeros((n_elements * 2 + 1, 6, 2 * n_modes))
+    full[1:] = free.reshape(-1, 6, 2 * n_modes)
+    index = 2 * np.arange(n_elements)[:, None] + np.arange(3)[None, :]
+    element_values = full[index].reshape(n_elements, 1, 18, 2 * n_modes)
+    strain = jacobians @ element_values
+    for k in range(parts.shape[0]):
+        both = np.einsum("eq,eqim->m", weights, strain * (parts[k] @ strain))
+        out[:, k] = both[:n_modes] + both[n_modes:]
+
+
+@njit(cache=True, nogil=True)
+@python_twin(_kind_energies_as_numpy)
+def _kind_energies(jacobians, weights, parts, real, imaginary, out):
+    """kind_energies' sums: ``jacobians`` (n_elements, Gauss points, 6, 18), ``weights``
+    (n_elements, Gauss points), ``parts`` (kinds, n_elements, Gauss points, 6, 6), the mode
+    columns' free values by real and imaginary part (n_free, n_modes); element e's values are
+    those of its nodes 2e, 2e + 1, 2e + 2 (the clamped root's zero).  Each symmetric part's form
+    by its upper triangle; the innermost loops run over the columns, which the compiler
+    vectorises."""
+    n_elements, points = weights.shape
+    kinds, n_modes = parts.shape[0], real.shape[1]
+    columns = 2 * n_modes
+    values = np.zeros((18, columns))  # an element's values, the real parts' columns first
+    strain = np.empty((6, columns))
+    energies = np.zeros((kinds, columns))
+    for e in range(n_elements):
+        for a in range(18):
+            row = 12 * e + a - 6  # the free index of the element's value a
+            if row >= 0:
+                values[a, :n_modes] = real[row]
+                values[a, n_modes:] = imaginary[row]
+        for q in range(points):
+            jacobian = jacobians[e, q]
+            strain[:, :] = 0.0
+            for i in range(6):
+                for a in range(18):
+                    factor = jacobian[i, a]
+                    for c in range(columns):
+                        strain[i, c] += factor * values[a, c]
+            for k in range(kinds):
+                part = parts[k, e, q]
+                for i in range(6):
+                    for j in range(i, 6):
+                        factor = (1.0 if i == j else 2.0) * weights[e, q] * part[i, j]
+                        if factor != 0.0:
+                            for c in range(columns):
+                                energies[k, c] += factor * strain[i, c] * strain[j, c]
+    for m in range(n_modes):
+        for k in range(kinds):
+            out[m, k] = energies[k, m] + energies[k, n_modes + m]
 
 
 def material_stiffness(model: ModalModel, nodes: np.ndarray, jacobians=None) -> BandMatrix:

@@ -771,14 +771,17 @@ _STAND_INS: dict = {}
 def python_stand_in(py_func):
     """What an uncompiled call of ``py_func`` runs (symblade.kernel_cache.STAND_IN): the
     generated element quadrature, the statics' field-matrix products and the deformed inertia's
-    element matrices as NumPy products (_NUMPY_STAND_INS), any other function itself."""
+    element matrices as NumPy products (_NUMPY_STAND_INS), any other function its own
+    (symblade.kernel_cache.own_stand_in)."""
+    from .. import kernel_cache
+
     build = _NUMPY_STAND_INS.get(py_func.__name__)
     if build is not None and py_func.__module__.startswith("symblade.generated."):
         stand_in = _STAND_INS.get(py_func)
         if stand_in is None:
             stand_in = _STAND_INS[py_func] = build(sys.modules[py_func.__module__])
         return stand_in
-    return py_func
+    return kernel_cache.own_stand_in(py_func)
 
 
 class _Handover(Exception):

@@ -661,13 +661,14 @@ def _newton(model, nodes, loads, factor, scale, first=None):
         band = np.empty_like(state.band)
         _scatter(np.zeros((model.n_elements, ELEMENT_VALUES)), correction,
                  np.empty(n_free), band, np.empty(6))
-        state = replace(state, band=state.band + band)  # (the caller's linearisation kept)
+        band += state.band  # (the caller's linearisation kept)
+        state = Linearisation(state.residual, band, state.energy, state.root)
         try:
             increment = _tangent_solve(state.band, -state.residual, symmetric)
         except (np.linalg.LinAlgError, ValueError):
             step.reason = "the tangent is singular"
             return nodes, step
-        if not np.all(np.isfinite(increment)):
+        if not np.isfinite(increment).all():
             step.reason = "the tangent is singular"
             return nodes, step
         per_node = increment.reshape(-1, 6)
