@@ -31,10 +31,9 @@ rather than C e, whose stiff components rest on strains at round-off times the p
 at an exact equilibrium, and free of the state's last bits.
 
 The system is factorised by LAPACK's band LU (partial pivoting; symblade.linalg.band_lapack, which
-releases the GIL) with the unknowns ordered element
-by element (the element's middle node, its resultants at the two Gauss points, its end node);
-the factor is packed column by column to its last non-zero entry, which that order leaves well
-inside the band's room for fill (_packed).
+releases the GIL) with the unknowns ordered element by element (the element's middle node, its
+resultants at the two Gauss points, its end node); the factor is packed column by column to its
+last non-zero entry, which that order leaves well inside the band's room for fill (_packed).
 """
 from __future__ import annotations
 
