@@ -330,11 +330,45 @@ def material_stiffness(model: ModalModel, nodes: np.ndarray, jacobians=None) -> 
     ``jacobians``: _strain_jacobians about ``nodes``, if at hand."""
     statics = model.statics
     jacobians, weights = jacobians or _strain_jacobians(statics, nodes)
-    elements = np.einsum("eq,eqab->eab", weights,
-                         np.swapaxes(jacobians, -1, -2) @ (statics.stiffness @ jacobians))
     upper = np.empty((6 * (statics.n_nodes - 1), fem_statics.HALF_BAND + 1))
-    fem_deformed.scatter_upper(np.ascontiguousarray(elements), upper)
+    _material_band(np.ascontiguousarray(jacobians), np.ascontiguousarray(statics.stiffness),
+                   np.ascontiguousarray(weights), upper)
     return BandMatrix(upper)
+
+
+def _material_band_as_numpy(jacobians, stiffness, weights, upper):
+    """_material_band by batched NumPy products (its Python twin)."""
+    elements = np.einsum("eq,eqab->eab", weights,
+                         np.swapaxes(jacobians, -1, -2) @ (stiffness @ jacobians))
+    fem_deformed.scatter_upper(np.ascontiguousarray(elements), upper)
+
+
+@njit(cache=True, nogil=True)
+@python_twin(_material_band_as_numpy)
+def _material_band(jacobians, stiffness, weights, upper):
+    """material_stiffness' upper band: the sum over elements e and Gauss points q of
+    w_eq J_eq^T C_eq J_eq (J (6, 18) on the element's values, nodes 2e to 2e + 2) on and above
+    the diagonal of the free values (the clamped root's six dropped)."""
+    upper[:, :] = 0.0
+    product = np.empty((6, 18))
+    for e in range(jacobians.shape[0]):
+        for q in range(jacobians.shape[1]):
+            jacobian, section, weight = jacobians[e, q], stiffness[e, q], weights[e, q]
+            for i in range(6):  # C J
+                for b in range(18):
+                    value = 0.0
+                    for k in range(6):
+                        value += section[i, k] * jacobian[k, b]
+                    product[i, b] = value
+            for a in range(18):
+                row = 12 * e + a - 6  # the free index of the element's value a
+                if row < 0:
+                    continue
+                for b in range(a, 18):
+                    value = 0.0
+                    for k in range(6):
+                        value += jacobian[k, a] * product[k, b]
+                    upper[row, b - a] += weight * value
 
 
 def centrifugal_loads(rotor_speed_hz: float) -> fem_statics.StaticLoads:

@@ -124,19 +124,56 @@ def local_transformations_and_inverses(model: fem_statics.StaticModel, nodes: np
         column = np.empty((n, 3))
         statics.nodal_moments(gibbs, forces, column)
         inverse_transpose[:, :, k] = column
-    inverse_variation = np.transpose(inverse_transpose, (0, 2, 1))  # T^-1
-    variation = np.linalg.inv(inverse_variation)  # T
     if model.blade.axis is not None:
         rotations = rotations @ model.axis_frames
-    transposed = np.transpose(rotations, (0, 2, 1))
-    frames = np.zeros((n, 6, 6))
-    frames[:, :3, :3] = transposed
-    frames[:, 3:, 3:] = transposed @ variation
-    inverse_frames = np.zeros((n, 6, 6))
-    inverse_frames[:, :3, :3] = rotations
-    inverse_frames[:, 3:, 3:] = inverse_variation @ rotations
     offsets = section_offsets(model) if offsets is None else offsets
-    return offsets @ frames, inverse_frames @ (2.0 * np.eye(6) - offsets)
+    maps, inverses = np.empty((n, 6, 6)), np.empty((n, 6, 6))
+    _local_maps(rotations, inverse_transpose, np.ascontiguousarray(offsets), maps, inverses)
+    return maps, inverses
+
+
+@njit(cache=True, nogil=True)
+def _local_maps(rotations, inverse_transpose, offsets, maps, inverses):
+    """local_transformations_and_inverses per node: ``rotations`` R A, ``inverse_transpose``
+    T^-T, ``offsets`` O; maps O F with F = diag((R A)^T, (R A)^T T), inverses F^-1 (2 I - O)
+    with F^-1 = diag(R A, T^-1 R A), T from T^-1 by its adjugate (a 3 x 3 inverse)."""
+    frames = np.zeros((6, 6))
+    inverse_frames = np.zeros((6, 6))
+    variation = np.empty((3, 3))
+    for node in range(rotations.shape[0]):
+        t = inverse_transpose[node].T  # T^-1
+        cofactor = np.empty((3, 3))
+        for i in range(3):
+            for j in range(3):
+                a, b = (i + 1) % 3, (i + 2) % 3
+                c, d = (j + 1) % 3, (j + 2) % 3
+                cofactor[i, j] = t[a, c] * t[b, d] - t[a, d] * t[b, c]
+        determinant = t[0, 0] * cofactor[0, 0] + t[0, 1] * cofactor[0, 1] + t[0, 2] * cofactor[0, 2]
+        for i in range(3):
+            for j in range(3):
+                variation[i, j] = cofactor[j, i] / determinant
+        r = rotations[node]
+        for i in range(3):
+            for j in range(3):
+                frames[i, j] = r[j, i]
+                inverse_frames[i, j] = r[i, j]
+                value = 0.0
+                inverse_value = 0.0
+                for k in range(3):
+                    value += r[k, i] * variation[k, j]
+                    inverse_value += t[i, k] * r[k, j]
+                frames[3 + i, 3 + j] = value
+                inverse_frames[3 + i, 3 + j] = inverse_value
+        o = offsets[node]
+        for i in range(6):
+            for j in range(6):
+                value = 0.0
+                inverse_value = 0.0
+                for k in range(6):
+                    value += o[i, k] * frames[k, j]
+                    inverse_value += inverse_frames[i, k] * ((2.0 if k == j else 0.0) - o[k, j])
+                maps[node, i, j] = value
+                inverses[node, i, j] = inverse_value
 
 
 def section_offsets(model: fem_statics.StaticModel) -> np.ndarray:
