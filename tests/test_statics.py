@@ -648,3 +648,27 @@ def test_resultants_at_a_state_that_cannot_carry_a_load_are_refused_by_name():
     jacobians = np.zeros((3, 2, 6, fem_statics.ELEMENT_VALUES))
     with pytest.raises(symblade.SymbladeError, match=r"element\(s\) \[0, 1, 2\] of 3"):
         fem_statics.equilibrium_resultants(model, jacobians, np.ones(3 * 12))
+
+
+def test_the_load_scale_is_the_undeformed_residual_kept_once_per_direction():
+    """load_scale, the warm starts' convergence scale: the norm of the undeformed blade's
+    residual under the loads, to rounding, the potentials evaluated once for all loads of one
+    direction (a fan's speeds)."""
+    from symblade.fem import statics as fem_statics
+
+    model = fem_statics.build_model(symblade.princeton_blade("IV"), 8)
+
+    def direct(loads):
+        state = fem_statics.linearise(model, model.reference_nodes(),
+                                      model.loaded_table(loads, 1.0), loads, 1.0)
+        return float(np.linalg.norm(state.residual))
+
+    fem_statics.SCALES.clear()
+    for hz in (0.5, 3.0, 6.0, 7.0):
+        loads = fem_statics.StaticLoads(rotor_speed_squared=(2 * np.pi * hz) ** 2)
+        assert fem_statics.load_scale(model, loads) == pytest.approx(direct(loads), rel=1e-13)
+    assert len(fem_statics.SCALES._values) == 1
+    mixed = fem_statics.StaticLoads(rotor_speed_squared=30.0, gravity=np.array([0.0, 0.0, -9.81]),
+                                    tip_force=np.array([0.0, 5.0, -40.0]))
+    assert fem_statics.load_scale(model, mixed) == pytest.approx(direct(mixed), rel=1e-13)
+    assert fem_statics.load_scale(model, fem_statics.StaticLoads()) == 0.0

@@ -30,7 +30,7 @@ def inertia_table(model: fem_statics.StaticModel) -> np.ndarray:
     return table
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def scatter_upper(element, out):
     """Element matrices (n_elements, 18, 18) -> the upper band out[i, d] = A[i, i + d] of the
     free values (the clamped root node's six values dropped)."""
@@ -210,7 +210,7 @@ def transformed_upper(upper: np.ndarray, inverse: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _transformed_blocks(upper, inverse, out):
     """transformed_upper's node blocks: K_ij read from the upper band (the diagonal block's
     lower half mirrored from its upper), A_i^-T K_ij A_j^-1 written back on and above the

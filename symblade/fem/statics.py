@@ -864,8 +864,12 @@ def _last_linearisation(nodes, history):
 def _solve(model: StaticModel, loads: StaticLoads, initial, initial_factor, predicted=None):
     """solve without the cache."""
     undeformed = model.reference_nodes()
-    reference = linearise(model, undeformed, model.loaded_table(loads, 1.0), loads, 1.0)
-    scale = float(np.linalg.norm(reference.residual))
+    reference = None  # the undeformed blade's linearisation: the load steps' first iterate
+    if initial is None:
+        reference = linearise(model, undeformed, model.loaded_table(loads, 1.0), loads, 1.0)
+        scale = float(np.linalg.norm(reference.residual))
+    else:
+        scale = load_scale(model, loads)
     history = []
     if scale == 0.0:
         return undeformed, history
@@ -883,6 +887,38 @@ def _solve(model: StaticModel, loads: StaticLoads, initial, initial_factor, pred
             except StaticsNotConverged:
                 pass
     return _load_stepping(model, loads, undeformed, scale, history, first=reference)
+
+
+# The load scales of the unit loads of a direction on a model (load_scale): a fan's speeds
+# share one
+SCALES = ValueCache(64)
+
+
+def load_scale(model: StaticModel, loads: StaticLoads) -> float:
+    """The norm of the undeformed blade's residual under ``loads``, the convergence test's
+    scale: |f| times that of the loads / f, f the largest load value, whose scale is kept by
+    value (SCALES), so that the loads of one direction (a fan's centrifugal loads) evaluate the
+    potentials at the undeformed blade once.  The residual there is linear in the loads but for
+    the internal forces of a reference that is not stress-free to round-off (a curved axis:
+    within 2.3e-10 on DTU 10 MW), which a scale of tolerances does not feel."""
+    values = _load_values(loads)
+    if not np.any(values):
+        return 0.0
+    f = float(values[int(np.argmax(np.abs(values)))])
+
+    def scaled(value):
+        return None if value is None else np.asarray(value) / f
+
+    unit = StaticLoads(loads.rotor_speed_squared / f, scaled(loads.gravity),
+                       scaled(loads.tip_force), scaled(loads.tip_moment),
+                       scaled(loads.distributed), scaled(loads.nodal_moments))
+
+    def unit_scale():
+        residual = linearise(model, model.reference_nodes(), model.loaded_table(unit, 1.0),
+                             unit, 1.0).residual
+        return float(np.linalg.norm(residual))
+
+    return abs(f) * SCALES.get(("load scale", *model.value_key, unit), unit_scale)
 
 
 def warm_start_nodes(model: StaticModel, initial) -> np.ndarray:
@@ -942,15 +978,17 @@ def secant_prediction(before: np.ndarray, before_factor: float, initial: np.ndar
                                            / (initial_factor - before_factor))
 
 
+def _load_values(loads: StaticLoads) -> np.ndarray:
+    """Every value of the loads in one vector."""
+    distributed = np.zeros(0) if loads.distributed is None else np.ravel(loads.distributed)
+    moments = np.zeros(0) if loads.nodal_moments is None else np.ravel(loads.nodal_moments)
+    return np.concatenate([[loads.rotor_speed_squared], loads.gravity, loads.tip_force,
+                           loads.tip_moment, distributed, moments])
+
+
 def proportional_factor(loads: StaticLoads, reference: StaticLoads) -> float | None:
     """f with ``loads`` = f ``reference`` (every load), or None if they are not proportional."""
-    def parts(l):
-        distributed = np.zeros(0) if l.distributed is None else np.ravel(l.distributed)
-        moments = np.zeros(0) if l.nodal_moments is None else np.ravel(l.nodal_moments)
-        return np.concatenate([[l.rotor_speed_squared], l.gravity, l.tip_force, l.tip_moment,
-                               distributed, moments])
-
-    a, b = parts(loads), parts(reference)
+    a, b = _load_values(loads), _load_values(reference)
     if a.shape != b.shape or not np.any(b):
         return None
     k = int(np.argmax(np.abs(b)))
