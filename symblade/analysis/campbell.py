@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError, SymbladeWarning
+from .brackets import illinois_step
 
 WIND_ORDERS = (3, 6)
 # refined_crossing: the speed's relative step at which the root is taken as found, and the most
@@ -155,7 +156,7 @@ def refined_crossing(fan, branch: int, crossing: Crossing, tolerance: float = RE
     x = [speeds[lower] ** 2, speeds[upper] ** 2]
     h = [_h(values[lower], x[0], k), _h(values[upper], x[1], k)]
     n_star = math.nan
-    kept_end = None  # the end kept in the last step (Illinois: its h is halved on a repeat)
+    kept = None  # the end the last step kept (brackets.illinois_step)
     for _ in range(REFINE_ITERATIONS):
         x_star = _secant_root(x[0], x[1], h[0], h[1])
         previous, n_star = n_star, math.sqrt(x_star)
@@ -171,11 +172,7 @@ def refined_crossing(fan, branch: int, crossing: Crossing, tolerance: float = RE
         h_star = _h(float(walk.frequencies_hz[-1, column]), x_star, k)
         if h_star == 0.0 or abs(n_star - previous) <= tolerance * n_star:
             break
-        end = 0 if (h_star > 0.0) == (h[0] > 0.0) else 1
-        x[end], h[end] = x_star, h_star
-        if kept_end == 1 - end:
-            h[1 - end] *= 0.5
-        kept_end = 1 - end
+        kept = illinois_step(x, h, x_star, h_star, kept)
     else:
         warnings.warn(f"Campbell crossing of {crossing.branch} with {k}P: the speed's step "
                       f"was still above {tolerance:g} of it after {REFINE_ITERATIONS} steps; "

@@ -66,6 +66,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import InputError, NotConverged
+from .brackets import illinois_step
 from .fan import modal_assurance
 
 # a complex branch: damped frequency above this share of the natural frequency
@@ -594,12 +595,13 @@ def _illinois(ends, margin, evaluate, width):
     method: (the crossing, one more solve inside the last bracket (_interpolated), or b where
     its margin is zero; b, the last bracket's end with the non-negative margin; a, its end
     with the negative one)."""
-    a, b = ends
-    fa, fb = margin(a), margin(b)
-    if fb == 0.0:
-        return b, b, a
-    side = 0
+    ends = list(ends)
+    values = [margin(ends[0]), margin(ends[1])]
+    if values[1] == 0.0:
+        return ends[1], ends[1], ends[0]
+    kept = None
     for _ in range(MAX_REFINEMENTS):
+        (a, b), (fa, fb) = ends, values
         if b[0] - a[0] <= width:
             return _interpolated(a, b, fa, fb, evaluate), b, a
         with np.errstate(invalid="ignore"):  # (-inf: no mode free for an untracked margin)
@@ -610,19 +612,9 @@ def _illinois(ends, margin, evaluate, width):
         if not lo <= point <= hi:
             point = 0.5 * (a[0] + b[0])
         c = _inside(evaluate, point, a[0], b[0])
-        fc = margin(c)
-        if fc < 0:
-            a, fa = c, fc
-            if side == -1:
-                fb *= 0.5
-            side = -1
-        else:
-            b, fb = c, fc
-            if side == 1:
-                fa *= 0.5
-            side = 1
-    raise NotConverged(f"stability boundary: the bracket [{a[0]:.9g}, {b[0]:.9g}] did not shrink "
-                       f"to {width:.3g} in {MAX_REFINEMENTS} solves")
+        kept = illinois_step(ends, values, c, margin(c), kept)
+    raise NotConverged(f"stability boundary: the bracket [{ends[0][0]:.9g}, {ends[1][0]:.9g}] did "
+                       f"not shrink to {width:.3g} in {MAX_REFINEMENTS} solves")
 
 
 def _interpolated(a, b, fa, fb, evaluate):
