@@ -516,9 +516,9 @@ class NewtonStep:
 def _tangent_solve(band: np.ndarray, right: np.ndarray, symmetric: bool) -> np.ndarray:
     """The Newton increment: the tangent (general band) solved for ``right``.  A symmetric
     tangent (conservative loads: no dead moment) is tried by LAPACK's band Cholesky (dpbsv on its
-    upper rows, a third of the band LU's work; symblade.linalg.band_lapack), which refuses a tangent that is not positive
-    definite (away from a stable equilibrium); that one, and an unsymmetric one, by the band LU
-    with partial pivoting."""
+    upper rows, a third of the band LU's work; symblade.linalg.band_lapack), which refuses a
+    tangent that is not positive definite (away from a stable equilibrium); that one, and an
+    unsymmetric one, by the band LU with partial pivoting."""
     if symmetric:
         solution, info = band_cholesky_solve(band[:HALF_BAND + 1], right)
         if info == 0:
