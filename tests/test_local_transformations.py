@@ -58,3 +58,24 @@ def test_the_block_transformation_is_the_dense_product(deformed_state):
     expected = dense_inverse.T @ stiffness @ dense_inverse
     transformed = BandMatrix(fem_deformed.transformed_upper(upper, inverses)).toarray()
     assert np.abs(transformed - expected).max() <= 1e-13 * np.abs(expected).max()
+
+
+def test_the_local_maps_python_twin_is_the_compiled_kernel():
+    """An uncompiled call of the labels' local maps runs their NumPy twin
+    (symblade.kernel_cache.python_twin): the same maps and inverses, to rounding."""
+    from symblade import kernel_cache
+
+    rng = np.random.default_rng(3)
+    n = 7
+    rotations = np.linalg.qr(rng.standard_normal((n, 3, 3)))[0]
+    inverse_transpose = np.eye(3) + 0.3 * rng.standard_normal((n, 3, 3))
+    offsets = np.tile(np.eye(6), (n, 1, 1))
+    offsets[:, :3, 3:] = 0.1 * rng.standard_normal((n, 3, 3))
+    compiled = [np.empty((n, 6, 6)) for _ in range(2)]
+    twin = [np.empty((n, 6, 6)) for _ in range(2)]
+    fem_deformed._local_maps(rotations, inverse_transpose, offsets, *compiled)
+    kernel_cache.own_stand_in(fem_deformed._local_maps.py_func)(rotations, inverse_transpose,
+                                                                 offsets, *twin)
+    for mine, theirs in zip(compiled, twin):
+        assert np.allclose(mine, theirs, rtol=0, atol=1e-13)
+    assert np.allclose(compiled[0] @ compiled[1], np.eye(6), atol=1e-12)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernel_cache import njit
+from ..kernel_cache import njit, python_twin
 from . import kernels
 from . import statics as fem_statics
 from .axis import pitch_rotations
@@ -132,7 +132,22 @@ def local_transformations_and_inverses(model: fem_statics.StaticModel, nodes: np
     return maps, inverses
 
 
+def _local_maps_as_numpy(rotations, inverse_transpose, offsets, maps, inverses):
+    """_local_maps by batched NumPy products (its Python twin)."""
+    n = rotations.shape[0]
+    inverse_variation = np.transpose(inverse_transpose, (0, 2, 1))  # T^-1
+    transposed = np.transpose(rotations, (0, 2, 1))
+    frames, inverse_frames = np.zeros((n, 6, 6)), np.zeros((n, 6, 6))
+    frames[:, :3, :3] = transposed
+    frames[:, 3:, 3:] = transposed @ np.linalg.inv(inverse_variation)
+    inverse_frames[:, :3, :3] = rotations
+    inverse_frames[:, 3:, 3:] = inverse_variation @ rotations
+    maps[:] = offsets @ frames
+    inverses[:] = inverse_frames @ (2.0 * np.eye(6) - offsets)
+
+
 @njit(cache=True, nogil=True)
+@python_twin(_local_maps_as_numpy)
 def _local_maps(rotations, inverse_transpose, offsets, maps, inverses):
     """local_transformations_and_inverses per node: ``rotations`` R A, ``inverse_transpose``
     T^-T, ``offsets`` O; maps O F with F = diag((R A)^T, (R A)^T T), inverses F^-1 (2 I - O)
@@ -140,9 +155,9 @@ def _local_maps(rotations, inverse_transpose, offsets, maps, inverses):
     frames = np.zeros((6, 6))
     inverse_frames = np.zeros((6, 6))
     variation = np.empty((3, 3))
+    cofactor = np.empty((3, 3))
     for node in range(rotations.shape[0]):
         t = inverse_transpose[node].T  # T^-1
-        cofactor = np.empty((3, 3))
         for i in range(3):
             for j in range(3):
                 a, b = (i + 1) % 3, (i + 2) % 3
