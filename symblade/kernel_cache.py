@@ -24,11 +24,12 @@ Interpreted solves: within ``interpreted()`` (a context variable, so per thread)
 of symblade's compiled functions that finds no compiled version for its argument types loads it
 from the cache where the cache holds it (written meanwhile by a background compile: a load
 costs milliseconds, and the function then runs compiled), and otherwise runs its Python
-function (``py_func``, or the stand-in STAND_IN gives for it) instead of compiling it: the same
-algorithm, no compilation, and nothing of the process's modules changed, so that other threads
-compile and run compiled code as usual (symblade.analysis.parallel_compile).  A function whose
-cache directory has not changed since its last miss for the same argument types is not looked
-up again for them.
+function (``py_func``, its ``python_twin`` where a kernel written for the compiler has one, or
+the stand-in STAND_IN gives for it) instead of compiling it: the same algorithm, no
+compilation, and nothing of the process's modules changed, so that other threads compile and
+run compiled code as usual (symblade.analysis.parallel_compile).  A function whose cache
+directory has not changed since its last miss for the same argument types is not looked up
+again for them.
 ``run_as_python(sources)`` does the same in every thread of the process for the functions of
 some source files only (and for a function called with one of them as an argument), every
 other function compiling or loading from the cache as usual.
