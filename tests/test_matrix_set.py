@@ -51,3 +51,20 @@ def test_a_damping_matrix_of_the_theory_is_carried_by_the_state_space_solver():
     assert zero.method == undamped.method
     assert np.array_equal(zero.frequencies_hz, undamped.frequencies_hz)
     assert np.array_equal(zero.vectors, undamped.vectors)
+
+
+@pytest.mark.parametrize("name", ["princeton_IV.toml", "Test01_nonunif_blade.bmi"])
+def test_element_matrices_of_some_outputs_are_those_of_all(name):
+    """assembly.element_matrices(..., outputs=("Ks",)): the Ks of every element as the call for
+    every output gives it, bit for bit, chunk by chunk (kernels.leading_blocks: the full layout
+    of a fine mesh is not held beside it), on the closed-form (uniform) and quadrature paths."""
+    from symblade.fem import assembly
+    from symblade.io.formats import read_blade_file
+    from symblade.io.shipped import data_path
+
+    blade = read_blade_file(data_path(name)).blade
+    n = kernels.ELEMENT_CHUNK + 5  # more than one chunk
+    every = assembly.element_matrices(blade, n, 3)
+    ks = assembly.element_matrices(blade, n, 3, outputs=("Ks",))
+    assert ks.shape == (n, 1) + every.shape[2:]
+    assert np.array_equal(ks[:, 0], every[:, kernels.declarations().OUTPUTS.index("Ks")])

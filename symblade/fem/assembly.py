@@ -343,23 +343,24 @@ OUTBOARD = ("outboard_N_x", "outboard_Q_y", "outboard_Q_z", "outboard_M_x", "out
             "outboard_M_z")
 
 
-def element_matrices(blade: Blade, n_elements: int, order: int, transform=None) -> np.ndarray:
+def element_matrices(blade: Blade, n_elements: int, order: int, transform=None,
+                     outputs: tuple | None = None) -> np.ndarray:
     """(n_elements, outputs, n, n): closed-form kernels for a uniform blade, quadrature
-    otherwise (outputs: OUTPUTS of the declarations); the shear strains left out where the
-    sections are rigid in shear.  ``transform``: a function of the kernel constants (by name)
-    returning the ones to take instead (another stiffness, symblade.fem.damping_matrix and
-    symblade.fem.kind_stiffness)."""
+    otherwise (outputs: OUTPUTS of the declarations, or the ``outputs`` named); the shear
+    strains left out where the sections are rigid in shear.  ``transform``: a function of the
+    kernel constants (by name) returning the ones to take instead (another stiffness,
+    symblade.fem.damping_matrix and symblade.fem.kind_stiffness)."""
     _check_elements(n_elements)
     check_straight(blade, "the linear element")
     kernels.element_module(order)  # validates the order
     n = len(element_dof_names(order, sections.blade_shear_flexible(blade)))
     if blade.uniform:
         return kernels.element_matrices(order, element_parameter_table(blade, n_elements,
-                                                                       transform), n)
+                                                                       transform), n, outputs)
     stations, values = sections.table_values(blade.section, blade.precone_deg)
     return quadrature.element_matrices(stations, values, blade.hub_radius, blade.length,
                                        n_elements, order, tip_resultants(blade),
-                                       transform=transform, size=n)
+                                       transform=transform, size=n, outputs=outputs)
 
 
 def _stiffness_parts(terms, element, outputs, tip, root) -> tuple:

@@ -193,8 +193,9 @@ def _strain_part(blade, damping, matrices) -> tuple:
     coefficients = damping.strain_coefficients()
     n, order = matrices.n_elements, matrices.order
     element = assembly.element_matrices(blade, n, order,
-                                        lambda values: damped_constants(values, coefficients))
-    strain = np.ascontiguousarray(element[:, kernels.declarations().OUTPUTS.index("Ks")])
+                                        lambda values: damped_constants(values, coefficients),
+                                        ("Ks",))
+    strain = np.ascontiguousarray(element[:, 0])
     dof_map = assembly.element_dof_map(n, order, matrices.root_free, matrices.shear_flexible)
     band = np.zeros_like(matrices.Ks.upper)
     scatter_elements(strain, dof_map, 1.0, band)

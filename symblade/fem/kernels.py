@@ -172,40 +172,45 @@ def table(columns: tuple, values: dict, rows: int) -> np.ndarray:
     return out
 
 
-def element_matrices(order: int, parameters: np.ndarray, size: int | None = None) -> np.ndarray:
-    """(n_elements, outputs, n, n) element matrices (OUTPUTS of the declarations) for rows of
-    element parameters (columns ELEMENT_PARAMETERS); ``size``: only the leading size x size
-    block of each (the element without its shear strains; see leading_blocks)."""
+def element_matrices(order: int, parameters: np.ndarray, size: int | None = None,
+                     outputs: tuple | None = None) -> np.ndarray:
+    """(n_elements, outputs, n, n) element matrices (OUTPUTS of the declarations, or the
+    ``outputs`` named) for rows of element parameters (columns ELEMENT_PARAMETERS); ``size``:
+    only the leading size x size block of each (the element without its shear strains; see
+    leading_blocks)."""
     module = element_module(order)
     parameters = np.ascontiguousarray(parameters, dtype=np.float64)
     return leading_blocks(lambda first, stop, out: module.element_matrices_batch(
-        parameters[first:stop], out), parameters.shape[0], module.N_DOFS, size)
+        parameters[first:stop], out), parameters.shape[0], module.N_DOFS, size, outputs)
 
 
-# Elements computed at a time where only a leading block of their matrices is kept: the kernels
-# write the full layout, which for a whole fine mesh would be held beside the kept part (a
-# sixteen-thousand-element mesh's full layout is 370 MB).
+# Elements computed at a time where only a leading block of their matrices, or some of the
+# outputs, are kept: the kernels write the full layout, which for a whole fine mesh would be held
+# beside the kept part (a sixteen-thousand-element mesh's full layout is 370 MB).
 ELEMENT_CHUNK = 1024
 
 
-def leading_blocks(fill, n_elements: int, n_dofs: int, size: int | None = None) -> np.ndarray:
+def leading_blocks(fill, n_elements: int, n_dofs: int, size: int | None = None,
+                   outputs: tuple | None = None) -> np.ndarray:
     """(n_elements, outputs, size, size): the leading size x size block of the element matrices
     (outputs, n_dofs, n_dofs) that ``fill(first, stop, out)`` writes into ``out`` for the
-    elements first..stop-1; ELEMENT_CHUNK elements at a time through one scratch array when
-    size < n_dofs, all at once into the result otherwise (size None: n_dofs)."""
-    outputs = len(declarations().OUTPUTS)
+    elements first..stop-1, of every output (OUTPUTS of the declarations) or of the ``outputs``
+    named; ELEMENT_CHUNK elements at a time through one scratch array when a part is dropped,
+    all at once into the result otherwise (size None: n_dofs)."""
+    names = declarations().OUTPUTS
+    kept = list(range(len(names))) if outputs is None else [names.index(o) for o in outputs]
     size = n_dofs if size is None else size
-    if size == n_dofs:
-        out = np.empty((n_elements, outputs, n_dofs, n_dofs))
+    if size == n_dofs and outputs is None:
+        out = np.empty((n_elements, len(names), n_dofs, n_dofs))
         fill(0, n_elements, out)
         return out
-    out = np.empty((n_elements, outputs, size, size))
-    scratch = np.empty((min(n_elements, ELEMENT_CHUNK), outputs, n_dofs, n_dofs))
+    out = np.empty((n_elements, len(kept), size, size))
+    scratch = np.empty((min(n_elements, ELEMENT_CHUNK), len(names), n_dofs, n_dofs))
     for first in range(0, n_elements, ELEMENT_CHUNK):
         stop = min(first + ELEMENT_CHUNK, n_elements)
         part = scratch[:stop - first]  # (a leading slice: C order, as the kernels take it)
         fill(first, stop, part)
-        out[first:stop] = part[..., :size, :size]
+        out[first:stop] = part[:, kept, :size, :size]
     return out
 
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..linalg.banded import BandMatrix, scatter_elements
-from . import assembly, kernels, sections
+from . import assembly, sections
 from .dofs import COMPONENTS
 from .value_cache import ValueCache
 
@@ -71,9 +71,9 @@ def kind_stiffness_matrices(matrices) -> tuple | None:
 def _strain_band(blade, matrices, kind: str | None) -> np.ndarray:
     """The upper band of the generated Ks with kind_constants(..., kind)."""
     element = assembly.element_matrices(blade, matrices.n_elements, matrices.order,
-                                        lambda values: kind_constants(values, kind))
+                                        lambda values: kind_constants(values, kind), ("Ks",))
     band = np.zeros_like(matrices.Ks.upper)
-    scatter_elements(element[:, kernels.declarations().OUTPUTS.index("Ks")],
+    scatter_elements(element[:, 0],
                      assembly.element_dof_map(matrices.n_elements, matrices.order,
                                               matrices.root_free, matrices.shear_flexible),
                      1.0, band)

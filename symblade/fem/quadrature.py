@@ -142,12 +142,13 @@ def twist_rate(stations, values, x) -> np.ndarray:
 
 
 def element_matrices(stations, values, hub_radius, length, n_elements, order, tip=None,
-                     transform=None, size=None) -> np.ndarray:
+                     transform=None, size=None, outputs=None) -> np.ndarray:
     """(n_elements, outputs, n, n) element matrices of a span-varying blade; ``values``: the
     sections' values at the stations, by name (symblade.fem.sections.table_values);
     ``transform``: a function of the kernel constants at the quadrature points (by name)
     returning the ones to integrate (the damping's scaled stiffness, symblade.fem.damping);
-    ``size``: only the leading size x size block of each (kernels.leading_blocks)."""
+    ``size``, ``outputs``: only the leading size x size block of each, of the outputs named
+    (kernels.leading_blocks)."""
     module = kernels.station_module()
     n_dofs = kernels.element_module(order).N_DOFS
     h = length / n_elements
@@ -163,7 +164,8 @@ def element_matrices(stations, values, hub_radius, length, n_elements, order, ti
     columns = kernels.declarations().STATION_PARAMETERS
     parameters = kernels.table(columns, points, x.size).reshape(n_elements, POINTS.size, -1)
     return kernels.leading_blocks(lambda first, stop, out: module.element_quadrature(
-        parameters[first:stop], WEIGHTS, shape_values, h, out), n_elements, n_dofs, size)
+        parameters[first:stop], WEIGHTS, shape_values, h, out), n_elements, n_dofs, size,
+        outputs)
 
 
 # the cutting forces at a station, per Omega^2, as the station kernels name them
