@@ -436,7 +436,9 @@ def from_elements(element: np.ndarray, order: int, node_positions: np.ndarray,
     bands = {name: np.zeros((n_dofs, width)) for name in roles}
     for name in roles:
         sign = -1.0 if roles[name] == "gyroscopic" else 1.0
-        scatter_elements(element[:, outputs.index(name)], dof_map, sign, bands[name])
+        # (contiguous, as every caller passes it: the scatter compiles for one layout)
+        scatter_elements(np.ascontiguousarray(element[:, outputs.index(name)]), dof_map, sign,
+                         bands[name])
     nodes = nodal_index_table(n_elements, order, root_free, shear_flexible)
     for matrices, index in ((tip, nodes[-1]), (root, nodes[0])):
         for name, matrix in matrices.items():
