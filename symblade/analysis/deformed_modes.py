@@ -42,7 +42,7 @@ from ..fem.damping import blade_damping
 from ..fem.damping_matrix import damped_constants
 from ..fem.dofs import COMPONENTS
 from ..fem.sections import kind_stiffness
-from ..fem.value_cache import ValueCache, digest
+from ..fem.value_cache import ValueCache, digest_key
 from ..kernel_cache import njit, python_twin
 from ..linalg import gyroscopic, threads
 from ..linalg.banded import BandMatrix
@@ -87,9 +87,8 @@ class ModalModel:
         """All that symblade.fem.deformed.inertia_matrices reads of the model besides the state,
         as one digest (symblade.fem.value_cache), taken once: a model is not changed in place."""
         statics = self.statics
-        parts = (statics.n_elements, statics.lengths, statics.tip_parameters, self.inertia)
-        key = digest(parts)
-        return parts if key is None else (key,)
+        return digest_key((statics.n_elements, statics.lengths, statics.tip_parameters,
+                           self.inertia))
 
 
 # the modal models of the last few blades and meshes

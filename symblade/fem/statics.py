@@ -28,7 +28,7 @@ from ..linalg.band_lapack import band_cholesky_solve
 from . import kernels, quadrature, sections
 from .axis import section_frames
 from .blade import Blade, Section
-from .value_cache import ValueCache, digest
+from .value_cache import ValueCache, digest_key
 from ..errors import InputError, StaticsNotConverged, SymbladeError
 
 # Shear stiffness of a section rigid in shear [N]: GA = SHEAR_PENALTY max(EI_flap, EI_lag) /
@@ -182,10 +182,8 @@ class StaticModel:
         costs more than these arrays'): the mesh, station table, section stiffness, undeformed
         positions, tip body and blade length, as one digest (symblade.fem.value_cache), taken
         once, since a model is not changed in place (build_model)."""
-        parts = (self.n_elements, self.lengths, self.table, self.stiffness,
-                 self.reference_positions, self.tip_parameters, self.blade.length)
-        key = digest(parts)
-        return parts if key is None else (key,)
+        return digest_key((self.n_elements, self.lengths, self.table, self.stiffness,
+                           self.reference_positions, self.tip_parameters, self.blade.length))
 
     def reference_nodes(self) -> np.ndarray:
         """(n_nodes, 6): the undeformed configuration (positions, zero rotation parameters)."""
@@ -900,7 +898,8 @@ def load_scale(model: StaticModel, loads: StaticLoads) -> float:
     value (SCALES), so that the loads of one direction (a fan's centrifugal loads) evaluate the
     potentials at the undeformed blade once.  The residual there is linear in the loads but for
     the internal forces of a reference that is not stress-free to round-off (a curved axis:
-    within 2.3e-10 on DTU 10 MW), which a scale of tolerances does not feel."""
+    within 8.2e-9 of the direct norm on DTU 10 MW, 1.3e-7 on IEA 15 MW, from 1 to 12 rpm),
+    which a scale of tolerances does not feel."""
     values = _load_values(loads)
     if not np.any(values):
         return 0.0

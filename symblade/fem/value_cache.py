@@ -24,6 +24,15 @@ def digest(arguments) -> bytes | None:
     return hashlib.sha256(data).digest()  # hardware-accelerated on x86 and ARM: the cheapest
 
 
+def digest_key(parts: tuple) -> tuple:
+    """``parts`` as a short key for a ValueCache's arguments: (their digest,), or the parts
+    themselves where they do not pickle (the cache then builds every time).  For what many keys
+    share and that does not change (a model's arrays): taken once, it spares each lookup their
+    pickling."""
+    key = digest(parts)
+    return parts if key is None else (key,)
+
+
 class ValueCache:
     """At most ``size`` values by the digest of their arguments; with ``weight`` (a value's
     size in bytes) also at most ``max_bytes`` of them, a value heavier than that not kept."""
